@@ -1,0 +1,29 @@
+"""ament_python package definition: installs the library, the console scripts and share/ data."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "suspension_regen"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    description="Energy-regenerating vehicle suspension simulated as a ROS 2 node graph",
+    license="Apache-2.0",
+    python_requires=">=3.11",
+    packages=find_packages(include=[PACKAGE, f"{PACKAGE}.*"]),
+    package_data={f"{PACKAGE}.data": ["*.csv"]},
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=False,
+    entry_points={
+        "console_scripts": [
+            "suspension-regen = suspension_regen.cli:main",
+        ],
+    },
+)

@@ -1,0 +1,330 @@
+"""Run configuration: the parameter schema, ROS params files and validation.
+
+One schema serves the offline runner, the CLI and (later) the ROS nodes. A config
+file is a ROS 2 params file::
+
+    /**:
+      ros__parameters:
+        sim:
+          rate_hz: 1000.0
+    road_profile:
+      ros__parameters:
+        grade: B
+
+Keys are flat and dotted: ``sim.rate_hz`` applies to every node (the ``/**``
+section), ``road_profile.grade`` is parameter ``grade`` of node ``road_profile``.
+Types are as strict as ROS's: ``250`` is an integer and is refused where a double
+is declared (write ``250.0``).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import yaml
+
+from suspension_regen.model.iso8608 import GRADES
+
+NODE_NAMES = ("road_profile", "quarter_car", "linkage_generator", "rectifier_supercap", "active_controller")
+GLOBAL_SECTION = "/**"
+GLOBAL_PREFIXES = ("sim",)
+
+Value = bool | int | float | str | list[str] | list[float]
+
+
+class ConfigError(ValueError):
+    """A config file, key or value that cannot be used; the message says what is allowed."""
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One parameter: type, default, unit, allowed values and meaning."""
+
+    key: str
+    default: Value
+    unit: str
+    description: str
+    minimum: float | None = None
+    maximum: float | None = None
+    minimum_exclusive: bool = False
+    choices: tuple[str, ...] | None = None
+
+    @property
+    def node(self) -> str:
+        """The node owning the key, or ``/**`` for keys every node shares."""
+        head = self.key.split(".", 1)[0]
+        return head if head in NODE_NAMES else GLOBAL_SECTION
+
+    @property
+    def name(self) -> str:
+        """The ROS parameter name inside its node."""
+        return self.key if self.node == GLOBAL_SECTION else self.key.split(".", 1)[1]
+
+    @property
+    def kind(self) -> type:
+        """Python type of the value (for lists, of each element)."""
+        value = self.default[0] if isinstance(self.default, list) else self.default
+        return type(value)
+
+    @property
+    def is_list(self) -> bool:
+        """Whether the value is an array parameter."""
+        return isinstance(self.default, list)
+
+    def allowed(self) -> str:
+        """Human-readable description of the allowed values."""
+        if self.choices is not None:
+            return "one of " + ", ".join(self.choices)
+        kind = {float: "float", int: "integer", str: "string", bool: "boolean"}[self.kind]
+        if self.minimum is None and self.maximum is None:
+            bounds = ""
+        else:
+            low = "(" if self.minimum_exclusive else "["
+            lo = "-inf" if self.minimum is None else f"{self.minimum:g}"
+            hi = "inf" if self.maximum is None else f"{self.maximum:g}"
+            bounds = f" in {low}{lo}, {hi}]"
+        return f"a list of {kind}s{bounds}" if self.is_list else f"a {kind}{bounds}"
+
+
+_GRADE_CHOICES = tuple(GRADES)
+
+SCHEMA: tuple[ParameterSpec, ...] = (
+    ParameterSpec("sim.rate_hz", 1000.0, "Hz", "Fixed exchange rate: every block steps and every topic publishes once per period.", 50.0, 20000.0),
+    ParameterSpec("sim.duration_s", 60.0, "s", "Simulated time of a run.", 0.0, 1.0e6, minimum_exclusive=True),
+    ParameterSpec("road_profile.profile", "iso8608", "", "Road excitation.", choices=("iso8608", "variable", "sine", "sweep", "bump", "pothole")),
+    ParameterSpec("road_profile.grade", "B", "", "ISO 8608 grade of an `iso8608` road (nominal Gq(n0), Table 1).", choices=_GRADE_CHOICES),
+    ParameterSpec("road_profile.speed_kmh", 40.0, "km/h", "Vehicle speed on `iso8608`, `bump` and `pothole` roads (distance only on `sine`, `sweep`).", 0.0, 250.0, minimum_exclusive=True),
+    ParameterSpec("road_profile.seed", 1, "", "Seed of the random road; the same seed gives the same road.", 0, 2**63 - 1),
+    ParameterSpec("road_profile.cutoff_spatial_frequency_per_m", 0.011, "1/m", "Low cut-off n_c of the filtered white noise (f0 = n_c v).", 0.0, 0.05, minimum_exclusive=True),
+    ParameterSpec("road_profile.sine_frequency_hz", 1.49, "Hz", "Frequency of a `sine` road; below half of `sim.rate_hz`.", 0.0, 1000.0, minimum_exclusive=True),
+    ParameterSpec("road_profile.sine_amplitude_m", 0.01, "m", "Amplitude of `sine` and `sweep` roads.", 0.0, 0.5),
+    ParameterSpec("road_profile.sweep_start_frequency_hz", 0.5, "Hz", "Start frequency of a linear `sweep` spanning `sim.duration_s`.", 0.0, 1000.0, minimum_exclusive=True),
+    ParameterSpec("road_profile.sweep_end_frequency_hz", 25.0, "Hz", "End frequency of a `sweep`; below half of `sim.rate_hz`.", 0.0, 1000.0, minimum_exclusive=True),
+    ParameterSpec("road_profile.event_height_m", 0.05, "m", "Height of a `bump`, depth of a `pothole` (raised-cosine shape).", 0.0, 0.3, minimum_exclusive=True),
+    ParameterSpec("road_profile.event_length_m", 0.5, "m", "Length of the bump or pothole along the road.", 0.0, 20.0, minimum_exclusive=True),
+    ParameterSpec("road_profile.event_position_m", 10.0, "m", "Distance from the start at which the event begins.", 0.0, 1.0e5),
+    ParameterSpec("road_profile.segment_grades", ["B", "C", "D"], "", "ISO 8608 grade of each segment of a `variable` road; the last segment extends to the end.", choices=_GRADE_CHOICES),
+    ParameterSpec("road_profile.segment_lengths_m", [200.0, 200.0, 200.0], "m", "Length of each segment of a `variable` road.", 0.0, 1.0e6, minimum_exclusive=True),
+    ParameterSpec("road_profile.segment_speeds_kmh", [40.0, 60.0, 30.0], "km/h", "Speed on each segment of a `variable` road.", 0.0, 250.0, minimum_exclusive=True),
+    ParameterSpec("quarter_car.body_mass_kg", 320.0, "kg", "Sprung (body) mass of the corner, m_b.", 10.0, 5000.0),
+    ParameterSpec("quarter_car.wheel_mass_kg", 45.0, "kg", "Unsprung (wheel) mass, m_w.", 1.0, 1000.0),
+    ParameterSpec("quarter_car.spring_stiffness_n_per_m", 22000.0, "N/m", "Suspension spring stiffness, k_s.", 100.0, 1.0e6),
+    ParameterSpec("quarter_car.damping_n_s_per_m", 1500.0, "N s/m", "Conventional (viscous) damper, c_s.", 0.0, 1.0e5),
+    ParameterSpec("quarter_car.tire_stiffness_n_per_m", 200000.0, "N/m", "Tyre vertical stiffness, k_t.", 1000.0, 1.0e7),
+    ParameterSpec("active_controller.mode", "passive", "", "Suspension mode: `passive` is the conventional damper with no actuator.", choices=("passive",)),
+)
+
+SPECS: dict[str, ParameterSpec] = {spec.key: spec for spec in SCHEMA}
+
+
+@dataclass(frozen=True)
+class Config:
+    """A complete, validated set of parameter values (defaults filled in)."""
+
+    values: Mapping[str, Value]
+    source: str = "defaults"
+    overrides: tuple[str, ...] = field(default=())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.values[key]
+
+    def to_params_file(self) -> dict[str, Any]:
+        """The config as a ROS 2 params-file mapping (nested per node)."""
+        document: dict[str, Any] = {}
+        for spec in SCHEMA:
+            section = document.setdefault(spec.node, {"ros__parameters": {}})["ros__parameters"]
+            *parents, leaf = spec.name.split(".")
+            for part in parents:
+                section = section.setdefault(part, {})
+            section[leaf] = self.values[spec.key]
+        return document
+
+
+def default_config_path() -> Path:
+    """``config/default.yaml`` of the installed package (its ament share), else of the source tree."""
+    candidates = [
+        Path(sys.prefix) / "share" / "suspension_regen" / "config" / "default.yaml",
+        Path(__file__).resolve().parent.parent / "config" / "default.yaml",
+    ]
+    prefix = os.environ.get("AMENT_PREFIX_PATH", "")
+    candidates[1:1] = [Path(p) / "share" / "suspension_regen" / "config" / "default.yaml" for p in prefix.split(os.pathsep) if p]
+    for candidate in candidates:
+        if candidate.is_file():
+            return candidate
+    raise ConfigError("cannot find the default config (config/default.yaml); pass --config FILE")
+
+
+def _describe(value: Any) -> str:
+    return f"{type(value).__name__} {value!r}"
+
+
+def check_value(spec: ParameterSpec, value: Any) -> Value:
+    """Return ``value`` if ``spec`` allows it.
+
+    Raises:
+        ConfigError: wrong type, NaN or infinity, out of range, or not a choice.
+    """
+    if spec.is_list:
+        if not isinstance(value, list) or not value:
+            raise ConfigError(f"{spec.key}: {_describe(value)} is not allowed; expected {spec.allowed()} (non-empty)")
+        return [_check_scalar(spec, item, f"{spec.key}[{index}]") for index, item in enumerate(value)]
+    return _check_scalar(spec, value, spec.key)
+
+
+def _check_scalar(spec: ParameterSpec, value: Any, where: str) -> Value:
+    kind = spec.kind
+    wrong_type = type(value) is not kind
+    if wrong_type:
+        hint = f" (write {float(value)!r})" if kind is float and type(value) is int else ""
+        raise ConfigError(f"{where}: {_describe(value)} has the wrong type; expected {spec.allowed()}{hint}")
+    if spec.choices is not None and value not in spec.choices:
+        raise ConfigError(f"{where}: {value!r} is not allowed; expected {spec.allowed()}")
+    if kind in (int, float):
+        if not math.isfinite(value):
+            raise ConfigError(f"{where}: {value!r} is not a finite number; expected {spec.allowed()}")
+        below = spec.minimum is not None and (value <= spec.minimum if spec.minimum_exclusive else value < spec.minimum)
+        above = spec.maximum is not None and value > spec.maximum
+        if below or above:
+            raise ConfigError(f"{where}: {value!r} is out of range; expected {spec.allowed()}")
+    return value
+
+
+def _check_consistency(values: Mapping[str, Value]) -> None:
+    nyquist_hz = 0.5 * values["sim.rate_hz"]
+    for key in ("road_profile.sine_frequency_hz", "road_profile.sweep_end_frequency_hz", "road_profile.sweep_start_frequency_hz"):
+        if values[key] >= nyquist_hz:
+            raise ConfigError(f"{key}: {values[key]!r} Hz is not below half of sim.rate_hz ({nyquist_hz:g} Hz)")
+    lengths = {key: len(values[key]) for key in ("road_profile.segment_grades", "road_profile.segment_lengths_m", "road_profile.segment_speeds_kmh")}
+    if len(set(lengths.values())) != 1:
+        listed = ", ".join(f"{key} has {count}" for key, count in lengths.items())
+        raise ConfigError(f"variable road segments disagree in number: {listed}; give one entry per segment in each")
+
+
+def _flatten(section: Mapping[str, Any], prefix: str, where: str) -> dict[str, Any]:
+    flat: dict[str, Any] = {}
+    for name, value in section.items():
+        if not isinstance(name, str):
+            raise ConfigError(f"{where}: parameter name {name!r} is not a string")
+        dotted = f"{prefix}{name}"
+        if isinstance(value, dict):
+            flat.update(_flatten(value, dotted + ".", where))
+        else:
+            flat[dotted] = value
+    return flat
+
+
+def _node_of_section(section: str) -> str | None:
+    if section == GLOBAL_SECTION:
+        return GLOBAL_SECTION
+    name = section.removeprefix("/**/").removeprefix("/")
+    return name if name in NODE_NAMES else None
+
+
+def _unknown_key(key: str, where: str) -> ConfigError:
+    node = key.split(".", 1)[0]
+    same_node = [spec.key for spec in SCHEMA if spec.key.split(".", 1)[0] == node]
+    allowed = ", ".join(same_node) if same_node else ", ".join(sorted({spec.key.split(".", 1)[0] for spec in SCHEMA}))
+    return ConfigError(f"{where}: unknown key {key!r}; allowed: {allowed}")
+
+
+def parse_params_document(document: Any, where: str) -> dict[str, Value]:
+    """Flatten and validate a ROS params-file mapping into ``{key: value}`` (no defaults)."""
+    if document is None:
+        return {}
+    if not isinstance(document, dict):
+        raise ConfigError(f"{where}: expected a mapping of node names to 'ros__parameters', got {type(document).__name__}")
+    values: dict[str, Value] = {}
+    for section, body in document.items():
+        node = _node_of_section(str(section))
+        if node is None:
+            allowed = ", ".join((GLOBAL_SECTION,) + NODE_NAMES)
+            raise ConfigError(f"{where}: unknown node section {section!r}; allowed: {allowed}")
+        if not isinstance(body, dict) or set(body) != {"ros__parameters"} or not isinstance(body["ros__parameters"], dict):
+            raise ConfigError(f"{where}: section {section!r} must hold exactly one mapping, 'ros__parameters'")
+        prefix = "" if node == GLOBAL_SECTION else node + "."
+        for key, value in _flatten(body["ros__parameters"], prefix, where).items():
+            spec = SPECS.get(key)
+            if spec is None or (node == GLOBAL_SECTION) != (spec.node == GLOBAL_SECTION):
+                raise _unknown_key(key, where)
+            try:
+                values[key] = check_value(spec, value)
+            except ConfigError as error:
+                raise ConfigError(f"{where}: {error}") from None
+    return values
+
+
+def load_params_file(path: Path) -> dict[str, Value]:
+    """Read and validate a ROS params file (no defaults filled in)."""
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: config file not found") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as error:
+        raise ConfigError(f"{path}: cannot read config file ({error.__class__.__name__})") from None
+    try:
+        document = yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        line = f" at line {mark.line + 1}" if mark is not None else ""
+        raise ConfigError(f"{path}: malformed YAML{line}; expected a ROS 2 params file") from None
+    return parse_params_document(document, str(path))
+
+
+def _widen(value: Any) -> Any:
+    """An integer, or a spelling of NaN or infinity, as the float a ``--set`` user meant."""
+    if type(value) is int:
+        return float(value)
+    if isinstance(value, str) and value.strip().lower() in ("nan", "inf", "+inf", "-inf", "infinity", "-infinity"):
+        return float(value)
+    return value
+
+
+def parse_override(text: str) -> tuple[str, Value]:
+    """Parse one ``--set key=value`` (value in YAML syntax; integers widen to floats where a float is declared)."""
+    key, sep, raw = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ConfigError(f"--set {text!r}: expected KEY=VALUE, for example road_profile.grade=C")
+    spec = SPECS.get(key)
+    if spec is None:
+        raise _unknown_key(key, "--set")
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else raw
+    except yaml.YAMLError:
+        raise ConfigError(f"--set {key}: cannot parse value {raw!r}; expected {spec.allowed()}") from None
+    if spec.kind is float:
+        value = [_widen(v) for v in value] if isinstance(value, list) else _widen(value)
+    if spec.kind is str and not isinstance(value, (str, list)):
+        value = str(raw.strip())
+    try:
+        return key, check_value(spec, value)
+    except ConfigError as error:
+        raise ConfigError(f"--set {error}") from None
+
+
+def resolve(path: Path | None = None, overrides: list[str] | tuple[str, ...] = (), duration_s: float | None = None) -> Config:
+    """Defaults, then the params file, then ``--set`` overrides, then ``--duration``; all validated."""
+    source = path if path is not None else default_config_path()
+    values: dict[str, Value] = {spec.key: spec.default for spec in SCHEMA}
+    values.update(load_params_file(source))
+    for text in overrides:
+        key, value = parse_override(text)
+        values[key] = value
+    if duration_s is not None:
+        values["sim.duration_s"] = check_value(SPECS["sim.duration_s"], float(duration_s))
+    _check_consistency(values)
+    return Config(values=values, source=str(source), overrides=tuple(overrides))
+
+
+def parameter_table_markdown() -> str:
+    """The README's table of every key: unit, default, allowed values, meaning."""
+    lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
+    for spec in SCHEMA:
+        default = yaml.safe_dump(spec.default, default_flow_style=True).strip().removesuffix("...").strip()
+        lines.append(f"| `{spec.key}` | {spec.unit or '-'} | `{default}` | {spec.allowed()} | {spec.description} |")
+    return "\n".join(lines)

@@ -1,0 +1,1 @@
+"""Tables of the paper and ISO 8608, shipped with the package."""

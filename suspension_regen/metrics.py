@@ -1,0 +1,85 @@
+"""Run metrics computed from the time series of a run (offline, graph or recording).
+
+Every figure is a statistic of the recorded signals, one sample per exchange step,
+plus references from theory where theory exists.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping
+
+import numpy as np
+
+from suspension_regen.blocks import quarter_car_parameters, road_segments
+from suspension_regen.config import Config
+from suspension_regen.model import iso8608
+from suspension_regen.model.theory import damper_power_ceiling_w
+
+
+def _rms(values: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(values))))
+
+
+def _roughness_estimate_m3(trace: Mapping[str, np.ndarray]) -> float | None:
+    """Gq(n0) of the road actually driven, from heights resampled to equal distances."""
+    distance, height = trace["distance_m"], trace["height_m"]
+    steps = np.diff(distance)
+    if steps.size == 0 or np.min(steps) <= 0.0:
+        return None
+    spacing = float(np.min(steps))
+    uniform = np.arange(distance[0], distance[-1], spacing)
+    try:
+        return iso8608.estimate_roughness_m3(np.interp(uniform, distance, height), spacing)
+    except ValueError:
+        return None
+
+
+def _damper_power_ceiling_w(trace: Mapping[str, np.ndarray], config: Config) -> float:
+    """Time average of ``pi^2 k_t Gq(n0) n0^2 v`` over the segments driven."""
+    segments = road_segments(config)
+    ends = np.cumsum([segment.length_m for segment in segments[:-1]])
+    index = np.searchsorted(ends, trace["distance_m"], side="right")
+    roughness = np.array([segment.roughness_m3 for segment in segments])[index]
+    kt = config["quarter_car.tire_stiffness_n_per_m"]
+    return float(np.mean(damper_power_ceiling_w(kt, roughness, trace["speed_mps"])))
+
+
+def compute_metrics(trace: Mapping[str, np.ndarray], config: Config) -> dict[str, Any]:
+    """Metrics of a run, keyed with their units."""
+    params = quarter_car_parameters(config)
+    profile = config["road_profile.profile"]
+    relative_velocity = trace["body_velocity_mps"] - trace["wheel_velocity_mps"]
+    static_load = params.static_tire_load_n
+    random_road = profile in ("iso8608", "variable")
+    if profile == "iso8608":
+        grade: str | None = config["road_profile.grade"]
+    elif profile == "variable":
+        grade = ",".join(config["road_profile.segment_grades"])
+    else:
+        grade = None
+    roughness = _roughness_estimate_m3(trace) if profile == "iso8608" else None
+    rate_hz = config["sim.rate_hz"]
+    return {
+        "profile": profile,
+        "grade": grade,
+        "seed": config["road_profile.seed"] if random_road else None,
+        "mode": config["active_controller.mode"],
+        "rate_hz": rate_hz,
+        "steps": int(trace["time_s"].size),
+        "duration_s": trace["time_s"].size / rate_hz,
+        "distance_m": float(trace["distance_m"][-1] + trace["speed_mps"][-1] / rate_hz),
+        "speed_kmh": float(np.mean(trace["speed_mps"]) * 3.6),
+        "rms_body_accel_mps2": _rms(trace["body_accel_mps2"]),
+        "rms_wheel_accel_mps2": _rms(trace["wheel_accel_mps2"]),
+        "rms_suspension_travel_m": _rms(trace["suspension_travel_m"]),
+        "max_abs_suspension_travel_m": float(np.max(np.abs(trace["suspension_travel_m"]))),
+        "rms_tire_deflection_m": _rms(trace["tire_deflection_m"]),
+        "rms_dynamic_tire_load_n": _rms(trace["dynamic_tire_load_n"]),
+        "rms_relative_dynamic_tire_load": _rms(trace["dynamic_tire_load_n"]) / static_load,
+        "wheel_lift_off_fraction": float(np.mean(trace["dynamic_tire_load_n"] < -static_load)),
+        "mean_damper_power_w": float(np.mean(params.damping_n_s_per_m * relative_velocity**2)),
+        "damper_power_ceiling_w": _damper_power_ceiling_w(trace, config) if random_road else None,
+        "road_roughness_estimate_m3": roughness,
+        "road_grade_estimate": iso8608.classify(roughness) if roughness is not None and math.isfinite(roughness) else None,
+    }

@@ -1,0 +1,1 @@
+"""Physics of the energy-fed suspension: plain numpy/scipy, no ROS."""
