@@ -81,14 +81,16 @@ class ParameterSpec:
         if self.choices is not None:
             return "one of " + ", ".join(self.choices)
         kind = {float: "float", int: "integer", str: "string", bool: "boolean"}[self.kind]
+        article = "an" if kind == "integer" else "a"
         if self.minimum is None and self.maximum is None:
             bounds = ""
         else:
             low = "(" if self.minimum_exclusive else "["
-            lo = "-inf" if self.minimum is None else f"{self.minimum:g}"
-            hi = "inf" if self.maximum is None else f"{self.maximum:g}"
+            shown = (lambda v: str(int(v))) if self.kind is int else (lambda v: f"{v:g}")
+            lo = "-inf" if self.minimum is None else shown(self.minimum)
+            hi = "inf" if self.maximum is None else shown(self.maximum)
             bounds = f" in {low}{lo}, {hi}]"
-        return f"a list of {kind}s{bounds}" if self.is_list else f"a {kind}{bounds}"
+        return f"a list of {kind}s{bounds}" if self.is_list else f"{article} {kind}{bounds}"
 
 
 _GRADE_CHOICES = tuple(GRADES)

@@ -1,0 +1,41 @@
+"""Package layout, README and CI stay in step with the code."""
+
+import re
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from suspension_regen import __version__
+from suspension_regen.config import parameter_table_markdown
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_readme_lists_every_key_as_the_schema_defines_it():
+    assert parameter_table_markdown() in (ROOT / "README.md").read_text()
+
+
+def test_ci_runs_the_readmes_test_command():
+    readme = (ROOT / "README.md").read_text()
+    commands = re.findall(r"^python3\.11 -m venv .*$", readme, flags=re.MULTILINE)
+    assert len(commands) == 2
+    test_command = next(c for c in commands if "pytest" in c)
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert test_command in ci.splitlines()
+    assert "ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST" in ci
+
+
+def test_package_xml_is_an_ament_python_package_with_its_ros_dependencies():
+    root = ET.parse(ROOT / "package.xml").getroot()
+    assert root.get("format") == "3"
+    assert root.findtext("name") == "suspension_regen"
+    assert root.findtext("version") == __version__
+    assert root.find("export/build_type").text == "ament_python"
+    exec_depends = {e.text for e in root.findall("exec_depend")}
+    assert {"rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "diagnostic_msgs", "rosgraph_msgs"} <= exec_depends
+    assert (ROOT / "resource" / "suspension_regen").is_file()
+    assert f'version="{__version__}"' in (ROOT / "setup.py").read_text()
+
+
+def test_model_never_imports_ros():
+    for path in (ROOT / "suspension_regen" / "model").rglob("*.py"):
+        assert not re.search(r"^\s*(import|from)\s+(rclpy|rosidl|\w+_msgs)\b", path.read_text(), flags=re.MULTILINE), path
