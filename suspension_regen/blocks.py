@@ -6,9 +6,15 @@ config gives the same physics in either.
 
 from __future__ import annotations
 
+import math
+
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
+from suspension_regen.model.generator import GeneratorParameters
+from suspension_regen.model.harvester import DrivetrainParameters, Harvester
+from suspension_regen.model.linkage import LinkageGeometry, LinkageInstallation
 from suspension_regen.model.quarter_car import QuarterCarParameters
+from suspension_regen.model.storage import Storage, StorageParameters
 from suspension_regen.model.road import EventRoad, RandomRoad, Road, RoadSegment, SineRoad, SweepRoad
 
 KMH_TO_MPS = 1.0 / 3.6
@@ -68,11 +74,85 @@ def build_road(config: Config) -> Road:
 
 
 def quarter_car_parameters(config: Config) -> QuarterCarParameters:
-    """Plant parameters from the ``quarter_car.*`` keys."""
+    """Plant parameters from the ``quarter_car.*`` keys.
+
+    The strut's viscous damping is the conventional damper in `passive` mode and
+    the parasitic damping left beside the linkage in every other mode.
+    """
+    damping_key = "quarter_car.damping_n_s_per_m" if config["active_controller.mode"] == "passive" else "quarter_car.parasitic_damping_n_s_per_m"
     return QuarterCarParameters(
         body_mass_kg=config["quarter_car.body_mass_kg"],
         wheel_mass_kg=config["quarter_car.wheel_mass_kg"],
         spring_stiffness_n_per_m=config["quarter_car.spring_stiffness_n_per_m"],
-        damping_n_s_per_m=config["quarter_car.damping_n_s_per_m"],
+        damping_n_s_per_m=config[damping_key],
         tire_stiffness_n_per_m=config["quarter_car.tire_stiffness_n_per_m"],
+    )
+
+
+def linkage_installation(config: Config) -> LinkageInstallation:
+    """The three-bar linkage and how it sits in the suspension."""
+    geometry = LinkageGeometry(
+        rod_length_m=config["linkage_generator.rod_length_m"],
+        anchor_radius_m=config["linkage_generator.anchor_radius_m"],
+        rod_diameter_m=config["linkage_generator.rod_diameter_m"],
+    )
+    return LinkageInstallation(
+        geometry=geometry,
+        operating_angle_rad=math.radians(config["linkage_generator.operating_angle_deg"]),
+        stroke_ratio=config["linkage_generator.stroke_ratio"],
+        min_angle_rad=math.radians(config["linkage_generator.min_angle_deg"]),
+        max_angle_rad=math.radians(config["linkage_generator.max_angle_deg"]),
+        end_stop_stiffness_n_per_m=config["linkage_generator.end_stop_stiffness_n_per_m"],
+        end_stop_damping_n_s_per_m=config["linkage_generator.end_stop_damping_n_s_per_m"],
+    )
+
+
+def generator_parameters(config: Config) -> GeneratorParameters:
+    """The PM machine, bridge diodes and electrical model."""
+    return GeneratorParameters(
+        emf_constant_v_s_per_rad=config["linkage_generator.emf_constant_v_s_per_rad"],
+        pole_pairs=config["linkage_generator.pole_pairs"],
+        phase_resistance_ohm=config["linkage_generator.phase_resistance_ohm"],
+        phase_inductance_h=config["linkage_generator.phase_inductance_h"],
+        diode_forward_drop_v=config["linkage_generator.diode_forward_drop_v"],
+        emf_shape=config["linkage_generator.emf_shape"],
+        electrical_model=config["linkage_generator.electrical_model"],
+        firing_angle_rad=math.radians(config["linkage_generator.firing_angle_deg"]),
+        substeps_per_electrical_period=config["linkage_generator.substeps_per_electrical_period"],
+    )
+
+
+def strut_mass_kg(config: Config) -> float:
+    """Effective mass of the suspension's relative motion, ``m_b m_w / (m_b + m_w)``."""
+    body, wheel = config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"]
+    return body * wheel / (body + wheel)
+
+
+def build_harvester(config: Config, strut_mass: float | None = None) -> Harvester:
+    """The linkage-generator block, driving a strut of ``strut_mass`` (the car's by default; ``inf``, a velocity source)."""
+    drivetrain = DrivetrainParameters(
+        gear_ratio=config["linkage_generator.gear_ratio"],
+        gear_efficiency=config["linkage_generator.gear_efficiency"],
+        clutch=config["linkage_generator.clutch"],
+        one_way_engages_on=config["linkage_generator.one_way_engages_on"],
+        rotor_inertia_kg_m2=config["linkage_generator.rotor_inertia_kg_m2"],
+        bearing_friction_n_m=config["linkage_generator.bearing_friction_n_m"],
+        viscous_friction_n_m_s_per_rad=config["linkage_generator.viscous_friction_n_m_s_per_rad"],
+    )
+    mass = strut_mass_kg(config) if strut_mass is None else strut_mass
+    return Harvester(linkage_installation(config), drivetrain, generator_parameters(config), period_s(config), mass)
+
+
+def build_storage(config: Config) -> Storage:
+    """The rectifier-supercapacitor block's DC bus."""
+    return Storage(
+        StorageParameters(
+            capacitance_f=config["rectifier_supercap.capacitance_f"],
+            esr_ohm=config["rectifier_supercap.esr_ohm"],
+            leakage_resistance_ohm=config["rectifier_supercap.leakage_resistance_ohm"],
+            rated_voltage_v=config["rectifier_supercap.rated_voltage_v"],
+            initial_voltage_v=config["rectifier_supercap.initial_voltage_v"],
+            load_resistance_ohm=config["rectifier_supercap.load_resistance_ohm"],
+        ),
+        period_s(config),
     )

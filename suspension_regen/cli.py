@@ -20,7 +20,7 @@ from typing import Any, NoReturn, Sequence
 import yaml
 
 from suspension_regen import __version__
-from suspension_regen.config import ConfigError, resolve
+from suspension_regen.config import ConfigError, default_config_path, resolve
 
 EXIT_BAD_INPUT = 2
 
@@ -60,7 +60,41 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--duration", type=_positive_seconds, metavar="S", help="simulated seconds (overrides sim.duration_s)")
     simulate.add_argument("--out", type=_fresh_directory, metavar="DIR", help="write trace.csv, metrics.json and the resolved config.yaml to a new directory")
     simulate.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+
+    bench = commands.add_parser("bench", help="the paper's bench test (Table 2): sine stroke on the linkage, 50 ohm load")
+    bench.add_argument("--config", type=Path, help="ROS 2 params file (default: the package's config/prototype.yaml)")
+    bench.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help="override one key (repeatable)")
+    bench.add_argument("--frequencies", type=_frequencies, metavar="LIST", help="comma-separated excitation frequencies in Hz (default: Table 2's)")
+    bench.add_argument("--json", action="store_true", help="print the results as one JSON object")
+
+    fit = commands.add_parser("identify", help="fit the prototype's unknown parameters to Table 2 by least squares")
+    fit.add_argument("--config", type=Path, help="starting point, a ROS 2 params file (default: the package's config/prototype.yaml)")
+    fit.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help="override one key of the starting point (repeatable)")
+    fit.add_argument("--fit", type=_key_list, metavar="KEYS", help="comma-separated keys to fit (default: EMF constant and phase inductance)")
+    fit.add_argument("--out", type=_new_file, metavar="FILE", help="write the starting config with the fitted values to a new params file")
+    fit.add_argument("--json", action="store_true", help="print the fit as one JSON object")
     return parser
+
+
+def _frequencies(text: str) -> list[float]:
+    try:
+        values = [float(part) for part in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of frequencies in Hz") from None
+    if not values or not all(math.isfinite(v) and 0.0 < v <= 100.0 for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r}: every frequency must be a finite number in (0, 100] Hz")
+    return values
+
+
+def _key_list(text: str) -> list[str]:
+    return [part.strip() for part in text.split(",") if part.strip()]
+
+
+def _new_file(text: str) -> Path:
+    path = Path(text)
+    if path.exists():
+        raise argparse.ArgumentTypeError(f"{text!r} already exists; choose a new file")
+    return path
 
 
 def _print_metrics(metrics: dict[str, Any], as_json: bool) -> None:
@@ -102,11 +136,98 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _prototype_config(path: Path | None) -> Path:
+    return path if path is not None else default_config_path("prototype.yaml")
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from suspension_regen.bench_rig import paper_table2, run_bench_point
+
+    config = resolve(_prototype_config(args.config), args.overrides)
+    paper = {row["excitation_hz"]: row for row in paper_table2()}
+    frequencies = args.frequencies or list(paper)
+    rows = []
+    for frequency in frequencies:
+        point = run_bench_point(config, frequency)
+        row: dict[str, Any] = {
+            "excitation_hz": frequency,
+            "max_current_a": point.max_current_a,
+            "max_voltage_v": point.max_voltage_v,
+            "max_power_w": point.max_power_w,
+            "mean_power_w": point.mean_power_w,
+            "mechanical_power_w": point.mechanical_power_w,
+        }
+        reference = paper.get(frequency)
+        if reference is not None:
+            for key in ("max_current_a", "max_voltage_v", "max_power_w"):
+                row[f"paper_{key}"] = reference[key]
+                row[f"error_{key}"] = row[key] / reference[key] - 1.0
+        rows.append(row)
+    if args.json:
+        print(json.dumps({"load_ohm": config["rectifier_supercap.load_resistance_ohm"], "points": rows}))
+        return 0
+    print(f"bench: sine stroke {config['road_profile.sine_amplitude_m'] * 1000:g} mm on the linkage, {config['rectifier_supercap.load_resistance_ohm']:g} ohm load")
+    print(f"{'f (Hz)':>7} {'I max (A)':>10} {'paper':>7} {'err':>7} {'U max (V)':>10} {'paper':>7} {'err':>7} {'P max (W)':>10} {'paper':>7} {'err':>7} {'P mean (W)':>11}")
+    for row in rows:
+        cells = [f"{row['excitation_hz']:>7.2f}"]
+        for key in ("max_current_a", "max_voltage_v", "max_power_w"):
+            cells.append(f"{row[key]:>10.3f}")
+            if f"paper_{key}" in row:
+                cells.append(f"{row[f'paper_{key}']:>7.2f} {100 * row[f'error_{key}']:>+6.1f}%")
+            else:
+                cells.append(f"{'-':>7} {'-':>7}")
+        cells.append(f"{row['mean_power_w']:>11.3f}")
+        print(" ".join(cells))
+    return 0
+
+
+def _identify(args: argparse.Namespace) -> int:
+    from suspension_regen.identify import DEFAULT_FIT, check_fit_keys, identify, with_values
+
+    keys = check_fit_keys(args.fit if args.fit is not None else list(DEFAULT_FIT))
+    config = resolve(_prototype_config(args.config), args.overrides)
+    result = identify(config, keys)
+    report = {
+        "values": result.values,
+        "standard_errors": result.standard_errors,
+        "correlation": result.correlation,
+        "frequencies_hz": result.frequencies_hz,
+        "relative_errors": result.relative_errors,
+        "rms_relative_error": result.rms_relative_error,
+        "evaluations": result.evaluations,
+    }
+    if args.out is not None:
+        fitted = with_values(config, result.values)
+        write_new_file(args.out, yaml.safe_dump(fitted.to_params_file(), sort_keys=False))
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    print(f"least-squares fit of peak load voltage to Table 2 ({result.evaluations} bench runs)")
+    for key, value in result.values.items():
+        print(f"  {key} = {value:.6g} +- {result.standard_errors[key]:.2g}")
+    for frequency, error in zip(result.frequencies_hz, result.relative_errors):
+        print(f"  {frequency:.2f} Hz: peak voltage {100 * error:+.2f} % against the paper")
+    print(f"  rms relative error {100 * result.rms_relative_error:.2f} %; correlation {result.correlation}")
+    return 0
+
+
+def write_new_file(path: Path, text: str) -> None:
+    """Write ``text`` to a new file through a temporary sibling, so it is there whole or not at all."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, staging = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(handle, "w") as stream:
+            stream.write(text)
+        os.link(staging, path)
+    finally:
+        os.unlink(staging)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
-        return {"simulate": _simulate}[args.command](args)
+        return {"simulate": _simulate, "bench": _bench, "identify": _identify}[args.command](args)
     except ConfigError as error:
         print(f"suspension-regen: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -118,7 +118,39 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     ParameterSpec("quarter_car.spring_stiffness_n_per_m", 22000.0, "N/m", "Suspension spring stiffness, k_s.", 100.0, 1.0e6),
     ParameterSpec("quarter_car.damping_n_s_per_m", 1500.0, "N s/m", "Conventional (viscous) damper, c_s.", 0.0, 1.0e5),
     ParameterSpec("quarter_car.tire_stiffness_n_per_m", 200000.0, "N/m", "Tyre vertical stiffness, k_t.", 1000.0, 1.0e7),
-    ParameterSpec("active_controller.mode", "passive", "", "Suspension mode: `passive` is the conventional damper with no actuator.", choices=("passive",)),
+    ParameterSpec("quarter_car.parasitic_damping_n_s_per_m", 100.0, "N s/m", "Viscous damping left in the strut when the linkage and generator replace the damper (every mode but `passive`).", 0.0, 1.0e5),
+    ParameterSpec("linkage_generator.rod_length_m", 0.14, "m", "Rod length l of the three-bar linkage.", 0.01, 2.0),
+    ParameterSpec("linkage_generator.anchor_radius_m", 0.035, "m", "Radius r of the rod anchors on disc and platform (below half the rod length).", 0.001, 1.0),
+    ParameterSpec("linkage_generator.rod_diameter_m", 0.005, "m", "Rod diameter D; bounds the disc angle by rod interference.", 0.0, 0.1),
+    ParameterSpec("linkage_generator.operating_angle_deg", 90.0, "deg", "Disc angle at static equilibrium (pre-rotation away from the dead points).", 1.0, 179.0),
+    ParameterSpec("linkage_generator.min_angle_deg", 30.0, "deg", "End stop toward the upper dead point (full extension).", 0.1, 178.0),
+    ParameterSpec("linkage_generator.max_angle_deg", 150.0, "deg", "End stop toward the lower dead point (full compression); at most the rod-interference angle.", 1.0, 179.9),
+    ParameterSpec("linkage_generator.end_stop_stiffness_n_per_m", 200000.0, "N/m", "Bump-stop stiffness, at the wheel, beyond the linkage's end stops.", 0.0, 1.0e8),
+    ParameterSpec("linkage_generator.end_stop_damping_n_s_per_m", 2000.0, "N s/m", "Bump-stop damping while a stop is pressed.", 0.0, 1.0e6),
+    ParameterSpec("linkage_generator.stroke_ratio", 0.5, "", "Linkage platform travel per unit of suspension travel (installation lever).", 0.0, 10.0, minimum_exclusive=True),
+    ParameterSpec("linkage_generator.gear_ratio", 20.0, "", "Speed-up of the gear stage inside the generator, rotor speed per disc speed.", 1.0, 1000.0),
+    ParameterSpec("linkage_generator.gear_efficiency", 0.9, "", "Efficiency of linkage and gear, eta (both directions of power flow).", 0.0, 1.0, minimum_exclusive=True),
+    ParameterSpec("linkage_generator.clutch", "one_way", "", "Disc-to-rotor coupling: `one_way` bearing (the paper's), `locked` (both ways), `dual` (full-wave motion rectifier).", choices=("one_way", "locked", "dual")),
+    ParameterSpec("linkage_generator.one_way_engages_on", "compression", "", "Stroke on which a `one_way` clutch drives the rotor.", choices=("compression", "extension")),
+    ParameterSpec("linkage_generator.rotor_inertia_kg_m2", 1.0e-5, "kg m^2", "Rotor inertia, J.", 0.0, 1.0),
+    ParameterSpec("linkage_generator.bearing_friction_n_m", 0.002, "N m", "Coulomb friction torque of the rotor bearings.", 0.0, 10.0),
+    ParameterSpec("linkage_generator.viscous_friction_n_m_s_per_rad", 1.0e-6, "N m s/rad", "Viscous friction of the rotor.", 0.0, 1.0),
+    ParameterSpec("linkage_generator.pole_pairs", 4, "", "Pole pairs p of the PM machine.", 1, 64),
+    ParameterSpec("linkage_generator.emf_constant_v_s_per_rad", 0.1, "V s/rad", "Phase peak EMF per rotor rad/s, K_e.", 0.0, 100.0, minimum_exclusive=True),
+    ParameterSpec("linkage_generator.phase_resistance_ohm", 2.0, "ohm", "Phase winding resistance, R.", 0.0, 1.0e4, minimum_exclusive=True),
+    ParameterSpec("linkage_generator.phase_inductance_h", 0.01, "H", "Effective phase inductance L - M.", 0.0, 10.0),
+    ParameterSpec("linkage_generator.emf_shape", "sinusoidal", "", "Back-EMF waveform.", choices=("sinusoidal", "trapezoidal")),
+    ParameterSpec("linkage_generator.diode_forward_drop_v", 0.7, "V", "Forward drop V_F of each bridge diode.", 0.0, 5.0),
+    ParameterSpec("linkage_generator.electrical_model", "phase_resolved", "", "`phase_resolved` phases and diodes in sub-steps, or the averaged `mean_value` bridge.", choices=("phase_resolved", "mean_value")),
+    ParameterSpec("linkage_generator.firing_angle_deg", 0.0, "deg", "Thyristor firing angle of the `mean_value` bridge (0 is a diode bridge).", 0.0, 120.0),
+    ParameterSpec("linkage_generator.substeps_per_electrical_period", 24, "", "Sub-steps per electrical period of the `phase_resolved` model.", 4, 10000),
+    ParameterSpec("rectifier_supercap.capacitance_f", 10.0, "F", "Supercapacitor capacitance; 0 means no storage (the load alone, as on the bench).", 0.0, 1.0e5),
+    ParameterSpec("rectifier_supercap.esr_ohm", 0.05, "ohm", "Equivalent series resistance of the supercapacitor.", 0.0, 100.0, minimum_exclusive=True),
+    ParameterSpec("rectifier_supercap.leakage_resistance_ohm", 1.0e4, "ohm", "Self-discharge (leakage) resistance across the capacitor.", 0.0, 1.0e12, minimum_exclusive=True),
+    ParameterSpec("rectifier_supercap.rated_voltage_v", 32.0, "V", "Rated voltage the capacitor never exceeds; charge beyond it is shunted.", 0.0, 1000.0, minimum_exclusive=True),
+    ParameterSpec("rectifier_supercap.initial_voltage_v", 12.0, "V", "Capacitor voltage at the start of a run.", 0.0, 1000.0),
+    ParameterSpec("rectifier_supercap.load_resistance_ohm", 100.0, "ohm", "Resistive load across the bus (the consumers; 50 ohm on the paper's bench).", 0.0, 1.0e9, minimum_exclusive=True),
+    ParameterSpec("active_controller.mode", "passive", "", "`passive`: conventional damper, no actuator; `regen`: the linkage and generator replace the damper and harvest.", choices=("passive", "regen")),
 )
 
 SPECS: dict[str, ParameterSpec] = {spec.key: spec for spec in SCHEMA}
@@ -147,18 +179,15 @@ class Config:
         return document
 
 
-def default_config_path() -> Path:
-    """``config/default.yaml`` of the installed package (its ament share), else of the source tree."""
-    candidates = [
-        Path(sys.prefix) / "share" / "suspension_regen" / "config" / "default.yaml",
-        Path(__file__).resolve().parent.parent / "config" / "default.yaml",
-    ]
-    prefix = os.environ.get("AMENT_PREFIX_PATH", "")
-    candidates[1:1] = [Path(p) / "share" / "suspension_regen" / "config" / "default.yaml" for p in prefix.split(os.pathsep) if p]
+def default_config_path(name: str = "default.yaml") -> Path:
+    """``config/NAME`` of the installed package (its ament share), else of the source tree."""
+    relative = Path("share") / "suspension_regen" / "config" / name
+    prefixes = [Path(sys.prefix)] + [Path(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    candidates = [prefix / relative for prefix in prefixes] + [Path(__file__).resolve().parent.parent / "config" / name]
     for candidate in candidates:
         if candidate.is_file():
             return candidate
-    raise ConfigError("cannot find the default config (config/default.yaml); pass --config FILE")
+    raise ConfigError(f"cannot find the package's config/{name}; pass --config FILE")
 
 
 def _describe(value: Any) -> str:
@@ -201,6 +230,34 @@ def _check_consistency(values: Mapping[str, Value]) -> None:
     for key in ("road_profile.sine_frequency_hz", "road_profile.sweep_end_frequency_hz", "road_profile.sweep_start_frequency_hz"):
         if values[key] >= nyquist_hz:
             raise ConfigError(f"{key}: {values[key]!r} Hz is not below half of sim.rate_hz ({nyquist_hz:g} Hz)")
+    if values["linkage_generator.min_angle_deg"] >= values["linkage_generator.operating_angle_deg"]:
+        raise ConfigError(
+            f"linkage_generator.min_angle_deg: {values['linkage_generator.min_angle_deg']!r} must be below "
+            f"linkage_generator.operating_angle_deg ({values['linkage_generator.operating_angle_deg']!r})"
+        )
+    if 2.0 * values["linkage_generator.anchor_radius_m"] >= values["linkage_generator.rod_length_m"]:
+        raise ConfigError(
+            f"linkage_generator.anchor_radius_m: {values['linkage_generator.anchor_radius_m']!r} m must be below half of "
+            f"linkage_generator.rod_length_m ({values['linkage_generator.rod_length_m']!r} m)"
+        )
+    if values["linkage_generator.max_angle_deg"] <= values["linkage_generator.operating_angle_deg"]:
+        raise ConfigError(
+            f"linkage_generator.max_angle_deg: {values['linkage_generator.max_angle_deg']!r} must be above "
+            f"linkage_generator.operating_angle_deg ({values['linkage_generator.operating_angle_deg']!r})"
+        )
+    interference_deg = math.degrees(
+        2.0 * math.acos(min(1.0, values["linkage_generator.rod_diameter_m"] / (math.sqrt(3.0) * values["linkage_generator.anchor_radius_m"])))
+    )
+    if values["linkage_generator.max_angle_deg"] > interference_deg:
+        raise ConfigError(
+            f"linkage_generator.max_angle_deg: {values['linkage_generator.max_angle_deg']!r} is beyond the "
+            f"rod-interference angle {interference_deg:.2f} deg of this rod diameter and anchor radius"
+        )
+    if values["rectifier_supercap.capacitance_f"] > 0.0 and values["rectifier_supercap.initial_voltage_v"] > values["rectifier_supercap.rated_voltage_v"]:
+        raise ConfigError(
+            f"rectifier_supercap.initial_voltage_v: {values['rectifier_supercap.initial_voltage_v']!r} V is above "
+            f"rectifier_supercap.rated_voltage_v ({values['rectifier_supercap.rated_voltage_v']!r} V)"
+        )
     lengths = {key: len(values[key]) for key in ("road_profile.segment_grades", "road_profile.segment_lengths_m", "road_profile.segment_speeds_kmh")}
     if len(set(lengths.values())) != 1:
         listed = ", ".join(f"{key} has {count}" for key, count in lengths.items())
@@ -278,11 +335,14 @@ def load_params_file(path: Path) -> dict[str, Value]:
 
 
 def _widen(value: Any) -> Any:
-    """An integer, or a spelling of NaN or infinity, as the float a ``--set`` user meant."""
+    """An integer, or a number YAML 1.1 reads as text (``2e-6``, ``nan``, ``inf``), as the float a ``--set`` user meant."""
     if type(value) is int:
         return float(value)
-    if isinstance(value, str) and value.strip().lower() in ("nan", "inf", "+inf", "-inf", "infinity", "-infinity"):
-        return float(value)
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
     return value
 
 

@@ -14,6 +14,7 @@ import numpy as np
 from suspension_regen.blocks import quarter_car_parameters, road_segments
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
+from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.theory import damper_power_ceiling_w
 
 
@@ -45,8 +46,30 @@ def _damper_power_ceiling_w(trace: Mapping[str, np.ndarray], config: Config) -> 
     return float(np.mean(damper_power_ceiling_w(kt, roughness, trace["speed_mps"])))
 
 
-def compute_metrics(trace: Mapping[str, np.ndarray], config: Config) -> dict[str, Any]:
-    """Metrics of a run, keyed with their units."""
+def energy_metrics(trace: Mapping[str, np.ndarray], audit: EnergyAudit, duration_s: float) -> dict[str, Any]:
+    """Harvesting figures of a run with the energy chain, and its audit."""
+    rate_hz = trace["time_s"].size / duration_s
+    harvested = float(np.sum(trace["harvested_power_w"])) / rate_hz
+    actuation = 0.0
+    return {
+        "mean_harvested_power_w": harvested / duration_s,
+        "harvested_energy_j": harvested,
+        "actuation_energy_j": actuation,
+        "net_energy_j": harvested - actuation,
+        "mechanical_energy_j": audit.mechanical_input_j,
+        "peak_voltage_v": float(np.max(trace["bus_voltage_v"])),
+        "peak_current_a": float(np.max(trace["dc_peak_current_a"])),
+        "peak_power_w": float(np.max(trace["harvested_power_w"])),
+        "storage_final_voltage_v": float(trace["capacitor_voltage_v"][-1]),
+        "linkage_end_stop_fraction": float(np.mean(trace["linkage_end_stop"])),
+        "clutch_engaged_fraction": float(np.mean(trace["clutch_engaged"])),
+        "energy_balance_error": audit.relative_error,
+        "energy_audit_j": {**audit.terms_j, "residual_j": audit.residual_j},
+    }
+
+
+def compute_metrics(trace: Mapping[str, np.ndarray], config: Config, audit: EnergyAudit | None = None) -> dict[str, Any]:
+    """Metrics of a run, keyed with their units; the energy chain's too when it ran."""
     params = quarter_car_parameters(config)
     profile = config["road_profile.profile"]
     relative_velocity = trace["body_velocity_mps"] - trace["wheel_velocity_mps"]
@@ -60,7 +83,7 @@ def compute_metrics(trace: Mapping[str, np.ndarray], config: Config) -> dict[str
         grade = None
     roughness = _roughness_estimate_m3(trace) if profile == "iso8608" else None
     rate_hz = config["sim.rate_hz"]
-    return {
+    metrics = {
         "profile": profile,
         "grade": grade,
         "seed": config["road_profile.seed"] if random_road else None,
@@ -83,3 +106,6 @@ def compute_metrics(trace: Mapping[str, np.ndarray], config: Config) -> dict[str
         "road_roughness_estimate_m3": roughness,
         "road_grade_estimate": iso8608.classify(roughness) if roughness is not None and math.isfinite(roughness) else None,
     }
+    if audit is not None:
+        metrics.update(energy_metrics(trace, audit, metrics["duration_s"]))
+    return metrics

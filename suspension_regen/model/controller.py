@@ -1,7 +1,9 @@
 """Suspension controllers: what the actuator force of each exchange step is.
 
 ``passive`` is the conventional suspension: the viscous damper is part of the plant
-and there is no actuator, so the force is zero at every step.
+and there is no actuator. In ``regen`` the linkage and generator replace the damper
+and only harvest: their force comes from the generator's load alone, and the
+controller adds nothing.
 """
 
 from __future__ import annotations
@@ -19,8 +21,8 @@ class Controller(Protocol):
         ...
 
 
-class PassiveController:
-    """No actuator: the conventional damper alone."""
+class NoCommand:
+    """No commanded force: the conventional damper (`passive`) or the harvester's own load (`regen`)."""
 
     def step(self, plant: QuarterCarState) -> float:
         """Always zero force."""
@@ -29,6 +31,6 @@ class PassiveController:
 
 def make_controller(mode: str) -> Controller:
     """Build the controller named by ``active_controller.mode``."""
-    if mode == "passive":
-        return PassiveController()
-    raise ValueError(f"unknown controller mode {mode!r}; allowed: passive")
+    if mode in ("passive", "regen"):
+        return NoCommand()
+    raise ValueError(f"unknown controller mode {mode!r}; allowed: passive, regen")

@@ -1,0 +1,372 @@
+"""Linkage, gear, clutch and rotor driving the generator: the ``linkage_generator`` block.
+
+Per exchange step the block takes the suspension travel and its rate at the start of
+the step and the bus as the bridge sees it (Thevenin source of the previous step),
+and returns the force the linkage puts on the suspension over the step:
+
+- the linkage maps travel to disc angle (``LinkageInstallation``); the gear (ratio
+  ``i``, efficiency ``eta``) multiplies the disc speed;
+- the clutch couples the gear to the rotor: ``locked`` both ways; ``one_way`` (the
+  paper's bearing) drives the rotor in one sense only, and otherwise the rotor
+  freewheels, slowed by its electrical load and bearing friction; ``dual`` (a
+  full-wave mechanical motion rectifier) drives it on both strokes;
+- engaged, rotor and strut couple plastically at the start of the step (a common
+  speed; the strut is a velocity source on the bench, its effective mass in the
+  car), and the rotor runs at that speed through the step;
+- the generator is integrated in sub-steps at that speed; its work, the friction
+  and the rotor's change of speed are the torque the disc must supply, through the
+  gear's efficiency, and by virtual work the force on the suspension.
+
+The speed over the step is taken from the start of the step; the plant's true
+motion differs by second-order terms, which the run's energy audit shows as its
+residual.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+from suspension_regen.model.generator import ElectricalTally, Generator, GeneratorParameters
+from suspension_regen.model.linkage import LinkageInstallation
+
+CLUTCHES = ("one_way", "locked", "dual")
+ENGAGING_STROKES = ("compression", "extension")
+
+
+@dataclass(frozen=True)
+class DrivetrainParameters:
+    """Gear stage, clutch and rotor."""
+
+    gear_ratio: float
+    gear_efficiency: float
+    clutch: str
+    one_way_engages_on: str
+    rotor_inertia_kg_m2: float
+    bearing_friction_n_m: float
+    viscous_friction_n_m_s_per_rad: float
+
+
+class HarvesterStep(NamedTuple):
+    """What the block reports for one exchange step."""
+
+    force_n: float
+    """Force on the suspension over the step (positive extends it, as the plant's actuator force)."""
+    disc_angle_rad: float
+    disc_speed_rad_s: float
+    disc_torque_n_m: float
+    rotor_angle_rad: float
+    rotor_speed_rad_s: float
+    electromagnetic_torque_n_m: float
+    engaged: bool
+    end_stop: bool
+    dc_charge_c: float
+    dc_square_a2s: float
+    dc_peak_current_a: float
+    dc_energy_j: float
+    """Energy the bridge delivered to the bus over the step."""
+    mechanical_energy_j: float
+    """Energy the linkage took from the suspension over the step (start-of-step rate)."""
+    phase_currents_a: tuple[float, float, float]
+
+
+class HarvesterLedger:
+    """Energy totals of the mechanical and electrical side since the start of the run.
+
+    ``mechanical_j`` is the sum of everything booked (drivetrain losses, rotor
+    kinetic energy, machine losses and the energy delivered to the bus).
+    """
+
+    __slots__ = ("mechanical_j", "end_stop_j", "gear_j", "friction_j", "clutch_j", "rotor_kinetic_change_j", "emf_j", "electrical")
+
+    def __init__(self) -> None:
+        self.mechanical_j = 0.0
+        self.end_stop_j = 0.0
+        self.gear_j = 0.0
+        self.friction_j = 0.0
+        self.clutch_j = 0.0
+        self.rotor_kinetic_change_j = 0.0
+        self.emf_j = 0.0
+        self.electrical = ElectricalTally()
+
+
+class Harvester:
+    """The linkage-generator block, stepped once per exchange period."""
+
+    def __init__(
+        self,
+        installation: LinkageInstallation,
+        drivetrain: DrivetrainParameters,
+        generator: GeneratorParameters,
+        period_s: float,
+        strut_mass_kg: float = math.inf,
+    ) -> None:
+        if drivetrain.clutch not in CLUTCHES:
+            raise ValueError(f"unknown clutch {drivetrain.clutch!r}; allowed: {', '.join(CLUTCHES)}")
+        if drivetrain.one_way_engages_on not in ENGAGING_STROKES:
+            raise ValueError(f"unknown engaging stroke {drivetrain.one_way_engages_on!r}; allowed: {', '.join(ENGAGING_STROKES)}")
+        self.installation = installation
+        self.drivetrain = drivetrain
+        self.generator = Generator(generator)
+        self.period_s = period_s
+        self.strut_mass_kg = strut_mass_kg
+        self.ledger = HarvesterLedger()
+        self._rotor_speed = 0.0
+        self._rotor_angle = 0.0
+        self._drive_sign = 1.0 if drivetrain.one_way_engages_on == "compression" else -1.0
+        self._engaged = False
+        self._inertial_force_n = 0.0
+        self._inertial_disc_torque = 0.0
+        self._previous_accel: float | None = None
+        self._paid_speed = 0.0
+        self._resisting_torque = 0.0
+
+    @property
+    def rotor_kinetic_energy_j(self) -> float:
+        """``J w^2 / 2`` now."""
+        return 0.5 * self.drivetrain.rotor_inertia_kg_m2 * self._rotor_speed**2
+
+    def _input_speed(self, gear_speed: float) -> tuple[float, float, bool]:
+        """Rotor-side drive speed, its sense relative to the gear (+1 or -1), and whether the clutch engages.
+
+        A one-way clutch transmits only a driving torque: it engages (or stays
+        engaged) while the input is at least as fast as the rotor would be if it
+        coasted through the step.
+        """
+        clutch = self.drivetrain.clutch
+        if clutch == "locked":
+            return gear_speed, 1.0, True
+        sense = (1.0 if gear_speed >= 0.0 else -1.0) if clutch == "dual" else self._drive_sign
+        drive = max(0.0, sense * gear_speed)
+        coasting = self._rotor_speed
+        if self._engaged:
+            inertia = self.drivetrain.rotor_inertia_kg_m2
+            coasting = self._rotor_speed - self.period_s * self._resisting_torque / inertia if inertia > 0.0 else -math.inf
+        return drive, sense, drive > 0.0 and drive >= coasting
+
+    def step(
+        self, suspension_travel_m: float, travel_rate_mps: float, travel_accel_mps2: float, source_v: float, source_ohm: float
+    ) -> HarvesterStep:
+        """Advance one exchange period; see the module docstring.
+
+        Args:
+            suspension_travel_m: travel at the start of the step.
+            travel_rate_mps: its rate.
+            travel_accel_mps2: its acceleration just before the step (drives the rotor
+                inertia's reaction while the clutch stays engaged).
+            source_v: bus Thevenin voltage as the bridge sees it.
+            source_ohm: bus Thevenin resistance.
+        """
+        dt = self.period_s
+        d = self.drivetrain
+        ledger = self.ledger
+        tally = ledger.electrical
+        before = (tally.emf_j, tally.dc_charge_c, tally.dc_square_a2s, tally.dc_energy_j)
+        tally.dc_peak_a = 0.0
+        booked_before = self._booked_j()
+        angle, end_stop = self.installation.disc_angle_rad(suspension_travel_m)
+        angle_per_travel = 0.0 if end_stop else self.installation.angle_per_travel_rad_per_m(angle)
+        disc_speed = angle_per_travel * travel_rate_mps
+        rotor_per_travel = d.gear_ratio * angle_per_travel
+        start_kinetic = self.rotor_kinetic_energy_j
+        if end_stop and d.clutch == "locked":
+            ledger.end_stop_j += start_kinetic
+            self._rotor_speed = 0.0
+            self._engaged = False
+        drive, sense, engaged = self._input_speed(d.gear_ratio * disc_speed)
+        if engaged:
+            rotor_accel = sense * self._rotor_acceleration(angle, rotor_per_travel, travel_rate_mps, travel_accel_mps2)
+            if d.clutch != "locked" and d.rotor_inertia_kg_m2 > 0.0 and rotor_accel < -self._resisting_torque / d.rotor_inertia_kg_m2:
+                engaged = False
+        if engaged:
+            disc_torque = sense * self._run_engaged(drive, rotor_per_travel, rotor_accel, not self._engaged, source_v, source_ohm, tally)
+        else:
+            if self._engaged:
+                self._rotor_speed = self._paid_speed
+            self._run_free(source_v, source_ohm, tally)
+            disc_torque = 0.0
+            self._inertial_force_n = 0.0
+        if not (engaged and self._engaged):
+            self._previous_accel = None
+        self._engaged = engaged
+        ledger.rotor_kinetic_change_j += self.rotor_kinetic_energy_j - start_kinetic
+        booked = self._booked_j() - booked_before
+        ledger.mechanical_j += booked
+        emf = tally.emf_j - before[0]
+        rotor = self._rotor_speed
+        stop_force = self.installation.end_stop_force_n(suspension_travel_m, travel_rate_mps, dt)
+        ledger.end_stop_j -= stop_force * travel_rate_mps * dt
+        booked -= stop_force * travel_rate_mps * dt
+        ledger.mechanical_j -= stop_force * travel_rate_mps * dt
+        force = -disc_torque * angle_per_travel + stop_force
+        if engaged:
+            self._inertial_force_n = -self._inertial_disc_torque * sense * angle_per_travel
+        return HarvesterStep(
+            force_n=force,
+            disc_angle_rad=angle,
+            disc_speed_rad_s=disc_speed,
+            disc_torque_n_m=disc_torque,
+            rotor_angle_rad=self._rotor_angle,
+            rotor_speed_rad_s=rotor,
+            electromagnetic_torque_n_m=emf / (rotor * dt) if rotor != 0.0 else 0.0,
+            engaged=engaged,
+            end_stop=end_stop,
+            dc_charge_c=tally.dc_charge_c - before[1],
+            dc_square_a2s=tally.dc_square_a2s - before[2],
+            dc_peak_current_a=tally.dc_peak_a,
+            dc_energy_j=tally.dc_energy_j - before[3],
+            mechanical_energy_j=booked,
+            phase_currents_a=self.generator.currents_a,
+        )
+
+    def _booked_j(self) -> float:
+        """Everything the drivetrain and machine have booked so far (their share of the audit)."""
+        ledger, tally = self.ledger, self.ledger.electrical
+        return (
+            ledger.end_stop_j + ledger.gear_j + ledger.friction_j + ledger.clutch_j + ledger.rotor_kinetic_change_j
+            + tally.copper_j + tally.diode_j + tally.commutation_j + tally.magnetic_j + tally.dc_energy_j
+        )
+
+    def _through_gear(self, rotor_torque: float, rotor_speed: float) -> float:
+        """Disc torque for a rotor-side torque, losing ``1 - eta`` of the power whichever way it flows; books the loss."""
+        eta = self.drivetrain.gear_efficiency
+        ratio = self.drivetrain.gear_ratio
+        driving = rotor_torque * rotor_speed >= 0.0
+        disc_torque = ratio * rotor_torque / eta if driving else ratio * rotor_torque * eta
+        self.ledger.gear_j += abs(rotor_torque * rotor_speed) * (1.0 / eta - 1.0 if driving else 1.0 - eta) * self.period_s
+        return disc_torque
+
+    def _rotor_acceleration(self, angle: float, rotor_per_travel: float, rate: float, measured_accel: float) -> float:
+        """Rotor acceleration (gear sense) expected over the step while it stays coupled to the strut.
+
+        The rotor adds ``b = J (i dalpha/ds)^2`` to the strut's inertia (``b / eta`` while
+        the strut speeds it up, ``b eta`` while it gives energy back). The strut's other
+        forces are estimated from the acceleration measured just before the step and
+        the inertial force applied over the last one, so the reaction is implicit in
+        ``b`` (stable for any inertia), and extrapolated half a step to the step's
+        middle; the kinematic term ``i d2alpha/ds2 v^2`` of the hyperboloid is added.
+        """
+        d = self.drivetrain
+        inertia = d.rotor_inertia_kg_m2
+        curvature = d.gear_ratio * self.installation.angle_curvature_rad_per_m2(angle)
+        mass = self.strut_mass_kg
+        if math.isinf(mass):
+            accel = measured_accel
+        else:
+            others = mass * measured_accel - self._inertial_force_n
+            for transmission in (1.0 / d.gear_efficiency, d.gear_efficiency):
+                added = transmission * inertia * rotor_per_travel**2
+                kinematic_force = transmission * inertia * rotor_per_travel * curvature * rate * rate
+                accel = (others - kinematic_force) / (mass + added)
+                rotor_rate = rotor_per_travel * rate
+                if (rotor_per_travel * accel + curvature * rate * rate) * rotor_rate >= 0.0:
+                    break
+        previous, self._previous_accel = self._previous_accel, accel
+        if previous is not None:
+            accel += 0.5 * (accel - previous)
+        return rotor_per_travel * accel + curvature * rate * rate
+
+    def _run_engaged(
+        self,
+        drive: float,
+        rotor_per_travel: float,
+        rotor_accel: float,
+        engaging: bool,
+        source_v: float,
+        source_ohm: float,
+        tally: ElectricalTally,
+    ) -> float:
+        """Rotor coupled to the input over the step; returns the mean torque the suspension supplies, rotor-side sense.
+
+        On engaging from freewheel the coupling is a plastic
+        impact between the rotor (``J / eta`` through the gear) and the strut (of mass
+        ``strut_mass_kg``, seen at the rotor as ``m / (i dalpha/ds)^2``): both end it at
+        one common speed; what the strut loses beyond the rotor's gain and the gear's
+        loss is lost in the clutch. Then, and while it stays engaged, the rotor follows
+        the strut and its inertia reacts to ``rotor_accel`` without loss.
+        """
+        d, dt, ledger = self.drivetrain, self.period_s, self.ledger
+        inertia = d.rotor_inertia_kg_m2
+        start = self._rotor_speed
+        common = drive
+        impact_torque = 0.0
+        if engaging:
+            reflected = self.strut_mass_kg / rotor_per_travel**2 if rotor_per_travel != 0.0 else math.inf
+            seen = inertia / d.gear_efficiency
+            if math.isinf(reflected):
+                common = drive
+                strut_loss = seen * (drive - start) * drive
+            else:
+                common = (reflected * drive + seen * start) / (reflected + seen)
+                strut_loss = 0.5 * reflected * (drive * drive - common * common)
+            gear_loss = (1.0 / d.gear_efficiency - 1.0) * inertia * (common - start) * common
+            ledger.clutch_j += strut_loss - 0.5 * inertia * (common * common - start * start) - gear_loss
+            impact_torque = inertia * (common - start) / dt
+        inertial_torque = impact_torque + inertia * rotor_accel
+        spin, end = common + 0.5 * rotor_accel * dt, common + rotor_accel * dt
+        if d.clutch != "locked":
+            spin, end = max(spin, 0.0), max(end, 0.0)
+        self._rotor_speed = common
+        emf_before = tally.emf_j
+        self._spin(spin, source_v, source_ohm, tally)
+        emf = tally.emf_j - emf_before
+        ledger.emf_j += emf
+        friction_torque = d.viscous_friction_n_m_s_per_rad * spin + math.copysign(d.bearing_friction_n_m, spin) * (spin != 0.0)
+        ledger.friction_j += friction_torque * spin * dt
+        electrical_torque = emf / (spin * dt) if spin != 0.0 else 0.0
+        direction = spin if spin != 0.0 else drive
+        self._paid_speed = end
+        self._resisting_torque = electrical_torque + friction_torque
+        self._inertial_disc_torque = self._through_gear(inertial_torque, direction)
+        return self._inertial_disc_torque + self._through_gear(electrical_torque + friction_torque, spin)
+
+    def _spin(self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally) -> None:
+        if self.generator.is_idle(speed, source_v):
+            self._rotor_angle = (self._rotor_angle + speed * self.period_s) % (2.0 * math.pi)
+            return
+        count = self.generator.substeps_for(speed, self.period_s)
+        h = self.period_s / count
+        pole_pairs = self.generator.params.pole_pairs
+        substep = self.generator.substep
+        angle = self._rotor_angle
+        for _ in range(count):
+            substep(pole_pairs * (angle + 0.5 * speed * h), speed, h, source_v, source_ohm, tally)
+            angle += speed * h
+        self._rotor_angle = angle % (2.0 * math.pi)
+
+    def _run_free(self, source_v: float, source_ohm: float, tally: ElectricalTally) -> None:
+        """Rotor freewheeling over the step, slowed by the generator's load and friction."""
+        d, ledger = self.drivetrain, self.ledger
+        inertia = d.rotor_inertia_kg_m2
+        speed = self._rotor_speed
+        if inertia == 0.0 or speed == 0.0:
+            self._rotor_speed = 0.0
+            self._spin(0.0, source_v, source_ohm, tally)
+            return
+        idle = self.generator.is_idle(speed, source_v)
+        count = 1 if idle else self.generator.substeps_for(speed, self.period_s)
+        h = self.period_s / count
+        pole_pairs = self.generator.params.pole_pairs
+        angle = self._rotor_angle
+        torque = 0.0
+        for _ in range(count):
+            mid_speed = max(0.0, speed - 0.5 * h * torque / inertia)
+            emf_before = tally.emf_j
+            if not idle:
+                self.generator.substep(pole_pairs * (angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm, tally)
+            emf = tally.emf_j - emf_before
+            ledger.emf_j += emf
+            angle += mid_speed * h
+            friction_torque = d.viscous_friction_n_m_s_per_rad * mid_speed + (d.bearing_friction_n_m if mid_speed > 0.0 else 0.0)
+            electrical_torque = emf / (mid_speed * h) if mid_speed > 0.0 else 0.0
+            torque = electrical_torque + friction_torque
+            new_speed = speed - h * torque / inertia
+            if new_speed <= 0.0:
+                ledger.friction_j += 0.5 * inertia * speed * speed - emf
+                speed = 0.0
+                break
+            ledger.friction_j += friction_torque * mid_speed * h
+            speed = new_speed
+        self._rotor_speed = speed
+        self._rotor_angle = angle % (2.0 * math.pi)

@@ -1,0 +1,121 @@
+"""Three-phase bridge rectifier: six diodes, each dropping V_F when it conducts (paper Fig. 14).
+
+The DC side is a Thevenin source ``U = U_s + R_s I`` (the storage and load as the
+bridge sees them). Each phase k is an EMF ``E_k`` behind a resistance ``R`` to its
+terminal; the star point floats. A phase conducts to the positive rail (terminal at
+``U + V_F``), to the negative rail (terminal at ``-V_F``) or not at all; nothing flows
+until the largest line-to-line EMF exceeds ``U_s + 2 V_F``.
+
+:func:`solve_bridge` solves this piecewise-linear network exactly. The phase-resolved
+generator calls it with effective EMFs and resistances that fold the winding
+inductance in (implicit midpoint rule). :func:`mean_value_dc_current_a` is the
+averaged alternative: the classical mean output of a thyristor (or, at zero firing
+angle, diode) bridge with commutation overlap.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+#: Mean DC voltage of a six-pulse bridge per phase peak EMF (sinusoidal): 3 sqrt(3) / pi = 2.34 / sqrt(2).
+SIX_PULSE_MEAN_PER_PHASE_PEAK = 3.0 * math.sqrt(3.0) / math.pi
+
+
+class BridgeSolution(NamedTuple):
+    """Phase currents (into the bridge), DC current and DC voltage of one solve."""
+
+    currents_a: tuple[float, float, float]
+    dc_current_a: float
+    dc_voltage_v: float
+    positive: tuple[int, ...]
+    negative: tuple[int, ...]
+
+
+NO_CONDUCTION_CURRENTS = (0.0, 0.0, 0.0)
+
+
+def solve_pattern(
+    emf_v: tuple[float, float, float],
+    resistance_ohm: float,
+    forward_drop_v: float,
+    source_v: float,
+    source_ohm: float,
+    positive: tuple[int, ...],
+    negative: tuple[int, ...],
+) -> tuple[BridgeSolution, float]:
+    """Solve the bridge with the phases in ``positive`` and ``negative`` conducting.
+
+    Returns:
+        The solution, and the star-point potential (negative rail at zero).
+    """
+    n_pos, n_neg = len(positive), len(negative)
+    n = n_pos + n_neg
+    sum_pos = sum(emf_v[k] for k in positive)
+    sum_neg = sum(emf_v[k] for k in negative)
+    weight = n_pos * n_neg / n
+    drive = (n_neg * sum_pos - n_pos * sum_neg) / n
+    dc_current = (drive - weight * (source_v + 2.0 * forward_drop_v)) / (resistance_ohm + weight * source_ohm)
+    dc_voltage = source_v + source_ohm * dc_current
+    star = (n_pos * (dc_voltage + forward_drop_v) - n_neg * forward_drop_v - sum_pos - sum_neg) / n
+    currents = [0.0, 0.0, 0.0]
+    for k in positive:
+        currents[k] = (emf_v[k] + star - dc_voltage - forward_drop_v) / resistance_ohm
+    for k in negative:
+        currents[k] = (emf_v[k] + star + forward_drop_v) / resistance_ohm
+    return BridgeSolution((currents[0], currents[1], currents[2]), dc_current, dc_voltage, positive, negative), star
+
+
+def solve_bridge(
+    emf_v: tuple[float, float, float],
+    resistance_ohm: float,
+    forward_drop_v: float,
+    source_v: float,
+    source_ohm: float,
+) -> BridgeSolution:
+    """Currents of the diode bridge fed by three EMFs behind equal resistances.
+
+    The conducting set is the phase of highest EMF to the positive rail and the one
+    of lowest to the negative rail, joined by the middle phase when its terminal would
+    otherwise pass a rail (commutation overlap).
+    """
+    e0, e1, e2 = emf_v
+    if e0 <= e1:
+        low, mid, high = (0, 1, 2) if e1 <= e2 else ((0, 2, 1) if e0 <= e2 else (2, 0, 1))
+    else:
+        low, mid, high = (1, 0, 2) if e0 <= e2 else ((1, 2, 0) if e1 <= e2 else (2, 1, 0))
+    dc_current = (0.5 * (emf_v[high] - emf_v[low]) - 0.5 * (source_v + 2.0 * forward_drop_v)) / (resistance_ohm + 0.5 * source_ohm)
+    if dc_current <= 0.0:
+        return BridgeSolution(NO_CONDUCTION_CURRENTS, 0.0, source_v, (), ())
+    solution, star = solve_pattern(emf_v, resistance_ohm, forward_drop_v, source_v, source_ohm, (high,), (low,))
+    terminal_mid = emf_v[mid] + star
+    if terminal_mid > solution.dc_voltage_v + forward_drop_v:
+        solution, _ = solve_pattern(emf_v, resistance_ohm, forward_drop_v, source_v, source_ohm, (high, mid), (low,))
+    elif terminal_mid < -forward_drop_v:
+        solution, _ = solve_pattern(emf_v, resistance_ohm, forward_drop_v, source_v, source_ohm, (high,), (mid, low))
+    return solution
+
+
+def firing_factor(firing_angle_rad: float) -> float:
+    """Mean-output factor of a thyristor bridge: ``cos(a)`` up to 60 deg, ``1 + cos(pi/3 + a)`` above (paper Sec. 4.1)."""
+    if firing_angle_rad <= math.pi / 3.0:
+        return math.cos(firing_angle_rad)
+    return max(0.0, 1.0 + math.cos(math.pi / 3.0 + firing_angle_rad))
+
+
+def mean_value_dc_current_a(
+    open_circuit_dc_v: float,
+    phase_resistance_ohm: float,
+    commutation_ohm: float,
+    forward_drop_v: float,
+    source_v: float,
+    source_ohm: float,
+) -> float:
+    """Mean DC current of a six-pulse bridge, ``(U_d0 - 2 V_F - U_s) / (2 R + R_c + R_s)``, or zero.
+
+    ``U_d0`` is the bridge's mean no-load output (``2.34 U_2`` times the firing factor)
+    and ``R_c = 3 omega_e L / pi`` the commutation overlap's equivalent resistance (a
+    voltage drop that dissipates nothing).
+    """
+    current = (open_circuit_dc_v - 2.0 * forward_drop_v - source_v) / (2.0 * phase_resistance_ohm + commutation_ohm + source_ohm)
+    return max(0.0, current)
