@@ -90,3 +90,60 @@ def test_existing_output_is_never_overwritten(tmp_path):
 def test_unknown_command_and_missing_command():
     assert cli("fly").returncode == 2
     assert cli().returncode == 2
+
+
+def test_simulate_regen_json_has_the_energy_figures():
+    done = cli("simulate", "--duration", "3", "--set", "active_controller.mode=regen", "--json")
+    assert done.returncode == 0, done.stderr
+    metrics = json.loads(done.stdout)
+    for key in ("mean_harvested_power_w", "harvested_energy_j", "actuation_energy_j", "net_energy_j", "peak_voltage_v", "peak_current_a", "peak_power_w", "energy_balance_error", "storage_final_voltage_v"):
+        assert isinstance(metrics[key], float), key
+
+
+def test_bench_prints_table_2_beside_the_model():
+    done = cli("bench", "--json")
+    assert done.returncode == 0, done.stderr
+    points = json.loads(done.stdout)["points"]
+    assert [p["excitation_hz"] for p in points] == [0.83, 1.16, 1.49, 1.82]
+    for point in points:
+        for key in ("max_current_a", "max_voltage_v", "max_power_w"):
+            assert abs(point[f"error_{key}"]) < 0.10
+    table = cli("bench", "--frequencies", "1.0,1.82")
+    assert table.returncode == 0 and "29.01" in table.stdout and "1.00" in table.stdout
+
+
+@pytest.mark.parametrize(
+    ("args", "says"),
+    [
+        (["bench", "--frequencies", "1,x"], "is not a comma-separated list of frequencies"),
+        (["bench", "--frequencies", "-1"], "every frequency must be a finite number in (0, 100] Hz"),
+        (["bench", "--set", "linkage_generator.clutch=magnetic"], "linkage_generator.clutch: 'magnetic' is not allowed"),
+        (["identify", "--fit", "quarter_car.body_mass_kg"], "'quarter_car.body_mass_kg' cannot be fitted"),
+        (["identify", "--out", "exists.yaml"], "'exists.yaml' already exists; choose a new file"),
+        (["simulate", "--set", "linkage_generator.max_angle_deg=175.0"], "beyond the rod-interference angle"),
+        (["simulate", "--set", "linkage_generator.operating_angle_deg=160.0"], "must be above linkage_generator.operating_angle_deg"),
+        (["simulate", "--set", "linkage_generator.min_angle_deg=100.0"], "must be below linkage_generator.operating_angle_deg"),
+        (["simulate", "--set", "rectifier_supercap.initial_voltage_v=40.0"], "is above rectifier_supercap.rated_voltage_v"),
+        (["simulate", "--set", "linkage_generator.pole_pairs=4.5"], "linkage_generator.pole_pairs: float 4.5 has the wrong type"),
+        (["simulate", "--set", "linkage_generator.gear_efficiency=0"], "linkage_generator.gear_efficiency: 0.0 is out of range"),
+        (["simulate", "--set", "rectifier_supercap.esr_ohm=nan"], "rectifier_supercap.esr_ohm: nan is not a finite number"),
+    ],
+)
+def test_energy_chain_bad_input_is_one_line_exit_2(tmp_path, args, says):
+    (tmp_path / "exists.yaml").write_text("keep\n")
+    done = cli(*args, cwd=tmp_path)
+    assert done.returncode == 2
+    assert says in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr
+    assert (tmp_path / "exists.yaml").read_text() == "keep\n"
+
+
+def test_identify_writes_a_new_params_file(tmp_path):
+    out = tmp_path / "fitted.yaml"
+    done = cli("identify", "--fit", "linkage_generator.emf_constant_v_s_per_rad", "--out", str(out), "--json")
+    assert done.returncode == 0, done.stderr
+    report = json.loads(done.stdout)
+    fitted = yaml.safe_load(out.read_text())["linkage_generator"]["ros__parameters"]["emf_constant_v_s_per_rad"]
+    assert fitted == pytest.approx(report["values"]["linkage_generator.emf_constant_v_s_per_rad"])
+    assert report["rms_relative_error"] < 0.05
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]

@@ -12,7 +12,9 @@
     energy balance exact (EMF work = copper + magnetic + diode + DC), so no energy is
     made or lost by the integration; where a phase current passes zero inside a
     sub-step the sub-step is split there, and the small magnetic energy left when the
-    diode is forced off is booked as ``commutation``.
+    diode is forced off is booked as ``commutation``. Where the circuit's time
+    constant is shorter than a sub-step the midpoint rule would ring, and backward
+    Euler takes over; its own small dissipation is booked as ``commutation`` too.
 ``mean_value``
     Quasi-static six-pulse bridge mean output with commutation overlap (lossless
     drop ``3 omega_e L / pi``) and an optional thyristor firing angle.
@@ -164,48 +166,67 @@ class Generator:
         resistance, inductance = self.params.phase_resistance_ohm, self.params.phase_inductance_h
         remaining = duration_s
         for _ in range(6):
-            gain = 2.0 * inductance / remaining
+            weight = self._weight(remaining, source_ohm)
+            gain = inductance / (weight * remaining)
             effective = (emf[0] + gain * currents[0], emf[1] + gain * currents[1], emf[2] + gain * currents[2])
             solution = solve_bridge(effective, resistance + gain, drop, source_v, source_ohm)
-            if not self._crosses_zero(currents, solution.currents_a):
-                self._account(emf, currents, solution, remaining, tally)
-                m0, m1, m2 = solution.currents_a
-                self._currents = (2.0 * m0 - currents[0], 2.0 * m1 - currents[1], 2.0 * m2 - currents[2])
+            end = self._end_currents(currents, solution.currents_a, weight)
+            if not self._crosses_zero(currents, end):
+                self._account(emf, currents, solution, end, weight, remaining, tally)
+                self._currents = end
                 return
             positive = tuple(k for k in range(3) if currents[k] > 0.0)
             negative = tuple(k for k in range(3) if currents[k] < 0.0)
             held, _ = solve_pattern(effective, resistance + gain, drop, source_v, source_ohm, positive, negative)
-            fractions = [
-                currents[k] / (currents[k] - (2.0 * held.currents_a[k] - currents[k]))
-                for k in range(3)
-                if currents[k] != 0.0 and (2.0 * held.currents_a[k] - currents[k]) * currents[k] <= 0.0
-            ]
+            held_end = self._end_currents(currents, held.currents_a, weight)
+            fractions = [currents[k] / (currents[k] - held_end[k]) for k in range(3) if currents[k] != 0.0 and held_end[k] * currents[k] <= 0.0]
             piece = remaining * min(1.0, max(1e-6, min(fractions))) if fractions else remaining
-            gain = 2.0 * inductance / piece
+            weight = self._weight(piece, source_ohm)
+            gain = inductance / (weight * piece)
             effective = (emf[0] + gain * currents[0], emf[1] + gain * currents[1], emf[2] + gain * currents[2])
             held, _ = solve_pattern(effective, resistance + gain, drop, source_v, source_ohm, positive, negative)
-            self._account(emf, currents, held, piece, tally)
-            currents = self._extinguish(currents, tuple(2.0 * m - c for m, c in zip(held.currents_a, currents)), tally)
+            held_end = self._end_currents(currents, held.currents_a, weight)
+            self._account(emf, currents, held, held_end, weight, piece, tally)
+            currents = self._extinguish(currents, held_end, tally)
             remaining -= piece
             if remaining <= 1e-9 * duration_s:
                 break
         self._currents = currents
 
-    @staticmethod
-    def _crosses_zero(start: tuple[float, float, float], midpoint: tuple[float, float, float]) -> bool:
-        s0, s1, s2 = start
-        m0, m1, m2 = midpoint
-        return (s0 != 0.0 and (2.0 * m0 - s0) * s0 < 0.0) or (s1 != 0.0 and (2.0 * m1 - s1) * s1 < 0.0) or (s2 != 0.0 and (2.0 * m2 - s2) * s2 < 0.0)
+    def _weight(self, h: float, source_ohm: float) -> float:
+        """Implicit weight of the step: the midpoint rule (energy-exact), or backward Euler where the
+        circuit's time constant is shorter than the step (the midpoint rule would ring there)."""
+        inductance = self.params.phase_inductance_h
+        return 0.5 if inductance / h >= self.params.phase_resistance_ohm + 0.5 * source_ohm else 1.0
 
-    def _account(self, emf, start, solution, h: float, tally: ElectricalTally) -> None:
-        mid = solution.currents_a
-        p = self.params
-        m0, m1, m2 = mid
+    @staticmethod
+    def _end_currents(start, weighted, weight: float) -> tuple[float, float, float]:
+        return (
+            start[0] + (weighted[0] - start[0]) / weight,
+            start[1] + (weighted[1] - start[1]) / weight,
+            start[2] + (weighted[2] - start[2]) / weight,
+        )
+
+    @staticmethod
+    def _crosses_zero(start: tuple[float, float, float], end: tuple[float, float, float]) -> bool:
         s0, s1, s2 = start
-        e0, e1, e2 = 2.0 * m0 - s0, 2.0 * m1 - s1, 2.0 * m2 - s2
+        e0, e1, e2 = end
+        return (s0 != 0.0 and e0 * s0 < 0.0) or (s1 != 0.0 and e1 * s1 < 0.0) or (s2 != 0.0 and e2 * s2 < 0.0)
+
+    def _account(self, emf, start, solution, end, weight: float, h: float, tally: ElectricalTally) -> None:
+        """Book one (sub-)step. With ``i_w`` the weighted current the discrete balance is exact:
+        ``e i_w h = R i_w^2 h + L (i1^2 - i0^2) / 2 + L (w - 1/2) (i1 - i0)^2 + diodes + DC``;
+        the third term (zero for the midpoint rule) is the integrator's own dissipation."""
+        m0, m1, m2 = solution.currents_a
+        s0, s1, s2 = start
+        e0, e1, e2 = end
+        p = self.params
         tally.emf_j += (emf[0] * m0 + emf[1] * m1 + emf[2] * m2) * h
         tally.copper_j += p.phase_resistance_ohm * (m0 * m0 + m1 * m1 + m2 * m2) * h
         tally.magnetic_j += 0.5 * p.phase_inductance_h * (e0 * e0 + e1 * e1 + e2 * e2 - s0 * s0 - s1 * s1 - s2 * s2)
+        if weight != 0.5:
+            d0, d1, d2 = e0 - s0, e1 - s1, e2 - s2
+            tally.commutation_j += p.phase_inductance_h * (weight - 0.5) * (d0 * d0 + d1 * d1 + d2 * d2)
         tally.diode_j += p.diode_forward_drop_v * (abs(m0) + abs(m1) + abs(m2)) * h
         if solution.dc_current_a > 0.0:
             self._tally_dc(solution.dc_current_a, solution.dc_voltage_v, h, tally)

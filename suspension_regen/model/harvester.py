@@ -120,6 +120,9 @@ class Harvester:
         self._inertial_disc_torque = 0.0
         self._previous_accel: float | None = None
         self._paid_speed = 0.0
+        self._stop_potential_j = 0.0
+        self._stop_force_n = 0.0
+        self._stop_force_change_n = 0.0
         self._resisting_torque = 0.0
 
     @property
@@ -169,6 +172,8 @@ class Harvester:
         angle_per_travel = 0.0 if end_stop else self.installation.angle_per_travel_rad_per_m(angle)
         disc_speed = angle_per_travel * travel_rate_mps
         rotor_per_travel = d.gear_ratio * angle_per_travel
+        stop_force, stop_energy = self._end_stop(suspension_travel_m, travel_rate_mps, travel_accel_mps2)
+        self._stop_force_change_n, self._stop_force_n = stop_force - self._stop_force_n, stop_force
         start_kinetic = self.rotor_kinetic_energy_j
         if end_stop and d.clutch == "locked":
             ledger.end_stop_j += start_kinetic
@@ -189,16 +194,15 @@ class Harvester:
             self._inertial_force_n = 0.0
         if not (engaged and self._engaged):
             self._previous_accel = None
-        self._engaged = engaged
+        self._engaged = engaged and not end_stop
         ledger.rotor_kinetic_change_j += self.rotor_kinetic_energy_j - start_kinetic
         booked = self._booked_j() - booked_before
         ledger.mechanical_j += booked
         emf = tally.emf_j - before[0]
         rotor = self._rotor_speed
-        stop_force = self.installation.end_stop_force_n(suspension_travel_m, travel_rate_mps, dt)
-        ledger.end_stop_j -= stop_force * travel_rate_mps * dt
-        booked -= stop_force * travel_rate_mps * dt
-        ledger.mechanical_j -= stop_force * travel_rate_mps * dt
+        ledger.end_stop_j += stop_energy
+        booked += stop_energy
+        ledger.mechanical_j += stop_energy
         force = -disc_torque * angle_per_travel + stop_force
         if engaged:
             self._inertial_force_n = -self._inertial_disc_torque * sense * angle_per_travel
@@ -219,6 +223,32 @@ class Harvester:
             mechanical_energy_j=booked,
             phase_currents_a=self.generator.currents_a,
         )
+
+    def _end_stop(self, travel: float, rate: float, accel: float) -> tuple[float, float]:
+        """Bump-stop force over the step and the stop's energy booked now.
+
+        The elastic energy is a function of the travel, booked as it changes; the force
+        is its discrete gradient over the step's predicted travel (so the work it does
+        on that travel is exactly the change of elastic energy, entering and leaving
+        the stop included). The damping dissipates ``c v^2 dt`` at the mid-step rate.
+        """
+        dt = self.period_s
+        installation = self.installation
+        potential = installation.end_stop_potential_j(travel)
+        energy = potential - self._stop_potential_j
+        self._stop_potential_j = potential
+        middle_rate = rate + 0.5 * accel * dt
+        step = rate * dt + 0.5 * accel * dt * dt
+        end_potential = installation.end_stop_potential_j(travel + step)
+        if potential == 0.0 and end_potential == 0.0:
+            return 0.0, energy
+        if abs(step) > 1e-12:
+            elastic = -(end_potential - potential) / step
+        else:
+            elastic = installation.end_stop_force_n(travel, 0.0)
+        damping = installation.end_stop_damping_n_s_per_m
+        energy += damping * middle_rate * middle_rate * dt
+        return elastic - damping * middle_rate, energy
 
     def _booked_j(self) -> float:
         """Everything the drivetrain and machine have booked so far (their share of the audit)."""
@@ -242,8 +272,9 @@ class Harvester:
 
         The rotor adds ``b = J (i dalpha/ds)^2`` to the strut's inertia (``b / eta`` while
         the strut speeds it up, ``b eta`` while it gives energy back). The strut's other
-        forces are estimated from the acceleration measured just before the step and
-        the inertial force applied over the last one, so the reaction is implicit in
+        forces are estimated from the acceleration measured just before the step, less
+        the inertial force applied over the last one and the end stops' change of
+        force since, so the reaction is implicit in
         ``b`` (stable for any inertia), and extrapolated half a step to the step's
         middle; the kinematic term ``i d2alpha/ds2 v^2`` of the hyperboloid is added.
         """
@@ -254,7 +285,7 @@ class Harvester:
         if math.isinf(mass):
             accel = measured_accel
         else:
-            others = mass * measured_accel - self._inertial_force_n
+            others = mass * measured_accel - self._inertial_force_n + self._stop_force_change_n
             for transmission in (1.0 / d.gear_efficiency, d.gear_efficiency):
                 added = transmission * inertia * rotor_per_travel**2
                 kinematic_force = transmission * inertia * rotor_per_travel * curvature * rate * rate

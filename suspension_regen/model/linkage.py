@@ -156,15 +156,25 @@ class LinkageInstallation:
     def _operating_height_m(self) -> float:
         return self.geometry.height_m(self.operating_angle_rad)
 
-    def end_stop_force_n(self, suspension_travel_m: float, travel_rate_mps: float, period_s: float) -> float:
-        """Bump-stop force over a step (positive extends), from the travel beyond the ends at mid-step."""
+    def penetration_m(self, suspension_travel_m: float) -> float:
+        """How far the travel is beyond the end stops (positive beyond extension, negative beyond compression)."""
         low, high = self.travel_range_m
-        middle = suspension_travel_m + 0.5 * travel_rate_mps * period_s
-        if middle > high:
-            return -self.end_stop_stiffness_n_per_m * (middle - high) - self.end_stop_damping_n_s_per_m * travel_rate_mps
-        if middle < low:
-            return -self.end_stop_stiffness_n_per_m * (middle - low) - self.end_stop_damping_n_s_per_m * travel_rate_mps
+        if suspension_travel_m > high:
+            return suspension_travel_m - high
+        if suspension_travel_m < low:
+            return suspension_travel_m - low
         return 0.0
+
+    def end_stop_potential_j(self, suspension_travel_m: float) -> float:
+        """Elastic energy held in the bump stop at this travel."""
+        return 0.5 * self.end_stop_stiffness_n_per_m * self.penetration_m(suspension_travel_m) ** 2
+
+    def end_stop_force_n(self, suspension_travel_m: float, travel_rate_mps: float) -> float:
+        """Bump-stop force (positive extends) at this travel and rate."""
+        penetration = self.penetration_m(suspension_travel_m)
+        if penetration == 0.0:
+            return 0.0
+        return -self.end_stop_stiffness_n_per_m * penetration - self.end_stop_damping_n_s_per_m * travel_rate_mps
 
     def angle_per_travel_rad_per_m(self, angle_rad: float) -> float:
         """Disc angle per unit of suspension travel at ``angle_rad``."""

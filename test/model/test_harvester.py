@@ -1,0 +1,80 @@
+"""Linkage-generator block: clutch behaviour, force direction, energy booked."""
+
+import math
+
+import numpy as np
+import pytest
+
+from suspension_regen.blocks import build_harvester
+from suspension_regen.config import resolve
+
+RATE_HZ = 1000.0
+
+
+def drive(clutch, travel_of_t, seconds=2.0, source=(0.0, 50.0), **keys):
+    overrides = [f"linkage_generator.clutch={clutch}", f"sim.rate_hz={RATE_HZ}"] + [f"linkage_generator.{k}={v}" for k, v in keys.items()]
+    harvester = build_harvester(resolve(None, overrides), strut_mass=math.inf)
+    dt = 1.0 / RATE_HZ
+    steps = []
+    for index in range(int(seconds / dt)):
+        travel, rate, accel = travel_of_t(index * dt)
+        steps.append((rate, harvester.step(travel, rate, accel, *source)))
+    return harvester, steps
+
+
+def sine(amplitude=0.006, frequency=1.5):
+    w = 2 * math.pi * frequency
+    return lambda t: (amplitude * math.sin(w * t), amplitude * w * math.cos(w * t), -amplitude * w * w * math.sin(w * t))
+
+
+@pytest.mark.parametrize("clutch", ["one_way", "locked", "dual"])
+def test_force_only_ever_resists_the_stroke_without_stored_energy(clutch):
+    """No rotor inertia and no winding inductance: nothing can push back, the machine only brakes."""
+    motion = sine()
+    _, steps = drive(clutch, motion, rotor_inertia_kg_m2=0.0, phase_inductance_h=0.0)
+    dt = 1.0 / RATE_HZ
+    works = np.array([s.force_n * (motion((i + 1) * dt)[0] - motion(i * dt)[0]) for i, (_, s) in enumerate(steps)])
+    assert np.all(works <= 1e-9)
+    assert np.min(works) < -1e-3
+
+
+def test_one_way_acts_on_compression_only_and_the_rotor_coasts_on_extension():
+    _, steps = drive("one_way", sine(), rotor_inertia_kg_m2=1e-5)
+    extension = [s for rate, s in steps[500:] if rate > 0.05]
+    compression = [s for rate, s in steps[500:] if rate < -0.05]
+    assert all(s.force_n == 0.0 and not s.engaged for s in extension)
+    assert any(s.engaged and s.force_n > 0.0 for s in compression)
+    assert all(s.rotor_speed_rad_s >= 0.0 for _, s in steps)
+    speeds = [(rate, s.rotor_speed_rad_s) for rate, s in steps[500:]]
+    assert all(later <= earlier + 1e-12 for (rate, earlier), (_, later) in zip(speeds, speeds[1:]) if rate > 0.05)
+
+
+def test_one_way_extension_option_mirrors():
+    _, steps = drive("one_way", sine(), one_way_engages_on="extension", rotor_inertia_kg_m2=0.0)
+    assert all(s.force_n == 0.0 for rate, s in steps if rate < -0.05)
+    assert any(s.force_n < 0.0 for rate, s in steps if rate > 0.05)
+
+
+def test_dual_harvests_both_strokes_more_than_one_way():
+    one_way, _ = drive("one_way", sine())
+    dual, steps = drive("dual", sine())
+    assert dual.ledger.electrical.dc_energy_j > 1.5 * one_way.ledger.electrical.dc_energy_j
+    assert any(s.force_n > 0 for rate, s in steps if rate < -0.05) and any(s.force_n < 0 for rate, s in steps if rate > 0.05)
+
+
+@pytest.mark.parametrize("clutch", ["one_way", "locked", "dual"])
+def test_imposed_stroke_energy_closes(clutch):
+    """On the rig (velocity source) the work of the force on the exact imposed stroke equals what the block booked."""
+    motion = sine(0.006, 1.2)
+    harvester, steps = drive(clutch, motion, seconds=4.0)
+    dt = 1.0 / RATE_HZ
+    work = sum(-s.force_n * (motion((i + 1) * dt)[0] - motion(i * dt)[0]) for i, (_, s) in enumerate(steps))
+    assert harvester.ledger.mechanical_j > 0.0
+    assert harvester.ledger.mechanical_j == pytest.approx(work, rel=0.01)
+
+
+def test_end_stop_holds_the_disc_and_pushes_back():
+    harvester, steps = drive("locked", lambda t: (0.05, 0.0, 0.0), seconds=0.01)
+    assert all(s.end_stop for _, s in steps)
+    assert all(s.force_n < 0.0 for _, s in steps)
+    assert all(s.disc_speed_rad_s == 0.0 for _, s in steps)
