@@ -101,8 +101,14 @@ def _print_metrics(metrics: dict[str, Any], as_json: bool) -> None:
     if as_json:
         print(json.dumps(metrics))
         return
-    width = max(len(key) for key in metrics)
+    flat: dict[str, Any] = {}
     for key, value in metrics.items():
+        if isinstance(value, dict):
+            flat.update({f"{key}.{inner}": item for inner, item in value.items()})
+        else:
+            flat[key] = value
+    width = max(len(key) for key in flat)
+    for key, value in flat.items():
         shown = f"{value:.6g}" if isinstance(value, float) else ("-" if value is None else str(value))
         print(f"{key:<{width}}  {shown}")
 

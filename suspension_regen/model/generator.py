@@ -166,15 +166,17 @@ class Generator:
         resistance, inductance = self.params.phase_resistance_ohm, self.params.phase_inductance_h
         remaining = duration_s
         for _ in range(6):
-            weight = self._weight(remaining, source_ohm)
+            weight = 0.5 if inductance >= remaining * (resistance + 0.5 * source_ohm) else 1.0
             gain = inductance / (weight * remaining)
-            effective = (emf[0] + gain * currents[0], emf[1] + gain * currents[1], emf[2] + gain * currents[2])
-            solution = solve_bridge(effective, resistance + gain, drop, source_v, source_ohm)
-            end = self._end_currents(currents, solution.currents_a, weight)
-            if not self._crosses_zero(currents, end):
+            c0, c1, c2 = currents
+            solution = solve_bridge((emf[0] + gain * c0, emf[1] + gain * c1, emf[2] + gain * c2), resistance + gain, drop, source_v, source_ohm)
+            m0, m1, m2 = solution.currents_a
+            end = (c0 + (m0 - c0) / weight, c1 + (m1 - c1) / weight, c2 + (m2 - c2) / weight)
+            if not ((c0 != 0.0 and end[0] * c0 < 0.0) or (c1 != 0.0 and end[1] * c1 < 0.0) or (c2 != 0.0 and end[2] * c2 < 0.0)):
                 self._account(emf, currents, solution, end, weight, remaining, tally)
                 self._currents = end
                 return
+            effective = (emf[0] + gain * c0, emf[1] + gain * c1, emf[2] + gain * c2)
             positive = tuple(k for k in range(3) if currents[k] > 0.0)
             negative = tuple(k for k in range(3) if currents[k] < 0.0)
             held, _ = solve_pattern(effective, resistance + gain, drop, source_v, source_ohm, positive, negative)
@@ -196,8 +198,7 @@ class Generator:
     def _weight(self, h: float, source_ohm: float) -> float:
         """Implicit weight of the step: the midpoint rule (energy-exact), or backward Euler where the
         circuit's time constant is shorter than the step (the midpoint rule would ring there)."""
-        inductance = self.params.phase_inductance_h
-        return 0.5 if inductance / h >= self.params.phase_resistance_ohm + 0.5 * source_ohm else 1.0
+        return 0.5 if self.params.phase_inductance_h >= h * (self.params.phase_resistance_ohm + 0.5 * source_ohm) else 1.0
 
     @staticmethod
     def _end_currents(start, weighted, weight: float) -> tuple[float, float, float]:
@@ -206,12 +207,6 @@ class Generator:
             start[1] + (weighted[1] - start[1]) / weight,
             start[2] + (weighted[2] - start[2]) / weight,
         )
-
-    @staticmethod
-    def _crosses_zero(start: tuple[float, float, float], end: tuple[float, float, float]) -> bool:
-        s0, s1, s2 = start
-        e0, e1, e2 = end
-        return (s0 != 0.0 and e0 * s0 < 0.0) or (s1 != 0.0 and e1 * s1 < 0.0) or (s2 != 0.0 and e2 * s2 < 0.0)
 
     def _account(self, emf, start, solution, end, weight: float, h: float, tally: ElectricalTally) -> None:
         """Book one (sub-)step. With ``i_w`` the weighted current the discrete balance is exact:

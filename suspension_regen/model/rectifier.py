@@ -51,18 +51,20 @@ def solve_pattern(
     """
     n_pos, n_neg = len(positive), len(negative)
     n = n_pos + n_neg
-    sum_pos = sum(emf_v[k] for k in positive)
-    sum_neg = sum(emf_v[k] for k in negative)
+    sum_pos = emf_v[positive[0]] + (emf_v[positive[1]] if n_pos == 2 else 0.0)
+    sum_neg = emf_v[negative[0]] + (emf_v[negative[1]] if n_neg == 2 else 0.0)
     weight = n_pos * n_neg / n
     drive = (n_neg * sum_pos - n_pos * sum_neg) / n
     dc_current = (drive - weight * (source_v + 2.0 * forward_drop_v)) / (resistance_ohm + weight * source_ohm)
     dc_voltage = source_v + source_ohm * dc_current
     star = (n_pos * (dc_voltage + forward_drop_v) - n_neg * forward_drop_v - sum_pos - sum_neg) / n
     currents = [0.0, 0.0, 0.0]
+    high_rail = star - dc_voltage - forward_drop_v
+    low_rail = star + forward_drop_v
     for k in positive:
-        currents[k] = (emf_v[k] + star - dc_voltage - forward_drop_v) / resistance_ohm
+        currents[k] = (emf_v[k] + high_rail) / resistance_ohm
     for k in negative:
-        currents[k] = (emf_v[k] + star + forward_drop_v) / resistance_ohm
+        currents[k] = (emf_v[k] + low_rail) / resistance_ohm
     return BridgeSolution((currents[0], currents[1], currents[2]), dc_current, dc_voltage, positive, negative), star
 
 
@@ -87,13 +89,17 @@ def solve_bridge(
     dc_current = (0.5 * (emf_v[high] - emf_v[low]) - 0.5 * (source_v + 2.0 * forward_drop_v)) / (resistance_ohm + 0.5 * source_ohm)
     if dc_current <= 0.0:
         return BridgeSolution(NO_CONDUCTION_CURRENTS, 0.0, source_v, (), ())
-    solution, star = solve_pattern(emf_v, resistance_ohm, forward_drop_v, source_v, source_ohm, (high,), (low,))
+    dc_voltage = source_v + source_ohm * dc_current
+    star = 0.5 * (dc_voltage - emf_v[high] - emf_v[low])
     terminal_mid = emf_v[mid] + star
-    if terminal_mid > solution.dc_voltage_v + forward_drop_v:
-        solution, _ = solve_pattern(emf_v, resistance_ohm, forward_drop_v, source_v, source_ohm, (high, mid), (low,))
-    elif terminal_mid < -forward_drop_v:
-        solution, _ = solve_pattern(emf_v, resistance_ohm, forward_drop_v, source_v, source_ohm, (high,), (mid, low))
-    return solution
+    if terminal_mid > dc_voltage + forward_drop_v:
+        return solve_pattern(emf_v, resistance_ohm, forward_drop_v, source_v, source_ohm, (high, mid), (low,))[0]
+    if terminal_mid < -forward_drop_v:
+        return solve_pattern(emf_v, resistance_ohm, forward_drop_v, source_v, source_ohm, (high,), (mid, low))[0]
+    currents = [0.0, 0.0, 0.0]
+    currents[high] = dc_current
+    currents[low] = -dc_current
+    return BridgeSolution((currents[0], currents[1], currents[2]), dc_current, dc_voltage, (high,), (low,))
 
 
 def firing_factor(firing_angle_rad: float) -> float:

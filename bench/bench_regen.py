@@ -1,0 +1,75 @@
+"""Benchmark: a regen drive with the phase-resolved generator, simulated seconds per wall second.
+
+Runs, in the same process and on the same default config (default rate), a 600 s
+drive three ways: the passive runner, `regen` with the phase-resolved generator
+(phases and diodes in sub-steps), and `regen` with the mean-value bridge. Prints
+real-time factors, ratios to the passive runner, where the regen run's time goes
+(cProfile of a short run), and the run's energy-balance error.
+
+    .venv/bin/python bench/bench_regen.py [--duration S] [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import pstats
+import time
+
+from suspension_regen.config import resolve
+from suspension_regen.simulation import simulate
+
+TARGET_REAL_TIME_FACTOR = 50.0
+
+
+def best_of(repeat: int, config) -> tuple[float, dict]:
+    """Smallest wall time of ``repeat`` runs, and the metrics of the last."""
+    best, metrics = float("inf"), {}
+    for _ in range(repeat):
+        start = time.perf_counter()
+        metrics = simulate(config).metrics
+        best = min(best, time.perf_counter() - start)
+    return best, metrics
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=600.0, help="simulated seconds (default 600)")
+    parser.add_argument("--repeat", type=int, default=1, help="runs per contender; the best is kept (default 1)")
+    args = parser.parse_args()
+
+    contenders = [
+        ("passive runner", ["active_controller.mode=passive"]),
+        ("regen, phase-resolved generator", ["active_controller.mode=regen", "linkage_generator.electrical_model=phase_resolved"]),
+        ("regen, mean-value bridge", ["active_controller.mode=regen", "linkage_generator.electrical_model=mean_value"]),
+    ]
+    results = []
+    for name, overrides in contenders:
+        config = resolve(None, overrides, duration_s=args.duration)
+        seconds, metrics = best_of(args.repeat, config)
+        results.append((name, seconds, metrics))
+    rate = resolve(None)["sim.rate_hz"]
+    print(f"{args.duration:g} s drive on the default config at {rate:g} Hz, best of {args.repeat}")
+    passive_s = results[0][1]
+    for name, seconds, metrics in results:
+        extra = f"  energy balance error {metrics['energy_balance_error']:.2%}" if "energy_balance_error" in metrics else ""
+        print(f"  {name:<34} {seconds:8.2f} s wall  {args.duration / seconds:7.1f} x real time  {seconds / passive_s:5.1f} x the passive runner's time{extra}")
+    factor = args.duration / results[1][1]
+    verdict = "meets" if factor >= TARGET_REAL_TIME_FACTOR else "MISSES"
+    print(f"  phase-resolved regen {verdict} the target of {TARGET_REAL_TIME_FACTOR:g} x real time ({factor:.0f} x)")
+
+    profile = cProfile.Profile()
+    profile.enable()
+    simulate(resolve(None, contenders[1][1], duration_s=min(args.duration, 20.0)))
+    profile.disable()
+    report = io.StringIO()
+    pstats.Stats(profile, stream=report).sort_stats("tottime").print_stats(8)
+    print("where the phase-resolved run's time goes (cProfile, 20 s drive, own time per function):")
+    for line in report.getvalue().splitlines():
+        if "suspension_regen" in line or "ncalls" in line:
+            print("   ", line.strip())
+
+
+if __name__ == "__main__":
+    main()
