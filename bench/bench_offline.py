@@ -12,7 +12,8 @@ runner's speed relative to lsim, and how closely the two agree.
 from __future__ import annotations
 
 import argparse
-import time
+import sys
+from pathlib import Path
 
 import numpy as np
 from scipy import signal
@@ -22,17 +23,10 @@ from suspension_regen.config import resolve
 from suspension_regen.model.quarter_car import continuous_matrices
 from suspension_regen.simulation import simulate
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import best_of  # noqa: E402
+
 TARGET_REAL_TIME_FACTOR = 200.0
-
-
-def best_of(repeat: int, job):
-    """Smallest wall time of ``repeat`` runs, and the last result."""
-    best, result = float("inf"), None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        result = job()
-        best = min(best, time.perf_counter() - start)
-    return best, result
 
 
 def main() -> None:

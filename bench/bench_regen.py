@@ -15,22 +15,16 @@ import argparse
 import cProfile
 import io
 import pstats
-import time
+import sys
+from pathlib import Path
 
 from suspension_regen.config import resolve
 from suspension_regen.simulation import simulate
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import best_of  # noqa: E402
+
 TARGET_REAL_TIME_FACTOR = 50.0
-
-
-def best_of(repeat: int, config) -> tuple[float, dict]:
-    """Smallest wall time of ``repeat`` runs, and the metrics of the last."""
-    best, metrics = float("inf"), {}
-    for _ in range(repeat):
-        start = time.perf_counter()
-        metrics = simulate(config).metrics
-        best = min(best, time.perf_counter() - start)
-    return best, metrics
 
 
 def main() -> None:
@@ -47,7 +41,8 @@ def main() -> None:
     results = []
     for name, overrides in contenders:
         config = resolve(None, overrides, duration_s=args.duration)
-        seconds, metrics = best_of(args.repeat, config)
+        seconds, result = best_of(args.repeat, lambda: simulate(config))
+        metrics = result.metrics
         results.append((name, seconds, metrics))
     rate = resolve(None)["sim.rate_hz"]
     print(f"{args.duration:g} s drive on the default config at {rate:g} Hz, best of {args.repeat}")

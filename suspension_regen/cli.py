@@ -49,27 +49,29 @@ def _fresh_directory(text: str) -> Path:
     return path
 
 
+def _add_config_arguments(parser: argparse.ArgumentParser, default_file: str) -> None:
+    parser.add_argument("--config", type=Path, help=f"ROS 2 params file (default: the package's config/{default_file})")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help="override one key, e.g. road_profile.grade=C (repeatable)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The CLI's argument parser."""
     parser = _Parser(prog="suspension-regen", description="Energy-regenerating suspension simulator.")
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     simulate = commands.add_parser("simulate", help="run the model offline and print its metrics")
-    simulate.add_argument("--config", type=Path, help="ROS 2 params file (default: the package's config/default.yaml)")
-    simulate.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help="override one key, e.g. road_profile.grade=C (repeatable)")
+    _add_config_arguments(simulate, "default.yaml")
     simulate.add_argument("--duration", type=_positive_seconds, metavar="S", help="simulated seconds (overrides sim.duration_s)")
     simulate.add_argument("--out", type=_fresh_directory, metavar="DIR", help="write trace.csv, metrics.json and the resolved config.yaml to a new directory")
     simulate.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
 
     bench = commands.add_parser("bench", help="the paper's bench test (Table 2): sine stroke on the linkage, 50 ohm load")
-    bench.add_argument("--config", type=Path, help="ROS 2 params file (default: the package's config/prototype.yaml)")
-    bench.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help="override one key (repeatable)")
+    _add_config_arguments(bench, "prototype.yaml")
     bench.add_argument("--frequencies", type=_frequencies, metavar="LIST", help="comma-separated excitation frequencies in Hz (default: Table 2's)")
     bench.add_argument("--json", action="store_true", help="print the results as one JSON object")
 
     fit = commands.add_parser("identify", help="fit the prototype's unknown parameters to Table 2 by least squares")
-    fit.add_argument("--config", type=Path, help="starting point, a ROS 2 params file (default: the package's config/prototype.yaml)")
-    fit.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help="override one key of the starting point (repeatable)")
+    _add_config_arguments(fit, "prototype.yaml")
     fit.add_argument("--fit", type=_key_list, metavar="KEYS", help="comma-separated keys to fit (default: EMF constant and phase inductance)")
     fit.add_argument("--out", type=_new_file, metavar="FILE", help="write the starting config with the fitted values to a new params file")
     fit.add_argument("--json", action="store_true", help="print the fit as one JSON object")
