@@ -166,7 +166,7 @@ class Generator:
         resistance, inductance = self.params.phase_resistance_ohm, self.params.phase_inductance_h
         remaining = duration_s
         for _ in range(6):
-            weight = 0.5 if inductance >= remaining * (resistance + 0.5 * source_ohm) else 1.0
+            weight = self._weight(remaining, source_ohm)
             gain = inductance / (weight * remaining)
             c0, c1, c2 = currents
             solution = solve_bridge((emf[0] + gain * c0, emf[1] + gain * c1, emf[2] + gain * c2), resistance + gain, drop, source_v, source_ohm)

@@ -78,7 +78,7 @@ class HarvesterLedger:
     kinetic energy, machine losses and the energy delivered to the bus).
     """
 
-    __slots__ = ("mechanical_j", "end_stop_j", "gear_j", "friction_j", "clutch_j", "rotor_kinetic_change_j", "emf_j", "electrical")
+    __slots__ = ("mechanical_j", "end_stop_j", "gear_j", "friction_j", "clutch_j", "rotor_kinetic_change_j", "electrical")
 
     def __init__(self) -> None:
         self.mechanical_j = 0.0
@@ -87,7 +87,6 @@ class HarvesterLedger:
         self.friction_j = 0.0
         self.clutch_j = 0.0
         self.rotor_kinetic_change_j = 0.0
-        self.emf_j = 0.0
         self.electrical = ElectricalTally()
 
 
@@ -342,7 +341,6 @@ class Harvester:
         emf_before = tally.emf_j
         self._spin(spin, source_v, source_ohm, tally)
         emf = tally.emf_j - emf_before
-        ledger.emf_j += emf
         friction_torque = d.viscous_friction_n_m_s_per_rad * spin + math.copysign(d.bearing_friction_n_m, spin) * (spin != 0.0)
         ledger.friction_j += friction_torque * spin * dt
         electrical_torque = emf / (spin * dt) if spin != 0.0 else 0.0
@@ -387,7 +385,6 @@ class Harvester:
             if not idle:
                 self.generator.substep(pole_pairs * (angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm, tally)
             emf = tally.emf_j - emf_before
-            ledger.emf_j += emf
             angle += mid_speed * h
             friction_torque = d.viscous_friction_n_m_s_per_rad * mid_speed + (d.bearing_friction_n_m if mid_speed > 0.0 else 0.0)
             electrical_torque = emf / (mid_speed * h) if mid_speed > 0.0 else 0.0
