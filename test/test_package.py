@@ -1,6 +1,10 @@
 """Package layout, README and CI stay in step with the code."""
 
+import os
 import re
+import shutil
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -39,3 +43,23 @@ def test_package_xml_is_an_ament_python_package_with_its_ros_dependencies():
 def test_model_never_imports_ros():
     for path in (ROOT / "suspension_regen" / "model").rglob("*.py"):
         assert not re.search(r"^\s*(import|from)\s+(rclpy|rosidl|\w+_msgs)\b", path.read_text(), flags=re.MULTILINE), path
+
+
+def test_colcon_build_installs_where_ros2_run_looks(tmp_path):
+    """colcon (from PyPI) builds the ament_python package: executables in lib/<pkg>, data in share/<pkg>."""
+    source = tmp_path / "src" / "suspension_regen"
+    source.mkdir(parents=True)
+    for name in ("package.xml", "setup.py", "setup.cfg", "README.md", "requirements.txt"):
+        shutil.copy(ROOT / name, source / name)
+    for folder in ("suspension_regen", "config", "resource"):
+        shutil.copytree(ROOT / folder, source / folder, ignore=shutil.ignore_patterns("__pycache__"))
+    colcon = Path(sys.executable).with_name("colcon")
+    environment = {**os.environ, "AMENT_PREFIX_PATH": sys.prefix}
+    done = subprocess.run([str(colcon), "build"], cwd=tmp_path, capture_output=True, text=True, timeout=600, env=environment)
+    assert done.returncode == 0, done.stdout + done.stderr
+    install = tmp_path / "install" / "suspension_regen"
+    assert (install / "lib" / "suspension_regen" / "suspension-regen").is_file()
+    share = install / "share" / "suspension_regen"
+    assert (share / "package.xml").is_file()
+    assert (share / "config" / "default.yaml").is_file() and (share / "config" / "prototype.yaml").is_file()
+    assert (install / "share" / "ament_index" / "resource_index" / "packages" / "suspension_regen").is_file()
