@@ -12,7 +12,7 @@ from suspension_regen.config import Config
 from suspension_regen.model import iso8608
 from suspension_regen.model.generator import GeneratorParameters
 from suspension_regen.model.harvester import DrivetrainParameters, Harvester
-from suspension_regen.model.linkage import LinkageGeometry, LinkageInstallation
+from suspension_regen.model.linkage import LinkageGeometry, LinkageInstallation, hollow_shaft_torsional_stiffness_n_m_per_rad
 from suspension_regen.model.quarter_car import QuarterCarParameters
 from suspension_regen.model.storage import Storage, StorageParameters
 from suspension_regen.model.road import EventRoad, RandomRoad, Road, RoadSegment, SineRoad, SweepRoad
@@ -128,6 +128,19 @@ def strut_mass_kg(config: Config) -> float:
     return body * wheel / (body + wheel)
 
 
+def torsional_stiffness_n_m_per_rad(config: Config) -> float:
+    """The linkage's torsional stiffness: infinite when rigid, else the paper's ``G I_p / l``."""
+    if config["linkage_generator.torsion_model"] == "rigid":
+        return math.inf
+    return hollow_shaft_torsional_stiffness_n_m_per_rad(
+        config["linkage_generator.youngs_modulus_pa"],
+        config["linkage_generator.poisson_ratio"],
+        config["linkage_generator.torsion_outer_diameter_m"],
+        config["linkage_generator.torsion_inner_diameter_m"],
+        config["linkage_generator.rod_length_m"],
+    )
+
+
 def build_harvester(config: Config, strut_mass: float | None = None) -> Harvester:
     """The linkage-generator block, driving a strut of ``strut_mass`` (the car's by default; ``inf``, a velocity source)."""
     drivetrain = DrivetrainParameters(
@@ -138,6 +151,7 @@ def build_harvester(config: Config, strut_mass: float | None = None) -> Harveste
         rotor_inertia_kg_m2=config["linkage_generator.rotor_inertia_kg_m2"],
         bearing_friction_n_m=config["linkage_generator.bearing_friction_n_m"],
         viscous_friction_n_m_s_per_rad=config["linkage_generator.viscous_friction_n_m_s_per_rad"],
+        torsional_stiffness_n_m_per_rad=torsional_stiffness_n_m_per_rad(config),
     )
     mass = strut_mass_kg(config) if strut_mass is None else strut_mass
     return Harvester(linkage_installation(config), drivetrain, generator_parameters(config), period_s(config), mass)

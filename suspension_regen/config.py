@@ -128,6 +128,11 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     ParameterSpec("linkage_generator.end_stop_stiffness_n_per_m", 200000.0, "N/m", "Bump-stop stiffness, at the wheel, beyond the linkage's end stops.", 0.0, 1.0e8),
     ParameterSpec("linkage_generator.end_stop_damping_n_s_per_m", 2000.0, "N s/m", "Bump-stop damping while a stop is pressed.", 0.0, 1.0e6),
     ParameterSpec("linkage_generator.stroke_ratio", 0.5, "", "Linkage platform travel per unit of suspension travel (installation lever).", 0.0, 10.0, minimum_exclusive=True),
+    ParameterSpec("linkage_generator.torsion_model", "rigid", "", "`rigid` linkage, or the paper's torsionally compliant `thin_walled_cylinder` (section 4.1).", choices=("rigid", "thin_walled_cylinder")),
+    ParameterSpec("linkage_generator.torsion_outer_diameter_m", 0.0108, "m", "Outer diameter D of the imaginary thin-walled cylinder (twice the contact-circle radius plus the rod diameter).", 0.0, 1.0, minimum_exclusive=True),
+    ParameterSpec("linkage_generator.torsion_inner_diameter_m", 0.0008, "m", "Inner diameter d of the imaginary cylinder (the circle the three rods touch).", 0.0, 1.0),
+    ParameterSpec("linkage_generator.youngs_modulus_pa", 210.0e9, "Pa", "Young's modulus E of the rods (steel: 210 GPa).", 1.0e6, 1.0e13),
+    ParameterSpec("linkage_generator.poisson_ratio", 0.3, "", "Poisson's ratio of the rods.", 0.0, 0.5),
     ParameterSpec("linkage_generator.gear_ratio", 20.0, "", "Speed-up of the gear stage inside the generator, rotor speed per disc speed.", 1.0, 1000.0),
     ParameterSpec("linkage_generator.gear_efficiency", 0.9, "", "Efficiency of linkage and gear, eta (both directions of power flow).", 0.0, 1.0, minimum_exclusive=True),
     ParameterSpec("linkage_generator.clutch", "one_way", "", "Disc-to-rotor coupling: `one_way` bearing (the paper's), `locked` (both ways), `dual` (full-wave motion rectifier).", choices=("one_way", "locked", "dual")),
@@ -252,6 +257,22 @@ def _check_consistency(values: Mapping[str, Value]) -> None:
         raise ConfigError(
             f"linkage_generator.max_angle_deg: {values['linkage_generator.max_angle_deg']!r} is beyond the "
             f"rod-interference angle {interference_deg:.2f} deg of this rod diameter and anchor radius"
+        )
+    if values["linkage_generator.torsion_inner_diameter_m"] >= values["linkage_generator.torsion_outer_diameter_m"]:
+        raise ConfigError(
+            f"linkage_generator.torsion_inner_diameter_m: {values['linkage_generator.torsion_inner_diameter_m']!r} m must be below "
+            f"linkage_generator.torsion_outer_diameter_m ({values['linkage_generator.torsion_outer_diameter_m']!r} m)"
+        )
+    if values["linkage_generator.torsion_model"] != "rigid" and values["linkage_generator.clutch"] == "locked":
+        raise ConfigError(
+            "linkage_generator.torsion_model: 'thin_walled_cylinder' is not supported with linkage_generator.clutch 'locked': "
+            "the undamped twist mode against the rotor is unstable under the fixed-rate exchange below about 8 kHz; "
+            "use clutch one_way or dual, or torsion_model rigid"
+        )
+    if values["linkage_generator.torsion_model"] != "rigid" and values["linkage_generator.rotor_inertia_kg_m2"] <= 0.0:
+        raise ConfigError(
+            "linkage_generator.rotor_inertia_kg_m2: 0.0 is not allowed with a compliant torsion_model; "
+            "the twist needs the rotor's inertia behind it (give a positive inertia, or torsion_model rigid)"
         )
     if values["rectifier_supercap.capacitance_f"] > 0.0 and values["rectifier_supercap.initial_voltage_v"] > values["rectifier_supercap.rated_voltage_v"]:
         raise ConfigError(

@@ -127,6 +127,8 @@ def test_bench_prints_table_2_beside_the_model():
         (["simulate", "--set", "linkage_generator.pole_pairs=4.5"], "linkage_generator.pole_pairs: float 4.5 has the wrong type"),
         (["simulate", "--set", "linkage_generator.gear_efficiency=0"], "linkage_generator.gear_efficiency: 0.0 is out of range"),
         (["simulate", "--set", "rectifier_supercap.esr_ohm=nan"], "rectifier_supercap.esr_ohm: nan is not a finite number"),
+        (["simulate", "--set", "linkage_generator.torsion_model=thin_walled_cylinder", "--set", "linkage_generator.clutch=locked"], "is not supported with linkage_generator.clutch"),
+        (["simulate", "--set", "linkage_generator.torsion_inner_diameter_m=0.02"], "must be below linkage_generator.torsion_outer_diameter_m"),
     ],
 )
 def test_energy_chain_bad_input_is_one_line_exit_2(tmp_path, args, says):

@@ -109,3 +109,9 @@ def test_car_default_carries_the_identified_generator():
     bench = yaml.safe_load(PROTOTYPE.read_text())["linkage_generator"]["ros__parameters"]
     for key in ("emf_constant_v_s_per_rad", "phase_inductance_h", "phase_resistance_ohm", "pole_pairs", "gear_ratio", "rotor_inertia_kg_m2"):
         assert car[key] == bench[key], key
+
+
+def test_compliant_linkage_audit_closes_on_the_road():
+    result = simulate(resolve(None, REGEN + ["linkage_generator.torsion_model=thin_walled_cylinder", "sim.duration_s=30.0"]))
+    assert result.audit.relative_error < 0.01
+    assert result.audit.terms_j["clutch_j"] == 0.0

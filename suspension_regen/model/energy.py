@@ -1,6 +1,6 @@
 """Energy audit of a harvesting run: where every joule the suspension gave the linkage went.
 
-    mechanical input = end stops + gear + friction + clutch + rotor kinetic change (drivetrain)
+    mechanical input = end stops + linkage twist + gear + friction + clutch + rotor kinetic change
                      + copper + diode + commutation + magnetic change           (machine, bridge)
                      + load + ESR + leakage + shunt + stored change             (bus)
 
@@ -48,6 +48,7 @@ def audit(mechanical_input_j: float, harvester: HarvesterLedger, storage: Storag
     electrical = harvester.electrical
     terms = {
         "end_stop_j": harvester.end_stop_j,
+        "torsion_change_j": harvester.torsion_change_j,
         "gear_j": harvester.gear_j,
         "friction_j": harvester.friction_j,
         "clutch_j": harvester.clutch_j,

@@ -46,6 +46,8 @@ class DrivetrainParameters:
     rotor_inertia_kg_m2: float
     bearing_friction_n_m: float
     viscous_friction_n_m_s_per_rad: float
+    torsional_stiffness_n_m_per_rad: float = math.inf
+    """Linkage torsional stiffness at the disc (the paper's thin-walled cylinder); ``inf`` is rigid."""
 
 
 class HarvesterStep(NamedTuple):
@@ -78,7 +80,7 @@ class HarvesterLedger:
     kinetic energy, machine losses and the energy delivered to the bus).
     """
 
-    __slots__ = ("mechanical_j", "end_stop_j", "gear_j", "friction_j", "clutch_j", "rotor_kinetic_change_j", "electrical")
+    __slots__ = ("mechanical_j", "end_stop_j", "gear_j", "friction_j", "clutch_j", "rotor_kinetic_change_j", "torsion_change_j", "electrical")
 
     def __init__(self) -> None:
         self.mechanical_j = 0.0
@@ -87,6 +89,7 @@ class HarvesterLedger:
         self.friction_j = 0.0
         self.clutch_j = 0.0
         self.rotor_kinetic_change_j = 0.0
+        self.torsion_change_j = 0.0
         self.electrical = ElectricalTally()
 
 
@@ -119,6 +122,7 @@ class Harvester:
         self._inertial_disc_torque = 0.0
         self._previous_accel: float | None = None
         self._paid_speed = 0.0
+        self._twist = 0.0
         self._stop_potential_j = 0.0
         self._stop_force_n = 0.0
         self._stop_force_change_n = 0.0
@@ -174,26 +178,19 @@ class Harvester:
         stop_force, stop_energy = self._end_stop(suspension_travel_m, travel_rate_mps, travel_accel_mps2)
         self._stop_force_change_n, self._stop_force_n = stop_force - self._stop_force_n, stop_force
         start_kinetic = self.rotor_kinetic_energy_j
-        if end_stop and d.clutch == "locked":
+        rigid = math.isinf(d.torsional_stiffness_n_m_per_rad)
+        if end_stop and d.clutch == "locked" and rigid:
             ledger.end_stop_j += start_kinetic
             self._rotor_speed = 0.0
             self._engaged = False
-        drive, sense, engaged = self._input_speed(d.gear_ratio * disc_speed)
-        if engaged:
-            rotor_accel = sense * self._rotor_acceleration(angle, rotor_per_travel, travel_rate_mps, travel_accel_mps2)
-            if d.clutch != "locked" and d.rotor_inertia_kg_m2 > 0.0 and rotor_accel < -self._resisting_torque / d.rotor_inertia_kg_m2:
-                engaged = False
-        if engaged:
-            disc_torque = sense * self._run_engaged(drive, rotor_per_travel, rotor_accel, not self._engaged, source_v, source_ohm, tally)
+        if not rigid:
+            gear_accel = 0.0 if end_stop else d.gear_ratio * (
+                angle_per_travel * travel_accel_mps2 + self.installation.angle_curvature_rad_per_m2(angle) * travel_rate_mps**2
+            )
+            disc_torque, engaged = self._run_torsion(d.gear_ratio * disc_speed, gear_accel, source_v, source_ohm, tally)
+            self._engaged = engaged
         else:
-            if self._engaged:
-                self._rotor_speed = self._paid_speed
-            self._run_free(source_v, source_ohm, tally)
-            disc_torque = 0.0
-            self._inertial_force_n = 0.0
-        if not (engaged and self._engaged):
-            self._previous_accel = None
-        self._engaged = engaged and not end_stop
+            disc_torque, engaged = self._run_rigid(angle, rotor_per_travel, disc_speed, travel_rate_mps, travel_accel_mps2, end_stop, source_v, source_ohm, tally)
         ledger.rotor_kinetic_change_j += self.rotor_kinetic_energy_j - start_kinetic
         booked = self._booked_j() - booked_before
         ledger.mechanical_j += booked
@@ -203,8 +200,6 @@ class Harvester:
         booked += stop_energy
         ledger.mechanical_j += stop_energy
         force = -disc_torque * angle_per_travel + stop_force
-        if engaged:
-            self._inertial_force_n = -self._inertial_disc_torque * sense * angle_per_travel
         return HarvesterStep(
             force_n=force,
             disc_angle_rad=angle,
@@ -222,6 +217,98 @@ class Harvester:
             mechanical_energy_j=booked,
             phase_currents_a=self.generator.currents_a,
         )
+
+    def _run_rigid(
+        self,
+        angle: float,
+        rotor_per_travel: float,
+        disc_speed: float,
+        travel_rate_mps: float,
+        travel_accel_mps2: float,
+        end_stop: bool,
+        source_v: float,
+        source_ohm: float,
+        tally: ElectricalTally,
+    ) -> tuple[float, bool]:
+        """A rigid linkage: the clutch couples the rotor straight to the gear; returns the disc torque and engagement."""
+        d = self.drivetrain
+        drive, sense, engaged = self._input_speed(d.gear_ratio * disc_speed)
+        if engaged:
+            rotor_accel = sense * self._rotor_acceleration(angle, rotor_per_travel, travel_rate_mps, travel_accel_mps2)
+            if d.clutch != "locked" and d.rotor_inertia_kg_m2 > 0.0 and rotor_accel < -self._resisting_torque / d.rotor_inertia_kg_m2:
+                engaged = False
+        if engaged:
+            disc_torque = sense * self._run_engaged(drive, rotor_per_travel, rotor_accel, not self._engaged, source_v, source_ohm, tally)
+        else:
+            if self._engaged:
+                self._rotor_speed = self._paid_speed
+            self._run_free(source_v, source_ohm, tally)
+            disc_torque = 0.0
+            self._inertial_force_n = 0.0
+        if not (engaged and self._engaged):
+            self._previous_accel = None
+        self._engaged = engaged and not end_stop
+        if engaged:
+            self._inertial_force_n = -self._inertial_disc_torque * sense * rotor_per_travel / d.gear_ratio
+        return disc_torque, engaged
+
+    def _run_torsion(self, gear_speed: float, gear_accel: float, source_v: float, source_ohm: float, tally: ElectricalTally) -> tuple[float, bool]:
+        """A torsionally compliant linkage (the paper's imaginary thin-walled cylinder, section 4.1).
+
+        The linkage's twist ``psi`` (here at the rotor side, stiffness ``k / i^2``) sits
+        between the gear input and the clutch. Over the step the twist grows with the
+        input speed less the rotor's, and the rotor follows the spring's torque less its
+        electrical load and friction (leapfrog sub-steps resolving the torsional mode
+        and the electrical period), the input ramping with the strut's measured
+        acceleration. A one-way clutch carries only a twisting spring and
+        slips once it would unload; no impact is needed, the spring takes up the speed
+        difference. Returns the mean disc torque and whether the spring carried torque.
+        """
+        d, dt, ledger = self.drivetrain, self.period_s, self.ledger
+        inertia = d.rotor_inertia_kg_m2
+        ratio = d.gear_ratio
+        stiffness = d.torsional_stiffness_n_m_per_rad / (ratio * ratio)
+        if d.clutch == "locked":
+            sense = 1.0
+        else:
+            sense = (1.0 if gear_speed >= 0.0 else -1.0) if d.clutch == "dual" else self._drive_sign
+        drive, drive_rate = sense * gear_speed, sense * gear_accel
+        one_way = d.clutch != "locked"
+        twist, speed = self._twist, self._rotor_speed
+        torsion_period = 2.0 * math.pi * math.sqrt(inertia / stiffness)
+        count = max(self.generator.substeps_for(max(abs(speed), abs(drive)), dt), math.ceil(20.0 * dt / torsion_period))
+        h = dt / count
+        pole_pairs = self.generator.params.pole_pairs
+        angle = self._rotor_angle
+        resisting = self._resisting_torque
+        start_potential = 0.5 * stiffness * twist * twist
+        spring_impulse = 0.0
+        for index in range(count):
+            spring = stiffness * twist
+            mid_speed = speed + 0.5 * h * (spring - resisting) / inertia
+            if one_way:
+                mid_speed = max(mid_speed, 0.0)
+            emf_before = tally.emf_j
+            self.generator.substep(pole_pairs * (angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm, tally)
+            emf = tally.emf_j - emf_before
+            friction = d.viscous_friction_n_m_s_per_rad * mid_speed + math.copysign(d.bearing_friction_n_m, mid_speed) * (mid_speed != 0.0)
+            ledger.friction_j += friction * mid_speed * h
+            resisting = (emf / (mid_speed * h) if mid_speed != 0.0 else 0.0) + friction
+            twist += h * (drive + drive_rate * (index + 0.5) * h - mid_speed)
+            if one_way:
+                twist = max(twist, 0.0)
+            new_spring = stiffness * twist
+            speed += h * (0.5 * (spring + new_spring) - resisting) / inertia
+            if one_way:
+                speed = max(speed, 0.0)
+            spring_impulse += 0.5 * (spring + new_spring) * h
+            angle += mid_speed * h
+        self._twist, self._rotor_speed, self._resisting_torque = twist, speed, resisting
+        self._rotor_angle = angle % (2.0 * math.pi)
+        ledger.torsion_change_j += 0.5 * stiffness * twist * twist - start_potential
+        mean_spring = spring_impulse / dt
+        disc_side = self._through_gear(mean_spring, drive if drive != 0.0 else mean_spring)
+        return sense * disc_side, mean_spring != 0.0
 
     def _end_stop(self, travel: float, rate: float, accel: float) -> tuple[float, float]:
         """Bump-stop force over the step and the stop's energy booked now.
@@ -253,7 +340,7 @@ class Harvester:
         """Everything the drivetrain and machine have booked so far (their share of the audit)."""
         ledger, tally = self.ledger, self.ledger.electrical
         return (
-            ledger.end_stop_j + ledger.gear_j + ledger.friction_j + ledger.clutch_j + ledger.rotor_kinetic_change_j
+            ledger.end_stop_j + ledger.torsion_change_j + ledger.gear_j + ledger.friction_j + ledger.clutch_j + ledger.rotor_kinetic_change_j
             + tally.copper_j + tally.diode_j + tally.commutation_j + tally.magnetic_j + tally.dc_energy_j
         )
 

@@ -78,3 +78,20 @@ def test_end_stop_holds_the_disc_and_pushes_back():
     assert all(s.end_stop for _, s in steps)
     assert all(s.force_n < 0.0 for _, s in steps)
     assert all(s.disc_speed_rad_s == 0.0 for _, s in steps)
+
+
+@pytest.mark.parametrize("clutch", ["one_way", "dual"])
+def test_compliant_linkage_twists_by_torque_over_stiffness_and_conserves(clutch):
+    """The paper's thin-walled-cylinder model: twist is T / k; the bench's energy still closes."""
+    motion = sine(0.006, 1.2)
+    rigid, rigid_steps = drive(clutch, motion, seconds=4.0)
+    compliant, steps = drive(clutch, motion, seconds=4.0, torsion_model="thin_walled_cylinder")
+    dt = 1.0 / RATE_HZ
+    work = sum(-s.force_n * (motion((i + 1) * dt)[0] - motion(i * dt)[0]) for i, (_, s) in enumerate(steps))
+    assert compliant.ledger.mechanical_j == pytest.approx(work, rel=0.01)
+    stiffness = compliant.drivetrain.torsional_stiffness_n_m_per_rad
+    assert 500.0 < stiffness < 1000.0
+    peak_torque = max(abs(s.disc_torque_n_m) for _, s in steps)
+    assert peak_torque / stiffness < 0.01
+    assert compliant.ledger.electrical.dc_energy_j == pytest.approx(rigid.ledger.electrical.dc_energy_j, rel=0.05)
+    assert compliant.ledger.clutch_j == 0.0
