@@ -16,6 +16,7 @@ import cProfile
 import io
 import pstats
 import sys
+import time
 from pathlib import Path
 
 from suspension_regen.config import resolve
@@ -38,6 +39,9 @@ def main() -> None:
         ("regen, phase-resolved generator", ["active_controller.mode=regen", "linkage_generator.electrical_model=phase_resolved"]),
         ("regen, mean-value bridge", ["active_controller.mode=regen", "linkage_generator.electrical_model=mean_value"]),
     ]
+    compile_start = time.perf_counter()
+    simulate(resolve(None, contenders[1][1], duration_s=1.0))
+    compile_s = time.perf_counter() - compile_start
     results = []
     for name, overrides in contenders:
         config = resolve(None, overrides, duration_s=args.duration)
@@ -46,6 +50,7 @@ def main() -> None:
         results.append((name, seconds, metrics))
     rate = resolve(None)["sim.rate_hz"]
     print(f"{args.duration:g} s drive on the default config at {rate:g} Hz, best of {args.repeat}")
+    print(f"  (a 1 s warm-up run, which loads or compiles the numba kernels, took {compile_s:.2f} s and is not counted)")
     passive_s = results[0][1]
     for name, seconds, metrics in results:
         extra = f"  energy balance error {metrics['energy_balance_error']:.2%}" if "energy_balance_error" in metrics else ""

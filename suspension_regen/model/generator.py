@@ -25,6 +25,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+from numba import njit
+
 from suspension_regen.model.rectifier import (
     SIX_PULSE_MEAN_PER_PHASE_PEAK,
     firing_factor,
@@ -38,6 +41,7 @@ EMF_SHAPES = ("sinusoidal", "trapezoidal")
 ELECTRICAL_MODELS = ("phase_resolved", "mean_value")
 
 
+@njit(cache=True)
 def trapezoid(angle_rad: float) -> float:
     """Unit trapezoidal EMF in phase with ``sin``: flat +-1 over 120 electrical degrees, linear between."""
     x = angle_rad % (2.0 * math.pi)
@@ -68,21 +72,31 @@ class GeneratorParameters:
     substeps_per_electrical_period: int = 24
 
 
-class ElectricalTally:
-    """Energy and charge of the electrical side, accumulated over sub-steps."""
+_TALLY_FIELDS = ("emf_j", "copper_j", "magnetic_j", "diode_j", "commutation_j", "dc_charge_c", "dc_square_a2s", "dc_energy_j", "dc_peak_a")
+EMF, COPPER, MAGNETIC, DIODE, COMMUTATION, DC_CHARGE, DC_SQUARE, DC_ENERGY, DC_PEAK = range(len(_TALLY_FIELDS))
 
-    __slots__ = ("emf_j", "copper_j", "magnetic_j", "diode_j", "commutation_j", "dc_charge_c", "dc_square_a2s", "dc_peak_a", "dc_energy_j")
+
+class ElectricalTally:
+    """Energy and charge of the electrical side, accumulated over sub-steps (held in one array the compiled kernel updates)."""
+
+    __slots__ = ("values",)
 
     def __init__(self) -> None:
-        self.emf_j = 0.0
-        self.copper_j = 0.0
-        self.magnetic_j = 0.0
-        self.diode_j = 0.0
-        self.commutation_j = 0.0
-        self.dc_charge_c = 0.0
-        self.dc_square_a2s = 0.0
-        self.dc_peak_a = 0.0
-        self.dc_energy_j = 0.0
+        self.values = np.zeros(len(_TALLY_FIELDS))
+
+
+def _tally_property(index: int, name: str) -> property:
+    def get(self: ElectricalTally) -> float:
+        return float(self.values[index])
+
+    def set_(self: ElectricalTally, value: float) -> None:
+        self.values[index] = value
+
+    return property(get, set_, doc=f"``{name}`` so far.")
+
+
+for _index, _name in enumerate(_TALLY_FIELDS):
+    setattr(ElectricalTally, _name, _tally_property(_index, _name))
 
 
 class Generator:
@@ -94,18 +108,41 @@ class Generator:
         if params.electrical_model not in ELECTRICAL_MODELS:
             raise ValueError(f"unknown electrical model {params.electrical_model!r}; allowed: {', '.join(ELECTRICAL_MODELS)}")
         self.params = params
-        self._shape = math.sin if params.emf_shape == "sinusoidal" else trapezoid
-        self._currents = (0.0, 0.0, 0.0)
-        self.substep = self._phase_resolved if params.electrical_model == "phase_resolved" else self._mean_value
+        self._current_state = np.zeros(3)
+        self.kernel_params = np.array(
+            [
+                params.emf_constant_v_s_per_rad,
+                params.phase_resistance_ohm,
+                params.phase_inductance_h,
+                params.diode_forward_drop_v,
+                0.0 if params.emf_shape == "sinusoidal" else 1.0,
+                0.0 if params.electrical_model == "phase_resolved" else 1.0,
+                float(params.pole_pairs),
+                firing_factor(params.firing_angle_rad),
+            ]
+        )
 
     @property
     def currents_a(self) -> tuple[float, float, float]:
         """Phase currents now (positive into the bridge)."""
-        return self._currents
+        a, b, c = self._current_state
+        return float(a), float(b), float(c)
+
+    @property
+    def current_state(self) -> np.ndarray:
+        """The phase currents as the array the compiled kernels update in place."""
+        return self._current_state
+
+    def substep(
+        self, electrical_angle_rad: float, rotor_speed_rad_s: float, duration_s: float, source_v: float, source_ohm: float, tally: ElectricalTally
+    ) -> None:
+        """One electrical sub-step at a constant rotor speed (phase-resolved or mean-value, as configured)."""
+        electrical_substep(self._current_state, tally.values, self.kernel_params, electrical_angle_rad, rotor_speed_rad_s, duration_s, source_v, source_ohm)
 
     def is_idle(self, rotor_speed_rad_s: float, source_v: float) -> bool:
         """Whether no current flows and none can at this speed: the peak line-to-line EMF stays below the bus plus two diode drops."""
-        if self._currents != (0.0, 0.0, 0.0):
+        currents = self._current_state
+        if currents[0] != 0.0 or currents[1] != 0.0 or currents[2] != 0.0:
             return False
         p = self.params
         line_peak = (math.sqrt(3.0) if p.emf_shape == "sinusoidal" else 2.0) * p.emf_constant_v_s_per_rad * abs(rotor_speed_rad_s)
@@ -120,125 +157,177 @@ class Generator:
         electrical_turns = abs(rotor_speed_rad_s) * self.params.pole_pairs * duration_s / (2.0 * math.pi)
         return max(1, math.ceil(electrical_turns * self.params.substeps_per_electrical_period))
 
-    def _emf(self, electrical_angle_rad: float, rotor_speed_rad_s: float) -> tuple[float, float, float]:
-        scale = self.params.emf_constant_v_s_per_rad * rotor_speed_rad_s
-        shape = self._shape
-        return (
-            scale * shape(electrical_angle_rad),
-            scale * shape(electrical_angle_rad - TWO_THIRDS_PI),
-            scale * shape(electrical_angle_rad + TWO_THIRDS_PI),
-        )
+    def spin(self, rotor_angle_rad: float, rotor_speed_rad_s: float, duration_s: float, source_v: float, source_ohm: float, tally: ElectricalTally) -> float:
+        """Run the machine at a constant rotor speed for ``duration_s`` in as many sub-steps as it needs; returns the rotor angle after."""
+        count = self.substeps_for(rotor_speed_rad_s, duration_s)
+        return spin_at_speed(self._current_state, tally.values, self.kernel_params, rotor_angle_rad, rotor_speed_rad_s, duration_s / count, count, source_v, source_ohm)
 
-    def _mean_value(
-        self, electrical_angle_rad: float, rotor_speed_rad_s: float, duration_s: float, source_v: float, source_ohm: float, tally: ElectricalTally
-    ) -> None:
-        p = self.params
-        speed = abs(rotor_speed_rad_s)
-        peak_emf = p.emf_constant_v_s_per_rad * speed
-        per_peak = SIX_PULSE_MEAN_PER_PHASE_PEAK if p.emf_shape == "sinusoidal" else 2.0
-        open_circuit = per_peak * peak_emf * firing_factor(p.firing_angle_rad)
-        commutation_ohm = 3.0 * p.pole_pairs * speed * p.phase_inductance_h / math.pi
-        current = mean_value_dc_current_a(open_circuit, p.phase_resistance_ohm, commutation_ohm, p.diode_forward_drop_v, source_v, source_ohm)
-        if current == 0.0:
+
+@njit(cache=True)
+def _emf_shape(angle: float, trapezoidal: bool) -> float:
+    return trapezoid(angle) if trapezoidal else math.sin(angle)
+
+
+@njit(cache=True)
+def _book(tally, e0, e1, e2, c0, c1, c2, m0, m1, m2, n0, n1, n2, weight, h, dc_current, dc_voltage, resistance, inductance, drop):
+    """Book one (sub-)step. With ``i_w`` the weighted current the discrete balance is exact:
+    ``e i_w h = R i_w^2 h + L (i1^2 - i0^2) / 2 + L (w - 1/2) (i1 - i0)^2 + diodes + DC``;
+    the third term (zero for the midpoint rule) is the integrator's own dissipation."""
+    tally[EMF] += (e0 * m0 + e1 * m1 + e2 * m2) * h
+    tally[COPPER] += resistance * (m0 * m0 + m1 * m1 + m2 * m2) * h
+    tally[MAGNETIC] += 0.5 * inductance * (n0 * n0 + n1 * n1 + n2 * n2 - c0 * c0 - c1 * c1 - c2 * c2)
+    if weight != 0.5:
+        d0, d1, d2 = n0 - c0, n1 - c1, n2 - c2
+        tally[COMMUTATION] += inductance * (weight - 0.5) * (d0 * d0 + d1 * d1 + d2 * d2)
+    tally[DIODE] += drop * (abs(m0) + abs(m1) + abs(m2)) * h
+    if dc_current > 0.0:
+        tally[DC_CHARGE] += dc_current * h
+        tally[DC_SQUARE] += dc_current * dc_current * h
+        tally[DC_ENERGY] += dc_voltage * dc_current * h
+        if dc_current > tally[DC_PEAK]:
+            tally[DC_PEAK] = dc_current
+
+
+@njit(cache=True)
+def _extinguish(tally, c0, c1, c2, n0, n1, n2, inductance):
+    """Force to zero the phase currents that reached (or passed) zero; book the magnetic energy left."""
+    start = (c0, c1, c2)
+    end = (n0, n1, n2)
+    scale = max(abs(c0), abs(c1), abs(c2))
+    if scale == 0.0:
+        scale = 1.0
+    kept = [0.0, 0.0, 0.0]
+    live = 0
+    for k in range(3):
+        if not ((start[k] != 0.0 and end[k] * start[k] <= 0.0) or abs(end[k]) < 1e-9 * scale):
+            kept[k] = end[k]
+            live += 1
+    if live < 2:
+        kept[0] = kept[1] = kept[2] = 0.0
+    elif live == 2:
+        imbalance = 0.5 * (kept[0] + kept[1] + kept[2])
+        for k in range(3):
+            if kept[k] != 0.0:
+                kept[k] -= imbalance
+    lost = 0.5 * inductance * (n0 * n0 + n1 * n1 + n2 * n2 - kept[0] * kept[0] - kept[1] * kept[1] - kept[2] * kept[2])
+    tally[MAGNETIC] -= lost
+    tally[COMMUTATION] += lost
+    return kept[0], kept[1], kept[2]
+
+
+@njit(cache=True)
+def phase_resolved_substep(currents, tally, params, electrical_angle, speed, h, source_v, source_ohm):
+    """One electrical sub-step of the phase-resolved machine on the diode bridge (compiled).
+
+    The implicit midpoint rule (backward Euler where the circuit's time constant is
+    shorter than the sub-step, where the midpoint rule would ring); the bridge is
+    solved exactly; where a phase current passes zero the sub-step is split there and
+    the diode forced off. ``currents`` (3) and ``tally`` are updated in place.
+    """
+    emf_constant, resistance, inductance, drop, trapezoidal = params[0], params[1], params[2], params[3], params[4] != 0.0
+    scale = emf_constant * speed
+    e0 = scale * _emf_shape(electrical_angle, trapezoidal)
+    e1 = scale * _emf_shape(electrical_angle - TWO_THIRDS_PI, trapezoidal)
+    e2 = scale * _emf_shape(electrical_angle + TWO_THIRDS_PI, trapezoidal)
+    c0, c1, c2 = currents[0], currents[1], currents[2]
+    if c0 == 0.0 and c1 == 0.0 and c2 == 0.0 and max(e0, e1, e2) - min(e0, e1, e2) <= source_v + 2.0 * drop:
+        return
+    remaining = h
+    for _ in range(6):
+        weight = 0.5 if inductance >= remaining * (resistance + 0.5 * source_ohm) else 1.0
+        gain = inductance / (weight * remaining)
+        m0, m1, m2, dc_current, dc_voltage, _, _ = solve_bridge(e0 + gain * c0, e1 + gain * c1, e2 + gain * c2, resistance + gain, drop, source_v, source_ohm)
+        n0, n1, n2 = c0 + (m0 - c0) / weight, c1 + (m1 - c1) / weight, c2 + (m2 - c2) / weight
+        if not ((c0 != 0.0 and n0 * c0 < 0.0) or (c1 != 0.0 and n1 * c1 < 0.0) or (c2 != 0.0 and n2 * c2 < 0.0)):
+            _book(tally, e0, e1, e2, c0, c1, c2, m0, m1, m2, n0, n1, n2, weight, remaining, dc_current, dc_voltage, resistance, inductance, drop)
+            currents[0], currents[1], currents[2] = n0, n1, n2
             return
-        h = duration_s
-        tally.emf_j += (open_circuit - commutation_ohm * current) * current * h
-        tally.copper_j += 2.0 * p.phase_resistance_ohm * current * current * h
-        tally.diode_j += 2.0 * p.diode_forward_drop_v * current * h
-        self._tally_dc(current, source_v + source_ohm * current, h, tally)
+        positive = (1 if c0 > 0.0 else 0) | (2 if c1 > 0.0 else 0) | (4 if c2 > 0.0 else 0)
+        negative = (1 if c0 < 0.0 else 0) | (2 if c1 < 0.0 else 0) | (4 if c2 < 0.0 else 0)
+        q0, q1, q2, _, _, _ = solve_pattern(e0 + gain * c0, e1 + gain * c1, e2 + gain * c2, resistance + gain, drop, source_v, source_ohm, positive, negative)
+        fraction = 2.0
+        for c, q in ((c0, q0), (c1, q1), (c2, q2)):
+            held = c + (q - c) / weight
+            if c != 0.0 and held * c <= 0.0:
+                fraction = min(fraction, c / (c - held))
+        piece = remaining * min(1.0, max(1e-6, fraction)) if fraction <= 1.0 else remaining
+        weight = 0.5 if inductance >= piece * (resistance + 0.5 * source_ohm) else 1.0
+        gain = inductance / (weight * piece)
+        q0, q1, q2, dc_current, dc_voltage, _ = solve_pattern(e0 + gain * c0, e1 + gain * c1, e2 + gain * c2, resistance + gain, drop, source_v, source_ohm, positive, negative)
+        n0, n1, n2 = c0 + (q0 - c0) / weight, c1 + (q1 - c1) / weight, c2 + (q2 - c2) / weight
+        _book(tally, e0, e1, e2, c0, c1, c2, q0, q1, q2, n0, n1, n2, weight, piece, dc_current, dc_voltage, resistance, inductance, drop)
+        c0, c1, c2 = _extinguish(tally, c0, c1, c2, n0, n1, n2, inductance)
+        remaining -= piece
+        if remaining <= 1e-9 * h:
+            break
+    currents[0], currents[1], currents[2] = c0, c1, c2
 
-    @staticmethod
-    def _tally_dc(current: float, voltage: float, h: float, tally: ElectricalTally) -> None:
-        tally.dc_charge_c += current * h
-        tally.dc_square_a2s += current * current * h
-        tally.dc_energy_j += voltage * current * h
-        if current > tally.dc_peak_a:
-            tally.dc_peak_a = current
 
-    def _phase_resolved(
-        self, electrical_angle_rad: float, rotor_speed_rad_s: float, duration_s: float, source_v: float, source_ohm: float, tally: ElectricalTally
-    ) -> None:
-        emf = self._emf(electrical_angle_rad, rotor_speed_rad_s)
-        currents = self._currents
-        drop = self.params.diode_forward_drop_v
-        if currents == (0.0, 0.0, 0.0) and max(emf) - min(emf) <= source_v + 2.0 * drop:
-            return
-        resistance, inductance = self.params.phase_resistance_ohm, self.params.phase_inductance_h
-        remaining = duration_s
-        for _ in range(6):
-            weight = self._weight(remaining, source_ohm)
-            gain = inductance / (weight * remaining)
-            c0, c1, c2 = currents
-            solution = solve_bridge((emf[0] + gain * c0, emf[1] + gain * c1, emf[2] + gain * c2), resistance + gain, drop, source_v, source_ohm)
-            m0, m1, m2 = solution.currents_a
-            end = (c0 + (m0 - c0) / weight, c1 + (m1 - c1) / weight, c2 + (m2 - c2) / weight)
-            if not ((c0 != 0.0 and end[0] * c0 < 0.0) or (c1 != 0.0 and end[1] * c1 < 0.0) or (c2 != 0.0 and end[2] * c2 < 0.0)):
-                self._account(emf, currents, solution, end, weight, remaining, tally)
-                self._currents = end
-                return
-            effective = (emf[0] + gain * c0, emf[1] + gain * c1, emf[2] + gain * c2)
-            positive = tuple(k for k in range(3) if currents[k] > 0.0)
-            negative = tuple(k for k in range(3) if currents[k] < 0.0)
-            held, _ = solve_pattern(effective, resistance + gain, drop, source_v, source_ohm, positive, negative)
-            held_end = self._end_currents(currents, held.currents_a, weight)
-            fractions = [currents[k] / (currents[k] - held_end[k]) for k in range(3) if currents[k] != 0.0 and held_end[k] * currents[k] <= 0.0]
-            piece = remaining * min(1.0, max(1e-6, min(fractions))) if fractions else remaining
-            weight = self._weight(piece, source_ohm)
-            gain = inductance / (weight * piece)
-            effective = (emf[0] + gain * currents[0], emf[1] + gain * currents[1], emf[2] + gain * currents[2])
-            held, _ = solve_pattern(effective, resistance + gain, drop, source_v, source_ohm, positive, negative)
-            held_end = self._end_currents(currents, held.currents_a, weight)
-            self._account(emf, currents, held, held_end, weight, piece, tally)
-            currents = self._extinguish(currents, held_end, tally)
-            remaining -= piece
-            if remaining <= 1e-9 * duration_s:
-                break
-        self._currents = currents
+@njit(cache=True)
+def mean_value_substep(tally, params, speed, h, source_v, source_ohm):
+    """The averaged six-pulse bridge over ``h`` at a constant rotor speed (compiled)."""
+    emf_constant, resistance, inductance, drop, trapezoidal = params[0], params[1], params[2], params[3], params[4] != 0.0
+    pole_pairs, firing = params[6], params[7]
+    speed = abs(speed)
+    per_peak = 2.0 if trapezoidal else SIX_PULSE_MEAN_PER_PHASE_PEAK
+    open_circuit = per_peak * emf_constant * speed * firing
+    commutation_ohm = 3.0 * pole_pairs * speed * inductance / math.pi
+    current = mean_value_dc_current_a(open_circuit, resistance, commutation_ohm, drop, source_v, source_ohm)
+    if current == 0.0:
+        return
+    tally[EMF] += (open_circuit - commutation_ohm * current) * current * h
+    tally[COPPER] += 2.0 * resistance * current * current * h
+    tally[DIODE] += 2.0 * drop * current * h
+    tally[DC_CHARGE] += current * h
+    tally[DC_SQUARE] += current * current * h
+    tally[DC_ENERGY] += (source_v + source_ohm * current) * current * h
+    tally[DC_PEAK] = max(tally[DC_PEAK], current)
 
-    def _weight(self, h: float, source_ohm: float) -> float:
-        """Implicit weight of the step: the midpoint rule (energy-exact), or backward Euler where the
-        circuit's time constant is shorter than the step (the midpoint rule would ring there)."""
-        return 0.5 if self.params.phase_inductance_h >= h * (self.params.phase_resistance_ohm + 0.5 * source_ohm) else 1.0
 
-    @staticmethod
-    def _end_currents(start, weighted, weight: float) -> tuple[float, float, float]:
-        return (
-            start[0] + (weighted[0] - start[0]) / weight,
-            start[1] + (weighted[1] - start[1]) / weight,
-            start[2] + (weighted[2] - start[2]) / weight,
-        )
+@njit(cache=True)
+def electrical_substep(currents, tally, params, electrical_angle, speed, h, source_v, source_ohm):
+    """One sub-step of the configured electrical model (``params[5]``: 0 phase-resolved, 1 mean-value)."""
+    if params[5] == 0.0:
+        phase_resolved_substep(currents, tally, params, electrical_angle, speed, h, source_v, source_ohm)
+    else:
+        mean_value_substep(tally, params, speed, h, source_v, source_ohm)
 
-    def _account(self, emf, start, solution, end, weight: float, h: float, tally: ElectricalTally) -> None:
-        """Book one (sub-)step. With ``i_w`` the weighted current the discrete balance is exact:
-        ``e i_w h = R i_w^2 h + L (i1^2 - i0^2) / 2 + L (w - 1/2) (i1 - i0)^2 + diodes + DC``;
-        the third term (zero for the midpoint rule) is the integrator's own dissipation."""
-        m0, m1, m2 = solution.currents_a
-        s0, s1, s2 = start
-        e0, e1, e2 = end
-        p = self.params
-        tally.emf_j += (emf[0] * m0 + emf[1] * m1 + emf[2] * m2) * h
-        tally.copper_j += p.phase_resistance_ohm * (m0 * m0 + m1 * m1 + m2 * m2) * h
-        tally.magnetic_j += 0.5 * p.phase_inductance_h * (e0 * e0 + e1 * e1 + e2 * e2 - s0 * s0 - s1 * s1 - s2 * s2)
-        if weight != 0.5:
-            d0, d1, d2 = e0 - s0, e1 - s1, e2 - s2
-            tally.commutation_j += p.phase_inductance_h * (weight - 0.5) * (d0 * d0 + d1 * d1 + d2 * d2)
-        tally.diode_j += p.diode_forward_drop_v * (abs(m0) + abs(m1) + abs(m2)) * h
-        if solution.dc_current_a > 0.0:
-            self._tally_dc(solution.dc_current_a, solution.dc_voltage_v, h, tally)
 
-    def _extinguish(self, start, end, tally: ElectricalTally) -> tuple[float, float, float]:
-        """Force to zero the phase currents that reached (or passed) zero; book the magnetic energy left."""
-        scale = max(abs(c) for c in start) or 1.0
-        kept = [0.0 if (s != 0.0 and e * s <= 0.0) or abs(e) < 1e-9 * scale else e for s, e in zip(start, end)]
-        live = [k for k in range(3) if kept[k] != 0.0]
-        if len(live) < 2:
-            kept = [0.0, 0.0, 0.0]
-        elif len(live) == 2:
-            imbalance = 0.5 * (kept[live[0]] + kept[live[1]])
-            kept[live[0]] -= imbalance
-            kept[live[1]] -= imbalance
-        half_l = 0.5 * self.params.phase_inductance_h
-        lost = half_l * (sum(e * e for e in end) - sum(k * k for k in kept))
-        tally.magnetic_j -= lost
-        tally.commutation_j += lost
-        return (kept[0], kept[1], kept[2])
+@njit(cache=True)
+def spin_at_speed(currents, tally, params, rotor_angle, speed, h, count, source_v, source_ohm):
+    """``count`` electrical sub-steps at a constant rotor speed; returns the rotor angle after."""
+    pole_pairs = params[6]
+    for _ in range(count):
+        electrical_substep(currents, tally, params, pole_pairs * (rotor_angle + 0.5 * speed * h), speed, h, source_v, source_ohm)
+        rotor_angle += speed * h
+    return rotor_angle
+
+
+@njit(cache=True)
+def coast(currents, tally, params, rotor_angle, speed, inertia, viscous, coulomb, h, count, idle, source_v, source_ohm):
+    """A freewheeling rotor over ``count`` sub-steps, slowed by its electrical load and friction (compiled).
+
+    Returns the rotor angle and speed after, and the friction's energy. A rotor that
+    stops inside the step stays stopped; the friction then took what the electrical
+    load did not.
+    """
+    pole_pairs = params[6]
+    torque = 0.0
+    friction_energy = 0.0
+    for _ in range(count):
+        mid_speed = max(0.0, speed - 0.5 * h * torque / inertia)
+        emf_before = tally[EMF]
+        if not idle:
+            electrical_substep(currents, tally, params, pole_pairs * (rotor_angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm)
+        emf = tally[EMF] - emf_before
+        rotor_angle += mid_speed * h
+        friction_torque = viscous * mid_speed + (coulomb if mid_speed > 0.0 else 0.0)
+        electrical_torque = emf / (mid_speed * h) if mid_speed > 0.0 else 0.0
+        torque = electrical_torque + friction_torque
+        new_speed = speed - h * torque / inertia
+        if new_speed <= 0.0:
+            friction_energy += 0.5 * inertia * speed * speed - emf
+            return rotor_angle, 0.0, friction_energy
+        friction_energy += friction_torque * mid_speed * h
+        speed = new_speed
+    return rotor_angle, speed, friction_energy

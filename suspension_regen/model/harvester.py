@@ -28,7 +28,21 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from suspension_regen.model.generator import ElectricalTally, Generator, GeneratorParameters
+from suspension_regen.model.generator import (
+    COMMUTATION,
+    COPPER,
+    DC_CHARGE,
+    DC_ENERGY,
+    DC_PEAK,
+    DC_SQUARE,
+    DIODE,
+    EMF,
+    MAGNETIC,
+    ElectricalTally,
+    Generator,
+    GeneratorParameters,
+    coast,
+)
 from suspension_regen.model.linkage import LinkageInstallation
 
 CLUTCHES = ("one_way", "locked", "dual")
@@ -168,8 +182,9 @@ class Harvester:
         d = self.drivetrain
         ledger = self.ledger
         tally = ledger.electrical
-        before = (tally.emf_j, tally.dc_charge_c, tally.dc_square_a2s, tally.dc_energy_j)
-        tally.dc_peak_a = 0.0
+        values = tally.values
+        before = (values[EMF], values[DC_CHARGE], values[DC_SQUARE], values[DC_ENERGY])
+        values[DC_PEAK] = 0.0
         booked_before = self._booked_j()
         angle, end_stop = self.installation.disc_angle_rad(suspension_travel_m)
         angle_per_travel = 0.0 if end_stop else self.installation.angle_per_travel_rad_per_m(angle)
@@ -194,7 +209,7 @@ class Harvester:
         ledger.rotor_kinetic_change_j += self.rotor_kinetic_energy_j - start_kinetic
         booked = self._booked_j() - booked_before
         ledger.mechanical_j += booked
-        emf = tally.emf_j - before[0]
+        emf = values[EMF] - before[0]
         rotor = self._rotor_speed
         ledger.end_stop_j += stop_energy
         booked += stop_energy
@@ -207,13 +222,13 @@ class Harvester:
             disc_torque_n_m=disc_torque,
             rotor_angle_rad=self._rotor_angle,
             rotor_speed_rad_s=rotor,
-            electromagnetic_torque_n_m=emf / (rotor * dt) if rotor != 0.0 else 0.0,
+            electromagnetic_torque_n_m=float(emf / (rotor * dt)) if rotor != 0.0 else 0.0,
             engaged=engaged,
             end_stop=end_stop,
-            dc_charge_c=tally.dc_charge_c - before[1],
-            dc_square_a2s=tally.dc_square_a2s - before[2],
-            dc_peak_current_a=tally.dc_peak_a,
-            dc_energy_j=tally.dc_energy_j - before[3],
+            dc_charge_c=float(values[DC_CHARGE] - before[1]),
+            dc_square_a2s=float(values[DC_SQUARE] - before[2]),
+            dc_peak_current_a=float(values[DC_PEAK]),
+            dc_energy_j=float(values[DC_ENERGY] - before[3]),
             mechanical_energy_j=booked,
             phase_currents_a=self.generator.currents_a,
         )
@@ -288,9 +303,9 @@ class Harvester:
             mid_speed = speed + 0.5 * h * (spring - resisting) / inertia
             if one_way:
                 mid_speed = max(mid_speed, 0.0)
-            emf_before = tally.emf_j
+            emf_before = tally.values[EMF]
             self.generator.substep(pole_pairs * (angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm, tally)
-            emf = tally.emf_j - emf_before
+            emf = float(tally.values[EMF] - emf_before)
             friction = d.viscous_friction_n_m_s_per_rad * mid_speed + math.copysign(d.bearing_friction_n_m, mid_speed) * (mid_speed != 0.0)
             ledger.friction_j += friction * mid_speed * h
             resisting = (emf / (mid_speed * h) if mid_speed != 0.0 else 0.0) + friction
@@ -338,10 +353,10 @@ class Harvester:
 
     def _booked_j(self) -> float:
         """Everything the drivetrain and machine have booked so far (their share of the audit)."""
-        ledger, tally = self.ledger, self.ledger.electrical
+        ledger, values = self.ledger, self.ledger.electrical.values
         return (
             ledger.end_stop_j + ledger.torsion_change_j + ledger.gear_j + ledger.friction_j + ledger.clutch_j + ledger.rotor_kinetic_change_j
-            + tally.copper_j + tally.diode_j + tally.commutation_j + tally.magnetic_j + tally.dc_energy_j
+            + float(values[COPPER] + values[DIODE] + values[COMMUTATION] + values[MAGNETIC] + values[DC_ENERGY])
         )
 
     def _through_gear(self, rotor_torque: float, rotor_speed: float) -> float:
@@ -425,9 +440,9 @@ class Harvester:
         if d.clutch != "locked":
             spin, end = max(spin, 0.0), max(end, 0.0)
         self._rotor_speed = common
-        emf_before = tally.emf_j
+        emf_before = tally.values[EMF]
         self._spin(spin, source_v, source_ohm, tally)
-        emf = tally.emf_j - emf_before
+        emf = float(tally.values[EMF] - emf_before)
         friction_torque = d.viscous_friction_n_m_s_per_rad * spin + math.copysign(d.bearing_friction_n_m, spin) * (spin != 0.0)
         ledger.friction_j += friction_torque * spin * dt
         electrical_torque = emf / (spin * dt) if spin != 0.0 else 0.0
@@ -439,16 +454,9 @@ class Harvester:
 
     def _spin(self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally) -> None:
         if self.generator.is_idle(speed, source_v):
-            self._rotor_angle = (self._rotor_angle + speed * self.period_s) % (2.0 * math.pi)
-            return
-        count = self.generator.substeps_for(speed, self.period_s)
-        h = self.period_s / count
-        pole_pairs = self.generator.params.pole_pairs
-        substep = self.generator.substep
-        angle = self._rotor_angle
-        for _ in range(count):
-            substep(pole_pairs * (angle + 0.5 * speed * h), speed, h, source_v, source_ohm, tally)
-            angle += speed * h
+            angle = self._rotor_angle + speed * self.period_s
+        else:
+            angle = self.generator.spin(self._rotor_angle, speed, self.period_s, source_v, source_ohm, tally)
         self._rotor_angle = angle % (2.0 * math.pi)
 
     def _run_free(self, source_v: float, source_ohm: float, tally: ElectricalTally) -> None:
@@ -460,28 +468,24 @@ class Harvester:
             self._rotor_speed = 0.0
             self._spin(0.0, source_v, source_ohm, tally)
             return
-        idle = self.generator.is_idle(speed, source_v)
-        count = 1 if idle else self.generator.substeps_for(speed, self.period_s)
-        h = self.period_s / count
-        pole_pairs = self.generator.params.pole_pairs
-        angle = self._rotor_angle
-        torque = 0.0
-        for _ in range(count):
-            mid_speed = max(0.0, speed - 0.5 * h * torque / inertia)
-            emf_before = tally.emf_j
-            if not idle:
-                self.generator.substep(pole_pairs * (angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm, tally)
-            emf = tally.emf_j - emf_before
-            angle += mid_speed * h
-            friction_torque = d.viscous_friction_n_m_s_per_rad * mid_speed + (d.bearing_friction_n_m if mid_speed > 0.0 else 0.0)
-            electrical_torque = emf / (mid_speed * h) if mid_speed > 0.0 else 0.0
-            torque = electrical_torque + friction_torque
-            new_speed = speed - h * torque / inertia
-            if new_speed <= 0.0:
-                ledger.friction_j += 0.5 * inertia * speed * speed - emf
-                speed = 0.0
-                break
-            ledger.friction_j += friction_torque * mid_speed * h
-            speed = new_speed
+        generator = self.generator
+        idle = generator.is_idle(speed, source_v)
+        count = 1 if idle else generator.substeps_for(speed, self.period_s)
+        angle, speed, friction = coast(
+            generator.current_state,
+            tally.values,
+            generator.kernel_params,
+            self._rotor_angle,
+            speed,
+            inertia,
+            d.viscous_friction_n_m_s_per_rad,
+            d.bearing_friction_n_m,
+            self.period_s / count,
+            count,
+            idle,
+            source_v,
+            source_ohm,
+        )
+        ledger.friction_j += friction
         self._rotor_speed = speed
         self._rotor_angle = angle % (2.0 * math.pi)

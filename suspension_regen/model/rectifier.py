@@ -8,7 +8,8 @@ until the largest line-to-line EMF exceeds ``U_s + 2 V_F``.
 
 :func:`solve_bridge` solves this piecewise-linear network exactly. The phase-resolved
 generator calls it with effective EMFs and resistances that fold the winding
-inductance in (implicit midpoint rule). :func:`mean_value_dc_current_a` is the
+inductance in (implicit midpoint rule); both solvers are compiled (numba) because
+they run in every electrical sub-step. :func:`mean_value_dc_current_a` is the
 averaged alternative: the classical mean output of a thyristor (or, at zero firing
 angle, diode) bridge with commutation overlap.
 """
@@ -16,90 +17,106 @@ angle, diode) bridge with commutation overlap.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+
+from numba import njit
 
 #: Mean DC voltage of a six-pulse bridge per phase peak EMF (sinusoidal): 3 sqrt(3) / pi = 2.34 / sqrt(2).
 SIX_PULSE_MEAN_PER_PHASE_PEAK = 3.0 * math.sqrt(3.0) / math.pi
 
 
-class BridgeSolution(NamedTuple):
-    """Phase currents (into the bridge), DC current and DC voltage of one solve."""
-
-    currents_a: tuple[float, float, float]
-    dc_current_a: float
-    dc_voltage_v: float
-    positive: tuple[int, ...]
-    negative: tuple[int, ...]
-
-
-NO_CONDUCTION_CURRENTS = (0.0, 0.0, 0.0)
-
-
 def solve_pattern(
-    emf_v: tuple[float, float, float],
+    e0: float,
+    e1: float,
+    e2: float,
     resistance_ohm: float,
     forward_drop_v: float,
     source_v: float,
     source_ohm: float,
-    positive: tuple[int, ...],
-    negative: tuple[int, ...],
-) -> tuple[BridgeSolution, float]:
-    """Solve the bridge with the phases in ``positive`` and ``negative`` conducting.
+    positive_mask: int,
+    negative_mask: int,
+) -> tuple[float, float, float, float, float, float]:
+    """Solve the bridge with the phases whose bits are set in the masks conducting to each rail.
 
     Returns:
-        The solution, and the star-point potential (negative rail at zero).
+        Phase currents (into the bridge), DC current, DC voltage and the star-point
+        potential (negative rail at zero).
     """
-    n_pos, n_neg = len(positive), len(negative)
+    emf = (e0, e1, e2)
+    n_pos = n_neg = 0
+    sum_pos = sum_neg = 0.0
+    for k in range(3):
+        if positive_mask >> k & 1:
+            n_pos += 1
+            sum_pos += emf[k]
+        elif negative_mask >> k & 1:
+            n_neg += 1
+            sum_neg += emf[k]
     n = n_pos + n_neg
-    sum_pos = emf_v[positive[0]] + (emf_v[positive[1]] if n_pos == 2 else 0.0)
-    sum_neg = emf_v[negative[0]] + (emf_v[negative[1]] if n_neg == 2 else 0.0)
     weight = n_pos * n_neg / n
     drive = (n_neg * sum_pos - n_pos * sum_neg) / n
     dc_current = (drive - weight * (source_v + 2.0 * forward_drop_v)) / (resistance_ohm + weight * source_ohm)
     dc_voltage = source_v + source_ohm * dc_current
     star = (n_pos * (dc_voltage + forward_drop_v) - n_neg * forward_drop_v - sum_pos - sum_neg) / n
-    currents = [0.0, 0.0, 0.0]
     high_rail = star - dc_voltage - forward_drop_v
     low_rail = star + forward_drop_v
-    for k in positive:
-        currents[k] = (emf_v[k] + high_rail) / resistance_ohm
-    for k in negative:
-        currents[k] = (emf_v[k] + low_rail) / resistance_ohm
-    return BridgeSolution((currents[0], currents[1], currents[2]), dc_current, dc_voltage, positive, negative), star
+    currents = [0.0, 0.0, 0.0]
+    for k in range(3):
+        if positive_mask >> k & 1:
+            currents[k] = (emf[k] + high_rail) / resistance_ohm
+        elif negative_mask >> k & 1:
+            currents[k] = (emf[k] + low_rail) / resistance_ohm
+    return currents[0], currents[1], currents[2], dc_current, dc_voltage, star
 
 
 def solve_bridge(
-    emf_v: tuple[float, float, float],
-    resistance_ohm: float,
-    forward_drop_v: float,
-    source_v: float,
-    source_ohm: float,
-) -> BridgeSolution:
+    e0: float, e1: float, e2: float, resistance_ohm: float, forward_drop_v: float, source_v: float, source_ohm: float
+) -> tuple[float, float, float, float, float, int, int]:
     """Currents of the diode bridge fed by three EMFs behind equal resistances.
 
     The conducting set is the phase of highest EMF to the positive rail and the one
     of lowest to the negative rail, joined by the middle phase when its terminal would
     otherwise pass a rail (commutation overlap).
+
+    Returns:
+        Phase currents (into the bridge), DC current, DC voltage, and the bit masks of
+        the phases conducting to the positive and to the negative rail.
     """
-    e0, e1, e2 = emf_v
     if e0 <= e1:
-        low, mid, high = (0, 1, 2) if e1 <= e2 else ((0, 2, 1) if e0 <= e2 else (2, 0, 1))
+        if e1 <= e2:
+            low, mid, high = 0, 1, 2
+        elif e0 <= e2:
+            low, mid, high = 0, 2, 1
+        else:
+            low, mid, high = 2, 0, 1
+    elif e0 <= e2:
+        low, mid, high = 1, 0, 2
+    elif e1 <= e2:
+        low, mid, high = 1, 2, 0
     else:
-        low, mid, high = (1, 0, 2) if e0 <= e2 else ((1, 2, 0) if e1 <= e2 else (2, 1, 0))
-    dc_current = (0.5 * (emf_v[high] - emf_v[low]) - 0.5 * (source_v + 2.0 * forward_drop_v)) / (resistance_ohm + 0.5 * source_ohm)
+        low, mid, high = 2, 1, 0
+    emf = (e0, e1, e2)
+    dc_current = (0.5 * (emf[high] - emf[low]) - 0.5 * (source_v + 2.0 * forward_drop_v)) / (resistance_ohm + 0.5 * source_ohm)
     if dc_current <= 0.0:
-        return BridgeSolution(NO_CONDUCTION_CURRENTS, 0.0, source_v, (), ())
+        return 0.0, 0.0, 0.0, 0.0, source_v, 0, 0
     dc_voltage = source_v + source_ohm * dc_current
-    star = 0.5 * (dc_voltage - emf_v[high] - emf_v[low])
-    terminal_mid = emf_v[mid] + star
+    star = 0.5 * (dc_voltage - emf[high] - emf[low])
+    terminal_mid = emf[mid] + star
+    positive, negative = 1 << high, 1 << low
     if terminal_mid > dc_voltage + forward_drop_v:
-        return solve_pattern(emf_v, resistance_ohm, forward_drop_v, source_v, source_ohm, (high, mid), (low,))[0]
-    if terminal_mid < -forward_drop_v:
-        return solve_pattern(emf_v, resistance_ohm, forward_drop_v, source_v, source_ohm, (high,), (mid, low))[0]
-    currents = [0.0, 0.0, 0.0]
-    currents[high] = dc_current
-    currents[low] = -dc_current
-    return BridgeSolution((currents[0], currents[1], currents[2]), dc_current, dc_voltage, (high,), (low,))
+        positive |= 1 << mid
+    elif terminal_mid < -forward_drop_v:
+        negative |= 1 << mid
+    else:
+        currents = [0.0, 0.0, 0.0]
+        currents[high] = dc_current
+        currents[low] = -dc_current
+        return currents[0], currents[1], currents[2], dc_current, dc_voltage, positive, negative
+    i0, i1, i2, dc_current, dc_voltage, _ = solve_pattern(e0, e1, e2, resistance_ohm, forward_drop_v, source_v, source_ohm, positive, negative)
+    return i0, i1, i2, dc_current, dc_voltage, positive, negative
+
+
+solve_pattern = njit(cache=True)(solve_pattern)
+solve_bridge = njit(cache=True)(solve_bridge)
 
 
 def firing_factor(firing_angle_rad: float) -> float:
@@ -109,6 +126,7 @@ def firing_factor(firing_angle_rad: float) -> float:
     return max(0.0, 1.0 + math.cos(math.pi / 3.0 + firing_angle_rad))
 
 
+@njit(cache=True)
 def mean_value_dc_current_a(
     open_circuit_dc_v: float,
     phase_resistance_ohm: float,

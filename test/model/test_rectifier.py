@@ -11,33 +11,33 @@ from suspension_regen.model.rectifier import firing_factor, mean_value_dc_curren
 
 def test_nothing_flows_below_bus_plus_two_drops():
     emf = (5.0, -2.0, -3.0)
-    solution = solve_bridge(emf, 1.0, 0.7, 6.7, 0.1)
-    assert solution.currents_a == (0.0, 0.0, 0.0)
-    assert solve_bridge(emf, 1.0, 0.7, 6.5, 0.1).dc_current_a > 0.0
+    assert solve_bridge(*emf, 1.0, 0.7, 6.7, 0.1)[:4] == (0.0, 0.0, 0.0, 0.0)
+    assert solve_bridge(*emf, 1.0, 0.7, 6.5, 0.1)[3] > 0.0
 
 
 def test_two_phase_conduction_closed_form():
-    emf = (10.0, 0.0, -10.0)
-    solution = solve_bridge(emf, 2.0, 0.5, 12.0, 1.0)
-    assert solution.dc_current_a == pytest.approx((20.0 - 12.0 - 1.0) / (4.0 + 1.0))
-    assert sum(solution.currents_a) == pytest.approx(0.0, abs=1e-12)
-    assert solution.dc_voltage_v == pytest.approx(12.0 + solution.dc_current_a)
+    i0, i1, i2, dc_current, dc_voltage, positive, negative = solve_bridge(10.0, 0.0, -10.0, 2.0, 0.5, 12.0, 1.0)
+    assert dc_current == pytest.approx((20.0 - 12.0 - 1.0) / (4.0 + 1.0))
+    assert i0 + i1 + i2 == pytest.approx(0.0, abs=1e-12)
+    assert dc_voltage == pytest.approx(12.0 + dc_current)
+    assert (positive, negative) == (1, 4)
 
 
-def _is_consistent(emf, resistance, drop, source_v, source_ohm, solution, star):
-    u = solution.dc_voltage_v
+def _is_consistent(emf, resistance, drop, source_v, source_ohm, positive, negative):
+    *currents, dc_current, u, star = solve_pattern(*emf, resistance, drop, source_v, source_ohm, positive, negative)
     for k in range(3):
-        terminal = emf[k] + star - resistance * solution.currents_a[k]
-        current = solution.currents_a[k]
-        if k in solution.positive:
-            if current <= 0 or abs(terminal - (u + drop)) > 1e-9:
-                return False
-        elif k in solution.negative:
-            if current >= 0 or abs(terminal + drop) > 1e-9:
-                return False
+        terminal = emf[k] + star - resistance * currents[k]
+        if positive >> k & 1:
+            if currents[k] <= 0 or abs(terminal - (u + drop)) > 1e-9:
+                return None
+        elif negative >> k & 1:
+            if currents[k] >= 0 or abs(terminal + drop) > 1e-9:
+                return None
         elif not (-drop - 1e-9 <= terminal <= u + drop + 1e-9):
-            return False
-    return abs(sum(solution.currents_a)) < 1e-9 and abs(u - source_v - source_ohm * solution.dc_current_a) < 1e-9
+            return None
+    if abs(sum(currents)) < 1e-9 and abs(u - source_v - source_ohm * dc_current) < 1e-9:
+        return currents
+    return None
 
 
 def test_solution_is_the_unique_consistent_conduction_pattern():
@@ -53,15 +53,16 @@ def test_solution_is_the_unique_consistent_conduction_pattern():
                 rest = [k for k in range(3) if k not in positive]
                 for negative_count in range(1, len(rest) + 1):
                     for negative in itertools.combinations(rest, negative_count):
-                        candidate, star = solve_pattern(emf, resistance, drop, source_v, source_ohm, positive, negative)
-                        if _is_consistent(emf, resistance, drop, source_v, source_ohm, candidate, star):
-                            valid.append(candidate)
-        solution = solve_bridge(emf, resistance, drop, source_v, source_ohm)
+                        masks = sum(1 << k for k in positive), sum(1 << k for k in negative)
+                        currents = _is_consistent(emf, resistance, drop, source_v, source_ohm, *masks)
+                        if currents is not None:
+                            valid.append(currents)
+        solution = solve_bridge(*emf, resistance, drop, source_v, source_ohm)
         if not valid:
-            assert solution.dc_current_a == 0.0
+            assert solution[3] == 0.0
         else:
             assert len(valid) == 1
-            assert np.allclose(solution.currents_a, valid[0].currents_a, atol=1e-9)
+            assert np.allclose(solution[:3], valid[0], atol=1e-9)
 
 
 def test_firing_factor_follows_the_papers_two_branches():
