@@ -43,7 +43,7 @@ from suspension_regen.model.generator import (
     GeneratorParameters,
     coast,
 )
-from suspension_regen.model.linkage import LinkageInstallation
+from suspension_regen.model.linkage import LinkageInstallation, force_from_torque_n
 
 CLUTCHES = ("one_way", "locked", "dual")
 ENGAGING_STROKES = ("compression", "extension")
@@ -214,7 +214,7 @@ class Harvester:
         ledger.end_stop_j += stop_energy
         booked += stop_energy
         ledger.mechanical_j += stop_energy
-        force = -disc_torque * angle_per_travel + stop_force
+        force = -force_from_torque_n(disc_torque, angle_per_travel) + stop_force
         return HarvesterStep(
             force_n=force,
             disc_angle_rad=angle,
