@@ -302,32 +302,3 @@ def spin_at_speed(currents, tally, params, rotor_angle, speed, h, count, source_
         rotor_angle += speed * h
     return rotor_angle
 
-
-@njit(cache=True)
-def coast(currents, tally, params, rotor_angle, speed, inertia, viscous, coulomb, h, count, idle, source_v, source_ohm):
-    """A freewheeling rotor over ``count`` sub-steps, slowed by its electrical load and friction (compiled).
-
-    Returns the rotor angle and speed after, and the friction's energy. A rotor that
-    stops inside the step stays stopped; the friction then took what the electrical
-    load did not.
-    """
-    pole_pairs = params[6]
-    torque = 0.0
-    friction_energy = 0.0
-    for _ in range(count):
-        mid_speed = max(0.0, speed - 0.5 * h * torque / inertia)
-        emf_before = tally[EMF]
-        if not idle:
-            electrical_substep(currents, tally, params, pole_pairs * (rotor_angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm)
-        emf = tally[EMF] - emf_before
-        rotor_angle += mid_speed * h
-        friction_torque = viscous * mid_speed + (coulomb if mid_speed > 0.0 else 0.0)
-        electrical_torque = emf / (mid_speed * h) if mid_speed > 0.0 else 0.0
-        torque = electrical_torque + friction_torque
-        new_speed = speed - h * torque / inertia
-        if new_speed <= 0.0:
-            friction_energy += 0.5 * inertia * speed * speed - emf
-            return rotor_angle, 0.0, friction_energy
-        friction_energy += friction_torque * mid_speed * h
-        speed = new_speed
-    return rotor_angle, speed, friction_energy

@@ -28,6 +28,8 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+from numba import njit
+
 from suspension_regen.model.generator import (
     COMMUTATION,
     COPPER,
@@ -41,7 +43,7 @@ from suspension_regen.model.generator import (
     ElectricalTally,
     Generator,
     GeneratorParameters,
-    coast,
+    electrical_substep,
 )
 from suspension_regen.model.linkage import LinkageInstallation, force_from_torque_n
 
@@ -306,7 +308,7 @@ class Harvester:
             emf_before = tally.values[EMF]
             self.generator.substep(pole_pairs * (angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm, tally)
             emf = float(tally.values[EMF] - emf_before)
-            friction = d.viscous_friction_n_m_s_per_rad * mid_speed + math.copysign(d.bearing_friction_n_m, mid_speed) * (mid_speed != 0.0)
+            friction = bearing_torque_n_m(d.viscous_friction_n_m_s_per_rad, d.bearing_friction_n_m, mid_speed)
             ledger.friction_j += friction * mid_speed * h
             resisting = (emf / (mid_speed * h) if mid_speed != 0.0 else 0.0) + friction
             twist += h * (drive + drive_rate * (index + 0.5) * h - mid_speed)
@@ -443,7 +445,7 @@ class Harvester:
         emf_before = tally.values[EMF]
         self._spin(spin, source_v, source_ohm, tally)
         emf = float(tally.values[EMF] - emf_before)
-        friction_torque = d.viscous_friction_n_m_s_per_rad * spin + math.copysign(d.bearing_friction_n_m, spin) * (spin != 0.0)
+        friction_torque = bearing_torque_n_m(d.viscous_friction_n_m_s_per_rad, d.bearing_friction_n_m, spin)
         ledger.friction_j += friction_torque * spin * dt
         electrical_torque = emf / (spin * dt) if spin != 0.0 else 0.0
         direction = spin if spin != 0.0 else drive
@@ -489,3 +491,41 @@ class Harvester:
         ledger.friction_j += friction
         self._rotor_speed = speed
         self._rotor_angle = angle % (2.0 * math.pi)
+
+
+@njit(cache=True)
+def bearing_torque_n_m(viscous_n_m_s_per_rad: float, coulomb_n_m: float, speed_rad_s: float) -> float:
+    """Friction torque of the rotor bearings (viscous plus Coulomb), in the sense of the rotation."""
+    if speed_rad_s == 0.0:
+        return 0.0
+    return viscous_n_m_s_per_rad * speed_rad_s + math.copysign(coulomb_n_m, speed_rad_s)
+
+
+@njit(cache=True)
+def coast(currents, tally, params, rotor_angle, speed, inertia, viscous, coulomb, h, count, idle, source_v, source_ohm):
+    """A freewheeling rotor over ``count`` sub-steps, slowed by its electrical load and friction (compiled).
+
+    Returns the rotor angle and speed after, and the friction's energy. A rotor that
+    stops inside the step stays stopped; the friction then took what the electrical
+    load did not.
+    """
+    pole_pairs = params[6]
+    torque = 0.0
+    friction_energy = 0.0
+    for _ in range(count):
+        mid_speed = max(0.0, speed - 0.5 * h * torque / inertia)
+        emf_before = tally[EMF]
+        if not idle:
+            electrical_substep(currents, tally, params, pole_pairs * (rotor_angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm)
+        emf = tally[EMF] - emf_before
+        rotor_angle += mid_speed * h
+        friction_torque = bearing_torque_n_m(viscous, coulomb, mid_speed)
+        electrical_torque = emf / (mid_speed * h) if mid_speed > 0.0 else 0.0
+        torque = electrical_torque + friction_torque
+        new_speed = speed - h * torque / inertia
+        if new_speed <= 0.0:
+            friction_energy += 0.5 * inertia * speed * speed - emf
+            return rotor_angle, 0.0, friction_energy
+        friction_energy += friction_torque * mid_speed * h
+        speed = new_speed
+    return rotor_angle, speed, friction_energy
