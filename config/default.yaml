@@ -1,4 +1,8 @@
-# Default run: the passive quarter car on an ISO 8608 grade B road at 40 km/h.
+# Default run: the project's energy-fed suspension on an ISO 8608 grade B road at 40 km/h.
+# The paper's linkage and generator, clutch locked so the machine can push as well as
+# brake, driven by an inverter from a 48 V supercapacitor: LQR while the capacitor
+# holds energy, semi-active harvesting below 30 V. `suspension-regen ride` compares it
+# with the passive car (`active_controller.mode: passive`) at Table 3's speeds.
 # A ROS 2 params file: `/**` holds the keys every node shares, each node its own.
 /**:
   ros__parameters:
@@ -25,11 +29,23 @@ quarter_car:
 
 active_controller:
   ros__parameters:
-    mode: passive
+    mode: energy_aware
+    energy_aware_law: lqr
+    lqr_body_accel_weight: 1.0
+    lqr_travel_weight_per_s4: 1000.0
+    lqr_tire_weight_per_s4: 1000.0
+    lqr_force_weight_per_kg2: 1.0e-6
+    force_limit_n: 2000.0
+    spend_above_voltage_v: 36.0
+    harvest_below_voltage_v: 30.0
+    skyhook_damping_n_s_per_m: 3000.0
+    groundhook_damping_n_s_per_m: 1000.0
+    passive_damping_n_s_per_m: 300.0
 
 # The energy chain (used when active_controller.mode is not passive): the paper's
 # prototype linkage and generator (generator values identified from Table 2, as in
-# prototype.yaml) installed at a 0.5 lever, feeding a 10 F supercapacitor.
+# prototype.yaml) installed at a 0.3 lever (a lower rotor speed per travel keeps the
+# back-EMF within what the bus can oppose), feeding a 10 F, 48 V supercapacitor.
 linkage_generator:
   ros__parameters:
     rod_length_m: 0.14
@@ -38,12 +54,12 @@ linkage_generator:
     operating_angle_deg: 90.0
     min_angle_deg: 30.0
     max_angle_deg: 150.0
-    stroke_ratio: 0.5
+    stroke_ratio: 0.3
     end_stop_stiffness_n_per_m: 200000.0
     end_stop_damping_n_s_per_m: 2000.0
     gear_ratio: 20.0
     gear_efficiency: 0.9
-    clutch: one_way
+    clutch: locked
     one_way_engages_on: compression
     rotor_inertia_kg_m2: 1.0e-5
     bearing_friction_n_m: 0.002
@@ -53,12 +69,16 @@ linkage_generator:
     phase_inductance_h: 0.1082
     diode_forward_drop_v: 0.7
     electrical_model: phase_resolved
+    inverter_switch_resistance_ohm: 0.05
+    inverter_current_limit_a: 5.0
+    inverter_min_bus_voltage_v: 5.0
+    inverter_inertia_compensation: 1.0
 
 rectifier_supercap:
   ros__parameters:
     capacitance_f: 10.0
     esr_ohm: 0.05
     leakage_resistance_ohm: 10000.0
-    rated_voltage_v: 32.0
-    initial_voltage_v: 12.0
-    load_resistance_ohm: 100.0
+    rated_voltage_v: 48.0
+    initial_voltage_v: 40.0
+    load_resistance_ohm: 1000.0

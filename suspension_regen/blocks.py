@@ -10,8 +10,10 @@ import math
 
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
+from suspension_regen.model.controller import INVERTER_MODES, Controller, ControllerSettings
 from suspension_regen.model.generator import GeneratorParameters
 from suspension_regen.model.harvester import DrivetrainParameters, Harvester
+from suspension_regen.model.inverter import InverterParameters
 from suspension_regen.model.linkage import LinkageGeometry, LinkageInstallation, hollow_shaft_torsional_stiffness_n_m_per_rad
 from suspension_regen.model.quarter_car import QuarterCarParameters
 from suspension_regen.model.storage import Storage, StorageParameters
@@ -154,7 +156,31 @@ def build_harvester(config: Config, strut_mass: float | None = None) -> Harveste
         torsional_stiffness_n_m_per_rad=torsional_stiffness_n_m_per_rad(config),
     )
     mass = strut_mass_kg(config) if strut_mass is None else strut_mass
-    return Harvester(linkage_installation(config), drivetrain, generator_parameters(config), period_s(config), mass)
+    return Harvester(linkage_installation(config), drivetrain, generator_parameters(config), period_s(config), mass, inverter_parameters(config))
+
+
+def inverter_parameters(config: Config) -> InverterParameters | None:
+    """The inverter drive, present in the modes that command the machine."""
+    if config["active_controller.mode"] not in INVERTER_MODES:
+        return None
+    return InverterParameters(
+        switch_resistance_ohm=config["linkage_generator.inverter_switch_resistance_ohm"],
+        current_limit_a=config["linkage_generator.inverter_current_limit_a"],
+        min_bus_voltage_v=config["linkage_generator.inverter_min_bus_voltage_v"],
+        inertia_compensation=config["linkage_generator.inverter_inertia_compensation"],
+    )
+
+
+def controller_settings(config: Config) -> ControllerSettings:
+    """Mode, gains and limits from the ``active_controller.*`` keys."""
+    prefix = "active_controller."
+    fields = ControllerSettings.__dataclass_fields__
+    return ControllerSettings(**{name: config[prefix + name] for name in fields})
+
+
+def build_controller(config: Config) -> Controller:
+    """The controller, its LQR designed on the plant this config builds."""
+    return Controller(controller_settings(config), quarter_car_parameters(config))
 
 
 def build_storage(config: Config) -> Storage:

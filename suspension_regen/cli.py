@@ -70,6 +70,20 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--frequencies", type=_frequencies, metavar="LIST", help="comma-separated excitation frequencies in Hz (default: Table 2's)")
     bench.add_argument("--json", action="store_true", help="print the results as one JSON object")
 
+    ride = commands.add_parser("ride", help="passive against energy-fed on a grade B road at the paper's Table 3 speeds")
+    _add_config_arguments(ride, "default.yaml")
+    ride.add_argument("--duration", type=_positive_seconds, metavar="S", help="simulated seconds per run (overrides sim.duration_s)")
+    ride.add_argument("--speeds", type=_speeds, metavar="LIST", help="comma-separated speeds in km/h (default: 10,30,40,60)")
+    ride.add_argument("--json", action="store_true", help="print the rows as one JSON object")
+
+    trade = commands.add_parser("tradeoff", help="comfort against net energy over a sweep of the skyhook gain, per clutch (PNG)")
+    _add_config_arguments(trade, "default.yaml")
+    trade.add_argument("--out", type=_new_png, required=True, metavar="PNG", help="new PNG file for the plot")
+    trade.add_argument("--duration", type=_positive_seconds, metavar="S", help="simulated seconds per run (overrides sim.duration_s)")
+    trade.add_argument("--speed", type=_speed, default=40.0, metavar="KMH", help="vehicle speed on the grade B road (default 40)")
+    trade.add_argument("--gains", type=_gains, metavar="LIST", help="comma-separated skyhook gains in N s/m (default: 500,1000,2000,3000,5000,8000)")
+    trade.add_argument("--json", action="store_true", help="print the points as one JSON object")
+
     fit = commands.add_parser("identify", help="fit the prototype's unknown parameters to Table 2 by least squares")
     _add_config_arguments(fit, "prototype.yaml")
     fit.add_argument("--fit", type=_key_list, metavar="KEYS", help="comma-separated keys to fit (default: EMF constant and phase inductance)")
@@ -86,6 +100,36 @@ def _frequencies(text: str) -> list[float]:
     if not values or not all(math.isfinite(v) and 0.0 < v <= 100.0 for v in values):
         raise argparse.ArgumentTypeError(f"{text!r}: every frequency must be a finite number in (0, 100] Hz")
     return values
+
+
+def _speed(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a speed in km/h") from None
+    if not (math.isfinite(value) and 0.0 < value <= 250.0):
+        raise argparse.ArgumentTypeError(f"{text!r}: a speed must be a finite number in (0, 250] km/h")
+    return value
+
+
+def _speeds(text: str) -> list[float]:
+    return [_speed(part) for part in text.split(",")]
+
+
+def _gains(text: str) -> list[float]:
+    try:
+        values = [float(part) for part in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of gains in N s/m") from None
+    if not all(math.isfinite(v) and 0.0 <= v <= 1.0e6 for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r}: every gain must be a finite number in [0, 1e6] N s/m")
+    return values
+
+
+def _new_png(text: str) -> Path:
+    if not text.lower().endswith(".png"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a .png file name")
+    return _new_file(text)
 
 
 def _key_list(text: str) -> list[str]:
@@ -219,6 +263,63 @@ def _identify(args: argparse.Namespace) -> int:
     return 0
 
 
+def _ride(args: argparse.Namespace) -> int:
+    from suspension_regen.ride import TABLE3_SPEEDS_KMH, ride_comparison, row_dict
+
+    config = resolve(args.config, args.overrides, args.duration)
+    rows = ride_comparison(config, args.speeds or TABLE3_SPEEDS_KMH)
+    if args.json:
+        print(json.dumps({"mode": config["active_controller.mode"], "duration_s": config["sim.duration_s"], "rows": [row_dict(row) for row in rows]}))
+        return 0
+    print(
+        f"ride: passive against {config['active_controller.mode']} ({config['linkage_generator.clutch']} clutch), "
+        f"ISO 8608 grade B, {config['sim.duration_s']:g} s per run, seed {config['road_profile.seed']}"
+    )
+    print(
+        f"{'v (km/h)':>8} {'passive':>8} {'fed':>7} {'inhib.':>7} | {'paper':>6} {'paper':>6} {'paper':>7} |"
+        f" {'harvest':>8} {'spent':>8} {'net':>8} {'self':>5} | {'tyre load':>9}"
+    )
+    print(f"{'':>8} {'(m/s^2)':>8} {'(m/s^2)':>7} {'(%)':>7} | {'pass.':>6} {'fed':>6} {'inh.(%)':>7} | {'(J)':>8} {'(J)':>8} {'(J)':>8} {'pow.':>5} | {'fed/pass':>9}")
+    for row in rows:
+        paper = (
+            f"{row.paper_passive_rms_body_accel_mps2:>6.3f} {row.paper_energy_fed_rms_body_accel_mps2:>6.3f} {row.paper_inhibition_ratio_pct:>7.2f}"
+            if row.paper_inhibition_ratio_pct is not None
+            else f"{'-':>6} {'-':>6} {'-':>7}"
+        )
+        print(
+            f"{row.speed_kmh:>8g} {row.passive_rms_body_accel_mps2:>8.3f} {row.energy_fed_rms_body_accel_mps2:>7.3f} {row.inhibition_ratio_pct:>7.2f} | {paper} |"
+            f" {row.harvested_energy_j:>8.1f} {row.actuation_energy_j:>8.1f} {row.net_energy_j:>8.1f} {'yes' if row.self_powered else 'no':>5} |"
+            f" {row.energy_fed_rms_dynamic_tire_load_n / row.passive_rms_dynamic_tire_load_n:>9.2f}"
+        )
+    return 0
+
+
+def _tradeoff(args: argparse.Namespace) -> int:
+    from dataclasses import asdict
+
+    from suspension_regen.ride import DEFAULT_GAINS, SWEEP_KEY, plot_tradeoff, tradeoff
+
+    config = resolve(args.config, args.overrides, args.duration)
+    points = tradeoff(config, args.gains or DEFAULT_GAINS, speed_kmh=args.speed)
+    title = f"grade B, {args.speed:g} km/h, {config['sim.duration_s']:g} s per run; labels: {SWEEP_KEY.split('.')[-1]}"
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    handle, staging = tempfile.mkstemp(prefix=f".{args.out.name}.", suffix=".png", dir=args.out.parent)
+    os.close(handle)
+    try:
+        plot_tradeoff(points, Path(staging), title)
+        os.link(staging, args.out)
+    finally:
+        os.unlink(staging)
+    if args.json:
+        print(json.dumps({"plot": str(args.out), "sweep_key": SWEEP_KEY, "points": [asdict(point) for point in points]}))
+        return 0
+    print(f"wrote {args.out}")
+    print(f"{'clutch':>8} {'mode':>15} {'gain':>8} {'inhib. (%)':>10} {'net (W)':>8}")
+    for point in points:
+        print(f"{point.clutch:>8} {point.mode:>15} {point.gain:>8g} {point.inhibition_ratio_pct:>10.2f} {point.net_energy_j / point.duration_s:>8.3f}")
+    return 0
+
+
 def write_new_file(path: Path, text: str) -> None:
     """Write ``text`` to a new file through a temporary sibling, so it is there whole or not at all."""
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -235,7 +336,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
-        return {"simulate": _simulate, "bench": _bench, "identify": _identify}[args.command](args)
+        commands = {"simulate": _simulate, "bench": _bench, "identify": _identify, "ride": _ride, "tradeoff": _tradeoff}
+        return commands[args.command](args)
     except ConfigError as error:
         print(f"suspension-regen: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

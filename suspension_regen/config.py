@@ -28,6 +28,7 @@ from typing import Any, Mapping
 
 import yaml
 
+from suspension_regen.model.controller import ENERGY_AWARE_LAWS, INVERTER_MODES, MODES, MOTORING_MODES
 from suspension_regen.model.iso8608 import GRADES
 
 NODE_NAMES = ("road_profile", "quarter_car", "linkage_generator", "rectifier_supercap", "active_controller")
@@ -149,13 +150,36 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     ParameterSpec("linkage_generator.electrical_model", "phase_resolved", "", "`phase_resolved` phases and diodes in sub-steps, or the averaged `mean_value` bridge.", choices=("phase_resolved", "mean_value")),
     ParameterSpec("linkage_generator.firing_angle_deg", 0.0, "deg", "Thyristor firing angle of the `mean_value` bridge (0 is a diode bridge).", 0.0, 120.0),
     ParameterSpec("linkage_generator.substeps_per_electrical_period", 24, "", "Sub-steps per electrical period of the `phase_resolved` model.", 4, 10000),
+    ParameterSpec("linkage_generator.inverter_switch_resistance_ohm", 0.05, "ohm", "On-resistance of the inverter switch in each phase (inverter modes: every `semi_*`, `active_*` and `energy_aware`).", 0.0, 100.0),
+    ParameterSpec("linkage_generator.inverter_current_limit_a", 5.0, "A", "Peak phase current the machine and inverter allow.", 0.0, 1000.0, minimum_exclusive=True),
+    ParameterSpec("linkage_generator.inverter_min_bus_voltage_v", 5.0, "V", "Bus voltage below which the inverter's gates are off and it is a plain diode bridge.", 0.0, 1000.0),
+    ParameterSpec("linkage_generator.inverter_inertia_compensation", 1.0, "", "Share of the rotor's inertial torque the inverter supplies, so the suspension does not feel the rotor's reflected mass.", 0.0, 1.0),
     ParameterSpec("rectifier_supercap.capacitance_f", 10.0, "F", "Supercapacitor capacitance; 0 means no storage (the load alone, as on the bench).", 0.0, 1.0e5),
     ParameterSpec("rectifier_supercap.esr_ohm", 0.05, "ohm", "Equivalent series resistance of the supercapacitor.", 0.0, 100.0, minimum_exclusive=True),
     ParameterSpec("rectifier_supercap.leakage_resistance_ohm", 1.0e4, "ohm", "Self-discharge (leakage) resistance across the capacitor.", 0.0, 1.0e12, minimum_exclusive=True),
     ParameterSpec("rectifier_supercap.rated_voltage_v", 32.0, "V", "Rated voltage the capacitor never exceeds; charge beyond it is shunted.", 0.0, 1000.0, minimum_exclusive=True),
     ParameterSpec("rectifier_supercap.initial_voltage_v", 12.0, "V", "Capacitor voltage at the start of a run.", 0.0, 1000.0),
     ParameterSpec("rectifier_supercap.load_resistance_ohm", 100.0, "ohm", "Resistive load across the bus (the consumers; 50 ohm on the paper's bench).", 0.0, 1.0e9, minimum_exclusive=True),
-    ParameterSpec("active_controller.mode", "passive", "", "`passive`: conventional damper, no actuator; `regen`: the linkage and generator replace the damper and harvest.", choices=("passive", "regen")),
+    ParameterSpec(
+        "active_controller.mode",
+        "passive",
+        "",
+        "`passive`: conventional damper; `regen`: diode-bridge harvesting; `semi_skyhook`, `semi_groundhook`: load modulation, never draws energy; "
+        "`active_skyhook`, `active_lqr`: the machine motors where the law asks (clutch `locked`); "
+        "`energy_aware`: active while the supercapacitor holds energy, semi-active otherwise.",
+        choices=MODES,
+    ),
+    ParameterSpec("active_controller.skyhook_damping_n_s_per_m", 3000.0, "N s/m", "Skyhook gain c_sky: force per body velocity.", 0.0, 1.0e6),
+    ParameterSpec("active_controller.groundhook_damping_n_s_per_m", 1000.0, "N s/m", "Groundhook gain c_gnd: force per wheel velocity.", 0.0, 1.0e6),
+    ParameterSpec("active_controller.passive_damping_n_s_per_m", 300.0, "N s/m", "Relative-velocity damping c_p added to the skyhook and groundhook laws.", 0.0, 1.0e6),
+    ParameterSpec("active_controller.lqr_body_accel_weight", 1.0, "", "LQR weight of body acceleration squared.", 0.0, 1.0e12),
+    ParameterSpec("active_controller.lqr_travel_weight_per_s4", 1000.0, "1/s^4", "LQR weight of suspension travel squared (per body acceleration squared).", 0.0, 1.0e12),
+    ParameterSpec("active_controller.lqr_tire_weight_per_s4", 10000.0, "1/s^4", "LQR weight of tyre deflection squared.", 0.0, 1.0e12),
+    ParameterSpec("active_controller.lqr_force_weight_per_kg2", 1.0e-6, "1/kg^2", "LQR weight of actuator force squared.", 0.0, 1.0e6, minimum_exclusive=True),
+    ParameterSpec("active_controller.force_limit_n", 2000.0, "N", "Largest force any law commands.", 0.0, 1.0e6),
+    ParameterSpec("active_controller.energy_aware_law", "skyhook", "", "Law the `energy_aware` mode runs.", choices=ENERGY_AWARE_LAWS),
+    ParameterSpec("active_controller.spend_above_voltage_v", 20.0, "V", "`energy_aware` starts spending stored energy when the supercapacitor reaches this voltage.", 0.0, 1000.0),
+    ParameterSpec("active_controller.harvest_below_voltage_v", 12.0, "V", "`energy_aware` stops spending and harvests when the supercapacitor falls to this voltage.", 0.0, 1000.0),
 )
 
 SPECS: dict[str, ParameterSpec] = {spec.key: spec for spec in SCHEMA}
@@ -279,6 +303,26 @@ def _check_consistency(values: Mapping[str, Value]) -> None:
             f"rectifier_supercap.initial_voltage_v: {values['rectifier_supercap.initial_voltage_v']!r} V is above "
             f"rectifier_supercap.rated_voltage_v ({values['rectifier_supercap.rated_voltage_v']!r} V)"
         )
+    mode = values["active_controller.mode"]
+    if mode in MOTORING_MODES and values["linkage_generator.clutch"] != "locked":
+        raise ConfigError(
+            f"active_controller.mode: {mode!r} motors the machine, which needs linkage_generator.clutch 'locked'; "
+            f"a {values['linkage_generator.clutch']!r} clutch carries torque one way only and can only brake (MODEL.md section 5); "
+            "use a semi_* mode with it"
+        )
+    if mode in INVERTER_MODES:
+        for key, needed in (
+            ("linkage_generator.torsion_model", "rigid"),
+            ("linkage_generator.electrical_model", "phase_resolved"),
+            ("linkage_generator.emf_shape", "sinusoidal"),
+        ):
+            if values[key] != needed:
+                raise ConfigError(f"{key}: {values[key]!r} is not supported with active_controller.mode {mode!r}; the inverter drive needs {needed!r}")
+    if values["active_controller.harvest_below_voltage_v"] > values["active_controller.spend_above_voltage_v"]:
+        raise ConfigError(
+            f"active_controller.harvest_below_voltage_v: {values['active_controller.harvest_below_voltage_v']!r} V must not exceed "
+            f"active_controller.spend_above_voltage_v ({values['active_controller.spend_above_voltage_v']!r} V)"
+        )
     lengths = {key: len(values[key]) for key in ("road_profile.segment_grades", "road_profile.segment_lengths_m", "road_profile.segment_speeds_kmh")}
     if len(set(lengths.values())) != 1:
         listed = ", ".join(f"{key} has {count}" for key, count in lengths.items())
@@ -388,6 +432,17 @@ def parse_override(text: str) -> tuple[str, Value]:
         return key, check_value(spec, value)
     except ConfigError as error:
         raise ConfigError(f"--set {error}") from None
+
+
+def with_values(config: Config, values: Mapping[str, Value]) -> Config:
+    """A copy of ``config`` with ``values`` set, each checked against the schema and all together for consistency."""
+    merged = dict(config.values)
+    for key, value in values.items():
+        if key not in SPECS:
+            raise _unknown_key(key, "with_values")
+        merged[key] = check_value(SPECS[key], value)
+    _check_consistency(merged)
+    return Config(values=merged, source=config.source, overrides=config.overrides)
 
 
 def resolve(path: Path | None = None, overrides: list[str] | tuple[str, ...] = (), duration_s: float | None = None) -> Config:

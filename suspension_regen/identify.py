@@ -17,7 +17,8 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from suspension_regen.bench_rig import paper_table2, run_bench_point
-from suspension_regen.config import SPECS, Config, ConfigError, check_value
+from suspension_regen.config import Config, ConfigError
+from suspension_regen.config import with_values as config_with_values
 
 DEFAULT_FIT = ("linkage_generator.emf_constant_v_s_per_rad", "linkage_generator.phase_inductance_h")
 FITTABLE = (
@@ -60,11 +61,8 @@ def check_fit_keys(keys: list[str]) -> list[str]:
 
 
 def with_values(config: Config, values: dict[str, float]) -> Config:
-    """A copy of ``config`` with ``values`` set (each checked against the schema)."""
-    merged = dict(config.values)
-    for key, value in values.items():
-        merged[key] = check_value(SPECS[key], float(value))
-    return Config(values=merged, source=config.source, overrides=config.overrides)
+    """A copy of ``config`` with the fitted ``values`` set."""
+    return config_with_values(config, {key: float(value) for key, value in values.items()})
 
 
 def identify(config: Config, keys: list[str]) -> Identification:

@@ -49,8 +49,9 @@ def _damper_power_ceiling_w(trace: Mapping[str, np.ndarray], config: Config) -> 
 def energy_metrics(trace: Mapping[str, np.ndarray], audit: EnergyAudit, duration_s: float) -> dict[str, Any]:
     """Harvesting figures of a run with the energy chain, and its audit."""
     rate_hz = trace["time_s"].size / duration_s
-    harvested = float(np.sum(trace["harvested_power_w"])) / rate_hz
-    actuation = 0.0
+    bus_power = trace["bus_power_w"]
+    harvested = float(np.sum(np.maximum(bus_power, 0.0))) / rate_hz
+    actuation = float(np.sum(np.maximum(-bus_power, 0.0))) / rate_hz
     return {
         "mean_harvested_power_w": harvested / duration_s,
         "harvested_energy_j": harvested,
@@ -59,7 +60,11 @@ def energy_metrics(trace: Mapping[str, np.ndarray], audit: EnergyAudit, duration
         "mechanical_energy_j": audit.mechanical_input_j,
         "peak_voltage_v": float(np.max(trace["bus_voltage_v"])),
         "peak_current_a": float(np.max(trace["dc_peak_current_a"])),
-        "peak_power_w": float(np.max(trace["harvested_power_w"])),
+        "peak_power_w": float(np.max(bus_power)),
+        "peak_actuation_power_w": float(np.max(-bus_power, initial=0.0)),
+        "rms_commanded_force_n": _rms(trace["commanded_force_n"]),
+        "rms_linkage_force_n": _rms(trace["linkage_force_n"]),
+        "motoring_fraction": float(np.mean(bus_power < 0.0)),
         "storage_final_voltage_v": float(trace["capacitor_voltage_v"][-1]),
         "linkage_end_stop_fraction": float(np.mean(trace["linkage_end_stop"])),
         "clutch_engaged_fraction": float(np.mean(trace["clutch_engaged"])),

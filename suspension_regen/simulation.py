@@ -6,11 +6,13 @@ value per signal per step, in the order the graph's messages flow within a step:
 1. the road reports its sample at ``t_k`` and, one step ahead, at ``t_k+1`` (the
    road ahead of the tyre is known; the plant ramps between the two);
 2. the quarter car reports its state at ``t_k`` (with that road height);
-3. the controller turns that state into its command for the step;
-4. unless `passive`, the linkage-generator takes the state (travel and its rate) and
-   the bus as it stood after the previous step, and returns its force and the charge
-   it delivered; the rectifier-supercapacitor bus takes that charge;
-5. the quarter car holds the sum of the forces over the period and advances to ``t_k+1``.
+3. the controller turns that state, and the supercapacitor voltage after the previous
+   step, into its command for the step (a force and a drive mode);
+4. unless `passive`, the linkage-generator takes the state (travel and its rate), the
+   command and the bus as it stood after the previous step, and returns its force and
+   the charge it delivered (negative when it drew); the rectifier-supercapacitor bus
+   takes that charge;
+5. the quarter car holds the linkage's force over the period and advances to ``t_k+1``.
 
 The plant starts at rest in static equilibrium on the first road sample.
 """
@@ -23,10 +25,10 @@ from typing import Any
 
 import numpy as np
 
-from suspension_regen.blocks import build_harvester, build_road, build_storage, period_s, quarter_car_parameters, step_count
+from suspension_regen.blocks import build_controller, build_harvester, build_road, build_storage, period_s, quarter_car_parameters, step_count
 from suspension_regen.config import Config
 from suspension_regen.metrics import compute_metrics
-from suspension_regen.model.controller import make_controller
+from suspension_regen.model.harvester import DRIVES
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
 from suspension_regen.model.quarter_car import QuarterCar, QuarterCarState
@@ -34,6 +36,8 @@ from suspension_regen.model.road import RoadSample
 
 PLANT_COLUMNS: tuple[str, ...] = RoadSample._fields + QuarterCarState._fields + ("actuator_force_n", "actuator_work_j")
 ENERGY_COLUMNS: tuple[str, ...] = (
+    "commanded_force_n",
+    "drive_mode",
     "linkage_force_n",
     "disc_angle_rad",
     "disc_speed_rad_s",
@@ -47,7 +51,7 @@ ENERGY_COLUMNS: tuple[str, ...] = (
     "phase_current_b_a",
     "phase_current_c_a",
     "dc_peak_current_a",
-    "harvested_power_w",
+    "bus_power_w",
     "mechanical_power_w",
     "capacitor_voltage_v",
     "bus_voltage_v",
@@ -73,7 +77,6 @@ def trace_columns(config: Config) -> tuple[str, ...]:
 def simulate(config: Config) -> RunResult:
     """Run the blocks for ``sim.duration_s`` and compute the metrics."""
     road = build_road(config)
-    controller = make_controller(config["active_controller.mode"])
     first = road.step()
     plant = QuarterCar(quarter_car_parameters(config), period_s(config), first.height_m)
     values = array("d")
@@ -84,7 +87,7 @@ def simulate(config: Config) -> RunResult:
         for _ in range(steps):
             upcoming = road.step()
             state = plant.observe(sample.height_m)
-            force = controller.step(state)
+            force = 0.0
             work = plant.advance(sample.height_m, upcoming.height_m, force)
             values.extend(sample)
             values.extend(state)
@@ -92,6 +95,7 @@ def simulate(config: Config) -> RunResult:
             values.append(work)
             sample = upcoming
     else:
+        controller = build_controller(config)
         harvester = build_harvester(config)
         storage = build_storage(config)
         dt = period_s(config)
@@ -99,7 +103,7 @@ def simulate(config: Config) -> RunResult:
         for _ in range(steps):
             upcoming = road.step()
             state = plant.observe(sample.height_m)
-            command = controller.step(state)
+            command = controller.step(state, storage.capacitor_voltage_v)
             source_v, source_ohm = storage.thevenin()
             harvest = harvester.step(
                 state.suspension_travel_m,
@@ -107,9 +111,11 @@ def simulate(config: Config) -> RunResult:
                 state.body_accel_mps2 - state.wheel_accel_mps2,
                 source_v,
                 source_ohm,
+                command.force_n,
+                command.drive,
             )
             bus = storage.step(harvest.dc_charge_c, harvest.dc_square_a2s)
-            force = harvest.force_n + command
+            force = harvest.force_n
             work = plant.advance(sample.height_m, upcoming.height_m, force)
             mechanical_input -= work
             values.extend(sample)
@@ -118,6 +124,8 @@ def simulate(config: Config) -> RunResult:
             values.append(work)
             values.extend(
                 (
+                    command.force_n,
+                    float(DRIVES.index(command.drive)),
                     harvest.force_n,
                     harvest.disc_angle_rad,
                     harvest.disc_speed_rad_s,

@@ -123,7 +123,7 @@ def test_bench_prints_table_2_beside_the_model():
         (["simulate", "--set", "linkage_generator.max_angle_deg=175.0"], "beyond the rod-interference angle"),
         (["simulate", "--set", "linkage_generator.operating_angle_deg=160.0"], "must be above linkage_generator.operating_angle_deg"),
         (["simulate", "--set", "linkage_generator.min_angle_deg=100.0"], "must be below linkage_generator.operating_angle_deg"),
-        (["simulate", "--set", "rectifier_supercap.initial_voltage_v=40.0"], "is above rectifier_supercap.rated_voltage_v"),
+        (["simulate", "--set", "rectifier_supercap.initial_voltage_v=50.0"], "is above rectifier_supercap.rated_voltage_v"),
         (["simulate", "--set", "linkage_generator.pole_pairs=4.5"], "linkage_generator.pole_pairs: float 4.5 has the wrong type"),
         (["simulate", "--set", "linkage_generator.gear_efficiency=0"], "linkage_generator.gear_efficiency: 0.0 is out of range"),
         (["simulate", "--set", "rectifier_supercap.esr_ohm=nan"], "rectifier_supercap.esr_ohm: nan is not a finite number"),

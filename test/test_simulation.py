@@ -16,7 +16,7 @@ HEAVY = {"body_mass_kg": 400.0, "wheel_mass_kg": 60.0, "spring_stiffness_n_per_m
 
 
 def run(car=None, **keys):
-    overrides = [f"quarter_car.{k}={v!r}" for k, v in (car or {}).items()]
+    overrides = ["active_controller.mode=passive"] + [f"quarter_car.{k}={v!r}" for k, v in (car or {}).items()]
     overrides += [f"{k.replace('__', '.')}={v!r}" if not isinstance(v, str) else f"{k.replace('__', '.')}={v}" for k, v in keys.items()]
     return simulate(resolve(None, overrides))
 

@@ -1,36 +1,183 @@
-"""Suspension controllers: what the actuator force of each exchange step is.
+"""Suspension controllers: the force the linkage-generator is to make each exchange step, and how.
 
-``passive`` is the conventional suspension: the viscous damper is part of the plant
-and there is no actuator. In ``regen`` the linkage and generator replace the damper
-and only harvest: their force comes from the generator's load alone, and the
-controller adds nothing.
+A controller maps the plant state at the start of a step, and the supercapacitor
+voltage the bus reported after the previous one, to a :class:`Command`: the force on
+the suspension (positive pushes the body up and the wheel down) and the drive mode
+the inverter may use to make it (``model.harvester.DRIVES``). The force is made by
+the machine through the linkage, so the physics decides how much of it arrives.
+
+Modes (``active_controller.mode``):
+
+``passive``
+    The conventional viscous damper is part of the plant; there is no actuator.
+``regen``
+    The linkage and generator replace the damper and harvest through the diode
+    bridge; no command.
+``semi_skyhook``, ``semi_groundhook``
+    Semi-active by load modulation: the law's force where it brakes the suspension
+    (``F v_rel < 0``), none where it would push; the inverter only regenerates, so the
+    mode never draws energy.
+``active_skyhook``, ``active_lqr``
+    Fully active: the law's force either way, the machine motoring from the
+    supercapacitor where it must (needs a locked clutch).
+``energy_aware``
+    The law of ``energy_aware_law`` fully active while the supercapacitor holds
+    energy (above ``spend_above_voltage_v`` until it falls to
+    ``harvest_below_voltage_v``), semi-active and harvesting otherwise.
+
+Laws: skyhook ``F = -c_sky x_b' - c_p (x_b' - x_w')``, groundhook
+``F = c_gnd x_w' - c_p (x_b' - x_w')``, and LQR ``F = -K [x_b', x_w', x_b - x_w, x_w - x_g]``
+designed on the plant model (:func:`lqr_gains`). Every force is held to
+``force_limit_n``.
 """
 
 from __future__ import annotations
 
-from typing import Protocol
+from dataclasses import dataclass
+from typing import NamedTuple
 
-from suspension_regen.model.quarter_car import QuarterCarState
+import numpy as np
+from scipy.linalg import solve_continuous_are
 
+from suspension_regen.model.harvester import DRIVE_MOTOR, DRIVE_OFF, DRIVE_REGENERATE
+from suspension_regen.model.quarter_car import QuarterCarParameters, QuarterCarState
 
-class Controller(Protocol):
-    """A controller maps the plant state at the start of a step to the actuator force over it."""
-
-    def step(self, plant: QuarterCarState) -> float:
-        """Actuator force in N for this step (positive pushes the body up)."""
-        ...
-
-
-class NoCommand:
-    """No commanded force: the conventional damper (`passive`) or the harvester's own load (`regen`)."""
-
-    def step(self, plant: QuarterCarState) -> float:
-        """Always zero force."""
-        return 0.0
+MODES = ("passive", "regen", "semi_skyhook", "semi_groundhook", "active_skyhook", "active_lqr", "energy_aware")
+ENERGY_AWARE_LAWS = ("skyhook", "lqr")
+MOTORING_MODES = ("active_skyhook", "active_lqr", "energy_aware")
+"""Modes that may run the machine as a motor: they need a clutch that carries torque both ways."""
+INVERTER_MODES = ("semi_skyhook", "semi_groundhook") + MOTORING_MODES
 
 
-def make_controller(mode: str) -> Controller:
-    """Build the controller named by ``active_controller.mode``."""
-    if mode in ("passive", "regen"):
-        return NoCommand()
-    raise ValueError(f"unknown controller mode {mode!r}; allowed: passive, regen")
+class Command(NamedTuple):
+    """What the controller asks of the linkage-generator for one step."""
+
+    force_n: float
+    drive: str
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """Mode, gains and limits of the controller."""
+
+    mode: str
+    skyhook_damping_n_s_per_m: float = 3000.0
+    groundhook_damping_n_s_per_m: float = 1000.0
+    passive_damping_n_s_per_m: float = 300.0
+    lqr_body_accel_weight: float = 1.0
+    lqr_travel_weight_per_s4: float = 1.0e3
+    lqr_tire_weight_per_s4: float = 1.0e4
+    lqr_force_weight_per_kg2: float = 1.0e-6
+    force_limit_n: float = 2000.0
+    energy_aware_law: str = "skyhook"
+    spend_above_voltage_v: float = 20.0
+    harvest_below_voltage_v: float = 12.0
+
+
+@dataclass(frozen=True)
+class LqrDesign:
+    """State-feedback gains of ``F = -K x`` and the Riccati solution they come from."""
+
+    gains: np.ndarray
+    riccati: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    q: np.ndarray
+    r: float
+    n: np.ndarray
+
+
+def design_matrices(params: QuarterCarParameters) -> tuple[np.ndarray, np.ndarray]:
+    """``x' = A x + B F`` for ``x = [x_b', x_w', x_b - x_w, x_w - x_g]`` with the road's velocity as the disturbance."""
+    mb, mw = params.body_mass_kg, params.wheel_mass_kg
+    ks, cs, kt = params.spring_stiffness_n_per_m, params.damping_n_s_per_m, params.tire_stiffness_n_per_m
+    a = np.array(
+        [
+            [-cs / mb, cs / mb, -ks / mb, 0.0],
+            [cs / mw, -cs / mw, ks / mw, -kt / mw],
+            [1.0, -1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+        ]
+    )
+    b = np.array([[1.0 / mb], [-1.0 / mw], [0.0], [0.0]])
+    return a, b
+
+
+def lqr_gains(params: QuarterCarParameters, settings: ControllerSettings) -> LqrDesign:
+    """LQR minimising ``E[w_a x_b''^2 + w_s (x_b - x_w)^2 + w_t (x_w - x_g)^2 + w_F F^2]``.
+
+    The body acceleration depends on the force itself, so the cost has a cross term
+    ``2 x' N F``; the gains are ``K = R^-1 (B' P + N')`` from the continuous Riccati solution ``P``.
+    """
+    a, b = design_matrices(params)
+    body_accel_row = np.concatenate([a[0], b[0]])
+    outputs = np.array(
+        [
+            np.sqrt(settings.lqr_body_accel_weight) * body_accel_row,
+            np.sqrt(settings.lqr_travel_weight_per_s4) * np.array([0.0, 0.0, 1.0, 0.0, 0.0]),
+            np.sqrt(settings.lqr_tire_weight_per_s4) * np.array([0.0, 0.0, 0.0, 1.0, 0.0]),
+        ]
+    )
+    c, d = outputs[:, :4], outputs[:, 4:]
+    q = c.T @ c
+    n = c.T @ d
+    r = float((d.T @ d)[0, 0] + settings.lqr_force_weight_per_kg2)
+    riccati = solve_continuous_are(a, b, q, np.array([[r]]), s=n)
+    gains = (b.T @ riccati + n.T) / r
+    return LqrDesign(gains=gains[0], riccati=riccati, a=a, b=b, q=q, r=r, n=n)
+
+
+def _state_vector(plant: QuarterCarState) -> np.ndarray:
+    return np.array([plant.body_velocity_mps, plant.wheel_velocity_mps, plant.suspension_travel_m, plant.tire_deflection_m])
+
+
+class Controller:
+    """The controller of one mode; :meth:`step` once per exchange step."""
+
+    def __init__(self, settings: ControllerSettings, plant: QuarterCarParameters) -> None:
+        if settings.mode not in MODES:
+            raise ValueError(f"unknown controller mode {settings.mode!r}; allowed: {', '.join(MODES)}")
+        if settings.energy_aware_law not in ENERGY_AWARE_LAWS:
+            raise ValueError(f"unknown energy-aware law {settings.energy_aware_law!r}; allowed: {', '.join(ENERGY_AWARE_LAWS)}")
+        if settings.harvest_below_voltage_v > settings.spend_above_voltage_v:
+            raise ValueError("harvest_below_voltage_v must not exceed spend_above_voltage_v")
+        self.settings = settings
+        law = settings.mode.split("_", 1)[-1] if settings.mode != "energy_aware" else settings.energy_aware_law
+        self._law = law
+        self._lqr = lqr_gains(plant, settings).gains if law == "lqr" else None
+        self._spending: bool | None = None
+
+    def law_force_n(self, plant: QuarterCarState) -> float:
+        """The control law's force, before the mode's limits."""
+        s = self.settings
+        relative = plant.body_velocity_mps - plant.wheel_velocity_mps
+        if self._law == "skyhook":
+            force = -s.skyhook_damping_n_s_per_m * plant.body_velocity_mps - s.passive_damping_n_s_per_m * relative
+        elif self._law == "groundhook":
+            force = s.groundhook_damping_n_s_per_m * plant.wheel_velocity_mps - s.passive_damping_n_s_per_m * relative
+        elif self._lqr is not None:
+            force = -float(self._lqr @ _state_vector(plant))
+        else:
+            return 0.0
+        return max(-s.force_limit_n, min(s.force_limit_n, force))
+
+    def step(self, plant: QuarterCarState, capacitor_voltage_v: float) -> Command:
+        """The command for this step from the plant state and the supercapacitor voltage."""
+        mode = self.settings.mode
+        if mode in ("passive", "regen"):
+            return Command(0.0, DRIVE_OFF)
+        force = self.law_force_n(plant)
+        if mode in ("active_skyhook", "active_lqr"):
+            return Command(force, DRIVE_MOTOR)
+        if mode == "energy_aware":
+            s = self.settings
+            if self._spending is None:
+                self._spending = capacitor_voltage_v >= s.spend_above_voltage_v
+            elif self._spending and capacitor_voltage_v <= s.harvest_below_voltage_v:
+                self._spending = False
+            elif not self._spending and capacitor_voltage_v >= s.spend_above_voltage_v:
+                self._spending = True
+            if self._spending:
+                return Command(force, DRIVE_MOTOR)
+        relative = plant.body_velocity_mps - plant.wheel_velocity_mps
+        return Command(force if force * relative < 0.0 else 0.0, DRIVE_REGENERATE)

@@ -1,14 +1,16 @@
 """Energy audit of a harvesting run: where every joule the suspension gave the linkage went.
 
     mechanical input = end stops + linkage twist + gear + friction + clutch + rotor kinetic change
-                     + copper + diode + commutation + magnetic change           (machine, bridge)
+                     + copper + diode + commutation + switch + magnetic change  (machine, bridge, inverter)
                      + load + ESR + leakage + shunt + stored change             (bus)
 
 Each term is computed by the block it belongs to from its own currents, voltages,
 speeds and torques; the input is the work the plant's actuator force actually did.
 The residual is what the composition failed to conserve (the exchange's
 start-of-step motion against the plant's true motion, and the sub-step
-integration), and ``relative_error`` is that residual over the input.
+integration), and ``relative_error`` is that residual over the energy moved: the
+input, or where a motoring drive spent stored energy on the plant (a negative
+stored change against a small net input), the sum of every term's magnitude.
 """
 
 from __future__ import annotations
@@ -38,8 +40,8 @@ class EnergyAudit:
 
     @property
     def relative_error(self) -> float:
-        """``|residual| / |input|`` (zero when nothing went in)."""
-        scale = abs(self.mechanical_input_j)
+        """``|residual|`` over the larger of ``|input|`` and the terms' total magnitude (zero when nothing moved)."""
+        scale = max(abs(self.mechanical_input_j), sum(abs(value) for value in self.terms_j.values()))
         return abs(self.residual_j) / scale if scale > 0.0 else 0.0
 
 
@@ -56,6 +58,7 @@ def audit(mechanical_input_j: float, harvester: HarvesterLedger, storage: Storag
         "copper_j": electrical.copper_j,
         "diode_j": electrical.diode_j,
         "commutation_j": electrical.commutation_j,
+        "switch_j": electrical.switch_j,
         "magnetic_change_j": electrical.magnetic_j,
         "load_j": storage.load_j,
         "esr_j": storage.esr_j,

@@ -72,8 +72,8 @@ class GeneratorParameters:
     substeps_per_electrical_period: int = 24
 
 
-_TALLY_FIELDS = ("emf_j", "copper_j", "magnetic_j", "diode_j", "commutation_j", "dc_charge_c", "dc_square_a2s", "dc_energy_j", "dc_peak_a")
-EMF, COPPER, MAGNETIC, DIODE, COMMUTATION, DC_CHARGE, DC_SQUARE, DC_ENERGY, DC_PEAK = range(len(_TALLY_FIELDS))
+_TALLY_FIELDS = ("emf_j", "copper_j", "magnetic_j", "diode_j", "commutation_j", "dc_charge_c", "dc_square_a2s", "dc_energy_j", "dc_peak_a", "switch_j")
+EMF, COPPER, MAGNETIC, DIODE, COMMUTATION, DC_CHARGE, DC_SQUARE, DC_ENERGY, DC_PEAK, SWITCH = range(len(_TALLY_FIELDS))
 
 
 class ElectricalTally:

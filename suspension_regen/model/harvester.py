@@ -15,7 +15,13 @@ and returns the force the linkage puts on the suspension over the step:
   car), and the rotor runs at that speed through the step;
 - the generator is integrated in sub-steps at that speed; its work, the friction
   and the rotor's change of speed are the torque the disc must supply, through the
-  gear's efficiency, and by virtual work the force on the suspension.
+  gear's efficiency, and by virtual work the force on the suspension;
+- with an inverter (``drive`` other than ``off``) the machine is current-controlled
+  toward the torque that makes a commanded force through the kinematics and the
+  gear (``model.inverter``): ``regenerate`` only ever delivers energy to the bus,
+  ``motor`` may draw it. The torque reaches the suspension only while the clutch is
+  engaged (through a one-way clutch, only as a brake); with the gates off, or the
+  bus below the drive's minimum voltage, the inverter's diodes are the diode bridge.
 
 The speed over the step is taken from the start of the step; the plant's true
 motion differs by second-order terms, which the run's energy audit shows as its
@@ -40,15 +46,28 @@ from suspension_regen.model.generator import (
     DIODE,
     EMF,
     MAGNETIC,
+    SWITCH,
     ElectricalTally,
     Generator,
     GeneratorParameters,
     electrical_substep,
 )
+from suspension_regen.model.inverter import (
+    InverterParameters,
+    bus_current_a,
+    current_target,
+    drive_step,
+    phases_from_phasor,
+    phasor_from_phases,
+    voltage_limit_v,
+)
 from suspension_regen.model.linkage import LinkageInstallation, force_from_torque_n
 
 CLUTCHES = ("one_way", "locked", "dual")
 ENGAGING_STROKES = ("compression", "extension")
+DRIVE_OFF, DRIVE_REGENERATE, DRIVE_MOTOR = "off", "regenerate", "motor"
+DRIVES = (DRIVE_OFF, DRIVE_REGENERATE, DRIVE_MOTOR)
+"""Inverter operation: gates off (diode bridge), braking that only delivers energy, motoring allowed."""
 
 
 @dataclass(frozen=True)
@@ -119,6 +138,7 @@ class Harvester:
         generator: GeneratorParameters,
         period_s: float,
         strut_mass_kg: float = math.inf,
+        inverter: InverterParameters | None = None,
     ) -> None:
         if drivetrain.clutch not in CLUTCHES:
             raise ValueError(f"unknown clutch {drivetrain.clutch!r}; allowed: {', '.join(CLUTCHES)}")
@@ -129,7 +149,11 @@ class Harvester:
         self.generator = Generator(generator)
         self.period_s = period_s
         self.strut_mass_kg = strut_mass_kg
+        self.inverter = inverter
         self.ledger = HarvesterLedger()
+        self._drive = DRIVE_OFF
+        self._force_command_n = 0.0
+        self._torque_target = 0.0
         self._rotor_speed = 0.0
         self._rotor_angle = 0.0
         self._drive_sign = 1.0 if drivetrain.one_way_engages_on == "compression" else -1.0
@@ -168,7 +192,14 @@ class Harvester:
         return drive, sense, drive > 0.0 and drive >= coasting
 
     def step(
-        self, suspension_travel_m: float, travel_rate_mps: float, travel_accel_mps2: float, source_v: float, source_ohm: float
+        self,
+        suspension_travel_m: float,
+        travel_rate_mps: float,
+        travel_accel_mps2: float,
+        source_v: float,
+        source_ohm: float,
+        force_command_n: float = 0.0,
+        drive: str = DRIVE_OFF,
     ) -> HarvesterStep:
         """Advance one exchange period; see the module docstring.
 
@@ -179,7 +210,14 @@ class Harvester:
                 inertia's reaction while the clutch stays engaged).
             source_v: bus Thevenin voltage as the bridge sees it.
             source_ohm: bus Thevenin resistance.
+            force_command_n: force the inverter is to make on the suspension (positive extends it).
+            drive: how the inverter may run this step, one of ``DRIVES``.
         """
+        if drive not in DRIVES:
+            raise ValueError(f"unknown drive {drive!r}; allowed: {', '.join(DRIVES)}")
+        if drive != DRIVE_OFF and (self.inverter is None or not math.isinf(self.drivetrain.torsional_stiffness_n_m_per_rad)):
+            raise ValueError("an inverter drive needs inverter parameters and a rigid linkage")
+        self._drive, self._force_command_n = drive, force_command_n
         dt = self.period_s
         d = self.drivetrain
         ledger = self.ledger
@@ -255,6 +293,7 @@ class Harvester:
             if d.clutch != "locked" and d.rotor_inertia_kg_m2 > 0.0 and rotor_accel < -self._resisting_torque / d.rotor_inertia_kg_m2:
                 engaged = False
         if engaged:
+            self._torque_target = self._rotor_torque_for(self._force_command_n, sense * rotor_per_travel, drive)
             disc_torque = sense * self._run_engaged(drive, rotor_per_travel, rotor_accel, not self._engaged, source_v, source_ohm, tally)
         else:
             if self._engaged:
@@ -358,7 +397,7 @@ class Harvester:
         ledger, values = self.ledger, self.ledger.electrical.values
         return (
             ledger.end_stop_j + ledger.torsion_change_j + ledger.gear_j + ledger.friction_j + ledger.clutch_j + ledger.rotor_kinetic_change_j
-            + float(values[COPPER] + values[DIODE] + values[COMMUTATION] + values[MAGNETIC] + values[DC_ENERGY])
+            + float(values[COPPER] + values[DIODE] + values[COMMUTATION] + values[MAGNETIC] + values[SWITCH] + values[DC_ENERGY])
         )
 
     def _through_gear(self, rotor_torque: float, rotor_speed: float) -> float:
@@ -442,17 +481,90 @@ class Harvester:
         if d.clutch != "locked":
             spin, end = max(spin, 0.0), max(end, 0.0)
         self._rotor_speed = common
-        emf_before = tally.values[EMF]
-        self._spin(spin, source_v, source_ohm, tally)
-        emf = float(tally.values[EMF] - emf_before)
+        if self.inverter is not None:
+            self._torque_target -= self.inverter.inertia_compensation * inertia * rotor_accel
+        electrical_torque = self._machine_torque(spin, source_v, source_ohm, tally)
         friction_torque = bearing_torque_n_m(d.viscous_friction_n_m_s_per_rad, d.bearing_friction_n_m, spin)
         ledger.friction_j += friction_torque * spin * dt
-        electrical_torque = emf / (spin * dt) if spin != 0.0 else 0.0
         direction = spin if spin != 0.0 else drive
         self._paid_speed = end
         self._resisting_torque = electrical_torque + friction_torque
         self._inertial_disc_torque = self._through_gear(inertial_torque, direction)
         return self._inertial_disc_torque + self._through_gear(electrical_torque + friction_torque, spin)
+
+    def _rotor_torque_for(self, force_n: float, rotor_per_travel: float, rotor_speed: float) -> float:
+        """Rotor torque against the rotation that makes ``force_n`` on the suspension through the gear's efficiency.
+
+        A clutch that is not locked cannot carry a motoring torque; the command is held to braking.
+        """
+        if rotor_per_travel == 0.0 or self._drive == DRIVE_OFF:
+            return 0.0
+        nominal = -force_n / rotor_per_travel
+        eta = self.drivetrain.gear_efficiency
+        torque = nominal * eta if nominal * rotor_speed >= 0.0 else nominal / eta
+        if self.drivetrain.clutch != "locked":
+            torque = max(torque, 0.0)
+        return torque
+
+    def _machine_torque(self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally) -> float:
+        """Run the machine through the step at ``speed``; returns its mean torque against the rotation."""
+        inverter = self.inverter
+        if self._drive != DRIVE_OFF and inverter is not None and source_v >= inverter.min_bus_voltage_v:
+            torque = self._drive_inverter(speed, source_v, source_ohm, tally, inverter)
+            if torque is not None:
+                return torque
+        emf_before = tally.values[EMF]
+        self._spin(speed, source_v, source_ohm, tally)
+        emf = float(tally.values[EMF] - emf_before)
+        return emf / (speed * self.period_s) if speed != 0.0 else 0.0
+
+    def _drive_inverter(self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally, inverter: InverterParameters) -> float | None:
+        """One step of the current-controlled inverter toward the torque target; books it and returns the torque.
+
+        ``regenerate`` tries the target, then half of it, then no torque, and keeps the
+        first that delivers energy to the bus; if none does it returns ``None`` and the
+        gates stay off for the step.
+        """
+        params, dt = self.generator.params, self.period_s
+        pole_pairs = params.pole_pairs
+        start_angle = pole_pairs * self._rotor_angle
+        start = phasor_from_phases(self.generator.currents_a, start_angle)
+        emf = params.emf_constant_v_s_per_rad * speed
+        reactance = pole_pairs * speed * params.phase_inductance_h
+        resistance = params.phase_resistance_ohm + inverter.switch_resistance_ohm
+        limit = voltage_limit_v(source_v)
+        target = current_target(self._torque_target, params.emf_constant_v_s_per_rad, emf, reactance, resistance, limit, inverter.current_limit_a)
+        candidates = (target,) if self._drive == DRIVE_MOTOR else (target, 0.5 * target, 0j)
+        for candidate in candidates:
+            result = drive_step(
+                start,
+                candidate,
+                emf,
+                reactance,
+                params.phase_resistance_ohm,
+                params.phase_inductance_h,
+                inverter.switch_resistance_ohm,
+                params.emf_constant_v_s_per_rad,
+                limit,
+                dt,
+            )
+            if self._drive == DRIVE_MOTOR or result.dc_energy_j >= 0.0:
+                break
+        else:
+            return None
+        values = tally.values
+        current = bus_current_a(result.dc_energy_j, source_v, source_ohm, dt)
+        values[EMF] += result.emf_j
+        values[COPPER] += result.copper_j
+        values[SWITCH] += result.switch_j
+        values[MAGNETIC] += result.magnetic_change_j
+        values[DC_ENERGY] += result.dc_energy_j
+        values[DC_CHARGE] += current * dt
+        values[DC_SQUARE] += current * current * dt
+        values[DC_PEAK] = max(values[DC_PEAK], abs(current))
+        self._rotor_angle = (self._rotor_angle + speed * dt) % (2.0 * math.pi)
+        self.generator.current_state[:] = phases_from_phasor(result.end_current_a, pole_pairs * self._rotor_angle)
+        return result.resisting_torque_n_m
 
     def _spin(self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally) -> None:
         if self.generator.is_idle(speed, source_v):

@@ -12,7 +12,7 @@ RATE_HZ = 1000.0
 
 
 def drive(clutch, travel_of_t, seconds=2.0, source=(0.0, 50.0), **keys):
-    overrides = [f"linkage_generator.clutch={clutch}", f"sim.rate_hz={RATE_HZ}"] + [f"linkage_generator.{k}={v}" for k, v in keys.items()]
+    overrides = ["active_controller.mode=regen", f"linkage_generator.clutch={clutch}", f"sim.rate_hz={RATE_HZ}"] + [f"linkage_generator.{k}={v}" for k, v in keys.items()]
     harvester = build_harvester(resolve(None, overrides), strut_mass=math.inf)
     dt = 1.0 / RATE_HZ
     steps = []
