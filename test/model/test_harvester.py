@@ -95,3 +95,39 @@ def test_compliant_linkage_twists_by_torque_over_stiffness_and_conserves(clutch)
     assert peak_torque / stiffness < 0.01
     assert compliant.ledger.electrical.dc_energy_j == pytest.approx(rigid.ledger.electrical.dc_energy_j, rel=0.05)
     assert compliant.ledger.clutch_j == 0.0
+
+
+def motor_drive(command_n, current_limit_a, drive="motor", seconds=2.0):
+    """The locked linkage-generator with its inverter on a slow sine stroke, asked for a constant force."""
+    overrides = ["active_controller.mode=active_skyhook", "linkage_generator.clutch=locked", f"linkage_generator.inverter_current_limit_a={current_limit_a}"]
+    harvester = build_harvester(resolve(None, overrides), strut_mass=math.inf)
+    motion, dt = sine(amplitude=0.002, frequency=0.5), 1.0 / 1000.0
+    steps = [harvester.step(*motion(i * dt), 40.0, 0.05, command_n, drive) for i in range(int(seconds / dt))]
+    return harvester, steps
+
+
+def test_inverter_makes_the_commanded_force_and_draws_to_push():
+    _, steps = motor_drive(300.0, 5.0)
+    forces = np.array([s.force_n for s in steps[200:]])
+    assert np.mean(forces) == pytest.approx(300.0, rel=0.03)
+    _, pulling = motor_drive(-300.0, 5.0)
+    assert np.mean([s.force_n for s in pulling[200:]]) == pytest.approx(-300.0, rel=0.03)
+    assert sum(s.dc_energy_j for s in steps) < 0.0
+
+
+def test_current_limit_caps_the_force_by_the_kinematics():
+    harvester, steps = motor_drive(2000.0, 0.2)
+    force = np.array([s.force_n for s in steps[200:]])
+    angle = np.array([s.disc_angle_rad for s in steps[200:]])
+    per_travel = np.array([harvester.installation.angle_per_travel_rad_per_m(a) for a in angle])
+    eta, ratio = harvester.drivetrain.gear_efficiency, harvester.drivetrain.gear_ratio
+    ceiling = 1.5 * harvester.generator.params.emf_constant_v_s_per_rad * 0.2 * ratio * np.abs(per_travel) / eta
+    assert np.all(np.abs(force) <= ceiling * 1.01 + 1.0)
+    assert np.mean(np.abs(force) / ceiling) > 0.8
+    phases = np.abs(np.array([s.phase_currents_a for s in steps]))
+    assert np.max(phases) <= 0.2 + 1e-9
+
+
+def test_regenerating_drive_never_draws_even_when_asked_to_push():
+    _, steps = motor_drive(300.0, 5.0, drive="regenerate")
+    assert min(s.dc_energy_j for s in steps) >= 0.0
