@@ -1,8 +1,9 @@
 """Benchmark: a regen drive with the phase-resolved generator, simulated seconds per wall second.
 
-Runs, in the same process and on the same default config (default rate), a 600 s
-drive three ways: the passive runner, `regen` with the phase-resolved generator
-(phases and diodes in sub-steps), and `regen` with the mean-value bridge. Prints
+Runs, in the same process on the default config's car and road (default rate), a
+600 s drive four ways: the passive runner, the harvest-only car (`regen`, one-way
+clutch) with the phase-resolved generator (phases and diodes in sub-steps) and with
+the mean-value bridge, and the energy-fed default (inverter drive, LQR). Prints
 real-time factors, ratios to the passive runner, where the regen run's time goes
 (cProfile of a short run), and the run's energy-balance error.
 
@@ -28,6 +29,17 @@ from timing import best_of  # noqa: E402
 TARGET_REAL_TIME_FACTOR = 50.0
 
 
+HARVEST_ONLY = [
+    "active_controller.mode=regen",
+    "linkage_generator.clutch=one_way",
+    "linkage_generator.stroke_ratio=0.5",
+    "rectifier_supercap.rated_voltage_v=32.0",
+    "rectifier_supercap.initial_voltage_v=12.0",
+    "rectifier_supercap.load_resistance_ohm=100.0",
+]
+"""The harvest-only car: the paper's one-way clutch at a 0.5 lever on a 32 V supercapacitor."""
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=600.0, help="simulated seconds (default 600)")
@@ -36,8 +48,9 @@ def main() -> None:
 
     contenders = [
         ("passive runner", ["active_controller.mode=passive"]),
-        ("regen, phase-resolved generator", ["active_controller.mode=regen", "linkage_generator.electrical_model=phase_resolved"]),
-        ("regen, mean-value bridge", ["active_controller.mode=regen", "linkage_generator.electrical_model=mean_value"]),
+        ("regen, phase-resolved generator", HARVEST_ONLY + ["linkage_generator.electrical_model=phase_resolved"]),
+        ("regen, mean-value bridge", HARVEST_ONLY + ["linkage_generator.electrical_model=mean_value"]),
+        ("energy-fed default (inverter, LQR)", []),
     ]
     compile_start = time.perf_counter()
     simulate(resolve(None, contenders[1][1], duration_s=1.0))
@@ -54,7 +67,7 @@ def main() -> None:
     passive_s = results[0][1]
     for name, seconds, metrics in results:
         extra = f"  energy balance error {metrics['energy_balance_error']:.2%}" if "energy_balance_error" in metrics else ""
-        print(f"  {name:<34} {seconds:8.2f} s wall  {args.duration / seconds:7.1f} x real time  {seconds / passive_s:5.1f} x the passive runner's time{extra}")
+        print(f"  {name:<36} {seconds:8.2f} s wall  {args.duration / seconds:7.1f} x real time  {seconds / passive_s:5.1f} x the passive runner's time{extra}")
     factor = args.duration / results[1][1]
     verdict = "meets" if factor >= TARGET_REAL_TIME_FACTOR else "MISSES"
     print(f"  phase-resolved regen {verdict} the target of {TARGET_REAL_TIME_FACTOR:g} x real time ({factor:.0f} x)")
