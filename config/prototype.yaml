@@ -8,12 +8,12 @@
       rate_hz: 1000.0
       duration_s: 10.0
 
-road_profile:
+/**/road_profile:
   ros__parameters:
     profile: sine
     sine_amplitude_m: 0.007
 
-linkage_generator:
+/**/linkage_generator:
   ros__parameters:
     rod_length_m: 0.14
     anchor_radius_m: 0.035
@@ -35,11 +35,11 @@ linkage_generator:
     diode_forward_drop_v: 0.7
     electrical_model: phase_resolved
 
-rectifier_supercap:
+/**/rectifier_supercap:
   ros__parameters:
     capacitance_f: 0.0
     load_resistance_ohm: 50.0
 
-active_controller:
+/**/active_controller:
   ros__parameters:
     mode: regen

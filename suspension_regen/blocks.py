@@ -10,7 +10,7 @@ import math
 
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
-from suspension_regen.model.controller import INVERTER_MODES, Controller, ControllerSettings
+from suspension_regen.model.controller import Controller, ControllerSettings
 from suspension_regen.model.generator import GeneratorParameters
 from suspension_regen.model.harvester import DrivetrainParameters, Harvester
 from suspension_regen.model.inverter import InverterParameters
@@ -159,10 +159,8 @@ def build_harvester(config: Config, strut_mass: float | None = None) -> Harveste
     return Harvester(linkage_installation(config), drivetrain, generator_parameters(config), period_s(config), mass, inverter_parameters(config))
 
 
-def inverter_parameters(config: Config) -> InverterParameters | None:
-    """The inverter drive, present in the modes that command the machine."""
-    if config["active_controller.mode"] not in INVERTER_MODES:
-        return None
+def inverter_parameters(config: Config) -> InverterParameters:
+    """The inverter drive of the machine (idle, a diode bridge, unless a mode commands it)."""
     return InverterParameters(
         switch_resistance_ohm=config["linkage_generator.inverter_switch_resistance_ohm"],
         current_limit_a=config["linkage_generator.inverter_current_limit_a"],

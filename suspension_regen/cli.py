@@ -65,6 +65,15 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--out", type=_fresh_directory, metavar="DIR", help="write trace.csv, metrics.json and the resolved config.yaml to a new directory")
     simulate.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
 
+    run = commands.add_parser("run", help="run the node graph (one process per node) and print its metrics")
+    _add_config_arguments(run, "default.yaml")
+    run.add_argument("--duration", type=_positive_seconds, metavar="S", help="simulated seconds (overrides sim.duration_s)")
+    run.add_argument("--realtime", action="store_true", help="pace the graph to the wall clock (default: lockstep, as fast as it goes)")
+    run.add_argument("--namespace", type=_namespace, default="/suspension", metavar="NS", help="namespace of the graph's nodes and topics (default /suspension)")
+    run.add_argument("--single-process", action="store_true", help="compose the five nodes in one executor in this process")
+    run.add_argument("--no-record", action="store_true", help="do not record the run")
+    run.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+
     bench = commands.add_parser("bench", help="the paper's bench test (Table 2): sine stroke on the linkage, 50 ohm load")
     _add_config_arguments(bench, "prototype.yaml")
     bench.add_argument("--frequencies", type=_frequencies, metavar="LIST", help="comma-separated excitation frequencies in Hz (default: Table 2's)")
@@ -130,6 +139,14 @@ def _new_png(text: str) -> Path:
     if not text.lower().endswith(".png"):
         raise argparse.ArgumentTypeError(f"{text!r} is not a .png file name")
     return _new_file(text)
+
+
+def _namespace(text: str) -> str:
+    name = text if text.startswith("/") else "/" + text
+    parts = name.strip("/").split("/")
+    if not all(part and (part[0].isalpha() or part[0] == "_") and all(c.isalnum() or c == "_" for c in part) for part in parts):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a ROS namespace: letters, digits and underscores, parts separated by /, not starting with a digit")
+    return "/" + "/".join(parts)
 
 
 def _key_list(text: str) -> list[str]:
@@ -263,6 +280,22 @@ def _identify(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run(args: argparse.Namespace) -> int:
+    from suspension_regen.nodes.launcher import GraphFault, run_graph
+
+    config = resolve(args.config, args.overrides, args.duration)
+    try:
+        outcome = run_graph(config, namespace=args.namespace, realtime=args.realtime, single_process=args.single_process)
+    except GraphFault as fault:
+        print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
+        return 130
+    _print_metrics(outcome.metrics, args.json)
+    return 0
+
+
 def _ride(args: argparse.Namespace) -> int:
     from suspension_regen.ride import TABLE3_SPEEDS_KMH, ride_comparison, row_dict
 
@@ -336,7 +369,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
-        commands = {"simulate": _simulate, "bench": _bench, "identify": _identify, "ride": _ride, "tradeoff": _tradeoff}
+        commands = {"run": _run, "simulate": _simulate, "bench": _bench, "identify": _identify, "ride": _ride, "tradeoff": _tradeoff}
         return commands[args.command](args)
     except ConfigError as error:
         print(f"suspension-regen: error: {error}", file=sys.stderr)

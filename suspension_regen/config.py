@@ -24,7 +24,7 @@ import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Callable, Collection, Mapping
 
 import yaml
 
@@ -197,10 +197,11 @@ class Config:
         return self.values[key]
 
     def to_params_file(self) -> dict[str, Any]:
-        """The config as a ROS 2 params-file mapping (nested per node)."""
+        """The config as a ROS 2 params-file mapping, nested per node; ``/**/NODE`` sections match the node in any namespace."""
         document: dict[str, Any] = {}
         for spec in SCHEMA:
-            section = document.setdefault(spec.node, {"ros__parameters": {}})["ros__parameters"]
+            section_name = spec.node if spec.node == GLOBAL_SECTION else f"{GLOBAL_SECTION}/{spec.node}"
+            section = document.setdefault(section_name, {"ros__parameters": {}})["ros__parameters"]
             *parents, leaf = spec.name.split(".")
             for part in parents:
                 section = section.setdefault(part, {})
@@ -254,11 +255,36 @@ def _check_scalar(spec: ParameterSpec, value: Any, where: str) -> Value:
     return value
 
 
-def _check_consistency(values: Mapping[str, Value]) -> None:
+_RULES: list[tuple[tuple[str, ...], Callable[[Mapping[str, Value]], None]]] = []
+
+
+def _rule(*keys: str) -> Callable[[Callable[[Mapping[str, Value]], None]], Callable[[Mapping[str, Value]], None]]:
+    """Register a cross-key check over ``keys`` (a node checks the rules whose keys it holds)."""
+
+    def register(check: Callable[[Mapping[str, Value]], None]) -> Callable[[Mapping[str, Value]], None]:
+        _RULES.append((keys, check))
+        return check
+
+    return register
+
+
+@_rule("sim.rate_hz", "road_profile.sine_frequency_hz", "road_profile.sweep_end_frequency_hz", "road_profile.sweep_start_frequency_hz")
+def _below_nyquist(values: Mapping[str, Value]) -> None:
     nyquist_hz = 0.5 * values["sim.rate_hz"]
     for key in ("road_profile.sine_frequency_hz", "road_profile.sweep_end_frequency_hz", "road_profile.sweep_start_frequency_hz"):
         if values[key] >= nyquist_hz:
             raise ConfigError(f"{key}: {values[key]!r} Hz is not below half of sim.rate_hz ({nyquist_hz:g} Hz)")
+
+
+@_rule(
+    "linkage_generator.min_angle_deg",
+    "linkage_generator.max_angle_deg",
+    "linkage_generator.operating_angle_deg",
+    "linkage_generator.anchor_radius_m",
+    "linkage_generator.rod_length_m",
+    "linkage_generator.rod_diameter_m",
+)
+def _linkage_geometry(values: Mapping[str, Value]) -> None:
     if values["linkage_generator.min_angle_deg"] >= values["linkage_generator.operating_angle_deg"]:
         raise ConfigError(
             f"linkage_generator.min_angle_deg: {values['linkage_generator.min_angle_deg']!r} must be below "
@@ -282,6 +308,10 @@ def _check_consistency(values: Mapping[str, Value]) -> None:
             f"linkage_generator.max_angle_deg: {values['linkage_generator.max_angle_deg']!r} is beyond the "
             f"rod-interference angle {interference_deg:.2f} deg of this rod diameter and anchor radius"
         )
+
+
+@_rule("linkage_generator.torsion_inner_diameter_m", "linkage_generator.torsion_outer_diameter_m", "linkage_generator.torsion_model", "linkage_generator.clutch", "linkage_generator.rotor_inertia_kg_m2")
+def _torsion(values: Mapping[str, Value]) -> None:
     if values["linkage_generator.torsion_inner_diameter_m"] >= values["linkage_generator.torsion_outer_diameter_m"]:
         raise ConfigError(
             f"linkage_generator.torsion_inner_diameter_m: {values['linkage_generator.torsion_inner_diameter_m']!r} m must be below "
@@ -298,11 +328,19 @@ def _check_consistency(values: Mapping[str, Value]) -> None:
             "linkage_generator.rotor_inertia_kg_m2: 0.0 is not allowed with a compliant torsion_model; "
             "the twist needs the rotor's inertia behind it (give a positive inertia, or torsion_model rigid)"
         )
+
+
+@_rule("rectifier_supercap.capacitance_f", "rectifier_supercap.initial_voltage_v", "rectifier_supercap.rated_voltage_v")
+def _storage_voltage(values: Mapping[str, Value]) -> None:
     if values["rectifier_supercap.capacitance_f"] > 0.0 and values["rectifier_supercap.initial_voltage_v"] > values["rectifier_supercap.rated_voltage_v"]:
         raise ConfigError(
             f"rectifier_supercap.initial_voltage_v: {values['rectifier_supercap.initial_voltage_v']!r} V is above "
             f"rectifier_supercap.rated_voltage_v ({values['rectifier_supercap.rated_voltage_v']!r} V)"
         )
+
+
+@_rule("active_controller.mode", "linkage_generator.clutch")
+def _motoring_needs_locked_clutch(values: Mapping[str, Value]) -> None:
     mode = values["active_controller.mode"]
     if mode in MOTORING_MODES and values["linkage_generator.clutch"] != "locked":
         raise ConfigError(
@@ -310,6 +348,11 @@ def _check_consistency(values: Mapping[str, Value]) -> None:
             f"a {values['linkage_generator.clutch']!r} clutch carries torque one way only and can only brake (MODEL.md section 5); "
             "use a semi_* mode with it"
         )
+
+
+@_rule("active_controller.mode", "linkage_generator.torsion_model", "linkage_generator.electrical_model", "linkage_generator.emf_shape")
+def _inverter_needs(values: Mapping[str, Value]) -> None:
+    mode = values["active_controller.mode"]
     if mode in INVERTER_MODES:
         for key, needed in (
             ("linkage_generator.torsion_model", "rigid"),
@@ -318,15 +361,34 @@ def _check_consistency(values: Mapping[str, Value]) -> None:
         ):
             if values[key] != needed:
                 raise ConfigError(f"{key}: {values[key]!r} is not supported with active_controller.mode {mode!r}; the inverter drive needs {needed!r}")
+
+
+@_rule("active_controller.harvest_below_voltage_v", "active_controller.spend_above_voltage_v")
+def _hysteresis(values: Mapping[str, Value]) -> None:
     if values["active_controller.harvest_below_voltage_v"] > values["active_controller.spend_above_voltage_v"]:
         raise ConfigError(
             f"active_controller.harvest_below_voltage_v: {values['active_controller.harvest_below_voltage_v']!r} V must not exceed "
             f"active_controller.spend_above_voltage_v ({values['active_controller.spend_above_voltage_v']!r} V)"
         )
+
+
+@_rule("road_profile.segment_grades", "road_profile.segment_lengths_m", "road_profile.segment_speeds_kmh")
+def _segments(values: Mapping[str, Value]) -> None:
     lengths = {key: len(values[key]) for key in ("road_profile.segment_grades", "road_profile.segment_lengths_m", "road_profile.segment_speeds_kmh")}
     if len(set(lengths.values())) != 1:
         listed = ", ".join(f"{key} has {count}" for key, count in lengths.items())
         raise ConfigError(f"variable road segments disagree in number: {listed}; give one entry per segment in each")
+
+
+def check_consistency(values: Mapping[str, Value], available: Collection[str] | None = None) -> None:
+    """Run every cross-key rule, or only those whose keys are all ``available`` (what one node holds).
+
+    Raises:
+        ConfigError: the first rule broken, naming the keys and what is allowed.
+    """
+    for keys, check in _RULES:
+        if available is None or all(key in available for key in keys):
+            check(values)
 
 
 def _flatten(section: Mapping[str, Any], prefix: str, where: str) -> dict[str, Any]:
@@ -441,7 +503,7 @@ def with_values(config: Config, values: Mapping[str, Value]) -> Config:
         if key not in SPECS:
             raise _unknown_key(key, "with_values")
         merged[key] = check_value(SPECS[key], value)
-    _check_consistency(merged)
+    check_consistency(merged)
     return Config(values=merged, source=config.source, overrides=config.overrides)
 
 
@@ -455,7 +517,7 @@ def resolve(path: Path | None = None, overrides: list[str] | tuple[str, ...] = (
         values[key] = value
     if duration_s is not None:
         values["sim.duration_s"] = check_value(SPECS["sim.duration_s"], float(duration_s))
-    _check_consistency(values)
+    check_consistency(values)
     return Config(values=values, source=str(source), overrides=tuple(overrides))
 
 

@@ -145,7 +145,7 @@ def simulate(config: Config) -> RunResult:
                 )
             )
             sample = upcoming
-        audit = energy_audit(mechanical_input, harvester.ledger, storage.ledger)
+        audit = energy_audit(mechanical_input, harvester.ledger, storage.ledger, steps, storage.capacitor_voltage_v)
     columns = trace_columns(config)
     table = np.frombuffer(values, dtype=float).reshape(-1, len(columns))
     trace = {name: table[:, column] for column, name in enumerate(columns)}

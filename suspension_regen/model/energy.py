@@ -27,6 +27,11 @@ class EnergyAudit:
 
     mechanical_input_j: float
     terms_j: dict[str, float]
+    steps: int = 0
+    engaged_steps: int = 0
+    end_stop_steps: int = 0
+    peak_dc_current_a: float = 0.0
+    final_capacitor_voltage_v: float = 0.0
 
     @property
     def accounted_j(self) -> float:
@@ -45,10 +50,10 @@ class EnergyAudit:
         return abs(self.residual_j) / scale if scale > 0.0 else 0.0
 
 
-def audit(mechanical_input_j: float, harvester: HarvesterLedger, storage: StorageLedger) -> EnergyAudit:
-    """Collect the blocks' ledgers into one audit."""
+def harvester_terms(harvester: HarvesterLedger) -> dict[str, float]:
+    """The linkage-generator's audit terms (drivetrain, machine, bridge, inverter)."""
     electrical = harvester.electrical
-    terms = {
+    return {
         "end_stop_j": harvester.end_stop_j,
         "torsion_change_j": harvester.torsion_change_j,
         "gear_j": harvester.gear_j,
@@ -60,10 +65,29 @@ def audit(mechanical_input_j: float, harvester: HarvesterLedger, storage: Storag
         "commutation_j": electrical.commutation_j,
         "switch_j": electrical.switch_j,
         "magnetic_change_j": electrical.magnetic_j,
+    }
+
+
+def storage_terms(storage: StorageLedger) -> dict[str, float]:
+    """The bus's audit terms."""
+    return {
         "load_j": storage.load_j,
         "esr_j": storage.esr_j,
         "leakage_j": storage.leakage_j,
         "shunt_j": storage.shunt_j,
         "stored_change_j": storage.stored_change_j,
     }
-    return EnergyAudit(mechanical_input_j, terms)
+
+
+def audit(mechanical_input_j: float, harvester: HarvesterLedger, storage: StorageLedger, steps: int, final_capacitor_voltage_v: float) -> EnergyAudit:
+    """Collect the blocks' ledgers into one audit, with the run's step counts and final state."""
+    terms = {**harvester_terms(harvester), **storage_terms(storage)}
+    return EnergyAudit(
+        mechanical_input_j,
+        terms,
+        steps=steps,
+        engaged_steps=harvester.engaged_steps,
+        end_stop_steps=harvester.end_stop_steps,
+        peak_dc_current_a=harvester.peak_dc_current_a,
+        final_capacitor_voltage_v=final_capacitor_voltage_v,
+    )

@@ -115,7 +115,19 @@ class HarvesterLedger:
     kinetic energy, machine losses and the energy delivered to the bus).
     """
 
-    __slots__ = ("mechanical_j", "end_stop_j", "gear_j", "friction_j", "clutch_j", "rotor_kinetic_change_j", "torsion_change_j", "electrical")
+    __slots__ = (
+        "mechanical_j",
+        "end_stop_j",
+        "gear_j",
+        "friction_j",
+        "clutch_j",
+        "rotor_kinetic_change_j",
+        "torsion_change_j",
+        "electrical",
+        "engaged_steps",
+        "end_stop_steps",
+        "peak_dc_current_a",
+    )
 
     def __init__(self) -> None:
         self.mechanical_j = 0.0
@@ -126,6 +138,9 @@ class HarvesterLedger:
         self.rotor_kinetic_change_j = 0.0
         self.torsion_change_j = 0.0
         self.electrical = ElectricalTally()
+        self.engaged_steps = 0
+        self.end_stop_steps = 0
+        self.peak_dc_current_a = 0.0
 
 
 class Harvester:
@@ -255,6 +270,9 @@ class Harvester:
         booked += stop_energy
         ledger.mechanical_j += stop_energy
         force = -force_from_torque_n(disc_torque, angle_per_travel) + stop_force
+        ledger.engaged_steps += bool(engaged)
+        ledger.end_stop_steps += bool(end_stop)
+        ledger.peak_dc_current_a = max(ledger.peak_dc_current_a, float(values[DC_PEAK]))
         return HarvesterStep(
             force_n=force,
             disc_angle_rad=angle,
@@ -481,7 +499,7 @@ class Harvester:
         if d.clutch != "locked":
             spin, end = max(spin, 0.0), max(end, 0.0)
         self._rotor_speed = common
-        if self.inverter is not None:
+        if self._drive != DRIVE_OFF and self.inverter is not None:
             self._torque_target -= self.inverter.inertia_compensation * inertia * rotor_accel
         electrical_torque = self._machine_torque(spin, source_v, source_ohm, tally)
         friction_torque = bearing_torque_n_m(d.viscous_friction_n_m_s_per_rad, d.bearing_friction_n_m, spin)

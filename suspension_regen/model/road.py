@@ -108,6 +108,15 @@ class RandomRoad:
         self._noise_index += 1
         return value
 
+    def retune(self, roughness_m3: float, speed_mps: float) -> None:
+        """Change the roughness and speed of the segment under the tyre from the next step on.
+
+        The height carries on from where it is, so the profile stays continuous.
+        """
+        current = self._segments[self._segment_index]
+        self._segments[self._segment_index] = RoadSegment(roughness_m3, current.length_m, speed_mps)
+        self._configure_segment()
+
     def step(self) -> RoadSample:
         """Return the sample at the current step and advance one exchange period."""
         segment = self._segments[self._segment_index]

@@ -1,0 +1,1 @@
+"""Thin rclpy nodes, one per model block, and the launcher that runs them as a graph."""

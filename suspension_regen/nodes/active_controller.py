@@ -1,0 +1,90 @@
+"""``active_controller`` node: the force the suspension should make this step, and the drive mode.
+
+Step ``k`` takes the plant state at ``t_k`` and the bus at ``t_k`` (the capacitor
+voltage decides the energy-aware mode) and publishes ``controller/force_command`` and
+``controller/drive_mode``. The LQR is designed on the plant model, which it asks of the
+``quarter_car`` node. Mode and gains may change live, from the next step on; a change
+to or from ``passive`` (a different suspension, the conventional damper) is refused.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from geometry_msgs.msg import WrenchStamped
+from std_msgs.msg import Header
+
+from suspension_regen.blocks import build_controller
+from suspension_regen.config import SCHEMA, Config, ConfigError, Value
+from suspension_regen.model.controller import Controller
+from suspension_regen.model.quarter_car import QuarterCarState
+from suspension_regen.nodes.block_node import BlockNode, Input, run_node
+from suspension_regen.nodes.interfaces import DRIVE_MODE, FORCE_COMMAND, PLANT_STATE, STORAGE_BUS
+
+QUARTER_CAR_KEYS = tuple(spec.key for spec in SCHEMA if spec.key.startswith("quarter_car."))
+
+
+def plant_state_of(message: Any, body_mass_kg: float, wheel_mass_kg: float) -> QuarterCarState:
+    """The plant state a ``quarter_car/state`` message reports."""
+    position, velocity, effort = message.position, message.velocity, message.effort
+    return QuarterCarState(
+        body_velocity_mps=velocity[0],
+        wheel_velocity_mps=velocity[1],
+        body_position_m=position[0],
+        wheel_position_m=position[1],
+        body_accel_mps2=effort[0] / body_mass_kg,
+        wheel_accel_mps2=effort[1] / wheel_mass_kg,
+        suspension_travel_m=position[2],
+        tire_deflection_m=position[3],
+        dynamic_tire_load_n=effort[3],
+    )
+
+
+class ActiveControllerNode(BlockNode):
+    """The controller block."""
+
+    block = "active_controller"
+    live_keys = frozenset(spec.key for spec in SCHEMA if spec.key.startswith("active_controller."))
+    remote_keys = {"quarter_car": QUARTER_CAR_KEYS}
+    inputs = (Input(PLANT_STATE), Input(STORAGE_BUS))
+
+    def __init__(self, **node_options: Any) -> None:
+        super().__init__(**node_options)
+        self._command = self.publisher(FORCE_COMMAND)
+        self._drive = self.publisher(DRIVE_MODE)
+        self.controller: Controller | None = None
+
+    def configure(self, config: Config) -> None:
+        self.controller = build_controller(config)
+        self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
+
+    def check_live(self, changes: dict[str, Value], tentative: dict[str, Value]) -> None:
+        mode = changes.get("active_controller.mode")
+        current = self.values["active_controller.mode"]
+        if mode is not None and mode != current and "passive" in (mode, current):
+            raise ConfigError(
+                f"active_controller.mode: {mode!r} cannot replace {current!r} live; passive is a different suspension "
+                "(the conventional damper), start a new run for it"
+            )
+
+    def apply_live(self, changes: dict[str, Value], config: Config) -> None:
+        self.controller = build_controller(config)
+
+    def on_step(self, step: int, messages: dict[str, Any]) -> None:
+        state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
+        command = self.controller.step(state, messages[STORAGE_BUS.name].vector.z)
+        wrench = WrenchStamped()
+        wrench.header.stamp = self.stamp(step)
+        wrench.header.frame_id = "suspension"
+        wrench.wrench.force.z = command.force_n
+        self._command.publish(wrench)
+        self._drive.publish(Header(stamp=wrench.header.stamp, frame_id=command.drive))
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console entry point ``active_controller``."""
+    return run_node(ActiveControllerNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

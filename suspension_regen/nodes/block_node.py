@@ -1,0 +1,366 @@
+"""What every block node shares: parameters from the schema, lockstep inputs, diagnostics, a clean main().
+
+A block node declares its own section's keys and the shared ``sim.*`` keys as ROS
+parameters, with descriptors (description and unit, range, read-only unless the key
+may change live), and refuses a bad value at start (one line on stderr, exit 2) or at
+run time (``set_parameters`` fails with the reason). Keys of other blocks it needs (the
+plant model for the LQR design, the strut's mass, the mode) it asks of their nodes'
+parameter services before it starts.
+
+Lockstep: each input topic's messages are held by step; when every input of the next
+step is there, :meth:`BlockNode.on_step` runs and publishes that step's outputs. There
+is no wall-clock pacing (the road node paces in real-time mode). A watchdog reports
+on ``/diagnostics`` when the next step's input has not come for ``stall_timeout_s``,
+naming the topic and the node that owes it.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType, SetParametersResult
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter, parameter_value_to_python
+from rclpy.parameter_client import AsyncParameterClient
+
+from suspension_regen.blocks import step_count
+from suspension_regen.config import GLOBAL_SECTION, SCHEMA, SPECS, Config, ConfigError, Value, check_consistency, check_value
+from suspension_regen.nodes.interfaces import DIAGNOSTICS, DIAGNOSTICS_QOS, STEP_QOS, STEP_TOPICS, Topic, stamp, stamp_of, step_of
+
+TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
+
+PHASES = ("configuring", "ready", "running", "finished")
+HEARTBEAT_S = 1.0
+WATCHDOG_PERIOD_S = 0.1
+
+
+@dataclass(frozen=True)
+class Input:
+    """A topic a node steps on: the message stamped step ``s`` is used at step ``s + lag``, from ``first_step`` on."""
+
+    topic: Topic
+    lag: int = 0
+    first_step: int = 0
+
+
+def _python_value(value: Any) -> Any:
+    if isinstance(value, (list, tuple)) or type(value).__name__ == "array":
+        return [float(item) if isinstance(item, float) else item for item in value]
+    return value
+
+
+def _descriptor(spec_key: str, name: str, read_only: bool) -> ParameterDescriptor:
+    spec = SPECS[spec_key]
+    kinds = {bool: ParameterType.PARAMETER_BOOL, int: ParameterType.PARAMETER_INTEGER, float: ParameterType.PARAMETER_DOUBLE, str: ParameterType.PARAMETER_STRING}
+    arrays = {float: ParameterType.PARAMETER_DOUBLE_ARRAY, str: ParameterType.PARAMETER_STRING_ARRAY, int: ParameterType.PARAMETER_INTEGER_ARRAY}
+    descriptor = ParameterDescriptor(
+        name=name,
+        type=arrays[spec.kind] if spec.is_list else kinds[spec.kind],
+        description=f"{spec.description}" + (f" [{spec.unit}]" if spec.unit else ""),
+        additional_constraints=spec.allowed(),
+        read_only=read_only,
+    )
+    if spec.kind is float and spec.minimum is not None and spec.maximum is not None and not spec.is_list:
+        descriptor.floating_point_range = [FloatingPointRange(from_value=float(spec.minimum), to_value=float(spec.maximum), step=0.0)]
+    if spec.kind is int and spec.minimum is not None and spec.maximum is not None and not spec.is_list:
+        descriptor.integer_range = [IntegerRange(from_value=int(spec.minimum), to_value=int(spec.maximum), step=0)]
+    return descriptor
+
+
+class BlockNode(Node):
+    """A block of the suspension as a lockstep ROS node; subclasses say what they read, step and publish."""
+
+    block: str = ""
+    live_keys: frozenset[str] = frozenset()
+    remote_keys: dict[str, tuple[str, ...]] = {}
+    inputs: tuple[Input, ...] = ()
+    steps_past_the_run: int = 0
+    """Steps beyond the run's ``N`` this node still takes (the road's and the plant's closing instant t_N)."""
+
+    def __init__(self, **node_options: Any) -> None:
+        super().__init__(self.block, **node_options)
+        self._remote: dict[str, dict[str, Value]] = {}
+        self.values = self._declare_schema_parameters()
+        self.declare_parameter("stall_timeout_s", 0.5, ParameterDescriptor(description="Wall seconds without the next step's input before the node reports a stall", read_only=True))
+        self.stall_timeout_s = float(self.get_parameter("stall_timeout_s").value)
+        self.rate_hz: float = self.values["sim.rate_hz"]
+        self.period_s = 1.0 / self.rate_hz
+        self.run_steps = step_count(Config(self._config_values()))
+        self.last_step = self.run_steps - 1 + self.steps_past_the_run
+        self.phase = "configuring"
+        self.next_step = 0
+        self.config: Config | None = None
+        self._remote_clients = {node: AsyncParameterClient(self, node) for node in self.remote_keys}
+        self._remote_pending: set[str] = set()
+        self._pending_live: dict[str, Value] = {}
+        self._buffers: dict[str, dict[int, Any]] = {item.topic.name: {} for item in self.inputs}
+        self._step_publishers: dict[str, Any] = {}
+        self._last_progress = time.monotonic()
+        self._last_report = 0.0
+        self._stalled_on: str | None = None
+        self.warnings: list[str] = []
+        self._diagnostics = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS_QOS)
+        for item in self.inputs:
+            self.create_subscription(item.topic.type, item.topic.name, self._receiver(item), STEP_QOS)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.create_timer(WATCHDOG_PERIOD_S, self._watch)
+
+    # Parameters -------------------------------------------------------------------------------
+
+    def _own_specs(self) -> list[tuple[str, str]]:
+        """``(key, ROS name)`` of every schema key this node declares."""
+        return [(spec.key, spec.name) for spec in SCHEMA if spec.node in (self.block, GLOBAL_SECTION)]
+
+    def _declare_schema_parameters(self) -> dict[str, Value]:
+        values: dict[str, Value] = {}
+        for key, name in self._own_specs():
+            spec = SPECS[key]
+            raw = self.declare_parameter(name, spec.default, ParameterDescriptor(dynamic_typing=True)).value
+            value = check_value(spec, _python_value(raw))
+            self.undeclare_parameter(name)
+            self.declare_parameter(name, value, _descriptor(key, name, key not in self.live_keys), ignore_override=True)
+            values[key] = value
+        check_consistency({**{spec.key: spec.default for spec in SCHEMA}, **values}, available=values.keys())
+        return values
+
+    def _config_values(self) -> dict[str, Value]:
+        merged: dict[str, Value] = {spec.key: spec.default for spec in SCHEMA}
+        for remote in self._remote.values():
+            merged.update(remote)
+        merged.update(self.values)
+        return merged
+
+    def _known_keys(self) -> set[str]:
+        """Keys this node holds: its own, and those it asked of other nodes."""
+        return set(self.values) | {key for remote in self._remote.values() for key in remote}
+
+    def _on_set_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
+        names = {name: key for key, name in self._own_specs()}
+        changes: dict[str, Value] = {}
+        try:
+            for parameter in parameters:
+                key = names.get(parameter.name)
+                if key is None:
+                    continue
+                changes[key] = check_value(SPECS[key], _python_value(parameter.value))
+            if changes:
+                tentative = {**self._config_values(), **self._pending_live, **changes}
+                check_consistency(tentative, available=self._known_keys())
+                self.check_live(changes, tentative)
+        except ConfigError as error:
+            self.warn(f"rejected parameter change: {error}")
+            return SetParametersResult(successful=False, reason=str(error))
+        self._pending_live.update(changes)
+        return SetParametersResult(successful=True)
+
+    def check_live(self, changes: dict[str, Value], tentative: dict[str, Value]) -> None:
+        """Refuse a live change this block cannot take (raise ``ConfigError``); the schema checks have passed."""
+
+    def apply_live(self, changes: dict[str, Value], config: Config) -> None:
+        """Take accepted live changes into the model, before the step they first apply to."""
+
+    # Start-up ---------------------------------------------------------------------------------
+
+    def publisher(self, topic: Topic) -> Any:
+        """Create (once) the publisher of one of this node's topics."""
+        if topic.name not in self._step_publishers:
+            self._step_publishers[topic.name] = self.create_publisher(topic.type, topic.name, STEP_QOS)
+        return self._step_publishers[topic.name]
+
+    def configure(self, config: Config) -> None:
+        """Build the model blocks once every parameter is known."""
+
+    def _fetch_remote(self) -> None:
+        for node, client in self._remote_clients.items():
+            if node in self._remote or node in self._remote_pending or not client.services_are_ready():
+                continue
+            keys = self.remote_keys[node]
+            names = [SPECS[key].name for key in keys]
+            self._remote_pending.add(node)
+            future = client.get_parameters(names)
+            future.add_done_callback(lambda done, node=node, keys=keys: self._remote_done(node, keys, done))
+
+    def _remote_done(self, node: str, keys: tuple[str, ...], future: Any) -> None:
+        self._remote_pending.discard(node)
+        response = future.result()
+        if response is None or len(response.values) != len(keys):
+            return
+        values: dict[str, Value] = {}
+        for key, message in zip(keys, response.values):
+            values[key] = check_value(SPECS[key], _python_value(parameter_value_to_python(message)))
+        self._remote[node] = values
+
+    def _try_configure(self) -> None:
+        if self.config is not None:
+            return
+        self._fetch_remote()
+        if len(self._remote) < len(self.remote_keys):
+            return
+        config = Config(self._config_values(), source=f"node {self.get_fully_qualified_name()}")
+        check_consistency(config.values, available=self._known_keys())
+        self.config = config
+        self.configure(config)
+        self._try_steps()
+
+    def is_ready(self) -> bool:
+        """Configured, every publisher matched by the graph's readers, every input by its publisher."""
+        if self.config is None:
+            return False
+        for topic_name, publisher in self._step_publishers.items():
+            if publisher.get_subscription_count() < len(TOPICS_BY_NAME[topic_name].readers):
+                return False
+        return all(self.count_publishers(item.topic.name) > 0 for item in self.inputs)
+
+    # Lockstep ---------------------------------------------------------------------------------
+
+    def _receiver(self, item: Input) -> Callable[[Any], None]:
+        buffer = self._buffers[item.topic.name]
+
+        def receive(message: Any) -> None:
+            buffer[step_of(stamp_of(message), self.rate_hz) + item.lag] = message
+            self._try_steps()
+
+        return receive
+
+    def may_step(self, step: int) -> bool:
+        """Whether the node may take ``step`` now that its inputs are there (the road waits for its start)."""
+        return True
+
+    def _try_steps(self) -> None:
+        if self.config is None or self.phase == "finished":
+            return
+        while self.next_step <= self.last_step:
+            step = self.next_step
+            messages: dict[str, Any] = {}
+            for item in self.inputs:
+                if step < item.first_step:
+                    continue
+                message = self._buffers[item.topic.name].get(step)
+                if message is None:
+                    return
+                messages[item.topic.name] = message
+            if not self.may_step(step):
+                return
+            for name in messages:
+                del self._buffers[name][step]
+            if self._pending_live:
+                changes, self._pending_live = self._pending_live, {}
+                self.values.update(changes)
+                self.config = Config(self._config_values(), source=self.config.source)
+                self.apply_live(changes, self.config)
+            self.phase = "running"
+            self.on_step(step, messages)
+            self.next_step = step + 1
+            self._last_progress = time.monotonic()
+            if self._stalled_on is not None:
+                self._stalled_on = None
+                self.report(DiagnosticStatus.OK, "running again")
+        self.phase = "finished"
+        self.report(DiagnosticStatus.OK, "finished", self.ledger_values())
+
+    def on_step(self, step: int, messages: dict[str, Any]) -> None:
+        """Take one step with its inputs (by topic name) and publish its outputs."""
+        raise NotImplementedError
+
+    def stamp(self, step: int) -> Any:
+        """``t_step`` as a message time."""
+        return stamp(step, self.rate_hz)
+
+    # Health -----------------------------------------------------------------------------------
+
+    def ledger_values(self) -> dict[str, str]:
+        """Energy and counters this block books over a run, reported when it finishes (floats as exact reprs)."""
+        return {}
+
+    def health_values(self) -> dict[str, str]:
+        """State worth showing in every report."""
+        return {}
+
+    def warn(self, message: str) -> None:
+        """Report a warning now and keep it in later reports."""
+        if message not in self.warnings:
+            self.warnings.append(message)
+        self.report(DiagnosticStatus.WARN, message)
+
+    def report(self, level: int, message: str, extra: dict[str, str] | None = None) -> None:
+        """Publish this node's status on ``/diagnostics``."""
+        self._last_report = time.monotonic()
+        if self.phase in ("configuring", "ready"):
+            self.phase = "ready" if self.is_ready() else "configuring"
+        values = {"phase": self.phase, "step": str(self.next_step), "steps": str(self.run_steps), **self.health_values(), **(extra or {})}
+        if self.warnings:
+            values["warnings"] = " | ".join(self.warnings)
+        status = DiagnosticStatus(
+            level=level,
+            name=self.get_fully_qualified_name(),
+            message=message,
+            hardware_id="suspension_regen",
+            values=[KeyValue(key=key, value=value) for key, value in values.items()],
+        )
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.stamp(min(self.next_step, self.last_step + 1))
+        self._diagnostics.publish(array)
+
+    def _watch(self) -> None:
+        self._try_configure()
+        now = time.monotonic()
+        if self.phase in ("configuring", "ready"):
+            if now - self._last_report > 0.2:
+                self.report(DiagnosticStatus.OK, "ready" if self.is_ready() else "configuring")
+            return
+        if self.phase == "finished":
+            if now - self._last_report > HEARTBEAT_S:
+                self.report(DiagnosticStatus.OK, "finished", self.ledger_values())
+            return
+        waited = now - self._last_progress
+        if waited > self.stall_timeout_s:
+            missing = self._missing_input(self.next_step)
+            if missing is not None and (self._stalled_on != missing.name or now - self._last_report > HEARTBEAT_S):
+                self._stalled_on = missing.name
+                gone = self.count_publishers(missing.name) == 0
+                owner = missing.publisher or "its publisher"
+                detail = f"{owner} is gone" if gone else f"{owner} has stopped publishing"
+                self.report(DiagnosticStatus.ERROR, f"stalled at step {self.next_step}: no {missing.name} for {waited:.1f} s; {detail}", {"stalled_on": owner})
+                return
+        if now - self._last_report > HEARTBEAT_S:
+            self.report(DiagnosticStatus.WARN if self.warnings else DiagnosticStatus.OK, "running")
+
+    def _missing_input(self, step: int) -> Topic | None:
+        for item in self.inputs:
+            if step >= item.first_step and step not in self._buffers[item.topic.name]:
+                return item.topic
+        return None
+
+
+def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
+    """``main()`` of a block node: start, spin until shut down (Ctrl-C, SIGTERM), clean up. Returns the exit status.
+
+    The events executor is stepped with ``spin_once`` in a loop: its ``spin()`` busy-waits
+    and does not see the shutdown a signal triggers.
+    """
+    rclpy.init(args=args if args is not None else sys.argv)
+    node: BlockNode | None = None
+    try:
+        node = node_class()
+        executor = EventsExecutor()
+        executor.add_node(node)
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+    except ConfigError as error:
+        print(f"{node_class.block}: error: {error}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0

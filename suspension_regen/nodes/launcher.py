@@ -1,0 +1,455 @@
+"""``suspension-regen run``: the five block nodes as a graph, watched to the end, with the run's metrics.
+
+Each node runs as its own process (or, ``single_process``, all in one executor in
+this process) with the resolved config as its params file. A monitor node here
+subscribes to every step topic and ``/diagnostics``; once every node reports ready it
+calls the road's ``~/start``, and when every topic has its messages and every node has
+reported its ledger it stops the nodes (SIGINT, then SIGKILL after a grace period)
+and computes the metrics from what the topics carried, as ``simulate`` does from its
+trace.
+
+Faults end the run with a message naming the node: a node process that exits, a
+graph that makes no progress for ``STALL_S`` wall seconds (the first topic of the
+step still missing names the node that owes it; the nodes' own watchdogs say the
+same on ``/diagnostics``), or a node that is not ready after ``STARTUP_S``.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from suspension_regen.blocks import step_count
+from suspension_regen.config import NODE_NAMES, Config, ConfigError
+from suspension_regen.metrics import compute_metrics
+from suspension_regen.model.energy import EnergyAudit
+from suspension_regen.nodes import interfaces as ifc
+
+STALL_S = 1.0
+STARTUP_S = 60.0
+STOP_GRACE_S = 5.0
+EXIT_FAULT = 1
+ROS_ENVIRONMENT_DEFAULTS = {
+    "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
+    "FASTDDS_BUILTIN_TRANSPORTS": "UDPv4",
+}
+"""Discovery stays on loopback; UDP only, so no shared-memory files outlive a killed node."""
+
+HARVESTER_TERMS = (
+    "end_stop_j", "torsion_change_j", "gear_j", "friction_j", "clutch_j", "rotor_kinetic_change_j",
+    "copper_j", "diode_j", "commutation_j", "switch_j", "magnetic_change_j",
+)
+STORAGE_TERMS = ("load_j", "esr_j", "leakage_j", "shunt_j", "stored_change_j")
+
+
+class GraphFault(RuntimeError):
+    """The graph could not finish; the message names the node."""
+
+
+def ros_environment(base: dict[str, str] | None = None) -> dict[str, str]:
+    """The environment every process of the graph runs with: loopback discovery unless the user chose otherwise."""
+    environment = dict(os.environ if base is None else base)
+    for key, value in ROS_ENVIRONMENT_DEFAULTS.items():
+        environment.setdefault(key, value)
+    return environment
+
+
+def apply_ros_environment() -> None:
+    """Set the graph's environment defaults in this process (before rclpy starts)."""
+    for key, value in ROS_ENVIRONMENT_DEFAULTS.items():
+        os.environ.setdefault(key, value)
+
+
+@dataclass
+class NodeReport:
+    """The latest ``/diagnostics`` status of one node."""
+
+    level: int
+    message: str
+    values: dict[str, str]
+
+
+@dataclass
+class Collected:
+    """Per-step values the monitor took from the topics."""
+
+    steps: int
+    columns: dict[str, np.ndarray] = field(default_factory=dict)
+    counts: dict[str, int] = field(default_factory=dict)
+
+
+class RunMonitor:
+    """Subscribes to the graph's topics and diagnostics, and starts the road; a plain rclpy node inside."""
+
+    def __init__(self, node: Any, config: Config, namespace: str) -> None:
+        from std_srvs.srv import Trigger
+
+        self.node = node
+        self.config = config
+        self.namespace = namespace.rstrip("/")
+        self.rate_hz = config["sim.rate_hz"]
+        self.steps = step_count(config)
+        n = self.steps
+        self.columns: dict[str, np.ndarray] = {
+            name: np.full(n + 1 if name in ("distance_m", "height_m", "capacitor_voltage_v") else n, np.nan)
+            for name in (
+                "distance_m", "height_m", "capacitor_voltage_v",
+                "body_position_m", "wheel_position_m", "body_velocity_mps", "wheel_velocity_mps",
+                "suspension_travel_m", "tire_deflection_m", "body_force_n", "wheel_force_n", "dynamic_tire_load_n",
+                "commanded_force_n", "drive_mode", "linkage_force_n", "bus_power_w", "bus_voltage_v", "bus_current_a",
+                "disc_angle_rad", "disc_speed_rad_s", "disc_torque_n_m", "rotor_angle_rad", "rotor_speed_rad_s", "electromagnetic_torque_n_m",
+            )
+        }
+        self.counts = {topic.name: 0 for topic in ifc.STEP_TOPICS}
+        self.last_step = {topic.name: -1 for topic in ifc.STEP_TOPICS}
+        self.gaps: list[str] = []
+        self.reports: dict[str, NodeReport] = {}
+        self.progress_at = time.monotonic()
+        handlers = {
+            ifc.ROAD_PROFILE: self._road,
+            ifc.CLOCK: None,
+            ifc.PLANT_STATE: self._plant,
+            ifc.BODY_IMU: None,
+            ifc.FORCE_COMMAND: self._command,
+            ifc.DRIVE_MODE: self._drive,
+            ifc.LINKAGE_STATE: self._linkage,
+            ifc.LINKAGE_FORCE: self._force,
+            ifc.DC_OUTPUT: None,
+            ifc.ENERGY_POWER: self._power,
+            ifc.STORAGE_BUS: self._bus,
+            ifc.STORAGE_STATE: self._storage,
+        }
+        self.subscriptions = [node.create_subscription(topic.type, topic.name, self._receiver(topic, handler), ifc.STEP_QOS) for topic, handler in handlers.items()]
+        node.create_subscription(ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, self._diagnostics, ifc.DIAGNOSTICS_QOS)
+        self.start_client = node.create_client(Trigger, "road_profile/start")
+        self.started = False
+        self._start_future: Any = None
+
+    def _receiver(self, topic: ifc.Topic, handler: Any) -> Any:
+        name = topic.name
+        rate_hz = self.rate_hz
+
+        def receive(message: Any) -> None:
+            step = ifc.step_of(ifc.stamp_of(message), rate_hz)
+            if step != self.last_step[name] + 1:
+                self.gaps.append(f"{name}: step {step} after {self.last_step[name]}")
+            self.last_step[name] = step
+            self.counts[name] += 1
+            self.progress_at = time.monotonic()
+            if handler is not None:
+                handler(step, message)
+
+        return receive
+
+    def _road(self, step: int, message: Any) -> None:
+        self.columns["distance_m"][step] = message.point.x
+        self.columns["height_m"][step] = message.point.z
+
+    def _plant(self, step: int, message: Any) -> None:
+        c = self.columns
+        position, velocity, effort = message.position, message.velocity, message.effort
+        c["body_position_m"][step], c["wheel_position_m"][step] = position[0], position[1]
+        c["suspension_travel_m"][step], c["tire_deflection_m"][step] = position[2], position[3]
+        c["body_velocity_mps"][step], c["wheel_velocity_mps"][step] = velocity[0], velocity[1]
+        c["body_force_n"][step], c["wheel_force_n"][step], c["dynamic_tire_load_n"][step] = effort[0], effort[1], effort[3]
+
+    def _command(self, step: int, message: Any) -> None:
+        self.columns["commanded_force_n"][step] = message.wrench.force.z
+
+    def _drive(self, step: int, message: Any) -> None:
+        from suspension_regen.model.harvester import DRIVES
+
+        self.columns["drive_mode"][step] = float(DRIVES.index(message.frame_id))
+
+    def _linkage(self, step: int, message: Any) -> None:
+        c = self.columns
+        c["disc_angle_rad"][step], c["rotor_angle_rad"][step] = message.position[0], message.position[1]
+        c["disc_speed_rad_s"][step], c["rotor_speed_rad_s"][step] = message.velocity[0], message.velocity[1]
+        c["disc_torque_n_m"][step], c["electromagnetic_torque_n_m"][step] = message.effort[0], message.effort[1]
+
+    def _force(self, step: int, message: Any) -> None:
+        self.columns["linkage_force_n"][step] = message.wrench.force.z
+
+    def _power(self, step: int, message: Any) -> None:
+        self.columns["bus_power_w"][step] = message.vector.z
+
+    def _bus(self, step: int, message: Any) -> None:
+        self.columns["capacitor_voltage_v"][step] = message.vector.z
+
+    def _storage(self, step: int, message: Any) -> None:
+        self.columns["bus_voltage_v"][step] = message.voltage
+        self.columns["bus_current_a"][step] = message.current
+
+    def _diagnostics(self, message: Any) -> None:
+        for status in message.status:
+            if status.name.rsplit("/", 1)[0] != self.namespace:
+                continue
+            node = status.name.rsplit("/", 1)[-1]
+            self.reports[node] = NodeReport(status.level, status.message, {kv.key: kv.value for kv in status.values})
+
+    # State of the run -----------------------------------------------------------------------
+
+    def expected(self, topic: ifc.Topic) -> int:
+        """Messages a complete run carries on ``topic``."""
+        return self.steps + 1 if topic.per_instant else self.steps
+
+    def not_ready(self) -> list[str]:
+        """Nodes (and the monitor's own subscriptions) not ready to start."""
+        waiting = [name for name in NODE_NAMES if self.reports.get(name) is None or self.reports[name].values.get("phase") not in ("ready", "running", "finished")]
+        if any(subscription.get_publisher_count() == 0 for subscription in self.subscriptions):
+            waiting.append("run monitor (topics not matched)")
+        if not self.start_client.service_is_ready():
+            waiting.append("road_profile (~/start not offered)")
+        return waiting
+
+    def start(self) -> None:
+        """Ask the road to take its first step."""
+        from std_srvs.srv import Trigger
+
+        self.started = True
+        self.progress_at = time.monotonic()
+        self._start_future = self.start_client.call_async(Trigger.Request())
+
+    def complete(self) -> bool:
+        """Every topic has all its messages and every node reported its ledger."""
+        if any(self.counts[topic.name] < self.expected(topic) for topic in ifc.STEP_TOPICS):
+            return False
+        return all(self.reports.get(name) is not None and self.reports[name].values.get("phase") == "finished" for name in NODE_NAMES)
+
+    def stalled_node(self) -> str:
+        """The node that owes the first missing message of the earliest unfinished step."""
+        step = min(self.counts[topic.name] for topic in ifc.CHAIN if self.counts[topic.name] < self.expected(topic)) if not self.complete() else self.steps
+        for topic in ifc.CHAIN:
+            if self.counts[topic.name] <= step and self.counts[topic.name] < self.expected(topic):
+                return topic.publisher
+        for name in NODE_NAMES:
+            report = self.reports.get(name)
+            if report is None or report.values.get("phase") != "finished":
+                return name
+        return "unknown"
+
+    def diagnosed(self) -> str:
+        """What the nodes' own diagnostics said about a stall, if anything."""
+        said = [f"{name}: {report.message}" for name, report in self.reports.items() if report.level >= 2]
+        return "; ".join(said)
+
+    # Results --------------------------------------------------------------------------------
+
+    def trace(self) -> dict[str, np.ndarray]:
+        """The run's signals in ``simulate``'s column names, one row per step."""
+        n, c = self.steps, self.columns
+        period = 1.0 / self.rate_hz
+        body_mass, wheel_mass = self.config["quarter_car.body_mass_kg"], self.config["quarter_car.wheel_mass_kg"]
+        trace = {
+            "time_s": np.arange(n) * period,
+            "distance_m": c["distance_m"][:n],
+            "height_m": c["height_m"][:n],
+            "speed_mps": np.diff(c["distance_m"]) / period,
+            "body_velocity_mps": c["body_velocity_mps"],
+            "wheel_velocity_mps": c["wheel_velocity_mps"],
+            "body_position_m": c["body_position_m"],
+            "wheel_position_m": c["wheel_position_m"],
+            "body_accel_mps2": c["body_force_n"] / body_mass,
+            "wheel_accel_mps2": c["wheel_force_n"] / wheel_mass,
+            "suspension_travel_m": c["suspension_travel_m"],
+            "tire_deflection_m": c["tire_deflection_m"],
+            "dynamic_tire_load_n": c["dynamic_tire_load_n"],
+            "actuator_force_n": c["linkage_force_n"],
+        }
+        if self.config["active_controller.mode"] != "passive":
+            for name in (
+                "commanded_force_n", "drive_mode", "linkage_force_n", "disc_angle_rad", "disc_speed_rad_s", "disc_torque_n_m",
+                "rotor_angle_rad", "rotor_speed_rad_s", "electromagnetic_torque_n_m", "bus_power_w", "bus_voltage_v", "bus_current_a",
+            ):
+                trace[name] = c[name]
+            trace["capacitor_voltage_v"] = c["capacitor_voltage_v"][1:]
+        return trace
+
+    def audit(self) -> EnergyAudit | None:
+        """The energy audit from the nodes' final ledgers."""
+        if self.config["active_controller.mode"] == "passive":
+            return None
+        linkage = self.reports["linkage_generator"].values
+        storage = self.reports["rectifier_supercap"].values
+        terms = {key: float(linkage[key]) for key in HARVESTER_TERMS}
+        terms.update({key: float(storage[key]) for key in STORAGE_TERMS})
+        return EnergyAudit(
+            float(self.reports["quarter_car"].values["mechanical_input_j"]),
+            terms,
+            steps=self.steps,
+            engaged_steps=int(linkage["engaged_steps"]),
+            end_stop_steps=int(linkage["end_stop_steps"]),
+            peak_dc_current_a=float(linkage["peak_dc_current_a"]),
+            final_capacitor_voltage_v=float(storage["final_capacitor_voltage_v"]),
+        )
+
+    def metrics(self) -> dict[str, Any]:
+        """The same metrics as ``simulate`` computes, from what the graph published."""
+        if self.gaps:
+            raise GraphFault(f"messages were lost on the way to the run monitor: {self.gaps[0]}")
+        return compute_metrics(self.trace(), self.config, self.audit())
+
+
+@dataclass(frozen=True)
+class GraphRun:
+    """What a graph run leaves: the metrics, the signals, the config."""
+
+    config: Config
+    metrics: dict[str, Any]
+    trace: dict[str, np.ndarray]
+    wall_s: float
+
+
+def _die_with_parent() -> None:
+    """In a child: receive SIGTERM when the launcher dies, so no node outlives it."""
+    libc = ctypes.CDLL("libc.so.6", use_errno=True)
+    libc.prctl(1, signal.SIGTERM)
+
+
+def node_command(node: str, params_file: Path, namespace: str, realtime: bool) -> list[str]:
+    """The command line that starts one block node under ``namespace``."""
+    command = [sys.executable, "-m", f"suspension_regen.nodes.{node}", "--ros-args", "--params-file", str(params_file), "-r", f"__ns:={namespace}"]
+    if node == "road_profile":
+        command += ["-p", "autostart:=false", "-p", f"realtime:={'true' if realtime else 'false'}"]
+    return command
+
+
+class _Children:
+    """The node processes of a multi-process run."""
+
+    def __init__(self, params_file: Path, namespace: str, realtime: bool) -> None:
+        self.processes: dict[str, subprocess.Popen[bytes]] = {}
+        environment = ros_environment()
+        for node in NODE_NAMES:
+            self.processes[node] = subprocess.Popen(
+                node_command(node, params_file, namespace, realtime),
+                env=environment,
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.PIPE,
+                preexec_fn=_die_with_parent,
+            )
+
+    def check(self) -> None:
+        for node, process in self.processes.items():
+            status = process.poll()
+            if status is not None:
+                error = (process.stderr.read().decode(errors="replace").strip().splitlines() or [""])[-1] if process.stderr else ""
+                how = f"was killed by signal {-status}" if status < 0 else f"exited with status {status}"
+                raise GraphFault(f"node {node} (pid {process.pid}) {how}" + (f": {error}" if error else ""))
+
+    def stop(self) -> None:
+        for process in self.processes.values():
+            if process.poll() is None:
+                process.send_signal(signal.SIGINT)
+        deadline = time.monotonic() + STOP_GRACE_S
+        for process in self.processes.values():
+            try:
+                process.wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+            if process.stderr is not None:
+                process.stderr.close()
+
+
+def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: bool = False, single_process: bool = False) -> GraphRun:
+    """Run the graph on ``config`` to the end and return its metrics.
+
+    Raises:
+        GraphFault: a node died, stalled or never became ready (the message names it).
+        ConfigError: a node refused its parameters (single process).
+        KeyboardInterrupt: on Ctrl-C or SIGTERM, after every node has been stopped.
+    """
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.experimental import EventsExecutor
+
+    apply_ros_environment()
+    with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
+        params_file = Path(scratch) / "params.yaml"
+        params_file.write_text(yaml.safe_dump(config.to_params_file(), sort_keys=False))
+        arguments = ["suspension-regen", "--ros-args", "-r", f"__ns:={namespace}"]
+        if single_process:
+            arguments += ["--params-file", str(params_file), "-p", "autostart:=false", "-p", f"realtime:={'true' if realtime else 'false'}"]
+        context = rclpy.Context()
+        rclpy.init(args=arguments, context=context)
+        children: _Children | None = None
+        executor = EventsExecutor(context=context)
+        nodes: list[Any] = []
+        interrupted = False
+        try:
+            monitor_node = rclpy.create_node("run_monitor", context=context)
+            nodes.append(monitor_node)
+            monitor = RunMonitor(monitor_node, config, namespace)
+            if single_process:
+                for node_class in block_node_classes():
+                    nodes.append(node_class(context=context))
+            else:
+                children = _Children(params_file, namespace, realtime)
+            for node in nodes:
+                executor.add_node(node)
+            began = time.monotonic()
+            started_at = 0.0
+            while not monitor.complete():
+                executor.spin_once(timeout_sec=0.05)
+                if children is not None:
+                    children.check()
+                now = time.monotonic()
+                if not monitor.started:
+                    if not monitor.not_ready():
+                        monitor.start()
+                        started_at = now
+                    elif now - began > STARTUP_S:
+                        raise GraphFault(f"not ready after {STARTUP_S:g} s: {', '.join(monitor.not_ready())}")
+                elif now - monitor.progress_at > STALL_S:
+                    culprit = monitor.stalled_node()
+                    said = monitor.diagnosed()
+                    raise GraphFault(f"node {culprit} stopped publishing: no progress for {now - monitor.progress_at:.1f} s" + (f" (diagnostics: {said})" if said else ""))
+            wall_s = time.monotonic() - started_at
+            return GraphRun(config=config, metrics=monitor.metrics(), trace=monitor.trace(), wall_s=wall_s)
+        except ExternalShutdownException:
+            interrupted = True
+        finally:
+            if children is not None:
+                children.stop()
+            executor.shutdown()
+            for node in nodes:
+                node.destroy_node()
+            if context.ok():
+                rclpy.shutdown(context=context)
+        if interrupted:
+            raise KeyboardInterrupt
+        raise AssertionError("unreachable")
+
+
+def block_node_classes() -> list[type]:
+    """The five block node classes, in the schema's node order."""
+    from suspension_regen.nodes.active_controller import ActiveControllerNode
+    from suspension_regen.nodes.linkage_generator import LinkageGeneratorNode
+    from suspension_regen.nodes.quarter_car import QuarterCarNode
+    from suspension_regen.nodes.rectifier_supercap import RectifierSupercapNode
+    from suspension_regen.nodes.road_profile import RoadProfileNode
+
+    classes = {
+        "road_profile": RoadProfileNode,
+        "quarter_car": QuarterCarNode,
+        "linkage_generator": LinkageGeneratorNode,
+        "rectifier_supercap": RectifierSupercapNode,
+        "active_controller": ActiveControllerNode,
+    }
+    return [classes[name] for name in NODE_NAMES]
+
+
+__all__ = ["ConfigError", "GraphFault", "GraphRun", "run_graph"]

@@ -1,0 +1,111 @@
+"""``linkage_generator`` node: linkage, gear, clutch, machine and its bridge or inverter.
+
+Step ``k`` takes the plant state at ``t_k``, the controller's command and drive mode
+for the step and the bus at ``t_k``, and publishes the force on the suspension over
+the step (``linkage/force``), the charge it delivered to the bus
+(``linkage/dc_output``), its joints (``linkage/state``) and the power harvested and
+spent (``energy/power``). In ``passive`` (no linkage fitted) it publishes zeros.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from geometry_msgs.msg import Vector3Stamped, WrenchStamped
+from sensor_msgs.msg import JointState
+
+from suspension_regen.blocks import build_harvester
+from suspension_regen.config import Config
+from suspension_regen.model.energy import harvester_terms
+from suspension_regen.model.harvester import DRIVE_OFF, Harvester
+from suspension_regen.nodes.active_controller import plant_state_of
+from suspension_regen.nodes.block_node import BlockNode, Input, run_node
+from suspension_regen.nodes.interfaces import DC_OUTPUT, DRIVE_MODE, ENERGY_POWER, FORCE_COMMAND, LINKAGE_FORCE, LINKAGE_JOINTS, LINKAGE_STATE, PLANT_STATE, STORAGE_BUS
+
+
+class LinkageGeneratorNode(BlockNode):
+    """The linkage-generator block."""
+
+    block = "linkage_generator"
+    remote_keys = {
+        "quarter_car": ("quarter_car.body_mass_kg", "quarter_car.wheel_mass_kg"),
+        "active_controller": ("active_controller.mode",),
+    }
+    inputs = (Input(PLANT_STATE), Input(FORCE_COMMAND), Input(DRIVE_MODE), Input(STORAGE_BUS))
+
+    def __init__(self, **node_options: Any) -> None:
+        super().__init__(**node_options)
+        self._force = self.publisher(LINKAGE_FORCE)
+        self._dc = self.publisher(DC_OUTPUT)
+        self._joints = self.publisher(LINKAGE_STATE)
+        self._power = self.publisher(ENERGY_POWER)
+        self.harvester: Harvester | None = None
+
+    def configure(self, config: Config) -> None:
+        self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
+        self.harvester = None if config["active_controller.mode"] == "passive" else build_harvester(config)
+        self._compliant = config["linkage_generator.torsion_model"] != "rigid"
+
+    def on_step(self, step: int, messages: dict[str, Any]) -> None:
+        stamp = self.stamp(step)
+        joints = JointState(name=LINKAGE_JOINTS)
+        joints.header.stamp = stamp
+        joints.header.frame_id = "linkage"
+        force = charge = square = energy = 0.0
+        if self.harvester is not None:
+            state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
+            drive = messages[DRIVE_MODE.name].frame_id
+            if drive != DRIVE_OFF and self._compliant:
+                self.warn("the inverter drive needs a rigid linkage (torsion_model rigid); running as a diode bridge")
+                drive = DRIVE_OFF
+            bus = messages[STORAGE_BUS.name].vector
+            harvest = self.harvester.step(
+                state.suspension_travel_m,
+                state.body_velocity_mps - state.wheel_velocity_mps,
+                state.body_accel_mps2 - state.wheel_accel_mps2,
+                bus.x,
+                bus.y,
+                messages[FORCE_COMMAND.name].wrench.force.z,
+                drive,
+            )
+            force, charge, square, energy = harvest.force_n, harvest.dc_charge_c, harvest.dc_square_a2s, harvest.dc_energy_j
+            joints.position = [harvest.disc_angle_rad, harvest.rotor_angle_rad]
+            joints.velocity = [harvest.disc_speed_rad_s, harvest.rotor_speed_rad_s]
+            joints.effort = [harvest.disc_torque_n_m, harvest.electromagnetic_torque_n_m]
+        else:
+            joints.position = joints.velocity = joints.effort = [0.0, 0.0]
+        wrench = WrenchStamped()
+        wrench.header.stamp = stamp
+        wrench.header.frame_id = "suspension"
+        wrench.wrench.force.z = force
+        self._force.publish(wrench)
+        dc = Vector3Stamped()
+        dc.header.stamp = stamp
+        dc.vector.x, dc.vector.y, dc.vector.z = charge, square, energy
+        self._dc.publish(dc)
+        self._joints.publish(joints)
+        power = Vector3Stamped()
+        power.header.stamp = stamp
+        net = energy / self.period_s
+        power.vector.x, power.vector.y, power.vector.z = max(net, 0.0), max(-net, 0.0), net
+        self._power.publish(power)
+
+    def ledger_values(self) -> dict[str, str]:
+        if self.harvester is None:
+            return {}
+        ledger = self.harvester.ledger
+        values = {key: repr(value) for key, value in harvester_terms(ledger).items()}
+        values.update(engaged_steps=str(ledger.engaged_steps), end_stop_steps=str(ledger.end_stop_steps), peak_dc_current_a=repr(ledger.peak_dc_current_a))
+        return values
+
+    def health_values(self) -> dict[str, str]:
+        return {"fitted": "no (passive)" if self.config is not None and self.harvester is None else "yes"}
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console entry point ``linkage_generator``."""
+    return run_node(LinkageGeneratorNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

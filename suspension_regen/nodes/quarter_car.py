@@ -1,0 +1,86 @@
+"""``quarter_car`` node: the 2-DOF plant.
+
+Step ``k`` takes the road at ``t_k`` and the linkage's force over step ``k - 1``,
+advances the plant from ``t_k-1`` to ``t_k`` under that force (the road ramping
+between the two heights), and reports the state at ``t_k`` (``quarter_car/state``,
+``quarter_car/body_imu``). Its last step, at ``t_N``, only closes the run. Whether
+the conventional damper is fitted (``passive``) it asks of the controller's mode.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from geometry_msgs.msg import Vector3
+from sensor_msgs.msg import Imu, JointState
+
+from suspension_regen.blocks import quarter_car_parameters
+from suspension_regen.config import Config
+from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCar
+from suspension_regen.nodes.block_node import BlockNode, Input, run_node
+from suspension_regen.nodes.interfaces import BODY_IMU, LINKAGE_FORCE, PLANT_JOINTS, PLANT_STATE, ROAD_PROFILE
+
+
+class QuarterCarNode(BlockNode):
+    """The plant block."""
+
+    block = "quarter_car"
+    remote_keys = {"active_controller": ("active_controller.mode",)}
+    inputs = (Input(ROAD_PROFILE), Input(LINKAGE_FORCE, lag=1, first_step=1))
+    steps_past_the_run = 1
+
+    def __init__(self, **node_options: Any) -> None:
+        super().__init__(**node_options)
+        self._state = self.publisher(PLANT_STATE)
+        self._imu = self.publisher(BODY_IMU)
+        self.plant: QuarterCar | None = None
+        self.mechanical_input_j = 0.0
+        self._height_m = 0.0
+        self._force_n = 0.0
+
+    def configure(self, config: Config) -> None:
+        self.params = quarter_car_parameters(config)
+
+    def on_step(self, step: int, messages: dict[str, Any]) -> None:
+        height = messages[ROAD_PROFILE.name].point.z
+        if self.plant is None:
+            self.plant = QuarterCar(self.params, self.period_s, height)
+        else:
+            self._force_n = messages[LINKAGE_FORCE.name].wrench.force.z
+            self.mechanical_input_j -= self.plant.advance(self._height_m, height, self._force_n)
+        road_rate = (height - self._height_m) / self.period_s if step > 0 else 0.0
+        self._height_m = height
+        if step >= self.run_steps:
+            return
+        state = self.plant.observe(height)
+        p = self.params
+        joints = JointState(name=PLANT_JOINTS)
+        joints.header.stamp = self.stamp(step)
+        joints.header.frame_id = "suspension"
+        joints.position = [state.body_position_m, state.wheel_position_m, state.suspension_travel_m, state.tire_deflection_m]
+        joints.velocity = [
+            state.body_velocity_mps,
+            state.wheel_velocity_mps,
+            state.body_velocity_mps - state.wheel_velocity_mps,
+            state.wheel_velocity_mps - road_rate,
+        ]
+        joints.effort = [p.body_mass_kg * state.body_accel_mps2, p.wheel_mass_kg * state.wheel_accel_mps2, self._force_n, state.dynamic_tire_load_n]
+        self._state.publish(joints)
+        imu = Imu()
+        imu.header = joints.header
+        imu.header.frame_id = "body"
+        imu.orientation_covariance[0] = -1.0
+        imu.linear_acceleration = Vector3(x=0.0, y=0.0, z=state.body_accel_mps2 + GRAVITY_MPS2)
+        self._imu.publish(imu)
+
+    def ledger_values(self) -> dict[str, str]:
+        return {"mechanical_input_j": repr(self.mechanical_input_j)}
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console entry point ``quarter_car``."""
+    return run_node(QuarterCarNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

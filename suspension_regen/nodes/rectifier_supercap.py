@@ -1,0 +1,103 @@
+"""``rectifier_supercap`` node: the DC bus (supercapacitor, ESR, leakage, shunt, load).
+
+It reports the bus at ``t_0`` as soon as it is configured, then per step ``k`` takes
+the charge the machine delivered (``linkage/dc_output``), steps the bus and publishes
+``storage/state`` (the step's means) and ``storage/bus`` at ``t_k+1`` (the source the
+next step's bridge and controller see). The load resistance may change live.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from geometry_msgs.msg import Vector3Stamped
+from sensor_msgs.msg import BatteryState
+
+from suspension_regen.blocks import build_storage
+from suspension_regen.config import Config, Value
+from suspension_regen.model.energy import storage_terms
+from suspension_regen.model.storage import Storage
+from suspension_regen.nodes.block_node import BlockNode, Input, run_node
+from suspension_regen.nodes.interfaces import DC_OUTPUT, STORAGE_BUS, STORAGE_STATE
+
+SECONDS_PER_HOUR = 3600.0
+
+
+class RectifierSupercapNode(BlockNode):
+    """The storage block."""
+
+    block = "rectifier_supercap"
+    live_keys = frozenset({"rectifier_supercap.load_resistance_ohm"})
+    inputs = (Input(DC_OUTPUT),)
+
+    def __init__(self, **node_options: Any) -> None:
+        super().__init__(**node_options)
+        self._bus = self.publisher(STORAGE_BUS)
+        self._state = self.publisher(STORAGE_STATE)
+        self.storage: Storage | None = None
+        self._shunting = False
+
+    def configure(self, config: Config) -> None:
+        self.storage = build_storage(config)
+        self._publish_bus(0)
+
+    def apply_live(self, changes: dict[str, Value], config: Config) -> None:
+        self.storage.params = dataclasses.replace(self.storage.params, load_resistance_ohm=config["rectifier_supercap.load_resistance_ohm"])
+
+    def _publish_bus(self, step: int) -> None:
+        source_v, source_ohm = self.storage.thevenin()
+        bus = Vector3Stamped()
+        bus.header.stamp = self.stamp(step)
+        bus.header.frame_id = "bus"
+        bus.vector.x, bus.vector.y, bus.vector.z = source_v, source_ohm, self.storage.capacitor_voltage_v
+        self._bus.publish(bus)
+
+    def on_step(self, step: int, messages: dict[str, Any]) -> None:
+        dc = messages[DC_OUTPUT.name].vector
+        bus = self.storage.step(dc.x, dc.y)
+        p = self.storage.params
+        state = BatteryState()
+        state.header.stamp = self.stamp(step)
+        state.header.frame_id = "bus"
+        state.voltage = bus.terminal_voltage_v
+        state.current = bus.terminal_current_a
+        state.charge = p.capacitance_f * bus.capacitor_voltage_v / SECONDS_PER_HOUR
+        state.capacity = state.design_capacity = p.capacitance_f * p.rated_voltage_v / SECONDS_PER_HOUR
+        state.percentage = bus.capacitor_voltage_v / p.rated_voltage_v if p.capacitance_f > 0.0 else float("nan")
+        charging = bus.terminal_current_a > 0.0
+        state.power_supply_status = BatteryState.POWER_SUPPLY_STATUS_CHARGING if charging else BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
+        state.power_supply_health = BatteryState.POWER_SUPPLY_HEALTH_OVERVOLTAGE if bus.shunt_j > 0.0 else BatteryState.POWER_SUPPLY_HEALTH_GOOD
+        state.power_supply_technology = BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN
+        state.present = True
+        state.cell_voltage = [bus.capacitor_voltage_v]
+        state.location = "supercapacitor"
+        self._state.publish(state)
+        if bus.shunt_j > 0.0 and not self._shunting:
+            self.warn(f"supercapacitor at its rated {p.rated_voltage_v:g} V: harvested energy is shunted")
+        self._shunting = bus.shunt_j > 0.0
+        self._publish_bus(step + 1)
+
+    def ledger_values(self) -> dict[str, str]:
+        values = {key: repr(value) for key, value in storage_terms(self.storage.ledger).items()}
+        values["final_capacitor_voltage_v"] = repr(self.storage.capacitor_voltage_v)
+        return values
+
+    def health_values(self) -> dict[str, str]:
+        if self.storage is None:
+            return {}
+        p = self.storage.params
+        return {
+            "capacitor_voltage_v": f"{self.storage.capacitor_voltage_v:.4f}",
+            "stored_energy_j": f"{self.storage.stored_energy_j:.3f}",
+            "state_of_charge": f"{self.storage.capacitor_voltage_v / p.rated_voltage_v:.4f}" if p.capacitance_f > 0.0 else "-",
+        }
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console entry point ``rectifier_supercap``."""
+    return run_node(RectifierSupercapNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,118 @@
+"""``road_profile`` node: the road under the tyre, and the graph's clock.
+
+Publishes ``road/profile`` and ``/clock`` for every instant ``t_0 .. t_N``. Step ``k``
+waits for the bus as it stands at ``t_k`` (``storage/bus``), so the graph moves one
+step at a time; the first step waits for the start (at once with ``autostart``, else
+the launcher's call of ``~/start``). With ``realtime`` each step also waits for its
+wall-clock time; a step whose inputs come after that time is counted late and
+reported on ``/diagnostics``, never dropped.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import PointStamped
+from rcl_interfaces.msg import ParameterDescriptor
+from rosgraph_msgs.msg import Clock
+from std_srvs.srv import Trigger
+
+from suspension_regen.blocks import KMH_TO_MPS, build_road
+from suspension_regen.config import Config, ConfigError, Value
+from suspension_regen.model import iso8608
+from suspension_regen.model.road import RandomRoad
+from suspension_regen.nodes.block_node import BlockNode, Input, run_node
+from suspension_regen.nodes.interfaces import CLOCK, ROAD_PROFILE, STORAGE_BUS
+
+
+class RoadProfileNode(BlockNode):
+    """The road block and the clock."""
+
+    block = "road_profile"
+    live_keys = frozenset({"road_profile.grade", "road_profile.speed_kmh"})
+    inputs = (Input(STORAGE_BUS),)
+    steps_past_the_run = 1
+
+    def __init__(self, **node_options: Any) -> None:
+        super().__init__(**node_options)
+        self.declare_parameter("autostart", True, ParameterDescriptor(description="Start stepping as soon as the bus reports (else wait for ~/start)", read_only=True))
+        self.declare_parameter("realtime", False, ParameterDescriptor(description="Pace the steps to the wall clock", read_only=True))
+        self.started = bool(self.get_parameter("autostart").value)
+        self.realtime = bool(self.get_parameter("realtime").value)
+        self.late_steps = 0
+        self.worst_lateness_s = 0.0
+        self._wall_start: float | None = None
+        self._pacer: Any = None
+        self.road: Any = None
+        self._profile = self.publisher(ROAD_PROFILE)
+        self._clock_publisher = self.publisher(CLOCK)
+        self.create_service(Trigger, "~/start", self._on_start)
+
+    def _on_start(self, _request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        self.started = True
+        response.success, response.message = True, "started"
+        self._try_steps()
+        return response
+
+    def configure(self, config: Config) -> None:
+        self.road = build_road(config)
+
+    def check_live(self, changes: dict[str, Value], tentative: dict[str, Value]) -> None:
+        profile = tentative["road_profile.profile"]
+        if profile != "iso8608":
+            raise ConfigError(f"{', '.join(changes)}: live grade and speed changes apply to an iso8608 road; this road is {profile!r}")
+
+    def apply_live(self, changes: dict[str, Value], config: Config) -> None:
+        if isinstance(self.road, RandomRoad):
+            self.road.retune(iso8608.grade(config["road_profile.grade"]).nominal_m3, config["road_profile.speed_kmh"] * KMH_TO_MPS)
+
+    def may_step(self, step: int) -> bool:
+        if not self.started:
+            return False
+        if not self.realtime:
+            return True
+        now = time.monotonic()
+        if self._wall_start is None:
+            self._wall_start = now
+        due = self._wall_start + step * self.period_s
+        if now < due:
+            if self._pacer is None:
+                self._pacer = self.create_timer(max(due - now, 1e-4), self._paced)
+            return False
+        lateness = now - due
+        if step > 0 and lateness > self.period_s:
+            self.late_steps += 1
+            self.worst_lateness_s = max(self.worst_lateness_s, lateness)
+            if self.late_steps == 1 or self.late_steps % 100 == 0:
+                self.report(DiagnosticStatus.WARN, f"step {step} late by {1000 * lateness:.1f} ms (bus input after its wall time); {self.late_steps} late so far")
+        return True
+
+    def _paced(self) -> None:
+        if self._pacer is not None:
+            self.destroy_timer(self._pacer)
+            self._pacer = None
+        self._try_steps()
+
+    def on_step(self, step: int, messages: dict[str, Any]) -> None:
+        sample = self.road.step()
+        message = PointStamped()
+        message.header.stamp = self.stamp(step)
+        message.header.frame_id = "road"
+        message.point.x = sample.distance_m
+        message.point.z = sample.height_m
+        self._profile.publish(message)
+        self._clock_publisher.publish(Clock(clock=message.header.stamp))
+
+    def health_values(self) -> dict[str, str]:
+        return {"realtime": str(self.realtime), "late_steps": str(self.late_steps), "worst_lateness_ms": f"{1000 * self.worst_lateness_s:.2f}"}
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console entry point ``road_profile``."""
+    return run_node(RoadProfileNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
