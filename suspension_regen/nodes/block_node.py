@@ -29,6 +29,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.task import Future
 
 from suspension_regen.blocks import step_count
 from suspension_regen.config import GLOBAL_SECTION, SCHEMA, SPECS, Config, ConfigError, Value, check_consistency, check_value
@@ -224,10 +225,19 @@ class BlockNode(Node):
         buffer = self._buffers[item.topic.name]
 
         def receive(message: Any) -> None:
-            buffer[step_of(stamp_of(message), self.rate_hz) + item.lag] = message
+            buffer[step_of(stamp_of(message), self.rate_hz)] = message
             self._try_steps()
 
         return receive
+
+    def lag_of(self, item: Input) -> int:
+        """How many steps before the one it feeds an input's message is stamped."""
+        return item.lag
+
+    def _needed_step(self, item: Input, step: int) -> int | None:
+        """The stamp step of ``item``'s message that ``step`` needs, or ``None`` if it needs none."""
+        needed = step - self.lag_of(item)
+        return needed if step >= item.first_step and needed >= 0 else None
 
     def may_step(self, step: int) -> bool:
         """Whether the node may take ``step`` now that its inputs are there (the road waits for its start)."""
@@ -240,16 +250,18 @@ class BlockNode(Node):
             step = self.next_step
             messages: dict[str, Any] = {}
             for item in self.inputs:
-                if step < item.first_step:
+                needed = self._needed_step(item, step)
+                if needed is None:
                     continue
-                message = self._buffers[item.topic.name].get(step)
+                message = self._buffers[item.topic.name].get(needed)
                 if message is None:
                     return
-                messages[item.topic.name] = message
+                messages[item.topic.name] = (needed, message)
             if not self.may_step(step):
                 return
-            for name in messages:
-                del self._buffers[name][step]
+            for name, (needed, _) in messages.items():
+                del self._buffers[name][needed]
+            messages = {name: message for name, (_, message) in messages.items()}
             if self._pending_live:
                 changes, self._pending_live = self._pending_live, {}
                 self.values.update(changes)
@@ -334,7 +346,8 @@ class BlockNode(Node):
 
     def _missing_input(self, step: int) -> Topic | None:
         for item in self.inputs:
-            if step >= item.first_step and step not in self._buffers[item.topic.name]:
+            needed = self._needed_step(item, step)
+            if needed is not None and needed not in self._buffers[item.topic.name]:
                 return item.topic
         return None
 
@@ -342,8 +355,8 @@ class BlockNode(Node):
 def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     """``main()`` of a block node: start, spin until shut down (Ctrl-C, SIGTERM), clean up. Returns the exit status.
 
-    The events executor is stepped with ``spin_once`` in a loop: its ``spin()`` busy-waits
-    and does not see the shutdown a signal triggers.
+    The events executor spins in slices of 0.1 s: its ``spin()`` busy-waits and does not
+    see the shutdown a signal triggers.
     """
     rclpy.init(args=args if args is not None else sys.argv)
     node: BlockNode | None = None
@@ -351,8 +364,9 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
         node = node_class()
         executor = EventsExecutor()
         executor.add_node(node)
+        never = Future()
         while rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)
+            executor.spin_until_future_complete(never, timeout_sec=0.1)
     except ConfigError as error:
         print(f"{node_class.block}: error: {error}", file=sys.stderr)
         return 2

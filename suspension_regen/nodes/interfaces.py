@@ -36,6 +36,7 @@ topic                      type                           fields
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass
 
 from builtin_interfaces.msg import Time
@@ -125,6 +126,13 @@ def stamp_of(message: object) -> Time:
     if header is not None:
         return header.stamp
     return message.clock if isinstance(message, Clock) else message.stamp
+
+
+def step_of_serialized(data: bytes, rate_hz: float) -> int:
+    """The step of a serialized (CDR) message whose first field is its stamp (a header's, or the clock's)."""
+    little_endian = data[1] == 1
+    sec, nanosec = struct.unpack_from("<iI" if little_endian else ">iI", data, 4)
+    return round((sec * 1_000_000_000 + nanosec) * rate_hz / 1.0e9)
 
 
 def step_of(time: Time, rate_hz: float) -> int:

@@ -118,39 +118,51 @@ class RunMonitor:
         self.progress_at = time.monotonic()
         handlers = {
             ifc.ROAD_PROFILE: self._road,
-            ifc.CLOCK: None,
             ifc.PLANT_STATE: self._plant,
-            ifc.BODY_IMU: None,
             ifc.FORCE_COMMAND: self._command,
             ifc.DRIVE_MODE: self._drive,
             ifc.LINKAGE_STATE: self._linkage,
             ifc.LINKAGE_FORCE: self._force,
-            ifc.DC_OUTPUT: None,
             ifc.ENERGY_POWER: self._power,
             ifc.STORAGE_BUS: self._bus,
             ifc.STORAGE_STATE: self._storage,
         }
-        self.subscriptions = [node.create_subscription(topic.type, topic.name, self._receiver(topic, handler), ifc.STEP_QOS) for topic, handler in handlers.items()]
+        self.watched = tuple(handlers)
+        self.handlers = handlers
+        self.raw: dict[str, list[tuple[int, bytes]]] = {topic.name: [] for topic in handlers}
+        self.subscriptions = [node.create_subscription(topic.type, topic.name, self._receiver(topic), ifc.STEP_QOS, raw=True) for topic in handlers]
+        self._decoded = False
         node.create_subscription(ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, self._diagnostics, ifc.DIAGNOSTICS_QOS)
         self.start_client = node.create_client(Trigger, "road_profile/start")
         self.started = False
         self._start_future: Any = None
 
-    def _receiver(self, topic: ifc.Topic, handler: Any) -> Any:
+    def _receiver(self, topic: ifc.Topic) -> Any:
+        """Keep the serialized message; only its stamp is read now (decoding waits for the end of the run)."""
         name = topic.name
         rate_hz = self.rate_hz
+        kept = self.raw[name]
 
-        def receive(message: Any) -> None:
-            step = ifc.step_of(ifc.stamp_of(message), rate_hz)
+        def receive(data: bytes) -> None:
+            step = ifc.step_of_serialized(data, rate_hz)
             if step != self.last_step[name] + 1:
                 self.gaps.append(f"{name}: step {step} after {self.last_step[name]}")
             self.last_step[name] = step
             self.counts[name] += 1
             self.progress_at = time.monotonic()
-            if handler is not None:
-                handler(step, message)
+            kept.append((step, data))
 
         return receive
+
+    def _decode(self) -> None:
+        from rclpy.serialization import deserialize_message
+
+        if self._decoded:
+            return
+        for topic, handler in self.handlers.items():
+            for step, data in self.raw[topic.name]:
+                handler(step, deserialize_message(data, topic.type))
+        self._decoded = True
 
     def _road(self, step: int, message: Any) -> None:
         self.columns["distance_m"][step] = message.point.x
@@ -223,7 +235,7 @@ class RunMonitor:
 
     def complete(self) -> bool:
         """Every topic has all its messages and every node reported its ledger."""
-        if any(self.counts[topic.name] < self.expected(topic) for topic in ifc.STEP_TOPICS):
+        if any(self.counts[topic.name] < self.expected(topic) for topic in self.watched):
             return False
         return all(self.reports.get(name) is not None and self.reports[name].values.get("phase") == "finished" for name in NODE_NAMES)
 
@@ -248,6 +260,7 @@ class RunMonitor:
 
     def trace(self) -> dict[str, np.ndarray]:
         """The run's signals in ``simulate``'s column names, one row per step."""
+        self._decode()
         n, c = self.steps, self.columns
         period = 1.0 / self.rate_hz
         body_mass, wheel_mass = self.config["quarter_car.body_mass_kg"], self.config["quarter_car.wheel_mass_kg"]
@@ -375,6 +388,7 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
+    from rclpy.task import Future
 
     apply_ros_environment()
     with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
@@ -402,8 +416,9 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
                 executor.add_node(node)
             began = time.monotonic()
             started_at = 0.0
+            tick = Future()
             while not monitor.complete():
-                executor.spin_once(timeout_sec=0.05)
+                executor.spin_until_future_complete(tick, timeout_sec=0.05)
                 if children is not None:
                     children.check()
                 now = time.monotonic()

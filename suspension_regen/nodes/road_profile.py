@@ -1,10 +1,12 @@
 """``road_profile`` node: the road under the tyre, and the graph's clock.
 
 Publishes ``road/profile`` and ``/clock`` for every instant ``t_0 .. t_N``. Step ``k``
-waits for the bus as it stands at ``t_k`` (``storage/bus``), so the graph moves one
-step at a time; the first step waits for the start (at once with ``autostart``, else
-the launcher's call of ``~/start``). With ``realtime`` each step also waits for its
-wall-clock time; a step whose inputs come after that time is counted late and
+waits for the bus as it stood at ``t_k - lead_steps`` (``storage/bus``): the road,
+which needs nothing from the car, may run that many steps ahead of the rest of the
+graph and no further (``lead_steps: 0`` is a strict lockstep). The first step waits for
+the start (at once with ``autostart``, else the launcher's call of ``~/start``). With
+``realtime`` the graph moves in strict lockstep and each step also waits for its
+wall-clock time; a step whose bus input comes after that time is counted late and
 reported on ``/diagnostics``, never dropped.
 """
 
@@ -39,8 +41,12 @@ class RoadProfileNode(BlockNode):
         super().__init__(**node_options)
         self.declare_parameter("autostart", True, ParameterDescriptor(description="Start stepping as soon as the bus reports (else wait for ~/start)", read_only=True))
         self.declare_parameter("realtime", False, ParameterDescriptor(description="Pace the steps to the wall clock", read_only=True))
+        self.declare_parameter(
+            "lead_steps", 8, ParameterDescriptor(description="Steps the road may run ahead of the bus in lockstep (0: strict)", read_only=True)
+        )
         self.started = bool(self.get_parameter("autostart").value)
         self.realtime = bool(self.get_parameter("realtime").value)
+        self.lead_steps = 0 if self.realtime else max(0, int(self.get_parameter("lead_steps").value))
         self.late_steps = 0
         self.worst_lateness_s = 0.0
         self._wall_start: float | None = None
@@ -67,6 +73,9 @@ class RoadProfileNode(BlockNode):
     def apply_live(self, changes: dict[str, Value], config: Config) -> None:
         if isinstance(self.road, RandomRoad):
             self.road.retune(iso8608.grade(config["road_profile.grade"]).nominal_m3, config["road_profile.speed_kmh"] * KMH_TO_MPS)
+
+    def lag_of(self, item: Input) -> int:
+        return self.lead_steps
 
     def may_step(self, step: int) -> bool:
         if not self.started:
