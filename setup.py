@@ -18,12 +18,18 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+        (f"share/{PACKAGE}/launch", glob("launch/*.launch.py")),
     ],
     install_requires=["setuptools"],
     zip_safe=False,
     entry_points={
         "console_scripts": [
             "suspension-regen = suspension_regen.cli:main",
+            "road_profile = suspension_regen.nodes.road_profile:main",
+            "quarter_car = suspension_regen.nodes.quarter_car:main",
+            "linkage_generator = suspension_regen.nodes.linkage_generator:main",
+            "rectifier_supercap = suspension_regen.nodes.rectifier_supercap:main",
+            "active_controller = suspension_regen.nodes.active_controller:main",
         ],
     },
 )

@@ -51,14 +51,16 @@ def test_colcon_build_installs_where_ros2_run_looks(tmp_path):
     source.mkdir(parents=True)
     for name in ("package.xml", "setup.py", "setup.cfg", "README.md", "requirements.txt"):
         shutil.copy(ROOT / name, source / name)
-    for folder in ("suspension_regen", "config", "resource"):
+    for folder in ("suspension_regen", "config", "resource", "launch"):
         shutil.copytree(ROOT / folder, source / folder, ignore=shutil.ignore_patterns("__pycache__"))
     colcon = Path(sys.executable).with_name("colcon")
     environment = {**os.environ, "AMENT_PREFIX_PATH": sys.prefix}
     done = subprocess.run([str(colcon), "build"], cwd=tmp_path, capture_output=True, text=True, timeout=600, env=environment)
     assert done.returncode == 0, done.stdout + done.stderr
     install = tmp_path / "install" / "suspension_regen"
-    assert (install / "lib" / "suspension_regen" / "suspension-regen").is_file()
+    for executable in ("suspension-regen", "road_profile", "quarter_car", "linkage_generator", "rectifier_supercap", "active_controller"):
+        assert (install / "lib" / "suspension_regen" / executable).is_file(), executable
+    assert (install / "share" / "suspension_regen" / "launch" / "suspension.launch.py").is_file()
     share = install / "share" / "suspension_regen"
     assert (share / "package.xml").is_file()
     assert (share / "config" / "default.yaml").is_file() and (share / "config" / "prototype.yaml").is_file()

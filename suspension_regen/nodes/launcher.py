@@ -39,12 +39,12 @@ from suspension_regen.nodes import interfaces as ifc
 STALL_S = 1.0
 STARTUP_S = 60.0
 STOP_GRACE_S = 5.0
+NOTICE_S = 1.5
+"""How long a fault waits for the other nodes' own reports before stopping them."""
 EXIT_FAULT = 1
-ROS_ENVIRONMENT_DEFAULTS = {
-    "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
-    "FASTDDS_BUILTIN_TRANSPORTS": "UDPv4",
-}
-"""Discovery stays on loopback; UDP only, so no shared-memory files outlive a killed node."""
+ROS_ENVIRONMENT_DEFAULTS = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+"""Discovery stays on loopback (Fast DDS then talks over UDP on 127.0.0.1 and shared memory)."""
+SHARED_MEMORY = Path("/dev/shm")
 
 HARVESTER_TERMS = (
     "end_stop_j", "torsion_change_j", "gear_j", "friction_j", "clutch_j", "rotor_kinetic_change_j",
@@ -208,7 +208,8 @@ class RunMonitor:
             if status.name.rsplit("/", 1)[0] != self.namespace:
                 continue
             node = status.name.rsplit("/", 1)[-1]
-            self.reports[node] = NodeReport(status.level, status.message, {kv.key: kv.value for kv in status.values})
+            level = status.level[0] if isinstance(status.level, bytes) else int(status.level)
+            self.reports[node] = NodeReport(level, status.message, {kv.key: kv.value for kv in status.values})
 
     # State of the run -----------------------------------------------------------------------
 
@@ -402,7 +403,8 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
         children: _Children | None = None
         executor = EventsExecutor(context=context)
         nodes: list[Any] = []
-        interrupted = False
+        interrupted = faulted = False
+        tick = Future()
         try:
             monitor_node = rclpy.create_node("run_monitor", context=context)
             nodes.append(monitor_node)
@@ -416,7 +418,6 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
                 executor.add_node(node)
             began = time.monotonic()
             started_at = 0.0
-            tick = Future()
             while not monitor.complete():
                 executor.spin_until_future_complete(tick, timeout_sec=0.05)
                 if children is not None:
@@ -430,10 +431,12 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
                         raise GraphFault(f"not ready after {STARTUP_S:g} s: {', '.join(monitor.not_ready())}")
                 elif now - monitor.progress_at > STALL_S:
                     culprit = monitor.stalled_node()
-                    said = monitor.diagnosed()
-                    raise GraphFault(f"node {culprit} stopped publishing: no progress for {now - monitor.progress_at:.1f} s" + (f" (diagnostics: {said})" if said else ""))
+                    raise GraphFault(f"node {culprit} stopped publishing: no progress for {now - monitor.progress_at:.1f} s")
             wall_s = time.monotonic() - started_at
             return GraphRun(config=config, metrics=monitor.metrics(), trace=monitor.trace(), wall_s=wall_s)
+        except GraphFault as fault:
+            faulted = True
+            raise GraphFault(f"{fault}{_what_the_nodes_say(executor, monitor, tick)}") from None
         except ExternalShutdownException:
             interrupted = True
         finally:
@@ -444,9 +447,63 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
                 node.destroy_node()
             if context.ok():
                 rclpy.shutdown(context=context)
+            if faulted:
+                remove_stale_shared_memory()
         if interrupted:
             raise KeyboardInterrupt
         raise AssertionError("unreachable")
+
+
+def remove_stale_shared_memory(directory: Path = SHARED_MEMORY) -> list[str]:
+    """Remove the Fast DDS shared-memory files whose owner died (a killed node leaves them).
+
+    Every segment ``fastrtps_*`` has a lock file ``*_el`` its live owners hold; one that
+    can be locked has none left, so the segment, its lock and its port mutex go. A
+    segment with no lock file at all (a port the survivors opened to reach the dead
+    node) has no listener either and goes too. Returns the names removed.
+    """
+    import fcntl
+
+    removed: list[str] = []
+    if not directory.is_dir():
+        return removed
+    for lock in sorted(directory.glob("fastrtps_*_el")):
+        try:
+            handle = os.open(lock, os.O_RDWR)
+        except OSError:
+            continue
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(handle)
+            continue
+        base = lock.name.removesuffix("_el")
+        for name in (base, f"sem.{base}_mutex", lock.name):
+            try:
+                (directory / name).unlink()
+                removed.append(name)
+            except FileNotFoundError:
+                pass
+        os.close(handle)
+    for segment in sorted(directory.glob("fastrtps_*")):
+        if segment.name.endswith("_el") or (directory / f"{segment.name}_el").exists():
+            continue
+        for path in (segment, directory / f"sem.{segment.name}_mutex"):
+            try:
+                path.unlink()
+                removed.append(path.name)
+            except FileNotFoundError:
+                pass
+    return removed
+
+
+def _what_the_nodes_say(executor: Any, monitor: RunMonitor, tick: Any) -> str:
+    """Give the surviving nodes' watchdogs a moment to report, and quote what they said."""
+    deadline = time.monotonic() + NOTICE_S
+    while time.monotonic() < deadline and not monitor.diagnosed():
+        executor.spin_until_future_complete(tick, timeout_sec=0.05)
+    said = monitor.diagnosed()
+    return f"; /diagnostics: {said}" if said else ""
 
 
 def block_node_classes() -> list[type]:

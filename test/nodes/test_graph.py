@@ -1,0 +1,233 @@
+"""The node graph with real nodes: equal to the offline runner, seen by an outside subscriber, two corners, faults."""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import rclpy
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import BatteryState
+from geometry_msgs.msg import PointStamped
+
+from suspension_regen.config import resolve
+from suspension_regen.simulation import simulate
+
+TIMEOUT_S = 240
+
+
+def run_command(*args):
+    return [sys.executable, "-m", "suspension_regen.cli", "run", *args]
+
+
+def flat(metrics, prefix=""):
+    for key, value in metrics.items():
+        if isinstance(value, dict):
+            yield from flat(value, prefix + key + ".")
+        else:
+            yield prefix + key, value
+
+
+def assert_metrics_equal(graph, offline, rel=1e-6):
+    graph, offline = dict(flat(graph)), dict(flat(offline))
+    assert graph.keys() == offline.keys()
+    for key, expected in offline.items():
+        if isinstance(expected, float) and math.isfinite(expected):
+            assert graph[key] == pytest.approx(expected, rel=rel, abs=1e-12), key
+        else:
+            assert graph[key] == expected, key
+
+
+def graph_metrics(*args):
+    done = subprocess.run(run_command("--json", *args), capture_output=True, text=True, timeout=TIMEOUT_S)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
+
+
+def test_graph_metrics_equal_the_offline_runner():
+    graph = graph_metrics("--duration", "2")
+    assert_metrics_equal(graph, simulate(resolve(None, duration_s=2.0)).metrics)
+
+
+def test_single_process_graph_equals_offline_and_is_deterministic():
+    overrides = ["active_controller.mode=semi_skyhook", "linkage_generator.clutch=one_way", "road_profile.seed=9"]
+    sets = [item for override in overrides for item in ("--set", override)]
+    first = graph_metrics("--duration", "1.5", "--single-process", *sets)
+    second = graph_metrics("--duration", "1.5", "--single-process", *sets)
+    assert first == second
+    assert_metrics_equal(first, simulate(resolve(None, overrides, 1.5)).metrics)
+
+
+def test_passive_graph_equals_offline():
+    graph = graph_metrics("--duration", "1", "--single-process", "--set", "active_controller.mode=passive", "--set", "sim.rate_hz=500.0")
+    assert_metrics_equal(graph, simulate(resolve(None, ["active_controller.mode=passive", "sim.rate_hz=500.0"], 1.0)).metrics)
+
+
+def test_two_namespaced_corners_at_once():
+    corners = {"/corner_fl": 1, "/corner_rr": 2}
+    processes = {
+        namespace: subprocess.Popen(run_command("--json", "--duration", "1.5", "--namespace", namespace, "--set", f"road_profile.seed={seed}"), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        for namespace, seed in corners.items()
+    }
+    for namespace, process in processes.items():
+        out, err = process.communicate(timeout=TIMEOUT_S)
+        assert process.returncode == 0, err
+        offline = simulate(resolve(None, [f"road_profile.seed={corners[namespace]}"], 1.5)).metrics
+        assert_metrics_equal(json.loads(out), offline)
+
+
+@pytest.fixture
+def ros_node():
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("outside_observer", context=context)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    yield node, executor
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+
+
+def spin_until(executor, condition, timeout_s):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline and not condition():
+        executor.spin_once(timeout_sec=0.05)
+    return condition()
+
+
+def test_an_outside_subscriber_receives_storage_state_and_clock(ros_node):
+    """A plain rclpy node, default QoS, none of this package's code."""
+    node, executor = ros_node
+    states, clocks = [], []
+    node.create_subscription(BatteryState, "/suspension/storage/state", states.append, 10)
+    node.create_subscription(Clock, "/clock", clocks.append, 10)
+    process = subprocess.Popen(run_command("--duration", "4", "--realtime", "--set", "sim.rate_hz=100.0"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        assert spin_until(executor, lambda: len(states) > 20 and len(clocks) > 20, 120)
+    finally:
+        _, err = process.communicate(timeout=TIMEOUT_S)
+    assert process.returncode == 0, err
+    times = [c.clock.sec + 1e-9 * c.clock.nanosec for c in clocks]
+    assert all(b > a for a, b in zip(times, times[1:]))
+    assert all(40.0 < s.voltage < 48.5 and s.present and 0.0 < s.percentage <= 1.0 for s in states)
+
+
+def wait_for_running(executor, node, namespace="/suspension"):
+    profiles = []
+    node.create_subscription(PointStamped, f"{namespace}/road/profile", profiles.append, 10)
+    assert spin_until(executor, lambda: len(profiles) > 5, 120), "the graph did not start"
+    return profiles
+
+
+def set_parameter(executor, node, remote, name, value):
+    client = AsyncParameterClient(node, remote)
+    assert spin_until(executor, client.services_are_ready, 30)
+    future = client.set_parameters([Parameter(name, value=value)])
+    assert spin_until(executor, future.done, 30)
+    return future.result().results[0]
+
+
+def test_parameters_are_validated_over_the_ros_services_and_take_effect_live(ros_node):
+    node, executor = ros_node
+    process = subprocess.Popen(run_command("--duration", "60", "--realtime", "--set", "sim.rate_hz=100.0"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        profiles = wait_for_running(executor, node)
+        road = "/suspension/road_profile"
+        bad_grade = set_parameter(executor, node, road, "grade", "Z")
+        assert not bad_grade.successful and "road_profile.grade: 'Z' is not allowed; expected one of A, B" in bad_grade.reason
+        wrong_type = set_parameter(executor, node, road, "speed_kmh", 50)
+        assert not wrong_type.successful
+        read_only = set_parameter(executor, node, road, "sim.rate_hz", 200.0)
+        assert not read_only.successful and "read-only" in read_only.reason
+        to_passive = set_parameter(executor, node, "/suspension/active_controller", "mode", "passive")
+        assert not to_passive.successful and "passive is a different suspension" in to_passive.reason
+        storage = "/suspension/rectifier_supercap"
+        negative_load = set_parameter(executor, node, storage, "load_resistance_ohm", -5.0)
+        assert not negative_load.successful and "load_resistance_ohm out of range" in negative_load.reason
+        zero_load = set_parameter(executor, node, storage, "load_resistance_ohm", 0.0)
+        assert not zero_load.successful and "rectifier_supercap.load_resistance_ohm: 0.0 is out of range; expected a float in (0, 1e+09]" in zero_load.reason
+        before = len(profiles)
+        faster = set_parameter(executor, node, road, "speed_kmh", 80.0)
+        assert faster.successful, faster.reason
+        assert spin_until(executor, lambda: len(profiles) > before + 10, 60)
+        steps = [b.point.x - a.point.x for a, b in zip(profiles, profiles[1:])]
+        assert steps[0] == pytest.approx(40.0 / 3.6 / 100.0) and steps[-1] == pytest.approx(80.0 / 3.6 / 100.0)
+        assert set_parameter(executor, node, "/suspension/active_controller", "skyhook_damping_n_s_per_m", 4000.0).successful
+    finally:
+        process.send_signal(signal.SIGINT)
+        _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    assert "interrupted" in err
+
+
+def children_of(pid):
+    found = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout.split()
+    return [int(p) for p in found]
+
+
+def shm_files():
+    return {p.name for p in Path("/dev/shm").iterdir() if "fastrtps" in p.name} if Path("/dev/shm").is_dir() else set()
+
+
+def node_pid(launcher_pid, node):
+    for pid in children_of(launcher_pid):
+        if f"suspension_regen.nodes.{node}" in Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace"):
+            return pid
+    raise AssertionError(f"no {node} child")
+
+
+@pytest.mark.parametrize(("node", "how"), [("quarter_car", signal.SIGKILL), ("linkage_generator", signal.SIGSTOP)])
+def test_a_dead_or_stopped_node_stops_the_graph_and_is_named(node, how):
+    shm_before = shm_files()
+    process = subprocess.Popen(run_command("--duration", "60", "--realtime", "--set", "sim.rate_hz=100.0"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        context = rclpy.Context()
+        rclpy.init(context=context)
+        observer = rclpy.create_node("outside_observer", context=context)
+        executor = rclpy.executors.SingleThreadedExecutor(context=context)
+        executor.add_node(observer)
+        wait_for_running(executor, observer)
+        executor.shutdown()
+        observer.destroy_node()
+        rclpy.shutdown(context=context)
+        children = children_of(process.pid)
+        assert len(children) == 5
+        os.kill(node_pid(process.pid, node), how)
+        hit = time.monotonic()
+        _, err = process.communicate(timeout=60)
+        took = time.monotonic() - hit
+    finally:
+        if process.poll() is None:
+            process.kill()
+    assert process.returncode == 1
+    assert f"node {node}" in err and err.count("\n") == 1
+    if how == signal.SIGSTOP:
+        assert "stopped publishing" in err and f"{node} has stopped publishing" in err
+    else:
+        assert "was killed by signal 9" in err
+    assert took < 12.0
+    assert all(not Path(f"/proc/{pid}").exists() for pid in children)
+    assert shm_files() <= shm_before
+
+
+@pytest.mark.parametrize(
+    ("node", "arguments", "says"),
+    [
+        ("road_profile", ["-p", "grade:=Z"], "road_profile.grade: 'Z' is not allowed"),
+        ("road_profile", ["-p", "speed_kmh:=50"], "road_profile.speed_kmh: int 50 has the wrong type"),
+        ("rectifier_supercap", ["-p", "initial_voltage_v:=60.0"], "is above rectifier_supercap.rated_voltage_v"),
+        ("quarter_car", ["-p", "sim.rate_hz:=nan"], "sim.rate_hz: nan is not a finite number"),
+    ],
+)
+def test_a_node_started_with_invalid_parameters_exits_2_naming_the_key(node, arguments, says):
+    done = subprocess.run([sys.executable, "-m", f"suspension_regen.nodes.{node}", "--ros-args", *arguments], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert says in done.stderr and done.stderr.strip().count("\n") == 0, done.stderr
