@@ -49,10 +49,10 @@ def test_full_active_on_a_charged_supercapacitor_pushes_with_stored_energy(mode)
 
 
 def test_energy_aware_harvests_until_the_capacitor_holds_energy():
-    low = run(5.0, "rectifier_supercap.initial_voltage_v=20.0")
+    low = run(5.0, "rectifier_supercap.initial_voltage_v=30.0")
     assert set(np.unique(low.trace["drive_mode"])) == {float(DRIVES.index("regenerate"))}
     assert low.metrics["actuation_energy_j"] == 0.0
-    charged = run(5.0, "rectifier_supercap.initial_voltage_v=40.0")
+    charged = run(5.0, "rectifier_supercap.initial_voltage_v=46.0")
     assert charged.metrics["actuation_energy_j"] > 0.0
 
 

@@ -46,7 +46,7 @@ def test_out_writes_a_rerunnable_run(tmp_path):
     assert "body_accel_mps2" in header.split(",") and len(rows) == 3000
     rerun = cli("simulate", "--config", str(out / "config.yaml"), "--json")
     assert json.loads(rerun.stdout) == metrics
-    assert yaml.safe_load((out / "config.yaml").read_text())["road_profile"]["ros__parameters"]["seed"] == 9
+    assert yaml.safe_load((out / "config.yaml").read_text())["/**/road_profile"]["ros__parameters"]["seed"] == 9
 
 
 @pytest.mark.parametrize(
@@ -145,7 +145,23 @@ def test_identify_writes_a_new_params_file(tmp_path):
     done = cli("identify", "--fit", "linkage_generator.emf_constant_v_s_per_rad", "--out", str(out), "--json")
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
-    fitted = yaml.safe_load(out.read_text())["linkage_generator"]["ros__parameters"]["emf_constant_v_s_per_rad"]
+    fitted = yaml.safe_load(out.read_text())["/**/linkage_generator"]["ros__parameters"]["emf_constant_v_s_per_rad"]
     assert fitted == pytest.approx(report["values"]["linkage_generator.emf_constant_v_s_per_rad"])
     assert report["rms_relative_error"] < 0.05
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+@pytest.mark.parametrize(
+    ("args", "says"),
+    [
+        (["--namespace", "9corner"], "'9corner' is not a ROS namespace"),
+        (["--namespace", "/a//b"], "'/a//b' is not a ROS namespace"),
+        (["--set", "road_profile.grade=Q"], "road_profile.grade: 'Q' is not allowed"),
+        (["--duration", "0"], "'0' must be a positive, finite number of seconds"),
+        (["--set", "active_controller.mode=active_lqr", "--set", "linkage_generator.clutch=dual"], "needs linkage_generator.clutch 'locked'"),
+    ],
+)
+def test_run_bad_input_is_one_line_exit_2_before_any_node_starts(args, says):
+    done = cli("run", *args)
+    assert done.returncode == 2
+    assert says in done.stderr and len(done.stderr.strip().splitlines()) == 1

@@ -20,7 +20,7 @@ def test_default_config_is_valid_and_complete():
     config = resolve()
     assert set(config.values) == set(SPECS)
     document = yaml.safe_load(default_config_path().read_text())
-    assert set(document) >= {"/**", "road_profile", "quarter_car", "active_controller"}
+    assert set(document) >= {"/**", "/**/road_profile", "/**/quarter_car", "/**/active_controller"}
 
 
 def test_every_default_passes_its_own_check():

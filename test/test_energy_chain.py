@@ -113,8 +113,8 @@ def test_prototype_values_come_from_identify():
 
 
 def test_car_default_carries_the_identified_generator():
-    car = yaml.safe_load(default_config_path().read_text())["linkage_generator"]["ros__parameters"]
-    bench = yaml.safe_load(PROTOTYPE.read_text())["linkage_generator"]["ros__parameters"]
+    car = yaml.safe_load(default_config_path().read_text())["/**/linkage_generator"]["ros__parameters"]
+    bench = yaml.safe_load(PROTOTYPE.read_text())["/**/linkage_generator"]["ros__parameters"]
     for key in ("emf_constant_v_s_per_rad", "phase_inductance_h", "phase_resistance_ohm", "pole_pairs", "gear_ratio", "rotor_inertia_kg_m2"):
         assert car[key] == bench[key], key
 

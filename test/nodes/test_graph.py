@@ -231,3 +231,30 @@ def test_a_node_started_with_invalid_parameters_exits_2_naming_the_key(node, arg
     done = subprocess.run([sys.executable, "-m", f"suspension_regen.nodes.{node}", "--ros-args", *arguments], capture_output=True, text=True, timeout=60)
     assert done.returncode == 2
     assert says in done.stderr and done.stderr.strip().count("\n") == 0, done.stderr
+
+
+def test_a_node_takes_the_shipped_params_file_and_describes_its_parameters(ros_node):
+    observer, executor = ros_node
+    shipped = Path(__file__).resolve().parents[2] / "config" / "default.yaml"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "suspension_regen.nodes.rectifier_supercap", "--ros-args", "--params-file", str(shipped), "-r", "__ns:=/described"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        client = AsyncParameterClient(observer, "/described/rectifier_supercap")
+        assert spin_until(executor, client.services_are_ready, 60)
+        values = client.get_parameters(["initial_voltage_v", "sim.rate_hz"])
+        assert spin_until(executor, values.done, 30)
+        assert [v.double_value for v in values.result().values] == [46.0, 1000.0]
+        described = client.describe_parameters(["load_resistance_ohm", "capacitance_f"])
+        assert spin_until(executor, described.done, 30)
+        load, capacitance = described.result().descriptors
+        assert not load.read_only and capacitance.read_only
+        assert "Resistive load" in load.description and "[ohm]" in load.description
+        assert load.floating_point_range[0].to_value == 1.0e9
+    finally:
+        process.send_signal(signal.SIGINT)
+        process.communicate(timeout=30)
+    assert process.returncode == 0
