@@ -11,9 +11,6 @@ from __future__ import annotations
 
 from typing import Any
 
-from geometry_msgs.msg import WrenchStamped
-from std_msgs.msg import Header
-
 from suspension_regen.blocks import build_controller
 from suspension_regen.config import SCHEMA, Config, ConfigError, Value
 from suspension_regen.model.controller import Controller
@@ -50,8 +47,10 @@ class ActiveControllerNode(BlockNode):
 
     def __init__(self, **node_options: Any) -> None:
         super().__init__(**node_options)
-        self._command = self.publisher(FORCE_COMMAND)
-        self._drive = self.publisher(DRIVE_MODE)
+        self.publisher(FORCE_COMMAND)
+        self.publisher(DRIVE_MODE)
+        self._command = self.message(FORCE_COMMAND, "suspension")
+        self._drive = self.message(DRIVE_MODE)
         self.controller: Controller | None = None
 
     def configure(self, config: Config) -> None:
@@ -73,12 +72,10 @@ class ActiveControllerNode(BlockNode):
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
         command = self.controller.step(state, messages[STORAGE_BUS.name].vector.z)
-        wrench = WrenchStamped()
-        wrench.header.stamp = self.stamp(step)
-        wrench.header.frame_id = "suspension"
-        wrench.wrench.force.z = command.force_n
-        self._command.publish(wrench)
-        self._drive.publish(Header(stamp=wrench.header.stamp, frame_id=command.drive))
+        self._command.wrench.force.z = command.force_n
+        self.send(FORCE_COMMAND, self._command, step)
+        self._drive.frame_id = command.drive
+        self.send(DRIVE_MODE, self._drive, step)
 
 
 def main(args: list[str] | None = None) -> int:

@@ -33,7 +33,7 @@ from rclpy.task import Future
 
 from suspension_regen.blocks import step_count
 from suspension_regen.config import GLOBAL_SECTION, SCHEMA, SPECS, Config, ConfigError, Value, check_consistency, check_value
-from suspension_regen.nodes.interfaces import DIAGNOSTICS, DIAGNOSTICS_QOS, STEP_QOS, STEP_TOPICS, Topic, stamp, stamp_of, step_of
+from suspension_regen.nodes.interfaces import CLOCK, DIAGNOSTICS, DIAGNOSTICS_QOS, STEP_QOS, STEP_TOPICS, Topic, stamp, stamp_ns, stamp_of, step_of
 
 TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
 
@@ -174,6 +174,21 @@ class BlockNode(Node):
         if topic.name not in self._step_publishers:
             self._step_publishers[topic.name] = self.create_publisher(topic.type, topic.name, STEP_QOS)
         return self._step_publishers[topic.name]
+
+    def message(self, topic: Topic, frame_id: str = "") -> Any:
+        """The one message object this node publishes on ``topic``, filled anew each step (publishing copies it)."""
+        message = topic.type()
+        header = getattr(message, "header", None)
+        if header is not None:
+            header.frame_id = frame_id
+        return message
+
+    def send(self, topic: Topic, message: Any, step: int) -> None:
+        """Stamp ``message`` with ``t_step`` in place and publish it."""
+        nanoseconds = stamp_ns(step, self.rate_hz)
+        time_field = message.clock if topic is CLOCK else (message.header.stamp if hasattr(message, "header") else message.stamp)
+        time_field.sec, time_field.nanosec = nanoseconds // 1_000_000_000, nanoseconds % 1_000_000_000
+        self._step_publishers[topic.name].publish(message)
 
     def configure(self, config: Config) -> None:
         """Build the model blocks once every parameter is known."""

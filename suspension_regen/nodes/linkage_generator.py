@@ -11,9 +11,6 @@ from __future__ import annotations
 
 from typing import Any
 
-from geometry_msgs.msg import Vector3Stamped, WrenchStamped
-from sensor_msgs.msg import JointState
-
 from suspension_regen.blocks import build_harvester
 from suspension_regen.config import Config
 from suspension_regen.model.energy import harvester_terms
@@ -35,10 +32,13 @@ class LinkageGeneratorNode(BlockNode):
 
     def __init__(self, **node_options: Any) -> None:
         super().__init__(**node_options)
-        self._force = self.publisher(LINKAGE_FORCE)
-        self._dc = self.publisher(DC_OUTPUT)
-        self._joints = self.publisher(LINKAGE_STATE)
-        self._power = self.publisher(ENERGY_POWER)
+        for topic in (LINKAGE_FORCE, DC_OUTPUT, LINKAGE_STATE, ENERGY_POWER):
+            self.publisher(topic)
+        self._force = self.message(LINKAGE_FORCE, "suspension")
+        self._dc = self.message(DC_OUTPUT, "bus")
+        self._joints = self.message(LINKAGE_STATE, "linkage")
+        self._joints.name = LINKAGE_JOINTS
+        self._power = self.message(ENERGY_POWER, "bus")
         self.harvester: Harvester | None = None
 
     def configure(self, config: Config) -> None:
@@ -47,10 +47,7 @@ class LinkageGeneratorNode(BlockNode):
         self._compliant = config["linkage_generator.torsion_model"] != "rigid"
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
-        stamp = self.stamp(step)
-        joints = JointState(name=LINKAGE_JOINTS)
-        joints.header.stamp = stamp
-        joints.header.frame_id = "linkage"
+        joints = self._joints
         force = charge = square = energy = 0.0
         if self.harvester is not None:
             state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
@@ -74,21 +71,16 @@ class LinkageGeneratorNode(BlockNode):
             joints.effort = [harvest.disc_torque_n_m, harvest.electromagnetic_torque_n_m]
         else:
             joints.position = joints.velocity = joints.effort = [0.0, 0.0]
-        wrench = WrenchStamped()
-        wrench.header.stamp = stamp
-        wrench.header.frame_id = "suspension"
-        wrench.wrench.force.z = force
-        self._force.publish(wrench)
-        dc = Vector3Stamped()
-        dc.header.stamp = stamp
-        dc.vector.x, dc.vector.y, dc.vector.z = charge, square, energy
-        self._dc.publish(dc)
-        self._joints.publish(joints)
-        power = Vector3Stamped()
-        power.header.stamp = stamp
+        self._force.wrench.force.z = force
+        self.send(LINKAGE_FORCE, self._force, step)
+        dc = self._dc.vector
+        dc.x, dc.y, dc.z = charge, square, energy
+        self.send(DC_OUTPUT, self._dc, step)
+        self.send(LINKAGE_STATE, joints, step)
         net = energy / self.period_s
-        power.vector.x, power.vector.y, power.vector.z = max(net, 0.0), max(-net, 0.0), net
-        self._power.publish(power)
+        power = self._power.vector
+        power.x, power.y, power.z = max(net, 0.0), max(-net, 0.0), net
+        self.send(ENERGY_POWER, self._power, step)
 
     def ledger_values(self) -> dict[str, str]:
         if self.harvester is None:

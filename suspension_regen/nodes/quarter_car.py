@@ -11,9 +11,6 @@ from __future__ import annotations
 
 from typing import Any
 
-from geometry_msgs.msg import Vector3
-from sensor_msgs.msg import Imu, JointState
-
 from suspension_regen.blocks import quarter_car_parameters
 from suspension_regen.config import Config
 from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCar
@@ -31,8 +28,12 @@ class QuarterCarNode(BlockNode):
 
     def __init__(self, **node_options: Any) -> None:
         super().__init__(**node_options)
-        self._state = self.publisher(PLANT_STATE)
-        self._imu = self.publisher(BODY_IMU)
+        self.publisher(PLANT_STATE)
+        self.publisher(BODY_IMU)
+        self._joints = self.message(PLANT_STATE, "suspension")
+        self._joints.name = PLANT_JOINTS
+        self._imu = self.message(BODY_IMU, "body")
+        self._imu.orientation_covariance[0] = -1.0
         self.plant: QuarterCar | None = None
         self.mechanical_input_j = 0.0
         self._height_m = 0.0
@@ -54,9 +55,7 @@ class QuarterCarNode(BlockNode):
             return
         state = self.plant.observe(height)
         p = self.params
-        joints = JointState(name=PLANT_JOINTS)
-        joints.header.stamp = self.stamp(step)
-        joints.header.frame_id = "suspension"
+        joints = self._joints
         joints.position = [state.body_position_m, state.wheel_position_m, state.suspension_travel_m, state.tire_deflection_m]
         joints.velocity = [
             state.body_velocity_mps,
@@ -65,13 +64,9 @@ class QuarterCarNode(BlockNode):
             state.wheel_velocity_mps - road_rate,
         ]
         joints.effort = [p.body_mass_kg * state.body_accel_mps2, p.wheel_mass_kg * state.wheel_accel_mps2, self._force_n, state.dynamic_tire_load_n]
-        self._state.publish(joints)
-        imu = Imu()
-        imu.header = joints.header
-        imu.header.frame_id = "body"
-        imu.orientation_covariance[0] = -1.0
-        imu.linear_acceleration = Vector3(x=0.0, y=0.0, z=state.body_accel_mps2 + GRAVITY_MPS2)
-        self._imu.publish(imu)
+        self.send(PLANT_STATE, joints, step)
+        self._imu.linear_acceleration.z = state.body_accel_mps2 + GRAVITY_MPS2
+        self.send(BODY_IMU, self._imu, step)
 
     def ledger_values(self) -> dict[str, str]:
         return {"mechanical_input_j": repr(self.mechanical_input_j)}

@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from geometry_msgs.msg import Vector3Stamped
 from sensor_msgs.msg import BatteryState
 
 from suspension_regen.blocks import build_storage
@@ -33,8 +32,13 @@ class RectifierSupercapNode(BlockNode):
 
     def __init__(self, **node_options: Any) -> None:
         super().__init__(**node_options)
-        self._bus = self.publisher(STORAGE_BUS)
-        self._state = self.publisher(STORAGE_STATE)
+        self.publisher(STORAGE_BUS)
+        self.publisher(STORAGE_STATE)
+        self._bus = self.message(STORAGE_BUS, "bus")
+        self._state = self.message(STORAGE_STATE, "bus")
+        self._state.power_supply_technology = BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN
+        self._state.present = True
+        self._state.location = "supercapacitor"
         self.storage: Storage | None = None
         self._shunting = False
 
@@ -47,19 +51,15 @@ class RectifierSupercapNode(BlockNode):
 
     def _publish_bus(self, step: int) -> None:
         source_v, source_ohm = self.storage.thevenin()
-        bus = Vector3Stamped()
-        bus.header.stamp = self.stamp(step)
-        bus.header.frame_id = "bus"
-        bus.vector.x, bus.vector.y, bus.vector.z = source_v, source_ohm, self.storage.capacitor_voltage_v
-        self._bus.publish(bus)
+        vector = self._bus.vector
+        vector.x, vector.y, vector.z = source_v, source_ohm, self.storage.capacitor_voltage_v
+        self.send(STORAGE_BUS, self._bus, step)
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         dc = messages[DC_OUTPUT.name].vector
         bus = self.storage.step(dc.x, dc.y)
         p = self.storage.params
-        state = BatteryState()
-        state.header.stamp = self.stamp(step)
-        state.header.frame_id = "bus"
+        state = self._state
         state.voltage = bus.terminal_voltage_v
         state.current = bus.terminal_current_a
         state.charge = p.capacitance_f * bus.capacitor_voltage_v / SECONDS_PER_HOUR
@@ -68,11 +68,8 @@ class RectifierSupercapNode(BlockNode):
         charging = bus.terminal_current_a > 0.0
         state.power_supply_status = BatteryState.POWER_SUPPLY_STATUS_CHARGING if charging else BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
         state.power_supply_health = BatteryState.POWER_SUPPLY_HEALTH_OVERVOLTAGE if bus.shunt_j > 0.0 else BatteryState.POWER_SUPPLY_HEALTH_GOOD
-        state.power_supply_technology = BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN
-        state.present = True
         state.cell_voltage = [bus.capacitor_voltage_v]
-        state.location = "supercapacitor"
-        self._state.publish(state)
+        self.send(STORAGE_STATE, state, step)
         if bus.shunt_j > 0.0 and not self._shunting:
             self.warn(f"supercapacitor at its rated {p.rated_voltage_v:g} V: harvested energy is shunted")
         self._shunting = bus.shunt_j > 0.0

@@ -16,9 +16,7 @@ import time
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticStatus
-from geometry_msgs.msg import PointStamped
 from rcl_interfaces.msg import ParameterDescriptor
-from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
 from suspension_regen.blocks import KMH_TO_MPS, build_road
@@ -52,8 +50,10 @@ class RoadProfileNode(BlockNode):
         self._wall_start: float | None = None
         self._pacer: Any = None
         self.road: Any = None
-        self._profile = self.publisher(ROAD_PROFILE)
-        self._clock_publisher = self.publisher(CLOCK)
+        self.publisher(ROAD_PROFILE)
+        self.publisher(CLOCK)
+        self._profile = self.message(ROAD_PROFILE, "road")
+        self._clock_message = self.message(CLOCK)
         self.create_service(Trigger, "~/start", self._on_start)
 
     def _on_start(self, _request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
@@ -106,13 +106,10 @@ class RoadProfileNode(BlockNode):
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         sample = self.road.step()
-        message = PointStamped()
-        message.header.stamp = self.stamp(step)
-        message.header.frame_id = "road"
-        message.point.x = sample.distance_m
-        message.point.z = sample.height_m
-        self._profile.publish(message)
-        self._clock_publisher.publish(Clock(clock=message.header.stamp))
+        point = self._profile.point
+        point.x, point.z = sample.distance_m, sample.height_m
+        self.send(ROAD_PROFILE, self._profile, step)
+        self.send(CLOCK, self._clock_message, step)
 
     def health_values(self) -> dict[str, str]:
         return {"realtime": str(self.realtime), "late_steps": str(self.late_steps), "worst_lateness_ms": f"{1000 * self.worst_lateness_s:.2f}"}
