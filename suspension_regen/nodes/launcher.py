@@ -400,6 +400,7 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
             arguments += ["--params-file", str(params_file), "-p", "autostart:=false", "-p", f"realtime:={'true' if realtime else 'false'}"]
         context = rclpy.Context()
         rclpy.init(args=arguments, context=context)
+        signal.signal(signal.SIGTERM, _interrupt)
         children: _Children | None = None
         executor = EventsExecutor(context=context)
         nodes: list[Any] = []
@@ -437,7 +438,7 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
         except GraphFault as fault:
             faulted = True
             raise GraphFault(f"{fault}{_what_the_nodes_say(executor, monitor, tick)}") from None
-        except ExternalShutdownException:
+        except (ExternalShutdownException, KeyboardInterrupt):
             interrupted = True
         finally:
             if children is not None:
@@ -452,6 +453,11 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
         if interrupted:
             raise KeyboardInterrupt
         raise AssertionError("unreachable")
+
+
+def _interrupt(_signal: int, _frame: Any) -> None:
+    """SIGTERM ends a run as Ctrl-C does: every node is stopped first."""
+    raise KeyboardInterrupt
 
 
 def remove_stale_shared_memory(directory: Path = SHARED_MEMORY) -> list[str]:

@@ -154,12 +154,13 @@ def test_parameters_are_validated_over_the_ros_services_and_take_effect_live(ros
         assert not negative_load.successful and "load_resistance_ohm out of range" in negative_load.reason
         zero_load = set_parameter(executor, node, storage, "load_resistance_ohm", 0.0)
         assert not zero_load.successful and "rectifier_supercap.load_resistance_ohm: 0.0 is out of range; expected a float in (0, 1e+09]" in zero_load.reason
-        before = len(profiles)
+        def last_step_m():
+            return profiles[-1].point.x - profiles[-2].point.x
+
+        assert last_step_m() == pytest.approx(40.0 / 3.6 / 100.0)
         faster = set_parameter(executor, node, road, "speed_kmh", 80.0)
         assert faster.successful, faster.reason
-        assert spin_until(executor, lambda: len(profiles) > before + 10, 60)
-        steps = [b.point.x - a.point.x for a, b in zip(profiles, profiles[1:])]
-        assert steps[0] == pytest.approx(40.0 / 3.6 / 100.0) and steps[-1] == pytest.approx(80.0 / 3.6 / 100.0)
+        assert spin_until(executor, lambda: last_step_m() == pytest.approx(80.0 / 3.6 / 100.0), 30)
         assert set_parameter(executor, node, "/suspension/active_controller", "skyhook_damping_n_s_per_m", 4000.0).successful
     finally:
         process.send_signal(signal.SIGINT)
@@ -258,3 +259,36 @@ def test_a_node_takes_the_shipped_params_file_and_describes_its_parameters(ros_n
         process.send_signal(signal.SIGINT)
         process.communicate(timeout=30)
     assert process.returncode == 0
+
+
+def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
+    """At 1 kHz with one process per node this machine cannot keep up: steps come late, none is dropped."""
+    observer, executor = ros_node
+    late = []
+
+    def on_diagnostics(message):
+        for status in message.status:
+            if status.name == "/suspension/road_profile":
+                values = {kv.key: kv.value for kv in status.values}
+                late.append(int(values.get("late_steps", "0")))
+
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    observer.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 10)
+    process = subprocess.Popen(run_command("--json", "--duration", "2", "--realtime"), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    spin_until(executor, lambda: process.poll() is not None, TIMEOUT_S)
+    out, err = process.communicate(timeout=60)
+    assert process.returncode == 0, err
+    assert max(late, default=0) > 0
+    assert_metrics_equal(json.loads(out), simulate(resolve(None, duration_s=2.0)).metrics)
+
+
+def test_sigterm_stops_every_node(ros_node):
+    observer, executor = ros_node
+    process = subprocess.Popen(run_command("--duration", "60", "--realtime", "--set", "sim.rate_hz=100.0"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    wait_for_running(executor, observer)
+    children = children_of(process.pid)
+    process.send_signal(signal.SIGTERM)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130 and "every node stopped" in err
+    assert len(children) == 5 and all(not Path(f"/proc/{pid}").exists() for pid in children)
