@@ -14,6 +14,7 @@ import os
 import shutil
 import sys
 import tempfile
+import time
 from pathlib import Path
 from typing import Any, NoReturn, Sequence
 
@@ -71,8 +72,15 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--realtime", action="store_true", help="pace the graph to the wall clock (default: lockstep, as fast as it goes)")
     run.add_argument("--namespace", type=_namespace, default="/suspension", metavar="NS", help="namespace of the graph's nodes and topics (default /suspension)")
     run.add_argument("--single-process", action="store_true", help="compose the five nodes in one executor in this process")
-    run.add_argument("--no-record", action="store_true", help="do not record the run")
+    recording = run.add_mutually_exclusive_group()
+    recording.add_argument("--record", type=_fresh_bag, metavar="PATH", help="bag directory to record the run in (default: bags/run-<date>-<time>)")
+    recording.add_argument("--no-record", action="store_true", help="do not record the run")
     run.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+
+    evaluate = commands.add_parser("evaluate", help="the metrics of a recorded run (its bag), the same keys as simulate and run")
+    evaluate.add_argument("bag", type=Path, metavar="BAG", help="rosbag2 directory (MCAP) or .mcap file")
+    evaluate.add_argument("--config", type=Path, help="params file of the run, for a bag that does not carry its config")
+    evaluate.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
 
     bench = commands.add_parser("bench", help="the paper's bench test (Table 2): sine stroke on the linkage, 50 ohm load")
     _add_config_arguments(bench, "prototype.yaml")
@@ -139,6 +147,13 @@ def _new_png(text: str) -> Path:
     if not text.lower().endswith(".png"):
         raise argparse.ArgumentTypeError(f"{text!r} is not a .png file name")
     return _new_file(text)
+
+
+def _fresh_bag(text: str) -> Path:
+    path = Path(text)
+    if path.exists():
+        raise argparse.ArgumentTypeError(f"{text!r} already exists; a recording never overwrites, choose a new bag path")
+    return path
 
 
 def _namespace(text: str) -> str:
@@ -284,8 +299,11 @@ def _run(args: argparse.Namespace) -> int:
     from suspension_regen.nodes.launcher import GraphFault, run_graph
 
     config = resolve(args.config, args.overrides, args.duration)
+    record = None if args.no_record else (args.record or Path("bags") / time.strftime("run-%Y%m%d-%H%M%S"))
+    if record is not None and record.exists():
+        raise ConfigError(f"--record: {str(record)!r} already exists; choose a new bag path")
     try:
-        outcome = run_graph(config, namespace=args.namespace, realtime=args.realtime, single_process=args.single_process)
+        outcome = run_graph(config, namespace=args.namespace, realtime=args.realtime, single_process=args.single_process, record=record)
     except GraphFault as fault:
         print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
         return 1
@@ -293,6 +311,21 @@ def _run(args: argparse.Namespace) -> int:
         print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
         return 130
     _print_metrics(outcome.metrics, args.json)
+    if record is not None:
+        print(f"recorded {record}", file=sys.stderr)
+    return 0
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    from suspension_regen.nodes.bag import BagError
+    from suspension_regen.nodes.evaluate import evaluate_bag
+
+    try:
+        metrics, _ = evaluate_bag(args.bag, args.config)
+    except BagError as error:
+        print(f"suspension-regen: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    _print_metrics(metrics, args.json)
     return 0
 
 
@@ -369,7 +402,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
-        commands = {"run": _run, "simulate": _simulate, "bench": _bench, "identify": _identify, "ride": _ride, "tradeoff": _tradeoff}
+        commands = {"run": _run, "evaluate": _evaluate, "simulate": _simulate, "bench": _bench, "identify": _identify, "ride": _ride, "tradeoff": _tradeoff}
         return commands[args.command](args)
     except ConfigError as error:
         print(f"suspension-regen: error: {error}", file=sys.stderr)

@@ -128,11 +128,16 @@ def stamp_of(message: object) -> Time:
     return message.clock if isinstance(message, Clock) else message.stamp
 
 
-def step_of_serialized(data: bytes, rate_hz: float) -> int:
-    """The step of a serialized (CDR) message whose first field is its stamp (a header's, or the clock's)."""
+def stamp_ns_serialized(data: bytes) -> int:
+    """Nanoseconds of the stamp of a serialized (CDR) message whose first field is its stamp (a header's, or the clock's)."""
     little_endian = data[1] == 1
     sec, nanosec = struct.unpack_from("<iI" if little_endian else ">iI", data, 4)
-    return round((sec * 1_000_000_000 + nanosec) * rate_hz / 1.0e9)
+    return sec * 1_000_000_000 + nanosec
+
+
+def step_of_serialized(data: bytes, rate_hz: float) -> int:
+    """The step of a serialized message whose first field is its stamp."""
+    return round(stamp_ns_serialized(data) * rate_hz / 1.0e9)
 
 
 def step_of(time: Time, rate_hz: float) -> int:

@@ -35,6 +35,7 @@ from suspension_regen.config import NODE_NAMES, Config, ConfigError
 from suspension_regen.metrics import compute_metrics
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.nodes import interfaces as ifc
+from suspension_regen.nodes.bag import BagWriter
 
 STALL_S = 1.0
 STARTUP_S = 60.0
@@ -92,10 +93,9 @@ class Collected:
 class RunMonitor:
     """Subscribes to the graph's topics and diagnostics, and starts the road; a plain rclpy node inside."""
 
-    def __init__(self, node: Any, config: Config, namespace: str) -> None:
-        from std_srvs.srv import Trigger
-
+    def __init__(self, node: Any, config: Config, namespace: str, recorder: Any = None) -> None:
         self.node = node
+        self.recorder = recorder
         self.config = config
         self.namespace = namespace.rstrip("/")
         self.rate_hz = config["sim.rate_hz"]
@@ -127,32 +127,50 @@ class RunMonitor:
             ifc.STORAGE_BUS: self._bus,
             ifc.STORAGE_STATE: self._storage,
         }
-        self.watched = tuple(handlers)
         self.handlers = handlers
+        self.watched = tuple(handlers) if recorder is None else ifc.STEP_TOPICS
         self.raw: dict[str, list[tuple[int, bytes]]] = {topic.name: [] for topic in handlers}
-        self.subscriptions = [node.create_subscription(topic.type, topic.name, self._receiver(topic), ifc.STEP_QOS, raw=True) for topic in handlers]
         self._decoded = False
-        node.create_subscription(ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, self._diagnostics, ifc.DIAGNOSTICS_QOS)
-        self.start_client = node.create_client(Trigger, "road_profile/start")
         self.started = False
         self._start_future: Any = None
+        self.subscriptions: list[Any] = []
+        if node is None:
+            return
+        from std_srvs.srv import Trigger
+
+        self.subscriptions = [node.create_subscription(topic.type, topic.name, self._receiver(topic), ifc.STEP_QOS, raw=True) for topic in self.watched]
+        node.create_subscription(ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, self._diagnostics, ifc.DIAGNOSTICS_QOS)
+        self.start_client = node.create_client(Trigger, "road_profile/start")
+        if recorder is not None:
+            for topic in ifc.STEP_TOPICS:
+                recorder.add_topic(self.absolute(topic.name), topic.type)
+            recorder.add_topic(ifc.DIAGNOSTICS.name, ifc.DIAGNOSTICS.type, transient_local=False, depth=100)
+
+    def absolute(self, name: str) -> str:
+        """A topic's full name in this run's namespace."""
+        return name if name.startswith("/") else f"{self.namespace}/{name}"
 
     def _receiver(self, topic: ifc.Topic) -> Any:
-        """Keep the serialized message; only its stamp is read now (decoding waits for the end of the run)."""
         name = topic.name
-        rate_hz = self.rate_hz
-        kept = self.raw[name]
+        full = self.absolute(name)
 
         def receive(data: bytes) -> None:
-            step = ifc.step_of_serialized(data, rate_hz)
-            if step != self.last_step[name] + 1:
-                self.gaps.append(f"{name}: step {step} after {self.last_step[name]}")
-            self.last_step[name] = step
-            self.counts[name] += 1
-            self.progress_at = time.monotonic()
-            kept.append((step, data))
+            self.feed(name, data)
+            if self.recorder is not None:
+                self.recorder.write(full, data, ifc.stamp_ns_serialized(data))
 
         return receive
+
+    def feed(self, name: str, data: bytes) -> None:
+        """Take one serialized step message; only its stamp is read now (decoding waits for the end of the run)."""
+        step = ifc.step_of_serialized(data, self.rate_hz)
+        if step != self.last_step[name] + 1:
+            self.gaps.append(f"{name}: step {step} after {self.last_step[name]}")
+        self.last_step[name] = step
+        self.counts[name] += 1
+        self.progress_at = time.monotonic()
+        if name in self.raw:
+            self.raw[name].append((step, data))
 
     def _decode(self) -> None:
         from rclpy.serialization import deserialize_message
@@ -204,6 +222,14 @@ class RunMonitor:
         self.columns["bus_current_a"][step] = message.current
 
     def _diagnostics(self, message: Any) -> None:
+        if self.recorder is not None:
+            from rclpy.serialization import serialize_message
+
+            self.recorder.write(ifc.DIAGNOSTICS.name, serialize_message(message), ifc.stamp_ns_serialized(serialize_message(message)))
+        self.feed_diagnostics(message)
+
+    def feed_diagnostics(self, message: Any) -> None:
+        """Take one ``/diagnostics`` array: the latest status of each of this run's nodes."""
         for status in message.status:
             if status.name.rsplit("/", 1)[0] != self.namespace:
                 continue
@@ -378,8 +404,28 @@ class _Children:
                 process.stderr.close()
 
 
-def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: bool = False, single_process: bool = False) -> GraphRun:
-    """Run the graph on ``config`` to the end and return its metrics.
+def run_info(config: Config, namespace: str) -> dict[str, str]:
+    """What a recording stores to be re-run: the resolved config, seed, namespace, package version."""
+    from suspension_regen import __version__
+
+    return {
+        "config": yaml.safe_dump(config.to_params_file(), sort_keys=False),
+        "seed": str(config["road_profile.seed"]),
+        "namespace": namespace,
+        "rate_hz": repr(config["sim.rate_hz"]),
+        "steps": str(step_count(config)),
+        "package_version": __version__,
+    }
+
+
+def run_graph(
+    config: Config,
+    namespace: str = ifc.DEFAULT_NAMESPACE,
+    realtime: bool = False,
+    single_process: bool = False,
+    record: Path | None = None,
+) -> GraphRun:
+    """Run the graph on ``config`` to the end and return its metrics; with ``record``, write the run's bag there.
 
     Raises:
         GraphFault: a node died, stalled or never became ready (the message names it).
@@ -402,6 +448,7 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
         rclpy.init(args=arguments, context=context)
         signal.signal(signal.SIGTERM, _interrupt)
         children: _Children | None = None
+        recorder = BagWriter(record, run_info(config, namespace)) if record is not None else None
         executor = EventsExecutor(context=context)
         nodes: list[Any] = []
         interrupted = faulted = False
@@ -409,7 +456,7 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
         try:
             monitor_node = rclpy.create_node("run_monitor", context=context)
             nodes.append(monitor_node)
-            monitor = RunMonitor(monitor_node, config, namespace)
+            monitor = RunMonitor(monitor_node, config, namespace, recorder)
             if single_process:
                 for node_class in block_node_classes():
                     nodes.append(node_class(context=context))
@@ -443,6 +490,8 @@ def run_graph(config: Config, namespace: str = ifc.DEFAULT_NAMESPACE, realtime: 
         finally:
             if children is not None:
                 children.stop()
+            if recorder is not None:
+                recorder.close()
             executor.shutdown()
             for node in nodes:
                 node.destroy_node()

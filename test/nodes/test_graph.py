@@ -24,7 +24,7 @@ TIMEOUT_S = 240
 
 
 def run_command(*args):
-    return [sys.executable, "-m", "suspension_regen.cli", "run", *args]
+    return [sys.executable, "-m", "suspension_regen.cli", "run", "--no-record", *args]
 
 
 def flat(metrics, prefix=""):

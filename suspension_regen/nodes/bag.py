@@ -1,0 +1,243 @@
+"""rosbag2-compatible bags: an MCAP file (profile ``ros2``, ``cdr`` messages, ``ros2msg`` schemas) beside a ``metadata.yaml``.
+
+The writer is made to survive a crash: messages go out in small chunks, flushed to
+the file at least every ``FLUSH_S``, so a killed recorder loses at most the chunk in
+progress; ``metadata.yaml`` (rosbag2 version 9) is written when the bag is closed.
+Each schema carries the full text of its message definition and of every message it
+depends on (``MSG:`` sections, as rosbag2 writes them). The run's resolved config,
+seed and package version go into an MCAP metadata record named ``suspension_regen``
+and into ``custom_data``, so every recording can be re-run.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, Any
+
+import yaml
+from mcap.writer import CompressionType, Writer
+
+from suspension_regen import __version__
+
+ROSBAG2_VERSION = 9
+CHUNK_BYTES = 32 * 1024
+FLUSH_S = 0.2
+"""Closed chunks reach the file at least this often, so a crash loses well under a second."""
+METADATA_RECORD = "suspension_regen"
+PRIMITIVES = {
+    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
+    "int32", "uint32", "int64", "uint64", "string", "wstring",
+}
+SEPARATOR = "=" * 80
+
+
+class BagError(ValueError):
+    """A bag path or file that cannot be used; the message says why."""
+
+
+def type_name(message_type: type) -> str:
+    """``pkg/msg/Type`` of a generated message class."""
+    module = message_type.__module__.split(".")
+    return f"{module[0]}/msg/{message_type.__name__}"
+
+
+def _share_directories() -> list[Path]:
+    prefixes = [Path(sys.prefix)] + [Path(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    return [prefix / "share" for prefix in prefixes]
+
+
+def _definition_text(name: str) -> str:
+    package, _, message = name.split("/")
+    for share in _share_directories():
+        path = share / package / "msg" / f"{message}.msg"
+        if path.is_file():
+            return path.read_text()
+    raise BagError(f"cannot find the definition of {name} (looked for {package}/msg/{message}.msg under {', '.join(map(str, _share_directories()))})")
+
+
+def _dependencies(name: str, text: str) -> list[str]:
+    package = name.split("/")[0]
+    found: list[str] = []
+    for line in text.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        field_type = line.split()[0].split("[", 1)[0].split("<=", 1)[0]
+        if field_type in PRIMITIVES:
+            continue
+        parts = field_type.split("/")
+        full = f"{parts[0]}/msg/{parts[-1]}" if len(parts) > 1 else f"{package}/msg/{field_type}"
+        if full not in found:
+            found.append(full)
+    return found
+
+
+def full_definition(name: str) -> str:
+    """The ``ros2msg`` schema text of ``name``: its definition, then every dependency's, each once."""
+    main = _definition_text(name)
+    order: list[str] = []
+    pending = _dependencies(name, main)
+    while pending:
+        dependency = pending.pop(0)
+        if dependency in order:
+            continue
+        order.append(dependency)
+        pending.extend(_dependencies(dependency, _definition_text(dependency)))
+    sections = [main.rstrip("\n")]
+    for dependency in order:
+        package, _, message = dependency.split("/")
+        sections.append(f"{SEPARATOR}\nMSG: {package}/{message}\n{_definition_text(dependency).rstrip(chr(10))}")
+    return "\n".join(sections) + "\n"
+
+
+def type_hash(name: str) -> str:
+    """The RIHS01 type hash the installed interface declares (empty if it declares none)."""
+    import json
+
+    package, _, message = name.split("/")
+    for share in _share_directories():
+        path = share / package / "msg" / f"{message}.json"
+        if path.is_file():
+            for entry in json.loads(path.read_text()).get("type_hashes", []):
+                if entry.get("type_name") == name:
+                    return str(entry["hash_string"])
+    return ""
+
+
+def qos_yaml(reliable: bool, transient_local: bool, depth: int) -> str:
+    """rosbag2's ``offered_qos_profiles`` text for one publisher."""
+    infinite = {"sec": 2147483647, "nsec": 4294967295}
+    profile = {
+        "history": 1,
+        "depth": depth,
+        "reliability": 1 if reliable else 2,
+        "durability": 1 if transient_local else 2,
+        "deadline": infinite,
+        "lifespan": infinite,
+        "liveliness": 1,
+        "liveliness_lease_duration": infinite,
+        "avoid_ros_namespace_conventions": False,
+    }
+    return yaml.dump([profile], Dumper=_PlainDumper, sort_keys=False)
+
+
+class _PlainDumper(yaml.SafeDumper):
+    """Writes repeated values out in full (rosbag2 readers expect no YAML anchors)."""
+
+    def ignore_aliases(self, data: Any) -> bool:
+        return True
+
+
+@dataclass
+class _Channel:
+    topic: str
+    type_name: str
+    qos: str
+    channel_id: int
+    count: int = 0
+
+
+@dataclass
+class BagWriter:
+    """Writes one bag directory; :meth:`close` finishes the MCAP file and writes ``metadata.yaml``."""
+
+    directory: Path
+    run_info: dict[str, str] = field(default_factory=dict)
+    _stream: IO[bytes] | None = None
+    _writer: Writer | None = None
+    _channels: dict[str, _Channel] = field(default_factory=dict)
+    _schemas: dict[str, int] = field(default_factory=dict)
+    _first_ns: int | None = None
+    _last_ns: int = 0
+
+    def __post_init__(self) -> None:
+        if self.directory.exists():
+            raise BagError(f"{self.directory}: already exists; choose a new bag path")
+        self.directory.mkdir(parents=True)
+        self.file_name = f"{self.directory.name}_0.mcap"
+        self._stream = open(self.directory / self.file_name, "wb")
+        self._flushed_at = time.monotonic()
+        self._writer = Writer(self._stream, chunk_size=CHUNK_BYTES, compression=CompressionType.NONE)
+        self._writer.start(profile="ros2", library=f"suspension_regen {__version__}")
+        self._writer.add_metadata(METADATA_RECORD, dict(self.run_info))
+
+    def add_topic(self, topic: str, message_type: type, reliable: bool = True, transient_local: bool = True, depth: int = 1000) -> None:
+        """Declare a topic (its schema once per type)."""
+        name = type_name(message_type)
+        if name not in self._schemas:
+            self._schemas[name] = self._writer.register_schema(name=name, encoding="ros2msg", data=full_definition(name).encode())
+        qos = qos_yaml(reliable, transient_local, depth)
+        channel_id = self._writer.register_channel(
+            topic=topic, message_encoding="cdr", schema_id=self._schemas[name], metadata={"offered_qos_profiles": qos, "topic_type_hash": type_hash(name)}
+        )
+        self._channels[topic] = _Channel(topic, name, qos, channel_id)
+
+    def write(self, topic: str, data: bytes, time_ns: int) -> None:
+        """Append one serialized message, logged at ``time_ns``."""
+        channel = self._channels[topic]
+        self._writer.add_message(channel.channel_id, log_time=time_ns, data=data, publish_time=time_ns, sequence=channel.count)
+        channel.count += 1
+        now = time.monotonic()
+        if now - self._flushed_at > FLUSH_S:
+            self._stream.flush()
+            self._flushed_at = now
+        if self._first_ns is None:
+            self._first_ns = time_ns
+        self._first_ns = min(self._first_ns, time_ns)
+        self._last_ns = max(self._last_ns, time_ns)
+
+    @property
+    def message_count(self) -> int:
+        """Messages written so far."""
+        return sum(channel.count for channel in self._channels.values())
+
+    def close(self) -> None:
+        """Finish the MCAP file (index and summary) and write ``metadata.yaml`` beside it."""
+        if self._writer is None:
+            return
+        self._writer.finish()
+        self._stream.close()
+        self._writer = None
+        write_metadata(self.directory, self.file_name, self._channels.values(), self._first_ns or 0, self._last_ns, self.run_info)
+
+
+def write_metadata(directory: Path, file_name: str, channels: Any, first_ns: int, last_ns: int, run_info: dict[str, str]) -> None:
+    """``metadata.yaml`` of rosbag2 version 9, through a temporary file so it is there whole or not at all."""
+    channels = list(channels)
+    count = sum(channel.count for channel in channels)
+    duration = max(0, last_ns - first_ns)
+    information = {
+        "rosbag2_bagfile_information": {
+            "version": ROSBAG2_VERSION,
+            "storage_identifier": "mcap",
+            "duration": {"nanoseconds": duration},
+            "starting_time": {"nanoseconds_since_epoch": first_ns},
+            "message_count": count,
+            "topics_with_message_count": [
+                {
+                    "topic_metadata": {
+                        "name": channel.topic,
+                        "type": channel.type_name,
+                        "serialization_format": "cdr",
+                        "offered_qos_profiles": channel.qos,
+                        "type_description_hash": type_hash(channel.type_name),
+                    },
+                    "message_count": channel.count,
+                }
+                for channel in channels
+            ],
+            "compression_format": "",
+            "compression_mode": "",
+            "relative_file_paths": [file_name],
+            "files": [{"path": file_name, "starting_time": {"nanoseconds_since_epoch": first_ns}, "duration": {"nanoseconds": duration}, "message_count": count}],
+            "custom_data": dict(run_info),
+            "ros_distro": "jazzy",
+        }
+    }
+    staging = directory / ".metadata.yaml.tmp"
+    staging.write_text(yaml.safe_dump(information, sort_keys=False))
+    os.replace(staging, directory / "metadata.yaml")

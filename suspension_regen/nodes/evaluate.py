@@ -1,0 +1,108 @@
+"""``suspension-regen evaluate``: a run's metrics from its recording, the same keys as ``simulate`` and ``run``.
+
+The bag's messages go through the same collector as the live run's monitor
+(:class:`~suspension_regen.nodes.launcher.RunMonitor`), so a run's own bag evaluates to
+exactly the metrics the run printed. The config comes from the bag's
+``suspension_regen`` metadata record, or from ``--config`` for a bag recorded by other
+tools (``ros2 bag record`` of a live graph); the energy ledgers from the nodes' final
+``/diagnostics`` reports.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from suspension_regen.config import SCHEMA, Config, ConfigError, check_consistency, parse_params_document
+from suspension_regen.nodes import interfaces as ifc
+from suspension_regen.nodes.bag import METADATA_RECORD, BagError
+
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+def mcap_file(path: Path) -> Path:
+    """The MCAP file of a bag directory (or the file itself), checked to be a whole MCAP file."""
+    if not path.exists():
+        raise BagError(f"{path}: no such bag (a rosbag2 directory or an .mcap file)")
+    if path.is_dir():
+        files = sorted(path.glob("*.mcap"))
+        if not files:
+            raise BagError(f"{path}: no .mcap file in this directory; expected a rosbag2 bag recorded in MCAP")
+        path = files[0]
+    size = path.stat().st_size
+    if size == 0:
+        raise BagError(f"{path}: the file is empty")
+    with open(path, "rb") as handle:
+        head = handle.read(len(MCAP_MAGIC))
+        handle.seek(max(0, size - len(MCAP_MAGIC)))
+        tail = handle.read(len(MCAP_MAGIC))
+    if head != MCAP_MAGIC:
+        raise BagError(f"{path}: not an MCAP file (it does not start with the MCAP magic)")
+    if tail != MCAP_MAGIC:
+        raise BagError(f"{path}: the MCAP file is truncated (no footer; the recorder did not finish)")
+    return path
+
+
+def _config_of(run_info: dict[str, str] | None, config_path: Path | None, where: Path) -> Config:
+    from suspension_regen.config import resolve
+
+    if config_path is not None:
+        return resolve(config_path)
+    if run_info is None or "config" not in run_info:
+        raise BagError(f"{where}: the bag carries no run config (metadata record {METADATA_RECORD!r}); pass --config FILE")
+    values = {spec.key: spec.default for spec in SCHEMA}
+    values.update(parse_params_document(yaml.safe_load(run_info["config"]), f"{where} (recorded config)"))
+    check_consistency(values)
+    return Config(values=values, source=f"{where} (recorded config)")
+
+
+def evaluate_bag(path: Path, config_path: Path | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Metrics and the signals of a recorded run.
+
+    Raises:
+        BagError: missing, empty, truncated or non-MCAP file, or a bag without the topics the metrics need.
+    """
+    from mcap.reader import make_reader
+    from rclpy.serialization import deserialize_message
+
+    from suspension_regen.nodes.launcher import GraphFault, RunMonitor
+
+    file = mcap_file(path)
+    with open(file, "rb") as handle:
+        reader = make_reader(handle)
+        run_info = next((dict(record.metadata) for record in reader.iter_metadata() if record.name == METADATA_RECORD), None)
+        config = _config_of(run_info, config_path, path)
+        summary = reader.get_summary()
+        topics = {channel.topic for channel in summary.channels.values()} if summary is not None else set()
+        namespace = (run_info or {}).get("namespace") or _namespace_of(topics, path)
+        monitor = RunMonitor(None, config, namespace)
+        needed = {monitor.absolute(topic.name) for topic in monitor.watched} | {ifc.DIAGNOSTICS.name}
+        missing = sorted(needed - topics)
+        if missing:
+            raise BagError(f"{path}: the bag lacks topics the metrics need: {', '.join(missing)}")
+        by_name = {monitor.absolute(topic.name): topic.name for topic in monitor.watched}
+        for _, channel, message in reader.iter_messages(topics=sorted(needed)):
+            if channel.topic == ifc.DIAGNOSTICS.name:
+                monitor.feed_diagnostics(deserialize_message(message.data, ifc.DIAGNOSTICS.type))
+            else:
+                monitor.feed(by_name[channel.topic], message.data)
+    short = [topic.name for topic in monitor.watched if monitor.counts[topic.name] < monitor.expected(topic)]
+    if short:
+        raise BagError(f"{path}: the recording stops short on {', '.join(short)} (a run cut off, or another run's bag)")
+    try:
+        return monitor.metrics(), monitor.trace()
+    except (GraphFault, KeyError) as error:
+        raise BagError(f"{path}: the recording is incomplete: {error}") from None
+
+
+def _namespace_of(topics: set[str], where: Path) -> str:
+    suffix = "/" + ifc.ROAD_PROFILE.name
+    found = sorted(topic[: -len(suffix)] for topic in topics if topic.endswith(suffix))
+    if not found:
+        raise BagError(f"{where}: the bag has no {ifc.ROAD_PROFILE.name} topic under any namespace")
+    return found[0]
+
+
+__all__ = ["BagError", "ConfigError", "evaluate_bag", "mcap_file"]

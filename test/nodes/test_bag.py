@@ -1,0 +1,137 @@
+"""Recordings: rosbag2-compatible bags that rosbags and mcap-ros2 read, and evaluate to the run's own metrics."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import yaml
+from mcap.reader import make_reader
+from mcap_ros2.reader import read_ros2_messages
+from rosbags.highlevel import AnyReader
+from rosbags.typesys import get_types_from_msg
+
+from suspension_regen.config import resolve
+from suspension_regen.nodes.bag import METADATA_RECORD, BagWriter, full_definition, type_hash
+from suspension_regen.nodes.interfaces import STEP_TOPICS
+
+RATE_HZ = 500.0
+DURATION_S = 1.0
+STEPS = round(RATE_HZ * DURATION_S)
+
+
+def cli(*args, cwd=None, timeout=240):
+    return subprocess.run([sys.executable, "-m", "suspension_regen.cli", *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    """One recorded single-process run and the metrics it printed."""
+    where = tmp_path_factory.mktemp("recorded")
+    done = cli("run", "--single-process", "--duration", str(DURATION_S), "--set", f"sim.rate_hz={RATE_HZ}", "--record", "bag", "--json", cwd=where)
+    assert done.returncode == 0, done.stderr
+    return where / "bag", json.loads(done.stdout)
+
+
+def test_schemas_carry_every_dependency_definition():
+    text = full_definition("sensor_msgs/msg/BatteryState")
+    assert "MSG: std_msgs/Header" in text and "MSG: builtin_interfaces/Time" in text
+    types = get_types_from_msg(text, "sensor_msgs/msg/BatteryState")
+    assert {"sensor_msgs/msg/BatteryState", "std_msgs/msg/Header", "builtin_interfaces/msg/Time"} <= set(types)
+    assert type_hash("sensor_msgs/msg/BatteryState").startswith("RIHS01_")
+
+
+def test_bag_is_a_rosbag2_directory_rosbags_reads_whole(recorded):
+    bag, _ = recorded
+    metadata = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert metadata["version"] == 9 and metadata["storage_identifier"] == "mcap"
+    assert metadata["relative_file_paths"] == ["bag_0.mcap"]
+    counts = {}
+    with AnyReader([bag]) as reader:
+        for connection, _, raw in reader.messages():
+            reader.deserialize(raw, connection.msgtype)
+            counts[connection.topic] = counts.get(connection.topic, 0) + 1
+    for topic in STEP_TOPICS:
+        name = topic.name if topic.name.startswith("/") else f"/suspension/{topic.name}"
+        assert counts[name] == (STEPS + 1 if topic.per_instant else STEPS), name
+    assert counts["/diagnostics"] > 0
+    assert sum(counts.values()) == metadata["message_count"]
+
+
+def test_mcap_ros2_decodes_every_message_and_channels_carry_qos_and_hash(recorded):
+    bag, _ = recorded
+    file = bag / "bag_0.mcap"
+    decoded = sum(1 for _ in read_ros2_messages(str(file)))
+    with open(file, "rb") as handle:
+        reader = make_reader(handle)
+        summary = reader.get_summary()
+        assert reader.get_header().profile == "ros2"
+        assert decoded == summary.statistics.message_count
+        for channel in summary.channels.values():
+            assert channel.message_encoding == "cdr"
+            assert "reliability" in channel.metadata["offered_qos_profiles"]
+            assert channel.metadata["topic_type_hash"].startswith("RIHS01_")
+        assert {summary.schemas[c.schema_id].encoding for c in summary.channels.values()} == {"ros2msg"}
+        info = next(record for record in reader.iter_metadata() if record.name == METADATA_RECORD).metadata
+    assert info["seed"] == "1" and info["namespace"] == "/suspension" and info["package_version"]
+    rerun = resolve(None, [f"sim.rate_hz={RATE_HZ}"], DURATION_S)
+    assert yaml.safe_load(info["config"]) == rerun.to_params_file()
+
+
+def test_evaluate_gives_the_metrics_the_run_printed(recorded):
+    bag, printed = recorded
+    done = cli("evaluate", str(bag), "--json")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout) == printed
+
+
+def test_record_never_overwrites(tmp_path):
+    (tmp_path / "taken").mkdir()
+    done = cli("run", "--record", "taken", cwd=tmp_path)
+    assert done.returncode == 2 and "'taken' already exists" in done.stderr
+    assert list((tmp_path / "taken").iterdir()) == []
+
+
+def test_interrupted_recording_is_a_complete_bag(tmp_path):
+    process = subprocess.Popen(
+        [sys.executable, "-m", "suspension_regen.cli", "run", "--single-process", "--realtime", "--duration", "60", "--set", "sim.rate_hz=100.0", "--record", "cut"],
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (tmp_path / "cut" / "cut_0.mcap").is_file():
+        time.sleep(0.2)
+    time.sleep(4.0)
+    process.send_signal(signal.SIGINT)
+    process.communicate(timeout=60)
+    assert process.returncode == 130
+    with AnyReader([tmp_path / "cut"]) as reader:
+        assert sum(1 for _ in reader.messages()) > 100
+
+
+def _bag_with_one_topic(path):
+    writer = BagWriter(path)
+    writer.add_topic("/suspension/road/profile", STEP_TOPICS[0].type)
+    writer.close()
+
+
+@pytest.mark.parametrize(
+    ("make", "says"),
+    [
+        (lambda p: None, "no such bag"),
+        (lambda p: p.write_bytes(b""), "the file is empty"),
+        (lambda p: p.write_text("not a bag at all\n"), "not an MCAP file"),
+        (lambda p: p.write_bytes(b"\x89MCAP0\r\n" + b"\x00" * 64), "the MCAP file is truncated"),
+        (_bag_with_one_topic, "the bag lacks topics the metrics need"),
+    ],
+)
+def test_evaluate_bad_input_is_one_line_exit_2(tmp_path, make, says):
+    target = tmp_path / "input.mcap" if make is not _bag_with_one_topic else tmp_path / "thin"
+    make(target)
+    done = cli("evaluate", str(target), "--config", str(resolve().source)) if make is _bag_with_one_topic else cli("evaluate", str(target))
+    assert done.returncode == 2
+    assert says in done.stderr and done.stderr.count("\n") == 1
