@@ -80,7 +80,13 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate = commands.add_parser("evaluate", help="the metrics of a recorded run (its bag), the same keys as simulate and run")
     evaluate.add_argument("bag", type=Path, metavar="BAG", help="rosbag2 directory (MCAP) or .mcap file")
     evaluate.add_argument("--config", type=Path, help="params file of the run, for a bag that does not carry its config")
+    evaluate.add_argument("--baseline", type=Path, metavar="BAG", help="a second recording to compare with: inhibition ratios and energy deltas")
+    evaluate.add_argument("--plots", type=_fresh_directory, metavar="DIR", help="write PNG plots (accelerations, current, storage, road PSD) to a new directory")
     evaluate.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+
+    recover = commands.add_parser("recover", help="rebuild a valid bag from what a killed recorder left (exit 0: nothing lost, 3: tail lost, 1: nothing recovered)")
+    recover.add_argument("bag", type=Path, metavar="BAG", help="rosbag2 directory or .mcap file")
+    recover.add_argument("-o", "--out", type=_fresh_bag, metavar="OUT", help="new bag directory (default: BAG-recovered)")
 
     bench = commands.add_parser("bench", help="the paper's bench test (Table 2): sine stroke on the linkage, 50 ohm load")
     _add_config_arguments(bench, "prototype.yaml")
@@ -320,13 +326,39 @@ def _evaluate(args: argparse.Namespace) -> int:
     from suspension_regen.nodes.bag import BagError
     from suspension_regen.nodes.evaluate import evaluate_bag
 
+    from suspension_regen.nodes.evaluate import compare
+    from suspension_regen.plots import write_run_plots
+
     try:
-        metrics, _ = evaluate_bag(args.bag, args.config)
+        metrics, trace = evaluate_bag(args.bag, args.config)
+        baseline = evaluate_bag(args.baseline, None)[0] if args.baseline is not None else None
     except BagError as error:
         print(f"suspension-regen: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    _print_metrics(metrics, args.json)
+    if args.plots is not None:
+        from suspension_regen.nodes.evaluate import config_of_bag
+
+        write_run_plots(trace, config_of_bag(args.bag, args.config), args.plots)
+    report = metrics if baseline is None else {"metrics": metrics, "baseline": baseline, **compare(metrics, baseline)}
+    _print_metrics(report, args.json)
     return 0
+
+
+def _recover(args: argparse.Namespace) -> int:
+    from suspension_regen.nodes.bag import BagError
+    from suspension_regen.nodes.recover import recover_bag
+
+    try:
+        recovery = recover_bag(args.bag, args.out)
+    except BagError as error:
+        print(f"suspension-regen: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if recovery.messages == 0:
+        print(f"suspension-regen: nothing could be recovered from {args.bag}", file=sys.stderr)
+    else:
+        state = "complete, nothing lost" if recovery.complete else "cut off: the tail after the last whole chunk is lost"
+        print(f"recovered {recovery.messages} messages into {recovery.out} ({state})")
+    return recovery.exit_status
 
 
 def _ride(args: argparse.Namespace) -> int:
@@ -402,7 +434,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
-        commands = {"run": _run, "evaluate": _evaluate, "simulate": _simulate, "bench": _bench, "identify": _identify, "ride": _ride, "tradeoff": _tradeoff}
+        commands = {"run": _run, "evaluate": _evaluate, "recover": _recover, "simulate": _simulate, "bench": _bench, "identify": _identify, "ride": _ride, "tradeoff": _tradeoff}
         return commands[args.command](args)
     except ConfigError as error:
         print(f"suspension-regen: error: {error}", file=sys.stderr)

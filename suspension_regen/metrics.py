@@ -22,16 +22,24 @@ def _rms(values: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.square(values))))
 
 
-def _roughness_estimate_m3(trace: Mapping[str, np.ndarray]) -> float | None:
-    """Gq(n0) of the road actually driven, from heights resampled to equal distances."""
+def uniform_profile(trace: Mapping[str, np.ndarray]) -> tuple[np.ndarray, float] | None:
+    """The road driven, resampled to equal distances (heights, spacing); ``None`` if the car did not move on."""
     distance, height = trace["distance_m"], trace["height_m"]
     steps = np.diff(distance)
     if steps.size == 0 or np.min(steps) <= 0.0:
         return None
     spacing = float(np.min(steps))
     uniform = np.arange(distance[0], distance[-1], spacing)
+    return np.interp(uniform, distance, height), spacing
+
+
+def _roughness_estimate_m3(trace: Mapping[str, np.ndarray]) -> float | None:
+    """Gq(n0) of the road actually driven, from heights resampled to equal distances."""
+    profile = uniform_profile(trace)
+    if profile is None:
+        return None
     try:
-        return iso8608.estimate_roughness_m3(np.interp(uniform, distance, height), spacing)
+        return iso8608.estimate_roughness_m3(*profile)
     except ValueError:
         return None
 

@@ -166,15 +166,18 @@ class BagWriter:
         self._writer.add_metadata(METADATA_RECORD, dict(self.run_info))
 
     def add_topic(self, topic: str, message_type: type, reliable: bool = True, transient_local: bool = True, depth: int = 1000) -> None:
-        """Declare a topic (its schema once per type)."""
+        """Declare a topic of a message class (its schema once per type)."""
         name = type_name(message_type)
-        if name not in self._schemas:
-            self._schemas[name] = self._writer.register_schema(name=name, encoding="ros2msg", data=full_definition(name).encode())
-        qos = qos_yaml(reliable, transient_local, depth)
+        self.add_raw_topic(topic, name, full_definition(name).encode(), qos_yaml(reliable, transient_local, depth), type_hash(name))
+
+    def add_raw_topic(self, topic: str, schema_name: str, definition: bytes, qos: str, topic_type_hash: str) -> None:
+        """Declare a topic from its schema text and channel metadata as they are (recovering a bag)."""
+        if schema_name not in self._schemas:
+            self._schemas[schema_name] = self._writer.register_schema(name=schema_name, encoding="ros2msg", data=definition)
         channel_id = self._writer.register_channel(
-            topic=topic, message_encoding="cdr", schema_id=self._schemas[name], metadata={"offered_qos_profiles": qos, "topic_type_hash": type_hash(name)}
+            topic=topic, message_encoding="cdr", schema_id=self._schemas[schema_name], metadata={"offered_qos_profiles": qos, "topic_type_hash": topic_type_hash}
         )
-        self._channels[topic] = _Channel(topic, name, qos, channel_id)
+        self._channels[topic] = _Channel(topic, schema_name, qos, channel_id)
 
     def write(self, topic: str, data: bytes, time_ns: int) -> None:
         """Append one serialized message, logged at ``time_ns``."""

@@ -97,6 +97,26 @@ def evaluate_bag(path: Path, config_path: Path | None = None) -> tuple[dict[str,
         raise BagError(f"{path}: the recording is incomplete: {error}") from None
 
 
+def config_of_bag(path: Path, config_path: Path | None = None) -> Config:
+    """The config a bag was recorded with (or ``config_path``'s)."""
+    from mcap.reader import make_reader
+
+    with open(mcap_file(path), "rb") as handle:
+        run_info = next((dict(record.metadata) for record in make_reader(handle).iter_metadata() if record.name == METADATA_RECORD), None)
+    return _config_of(run_info, config_path, path)
+
+
+COMPARED = ("rms_body_accel_mps2", "rms_wheel_accel_mps2", "rms_suspension_travel_m", "rms_dynamic_tire_load_n")
+ENERGY_KEYS = ("harvested_energy_j", "actuation_energy_j", "net_energy_j")
+
+
+def compare(metrics: dict[str, Any], baseline: dict[str, Any]) -> dict[str, Any]:
+    """Inhibition ratios ``1 - run / baseline`` (percent) of the RMS responses, and energy deltas ``run - baseline``."""
+    ratios = {key: 100.0 * (1.0 - metrics[key] / baseline[key]) for key in COMPARED if baseline.get(key)}
+    deltas = {key: metrics.get(key, 0.0) - baseline.get(key, 0.0) for key in ENERGY_KEYS if key in metrics or key in baseline}
+    return {"inhibition_ratio_pct": ratios, "energy_delta_j": deltas}
+
+
 def _namespace_of(topics: set[str], where: Path) -> str:
     suffix = "/" + ifc.ROAD_PROFILE.name
     found = sorted(topic[: -len(suffix)] for topic in topics if topic.endswith(suffix))
