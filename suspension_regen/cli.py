@@ -84,6 +84,12 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--plots", type=_fresh_directory, metavar="DIR", help="write PNG plots (accelerations, current, storage, road PSD) to a new directory")
     evaluate.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
 
+    replay = commands.add_parser("replay", help="publish a recording with its recorded timing and /clock, as if live")
+    replay.add_argument("bag", type=Path, metavar="BAG", help="rosbag2 directory or .mcap file")
+    replay.add_argument("--rate", type=_rate, default=1.0, metavar="X", help="playback speed, 1 is as recorded (default 1)")
+    replay.add_argument("--topics", nargs="+", metavar="TOPIC", help="replay only these topics (full names)")
+    replay.add_argument("--loop", action="store_true", help="start over at the end, until Ctrl-C")
+
     recover = commands.add_parser("recover", help="rebuild a valid bag from what a killed recorder left (exit 0: nothing lost, 3: tail lost, 1: nothing recovered)")
     recover.add_argument("bag", type=Path, metavar="BAG", help="rosbag2 directory or .mcap file")
     recover.add_argument("-o", "--out", type=_fresh_bag, metavar="OUT", help="new bag directory (default: BAG-recovered)")
@@ -160,6 +166,16 @@ def _fresh_bag(text: str) -> Path:
     if path.exists():
         raise argparse.ArgumentTypeError(f"{text!r} already exists; a recording never overwrites, choose a new bag path")
     return path
+
+
+def _rate(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a playback rate") from None
+    if not (math.isfinite(value) and 0.0 < value <= 1000.0):
+        raise argparse.ArgumentTypeError(f"{text!r}: the playback rate must be a finite number in (0, 1000]")
+    return value
 
 
 def _namespace(text: str) -> str:
@@ -344,6 +360,22 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _replay(args: argparse.Namespace) -> int:
+    from suspension_regen.nodes.bag import BagError
+    from suspension_regen.nodes.replay import replay
+
+    try:
+        sent = replay(args.bag, args.rate, args.topics, args.loop)
+    except BagError as error:
+        print(f"suspension-regen: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("suspension-regen: replay interrupted", file=sys.stderr)
+        return 130
+    print(f"replayed {sent} messages from {args.bag}")
+    return 0
+
+
 def _recover(args: argparse.Namespace) -> int:
     from suspension_regen.nodes.bag import BagError
     from suspension_regen.nodes.recover import recover_bag
@@ -434,7 +466,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
-        commands = {"run": _run, "evaluate": _evaluate, "recover": _recover, "simulate": _simulate, "bench": _bench, "identify": _identify, "ride": _ride, "tradeoff": _tradeoff}
+        commands = {"run": _run, "evaluate": _evaluate, "recover": _recover, "replay": _replay, "simulate": _simulate, "bench": _bench, "identify": _identify, "ride": _ride, "tradeoff": _tradeoff}
         return commands[args.command](args)
     except ConfigError as error:
         print(f"suspension-regen: error: {error}", file=sys.stderr)

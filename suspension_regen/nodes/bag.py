@@ -26,6 +26,7 @@ from suspension_regen import __version__
 ROSBAG2_VERSION = 9
 CHUNK_BYTES = 32 * 1024
 FLUSH_S = 0.2
+FLUSH_CHECK_EVERY = 64
 """Closed chunks reach the file at least this often, so a crash loses well under a second."""
 METADATA_RECORD = "suspension_regen"
 PRIMITIVES = {
@@ -161,6 +162,7 @@ class BagWriter:
         self.file_name = f"{self.directory.name}_0.mcap"
         self._stream = open(self.directory / self.file_name, "wb")
         self._flushed_at = time.monotonic()
+        self._written = 0
         self._writer = Writer(self._stream, chunk_size=CHUNK_BYTES, compression=CompressionType.NONE)
         self._writer.start(profile="ros2", library=f"suspension_regen {__version__}")
         self._writer.add_metadata(METADATA_RECORD, dict(self.run_info))
@@ -182,16 +184,18 @@ class BagWriter:
     def write(self, topic: str, data: bytes, time_ns: int) -> None:
         """Append one serialized message, logged at ``time_ns``."""
         channel = self._channels[topic]
-        self._writer.add_message(channel.channel_id, log_time=time_ns, data=data, publish_time=time_ns, sequence=channel.count)
+        self._writer.add_message(channel.channel_id, time_ns, data, time_ns, channel.count)
         channel.count += 1
-        now = time.monotonic()
-        if now - self._flushed_at > FLUSH_S:
-            self._stream.flush()
-            self._flushed_at = now
-        if self._first_ns is None:
+        self._written += 1
+        if self._written % FLUSH_CHECK_EVERY == 0:
+            now = time.monotonic()
+            if now - self._flushed_at > FLUSH_S:
+                self._stream.flush()
+                self._flushed_at = now
+        if self._first_ns is None or time_ns < self._first_ns:
             self._first_ns = time_ns
-        self._first_ns = min(self._first_ns, time_ns)
-        self._last_ns = max(self._last_ns, time_ns)
+        if time_ns > self._last_ns:
+            self._last_ns = time_ns
 
     @property
     def message_count(self) -> int:

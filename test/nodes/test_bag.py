@@ -135,3 +135,89 @@ def test_evaluate_bad_input_is_one_line_exit_2(tmp_path, make, says):
     done = cli("evaluate", str(target), "--config", str(resolve().source)) if make is _bag_with_one_topic else cli("evaluate", str(target))
     assert done.returncode == 2
     assert says in done.stderr and done.stderr.count("\n") == 1
+
+
+def test_replay_publishes_the_recording_as_recorded(recorded):
+    import rclpy
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import BatteryState
+
+    bag, _ = recorded
+    with AnyReader([bag]) as reader:
+        connection = next(c for c in reader.connections if c.topic == "/suspension/storage/state")
+        recorded_voltages = [reader.deserialize(raw, c.msgtype).voltage for c, _, raw in reader.messages(connections=[connection])]
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("replay_listener", context=context)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    states, clocks = [], []
+    qos = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE)
+    node.create_subscription(BatteryState, "/suspension/storage/state", states.append, qos)
+    node.create_subscription(Clock, "/clock", clocks.append, qos)
+    process = subprocess.Popen([sys.executable, "-m", "suspension_regen.cli", "replay", str(bag), "--rate", "2", "--topics", "/suspension/storage/state"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while process.poll() is None and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        for _ in range(40):
+            executor.spin_once(timeout_sec=0.05)
+    finally:
+        out, err = process.communicate(timeout=60)
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+    assert process.returncode == 0, err
+    assert f"replayed {STEPS} messages" in out
+    assert [s.voltage for s in states] == recorded_voltages
+    stamps = [c.clock.sec + 1e-9 * c.clock.nanosec for c in clocks]
+    assert len(stamps) == STEPS and stamps == sorted(stamps)
+
+
+def test_replay_refuses_an_unknown_topic(recorded):
+    bag, _ = recorded
+    done = cli("replay", str(bag), "--topics", "/nowhere")
+    assert done.returncode == 2 and "no topic /nowhere in the bag" in done.stderr
+
+
+def test_recover_after_sigkill_loses_under_a_second(tmp_path):
+    import rclpy
+    from rosgraph_msgs.msg import Clock
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("kill_watcher", context=context)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    clocks = []
+    node.create_subscription(Clock, "/clock", lambda m: clocks.append(m.clock.sec + 1e-9 * m.clock.nanosec), 10)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "suspension_regen.cli", "run", "--single-process", "--realtime", "--duration", "60", "--set", "sim.rate_hz=100.0", "--record", "killed"],
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and (not clocks or clocks[-1] < 4.0):
+            executor.spin_once(timeout_sec=0.02)
+        process.kill()
+        process.wait(timeout=30)
+        live_s = clocks[-1]
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+    done = cli("recover", str(tmp_path / "killed"), "-o", str(tmp_path / "saved"))
+    assert done.returncode == 3, done.stderr
+    with AnyReader([tmp_path / "saved"]) as reader:
+        clock = next(c for c in reader.connections if c.topic == "/clock")
+        last_s = max(timestamp for _, timestamp, _ in reader.messages(connections=[clock])) / 1e9
+    assert live_s - 1.0 <= last_s <= live_s + 0.5
+    complete = cli("recover", str(tmp_path / "saved"), "-o", str(tmp_path / "again"))
+    assert complete.returncode == 0
+    nothing = tmp_path / "junk.mcap"
+    nothing.write_text("junk\n")
+    assert cli("recover", str(nothing), "-o", str(tmp_path / "none")).returncode == 1
+    assert not (tmp_path / "none").exists()

@@ -1,0 +1,96 @@
+"""``suspension-regen replay``: publish a recording as if live, with its recorded timing and ``/clock``.
+
+Every recorded message goes out serialized as it was recorded, on its recorded topic
+and type, at its recorded log time (simulation time for this package's bags) scaled
+by ``rate``; ``/clock`` follows the log time, so nodes with ``use_sim_time`` run on the
+recording's clock. ``topics`` picks some of them; ``loop`` starts over at the end.
+"""
+
+from __future__ import annotations
+
+import importlib
+import time
+from pathlib import Path
+from typing import Any, Sequence
+
+from suspension_regen.nodes.bag import BagError
+from suspension_regen.nodes.evaluate import mcap_file
+from suspension_regen.nodes.interfaces import CLOCK, DIAGNOSTICS_QOS, STEP_QOS
+
+
+def message_class(type_name: str) -> type:
+    """The generated class of ``pkg/msg/Type``."""
+    package, _, name = type_name.split("/")
+    try:
+        return getattr(importlib.import_module(f"{package}.msg"), name)
+    except (ImportError, AttributeError):
+        raise BagError(f"message type {type_name} is not installed here; it cannot be replayed") from None
+
+
+def load_messages(path: Path, topics: Sequence[str] | None) -> tuple[dict[str, str], list[tuple[str, int, bytes]]]:
+    """Topic types and ``(topic, log_time_ns, data)`` of a bag in log-time order, the recorded ``/clock`` left out."""
+    from mcap.reader import make_reader
+
+    with open(mcap_file(path), "rb") as handle:
+        reader = make_reader(handle)
+        summary = reader.get_summary()
+        types = {channel.topic: summary.schemas[channel.schema_id].name for channel in summary.channels.values()}
+        if topics:
+            unknown = sorted(set(topics) - set(types))
+            if unknown:
+                raise BagError(f"{path}: no topic {', '.join(unknown)} in the bag; it has {', '.join(sorted(types))}")
+        chosen = [topic for topic in types if topic != CLOCK.name and (not topics or topic in topics)]
+        messages = [(channel.topic, message.log_time, message.data) for _, channel, message in reader.iter_messages(topics=chosen, log_time_order=True)]
+    if not messages:
+        raise BagError(f"{path}: no messages to replay")
+    return {topic: types[topic] for topic in chosen}, messages
+
+
+def replay(path: Path, rate: float = 1.0, topics: Sequence[str] | None = None, loop: bool = False) -> int:
+    """Publish the bag's messages; returns how many went out. Ctrl-C stops it (``KeyboardInterrupt``)."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from rosgraph_msgs.msg import Clock
+
+    from suspension_regen.nodes.launcher import apply_ros_environment
+
+    types, messages = load_messages(path, topics)
+    apply_ros_environment()
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("replay", context=context)
+    sent = 0
+    try:
+        publishers: dict[str, Any] = {
+            topic: node.create_publisher(message_class(name), topic, DIAGNOSTICS_QOS if topic == "/diagnostics" else STEP_QOS) for topic, name in types.items()
+        }
+        clock = node.create_publisher(Clock, CLOCK.name, STEP_QOS)
+        time.sleep(1.0)
+        while True:
+            first = messages[0][1]
+            began = time.monotonic()
+            last_clock = -1
+            for topic, log_time, data in messages:
+                due = began + (log_time - first) / 1.0e9 / rate
+                pause = due - time.monotonic()
+                if pause > 0.0:
+                    time.sleep(pause)
+                if not context.ok():
+                    raise KeyboardInterrupt
+                if log_time != last_clock:
+                    tick = Clock()
+                    tick.clock.sec, tick.clock.nanosec = divmod(log_time, 1_000_000_000)
+                    clock.publish(tick)
+                    last_clock = log_time
+                publishers[topic].publish(data)
+                sent += 1
+            if not loop:
+                break
+        time.sleep(0.5)
+    except ExternalShutdownException:
+        raise KeyboardInterrupt from None
+    finally:
+        node.destroy_node()
+        if context.ok():
+            rclpy.shutdown(context=context)
+    return sent
