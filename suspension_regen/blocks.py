@@ -17,7 +17,7 @@ from suspension_regen.model.inverter import InverterParameters
 from suspension_regen.model.linkage import LinkageGeometry, LinkageInstallation, hollow_shaft_torsional_stiffness_n_m_per_rad
 from suspension_regen.model.quarter_car import QuarterCarParameters
 from suspension_regen.model.storage import Storage, StorageParameters
-from suspension_regen.model.road import EventRoad, RandomRoad, Road, RoadSegment, SineRoad, SweepRoad
+from suspension_regen.model.road import EventRoad, RandomRoad, RecordedRoad, Road, RoadSegment, SineRoad, SweepRoad
 
 KMH_TO_MPS = 1.0 / 3.6
 
@@ -52,6 +52,8 @@ def build_road(config: Config) -> Road:
     profile = config["road_profile.profile"]
     dt = period_s(config)
     speed_mps = config["road_profile.speed_kmh"] * KMH_TO_MPS
+    if profile == "recorded":
+        return recorded_road(config)
     if profile in ("iso8608", "variable"):
         return RandomRoad(road_segments(config), config["road_profile.cutoff_spatial_frequency_per_m"], config["road_profile.seed"], dt)
     if profile == "sine":
@@ -73,6 +75,47 @@ def build_road(config: Config) -> Road:
         speed_mps,
         dt,
     )
+
+
+def recorded_road(config: Config) -> RecordedRoad:
+    """The road of ``road_profile.recorded_bag``, checked to fit this run's rate and length."""
+    from pathlib import Path
+
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    from suspension_regen.config import ConfigError
+
+    where = Path(config["road_profile.recorded_bag"])
+    files = sorted(where.glob("*.mcap")) if where.is_dir() else [where]
+    if not files or not files[0].is_file():
+        raise ConfigError(f"road_profile.recorded_bag: {str(where)!r} is not a bag (a rosbag2 directory or an .mcap file)")
+    distances: list[float] = []
+    heights: list[float] = []
+    stamps: list[int] = []
+    try:
+        with open(files[0], "rb") as handle:
+            reader = make_reader(handle, decoder_factories=[DecoderFactory()])
+            summary = reader.get_summary()
+            topics = [c.topic for c in summary.channels.values() if c.topic.endswith("/road/profile")] if summary is not None else []
+            for _, _, message, decoded in reader.iter_decoded_messages(topics=topics[:1], log_time_order=True):
+                distances.append(decoded.point.x)
+                heights.append(decoded.point.z)
+                stamps.append(message.log_time)
+    except Exception as error:
+        raise ConfigError(f"road_profile.recorded_bag: {str(where)!r} cannot be read ({error.__class__.__name__}: {error})") from None
+    needed = step_count(config) + 1
+    if len(heights) < 2:
+        raise ConfigError(f"road_profile.recorded_bag: {str(where)!r} has no road/profile to replay")
+    recorded_rate = 1.0e9 / ((stamps[-1] - stamps[0]) / (len(stamps) - 1))
+    if abs(recorded_rate / config["sim.rate_hz"] - 1.0) > 1e-6:
+        raise ConfigError(f"road_profile.recorded_bag: the road was recorded at {recorded_rate:g} Hz; set sim.rate_hz to it (now {config['sim.rate_hz']:g})")
+    if len(heights) < needed:
+        raise ConfigError(
+            f"road_profile.recorded_bag: the recorded road covers {(len(heights) - 1) / recorded_rate:g} s; "
+            f"sim.duration_s {config['sim.duration_s']:g} s is longer"
+        )
+    return RecordedRoad(distances, heights, period_s(config))
 
 
 def quarter_car_parameters(config: Config) -> QuarterCarParameters:

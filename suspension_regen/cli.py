@@ -72,6 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--realtime", action="store_true", help="pace the graph to the wall clock (default: lockstep, as fast as it goes)")
     run.add_argument("--namespace", type=_namespace, default="/suspension", metavar="NS", help="namespace of the graph's nodes and topics (default /suspension)")
     run.add_argument("--single-process", action="store_true", help="compose the five nodes in one executor in this process")
+    run.add_argument("--road-from", type=Path, metavar="BAG", help="drive the road of a recording (same rate; sets road_profile.profile=recorded)")
     recording = run.add_mutually_exclusive_group()
     recording.add_argument("--record", type=_fresh_bag, metavar="PATH", help="bag directory to record the run in (default: bags/run-<date>-<time>)")
     recording.add_argument("--no-record", action="store_true", help="do not record the run")
@@ -320,7 +321,12 @@ def _identify(args: argparse.Namespace) -> int:
 def _run(args: argparse.Namespace) -> int:
     from suspension_regen.nodes.launcher import GraphFault, run_graph
 
-    config = resolve(args.config, args.overrides, args.duration)
+    road = ["road_profile.profile=recorded", f"road_profile.recorded_bag={args.road_from.resolve()}"] if args.road_from is not None else []
+    config = resolve(args.config, [*args.overrides, *road], args.duration)
+    if args.road_from is not None:
+        from suspension_regen.blocks import build_road
+
+        build_road(config)
     record = None if args.no_record else (args.record or Path("bags") / time.strftime("run-%Y%m%d-%H%M%S"))
     if record is not None and record.exists():
         raise ConfigError(f"--record: {str(record)!r} already exists; choose a new bag path")

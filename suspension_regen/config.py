@@ -99,7 +99,8 @@ _GRADE_CHOICES = tuple(GRADES)
 SCHEMA: tuple[ParameterSpec, ...] = (
     ParameterSpec("sim.rate_hz", 1000.0, "Hz", "Fixed exchange rate: every block steps and every topic publishes once per period.", 50.0, 20000.0),
     ParameterSpec("sim.duration_s", 60.0, "s", "Simulated time of a run.", 0.0, 1.0e6, minimum_exclusive=True),
-    ParameterSpec("road_profile.profile", "iso8608", "", "Road excitation.", choices=("iso8608", "variable", "sine", "sweep", "bump", "pothole")),
+    ParameterSpec("road_profile.profile", "iso8608", "", "Road excitation; `recorded` replays the road of `road_profile.recorded_bag`.", choices=("iso8608", "variable", "sine", "sweep", "bump", "pothole", "recorded")),
+    ParameterSpec("road_profile.recorded_bag", "", "", "Bag (directory or .mcap) whose road/profile a `recorded` road replays; recorded at sim.rate_hz, at least as long as the run."),
     ParameterSpec("road_profile.grade", "B", "", "ISO 8608 grade of an `iso8608` road (nominal Gq(n0), Table 1).", choices=_GRADE_CHOICES),
     ParameterSpec("road_profile.speed_kmh", 40.0, "km/h", "Vehicle speed on `iso8608`, `bump` and `pothole` roads (distance only on `sine`, `sweep`).", 0.0, 250.0, minimum_exclusive=True),
     ParameterSpec("road_profile.seed", 1, "", "Seed of the random road; the same seed gives the same road.", 0, 2**63 - 1),
@@ -370,6 +371,12 @@ def _hysteresis(values: Mapping[str, Value]) -> None:
             f"active_controller.harvest_below_voltage_v: {values['active_controller.harvest_below_voltage_v']!r} V must not exceed "
             f"active_controller.spend_above_voltage_v ({values['active_controller.spend_above_voltage_v']!r} V)"
         )
+
+
+@_rule("road_profile.profile", "road_profile.recorded_bag")
+def _recorded_road(values: Mapping[str, Value]) -> None:
+    if values["road_profile.profile"] == "recorded" and not values["road_profile.recorded_bag"]:
+        raise ConfigError("road_profile.recorded_bag: a 'recorded' road needs the bag to replay; give its path (run --road-from BAG)")
 
 
 @_rule("road_profile.segment_grades", "road_profile.segment_lengths_m", "road_profile.segment_speeds_kmh")

@@ -174,6 +174,34 @@ class SweepRoad:
         return RoadSample(time_s, self._speed_mps * time_s, self._amplitude_m * math.sin(phase), self._speed_mps)
 
 
+class RecordedRoad:
+    """A road driven before: the heights and distances of a recording, one sample per exchange step."""
+
+    def __init__(self, distances_m: list[float], heights_m: list[float], period_s: float) -> None:
+        if len(distances_m) != len(heights_m) or len(distances_m) < 2:
+            raise ValueError("a recorded road needs at least two samples of distance and height")
+        self._distances_m = distances_m
+        self._heights_m = heights_m
+        self._period_s = period_s
+        self._step_index = 0
+
+    @property
+    def samples(self) -> int:
+        """Samples recorded (the instants t_0 .. t_N of the recorded run)."""
+        return len(self._heights_m)
+
+    def step(self) -> RoadSample:
+        """Return the recorded sample at the current step and advance one exchange period."""
+        index = self._step_index
+        if index >= len(self._heights_m):
+            raise ValueError(f"the recorded road ends after {len(self._heights_m)} samples")
+        self._step_index += 1
+        following = min(index + 1, len(self._distances_m) - 1)
+        previous = following - 1
+        speed = (self._distances_m[following] - self._distances_m[previous]) / self._period_s
+        return RoadSample(index * self._period_s, self._distances_m[index], self._heights_m[index], speed)
+
+
 class EventRoad:
     """Flat road with one raised-cosine event: a bump (up) or a pothole (down).
 

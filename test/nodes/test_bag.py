@@ -139,7 +139,7 @@ def test_evaluate_bad_input_is_one_line_exit_2(tmp_path, make, says):
 
 def test_replay_publishes_the_recording_as_recorded(recorded):
     import rclpy
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import BatteryState
 
@@ -153,7 +153,7 @@ def test_replay_publishes_the_recording_as_recorded(recorded):
     executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)
     states, clocks = [], []
-    qos = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE)
+    qos = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
     node.create_subscription(BatteryState, "/suspension/storage/state", states.append, qos)
     node.create_subscription(Clock, "/clock", clocks.append, qos)
     process = subprocess.Popen([sys.executable, "-m", "suspension_regen.cli", "replay", str(bag), "--rate", "2", "--topics", "/suspension/storage/state"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -221,3 +221,30 @@ def test_recover_after_sigkill_loses_under_a_second(tmp_path):
     nothing.write_text("junk\n")
     assert cli("recover", str(nothing), "-o", str(tmp_path / "none")).returncode == 1
     assert not (tmp_path / "none").exists()
+
+
+def test_road_from_a_bag_drives_exactly_the_recorded_road(recorded, tmp_path):
+    bag, _ = recorded
+    sets = ["--set", f"sim.rate_hz={RATE_HZ}", "--set", "active_controller.mode=semi_skyhook"]
+    done = cli("run", "--single-process", "--no-record", "--duration", str(DURATION_S), "--road-from", str(bag), *sets, "--json", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    replayed = json.loads(done.stdout)
+    from suspension_regen.simulation import simulate
+
+    original = simulate(resolve(None, [f"sim.rate_hz={RATE_HZ}", "active_controller.mode=semi_skyhook"], DURATION_S)).metrics
+    assert replayed["profile"] == "recorded" and original["profile"] == "iso8608"
+    for key in ("rms_body_accel_mps2", "rms_tire_deflection_m", "harvested_energy_j", "distance_m", "energy_balance_error"):
+        assert replayed[key] == pytest.approx(original[key], rel=1e-9), key
+
+
+@pytest.mark.parametrize(
+    ("extra", "says"),
+    [
+        (["--set", "sim.rate_hz=1000.0"], "the road was recorded at 500 Hz; set sim.rate_hz to it"),
+        (["--set", f"sim.rate_hz={RATE_HZ}", "--duration", "5"], "is longer"),
+    ],
+)
+def test_road_from_a_bag_that_does_not_fit_is_refused(recorded, extra, says):
+    bag, _ = recorded
+    done = cli("run", "--no-record", "--road-from", str(bag), *extra)
+    assert done.returncode == 2 and says in done.stderr and done.stderr.count("\n") == 1
