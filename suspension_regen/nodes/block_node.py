@@ -39,6 +39,7 @@ TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
 
 PHASES = ("configuring", "ready", "running", "finished")
 HEARTBEAT_S = 1.0
+REMOTE_RETRY_S = 1.0
 WATCHDOG_PERIOD_S = 0.1
 
 
@@ -99,7 +100,7 @@ class BlockNode(Node):
         self.next_step = 0
         self.config: Config | None = None
         self._remote_clients = {node: AsyncParameterClient(self, node) for node in self.remote_keys}
-        self._remote_pending: set[str] = set()
+        self._remote_pending: dict[str, tuple[Any, float]] = {}
         self._pending_live: dict[str, Value] = {}
         self._buffers: dict[str, dict[int, Any]] = {item.topic.name: {} for item in self.inputs}
         self._step_publishers: dict[str, Any] = {}
@@ -194,17 +195,31 @@ class BlockNode(Node):
         """Build the model blocks once every parameter is known."""
 
     def _fetch_remote(self) -> None:
+        """Ask each other node for the keys this one needs; a request unanswered for a second is asked again.
+
+        A service response can be lost while the server has not yet matched this
+        client's response reader, so the first request may never be answered.
+        """
+        now = time.monotonic()
         for node, client in self._remote_clients.items():
-            if node in self._remote or node in self._remote_pending or not client.services_are_ready():
+            if node in self._remote or not client.services_are_ready():
                 continue
+            pending = self._remote_pending.get(node)
+            if pending is not None:
+                future, sent = pending
+                if now - sent < REMOTE_RETRY_S:
+                    continue
+                future.cancel()
             keys = self.remote_keys[node]
             names = [SPECS[key].name for key in keys]
-            self._remote_pending.add(node)
             future = client.get_parameters(names)
+            self._remote_pending[node] = (future, now)
             future.add_done_callback(lambda done, node=node, keys=keys: self._remote_done(node, keys, done))
 
     def _remote_done(self, node: str, keys: tuple[str, ...], future: Any) -> None:
-        self._remote_pending.discard(node)
+        if future.cancelled() or node in self._remote:
+            return
+        self._remote_pending.pop(node, None)
         response = future.result()
         if response is None or len(response.values) != len(keys):
             return

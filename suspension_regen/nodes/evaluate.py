@@ -61,6 +61,10 @@ def _config_of(run_info: dict[str, str] | None, config_path: Path | None, where:
 def evaluate_bag(path: Path, config_path: Path | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
     """Metrics and the signals of a recorded run.
 
+    The energy figures need the nodes' final ``/diagnostics`` reports (their ledgers);
+    a bag without them (recorded by another tool, or cut off) gives the plant's
+    metrics only, with ``energy_figures`` saying why.
+
     Raises:
         BagError: missing, empty, truncated or non-MCAP file, or a bag without the topics the metrics need.
     """
@@ -78,10 +82,11 @@ def evaluate_bag(path: Path, config_path: Path | None = None) -> tuple[dict[str,
         topics = {channel.topic for channel in summary.channels.values()} if summary is not None else set()
         namespace = (run_info or {}).get("namespace") or _namespace_of(topics, path)
         monitor = RunMonitor(None, config, namespace)
-        needed = {monitor.absolute(topic.name) for topic in monitor.watched} | {ifc.DIAGNOSTICS.name}
+        needed = {monitor.absolute(topic.name) for topic in monitor.watched}
         missing = sorted(needed - topics)
         if missing:
             raise BagError(f"{path}: the bag lacks topics the metrics need: {', '.join(missing)}")
+        needed |= {ifc.DIAGNOSTICS.name} & topics
         by_name = {monitor.absolute(topic.name): topic.name for topic in monitor.watched}
         for _, channel, message in reader.iter_messages(topics=sorted(needed)):
             if channel.topic == ifc.DIAGNOSTICS.name:
@@ -92,9 +97,12 @@ def evaluate_bag(path: Path, config_path: Path | None = None) -> tuple[dict[str,
     if short:
         raise BagError(f"{path}: the recording stops short on {', '.join(short)} (a run cut off, or another run's bag)")
     try:
-        return monitor.metrics(), monitor.trace()
+        metrics = monitor.metrics()
     except (GraphFault, KeyError) as error:
         raise BagError(f"{path}: the recording is incomplete: {error}") from None
+    if config["active_controller.mode"] != "passive" and not monitor.has_ledgers():
+        metrics["energy_figures"] = "unavailable: the bag lacks the nodes' final /diagnostics reports (their energy ledgers)"
+    return metrics, monitor.trace()
 
 
 def config_of_bag(path: Path, config_path: Path | None = None) -> Config:

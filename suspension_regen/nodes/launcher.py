@@ -316,9 +316,13 @@ class RunMonitor:
             trace["capacitor_voltage_v"] = c["capacitor_voltage_v"][1:]
         return trace
 
+    def has_ledgers(self) -> bool:
+        """Whether every node's final report (with its energy ledger) has come."""
+        return all(self.reports.get(name) is not None and self.reports[name].values.get("phase") == "finished" for name in NODE_NAMES)
+
     def audit(self) -> EnergyAudit | None:
-        """The energy audit from the nodes' final ledgers."""
-        if self.config["active_controller.mode"] == "passive":
+        """The energy audit from the nodes' final ledgers (none in passive, or without the ledgers)."""
+        if self.config["active_controller.mode"] == "passive" or not self.has_ledgers():
             return None
         linkage = self.reports["linkage_generator"].values
         storage = self.reports["rectifier_supercap"].values

@@ -248,3 +248,31 @@ def test_road_from_a_bag_that_does_not_fit_is_refused(recorded, extra, says):
     bag, _ = recorded
     done = cli("run", "--no-record", "--road-from", str(bag), *extra)
     assert done.returncode == 2 and says in done.stderr and done.stderr.count("\n") == 1
+
+
+def test_a_bag_from_another_recorder_evaluates_with_its_config(recorded, tmp_path):
+    """No run metadata, no /diagnostics (as a plain recording of the topics): plant metrics, energy marked unavailable."""
+    bag, printed = recorded
+    foreign = BagWriter(tmp_path / "foreign")
+    with open(bag / "bag_0.mcap", "rb") as handle:
+        reader = make_reader(handle)
+        summary = reader.get_summary()
+        info = next(record for record in reader.iter_metadata() if record.name == METADATA_RECORD).metadata
+        for channel in summary.channels.values():
+            if channel.topic != "/diagnostics":
+                schema = summary.schemas[channel.schema_id]
+                foreign.add_raw_topic(channel.topic, schema.name, schema.data, channel.metadata["offered_qos_profiles"], channel.metadata["topic_type_hash"])
+        for _, channel, message in reader.iter_messages(log_time_order=True):
+            if channel.topic != "/diagnostics":
+                foreign.write(channel.topic, message.data, message.log_time)
+    foreign.close()
+    (tmp_path / "run.yaml").write_text(info["config"])
+    done = cli("evaluate", str(tmp_path / "foreign"), "--config", str(tmp_path / "run.yaml"), "--json")
+    assert done.returncode == 0, done.stderr
+    metrics = json.loads(done.stdout)
+    assert "unavailable" in metrics.pop("energy_figures")
+    for key in ("rms_body_accel_mps2", "rms_suspension_travel_m", "rms_dynamic_tire_load_n", "distance_m"):
+        assert metrics[key] == printed[key]
+    assert "net_energy_j" not in metrics
+    without_config = cli("evaluate", str(tmp_path / "foreign"))
+    assert without_config.returncode == 2 and "pass --config FILE" in without_config.stderr
