@@ -1,8 +1,8 @@
 """rosbag2-compatible bags: an MCAP file (profile ``ros2``, ``cdr`` messages, ``ros2msg`` schemas) beside a ``metadata.yaml``.
 
-The writer is made to survive a crash: messages go out in small chunks, flushed to
-the file at least every ``FLUSH_S``, so a killed recorder loses at most the chunk in
-progress; ``metadata.yaml`` (rosbag2 version 9) is written when the bag is closed.
+The writer is made to survive a crash: the chunk in progress is closed and written
+to the file at least every ``FLUSH_S`` (and whenever it reaches ``CHUNK_BYTES``), so a
+killed recorder loses at most that last fraction of a second; ``metadata.yaml`` (rosbag2 version 9) is written when the bag is closed.
 Each schema carries the full text of its message definition and of every message it
 depends on (``MSG:`` sections, as rosbag2 writes them). The run's resolved config,
 seed and package version go into an MCAP metadata record named ``suspension_regen``
@@ -24,10 +24,10 @@ from mcap.writer import CompressionType, Writer
 from suspension_regen import __version__
 
 ROSBAG2_VERSION = 9
-CHUNK_BYTES = 32 * 1024
-FLUSH_S = 0.2
+CHUNK_BYTES = 1024 * 1024
+FLUSH_S = 0.25
+"""The chunk in progress is closed and written at least this often, so a crash loses well under a second."""
 FLUSH_CHECK_EVERY = 64
-"""Closed chunks reach the file at least this often, so a crash loses well under a second."""
 METADATA_RECORD = "suspension_regen"
 PRIMITIVES = {
     "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
@@ -190,7 +190,7 @@ class BagWriter:
         if self._written % FLUSH_CHECK_EVERY == 0:
             now = time.monotonic()
             if now - self._flushed_at > FLUSH_S:
-                self._stream.flush()
+                self._writer.flush()
                 self._flushed_at = now
         if self._first_ns is None or time_ns < self._first_ns:
             self._first_ns = time_ns
