@@ -90,6 +90,7 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--rate", type=_rate, default=1.0, metavar="X", help="playback speed, 1 is as recorded (default 1)")
     replay.add_argument("--topics", nargs="+", metavar="TOPIC", help="replay only these topics (full names)")
     replay.add_argument("--loop", action="store_true", help="start over at the end, until Ctrl-C")
+    replay.add_argument("--delay", type=_positive_seconds, default=1.0, metavar="S", help="wait before the first message and after the last, for subscribers to match (default 1)")
 
     recover = commands.add_parser("recover", help="rebuild a valid bag from what a killed recorder left (exit 0: nothing lost, 3: tail lost, 1: nothing recovered)")
     recover.add_argument("bag", type=Path, metavar="BAG", help="rosbag2 directory or .mcap file")
@@ -371,7 +372,7 @@ def _replay(args: argparse.Namespace) -> int:
     from suspension_regen.nodes.replay import replay
 
     try:
-        sent = replay(args.bag, args.rate, args.topics, args.loop)
+        sent = replay(args.bag, args.rate, args.topics, args.loop, args.delay)
     except BagError as error:
         print(f"suspension-regen: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -46,8 +46,12 @@ def load_messages(path: Path, topics: Sequence[str] | None) -> tuple[dict[str, s
     return {topic: types[topic] for topic in chosen}, messages
 
 
-def replay(path: Path, rate: float = 1.0, topics: Sequence[str] | None = None, loop: bool = False) -> int:
-    """Publish the bag's messages; returns how many went out. Ctrl-C stops it (``KeyboardInterrupt``)."""
+def replay(path: Path, rate: float = 1.0, topics: Sequence[str] | None = None, loop: bool = False, delay_s: float = 1.0) -> int:
+    """Publish the bag's messages after ``delay_s`` (for subscribers to match); returns how many went out.
+
+    Ctrl-C stops it (``KeyboardInterrupt``). The publishers linger ``delay_s`` after the
+    last message, so a reader that matched late still gets the history it asks for.
+    """
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rosgraph_msgs.msg import Clock
@@ -65,7 +69,7 @@ def replay(path: Path, rate: float = 1.0, topics: Sequence[str] | None = None, l
             topic: node.create_publisher(message_class(name), topic, DIAGNOSTICS_QOS if topic == "/diagnostics" else STEP_QOS) for topic, name in types.items()
         }
         clock = node.create_publisher(Clock, CLOCK.name, STEP_QOS)
-        time.sleep(1.0)
+        time.sleep(delay_s)
         while True:
             first = messages[0][1]
             began = time.monotonic()
@@ -86,7 +90,7 @@ def replay(path: Path, rate: float = 1.0, topics: Sequence[str] | None = None, l
                 sent += 1
             if not loop:
                 break
-        time.sleep(0.5)
+        time.sleep(delay_s)
     except ExternalShutdownException:
         raise KeyboardInterrupt from None
     finally:

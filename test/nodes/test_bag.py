@@ -156,7 +156,7 @@ def test_replay_publishes_the_recording_as_recorded(recorded):
     qos = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
     node.create_subscription(BatteryState, "/suspension/storage/state", states.append, qos)
     node.create_subscription(Clock, "/clock", clocks.append, qos)
-    process = subprocess.Popen([sys.executable, "-m", "suspension_regen.cli", "replay", str(bag), "--rate", "2", "--topics", "/suspension/storage/state"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen([sys.executable, "-m", "suspension_regen.cli", "replay", str(bag), "--rate", "2", "--delay", "5", "--topics", "/suspension/storage/state"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 120
         while process.poll() is None and time.monotonic() < deadline:
