@@ -20,7 +20,7 @@ import sys
 import time
 from pathlib import Path
 
-from suspension_regen.config import resolve
+from suspension_regen.config import HARVEST_ONLY_CAR, resolve
 from suspension_regen.simulation import simulate
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -29,15 +29,7 @@ from timing import best_of  # noqa: E402
 TARGET_REAL_TIME_FACTOR = 50.0
 
 
-HARVEST_ONLY = [
-    "active_controller.mode=regen",
-    "linkage_generator.clutch=one_way",
-    "linkage_generator.stroke_ratio=0.5",
-    "rectifier_supercap.rated_voltage_v=32.0",
-    "rectifier_supercap.initial_voltage_v=12.0",
-    "rectifier_supercap.load_resistance_ohm=100.0",
-]
-"""The harvest-only car: the paper's one-way clutch at a 0.5 lever on a 32 V supercapacitor."""
+HARVEST_ONLY = list(HARVEST_ONLY_CAR)
 
 
 def main() -> None:

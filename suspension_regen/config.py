@@ -185,6 +185,16 @@ SCHEMA: tuple[ParameterSpec, ...] = (
 
 SPECS: dict[str, ParameterSpec] = {spec.key: spec for spec in SCHEMA}
 
+HARVEST_ONLY_CAR: tuple[str, ...] = (
+    "active_controller.mode=regen",
+    "linkage_generator.clutch=one_way",
+    "linkage_generator.stroke_ratio=0.5",
+    "rectifier_supercap.rated_voltage_v=32.0",
+    "rectifier_supercap.initial_voltage_v=12.0",
+    "rectifier_supercap.load_resistance_ohm=100.0",
+)
+"""Overrides of the default config that make the harvest-only car: the paper's one-way clutch at a 0.5 lever, a 32 V supercapacitor starting at 12 V."""
+
 
 @dataclass(frozen=True)
 class Config:

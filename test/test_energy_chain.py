@@ -8,19 +8,11 @@ import pytest
 import yaml
 
 from suspension_regen.bench_rig import paper_table2, run_bench_point
-from suspension_regen.config import default_config_path, resolve
+from suspension_regen.config import HARVEST_ONLY_CAR, default_config_path, resolve
 from suspension_regen.identify import identify, with_values
 from suspension_regen.simulation import simulate
 
-REGEN = [
-    "active_controller.mode=regen",
-    "linkage_generator.clutch=one_way",
-    "linkage_generator.stroke_ratio=0.5",
-    "rectifier_supercap.rated_voltage_v=32.0",
-    "rectifier_supercap.initial_voltage_v=12.0",
-    "rectifier_supercap.load_resistance_ohm=100.0",
-]
-"""The harvest-only car: the paper's one-way clutch at a 0.5 lever, a 32 V supercapacitor starting at 12 V."""
+REGEN = list(HARVEST_ONLY_CAR)
 
 
 @pytest.mark.parametrize(
