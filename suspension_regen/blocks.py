@@ -85,16 +85,18 @@ def recorded_road(config: Config) -> RecordedRoad:
     from mcap_ros2.decoder import DecoderFactory
 
     from suspension_regen.config import ConfigError
+    from suspension_regen.nodes.bag import BagError, bag_file
 
     where = Path(config["road_profile.recorded_bag"])
-    files = sorted(where.glob("*.mcap")) if where.is_dir() else [where]
-    if not files or not files[0].is_file():
-        raise ConfigError(f"road_profile.recorded_bag: {str(where)!r} is not a bag (a rosbag2 directory or an .mcap file)")
+    try:
+        file = bag_file(where)
+    except BagError as error:
+        raise ConfigError(f"road_profile.recorded_bag: {error}") from None
     distances: list[float] = []
     heights: list[float] = []
     stamps: list[int] = []
     try:
-        with open(files[0], "rb") as handle:
+        with open(file, "rb") as handle:
             reader = make_reader(handle, decoder_factories=[DecoderFactory()])
             summary = reader.get_summary()
             topics = [c.topic for c in summary.channels.values() if c.topic.endswith("/road/profile")] if summary is not None else []

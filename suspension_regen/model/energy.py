@@ -91,3 +91,9 @@ def audit(mechanical_input_j: float, harvester: HarvesterLedger, storage: Storag
         peak_dc_current_a=harvester.peak_dc_current_a,
         final_capacitor_voltage_v=final_capacitor_voltage_v,
     )
+
+
+HARVESTER_TERMS: tuple[str, ...] = tuple(harvester_terms(HarvesterLedger()))
+"""Names of the linkage-generator's audit terms, in audit order."""
+STORAGE_TERMS: tuple[str, ...] = tuple(storage_terms(StorageLedger()))
+"""Names of the bus's audit terms, in audit order."""

@@ -40,6 +40,18 @@ class BagError(ValueError):
     """A bag path or file that cannot be used; the message says why."""
 
 
+def bag_file(path: Path) -> Path:
+    """The MCAP file of a bag directory, or the file itself."""
+    if not path.exists():
+        raise BagError(f"{path}: no such bag (a rosbag2 directory or an .mcap file)")
+    if path.is_dir():
+        files = sorted(path.glob("*.mcap"))
+        if not files:
+            raise BagError(f"{path}: no .mcap file in this directory; expected a rosbag2 bag recorded in MCAP")
+        return files[0]
+    return path
+
+
 def type_name(message_type: type) -> str:
     """``pkg/msg/Type`` of a generated message class."""
     module = message_type.__module__.split(".")

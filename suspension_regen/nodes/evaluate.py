@@ -17,20 +17,14 @@ import yaml
 
 from suspension_regen.config import SCHEMA, Config, ConfigError, check_consistency, parse_params_document
 from suspension_regen.nodes import interfaces as ifc
-from suspension_regen.nodes.bag import METADATA_RECORD, BagError
+from suspension_regen.nodes.bag import METADATA_RECORD, BagError, bag_file
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 
 
 def mcap_file(path: Path) -> Path:
     """The MCAP file of a bag directory (or the file itself), checked to be a whole MCAP file."""
-    if not path.exists():
-        raise BagError(f"{path}: no such bag (a rosbag2 directory or an .mcap file)")
-    if path.is_dir():
-        files = sorted(path.glob("*.mcap"))
-        if not files:
-            raise BagError(f"{path}: no .mcap file in this directory; expected a rosbag2 bag recorded in MCAP")
-        path = files[0]
+    path = bag_file(path)
     size = path.stat().st_size
     if size == 0:
         raise BagError(f"{path}: the file is empty")

@@ -33,7 +33,7 @@ import yaml
 from suspension_regen.blocks import step_count
 from suspension_regen.config import NODE_NAMES, Config, ConfigError
 from suspension_regen.metrics import compute_metrics
-from suspension_regen.model.energy import EnergyAudit
+from suspension_regen.model.energy import HARVESTER_TERMS, STORAGE_TERMS, EnergyAudit
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.bag import BagWriter
 
@@ -47,11 +47,6 @@ ROS_ENVIRONMENT_DEFAULTS = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
 """Discovery stays on loopback (Fast DDS then talks over UDP on 127.0.0.1 and shared memory)."""
 SHARED_MEMORY = Path("/dev/shm")
 
-HARVESTER_TERMS = (
-    "end_stop_j", "torsion_change_j", "gear_j", "friction_j", "clutch_j", "rotor_kinetic_change_j",
-    "copper_j", "diode_j", "commutation_j", "switch_j", "magnetic_change_j",
-)
-STORAGE_TERMS = ("load_j", "esr_j", "leakage_j", "shunt_j", "stored_change_j")
 
 
 class GraphFault(RuntimeError):
@@ -225,7 +220,8 @@ class RunMonitor:
         if self.recorder is not None:
             from rclpy.serialization import serialize_message
 
-            self.recorder.write(ifc.DIAGNOSTICS.name, serialize_message(message), ifc.stamp_ns_serialized(serialize_message(message)))
+            data = serialize_message(message)
+            self.recorder.write(ifc.DIAGNOSTICS.name, data, ifc.stamp_ns_serialized(data))
         self.feed_diagnostics(message)
 
     def feed_diagnostics(self, message: Any) -> None:

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from suspension_regen.nodes.bag import BagError, BagWriter
+from suspension_regen.nodes.bag import BagError, BagWriter, bag_file
 
 EXIT_COMPLETE, EXIT_NOTHING, EXIT_TAIL_LOST = 0, 1, 3
 
@@ -33,18 +33,6 @@ class Recovery:
         return EXIT_COMPLETE if self.complete else EXIT_TAIL_LOST
 
 
-def source_file(path: Path) -> Path:
-    """The MCAP file of a bag directory, or the file itself."""
-    if not path.exists():
-        raise BagError(f"{path}: no such bag (a rosbag2 directory or an .mcap file)")
-    if path.is_dir():
-        files = sorted(path.glob("*.mcap"))
-        if not files:
-            raise BagError(f"{path}: no .mcap file in this directory")
-        return files[0]
-    return path
-
-
 def recover_bag(source: Path, out: Path | None = None) -> Recovery:
     """Copy every whole record of ``source`` into the new bag ``out`` (default: ``SOURCE-recovered``).
 
@@ -54,7 +42,7 @@ def recover_bag(source: Path, out: Path | None = None) -> Recovery:
     from mcap.records import Channel, Footer, Message, Metadata, Schema
     from mcap.stream_reader import StreamReader
 
-    file = source_file(source)
+    file = bag_file(source)
     target = out if out is not None else source.with_name(f"{source.name.removesuffix('.mcap')}-recovered")
     if target.exists():
         raise BagError(f"{target}: already exists; choose a new output path with -o")
