@@ -103,6 +103,17 @@ def spin_until(executor, condition, timeout_s):
     return condition()
 
 
+def answered(executor, send, timeout_s=30, resend_s=2.0):
+    """The result of a service call, sent again while unanswered: a response can be lost before the server matches the client."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        future = send()
+        if spin_until(executor, future.done, min(resend_s, deadline - time.monotonic())):
+            return future.result()
+        future.cancel()
+    raise AssertionError(f"no answer within {timeout_s} s")
+
+
 def test_an_outside_subscriber_receives_storage_state_and_clock(ros_node):
     """A plain rclpy node, default QoS, none of this package's code."""
     node, executor = ros_node
@@ -130,9 +141,7 @@ def wait_for_running(executor, node, namespace="/suspension"):
 def set_parameter(executor, node, remote, name, value):
     client = AsyncParameterClient(node, remote)
     assert spin_until(executor, client.services_are_ready, 30)
-    future = client.set_parameters([Parameter(name, value=value)])
-    assert spin_until(executor, future.done, 30)
-    return future.result().results[0]
+    return answered(executor, lambda: client.set_parameters([Parameter(name, value=value)])).results[0]
 
 
 def test_parameters_are_validated_over_the_ros_services_and_take_effect_live(ros_node):
@@ -246,12 +255,10 @@ def test_a_node_takes_the_shipped_params_file_and_describes_its_parameters(ros_n
     try:
         client = AsyncParameterClient(observer, "/described/rectifier_supercap")
         assert spin_until(executor, client.services_are_ready, 60)
-        values = client.get_parameters(["initial_voltage_v", "sim.rate_hz"])
-        assert spin_until(executor, values.done, 30)
-        assert [v.double_value for v in values.result().values] == [46.0, 1000.0]
-        described = client.describe_parameters(["load_resistance_ohm", "capacitance_f"])
-        assert spin_until(executor, described.done, 30)
-        load, capacitance = described.result().descriptors
+        values = answered(executor, lambda: client.get_parameters(["initial_voltage_v", "sim.rate_hz"]))
+        assert [v.double_value for v in values.values] == [46.0, 1000.0]
+        described = answered(executor, lambda: client.describe_parameters(["load_resistance_ohm", "capacitance_f"]))
+        load, capacitance = described.descriptors
         assert not load.read_only and capacitance.read_only
         assert "Resistive load" in load.description and "[ohm]" in load.description
         assert load.floating_point_range[0].to_value == 1.0e9
