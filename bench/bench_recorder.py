@@ -2,7 +2,7 @@
 
 Records a single-process lockstep run of the default config at 1 kHz, reads its
 serialized messages back, and writes them again, in the same process run, with this
-package's ``BagWriter`` and with ``rosbags.rosbag2.Writer`` (version 9, MCAP). Prints
+package's ``BagWriter`` (its own MCAP writer) and with ``rosbags.rosbag2.Writer`` (version 9, MCAP). Prints
 messages and megabytes per second of each, their ratio, and the rate at which the
 lockstep graph itself produces messages at 1 kHz (the recorder must never be what
 holds a run back).

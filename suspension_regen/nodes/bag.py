@@ -19,9 +19,9 @@ from pathlib import Path
 from typing import IO, Any
 
 import yaml
-from mcap.writer import CompressionType, Writer
 
 from suspension_regen import __version__
+from suspension_regen.nodes.mcap_writer import McapWriter
 
 ROSBAG2_VERSION = 9
 CHUNK_BYTES = 1024 * 1024
@@ -161,11 +161,9 @@ class BagWriter:
     directory: Path
     run_info: dict[str, str] = field(default_factory=dict)
     _stream: IO[bytes] | None = None
-    _writer: Writer | None = None
+    _writer: McapWriter | None = None
     _channels: dict[str, _Channel] = field(default_factory=dict)
     _schemas: dict[str, int] = field(default_factory=dict)
-    _first_ns: int | None = None
-    _last_ns: int = 0
 
     def __post_init__(self) -> None:
         if self.directory.exists():
@@ -175,7 +173,7 @@ class BagWriter:
         self._stream = open(self.directory / self.file_name, "wb")
         self._flushed_at = time.monotonic()
         self._written = 0
-        self._writer = Writer(self._stream, chunk_size=CHUNK_BYTES, compression=CompressionType.NONE)
+        self._writer = McapWriter(self._stream, chunk_bytes=CHUNK_BYTES)
         self._writer.start(profile="ros2", library=f"suspension_regen {__version__}")
         self._writer.add_metadata(METADATA_RECORD, dict(self.run_info))
 
@@ -187,16 +185,14 @@ class BagWriter:
     def add_raw_topic(self, topic: str, schema_name: str, definition: bytes, qos: str, topic_type_hash: str) -> None:
         """Declare a topic from its schema text and channel metadata as they are (recovering a bag)."""
         if schema_name not in self._schemas:
-            self._schemas[schema_name] = self._writer.register_schema(name=schema_name, encoding="ros2msg", data=definition)
-        channel_id = self._writer.register_channel(
-            topic=topic, message_encoding="cdr", schema_id=self._schemas[schema_name], metadata={"offered_qos_profiles": qos, "topic_type_hash": topic_type_hash}
-        )
+            self._schemas[schema_name] = self._writer.add_schema(schema_name, "ros2msg", definition)
+        channel_id = self._writer.add_channel(topic, "cdr", self._schemas[schema_name], {"offered_qos_profiles": qos, "topic_type_hash": topic_type_hash})
         self._channels[topic] = _Channel(topic, schema_name, qos, channel_id)
 
     def write(self, topic: str, data: bytes, time_ns: int) -> None:
         """Append one serialized message, logged at ``time_ns``."""
         channel = self._channels[topic]
-        self._writer.add_message(channel.channel_id, time_ns, data, time_ns, channel.count)
+        self._writer.add_message(channel.channel_id, channel.count, time_ns, data)
         channel.count += 1
         self._written += 1
         if self._written % FLUSH_CHECK_EVERY == 0:
@@ -204,24 +200,21 @@ class BagWriter:
             if now - self._flushed_at > FLUSH_S:
                 self._writer.flush()
                 self._flushed_at = now
-        if self._first_ns is None or time_ns < self._first_ns:
-            self._first_ns = time_ns
-        if time_ns > self._last_ns:
-            self._last_ns = time_ns
 
     @property
     def message_count(self) -> int:
         """Messages written so far."""
-        return sum(channel.count for channel in self._channels.values())
+        return self._written
 
     def close(self) -> None:
         """Finish the MCAP file (index and summary) and write ``metadata.yaml`` beside it."""
         if self._writer is None:
             return
         self._writer.finish()
+        first_ns, last_ns = self._writer.time_range_ns
         self._stream.close()
         self._writer = None
-        write_metadata(self.directory, self.file_name, self._channels.values(), self._first_ns or 0, self._last_ns, self.run_info)
+        write_metadata(self.directory, self.file_name, self._channels.values(), first_ns, last_ns, self.run_info)
 
 
 def write_metadata(directory: Path, file_name: str, channels: Any, first_ns: int, last_ns: int, run_info: dict[str, str]) -> None:
