@@ -54,8 +54,8 @@ def _damper_power_ceiling_w(trace: Mapping[str, np.ndarray], config: Config) -> 
     return float(np.mean(damper_power_ceiling_w(kt, roughness, trace["speed_mps"])))
 
 
-def energy_metrics(trace: Mapping[str, np.ndarray], audit: EnergyAudit, duration_s: float) -> dict[str, Any]:
-    """Harvesting figures of a run with the energy chain, and its audit."""
+def energy_flow_metrics(trace: Mapping[str, np.ndarray], duration_s: float) -> dict[str, Any]:
+    """Harvesting figures of a run with the energy chain that its published signals give."""
     rate_hz = trace["time_s"].size / duration_s
     bus_power = trace["bus_power_w"]
     harvested = float(np.sum(np.maximum(bus_power, 0.0))) / rate_hz
@@ -65,14 +65,20 @@ def energy_metrics(trace: Mapping[str, np.ndarray], audit: EnergyAudit, duration
         "harvested_energy_j": harvested,
         "actuation_energy_j": actuation,
         "net_energy_j": harvested - actuation,
-        "mechanical_energy_j": audit.mechanical_input_j,
         "peak_voltage_v": float(np.max(trace["bus_voltage_v"])),
-        "peak_current_a": audit.peak_dc_current_a,
         "peak_power_w": float(np.max(bus_power)),
         "peak_actuation_power_w": float(np.max(-bus_power, initial=0.0)),
         "rms_commanded_force_n": _rms(trace["commanded_force_n"]),
         "rms_linkage_force_n": _rms(trace["linkage_force_n"]),
         "motoring_fraction": float(np.mean(bus_power < 0.0)),
+    }
+
+
+def audit_metrics(audit: EnergyAudit) -> dict[str, Any]:
+    """The figures only the blocks' energy ledgers give: the audit, counters and final states."""
+    return {
+        "mechanical_energy_j": audit.mechanical_input_j,
+        "peak_current_a": audit.peak_dc_current_a,
         "storage_final_voltage_v": audit.final_capacitor_voltage_v,
         "linkage_end_stop_fraction": audit.end_stop_steps / audit.steps,
         "clutch_engaged_fraction": audit.engaged_steps / audit.steps,
@@ -82,7 +88,7 @@ def energy_metrics(trace: Mapping[str, np.ndarray], audit: EnergyAudit, duration
 
 
 def compute_metrics(trace: Mapping[str, np.ndarray], config: Config, audit: EnergyAudit | None = None) -> dict[str, Any]:
-    """Metrics of a run, keyed with their units; the energy chain's too when it ran."""
+    """Metrics of a run, keyed with their units; the energy chain's too when it ran (the audit's when its ledgers are given)."""
     params = quarter_car_parameters(config)
     profile = config["road_profile.profile"]
     relative_velocity = trace["body_velocity_mps"] - trace["wheel_velocity_mps"]
@@ -119,6 +125,8 @@ def compute_metrics(trace: Mapping[str, np.ndarray], config: Config, audit: Ener
         "road_roughness_estimate_m3": roughness,
         "road_grade_estimate": iso8608.classify(roughness) if roughness is not None and math.isfinite(roughness) else None,
     }
+    if config["active_controller.mode"] != "passive":
+        metrics.update(energy_flow_metrics(trace, metrics["duration_s"]))
     if audit is not None:
-        metrics.update(energy_metrics(trace, audit, metrics["duration_s"]))
+        metrics.update(audit_metrics(audit))
     return metrics

@@ -4,7 +4,7 @@ The bag's messages go through the same collector as the live run's monitor
 (:class:`~suspension_regen.nodes.launcher.RunMonitor`), so a run's own bag evaluates to
 exactly the metrics the run printed. The config comes from the bag's
 ``suspension_regen`` metadata record, or from ``--config`` for a bag recorded by other
-tools (``ros2 bag record`` of a live graph); the energy ledgers from the nodes' final
+tools (``ros2 bag record`` of a live graph); the energy audit from the nodes' final
 ``/diagnostics`` reports.
 """
 
@@ -55,9 +55,11 @@ def _config_of(run_info: dict[str, str] | None, config_path: Path | None, where:
 def evaluate_bag(path: Path, config_path: Path | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
     """Metrics and the signals of a recorded run.
 
-    The energy figures need the nodes' final ``/diagnostics`` reports (their ledgers);
-    a bag without them (recorded by another tool, or cut off) gives the plant's
-    metrics only, with ``energy_figures`` saying why.
+    The energy flow (harvested, actuation and net energy, powers, forces) comes from the
+    published signals; the audit and the figures only the blocks' ledgers hold (mechanical
+    input, peak current, counters, final capacitor voltage) need the nodes' final
+    ``/diagnostics`` reports. A bag without them (recorded by another tool without
+    ``/diagnostics``) has ``energy_audit`` saying why those are missing.
 
     Raises:
         BagError: missing, empty, truncated or non-MCAP file, or a bag without the topics the metrics need.
@@ -95,7 +97,7 @@ def evaluate_bag(path: Path, config_path: Path | None = None) -> tuple[dict[str,
     except (GraphFault, KeyError) as error:
         raise BagError(f"{path}: the recording is incomplete: {error}") from None
     if config["active_controller.mode"] != "passive" and not monitor.has_ledgers():
-        metrics["energy_figures"] = "unavailable: the bag lacks the nodes' final /diagnostics reports (their energy ledgers)"
+        metrics["energy_audit"] = "unavailable: the bag lacks the nodes' final /diagnostics reports (their energy ledgers)"
     return metrics, monitor.trace()
 
 

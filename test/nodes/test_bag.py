@@ -250,29 +250,54 @@ def test_road_from_a_bag_that_does_not_fit_is_refused(recorded, extra, says):
     assert done.returncode == 2 and says in done.stderr and done.stderr.count("\n") == 1
 
 
-def test_a_bag_from_another_recorder_evaluates_with_its_config(recorded, tmp_path):
-    """No run metadata, no /diagnostics (as a plain recording of the topics): plant metrics, energy marked unavailable."""
-    bag, printed = recorded
-    foreign = BagWriter(tmp_path / "foreign")
-    with open(bag / "bag_0.mcap", "rb") as handle:
+def rewrite_as_another_recorder(source, target, keep_diagnostics):
+    """A bag as ``ros2 bag record -a`` of the live graph writes it: zstd chunks (libmcap's default), receive-time stamps, extra topics, none of our metadata."""
+    from mcap.writer import CompressionType, Writer
+    from rcl_interfaces.msg import Log
+    from rclpy.serialization import serialize_message
+
+    target.mkdir()
+    with open(source / "bag_0.mcap", "rb") as handle, open(target / "live_0.mcap", "wb") as out:
         reader = make_reader(handle)
         summary = reader.get_summary()
-        info = next(record for record in reader.iter_metadata() if record.name == METADATA_RECORD).metadata
+        writer = Writer(out, chunk_size=64 * 1024, compression=CompressionType.ZSTD)
+        writer.start(profile="ros2", library="libmcap 1.4.1")
+        schemas, channels = {}, {}
+        rosout_schema = writer.register_schema("rcl_interfaces/msg/Log", "ros2msg", full_definition("rcl_interfaces/msg/Log").encode())
+        rosout = writer.register_channel("/rosout", "cdr", rosout_schema, {"offered_qos_profiles": "", "topic_type_hash": type_hash("rcl_interfaces/msg/Log")})
         for channel in summary.channels.values():
-            if channel.topic != "/diagnostics":
-                schema = summary.schemas[channel.schema_id]
-                foreign.add_raw_topic(channel.topic, schema.name, schema.data, channel.metadata["offered_qos_profiles"], channel.metadata["topic_type_hash"])
-        for _, channel, message in reader.iter_messages(log_time_order=True):
-            if channel.topic != "/diagnostics":
-                foreign.write(channel.topic, message.data, message.log_time)
-    foreign.close()
+            if channel.topic == "/diagnostics" and not keep_diagnostics:
+                continue
+            schema = summary.schemas[channel.schema_id]
+            if schema.name not in schemas:
+                schemas[schema.name] = writer.register_schema(schema.name, "ros2msg", schema.data)
+            channels[channel.id] = writer.register_channel(channel.topic, "cdr", schemas[schema.name], {"offered_qos_profiles": "", "topic_type_hash": ""})
+        received_ns = 1_765_000_000_000_000_000
+        for index, (_, channel, message) in enumerate(reader.iter_messages(log_time_order=True)):
+            received_ns += 1_000 + (index * 7919) % 50_000
+            if channel.id in channels:
+                writer.add_message(channels[channel.id], received_ns, message.data, received_ns, index)
+            if index % 500 == 0:
+                writer.add_message(rosout, received_ns, serialize_message(Log(name="other_stack", msg=f"tick {index}")), received_ns, index)
+        writer.finish()
+
+
+@pytest.mark.parametrize("keep_diagnostics", [True, False])
+def test_a_bag_from_another_recorder_evaluates_with_its_config(recorded, tmp_path, keep_diagnostics):
+    bag, printed = recorded
+    with open(bag / "bag_0.mcap", "rb") as handle:
+        info = next(record for record in make_reader(handle).iter_metadata() if record.name == METADATA_RECORD).metadata
+    rewrite_as_another_recorder(bag, tmp_path / "live", keep_diagnostics)
     (tmp_path / "run.yaml").write_text(info["config"])
-    done = cli("evaluate", str(tmp_path / "foreign"), "--config", str(tmp_path / "run.yaml"), "--json")
+    done = cli("evaluate", str(tmp_path / "live"), "--config", str(tmp_path / "run.yaml"), "--json")
     assert done.returncode == 0, done.stderr
     metrics = json.loads(done.stdout)
-    assert "unavailable" in metrics.pop("energy_figures")
-    for key in ("rms_body_accel_mps2", "rms_suspension_travel_m", "rms_dynamic_tire_load_n", "distance_m"):
-        assert metrics[key] == printed[key]
-    assert "net_energy_j" not in metrics
-    without_config = cli("evaluate", str(tmp_path / "foreign"))
+    if keep_diagnostics:
+        assert metrics == printed
+    else:
+        assert "unavailable" in metrics.pop("energy_audit")
+        ledger_only = {"mechanical_energy_j", "peak_current_a", "storage_final_voltage_v", "linkage_end_stop_fraction", "clutch_engaged_fraction", "energy_balance_error", "energy_audit_j"}
+        assert metrics == {key: value for key, value in printed.items() if key not in ledger_only}
+        assert metrics["harvested_energy_j"] > 0.0 and "net_energy_j" in metrics
+    without_config = cli("evaluate", str(tmp_path / "live"))
     assert without_config.returncode == 2 and "pass --config FILE" in without_config.stderr
