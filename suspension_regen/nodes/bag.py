@@ -121,21 +121,30 @@ def type_hash(name: str) -> str:
     return ""
 
 
+INFINITE_DURATION = {"sec": 9223372036, "nsec": 854775807}
+"""``RMW_DURATION_INFINITE``, as rmw reports an unset deadline, lifespan or lease."""
+
+
+def offered_qos(reliable: bool, transient_local: bool, depth: int) -> list[dict[str, Any]]:
+    """One publisher's offered QoS as rosbag2 version 9 stores it (policies by name)."""
+    return [
+        {
+            "history": "keep_last",
+            "depth": depth,
+            "reliability": "reliable" if reliable else "best_effort",
+            "durability": "transient_local" if transient_local else "volatile",
+            "deadline": dict(INFINITE_DURATION),
+            "lifespan": dict(INFINITE_DURATION),
+            "liveliness": "automatic",
+            "liveliness_lease_duration": dict(INFINITE_DURATION),
+            "avoid_ros_namespace_conventions": False,
+        }
+    ]
+
+
 def qos_yaml(reliable: bool, transient_local: bool, depth: int) -> str:
-    """rosbag2's ``offered_qos_profiles`` text for one publisher."""
-    infinite = {"sec": 2147483647, "nsec": 4294967295}
-    profile = {
-        "history": 1,
-        "depth": depth,
-        "reliability": 1 if reliable else 2,
-        "durability": 1 if transient_local else 2,
-        "deadline": infinite,
-        "lifespan": infinite,
-        "liveliness": 1,
-        "liveliness_lease_duration": infinite,
-        "avoid_ros_namespace_conventions": False,
-    }
-    return yaml.dump([profile], Dumper=_PlainDumper, sort_keys=False)
+    """The ``offered_qos_profiles`` text of an MCAP channel (the YAML of :func:`offered_qos`)."""
+    return yaml.dump(offered_qos(reliable, transient_local, depth), Dumper=_PlainDumper, sort_keys=False)
 
 
 class _PlainDumper(yaml.SafeDumper):
@@ -218,7 +227,11 @@ class BagWriter:
 
 
 def write_metadata(directory: Path, file_name: str, channels: Any, first_ns: int, last_ns: int, run_info: dict[str, str]) -> None:
-    """``metadata.yaml`` of rosbag2 version 9, through a temporary file so it is there whole or not at all."""
+    """``metadata.yaml`` of rosbag2 version 9, through a temporary file so it is there whole or not at all.
+
+    Version 9 stores each topic's ``offered_qos_profiles`` as a YAML sequence (the
+    MCAP channel keeps it as text), which is what ``ros2 bag info`` and ``play`` parse.
+    """
     channels = list(channels)
     count = sum(channel.count for channel in channels)
     duration = max(0, last_ns - first_ns)
@@ -235,7 +248,7 @@ def write_metadata(directory: Path, file_name: str, channels: Any, first_ns: int
                         "name": channel.topic,
                         "type": channel.type_name,
                         "serialization_format": "cdr",
-                        "offered_qos_profiles": channel.qos,
+                        "offered_qos_profiles": yaml.safe_load(channel.qos) or [],
                         "type_description_hash": type_hash(channel.type_name),
                     },
                     "message_count": channel.count,

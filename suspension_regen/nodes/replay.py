@@ -15,7 +15,7 @@ from typing import Any, Sequence
 
 from suspension_regen.nodes.bag import BagError
 from suspension_regen.nodes.evaluate import mcap_file
-from suspension_regen.nodes.interfaces import CLOCK, DIAGNOSTICS_QOS, STEP_QOS
+from suspension_regen.nodes.interfaces import CLOCK, STEP_QOS
 
 
 def message_class(type_name: str) -> type:
@@ -27,14 +27,44 @@ def message_class(type_name: str) -> type:
         raise BagError(f"message type {type_name} is not installed here; it cannot be replayed") from None
 
 
-def load_messages(path: Path, topics: Sequence[str] | None) -> tuple[dict[str, str], list[tuple[str, int, bytes]]]:
-    """Topic types and ``(topic, log_time_ns, data)`` of a bag in log-time order, the recorded ``/clock`` left out."""
+def recorded_qos(offered: str) -> Any:
+    """The QoS to replay a topic with: what its first recorded publisher offered (rosbag2 text, policies by name or number).
+
+    Reliability, durability and depth are kept, as ``ros2 bag play`` keeps them; a
+    topic recorded without a profile gets reliable, volatile, depth 10.
+    """
+    import yaml
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+    def policy(kind: Any, value: Any, default: Any) -> Any:
+        if isinstance(value, int):
+            return kind(value)
+        if isinstance(value, str) and value.upper() in kind.__members__:
+            return kind[value.upper()]
+        return default
+
+    try:
+        profiles = yaml.safe_load(offered) if offered else None
+    except yaml.YAMLError:
+        profiles = None
+    profile = profiles[0] if isinstance(profiles, list) and profiles and isinstance(profiles[0], dict) else {}
+    depth = profile.get("depth")
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=depth if isinstance(depth, int) and depth > 0 else 10,
+        reliability=policy(ReliabilityPolicy, profile.get("reliability"), ReliabilityPolicy.RELIABLE),
+        durability=policy(DurabilityPolicy, profile.get("durability"), DurabilityPolicy.VOLATILE),
+    )
+
+
+def load_messages(path: Path, topics: Sequence[str] | None) -> tuple[dict[str, tuple[str, str]], list[tuple[str, int, bytes]]]:
+    """Each topic's type and offered QoS text, and ``(topic, log_time_ns, data)`` of a bag in log-time order, the recorded ``/clock`` left out."""
     from mcap.reader import make_reader
 
     with open(mcap_file(path), "rb") as handle:
         reader = make_reader(handle)
         summary = reader.get_summary()
-        types = {channel.topic: summary.schemas[channel.schema_id].name for channel in summary.channels.values()}
+        types = {channel.topic: (summary.schemas[channel.schema_id].name, channel.metadata.get("offered_qos_profiles", "")) for channel in summary.channels.values()}
         if topics:
             unknown = sorted(set(topics) - set(types))
             if unknown:
@@ -66,7 +96,7 @@ def replay(path: Path, rate: float = 1.0, topics: Sequence[str] | None = None, l
     sent = 0
     try:
         publishers: dict[str, Any] = {
-            topic: node.create_publisher(message_class(name), topic, DIAGNOSTICS_QOS if topic == "/diagnostics" else STEP_QOS) for topic, name in types.items()
+            topic: node.create_publisher(message_class(name), topic, recorded_qos(offered)) for topic, (name, offered) in types.items()
         }
         clock = node.create_publisher(Clock, CLOCK.name, STEP_QOS)
         time.sleep(delay_s)

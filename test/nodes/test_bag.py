@@ -43,13 +43,37 @@ def test_schemas_carry_every_dependency_definition():
     assert type_hash("sensor_msgs/msg/BatteryState").startswith("RIHS01_")
 
 
+QOS_NAMES = {
+    "history": {"keep_last", "keep_all"},
+    "reliability": {"reliable", "best_effort"},
+    "durability": {"transient_local", "volatile"},
+    "liveliness": {"automatic", "manual_by_topic"},
+}
+
+
+def assert_rosbag2_v9_qos(profiles, durability):
+    """What rosbag2 (version 9) decodes: a sequence of profiles, policies by name, durations as sec/nsec."""
+    assert isinstance(profiles, list) and len(profiles) == 1
+    (profile,) = profiles
+    assert set(profile) == set(QOS_NAMES) | {"depth", "deadline", "lifespan", "liveliness_lease_duration", "avoid_ros_namespace_conventions"}
+    assert all(profile[key] in names for key, names in QOS_NAMES.items()), profile
+    assert profile["reliability"] == "reliable" and profile["durability"] == durability
+    assert all(set(profile[key]) == {"sec", "nsec"} for key in ("deadline", "lifespan", "liveliness_lease_duration"))
+
+
 def test_bag_is_a_rosbag2_directory_rosbags_reads_whole(recorded):
     bag, _ = recorded
     metadata = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert metadata["version"] == 9 and metadata["storage_identifier"] == "mcap"
     assert metadata["relative_file_paths"] == ["bag_0.mcap"]
+    for entry in metadata["topics_with_message_count"]:
+        topic = entry["topic_metadata"]
+        assert_rosbag2_v9_qos(topic["offered_qos_profiles"], "volatile" if topic["name"] == "/diagnostics" else "transient_local")
+        assert topic["type_description_hash"].startswith("RIHS01_")
     counts = {}
     with AnyReader([bag]) as reader:
+        durability = {c.topic: c.ext.offered_qos_profiles[0].durability.name for c in reader.connections}
+        assert durability["/diagnostics"] == "VOLATILE" and durability["/suspension/storage/state"] == "TRANSIENT_LOCAL"
         for connection, _, raw in reader.messages():
             reader.deserialize(raw, connection.msgtype)
             counts[connection.topic] = counts.get(connection.topic, 0) + 1
@@ -71,7 +95,7 @@ def test_mcap_ros2_decodes_every_message_and_channels_carry_qos_and_hash(recorde
         assert decoded == summary.statistics.message_count
         for channel in summary.channels.values():
             assert channel.message_encoding == "cdr"
-            assert "reliability" in channel.metadata["offered_qos_profiles"]
+            assert_rosbag2_v9_qos(yaml.safe_load(channel.metadata["offered_qos_profiles"]), "volatile" if channel.topic == "/diagnostics" else "transient_local")
             assert channel.metadata["topic_type_hash"].startswith("RIHS01_")
         assert {summary.schemas[c.schema_id].encoding for c in summary.channels.values()} == {"ros2msg"}
         info = next(record for record in reader.iter_metadata() if record.name == METADATA_RECORD).metadata
@@ -102,13 +126,14 @@ def test_interrupted_recording_is_a_complete_bag(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
     )
+    file = tmp_path / "cut" / "cut_0.mcap"
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (tmp_path / "cut" / "cut_0.mcap").is_file():
+    while time.monotonic() < deadline and not (file.is_file() and file.stat().st_size > 50_000):
         time.sleep(0.2)
-    time.sleep(4.0)
+    time.sleep(0.5)
     process.send_signal(signal.SIGINT)
-    process.communicate(timeout=60)
-    assert process.returncode == 130
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
     with AnyReader([tmp_path / "cut"]) as reader:
         assert sum(1 for _ in reader.messages()) > 100
 
@@ -301,3 +326,18 @@ def test_a_bag_from_another_recorder_evaluates_with_its_config(recorded, tmp_pat
         assert metrics["harvested_energy_j"] > 0.0 and "net_energy_j" in metrics
     without_config = cli("evaluate", str(tmp_path / "live"))
     assert without_config.returncode == 2 and "pass --config FILE" in without_config.stderr
+
+
+def test_replay_offers_each_topic_its_recorded_qos():
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+
+    from suspension_regen.nodes.bag import qos_yaml
+    from suspension_regen.nodes.replay import recorded_qos
+
+    step = recorded_qos(qos_yaml(reliable=True, transient_local=True, depth=1000))
+    assert (step.reliability, step.durability, step.depth) == (ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL, 1000)
+    sensor = recorded_qos("- history: 1\n  depth: 5\n  reliability: 2\n  durability: 2\n")
+    assert (sensor.reliability, sensor.durability, sensor.depth) == (ReliabilityPolicy.BEST_EFFORT, DurabilityPolicy.VOLATILE, 5)
+    for unknown in ("", "not: [a, list", "- reliability: sometimes\n"):
+        fallback = recorded_qos(unknown)
+        assert (fallback.reliability, fallback.durability, fallback.depth) == (ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE, 10)
