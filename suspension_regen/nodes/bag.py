@@ -2,7 +2,9 @@
 
 The writer is made to survive a crash: the chunk in progress is closed and written
 to the file at least every ``FLUSH_S`` (and whenever it reaches ``CHUNK_BYTES``), so a
-killed recorder loses at most that last fraction of a second; ``metadata.yaml`` (rosbag2 version 9) is written when the bag is closed.
+killed recorder loses at most that last fraction of a second. When the bag is
+closed, rosbag2's metadata (version 9) goes into the MCAP file (a ``rosbag2`` metadata
+record, as rosbag2 writes it, so the file alone is a bag) and into ``metadata.yaml``.
 Each schema carries the full text of its message definition and of every message it
 depends on (``MSG:`` sections, as rosbag2 writes them). The run's resolved config,
 seed and package version go into an MCAP metadata record named ``suspension_regen``
@@ -29,6 +31,8 @@ FLUSH_S = 0.25
 """The chunk in progress is closed and written at least this often, so a crash loses well under a second."""
 FLUSH_CHECK_EVERY = 64
 METADATA_RECORD = "suspension_regen"
+ROSBAG2_METADATA_RECORD = "rosbag2"
+"""The MCAP metadata record in which rosbag2 keeps the bag's ``metadata.yaml`` content (``serialized_metadata``)."""
 PRIMITIVES = {
     "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
     "int32", "uint32", "int64", "uint64", "string", "wstring",
@@ -216,18 +220,20 @@ class BagWriter:
         return self._written
 
     def close(self) -> None:
-        """Finish the MCAP file (index and summary) and write ``metadata.yaml`` beside it."""
+        """Finish the MCAP file (rosbag2's own metadata record, index and summary) and write ``metadata.yaml`` beside it."""
         if self._writer is None:
             return
-        self._writer.finish()
         first_ns, last_ns = self._writer.time_range_ns
+        information = bag_information(self.file_name, self._channels.values(), first_ns, last_ns, self.run_info)
+        self._writer.add_metadata(ROSBAG2_METADATA_RECORD, {"serialized_metadata": yaml.safe_dump(information, sort_keys=False)})
+        self._writer.finish()
         self._stream.close()
         self._writer = None
-        write_metadata(self.directory, self.file_name, self._channels.values(), first_ns, last_ns, self.run_info)
+        write_metadata(self.directory, information)
 
 
-def write_metadata(directory: Path, file_name: str, channels: Any, first_ns: int, last_ns: int, run_info: dict[str, str]) -> None:
-    """``metadata.yaml`` of rosbag2 version 9, through a temporary file so it is there whole or not at all.
+def bag_information(file_name: str, channels: Any, first_ns: int, last_ns: int, run_info: dict[str, str]) -> dict[str, Any]:
+    """rosbag2's ``BagMetadata`` (version 9) of a one-file bag.
 
     Version 9 stores each topic's ``offered_qos_profiles`` as a YAML sequence (the
     MCAP channel keeps it as text), which is what ``ros2 bag info`` and ``play`` parse.
@@ -235,34 +241,36 @@ def write_metadata(directory: Path, file_name: str, channels: Any, first_ns: int
     channels = list(channels)
     count = sum(channel.count for channel in channels)
     duration = max(0, last_ns - first_ns)
-    information = {
-        "rosbag2_bagfile_information": {
-            "version": ROSBAG2_VERSION,
-            "storage_identifier": "mcap",
-            "duration": {"nanoseconds": duration},
-            "starting_time": {"nanoseconds_since_epoch": first_ns},
-            "message_count": count,
-            "topics_with_message_count": [
-                {
-                    "topic_metadata": {
-                        "name": channel.topic,
-                        "type": channel.type_name,
-                        "serialization_format": "cdr",
-                        "offered_qos_profiles": yaml.safe_load(channel.qos) or [],
-                        "type_description_hash": type_hash(channel.type_name),
-                    },
-                    "message_count": channel.count,
-                }
-                for channel in channels
-            ],
-            "compression_format": "",
-            "compression_mode": "",
-            "relative_file_paths": [file_name],
-            "files": [{"path": file_name, "starting_time": {"nanoseconds_since_epoch": first_ns}, "duration": {"nanoseconds": duration}, "message_count": count}],
-            "custom_data": dict(run_info),
-            "ros_distro": "jazzy",
-        }
+    return {
+        "version": ROSBAG2_VERSION,
+        "storage_identifier": "mcap",
+        "duration": {"nanoseconds": duration},
+        "starting_time": {"nanoseconds_since_epoch": first_ns},
+        "message_count": count,
+        "topics_with_message_count": [
+            {
+                "topic_metadata": {
+                    "name": channel.topic,
+                    "type": channel.type_name,
+                    "serialization_format": "cdr",
+                    "offered_qos_profiles": yaml.safe_load(channel.qos) or [],
+                    "type_description_hash": type_hash(channel.type_name),
+                },
+                "message_count": channel.count,
+            }
+            for channel in channels
+        ],
+        "compression_format": "",
+        "compression_mode": "",
+        "relative_file_paths": [file_name],
+        "files": [{"path": file_name, "starting_time": {"nanoseconds_since_epoch": first_ns}, "duration": {"nanoseconds": duration}, "message_count": count}],
+        "custom_data": dict(run_info),
+        "ros_distro": "jazzy",
     }
+
+
+def write_metadata(directory: Path, information: dict[str, Any]) -> None:
+    """``metadata.yaml``, through a temporary file so it is there whole or not at all."""
     staging = directory / ".metadata.yaml.tmp"
-    staging.write_text(yaml.safe_dump(information, sort_keys=False))
+    staging.write_text(yaml.safe_dump({"rosbag2_bagfile_information": information}, sort_keys=False))
     os.replace(staging, directory / "metadata.yaml")

@@ -99,6 +99,8 @@ def test_mcap_ros2_decodes_every_message_and_channels_carry_qos_and_hash(recorde
             assert channel.metadata["topic_type_hash"].startswith("RIHS01_")
         assert {summary.schemas[c.schema_id].encoding for c in summary.channels.values()} == {"ros2msg"}
         info = next(record for record in reader.iter_metadata() if record.name == METADATA_RECORD).metadata
+        embedded = next(record for record in reader.iter_metadata() if record.name == "rosbag2").metadata
+    assert yaml.safe_load(embedded["serialized_metadata"]) == yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert info["seed"] == "1" and info["namespace"] == "/suspension" and info["package_version"]
     rerun = resolve(None, [f"sim.rate_hz={RATE_HZ}"], DURATION_S)
     assert yaml.safe_load(info["config"]) == rerun.to_params_file()
