@@ -209,10 +209,14 @@ class BagWriter:
         channel.count += 1
         self._written += 1
         if self._written % FLUSH_CHECK_EVERY == 0:
-            now = time.monotonic()
-            if now - self._flushed_at > FLUSH_S:
-                self._writer.flush()
-                self._flushed_at = now
+            self.flush_if_due()
+
+    def flush_if_due(self) -> None:
+        """Write the chunk in progress to the file if it was last written over ``FLUSH_S`` ago (also between messages, so a stalled run's last messages reach the disk)."""
+        now = time.monotonic()
+        if self._writer is not None and now - self._flushed_at > FLUSH_S:
+            self._writer.flush()
+            self._flushed_at = now
 
     @property
     def message_count(self) -> int:

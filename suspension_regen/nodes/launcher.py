@@ -470,6 +470,8 @@ def run_graph(
                 executor.spin_until_future_complete(tick, timeout_sec=0.05)
                 if children is not None:
                     children.check()
+                if recorder is not None:
+                    recorder.flush_if_due()
                 now = time.monotonic()
                 if not monitor.started:
                     if not monitor.not_ready():

@@ -343,3 +343,29 @@ def test_replay_offers_each_topic_its_recorded_qos():
     for unknown in ("", "not: [a, list", "- reliability: sometimes\n"):
         fallback = recorded_qos(unknown)
         assert (fallback.reliability, fallback.durability, fallback.depth) == (ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE, 10)
+
+
+def test_messages_reach_the_disk_within_the_flush_interval_even_when_no_more_come(tmp_path):
+    from mcap.stream_reader import StreamReader
+
+    from suspension_regen.nodes.bag import FLUSH_S
+
+    writer = BagWriter(tmp_path / "quiet")
+    writer.add_topic("/suspension/road/profile", STEP_TOPICS[0].type)
+    for step in range(3):
+        writer.write("/suspension/road/profile", b"\x00\x01\x00\x00" + bytes(36), step)
+
+    def on_disk():
+        found = 0
+        with open(tmp_path / "quiet" / "quiet_0.mcap", "rb") as handle:
+            try:
+                for record in StreamReader(handle, skip_magic=False).records:
+                    found += hasattr(record, "log_time")
+            except Exception:
+                pass
+        return found
+
+    time.sleep(FLUSH_S + 0.05)
+    writer.flush_if_due()
+    assert on_disk() == 3
+    writer.close()
