@@ -278,7 +278,7 @@ def test_road_from_a_bag_that_does_not_fit_is_refused(recorded, extra, says):
 
 
 def rewrite_as_another_recorder(source, target, keep_diagnostics):
-    """A bag as ``ros2 bag record -a`` of the live graph writes it: zstd chunks (libmcap's default), receive-time stamps, extra topics, none of our metadata."""
+    """A bag as ``ros2 bag record -a`` of the live graph writes it: zstd chunks (as its zstd_fast and zstd_small presets write them; its default is uncompressed, as ours), receive-time stamps, extra topics, none of our metadata."""
     from mcap.writer import CompressionType, Writer
     from rcl_interfaces.msg import Log
     from rclpy.serialization import serialize_message
