@@ -16,7 +16,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Any, NoReturn, Sequence
+from typing import Any, Callable, NoReturn, Sequence
 
 import yaml
 
@@ -33,14 +33,30 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def _positive_seconds(text: str) -> float:
+def _number(text: str, accepts: Callable[[float], bool], not_a: str, must_be: str) -> float:
+    """``text`` as a finite float that ``accepts`` takes; else an argument error naming what is allowed."""
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
-    if not (math.isfinite(value) and value > 0.0):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a positive, finite number of seconds")
+        raise argparse.ArgumentTypeError(f"{text!r} {not_a}") from None
+    if not (math.isfinite(value) and accepts(value)):
+        raise argparse.ArgumentTypeError(f"{text!r}{must_be}")
     return value
+
+
+def _numbers(text: str, accepts: Callable[[float], bool], not_a: str, must_be: str) -> list[float]:
+    """A comma-separated list of finite floats that ``accepts`` takes, refused as a whole."""
+    try:
+        values = [float(part) for part in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} {not_a}") from None
+    if not all(math.isfinite(v) and accepts(v) for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r}{must_be}")
+    return values
+
+
+def _positive_seconds(text: str) -> float:
+    return _number(text, lambda v: v > 0.0, "is not a number of seconds", " must be a positive, finite number of seconds")
 
 
 def _fresh_directory(text: str) -> Path:
@@ -124,23 +140,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _frequencies(text: str) -> list[float]:
-    try:
-        values = [float(part) for part in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of frequencies in Hz") from None
-    if not values or not all(math.isfinite(v) and 0.0 < v <= 100.0 for v in values):
-        raise argparse.ArgumentTypeError(f"{text!r}: every frequency must be a finite number in (0, 100] Hz")
-    return values
+    return _numbers(text, lambda v: 0.0 < v <= 100.0, "is not a comma-separated list of frequencies in Hz", ": every frequency must be a finite number in (0, 100] Hz")
 
 
 def _speed(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a speed in km/h") from None
-    if not (math.isfinite(value) and 0.0 < value <= 250.0):
-        raise argparse.ArgumentTypeError(f"{text!r}: a speed must be a finite number in (0, 250] km/h")
-    return value
+    return _number(text, lambda v: 0.0 < v <= 250.0, "is not a speed in km/h", ": a speed must be a finite number in (0, 250] km/h")
 
 
 def _speeds(text: str) -> list[float]:
@@ -148,13 +152,7 @@ def _speeds(text: str) -> list[float]:
 
 
 def _gains(text: str) -> list[float]:
-    try:
-        values = [float(part) for part in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of gains in N s/m") from None
-    if not all(math.isfinite(v) and 0.0 <= v <= 1.0e6 for v in values):
-        raise argparse.ArgumentTypeError(f"{text!r}: every gain must be a finite number in [0, 1e6] N s/m")
-    return values
+    return _numbers(text, lambda v: 0.0 <= v <= 1.0e6, "is not a comma-separated list of gains in N s/m", ": every gain must be a finite number in [0, 1e6] N s/m")
 
 
 def _new_png(text: str) -> Path:
@@ -171,13 +169,7 @@ def _fresh_bag(text: str) -> Path:
 
 
 def _rate(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a playback rate") from None
-    if not (math.isfinite(value) and 0.0 < value <= 1000.0):
-        raise argparse.ArgumentTypeError(f"{text!r}: the playback rate must be a finite number in (0, 1000]")
-    return value
+    return _number(text, lambda v: 0.0 < v <= 1000.0, "is not a playback rate", ": the playback rate must be a finite number in (0, 1000]")
 
 
 def _namespace(text: str) -> str:
