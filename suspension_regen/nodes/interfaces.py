@@ -102,8 +102,9 @@ STEP_TOPICS: tuple[Topic, ...] = (
 )
 """Every topic that carries one message per step (or per instant), in the order a step's messages flow."""
 
-CHAIN: tuple[Topic, ...] = (ROAD_PROFILE, PLANT_STATE, FORCE_COMMAND, LINKAGE_FORCE, STORAGE_BUS)
-"""One topic per node in the order a step passes through them; the first missing one names a stalled node."""
+CHAIN: tuple[Topic, ...] = (ROAD_PROFILE, PLANT_STATE, DRIVE_MODE, ENERGY_POWER, STORAGE_STATE)
+"""Per node, in the order a step passes through them, the last topic it publishes in a step (that the run monitor
+always watches); the first one missing names a stalled node, also one stopped halfway through its publications."""
 
 PLANT_JOINTS = ["body", "wheel", "suspension", "tire"]
 LINKAGE_JOINTS = ["disc", "rotor"]

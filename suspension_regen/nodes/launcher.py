@@ -264,7 +264,7 @@ class RunMonitor:
 
     def stalled_node(self) -> str:
         """The node that owes the first missing message of the earliest unfinished step."""
-        step = min(self.counts[topic.name] for topic in ifc.CHAIN if self.counts[topic.name] < self.expected(topic)) if not self.complete() else self.steps
+        step = min((self.counts[topic.name] for topic in ifc.CHAIN if self.counts[topic.name] < self.expected(topic)), default=self.steps)
         for topic in ifc.CHAIN:
             if self.counts[topic.name] <= step and self.counts[topic.name] < self.expected(topic):
                 return topic.publisher

@@ -229,6 +229,24 @@ def test_a_dead_or_stopped_node_stops_the_graph_and_is_named(node, how):
 
 
 @pytest.mark.parametrize(
+    ("stopped", "counts"),
+    [
+        ("linkage_generator", {"road/profile": 29, "quarter_car/state": 29, "controller/force_command": 29, "controller/drive_mode": 29, "linkage/force": 29, "linkage/dc_output": 28, "linkage/state": 28, "energy/power": 28, "storage/bus": 29, "storage/state": 28}),
+        ("rectifier_supercap", {"road/profile": 30, "quarter_car/state": 30, "controller/force_command": 30, "controller/drive_mode": 30, "linkage/force": 30, "linkage/dc_output": 30, "linkage/state": 30, "energy/power": 30, "storage/bus": 30, "storage/state": 29}),
+        ("active_controller", {"road/profile": 30, "quarter_car/state": 30, "controller/force_command": 30, "controller/drive_mode": 29, "linkage/force": 29, "linkage/dc_output": 29, "linkage/state": 29, "energy/power": 29, "storage/bus": 30, "storage/state": 29}),
+        ("quarter_car", {"road/profile": 30, "quarter_car/state": 29, "controller/force_command": 29, "controller/drive_mode": 29, "linkage/force": 29, "linkage/dc_output": 29, "linkage/state": 29, "energy/power": 29, "storage/bus": 30, "storage/state": 29}),
+    ],
+)
+def test_a_node_stopped_halfway_through_its_publications_is_the_one_named(stopped, counts):
+    """Real time (the road waits for this step's bus): a node stopped between two of its publications lets the others tie."""
+    from suspension_regen.nodes.launcher import RunMonitor
+
+    monitor = RunMonitor(None, resolve(None, duration_s=2.0), "/suspension")
+    monitor.counts.update(counts)
+    assert monitor.stalled_node() == stopped
+
+
+@pytest.mark.parametrize(
     ("node", "arguments", "says"),
     [
         ("road_profile", ["-p", "grade:=Z"], "road_profile.grade: 'Z' is not allowed"),
