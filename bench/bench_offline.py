@@ -11,7 +11,6 @@ runner's speed relative to lsim, and how closely the two agree.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -24,18 +23,17 @@ from suspension_regen.model.quarter_car import continuous_matrices
 from suspension_regen.simulation import simulate
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from timing import best_of  # noqa: E402
+from timing import arguments, best_of
 
 TARGET_REAL_TIME_FACTOR = 200.0
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, default=600.0, help="simulated seconds (default 600)")
-    parser.add_argument("--repeat", type=int, default=3, help="runs per contender; the best is kept (default 3)")
-    args = parser.parse_args()
+    args = arguments(__doc__ or "", 600.0, 3)
 
-    config = resolve(None, ["sim.rate_hz=1000.0", "active_controller.mode=passive"], duration_s=args.duration)
+    config = resolve(
+        None, ["sim.rate_hz=1000.0", "active_controller.mode=passive"], duration_s=args.duration
+    )
     runner_s, result = best_of(args.repeat, lambda: simulate(config))
 
     a, b = continuous_matrices(quarter_car_parameters(config))
@@ -43,21 +41,43 @@ def main() -> None:
     t = result.trace["time_s"]
     road = result.trace["height_m"]
     x0 = np.array([0.0, 0.0, road[0], road[0]])
-    zoh_s, (_, zoh_travel, _) = best_of(args.repeat, lambda: signal.lsim(system, road, t, X0=x0, interp=False))
-    foh_s, (_, foh_travel, _) = best_of(args.repeat, lambda: signal.lsim(system, road, t, X0=x0, interp=True))
+    zoh_s, (_, zoh_travel, _) = best_of(
+        args.repeat, lambda: signal.lsim(system, road, t, X0=x0, interp=False)
+    )
+    foh_s, (_, foh_travel, _) = best_of(
+        args.repeat, lambda: signal.lsim(system, road, t, X0=x0, interp=True)
+    )
 
     travel = result.trace["suspension_travel_m"]
     scale = float(np.max(np.abs(travel)))
-    rows = [("offline runner (step interface)", runner_s), ("scipy.signal.lsim, zero-order hold", zoh_s), ("scipy.signal.lsim, linear interpolation", foh_s)]
-    print(f"passive drive: {args.duration:g} s simulated at {config['sim.rate_hz']:g} Hz ({t.size} steps), best of {args.repeat}")
+    rows = [
+        ("offline runner (step interface)", runner_s),
+        ("scipy.signal.lsim, zero-order hold", zoh_s),
+        ("scipy.signal.lsim, linear interpolation", foh_s),
+    ]
+    print(
+        f"passive drive: {args.duration:g} s simulated at {config['sim.rate_hz']:g} Hz ({t.size}"
+        f" steps), best of {args.repeat}"
+    )
     for name, seconds in rows:
         print(f"  {name:<42} {seconds:8.3f} s wall  {args.duration / seconds:9.1f} x real time")
-    print(f"  runner / lsim(zoh) speed ratio: {zoh_s / runner_s:.3f}   runner / lsim(linear) speed ratio: {foh_s / runner_s:.3f}")
-    print(f"  max |runner - lsim(linear)| suspension travel: {np.max(np.abs(travel - foh_travel)) / scale:.2e} of its peak")
-    print(f"  max |runner - lsim(zoh)|    suspension travel: {np.max(np.abs(travel - zoh_travel)) / scale:.2e} of its peak")
+    print(
+        f"  runner / lsim(zoh) speed ratio: {zoh_s / runner_s:.3f}   runner / lsim(linear) speed"
+        f" ratio: {foh_s / runner_s:.3f}"
+    )
+    print(
+        "  max |runner - lsim(linear)| suspension travel:"
+        f" {np.max(np.abs(travel - foh_travel)) / scale:.2e} of its peak"
+    )
+    print(
+        "  max |runner - lsim(zoh)|    suspension travel:"
+        f" {np.max(np.abs(travel - zoh_travel)) / scale:.2e} of its peak"
+    )
     factor = args.duration / runner_s
     verdict = "meets" if factor >= TARGET_REAL_TIME_FACTOR else "MISSES"
-    print(f"  runner {verdict} the target of {TARGET_REAL_TIME_FACTOR:g} x real time ({factor:.0f} x)")
+    print(
+        f"  runner {verdict} the target of {TARGET_REAL_TIME_FACTOR:g} x real time ({factor:.0f} x)"
+    )
 
 
 if __name__ == "__main__":

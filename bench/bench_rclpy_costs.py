@@ -31,7 +31,9 @@ def per_message_us(count: int, action) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--messages", type=int, default=20000, help="messages per measurement (default 20000)")
+    parser.add_argument(
+        "--messages", type=int, default=20000, help="messages per measurement (default 20000)"
+    )
     args = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 101))
@@ -47,19 +49,27 @@ def main() -> None:
     executor = EventsExecutor()
     try:
         publisher = sender.create_publisher(JointState, "/cost/state", STEP_QOS)
-        message = JointState(name=["body", "wheel"], position=[0.1, 0.2], velocity=[0.3, 0.4], effort=[0.0, 0.0])
+        message = JointState(
+            name=["body", "wheel"], position=[0.1, 0.2], velocity=[0.3, 0.4], effort=[0.0, 0.0]
+        )
         publish_us = per_message_us(args.messages, lambda: publisher.publish(message))
         data = serialize_message(message)
         serialize_us = per_message_us(args.messages, lambda: serialize_message(message))
-        deserialize_us = per_message_us(args.messages, lambda: deserialize_message(data, JointState))
+        deserialize_us = per_message_us(
+            args.messages, lambda: deserialize_message(data, JointState)
+        )
         received = [0, 0]
-        receiver.create_subscription(JointState, "/cost/state", lambda _: received.__setitem__(0, received[0] + 1), STEP_QOS)
+        receiver.create_subscription(
+            JointState, "/cost/state", lambda _: received.__setitem__(0, received[0] + 1), STEP_QOS
+        )
         executor.add_node(sender)
         executor.add_node(receiver)
 
         def settle() -> None:
             deadline = time.monotonic() + 10.0
-            while time.monotonic() < deadline and publisher.get_subscription_count() < len(list(receiver.subscriptions)):
+            while time.monotonic() < deadline and publisher.get_subscription_count() < len(
+                list(receiver.subscriptions)
+            ):
                 executor.spin_once(timeout_sec=0.01)
             end = time.monotonic() + 0.5
             while time.monotonic() < end:
@@ -73,7 +83,13 @@ def main() -> None:
             executor.spin_once(timeout_sec=1.0)
 
         deliver_us = per_message_us(args.messages, deliver_once)
-        receiver.create_subscription(JointState, "/cost/state", lambda _: received.__setitem__(1, received[1] + 1), STEP_QOS, raw=True)
+        receiver.create_subscription(
+            JointState,
+            "/cost/state",
+            lambda _: received.__setitem__(1, received[1] + 1),
+            STEP_QOS,
+            raw=True,
+        )
         settle()
 
         def deliver_twice() -> None:
@@ -89,16 +105,30 @@ def main() -> None:
         rclpy.shutdown()
     delivery_us = deliver_us - publish_us
     raw_delivery_us = both_us - deliver_us
-    step_us = PUBLICATIONS * publish_us + DELIVERIES * delivery_us + RAW_DELIVERIES * raw_delivery_us
+    step_us = (
+        PUBLICATIONS * publish_us + DELIVERIES * delivery_us + RAW_DELIVERIES * raw_delivery_us
+    )
     print(f"sensor_msgs/JointState, {args.messages} messages each, one process, EventsExecutor")
     print(f"  publish, no subscriber          {publish_us:6.1f} us")
     print(f"  serialize_message               {serialize_us:6.1f} us")
     print(f"  deserialize_message             {deserialize_us:6.1f} us")
-    print(f"  delivery to a subscriber        {delivery_us:6.1f} us  (publish and deliver {deliver_us:.1f} us)")
+    print(
+        f"  delivery to a subscriber        {delivery_us:6.1f} us  (publish and deliver"
+        f" {deliver_us:.1f} us)"
+    )
     print(f"  raw delivery (as the monitor)   {raw_delivery_us:6.1f} us")
-    print(f"  a lockstep step's messages      {step_us:6.0f} us  ({PUBLICATIONS} publications, {DELIVERIES} deliveries, {RAW_DELIVERIES} raw)")
-    print(f"  a step's budget for 10 x at 500 Hz {STEP_BUDGET_US:.0f} us: the messages alone take {step_us / STEP_BUDGET_US:.1f} x that")
-    print(f"  received {received[0]} and {received[1]} in the timed delivery runs (every message was delivered: {received[0] == args.messages and received[1] == args.messages})")
+    print(
+        f"  a lockstep step's messages      {step_us:6.0f} us  ({PUBLICATIONS} publications,"
+        f" {DELIVERIES} deliveries, {RAW_DELIVERIES} raw)"
+    )
+    print(
+        f"  a step's budget for 10 x at 500 Hz {STEP_BUDGET_US:.0f} us: the messages alone take"
+        f" {step_us / STEP_BUDGET_US:.1f} x that"
+    )
+    print(
+        f"  received {received[0]} and {received[1]} in the timed delivery runs (every message was"
+        f" delivered: {received[0] == args.messages and received[1] == args.messages})"
+    )
 
 
 if __name__ == "__main__":

@@ -12,8 +12,8 @@ real-time factors, ratios to the passive runner, where the regen run's time goes
 
 from __future__ import annotations
 
-import argparse
 import cProfile
+import functools
 import io
 import pstats
 import sys
@@ -24,7 +24,7 @@ from suspension_regen.config import HARVEST_ONLY_CAR, resolve
 from suspension_regen.simulation import simulate
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from timing import best_of  # noqa: E402
+from timing import arguments, best_of
 
 TARGET_REAL_TIME_FACTOR = 50.0
 
@@ -33,15 +33,18 @@ HARVEST_ONLY = list(HARVEST_ONLY_CAR)
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, default=600.0, help="simulated seconds (default 600)")
-    parser.add_argument("--repeat", type=int, default=1, help="runs per contender; the best is kept (default 1)")
-    args = parser.parse_args()
+    args = arguments(__doc__ or "", 600.0, 1)
 
     contenders = [
         ("passive runner", ["active_controller.mode=passive"]),
-        ("regen, phase-resolved generator", HARVEST_ONLY + ["linkage_generator.electrical_model=phase_resolved"]),
-        ("regen, mean-value bridge", HARVEST_ONLY + ["linkage_generator.electrical_model=mean_value"]),
+        (
+            "regen, phase-resolved generator",
+            [*HARVEST_ONLY, "linkage_generator.electrical_model=phase_resolved"],
+        ),
+        (
+            "regen, mean-value bridge",
+            [*HARVEST_ONLY, "linkage_generator.electrical_model=mean_value"],
+        ),
         ("energy-fed default (inverter, LQR)", []),
     ]
     compile_start = time.perf_counter()
@@ -50,19 +53,32 @@ def main() -> None:
     results = []
     for name, overrides in contenders:
         config = resolve(None, overrides, duration_s=args.duration)
-        seconds, result = best_of(args.repeat, lambda: simulate(config))
+        seconds, result = best_of(args.repeat, functools.partial(simulate, config))
         metrics = result.metrics
         results.append((name, seconds, metrics))
     rate = resolve(None)["sim.rate_hz"]
     print(f"{args.duration:g} s drive on the default config at {rate:g} Hz, best of {args.repeat}")
-    print(f"  (a 1 s warm-up run, which loads or compiles the numba kernels, took {compile_s:.2f} s and is not counted)")
+    print(
+        f"  (a 1 s warm-up run, which loads or compiles the numba kernels, took {compile_s:.2f} s"
+        " and is not counted)"
+    )
     passive_s = results[0][1]
     for name, seconds, metrics in results:
-        extra = f"  energy balance error {metrics['energy_balance_error']:.2%}" if "energy_balance_error" in metrics else ""
-        print(f"  {name:<36} {seconds:8.2f} s wall  {args.duration / seconds:7.1f} x real time  {seconds / passive_s:5.1f} x the passive runner's time{extra}")
+        extra = (
+            f"  energy balance error {metrics['energy_balance_error']:.2%}"
+            if "energy_balance_error" in metrics
+            else ""
+        )
+        print(
+            f"  {name:<36} {seconds:8.2f} s wall  {args.duration / seconds:7.1f} x real time "
+            f" {seconds / passive_s:5.1f} x the passive runner's time{extra}"
+        )
     factor = args.duration / results[1][1]
     verdict = "meets" if factor >= TARGET_REAL_TIME_FACTOR else "MISSES"
-    print(f"  phase-resolved regen {verdict} the target of {TARGET_REAL_TIME_FACTOR:g} x real time ({factor:.0f} x)")
+    print(
+        f"  phase-resolved regen {verdict} the target of {TARGET_REAL_TIME_FACTOR:g} x real time"
+        f" ({factor:.0f} x)"
+    )
 
     profile = cProfile.Profile()
     profile.enable()

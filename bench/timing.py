@@ -1,18 +1,42 @@
-"""Shared timing helper of the benchmarks."""
+"""What the benchmarks share: their command line and the best-of timing."""
 
 from __future__ import annotations
 
+import argparse
 import time
-from typing import Callable, TypeVar
+from collections.abc import Callable
+from typing import TypeVar
 
 Result = TypeVar("Result")
 
 
 def best_of(repeat: int, job: Callable[[], Result]) -> tuple[float, Result]:
     """Smallest wall time of ``repeat`` runs of ``job``, and the last run's result."""
-    best, result = float("inf"), None
-    for _ in range(max(1, repeat)):
+    start = time.perf_counter()
+    result = job()
+    best = time.perf_counter() - start
+    for _ in range(repeat - 1):
         start = time.perf_counter()
         result = job()
         best = min(best, time.perf_counter() - start)
     return best, result
+
+
+def arguments(doc: str, duration_s: float, repeat: int) -> argparse.Namespace:
+    """``--duration`` (simulated seconds per run) and ``--repeat`` (runs per contender, the best is
+    kept) of a benchmark whose module docstring is ``doc``.
+    """
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=duration_s,
+        help=f"simulated seconds per run (default {duration_s:g})",
+    )
+    parser.add_argument(
+        "--repeat",
+        type=int,
+        default=repeat,
+        help=f"runs per contender; the best is kept (default {repeat})",
+    )
+    return parser.parse_args()

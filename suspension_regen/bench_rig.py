@@ -57,7 +57,11 @@ def run_bench_point(config: Config, excitation_hz: float) -> BenchPoint:
         source_v, source_ohm = storage.thevenin()
         phase = omega * t
         step = harvester.step(
-            amplitude * math.sin(phase), amplitude * omega * math.cos(phase), -amplitude * omega * omega * math.sin(phase), source_v, source_ohm
+            amplitude * math.sin(phase),
+            amplitude * omega * math.cos(phase),
+            -amplitude * omega * omega * math.sin(phase),
+            source_v,
+            source_ohm,
         )
         bus = storage.step(step.dc_charge_c, step.dc_square_a2s)
         if index >= measured_from:
@@ -67,4 +71,11 @@ def run_bench_point(config: Config, excitation_hz: float) -> BenchPoint:
             mechanical += step.mechanical_energy_j
     measured_s = (steps - measured_from) * dt
     peak_voltage = peak_current * load_ohm
-    return BenchPoint(excitation_hz, peak_current, peak_voltage, peak_voltage**2 / load_ohm, energy_to_load / measured_s, mechanical / measured_s)
+    return BenchPoint(
+        excitation_hz,
+        peak_current,
+        peak_voltage,
+        peak_voltage**2 / load_ohm,
+        energy_to_load / measured_s,
+        mechanical / measured_s,
+    )

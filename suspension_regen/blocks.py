@@ -6,35 +6,69 @@ config gives the same physics in either.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
-from suspension_regen.model.controller import Controller, ControllerSettings
+from suspension_regen.model.controller import Controller, ControllerMode, ControllerSettings
 from suspension_regen.model.generator import GeneratorParameters
 from suspension_regen.model.harvester import DrivetrainParameters, Harvester
 from suspension_regen.model.inverter import InverterParameters
-from suspension_regen.model.linkage import LinkageGeometry, LinkageInstallation, hollow_shaft_torsional_stiffness_n_m_per_rad
+from suspension_regen.model.linkage import (
+    LinkageGeometry,
+    LinkageInstallation,
+    TorsionModel,
+    hollow_shaft_torsional_stiffness_n_m_per_rad,
+)
 from suspension_regen.model.quarter_car import QuarterCarParameters
+from suspension_regen.model.road import (
+    RANDOM_PROFILES,
+    EventRoad,
+    RandomRoad,
+    RecordedRoad,
+    Road,
+    RoadProfile,
+    RoadSegment,
+    SineRoad,
+    SweepRoad,
+)
 from suspension_regen.model.storage import Storage, StorageParameters
-from suspension_regen.model.road import EventRoad, RandomRoad, RecordedRoad, Road, RoadSegment, SineRoad, SweepRoad
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
 
 KMH_TO_MPS = 1.0 / 3.6
+
+Parameters = TypeVar("Parameters", bound="DataclassInstance")
+
+
+def _from_keys(config: Config, kind: type[Parameters], prefix: str, **given: Any) -> Parameters:
+    """A block's parameter dataclass: each field not ``given`` is the config key ``prefix + field``
+    (the schema names its keys after the fields they fill, units included); a field with no key
+    keeps its default.
+    """
+    keys = {field.name: prefix + field.name for field in dataclasses.fields(kind)}
+    found = {name: config[key] for name, key in keys.items() if key in config.values}
+    return kind(**{**found, **given})
 
 
 def period_s(config: Config) -> float:
     """Exchange period of the run."""
-    return 1.0 / config["sim.rate_hz"]
+    return 1.0 / float(config["sim.rate_hz"])
 
 
 def step_count(config: Config) -> int:
     """Number of exchange steps in ``sim.duration_s``."""
-    return max(1, round(config["sim.duration_s"] * config["sim.rate_hz"]))
+    return max(1, round(float(config["sim.duration_s"]) * float(config["sim.rate_hz"])))
 
 
 def road_segments(config: Config) -> list[RoadSegment]:
-    """The random road's segments: one endless segment for `iso8608`, the listed ones for `variable`."""
-    if config["road_profile.profile"] == "iso8608":
+    """The random road's segments: one endless segment for `iso8608`, the listed ones for
+    `variable`.
+    """
+    if config["road_profile.profile"] == RoadProfile.ISO8608:
         roughness = iso8608.grade(config["road_profile.grade"]).nominal_m3
         return [RoadSegment(roughness, float("inf"), config["road_profile.speed_kmh"] * KMH_TO_MPS)]
     return [
@@ -43,6 +77,7 @@ def road_segments(config: Config) -> list[RoadSegment]:
             config["road_profile.segment_grades"],
             config["road_profile.segment_lengths_m"],
             config["road_profile.segment_speeds_kmh"],
+            strict=True,
         )
     ]
 
@@ -52,13 +87,23 @@ def build_road(config: Config) -> Road:
     profile = config["road_profile.profile"]
     dt = period_s(config)
     speed_mps = config["road_profile.speed_kmh"] * KMH_TO_MPS
-    if profile == "recorded":
+    if profile == RoadProfile.RECORDED:
         return recorded_road(config)
-    if profile in ("iso8608", "variable"):
-        return RandomRoad(road_segments(config), config["road_profile.cutoff_spatial_frequency_per_m"], config["road_profile.seed"], dt)
-    if profile == "sine":
-        return SineRoad(config["road_profile.sine_amplitude_m"], config["road_profile.sine_frequency_hz"], speed_mps, dt)
-    if profile == "sweep":
+    if profile in RANDOM_PROFILES:
+        return RandomRoad(
+            road_segments(config),
+            config["road_profile.cutoff_spatial_frequency_per_m"],
+            config["road_profile.seed"],
+            dt,
+        )
+    if profile == RoadProfile.SINE:
+        return SineRoad(
+            config["road_profile.sine_amplitude_m"],
+            config["road_profile.sine_frequency_hz"],
+            speed_mps,
+            dt,
+        )
+    if profile == RoadProfile.SWEEP:
         return SweepRoad(
             config["road_profile.sine_amplitude_m"],
             config["road_profile.sweep_start_frequency_hz"],
@@ -67,7 +112,7 @@ def build_road(config: Config) -> Road:
             speed_mps,
             dt,
         )
-    sign = 1.0 if profile == "bump" else -1.0
+    sign = 1.0 if profile == RoadProfile.BUMP else -1.0
     return EventRoad(
         sign * config["road_profile.event_height_m"],
         config["road_profile.event_length_m"],
@@ -84,8 +129,8 @@ def recorded_road(config: Config) -> RecordedRoad:
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
 
-    from suspension_regen.config import ConfigError
-    from suspension_regen.nodes.bag import BagError, bag_file
+    from suspension_regen.errors import BagError, ConfigError
+    from suspension_regen.nodes.bag import bag_file
 
     where = Path(config["road_profile.recorded_bag"])
     try:
@@ -99,23 +144,38 @@ def recorded_road(config: Config) -> RecordedRoad:
         with open(file, "rb") as handle:
             reader = make_reader(handle, decoder_factories=[DecoderFactory()])
             summary = reader.get_summary()
-            topics = [c.topic for c in summary.channels.values() if c.topic.endswith("/road/profile")] if summary is not None else []
-            for _, _, message, decoded in reader.iter_decoded_messages(topics=topics[:1], log_time_order=True):
+            topics = (
+                [c.topic for c in summary.channels.values() if c.topic.endswith("/road/profile")]
+                if summary is not None
+                else []
+            )
+            for _, _, message, decoded in reader.iter_decoded_messages(
+                topics=topics[:1], log_time_order=True
+            ):
                 distances.append(decoded.point.x)
                 heights.append(decoded.point.z)
                 stamps.append(message.log_time)
-    except Exception as error:
-        raise ConfigError(f"road_profile.recorded_bag: {str(where)!r} cannot be read ({error.__class__.__name__}: {error})") from None
+    except Exception as error:  # noqa: BLE001 - any reader failure means the bag is unusable
+        raise ConfigError(
+            f"road_profile.recorded_bag: {str(where)!r} cannot be read ({error.__class__.__name__}:"
+            f" {error})"
+        ) from None
     needed = step_count(config) + 1
     if len(heights) < 2:
-        raise ConfigError(f"road_profile.recorded_bag: {str(where)!r} has no road/profile to replay")
+        raise ConfigError(
+            f"road_profile.recorded_bag: {str(where)!r} has no road/profile to replay"
+        )
     recorded_rate = 1.0e9 / ((stamps[-1] - stamps[0]) / (len(stamps) - 1))
     if abs(recorded_rate / config["sim.rate_hz"] - 1.0) > 1e-6:
-        raise ConfigError(f"road_profile.recorded_bag: the road was recorded at {recorded_rate:g} Hz; set sim.rate_hz to it (now {config['sim.rate_hz']:g})")
+        raise ConfigError(
+            f"road_profile.recorded_bag: the road was recorded at {recorded_rate:g} Hz; set"
+            f" sim.rate_hz to it (now {config['sim.rate_hz']:g})"
+        )
     if len(heights) < needed:
         raise ConfigError(
-            f"road_profile.recorded_bag: the recorded road covers {(len(heights) - 1) / recorded_rate:g} s; "
-            f"sim.duration_s {config['sim.duration_s']:g} s is longer"
+            "road_profile.recorded_bag: the recorded road covers"
+            f" {(len(heights) - 1) / recorded_rate:g} s; sim.duration_s"
+            f" {config['sim.duration_s']:g} s is longer"
         )
     return RecordedRoad(distances, heights, period_s(config))
 
@@ -126,58 +186,49 @@ def quarter_car_parameters(config: Config) -> QuarterCarParameters:
     The strut's viscous damping is the conventional damper in `passive` mode and
     the parasitic damping left beside the linkage in every other mode.
     """
-    damping_key = "quarter_car.damping_n_s_per_m" if config["active_controller.mode"] == "passive" else "quarter_car.parasitic_damping_n_s_per_m"
-    return QuarterCarParameters(
-        body_mass_kg=config["quarter_car.body_mass_kg"],
-        wheel_mass_kg=config["quarter_car.wheel_mass_kg"],
-        spring_stiffness_n_per_m=config["quarter_car.spring_stiffness_n_per_m"],
-        damping_n_s_per_m=config[damping_key],
-        tire_stiffness_n_per_m=config["quarter_car.tire_stiffness_n_per_m"],
+    damping_key = (
+        "quarter_car.damping_n_s_per_m"
+        if config["active_controller.mode"] == ControllerMode.PASSIVE
+        else "quarter_car.parasitic_damping_n_s_per_m"
+    )
+    return _from_keys(
+        config, QuarterCarParameters, "quarter_car.", damping_n_s_per_m=config[damping_key]
     )
 
 
 def linkage_installation(config: Config) -> LinkageInstallation:
     """The three-bar linkage and how it sits in the suspension."""
-    geometry = LinkageGeometry(
-        rod_length_m=config["linkage_generator.rod_length_m"],
-        anchor_radius_m=config["linkage_generator.anchor_radius_m"],
-        rod_diameter_m=config["linkage_generator.rod_diameter_m"],
-    )
-    return LinkageInstallation(
-        geometry=geometry,
+    return _from_keys(
+        config,
+        LinkageInstallation,
+        "linkage_generator.",
+        geometry=_from_keys(config, LinkageGeometry, "linkage_generator."),
         operating_angle_rad=math.radians(config["linkage_generator.operating_angle_deg"]),
-        stroke_ratio=config["linkage_generator.stroke_ratio"],
         min_angle_rad=math.radians(config["linkage_generator.min_angle_deg"]),
         max_angle_rad=math.radians(config["linkage_generator.max_angle_deg"]),
-        end_stop_stiffness_n_per_m=config["linkage_generator.end_stop_stiffness_n_per_m"],
-        end_stop_damping_n_s_per_m=config["linkage_generator.end_stop_damping_n_s_per_m"],
     )
 
 
 def generator_parameters(config: Config) -> GeneratorParameters:
     """The PM machine, bridge diodes and electrical model."""
-    return GeneratorParameters(
-        emf_constant_v_s_per_rad=config["linkage_generator.emf_constant_v_s_per_rad"],
-        pole_pairs=config["linkage_generator.pole_pairs"],
-        phase_resistance_ohm=config["linkage_generator.phase_resistance_ohm"],
-        phase_inductance_h=config["linkage_generator.phase_inductance_h"],
-        diode_forward_drop_v=config["linkage_generator.diode_forward_drop_v"],
-        emf_shape=config["linkage_generator.emf_shape"],
-        electrical_model=config["linkage_generator.electrical_model"],
+    return _from_keys(
+        config,
+        GeneratorParameters,
+        "linkage_generator.",
         firing_angle_rad=math.radians(config["linkage_generator.firing_angle_deg"]),
-        substeps_per_electrical_period=config["linkage_generator.substeps_per_electrical_period"],
     )
 
 
 def strut_mass_kg(config: Config) -> float:
     """Effective mass of the suspension's relative motion, ``m_b m_w / (m_b + m_w)``."""
-    body, wheel = config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"]
+    body = float(config["quarter_car.body_mass_kg"])
+    wheel = float(config["quarter_car.wheel_mass_kg"])
     return body * wheel / (body + wheel)
 
 
 def torsional_stiffness_n_m_per_rad(config: Config) -> float:
     """The linkage's torsional stiffness: infinite when rigid, else the paper's ``G I_p / l``."""
-    if config["linkage_generator.torsion_model"] == "rigid":
+    if config["linkage_generator.torsion_model"] == TorsionModel.RIGID:
         return math.inf
     return hollow_shaft_torsional_stiffness_n_m_per_rad(
         config["linkage_generator.youngs_modulus_pa"],
@@ -189,36 +240,34 @@ def torsional_stiffness_n_m_per_rad(config: Config) -> float:
 
 
 def build_harvester(config: Config, strut_mass: float | None = None) -> Harvester:
-    """The linkage-generator block, driving a strut of ``strut_mass`` (the car's by default; ``inf``, a velocity source)."""
-    drivetrain = DrivetrainParameters(
-        gear_ratio=config["linkage_generator.gear_ratio"],
-        gear_efficiency=config["linkage_generator.gear_efficiency"],
-        clutch=config["linkage_generator.clutch"],
-        one_way_engages_on=config["linkage_generator.one_way_engages_on"],
-        rotor_inertia_kg_m2=config["linkage_generator.rotor_inertia_kg_m2"],
-        bearing_friction_n_m=config["linkage_generator.bearing_friction_n_m"],
-        viscous_friction_n_m_s_per_rad=config["linkage_generator.viscous_friction_n_m_s_per_rad"],
+    """The linkage-generator block, driving a strut of ``strut_mass`` (the car's by default;
+    ``inf``, a velocity source).
+    """
+    drivetrain = _from_keys(
+        config,
+        DrivetrainParameters,
+        "linkage_generator.",
         torsional_stiffness_n_m_per_rad=torsional_stiffness_n_m_per_rad(config),
     )
     mass = strut_mass_kg(config) if strut_mass is None else strut_mass
-    return Harvester(linkage_installation(config), drivetrain, generator_parameters(config), period_s(config), mass, inverter_parameters(config))
+    return Harvester(
+        linkage_installation(config),
+        drivetrain,
+        generator_parameters(config),
+        period_s(config),
+        mass,
+        inverter_parameters(config),
+    )
 
 
 def inverter_parameters(config: Config) -> InverterParameters:
     """The inverter drive of the machine (idle, a diode bridge, unless a mode commands it)."""
-    return InverterParameters(
-        switch_resistance_ohm=config["linkage_generator.inverter_switch_resistance_ohm"],
-        current_limit_a=config["linkage_generator.inverter_current_limit_a"],
-        min_bus_voltage_v=config["linkage_generator.inverter_min_bus_voltage_v"],
-        inertia_compensation=config["linkage_generator.inverter_inertia_compensation"],
-    )
+    return _from_keys(config, InverterParameters, "linkage_generator.inverter_")
 
 
 def controller_settings(config: Config) -> ControllerSettings:
     """Mode, gains and limits from the ``active_controller.*`` keys."""
-    prefix = "active_controller."
-    fields = ControllerSettings.__dataclass_fields__
-    return ControllerSettings(**{name: config[prefix + name] for name in fields})
+    return _from_keys(config, ControllerSettings, "active_controller.")
 
 
 def build_controller(config: Config) -> Controller:
@@ -228,14 +277,4 @@ def build_controller(config: Config) -> Controller:
 
 def build_storage(config: Config) -> Storage:
     """The rectifier-supercapacitor block's DC bus."""
-    return Storage(
-        StorageParameters(
-            capacitance_f=config["rectifier_supercap.capacitance_f"],
-            esr_ohm=config["rectifier_supercap.esr_ohm"],
-            leakage_resistance_ohm=config["rectifier_supercap.leakage_resistance_ohm"],
-            rated_voltage_v=config["rectifier_supercap.rated_voltage_v"],
-            initial_voltage_v=config["rectifier_supercap.initial_voltage_v"],
-            load_resistance_ohm=config["rectifier_supercap.load_resistance_ohm"],
-        ),
-        period_s(config),
-    )
+    return Storage(_from_keys(config, StorageParameters, "rectifier_supercap."), period_s(config))

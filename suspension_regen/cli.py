@@ -10,18 +10,18 @@ import argparse
 import csv
 import json
 import math
-import os
-import shutil
 import sys
-import tempfile
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, Callable, NoReturn, Sequence
+from typing import Any, NoReturn
 
 import yaml
 
 from suspension_regen import __version__
-from suspension_regen.config import ConfigError, default_config_path, resolve
+from suspension_regen.config import default_config_path, resolve
+from suspension_regen.errors import BagError, ConfigError
+from suspension_regen.files import new_directory, new_file
 
 EXIT_BAD_INPUT = 2
 
@@ -34,7 +34,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _number(text: str, accepts: Callable[[float], bool], not_a: str, must_be: str) -> float:
-    """``text`` as a finite float that ``accepts`` takes; else an argument error naming what is allowed."""
+    """``text`` as a finite float that ``accepts`` takes; else an argument error naming what is
+    allowed.
+    """
     try:
         value = float(text)
     except ValueError:
@@ -56,95 +58,257 @@ def _numbers(text: str, accepts: Callable[[float], bool], not_a: str, must_be: s
 
 
 def _positive_seconds(text: str) -> float:
-    return _number(text, lambda v: v > 0.0, "is not a number of seconds", " must be a positive, finite number of seconds")
+    return _number(
+        text,
+        lambda v: v > 0.0,
+        "is not a number of seconds",
+        " must be a positive, finite number of seconds",
+    )
 
 
 def _fresh_directory(text: str) -> Path:
     path = Path(text)
     if path.exists() and not (path.is_dir() and not any(path.iterdir())):
-        raise argparse.ArgumentTypeError(f"{text!r} already exists and is not an empty directory; choose a new one")
+        raise argparse.ArgumentTypeError(
+            f"{text!r} already exists and is not an empty directory; choose a new one"
+        )
     return path
 
 
-def _add_config_arguments(parser: argparse.ArgumentParser, default_file: str) -> None:
-    parser.add_argument("--config", type=Path, help=f"ROS 2 params file (default: the package's config/{default_file})")
-    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help="override one key, e.g. road_profile.grade=C (repeatable)")
+def _add_config_arguments(
+    parser: argparse.ArgumentParser, default_file: str, duration: str | None = "simulated seconds"
+) -> None:
+    """``--config`` and ``--set``, and ``--duration`` (its help: ``duration``) unless ``None``."""
+    parser.add_argument(
+        "--config",
+        type=Path,
+        help=f"ROS 2 params file (default: the package's config/{default_file})",
+    )
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override one key, e.g. road_profile.grade=C (repeatable)",
+    )
+    if duration is not None:
+        parser.add_argument(
+            "--duration",
+            type=_positive_seconds,
+            metavar="S",
+            help=f"{duration} (overrides sim.duration_s)",
+        )
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The CLI's argument parser."""
-    parser = _Parser(prog="suspension-regen", description="Energy-regenerating suspension simulator.")
+    parser = _Parser(
+        prog="suspension-regen", description="Energy-regenerating suspension simulator."
+    )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     simulate = commands.add_parser("simulate", help="run the model offline and print its metrics")
     _add_config_arguments(simulate, "default.yaml")
-    simulate.add_argument("--duration", type=_positive_seconds, metavar="S", help="simulated seconds (overrides sim.duration_s)")
-    simulate.add_argument("--out", type=_fresh_directory, metavar="DIR", help="write trace.csv, metrics.json and the resolved config.yaml to a new directory")
-    simulate.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+    simulate.add_argument(
+        "--out",
+        type=_fresh_directory,
+        metavar="DIR",
+        help="write trace.csv, metrics.json and the resolved config.yaml to a new directory",
+    )
+    simulate.add_argument(
+        "--json", action="store_true", help="print the metrics as one JSON object"
+    )
 
-    run = commands.add_parser("run", help="run the node graph (one process per node) and print its metrics")
+    run = commands.add_parser(
+        "run", help="run the node graph (one process per node) and print its metrics"
+    )
     _add_config_arguments(run, "default.yaml")
-    run.add_argument("--duration", type=_positive_seconds, metavar="S", help="simulated seconds (overrides sim.duration_s)")
-    run.add_argument("--realtime", action="store_true", help="pace the graph to the wall clock (default: lockstep, as fast as it goes)")
-    run.add_argument("--namespace", type=_namespace, default="/suspension", metavar="NS", help="namespace of the graph's nodes and topics (default /suspension)")
-    run.add_argument("--single-process", action="store_true", help="compose the five nodes in one executor in this process")
-    run.add_argument("--road-from", type=Path, metavar="BAG", help="drive the road of a recording (same rate; sets road_profile.profile=recorded)")
+    run.add_argument(
+        "--realtime",
+        action="store_true",
+        help="pace the graph to the wall clock (default: lockstep, as fast as it goes)",
+    )
+    run.add_argument(
+        "--namespace",
+        type=_namespace,
+        default="/suspension",
+        metavar="NS",
+        help="namespace of the graph's nodes and topics (default /suspension)",
+    )
+    run.add_argument(
+        "--single-process",
+        action="store_true",
+        help="compose the five nodes in one executor in this process",
+    )
+    run.add_argument(
+        "--road-from",
+        type=Path,
+        metavar="BAG",
+        help="drive the road of a recording (same rate; sets road_profile.profile=recorded)",
+    )
     recording = run.add_mutually_exclusive_group()
-    recording.add_argument("--record", type=_fresh_bag, metavar="PATH", help="bag directory to record the run in (default: bags/run-<date>-<time>)")
+    recording.add_argument(
+        "--record",
+        type=_fresh_bag,
+        metavar="PATH",
+        help="bag directory to record the run in (default: bags/run-<date>-<time>)",
+    )
     recording.add_argument("--no-record", action="store_true", help="do not record the run")
     run.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
 
-    evaluate = commands.add_parser("evaluate", help="the metrics of a recorded run (its bag), the same keys as simulate and run")
-    evaluate.add_argument("bag", type=Path, metavar="BAG", help="rosbag2 directory (MCAP) or .mcap file")
-    evaluate.add_argument("--config", type=Path, help="params file of the run, for a bag that does not carry its config")
-    evaluate.add_argument("--baseline", type=Path, metavar="BAG", help="a second recording to compare with: inhibition ratios and energy deltas")
-    evaluate.add_argument("--plots", type=_fresh_directory, metavar="DIR", help="write PNG plots (accelerations, current, storage, road PSD) to a new directory")
-    evaluate.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+    evaluate = commands.add_parser(
+        "evaluate",
+        help="the metrics of a recorded run (its bag), the same keys as simulate and run",
+    )
+    evaluate.add_argument(
+        "bag", type=Path, metavar="BAG", help="rosbag2 directory (MCAP) or .mcap file"
+    )
+    evaluate.add_argument(
+        "--config",
+        type=Path,
+        help="params file of the run, for a bag that does not carry its config",
+    )
+    evaluate.add_argument(
+        "--baseline",
+        type=Path,
+        metavar="BAG",
+        help="a second recording to compare with: inhibition ratios and energy deltas",
+    )
+    evaluate.add_argument(
+        "--plots",
+        type=_fresh_directory,
+        metavar="DIR",
+        help="write PNG plots (accelerations, current, storage, road PSD) to a new directory",
+    )
+    evaluate.add_argument(
+        "--json", action="store_true", help="print the metrics as one JSON object"
+    )
 
-    replay = commands.add_parser("replay", help="publish a recording with its recorded timing and /clock, as if live")
+    replay = commands.add_parser(
+        "replay", help="publish a recording with its recorded timing and /clock, as if live"
+    )
     replay.add_argument("bag", type=Path, metavar="BAG", help="rosbag2 directory or .mcap file")
-    replay.add_argument("--rate", type=_rate, default=1.0, metavar="X", help="playback speed, 1 is as recorded (default 1)")
-    replay.add_argument("--topics", nargs="+", metavar="TOPIC", help="replay only these topics (full names)")
+    replay.add_argument(
+        "--rate",
+        type=_rate,
+        default=1.0,
+        metavar="X",
+        help="playback speed, 1 is as recorded (default 1)",
+    )
+    replay.add_argument(
+        "--topics", nargs="+", metavar="TOPIC", help="replay only these topics (full names)"
+    )
     replay.add_argument("--loop", action="store_true", help="start over at the end, until Ctrl-C")
-    replay.add_argument("--delay", type=_positive_seconds, default=1.0, metavar="S", help="wait before the first message and after the last, for subscribers to match (default 1)")
+    replay.add_argument(
+        "--delay",
+        type=_positive_seconds,
+        default=1.0,
+        metavar="S",
+        help=(
+            "wait before the first message and after the last, for subscribers to match (default 1)"
+        ),
+    )
 
-    recover = commands.add_parser("recover", help="rebuild a valid bag from what a killed recorder left (exit 0: nothing lost, 3: tail lost, 1: nothing recovered)")
+    recover = commands.add_parser(
+        "recover",
+        help=(
+            "rebuild a valid bag from what a killed recorder left (exit 0: nothing lost, 3: tail"
+            " lost, 1: nothing recovered)"
+        ),
+    )
     recover.add_argument("bag", type=Path, metavar="BAG", help="rosbag2 directory or .mcap file")
-    recover.add_argument("-o", "--out", type=_fresh_bag, metavar="OUT", help="new bag directory (default: BAG-recovered)")
+    recover.add_argument(
+        "-o",
+        "--out",
+        type=_fresh_bag,
+        metavar="OUT",
+        help="new bag directory (default: BAG-recovered)",
+    )
 
-    bench = commands.add_parser("bench", help="the paper's bench test (Table 2): sine stroke on the linkage, 50 ohm load")
-    _add_config_arguments(bench, "prototype.yaml")
-    bench.add_argument("--frequencies", type=_frequencies, metavar="LIST", help="comma-separated excitation frequencies in Hz (default: Table 2's)")
+    bench = commands.add_parser(
+        "bench", help="the paper's bench test (Table 2): sine stroke on the linkage, 50 ohm load"
+    )
+    _add_config_arguments(bench, "prototype.yaml", duration=None)
+    bench.add_argument(
+        "--frequencies",
+        type=_frequencies,
+        metavar="LIST",
+        help="comma-separated excitation frequencies in Hz (default: Table 2's)",
+    )
     bench.add_argument("--json", action="store_true", help="print the results as one JSON object")
 
-    ride = commands.add_parser("ride", help="passive against energy-fed on a grade B road at the paper's Table 3 speeds")
-    _add_config_arguments(ride, "default.yaml")
-    ride.add_argument("--duration", type=_positive_seconds, metavar="S", help="simulated seconds per run (overrides sim.duration_s)")
-    ride.add_argument("--speeds", type=_speeds, metavar="LIST", help="comma-separated speeds in km/h (default: 10,30,40,60)")
+    ride = commands.add_parser(
+        "ride", help="passive against energy-fed on a grade B road at the paper's Table 3 speeds"
+    )
+    _add_config_arguments(ride, "default.yaml", "simulated seconds per run")
+    ride.add_argument(
+        "--speeds",
+        type=_speeds,
+        metavar="LIST",
+        help="comma-separated speeds in km/h (default: 10,30,40,60)",
+    )
     ride.add_argument("--json", action="store_true", help="print the rows as one JSON object")
 
-    trade = commands.add_parser("tradeoff", help="comfort against net energy over a sweep of the skyhook gain, per clutch (PNG)")
-    _add_config_arguments(trade, "default.yaml")
-    trade.add_argument("--out", type=_new_png, required=True, metavar="PNG", help="new PNG file for the plot")
-    trade.add_argument("--duration", type=_positive_seconds, metavar="S", help="simulated seconds per run (overrides sim.duration_s)")
-    trade.add_argument("--speed", type=_speed, default=40.0, metavar="KMH", help="vehicle speed on the grade B road (default 40)")
-    trade.add_argument("--gains", type=_gains, metavar="LIST", help="comma-separated skyhook gains in N s/m (default: 500,1000,2000,3000,5000,8000)")
+    trade = commands.add_parser(
+        "tradeoff",
+        help="comfort against net energy over a sweep of the skyhook gain, per clutch (PNG)",
+    )
+    _add_config_arguments(trade, "default.yaml", "simulated seconds per run")
+    trade.add_argument(
+        "--out", type=_new_png, required=True, metavar="PNG", help="new PNG file for the plot"
+    )
+    trade.add_argument(
+        "--speed",
+        type=_speed,
+        default=40.0,
+        metavar="KMH",
+        help="vehicle speed on the grade B road (default 40)",
+    )
+    trade.add_argument(
+        "--gains",
+        type=_gains,
+        metavar="LIST",
+        help="comma-separated skyhook gains in N s/m (default: 500,1000,2000,3000,5000,8000)",
+    )
     trade.add_argument("--json", action="store_true", help="print the points as one JSON object")
 
-    fit = commands.add_parser("identify", help="fit the prototype's unknown parameters to Table 2 by least squares")
-    _add_config_arguments(fit, "prototype.yaml")
-    fit.add_argument("--fit", type=_key_list, metavar="KEYS", help="comma-separated keys to fit (default: EMF constant and phase inductance)")
-    fit.add_argument("--out", type=_new_file, metavar="FILE", help="write the starting config with the fitted values to a new params file")
+    fit = commands.add_parser(
+        "identify", help="fit the prototype's unknown parameters to Table 2 by least squares"
+    )
+    _add_config_arguments(fit, "prototype.yaml", duration=None)
+    fit.add_argument(
+        "--fit",
+        type=_key_list,
+        metavar="KEYS",
+        help="comma-separated keys to fit (default: EMF constant and phase inductance)",
+    )
+    fit.add_argument(
+        "--out",
+        type=_new_file,
+        metavar="FILE",
+        help="write the starting config with the fitted values to a new params file",
+    )
     fit.add_argument("--json", action="store_true", help="print the fit as one JSON object")
     return parser
 
 
 def _frequencies(text: str) -> list[float]:
-    return _numbers(text, lambda v: 0.0 < v <= 100.0, "is not a comma-separated list of frequencies in Hz", ": every frequency must be a finite number in (0, 100] Hz")
+    return _numbers(
+        text,
+        lambda v: 0.0 < v <= 100.0,
+        "is not a comma-separated list of frequencies in Hz",
+        ": every frequency must be a finite number in (0, 100] Hz",
+    )
 
 
 def _speed(text: str) -> float:
-    return _number(text, lambda v: 0.0 < v <= 250.0, "is not a speed in km/h", ": a speed must be a finite number in (0, 250] km/h")
+    return _number(
+        text,
+        lambda v: 0.0 < v <= 250.0,
+        "is not a speed in km/h",
+        ": a speed must be a finite number in (0, 250] km/h",
+    )
 
 
 def _speeds(text: str) -> list[float]:
@@ -152,7 +316,12 @@ def _speeds(text: str) -> list[float]:
 
 
 def _gains(text: str) -> list[float]:
-    return _numbers(text, lambda v: 0.0 <= v <= 1.0e6, "is not a comma-separated list of gains in N s/m", ": every gain must be a finite number in [0, 1e6] N s/m")
+    return _numbers(
+        text,
+        lambda v: 0.0 <= v <= 1.0e6,
+        "is not a comma-separated list of gains in N s/m",
+        ": every gain must be a finite number in [0, 1e6] N s/m",
+    )
 
 
 def _new_png(text: str) -> Path:
@@ -164,19 +333,34 @@ def _new_png(text: str) -> Path:
 def _fresh_bag(text: str) -> Path:
     path = Path(text)
     if path.exists():
-        raise argparse.ArgumentTypeError(f"{text!r} already exists; a recording never overwrites, choose a new bag path")
+        raise argparse.ArgumentTypeError(
+            f"{text!r} already exists; a recording never overwrites, choose a new bag path"
+        )
     return path
 
 
 def _rate(text: str) -> float:
-    return _number(text, lambda v: 0.0 < v <= 1000.0, "is not a playback rate", ": the playback rate must be a finite number in (0, 1000]")
+    return _number(
+        text,
+        lambda v: 0.0 < v <= 1000.0,
+        "is not a playback rate",
+        ": the playback rate must be a finite number in (0, 1000]",
+    )
 
 
 def _namespace(text: str) -> str:
     name = text if text.startswith("/") else "/" + text
     parts = name.strip("/").split("/")
-    if not all(part and (part[0].isalpha() or part[0] == "_") and all(c.isalnum() or c == "_" for c in part) for part in parts):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a ROS namespace: letters, digits and underscores, parts separated by /, not starting with a digit")
+    if not all(
+        part
+        and (part[0].isalpha() or part[0] == "_")
+        and all(c.isalnum() or c == "_" for c in part)
+        for part in parts
+    ):
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a ROS namespace: letters, digits and underscores, parts separated by"
+            " /, not starting with a digit"
+        )
     return "/" + "/".join(parts)
 
 
@@ -203,26 +387,24 @@ def _print_metrics(metrics: dict[str, Any], as_json: bool) -> None:
             flat[key] = value
     width = max(len(key) for key in flat)
     for key, value in flat.items():
-        shown = f"{value:.6g}" if isinstance(value, float) else ("-" if value is None else str(value))
+        shown = (
+            f"{value:.6g}" if isinstance(value, float) else ("-" if value is None else str(value))
+        )
         print(f"{key:<{width}}  {shown}")
 
 
-def write_run_directory(out: Path, trace: dict[str, Any], metrics: dict[str, Any], params_file: dict[str, Any]) -> None:
-    """Write a run's outputs into a sibling temporary directory, then move it to ``out`` whole."""
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+def write_run_directory(
+    out: Path, trace: dict[str, Any], metrics: dict[str, Any], params_file: dict[str, Any]
+) -> None:
+    """Write a run's outputs into ``out``, whole or not at all."""
+    with new_directory(out) as staging:
         names = list(trace)
         with open(staging / "trace.csv", "w", newline="") as handle:
             writer = csv.writer(handle)
             writer.writerow(names)
-            writer.writerows(zip(*(trace[name].tolist() for name in names)))
+            writer.writerows(zip(*(trace[name].tolist() for name in names), strict=True))
         (staging / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
         (staging / "config.yaml").write_text(yaml.safe_dump(params_file, sort_keys=False))
-        os.replace(staging, out)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
 
 
 def _simulate(args: argparse.Namespace) -> int:
@@ -264,10 +446,20 @@ def _bench(args: argparse.Namespace) -> int:
                 row[f"error_{key}"] = row[key] / reference[key] - 1.0
         rows.append(row)
     if args.json:
-        print(json.dumps({"load_ohm": config["rectifier_supercap.load_resistance_ohm"], "points": rows}))
+        print(
+            json.dumps(
+                {"load_ohm": config["rectifier_supercap.load_resistance_ohm"], "points": rows}
+            )
+        )
         return 0
-    print(f"bench: sine stroke {config['road_profile.sine_amplitude_m'] * 1000:g} mm on the linkage, {config['rectifier_supercap.load_resistance_ohm']:g} ohm load")
-    print(f"{'f (Hz)':>7} {'I max (A)':>10} {'paper':>7} {'err':>7} {'U max (V)':>10} {'paper':>7} {'err':>7} {'P max (W)':>10} {'paper':>7} {'err':>7} {'P mean (W)':>11}")
+    print(
+        f"bench: sine stroke {config['road_profile.sine_amplitude_m'] * 1000:g} mm on the linkage,"
+        f" {config['rectifier_supercap.load_resistance_ohm']:g} ohm load"
+    )
+    print(
+        f"{'f (Hz)':>7} {'I max (A)':>10} {'paper':>7} {'err':>7} {'U max (V)':>10} {'paper':>7}"
+        f" {'err':>7} {'P max (W)':>10} {'paper':>7} {'err':>7} {'P mean (W)':>11}"
+    )
     for row in rows:
         cells = [f"{row['excitation_hz']:>7.2f}"]
         for key in ("max_current_a", "max_voltage_v", "max_power_w"):
@@ -298,33 +490,52 @@ def _identify(args: argparse.Namespace) -> int:
     }
     if args.out is not None:
         fitted = with_values(config, result.values)
-        write_new_file(args.out, yaml.safe_dump(fitted.to_params_file(), sort_keys=False))
+        with new_file(args.out) as staging:
+            staging.write_text(yaml.safe_dump(fitted.to_params_file(), sort_keys=False))
     if args.json:
         print(json.dumps(report))
         return 0
     print(f"least-squares fit of peak load voltage to Table 2 ({result.evaluations} bench runs)")
     for key, value in result.values.items():
         print(f"  {key} = {value:.6g} +- {result.standard_errors[key]:.2g}")
-    for frequency, error in zip(result.frequencies_hz, result.relative_errors):
+    for frequency, error in zip(result.frequencies_hz, result.relative_errors, strict=True):
         print(f"  {frequency:.2f} Hz: peak voltage {100 * error:+.2f} % against the paper")
-    print(f"  rms relative error {100 * result.rms_relative_error:.2f} %; correlation {result.correlation}")
+    print(
+        f"  rms relative error {100 * result.rms_relative_error:.2f} %; correlation"
+        f" {result.correlation}"
+    )
     return 0
 
 
 def _run(args: argparse.Namespace) -> int:
-    from suspension_regen.nodes.launcher import GraphFault, run_graph
+    from suspension_regen.errors import GraphFault
+    from suspension_regen.nodes.launcher import run_graph
 
-    road = ["road_profile.profile=recorded", f"road_profile.recorded_bag={args.road_from.resolve()}"] if args.road_from is not None else []
+    road = (
+        ["road_profile.profile=recorded", f"road_profile.recorded_bag={args.road_from.resolve()}"]
+        if args.road_from is not None
+        else []
+    )
     config = resolve(args.config, [*args.overrides, *road], args.duration)
     if args.road_from is not None:
         from suspension_regen.blocks import build_road
 
         build_road(config)
-    record = None if args.no_record else (args.record or Path("bags") / time.strftime("run-%Y%m%d-%H%M%S"))
+    record = (
+        None
+        if args.no_record
+        else (args.record or Path("bags") / time.strftime("run-%Y%m%d-%H%M%S"))
+    )
     if record is not None and record.exists():
         raise ConfigError(f"--record: {str(record)!r} already exists; choose a new bag path")
     try:
-        outcome = run_graph(config, namespace=args.namespace, realtime=args.realtime, single_process=args.single_process, record=record)
+        outcome = run_graph(
+            config,
+            namespace=args.namespace,
+            realtime=args.realtime,
+            single_process=args.single_process,
+            record=record,
+        )
     except GraphFault as fault:
         print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
         return 1
@@ -338,36 +549,29 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
-    from suspension_regen.nodes.bag import BagError
-    from suspension_regen.nodes.evaluate import evaluate_bag
-
-    from suspension_regen.nodes.evaluate import compare
+    from suspension_regen.nodes.evaluate import compare, evaluate_bag
     from suspension_regen.plots import write_run_plots
 
-    try:
-        metrics, trace = evaluate_bag(args.bag, args.config)
-        baseline = evaluate_bag(args.baseline, None)[0] if args.baseline is not None else None
-    except BagError as error:
-        print(f"suspension-regen: error: {error}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+    metrics, trace = evaluate_bag(args.bag, args.config)
+    baseline = evaluate_bag(args.baseline, None)[0] if args.baseline is not None else None
     if args.plots is not None:
         from suspension_regen.nodes.evaluate import config_of_bag
 
         write_run_plots(trace, config_of_bag(args.bag, args.config), args.plots)
-    report = metrics if baseline is None else {"metrics": metrics, "baseline": baseline, **compare(metrics, baseline)}
+    report = (
+        metrics
+        if baseline is None
+        else {"metrics": metrics, "baseline": baseline, **compare(metrics, baseline)}
+    )
     _print_metrics(report, args.json)
     return 0
 
 
 def _replay(args: argparse.Namespace) -> int:
-    from suspension_regen.nodes.bag import BagError
     from suspension_regen.nodes.replay import replay
 
     try:
         sent = replay(args.bag, args.rate, args.topics, args.loop, args.delay)
-    except BagError as error:
-        print(f"suspension-regen: error: {error}", file=sys.stderr)
-        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("suspension-regen: replay interrupted", file=sys.stderr)
         return 130
@@ -376,18 +580,17 @@ def _replay(args: argparse.Namespace) -> int:
 
 
 def _recover(args: argparse.Namespace) -> int:
-    from suspension_regen.nodes.bag import BagError
     from suspension_regen.nodes.recover import recover_bag
 
-    try:
-        recovery = recover_bag(args.bag, args.out)
-    except BagError as error:
-        print(f"suspension-regen: error: {error}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+    recovery = recover_bag(args.bag, args.out)
     if recovery.messages == 0:
         print(f"suspension-regen: nothing could be recovered from {args.bag}", file=sys.stderr)
     else:
-        state = "complete, nothing lost" if recovery.complete else "cut off: the tail after the last whole chunk is lost"
+        state = (
+            "complete, nothing lost"
+            if recovery.complete
+            else "cut off: the tail after the last whole chunk is lost"
+        )
         print(f"recovered {recovery.messages} messages into {recovery.out} ({state})")
     return recovery.exit_status
 
@@ -398,26 +601,42 @@ def _ride(args: argparse.Namespace) -> int:
     config = resolve(args.config, args.overrides, args.duration)
     rows = ride_comparison(config, args.speeds or TABLE3_SPEEDS_KMH)
     if args.json:
-        print(json.dumps({"mode": config["active_controller.mode"], "duration_s": config["sim.duration_s"], "rows": [row_dict(row) for row in rows]}))
+        print(
+            json.dumps(
+                {
+                    "mode": config["active_controller.mode"],
+                    "duration_s": config["sim.duration_s"],
+                    "rows": [row_dict(row) for row in rows],
+                }
+            )
+        )
         return 0
     print(
-        f"ride: passive against {config['active_controller.mode']} ({config['linkage_generator.clutch']} clutch), "
-        f"ISO 8608 grade B, {config['sim.duration_s']:g} s per run, seed {config['road_profile.seed']}"
+        f"ride: passive against {config['active_controller.mode']}"
+        f" ({config['linkage_generator.clutch']} clutch), ISO 8608 grade B,"
+        f" {config['sim.duration_s']:g} s per run, seed {config['road_profile.seed']}"
     )
     print(
-        f"{'v (km/h)':>8} {'passive':>8} {'fed':>7} {'inhib.':>7} | {'paper':>6} {'paper':>6} {'paper':>7} |"
-        f" {'harvest':>8} {'spent':>8} {'net':>8} {'self':>5} | {'tyre load':>9}"
+        f"{'v (km/h)':>8} {'passive':>8} {'fed':>7} {'inhib.':>7} | {'paper':>6} {'paper':>6}"
+        f" {'paper':>7} | {'harvest':>8} {'spent':>8} {'net':>8} {'self':>5} | {'tyre load':>9}"
     )
-    print(f"{'':>8} {'(m/s^2)':>8} {'(m/s^2)':>7} {'(%)':>7} | {'pass.':>6} {'fed':>6} {'inh.(%)':>7} | {'(J)':>8} {'(J)':>8} {'(J)':>8} {'pow.':>5} | {'fed/pass':>9}")
+    print(
+        f"{'':>8} {'(m/s^2)':>8} {'(m/s^2)':>7} {'(%)':>7} | {'pass.':>6} {'fed':>6} {'inh.(%)':>7}"
+        f" | {'(J)':>8} {'(J)':>8} {'(J)':>8} {'pow.':>5} | {'fed/pass':>9}"
+    )
     for row in rows:
         paper = (
-            f"{row.paper_passive_rms_body_accel_mps2:>6.3f} {row.paper_energy_fed_rms_body_accel_mps2:>6.3f} {row.paper_inhibition_ratio_pct:>7.2f}"
+            f"{row.paper_passive_rms_body_accel_mps2:>6.3f}"
+            f" {row.paper_energy_fed_rms_body_accel_mps2:>6.3f}"
+            f" {row.paper_inhibition_ratio_pct:>7.2f}"
             if row.paper_inhibition_ratio_pct is not None
             else f"{'-':>6} {'-':>6} {'-':>7}"
         )
         print(
-            f"{row.speed_kmh:>8g} {row.passive_rms_body_accel_mps2:>8.3f} {row.energy_fed_rms_body_accel_mps2:>7.3f} {row.inhibition_ratio_pct:>7.2f} | {paper} |"
-            f" {row.harvested_energy_j:>8.1f} {row.actuation_energy_j:>8.1f} {row.net_energy_j:>8.1f} {'yes' if row.self_powered else 'no':>5} |"
+            f"{row.speed_kmh:>8g} {row.passive_rms_body_accel_mps2:>8.3f}"
+            f" {row.energy_fed_rms_body_accel_mps2:>7.3f} {row.inhibition_ratio_pct:>7.2f} |"
+            f" {paper} | {row.harvested_energy_j:>8.1f} {row.actuation_energy_j:>8.1f}"
+            f" {row.net_energy_j:>8.1f} {'yes' if row.self_powered else 'no':>5} |"
             f" {row.energy_fed_rms_dynamic_tire_load_n / row.passive_rms_dynamic_tire_load_n:>9.2f}"
         )
     return 0
@@ -430,44 +649,50 @@ def _tradeoff(args: argparse.Namespace) -> int:
 
     config = resolve(args.config, args.overrides, args.duration)
     points = tradeoff(config, args.gains or DEFAULT_GAINS, speed_kmh=args.speed)
-    title = f"grade B, {args.speed:g} km/h, {config['sim.duration_s']:g} s per run; labels: {SWEEP_KEY.split('.')[-1]}"
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    handle, staging = tempfile.mkstemp(prefix=f".{args.out.name}.", suffix=".png", dir=args.out.parent)
-    os.close(handle)
-    try:
-        plot_tradeoff(points, Path(staging), title)
-        os.link(staging, args.out)
-    finally:
-        os.unlink(staging)
+    title = (
+        f"grade B, {args.speed:g} km/h, {config['sim.duration_s']:g} s per run; labels:"
+        f" {SWEEP_KEY.split('.')[-1]}"
+    )
+    with new_file(args.out, suffix=".png") as staging:
+        plot_tradeoff(points, staging, title)
     if args.json:
-        print(json.dumps({"plot": str(args.out), "sweep_key": SWEEP_KEY, "points": [asdict(point) for point in points]}))
+        print(
+            json.dumps(
+                {
+                    "plot": str(args.out),
+                    "sweep_key": SWEEP_KEY,
+                    "points": [asdict(point) for point in points],
+                }
+            )
+        )
         return 0
     print(f"wrote {args.out}")
     print(f"{'clutch':>8} {'mode':>15} {'gain':>8} {'inhib. (%)':>10} {'net (W)':>8}")
     for point in points:
-        print(f"{point.clutch:>8} {point.mode:>15} {point.gain:>8g} {point.inhibition_ratio_pct:>10.2f} {point.net_energy_j / point.duration_s:>8.3f}")
+        print(
+            f"{point.clutch:>8} {point.mode:>15} {point.gain:>8g}"
+            f" {point.inhibition_ratio_pct:>10.2f} {point.net_energy_j / point.duration_s:>8.3f}"
+        )
     return 0
-
-
-def write_new_file(path: Path, text: str) -> None:
-    """Write ``text`` to a new file through a temporary sibling, so it is there whole or not at all."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, staging = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.link(staging, path)
-    finally:
-        os.unlink(staging)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
-        commands = {"run": _run, "evaluate": _evaluate, "recover": _recover, "replay": _replay, "simulate": _simulate, "bench": _bench, "identify": _identify, "ride": _ride, "tradeoff": _tradeoff}
+        commands = {
+            "run": _run,
+            "evaluate": _evaluate,
+            "recover": _recover,
+            "replay": _replay,
+            "simulate": _simulate,
+            "bench": _bench,
+            "identify": _identify,
+            "ride": _ride,
+            "tradeoff": _tradeoff,
+        }
         return commands[args.command](args)
-    except ConfigError as error:
+    except (ConfigError, BagError) as error:
         print(f"suspension-regen: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
 

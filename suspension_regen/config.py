@@ -22,24 +22,39 @@ from __future__ import annotations
 import math
 import os
 import sys
+from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Collection, Mapping
+from typing import Any, cast
 
 import yaml
 
-from suspension_regen.model.controller import ENERGY_AWARE_LAWS, INVERTER_MODES, MODES, MOTORING_MODES
+from suspension_regen.errors import ConfigError
+from suspension_regen.model.controller import (
+    ENERGY_AWARE_LAWS,
+    INVERTER_MODES,
+    MODES,
+    MOTORING_MODES,
+    ControlLaw,
+    ControllerMode,
+)
+from suspension_regen.model.generator import ElectricalModel, EmfShape
+from suspension_regen.model.harvester import Clutch, Stroke
 from suspension_regen.model.iso8608 import GRADES
+from suspension_regen.model.linkage import TorsionModel
+from suspension_regen.model.road import RoadProfile
 
-NODE_NAMES = ("road_profile", "quarter_car", "linkage_generator", "rectifier_supercap", "active_controller")
+NODE_NAMES = (
+    "road_profile",
+    "quarter_car",
+    "linkage_generator",
+    "rectifier_supercap",
+    "active_controller",
+)
 GLOBAL_SECTION = "/**"
 GLOBAL_PREFIXES = ("sim",)
 
 Value = bool | int | float | str | list[str] | list[float]
-
-
-class ConfigError(ValueError):
-    """A config file, key or value that cannot be used; the message says what is allowed."""
 
 
 @dataclass(frozen=True)
@@ -77,6 +92,9 @@ class ParameterSpec:
         """Whether the value is an array parameter."""
         return isinstance(self.default, list)
 
+    def _shown(self, bound: float) -> str:
+        return str(int(bound)) if self.kind is int else f"{bound:g}"
+
     def allowed(self) -> str:
         """Human-readable description of the allowed values."""
         if self.choices is not None:
@@ -87,9 +105,8 @@ class ParameterSpec:
             bounds = ""
         else:
             low = "(" if self.minimum_exclusive else "["
-            shown = (lambda v: str(int(v))) if self.kind is int else (lambda v: f"{v:g}")
-            lo = "-inf" if self.minimum is None else shown(self.minimum)
-            hi = "inf" if self.maximum is None else shown(self.maximum)
+            lo = "-inf" if self.minimum is None else self._shown(self.minimum)
+            hi = "inf" if self.maximum is None else self._shown(self.maximum)
             bounds = f" in {low}{lo}, {hi}]"
         return f"a list of {kind}s{bounds}" if self.is_list else f"{article} {kind}{bounds}"
 
@@ -97,90 +114,608 @@ class ParameterSpec:
 _GRADE_CHOICES = tuple(GRADES)
 
 SCHEMA: tuple[ParameterSpec, ...] = (
-    ParameterSpec("sim.rate_hz", 1000.0, "Hz", "Fixed exchange rate: every block steps and every topic publishes once per period.", 50.0, 20000.0),
-    ParameterSpec("sim.duration_s", 60.0, "s", "Simulated time of a run.", 0.0, 1.0e6, minimum_exclusive=True),
-    ParameterSpec("road_profile.profile", "iso8608", "", "Road excitation; `recorded` replays the road of `road_profile.recorded_bag`.", choices=("iso8608", "variable", "sine", "sweep", "bump", "pothole", "recorded")),
-    ParameterSpec("road_profile.recorded_bag", "", "", "Bag (directory or .mcap) whose road/profile a `recorded` road replays; recorded at sim.rate_hz, at least as long as the run."),
-    ParameterSpec("road_profile.grade", "B", "", "ISO 8608 grade of an `iso8608` road (nominal Gq(n0), Table 1).", choices=_GRADE_CHOICES),
-    ParameterSpec("road_profile.speed_kmh", 40.0, "km/h", "Vehicle speed on `iso8608`, `bump` and `pothole` roads (distance only on `sine`, `sweep`).", 0.0, 250.0, minimum_exclusive=True),
-    ParameterSpec("road_profile.seed", 1, "", "Seed of the random road; the same seed gives the same road.", 0, 2**63 - 1),
-    ParameterSpec("road_profile.cutoff_spatial_frequency_per_m", 0.011, "1/m", "Low cut-off n_c of the filtered white noise (f0 = n_c v).", 0.0, 0.05, minimum_exclusive=True),
-    ParameterSpec("road_profile.sine_frequency_hz", 1.49, "Hz", "Frequency of a `sine` road; below half of `sim.rate_hz`.", 0.0, 1000.0, minimum_exclusive=True),
-    ParameterSpec("road_profile.sine_amplitude_m", 0.01, "m", "Amplitude of `sine` and `sweep` roads.", 0.0, 0.5),
-    ParameterSpec("road_profile.sweep_start_frequency_hz", 0.5, "Hz", "Start frequency of a linear `sweep` spanning `sim.duration_s`.", 0.0, 1000.0, minimum_exclusive=True),
-    ParameterSpec("road_profile.sweep_end_frequency_hz", 25.0, "Hz", "End frequency of a `sweep`; below half of `sim.rate_hz`.", 0.0, 1000.0, minimum_exclusive=True),
-    ParameterSpec("road_profile.event_height_m", 0.05, "m", "Height of a `bump`, depth of a `pothole` (raised-cosine shape).", 0.0, 0.3, minimum_exclusive=True),
-    ParameterSpec("road_profile.event_length_m", 0.5, "m", "Length of the bump or pothole along the road.", 0.0, 20.0, minimum_exclusive=True),
-    ParameterSpec("road_profile.event_position_m", 10.0, "m", "Distance from the start at which the event begins.", 0.0, 1.0e5),
-    ParameterSpec("road_profile.segment_grades", ["B", "C", "D"], "", "ISO 8608 grade of each segment of a `variable` road; the last segment extends to the end.", choices=_GRADE_CHOICES),
-    ParameterSpec("road_profile.segment_lengths_m", [200.0, 200.0, 200.0], "m", "Length of each segment of a `variable` road.", 0.0, 1.0e6, minimum_exclusive=True),
-    ParameterSpec("road_profile.segment_speeds_kmh", [40.0, 60.0, 30.0], "km/h", "Speed on each segment of a `variable` road.", 0.0, 250.0, minimum_exclusive=True),
-    ParameterSpec("quarter_car.body_mass_kg", 320.0, "kg", "Sprung (body) mass of the corner, m_b.", 10.0, 5000.0),
-    ParameterSpec("quarter_car.wheel_mass_kg", 45.0, "kg", "Unsprung (wheel) mass, m_w.", 1.0, 1000.0),
-    ParameterSpec("quarter_car.spring_stiffness_n_per_m", 22000.0, "N/m", "Suspension spring stiffness, k_s.", 100.0, 1.0e6),
-    ParameterSpec("quarter_car.damping_n_s_per_m", 1500.0, "N s/m", "Conventional (viscous) damper, c_s.", 0.0, 1.0e5),
-    ParameterSpec("quarter_car.tire_stiffness_n_per_m", 200000.0, "N/m", "Tyre vertical stiffness, k_t.", 1000.0, 1.0e7),
-    ParameterSpec("quarter_car.parasitic_damping_n_s_per_m", 100.0, "N s/m", "Viscous damping left in the strut when the linkage and generator replace the damper (every mode but `passive`).", 0.0, 1.0e5),
-    ParameterSpec("linkage_generator.rod_length_m", 0.14, "m", "Rod length l of the three-bar linkage.", 0.01, 2.0),
-    ParameterSpec("linkage_generator.anchor_radius_m", 0.035, "m", "Radius r of the rod anchors on disc and platform (below half the rod length).", 0.001, 1.0),
-    ParameterSpec("linkage_generator.rod_diameter_m", 0.005, "m", "Rod diameter D; bounds the disc angle by rod interference.", 0.0, 0.1),
-    ParameterSpec("linkage_generator.operating_angle_deg", 90.0, "deg", "Disc angle at static equilibrium (pre-rotation away from the dead points).", 1.0, 179.0),
-    ParameterSpec("linkage_generator.min_angle_deg", 30.0, "deg", "End stop toward the upper dead point (full extension).", 0.1, 178.0),
-    ParameterSpec("linkage_generator.max_angle_deg", 150.0, "deg", "End stop toward the lower dead point (full compression); at most the rod-interference angle.", 1.0, 179.9),
-    ParameterSpec("linkage_generator.end_stop_stiffness_n_per_m", 200000.0, "N/m", "Bump-stop stiffness, at the wheel, beyond the linkage's end stops.", 0.0, 1.0e8),
-    ParameterSpec("linkage_generator.end_stop_damping_n_s_per_m", 2000.0, "N s/m", "Bump-stop damping while a stop is pressed.", 0.0, 1.0e6),
-    ParameterSpec("linkage_generator.stroke_ratio", 0.5, "", "Linkage platform travel per unit of suspension travel (installation lever).", 0.0, 10.0, minimum_exclusive=True),
-    ParameterSpec("linkage_generator.torsion_model", "rigid", "", "`rigid` linkage, or the paper's torsionally compliant `thin_walled_cylinder` (section 4.1).", choices=("rigid", "thin_walled_cylinder")),
-    ParameterSpec("linkage_generator.torsion_outer_diameter_m", 0.0108, "m", "Outer diameter D of the imaginary thin-walled cylinder (twice the contact-circle radius plus the rod diameter).", 0.0, 1.0, minimum_exclusive=True),
-    ParameterSpec("linkage_generator.torsion_inner_diameter_m", 0.0008, "m", "Inner diameter d of the imaginary cylinder (the circle the three rods touch).", 0.0, 1.0),
-    ParameterSpec("linkage_generator.youngs_modulus_pa", 210.0e9, "Pa", "Young's modulus E of the rods (steel: 210 GPa).", 1.0e6, 1.0e13),
-    ParameterSpec("linkage_generator.poisson_ratio", 0.3, "", "Poisson's ratio of the rods.", 0.0, 0.5),
-    ParameterSpec("linkage_generator.gear_ratio", 20.0, "", "Speed-up of the gear stage inside the generator, rotor speed per disc speed.", 1.0, 1000.0),
-    ParameterSpec("linkage_generator.gear_efficiency", 0.9, "", "Efficiency of linkage and gear, eta (both directions of power flow).", 0.0, 1.0, minimum_exclusive=True),
-    ParameterSpec("linkage_generator.clutch", "one_way", "", "Disc-to-rotor coupling: `one_way` bearing (the paper's), `locked` (both ways), `dual` (full-wave motion rectifier).", choices=("one_way", "locked", "dual")),
-    ParameterSpec("linkage_generator.one_way_engages_on", "compression", "", "Stroke on which a `one_way` clutch drives the rotor.", choices=("compression", "extension")),
-    ParameterSpec("linkage_generator.rotor_inertia_kg_m2", 1.0e-5, "kg m^2", "Rotor inertia, J.", 0.0, 1.0),
-    ParameterSpec("linkage_generator.bearing_friction_n_m", 0.002, "N m", "Coulomb friction torque of the rotor bearings.", 0.0, 10.0),
-    ParameterSpec("linkage_generator.viscous_friction_n_m_s_per_rad", 1.0e-6, "N m s/rad", "Viscous friction of the rotor.", 0.0, 1.0),
+    ParameterSpec(
+        "sim.rate_hz",
+        1000.0,
+        "Hz",
+        "Fixed exchange rate: every block steps and every topic publishes once per period.",
+        50.0,
+        20000.0,
+    ),
+    ParameterSpec(
+        "sim.duration_s", 60.0, "s", "Simulated time of a run.", 0.0, 1.0e6, minimum_exclusive=True
+    ),
+    ParameterSpec(
+        "road_profile.profile",
+        RoadProfile.ISO8608.value,
+        "",
+        "Road excitation; `recorded` replays the road of `road_profile.recorded_bag`.",
+        choices=tuple(RoadProfile),
+    ),
+    ParameterSpec(
+        "road_profile.recorded_bag",
+        "",
+        "",
+        "Bag (directory or .mcap) whose road/profile a `recorded` road replays; recorded at"
+        " sim.rate_hz, at least as long as the run.",
+    ),
+    ParameterSpec(
+        "road_profile.grade",
+        "B",
+        "",
+        "ISO 8608 grade of an `iso8608` road (nominal Gq(n0), Table 1).",
+        choices=_GRADE_CHOICES,
+    ),
+    ParameterSpec(
+        "road_profile.speed_kmh",
+        40.0,
+        "km/h",
+        "Vehicle speed on `iso8608`, `bump` and `pothole` roads (distance only on `sine`,"
+        " `sweep`).",
+        0.0,
+        250.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "road_profile.seed",
+        1,
+        "",
+        "Seed of the random road; the same seed gives the same road.",
+        0,
+        2**63 - 1,
+    ),
+    ParameterSpec(
+        "road_profile.cutoff_spatial_frequency_per_m",
+        0.011,
+        "1/m",
+        "Low cut-off n_c of the filtered white noise (f0 = n_c v).",
+        0.0,
+        0.05,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "road_profile.sine_frequency_hz",
+        1.49,
+        "Hz",
+        "Frequency of a `sine` road; below half of `sim.rate_hz`.",
+        0.0,
+        1000.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "road_profile.sine_amplitude_m",
+        0.01,
+        "m",
+        "Amplitude of `sine` and `sweep` roads.",
+        0.0,
+        0.5,
+    ),
+    ParameterSpec(
+        "road_profile.sweep_start_frequency_hz",
+        0.5,
+        "Hz",
+        "Start frequency of a linear `sweep` spanning `sim.duration_s`.",
+        0.0,
+        1000.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "road_profile.sweep_end_frequency_hz",
+        25.0,
+        "Hz",
+        "End frequency of a `sweep`; below half of `sim.rate_hz`.",
+        0.0,
+        1000.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "road_profile.event_height_m",
+        0.05,
+        "m",
+        "Height of a `bump`, depth of a `pothole` (raised-cosine shape).",
+        0.0,
+        0.3,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "road_profile.event_length_m",
+        0.5,
+        "m",
+        "Length of the bump or pothole along the road.",
+        0.0,
+        20.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "road_profile.event_position_m",
+        10.0,
+        "m",
+        "Distance from the start at which the event begins.",
+        0.0,
+        1.0e5,
+    ),
+    ParameterSpec(
+        "road_profile.segment_grades",
+        ["B", "C", "D"],
+        "",
+        "ISO 8608 grade of each segment of a `variable` road; the last segment extends to the end.",
+        choices=_GRADE_CHOICES,
+    ),
+    ParameterSpec(
+        "road_profile.segment_lengths_m",
+        [200.0, 200.0, 200.0],
+        "m",
+        "Length of each segment of a `variable` road.",
+        0.0,
+        1.0e6,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "road_profile.segment_speeds_kmh",
+        [40.0, 60.0, 30.0],
+        "km/h",
+        "Speed on each segment of a `variable` road.",
+        0.0,
+        250.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "quarter_car.body_mass_kg",
+        320.0,
+        "kg",
+        "Sprung (body) mass of the corner, m_b.",
+        10.0,
+        5000.0,
+    ),
+    ParameterSpec(
+        "quarter_car.wheel_mass_kg", 45.0, "kg", "Unsprung (wheel) mass, m_w.", 1.0, 1000.0
+    ),
+    ParameterSpec(
+        "quarter_car.spring_stiffness_n_per_m",
+        22000.0,
+        "N/m",
+        "Suspension spring stiffness, k_s.",
+        100.0,
+        1.0e6,
+    ),
+    ParameterSpec(
+        "quarter_car.damping_n_s_per_m",
+        1500.0,
+        "N s/m",
+        "Conventional (viscous) damper, c_s.",
+        0.0,
+        1.0e5,
+    ),
+    ParameterSpec(
+        "quarter_car.tire_stiffness_n_per_m",
+        200000.0,
+        "N/m",
+        "Tyre vertical stiffness, k_t.",
+        1000.0,
+        1.0e7,
+    ),
+    ParameterSpec(
+        "quarter_car.parasitic_damping_n_s_per_m",
+        100.0,
+        "N s/m",
+        "Viscous damping left in the strut when the linkage and generator replace the damper (every"
+        " mode but `passive`).",
+        0.0,
+        1.0e5,
+    ),
+    ParameterSpec(
+        "linkage_generator.rod_length_m",
+        0.14,
+        "m",
+        "Rod length l of the three-bar linkage.",
+        0.01,
+        2.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.anchor_radius_m",
+        0.035,
+        "m",
+        "Radius r of the rod anchors on disc and platform (below half the rod length).",
+        0.001,
+        1.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.rod_diameter_m",
+        0.005,
+        "m",
+        "Rod diameter D; bounds the disc angle by rod interference.",
+        0.0,
+        0.1,
+    ),
+    ParameterSpec(
+        "linkage_generator.operating_angle_deg",
+        90.0,
+        "deg",
+        "Disc angle at static equilibrium (pre-rotation away from the dead points).",
+        1.0,
+        179.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.min_angle_deg",
+        30.0,
+        "deg",
+        "End stop toward the upper dead point (full extension).",
+        0.1,
+        178.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.max_angle_deg",
+        150.0,
+        "deg",
+        "End stop toward the lower dead point (full compression); at most the rod-interference"
+        " angle.",
+        1.0,
+        179.9,
+    ),
+    ParameterSpec(
+        "linkage_generator.end_stop_stiffness_n_per_m",
+        200000.0,
+        "N/m",
+        "Bump-stop stiffness, at the wheel, beyond the linkage's end stops.",
+        0.0,
+        1.0e8,
+    ),
+    ParameterSpec(
+        "linkage_generator.end_stop_damping_n_s_per_m",
+        2000.0,
+        "N s/m",
+        "Bump-stop damping while a stop is pressed.",
+        0.0,
+        1.0e6,
+    ),
+    ParameterSpec(
+        "linkage_generator.stroke_ratio",
+        0.5,
+        "",
+        "Linkage platform travel per unit of suspension travel (installation lever).",
+        0.0,
+        10.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "linkage_generator.torsion_model",
+        TorsionModel.RIGID.value,
+        "",
+        "`rigid` linkage, or the paper's torsionally compliant `thin_walled_cylinder` (section"
+        " 4.1).",
+        choices=tuple(TorsionModel),
+    ),
+    ParameterSpec(
+        "linkage_generator.torsion_outer_diameter_m",
+        0.0108,
+        "m",
+        "Outer diameter D of the imaginary thin-walled cylinder (twice the contact-circle radius"
+        " plus the rod diameter).",
+        0.0,
+        1.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "linkage_generator.torsion_inner_diameter_m",
+        0.0008,
+        "m",
+        "Inner diameter d of the imaginary cylinder (the circle the three rods touch).",
+        0.0,
+        1.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.youngs_modulus_pa",
+        210.0e9,
+        "Pa",
+        "Young's modulus E of the rods (steel: 210 GPa).",
+        1.0e6,
+        1.0e13,
+    ),
+    ParameterSpec(
+        "linkage_generator.poisson_ratio", 0.3, "", "Poisson's ratio of the rods.", 0.0, 0.5
+    ),
+    ParameterSpec(
+        "linkage_generator.gear_ratio",
+        20.0,
+        "",
+        "Speed-up of the gear stage inside the generator, rotor speed per disc speed.",
+        1.0,
+        1000.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.gear_efficiency",
+        0.9,
+        "",
+        "Efficiency of linkage and gear, eta (both directions of power flow).",
+        0.0,
+        1.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "linkage_generator.clutch",
+        Clutch.ONE_WAY.value,
+        "",
+        "Disc-to-rotor coupling: `one_way` bearing (the paper's), `locked` (both ways), `dual`"
+        " (full-wave motion rectifier).",
+        choices=tuple(Clutch),
+    ),
+    ParameterSpec(
+        "linkage_generator.one_way_engages_on",
+        Stroke.COMPRESSION.value,
+        "",
+        "Stroke on which a `one_way` clutch drives the rotor.",
+        choices=tuple(Stroke),
+    ),
+    ParameterSpec(
+        "linkage_generator.rotor_inertia_kg_m2", 1.0e-5, "kg m^2", "Rotor inertia, J.", 0.0, 1.0
+    ),
+    ParameterSpec(
+        "linkage_generator.bearing_friction_n_m",
+        0.002,
+        "N m",
+        "Coulomb friction torque of the rotor bearings.",
+        0.0,
+        10.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.viscous_friction_n_m_s_per_rad",
+        1.0e-6,
+        "N m s/rad",
+        "Viscous friction of the rotor.",
+        0.0,
+        1.0,
+    ),
     ParameterSpec("linkage_generator.pole_pairs", 4, "", "Pole pairs p of the PM machine.", 1, 64),
-    ParameterSpec("linkage_generator.emf_constant_v_s_per_rad", 0.1, "V s/rad", "Phase peak EMF per rotor rad/s, K_e.", 0.0, 100.0, minimum_exclusive=True),
-    ParameterSpec("linkage_generator.phase_resistance_ohm", 2.0, "ohm", "Phase winding resistance, R.", 0.0, 1.0e4, minimum_exclusive=True),
-    ParameterSpec("linkage_generator.phase_inductance_h", 0.01, "H", "Effective phase inductance L - M.", 0.0, 10.0),
-    ParameterSpec("linkage_generator.emf_shape", "sinusoidal", "", "Back-EMF waveform.", choices=("sinusoidal", "trapezoidal")),
-    ParameterSpec("linkage_generator.diode_forward_drop_v", 0.7, "V", "Forward drop V_F of each bridge diode.", 0.0, 5.0),
-    ParameterSpec("linkage_generator.electrical_model", "phase_resolved", "", "`phase_resolved` phases and diodes in sub-steps, or the averaged `mean_value` bridge.", choices=("phase_resolved", "mean_value")),
-    ParameterSpec("linkage_generator.firing_angle_deg", 0.0, "deg", "Thyristor firing angle of the `mean_value` bridge (0 is a diode bridge).", 0.0, 120.0),
-    ParameterSpec("linkage_generator.substeps_per_electrical_period", 24, "", "Sub-steps per electrical period of the `phase_resolved` model.", 4, 10000),
-    ParameterSpec("linkage_generator.inverter_switch_resistance_ohm", 0.05, "ohm", "On-resistance of the inverter switch in each phase (inverter modes: every `semi_*`, `active_*` and `energy_aware`).", 0.0, 100.0),
-    ParameterSpec("linkage_generator.inverter_current_limit_a", 5.0, "A", "Peak phase current the machine and inverter allow.", 0.0, 1000.0, minimum_exclusive=True),
-    ParameterSpec("linkage_generator.inverter_min_bus_voltage_v", 5.0, "V", "Bus voltage below which the inverter's gates are off and it is a plain diode bridge.", 0.0, 1000.0),
-    ParameterSpec("linkage_generator.inverter_inertia_compensation", 1.0, "", "Share of the rotor's inertial torque the inverter supplies, so the suspension does not feel the rotor's reflected mass.", 0.0, 1.0),
-    ParameterSpec("rectifier_supercap.capacitance_f", 10.0, "F", "Supercapacitor capacitance; 0 means no storage (the load alone, as on the bench).", 0.0, 1.0e5),
-    ParameterSpec("rectifier_supercap.esr_ohm", 0.05, "ohm", "Equivalent series resistance of the supercapacitor.", 0.0, 100.0, minimum_exclusive=True),
-    ParameterSpec("rectifier_supercap.leakage_resistance_ohm", 1.0e4, "ohm", "Self-discharge (leakage) resistance across the capacitor.", 0.0, 1.0e12, minimum_exclusive=True),
-    ParameterSpec("rectifier_supercap.rated_voltage_v", 32.0, "V", "Rated voltage the capacitor never exceeds; charge beyond it is shunted.", 0.0, 1000.0, minimum_exclusive=True),
-    ParameterSpec("rectifier_supercap.initial_voltage_v", 12.0, "V", "Capacitor voltage at the start of a run.", 0.0, 1000.0),
-    ParameterSpec("rectifier_supercap.load_resistance_ohm", 100.0, "ohm", "Resistive load across the bus (the consumers; 50 ohm on the paper's bench).", 0.0, 1.0e9, minimum_exclusive=True),
+    ParameterSpec(
+        "linkage_generator.emf_constant_v_s_per_rad",
+        0.1,
+        "V s/rad",
+        "Phase peak EMF per rotor rad/s, K_e.",
+        0.0,
+        100.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "linkage_generator.phase_resistance_ohm",
+        2.0,
+        "ohm",
+        "Phase winding resistance, R.",
+        0.0,
+        1.0e4,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "linkage_generator.phase_inductance_h",
+        0.01,
+        "H",
+        "Effective phase inductance L - M.",
+        0.0,
+        10.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.emf_shape",
+        EmfShape.SINUSOIDAL.value,
+        "",
+        "Back-EMF waveform.",
+        choices=tuple(EmfShape),
+    ),
+    ParameterSpec(
+        "linkage_generator.diode_forward_drop_v",
+        0.7,
+        "V",
+        "Forward drop V_F of each bridge diode.",
+        0.0,
+        5.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.electrical_model",
+        ElectricalModel.PHASE_RESOLVED.value,
+        "",
+        "`phase_resolved` phases and diodes in sub-steps, or the averaged `mean_value` bridge.",
+        choices=tuple(ElectricalModel),
+    ),
+    ParameterSpec(
+        "linkage_generator.firing_angle_deg",
+        0.0,
+        "deg",
+        "Thyristor firing angle of the `mean_value` bridge (0 is a diode bridge).",
+        0.0,
+        120.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.substeps_per_electrical_period",
+        24,
+        "",
+        "Sub-steps per electrical period of the `phase_resolved` model.",
+        4,
+        10000,
+    ),
+    ParameterSpec(
+        "linkage_generator.inverter_switch_resistance_ohm",
+        0.05,
+        "ohm",
+        "On-resistance of the inverter switch in each phase (inverter modes: every `semi_*`,"
+        " `active_*` and `energy_aware`).",
+        0.0,
+        100.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.inverter_current_limit_a",
+        5.0,
+        "A",
+        "Peak phase current the machine and inverter allow.",
+        0.0,
+        1000.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "linkage_generator.inverter_min_bus_voltage_v",
+        5.0,
+        "V",
+        "Bus voltage below which the inverter's gates are off and it is a plain diode bridge.",
+        0.0,
+        1000.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.inverter_inertia_compensation",
+        1.0,
+        "",
+        "Share of the rotor's inertial torque the inverter supplies, so the suspension does not"
+        " feel the rotor's reflected mass.",
+        0.0,
+        1.0,
+    ),
+    ParameterSpec(
+        "rectifier_supercap.capacitance_f",
+        10.0,
+        "F",
+        "Supercapacitor capacitance; 0 means no storage (the load alone, as on the bench).",
+        0.0,
+        1.0e5,
+    ),
+    ParameterSpec(
+        "rectifier_supercap.esr_ohm",
+        0.05,
+        "ohm",
+        "Equivalent series resistance of the supercapacitor.",
+        0.0,
+        100.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "rectifier_supercap.leakage_resistance_ohm",
+        1.0e4,
+        "ohm",
+        "Self-discharge (leakage) resistance across the capacitor.",
+        0.0,
+        1.0e12,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "rectifier_supercap.rated_voltage_v",
+        32.0,
+        "V",
+        "Rated voltage the capacitor never exceeds; charge beyond it is shunted.",
+        0.0,
+        1000.0,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "rectifier_supercap.initial_voltage_v",
+        12.0,
+        "V",
+        "Capacitor voltage at the start of a run.",
+        0.0,
+        1000.0,
+    ),
+    ParameterSpec(
+        "rectifier_supercap.load_resistance_ohm",
+        100.0,
+        "ohm",
+        "Resistive load across the bus (the consumers; 50 ohm on the paper's bench).",
+        0.0,
+        1.0e9,
+        minimum_exclusive=True,
+    ),
     ParameterSpec(
         "active_controller.mode",
-        "passive",
+        ControllerMode.PASSIVE.value,
         "",
-        "`passive`: conventional damper; `regen`: diode-bridge harvesting; `semi_skyhook`, `semi_groundhook`: load modulation, never draws energy; "
-        "`active_skyhook`, `active_lqr`: the machine motors where the law asks (clutch `locked`); "
-        "`energy_aware`: active while the supercapacitor holds energy, semi-active otherwise.",
+        "`passive`: conventional damper; `regen`: diode-bridge harvesting; `semi_skyhook`,"
+        " `semi_groundhook`: load modulation, never draws energy; `active_skyhook`, `active_lqr`:"
+        " the machine motors where the law asks (clutch `locked`); `energy_aware`: active while the"
+        " supercapacitor holds energy, semi-active otherwise.",
         choices=MODES,
     ),
-    ParameterSpec("active_controller.skyhook_damping_n_s_per_m", 3000.0, "N s/m", "Skyhook gain c_sky: force per body velocity.", 0.0, 1.0e6),
-    ParameterSpec("active_controller.groundhook_damping_n_s_per_m", 1000.0, "N s/m", "Groundhook gain c_gnd: force per wheel velocity.", 0.0, 1.0e6),
-    ParameterSpec("active_controller.passive_damping_n_s_per_m", 300.0, "N s/m", "Relative-velocity damping c_p added to the skyhook and groundhook laws.", 0.0, 1.0e6),
-    ParameterSpec("active_controller.lqr_body_accel_weight", 1.0, "", "LQR weight of body acceleration squared.", 0.0, 1.0e12),
-    ParameterSpec("active_controller.lqr_travel_weight_per_s4", 1000.0, "1/s^4", "LQR weight of suspension travel squared (per body acceleration squared).", 0.0, 1.0e12),
-    ParameterSpec("active_controller.lqr_tire_weight_per_s4", 10000.0, "1/s^4", "LQR weight of tyre deflection squared.", 0.0, 1.0e12),
-    ParameterSpec("active_controller.lqr_force_weight_per_kg2", 1.0e-6, "1/kg^2", "LQR weight of actuator force squared.", 0.0, 1.0e6, minimum_exclusive=True),
-    ParameterSpec("active_controller.force_limit_n", 2000.0, "N", "Largest force any law commands.", 0.0, 1.0e6),
-    ParameterSpec("active_controller.energy_aware_law", "skyhook", "", "Law the `energy_aware` mode runs.", choices=ENERGY_AWARE_LAWS),
-    ParameterSpec("active_controller.spend_above_voltage_v", 20.0, "V", "`energy_aware` starts spending stored energy when the supercapacitor reaches this voltage.", 0.0, 1000.0),
-    ParameterSpec("active_controller.harvest_below_voltage_v", 12.0, "V", "`energy_aware` stops spending and harvests when the supercapacitor falls to this voltage.", 0.0, 1000.0),
+    ParameterSpec(
+        "active_controller.skyhook_damping_n_s_per_m",
+        3000.0,
+        "N s/m",
+        "Skyhook gain c_sky: force per body velocity.",
+        0.0,
+        1.0e6,
+    ),
+    ParameterSpec(
+        "active_controller.groundhook_damping_n_s_per_m",
+        1000.0,
+        "N s/m",
+        "Groundhook gain c_gnd: force per wheel velocity.",
+        0.0,
+        1.0e6,
+    ),
+    ParameterSpec(
+        "active_controller.passive_damping_n_s_per_m",
+        300.0,
+        "N s/m",
+        "Relative-velocity damping c_p added to the skyhook and groundhook laws.",
+        0.0,
+        1.0e6,
+    ),
+    ParameterSpec(
+        "active_controller.lqr_body_accel_weight",
+        1.0,
+        "",
+        "LQR weight of body acceleration squared.",
+        0.0,
+        1.0e12,
+    ),
+    ParameterSpec(
+        "active_controller.lqr_travel_weight_per_s4",
+        1000.0,
+        "1/s^4",
+        "LQR weight of suspension travel squared (per body acceleration squared).",
+        0.0,
+        1.0e12,
+    ),
+    ParameterSpec(
+        "active_controller.lqr_tire_weight_per_s4",
+        10000.0,
+        "1/s^4",
+        "LQR weight of tyre deflection squared.",
+        0.0,
+        1.0e12,
+    ),
+    ParameterSpec(
+        "active_controller.lqr_force_weight_per_kg2",
+        1.0e-6,
+        "1/kg^2",
+        "LQR weight of actuator force squared.",
+        0.0,
+        1.0e6,
+        minimum_exclusive=True,
+    ),
+    ParameterSpec(
+        "active_controller.force_limit_n",
+        2000.0,
+        "N",
+        "Largest force any law commands.",
+        0.0,
+        1.0e6,
+    ),
+    ParameterSpec(
+        "active_controller.energy_aware_law",
+        ControlLaw.SKYHOOK.value,
+        "",
+        "Law the `energy_aware` mode runs.",
+        choices=ENERGY_AWARE_LAWS,
+    ),
+    ParameterSpec(
+        "active_controller.spend_above_voltage_v",
+        20.0,
+        "V",
+        "`energy_aware` starts spending stored energy when the supercapacitor reaches this"
+        " voltage.",
+        0.0,
+        1000.0,
+    ),
+    ParameterSpec(
+        "active_controller.harvest_below_voltage_v",
+        12.0,
+        "V",
+        "`energy_aware` stops spending and harvests when the supercapacitor falls to this voltage.",
+        0.0,
+        1000.0,
+    ),
 )
 
 SPECS: dict[str, ParameterSpec] = {spec.key: spec for spec in SCHEMA}
@@ -193,7 +728,9 @@ HARVEST_ONLY_CAR: tuple[str, ...] = (
     "rectifier_supercap.initial_voltage_v=12.0",
     "rectifier_supercap.load_resistance_ohm=100.0",
 )
-"""Overrides of the default config that make the harvest-only car: the paper's one-way clutch at a 0.5 lever, a 32 V supercapacitor starting at 12 V."""
+"""Overrides of the default config that make the harvest-only car: the paper's one-way clutch at a
+0.5 lever, a 32 V supercapacitor starting at 12 V.
+"""
 
 
 @dataclass(frozen=True)
@@ -208,10 +745,14 @@ class Config:
         return self.values[key]
 
     def to_params_file(self) -> dict[str, Any]:
-        """The config as a ROS 2 params-file mapping, nested per node; ``/**/NODE`` sections match the node in any namespace."""
+        """The config as a ROS 2 params-file mapping, nested per node; ``/**/NODE`` sections match
+        the node in any namespace.
+        """
         document: dict[str, Any] = {}
         for spec in SCHEMA:
-            section_name = spec.node if spec.node == GLOBAL_SECTION else f"{GLOBAL_SECTION}/{spec.node}"
+            section_name = (
+                spec.node if spec.node == GLOBAL_SECTION else f"{GLOBAL_SECTION}/{spec.node}"
+            )
             section = document.setdefault(section_name, {"ros__parameters": {}})["ros__parameters"]
             *parents, leaf = spec.name.split(".")
             for part in parents:
@@ -223,8 +764,12 @@ class Config:
 def default_config_path(name: str = "default.yaml") -> Path:
     """``config/NAME`` of the installed package (its ament share), else of the source tree."""
     relative = Path("share") / "suspension_regen" / "config" / name
-    prefixes = [Path(sys.prefix)] + [Path(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
-    candidates = [prefix / relative for prefix in prefixes] + [Path(__file__).resolve().parent.parent / "config" / name]
+    prefixes = [Path(sys.prefix)] + [
+        Path(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p
+    ]
+    candidates = [prefix / relative for prefix in prefixes] + [
+        Path(__file__).resolve().parent.parent / "config" / name
+    ]
     for candidate in candidates:
         if candidate.is_file():
             return candidate
@@ -243,48 +788,75 @@ def check_value(spec: ParameterSpec, value: Any) -> Value:
     """
     if spec.is_list:
         if not isinstance(value, list) or not value:
-            raise ConfigError(f"{spec.key}: {_describe(value)} is not allowed; expected {spec.allowed()} (non-empty)")
-        return [_check_scalar(spec, item, f"{spec.key}[{index}]") for index, item in enumerate(value)]
+            raise ConfigError(
+                f"{spec.key}: {_describe(value)} is not allowed; expected {spec.allowed()}"
+                " (non-empty)"
+            )
+        items = [
+            _check_scalar(spec, item, f"{spec.key}[{index}]") for index, item in enumerate(value)
+        ]
+        return cast(Value, items)
     return _check_scalar(spec, value, spec.key)
 
 
-def _check_scalar(spec: ParameterSpec, value: Any, where: str) -> Value:
+def _check_scalar(spec: ParameterSpec, value: Any, where: str) -> bool | int | float | str:
     kind = spec.kind
     wrong_type = type(value) is not kind
     if wrong_type:
         hint = f" (write {float(value)!r})" if kind is float and type(value) is int else ""
-        raise ConfigError(f"{where}: {_describe(value)} has the wrong type; expected {spec.allowed()}{hint}")
+        raise ConfigError(
+            f"{where}: {_describe(value)} has the wrong type; expected {spec.allowed()}{hint}"
+        )
     if spec.choices is not None and value not in spec.choices:
         raise ConfigError(f"{where}: {value!r} is not allowed; expected {spec.allowed()}")
     if kind in (int, float):
         if not math.isfinite(value):
-            raise ConfigError(f"{where}: {value!r} is not a finite number; expected {spec.allowed()}")
-        below = spec.minimum is not None and (value <= spec.minimum if spec.minimum_exclusive else value < spec.minimum)
+            raise ConfigError(
+                f"{where}: {value!r} is not a finite number; expected {spec.allowed()}"
+            )
+        below = spec.minimum is not None and (
+            value <= spec.minimum if spec.minimum_exclusive else value < spec.minimum
+        )
         above = spec.maximum is not None and value > spec.maximum
         if below or above:
             raise ConfigError(f"{where}: {value!r} is out of range; expected {spec.allowed()}")
-    return value
+    return cast(bool | int | float | str, value)
 
 
-_RULES: list[tuple[tuple[str, ...], Callable[[Mapping[str, Value]], None]]] = []
+_RULES: list[tuple[tuple[str, ...], Callable[[Mapping[str, Any]], None]]] = []
 
 
-def _rule(*keys: str) -> Callable[[Callable[[Mapping[str, Value]], None]], Callable[[Mapping[str, Value]], None]]:
+def _rule(
+    *keys: str,
+) -> Callable[[Callable[[Mapping[str, Any]], None]], Callable[[Mapping[str, Any]], None]]:
     """Register a cross-key check over ``keys`` (a node checks the rules whose keys it holds)."""
 
-    def register(check: Callable[[Mapping[str, Value]], None]) -> Callable[[Mapping[str, Value]], None]:
+    def register(
+        check: Callable[[Mapping[str, Any]], None],
+    ) -> Callable[[Mapping[str, Any]], None]:
         _RULES.append((keys, check))
         return check
 
     return register
 
 
-@_rule("sim.rate_hz", "road_profile.sine_frequency_hz", "road_profile.sweep_end_frequency_hz", "road_profile.sweep_start_frequency_hz")
-def _below_nyquist(values: Mapping[str, Value]) -> None:
+@_rule(
+    "sim.rate_hz",
+    "road_profile.sine_frequency_hz",
+    "road_profile.sweep_end_frequency_hz",
+    "road_profile.sweep_start_frequency_hz",
+)
+def _below_nyquist(values: Mapping[str, Any]) -> None:
     nyquist_hz = 0.5 * values["sim.rate_hz"]
-    for key in ("road_profile.sine_frequency_hz", "road_profile.sweep_end_frequency_hz", "road_profile.sweep_start_frequency_hz"):
+    for key in (
+        "road_profile.sine_frequency_hz",
+        "road_profile.sweep_end_frequency_hz",
+        "road_profile.sweep_start_frequency_hz",
+    ):
         if values[key] >= nyquist_hz:
-            raise ConfigError(f"{key}: {values[key]!r} Hz is not below half of sim.rate_hz ({nyquist_hz:g} Hz)")
+            raise ConfigError(
+                f"{key}: {values[key]!r} Hz is not below half of sim.rate_hz ({nyquist_hz:g} Hz)"
+            )
 
 
 @_rule(
@@ -295,110 +867,190 @@ def _below_nyquist(values: Mapping[str, Value]) -> None:
     "linkage_generator.rod_length_m",
     "linkage_generator.rod_diameter_m",
 )
-def _linkage_geometry(values: Mapping[str, Value]) -> None:
+def _linkage_geometry(values: Mapping[str, Any]) -> None:
     if values["linkage_generator.min_angle_deg"] >= values["linkage_generator.operating_angle_deg"]:
         raise ConfigError(
-            f"linkage_generator.min_angle_deg: {values['linkage_generator.min_angle_deg']!r} must be below "
-            f"linkage_generator.operating_angle_deg ({values['linkage_generator.operating_angle_deg']!r})"
+            f"linkage_generator.min_angle_deg: {values['linkage_generator.min_angle_deg']!r} must"
+            " be below linkage_generator.operating_angle_deg"
+            f" ({values['linkage_generator.operating_angle_deg']!r})"
         )
-    if 2.0 * values["linkage_generator.anchor_radius_m"] >= values["linkage_generator.rod_length_m"]:
+    if (
+        2.0 * values["linkage_generator.anchor_radius_m"]
+        >= values["linkage_generator.rod_length_m"]
+    ):
         raise ConfigError(
-            f"linkage_generator.anchor_radius_m: {values['linkage_generator.anchor_radius_m']!r} m must be below half of "
-            f"linkage_generator.rod_length_m ({values['linkage_generator.rod_length_m']!r} m)"
+            f"linkage_generator.anchor_radius_m: {values['linkage_generator.anchor_radius_m']!r} m"
+            " must be below half of linkage_generator.rod_length_m"
+            f" ({values['linkage_generator.rod_length_m']!r} m)"
         )
     if values["linkage_generator.max_angle_deg"] <= values["linkage_generator.operating_angle_deg"]:
         raise ConfigError(
-            f"linkage_generator.max_angle_deg: {values['linkage_generator.max_angle_deg']!r} must be above "
-            f"linkage_generator.operating_angle_deg ({values['linkage_generator.operating_angle_deg']!r})"
+            f"linkage_generator.max_angle_deg: {values['linkage_generator.max_angle_deg']!r} must"
+            " be above linkage_generator.operating_angle_deg"
+            f" ({values['linkage_generator.operating_angle_deg']!r})"
         )
     interference_deg = math.degrees(
-        2.0 * math.acos(min(1.0, values["linkage_generator.rod_diameter_m"] / (math.sqrt(3.0) * values["linkage_generator.anchor_radius_m"])))
+        2.0
+        * math.acos(
+            min(
+                1.0,
+                values["linkage_generator.rod_diameter_m"]
+                / (math.sqrt(3.0) * values["linkage_generator.anchor_radius_m"]),
+            )
+        )
     )
     if values["linkage_generator.max_angle_deg"] > interference_deg:
         raise ConfigError(
-            f"linkage_generator.max_angle_deg: {values['linkage_generator.max_angle_deg']!r} is beyond the "
-            f"rod-interference angle {interference_deg:.2f} deg of this rod diameter and anchor radius"
+            f"linkage_generator.max_angle_deg: {values['linkage_generator.max_angle_deg']!r} is"
+            f" beyond the rod-interference angle {interference_deg:.2f} deg of this rod diameter"
+            " and anchor radius"
         )
 
 
-@_rule("linkage_generator.torsion_inner_diameter_m", "linkage_generator.torsion_outer_diameter_m", "linkage_generator.torsion_model", "linkage_generator.clutch", "linkage_generator.rotor_inertia_kg_m2")
-def _torsion(values: Mapping[str, Value]) -> None:
-    if values["linkage_generator.torsion_inner_diameter_m"] >= values["linkage_generator.torsion_outer_diameter_m"]:
+@_rule(
+    "linkage_generator.torsion_inner_diameter_m",
+    "linkage_generator.torsion_outer_diameter_m",
+    "linkage_generator.torsion_model",
+    "linkage_generator.clutch",
+    "linkage_generator.rotor_inertia_kg_m2",
+)
+def _torsion(values: Mapping[str, Any]) -> None:
+    if (
+        values["linkage_generator.torsion_inner_diameter_m"]
+        >= values["linkage_generator.torsion_outer_diameter_m"]
+    ):
         raise ConfigError(
-            f"linkage_generator.torsion_inner_diameter_m: {values['linkage_generator.torsion_inner_diameter_m']!r} m must be below "
-            f"linkage_generator.torsion_outer_diameter_m ({values['linkage_generator.torsion_outer_diameter_m']!r} m)"
+            "linkage_generator.torsion_inner_diameter_m:"
+            f" {values['linkage_generator.torsion_inner_diameter_m']!r} m must be below"
+            " linkage_generator.torsion_outer_diameter_m"
+            f" ({values['linkage_generator.torsion_outer_diameter_m']!r} m)"
         )
-    if values["linkage_generator.torsion_model"] != "rigid" and values["linkage_generator.clutch"] == "locked":
+    if (
+        values["linkage_generator.torsion_model"] != TorsionModel.RIGID
+        and values["linkage_generator.clutch"] == Clutch.LOCKED
+    ):
         raise ConfigError(
-            "linkage_generator.torsion_model: 'thin_walled_cylinder' is not supported with linkage_generator.clutch 'locked': "
-            "the undamped twist mode against the rotor is unstable under the fixed-rate exchange below about 8 kHz; "
-            "use clutch one_way or dual, or torsion_model rigid"
+            "linkage_generator.torsion_model: 'thin_walled_cylinder' is not supported with"
+            " linkage_generator.clutch 'locked': the undamped twist mode against the rotor is"
+            " unstable under the fixed-rate exchange below about 8 kHz; use clutch one_way or dual,"
+            " or torsion_model rigid"
         )
-    if values["linkage_generator.torsion_model"] != "rigid" and values["linkage_generator.rotor_inertia_kg_m2"] <= 0.0:
+    if (
+        values["linkage_generator.torsion_model"] != TorsionModel.RIGID
+        and values["linkage_generator.rotor_inertia_kg_m2"] <= 0.0
+    ):
         raise ConfigError(
-            "linkage_generator.rotor_inertia_kg_m2: 0.0 is not allowed with a compliant torsion_model; "
-            "the twist needs the rotor's inertia behind it (give a positive inertia, or torsion_model rigid)"
+            "linkage_generator.rotor_inertia_kg_m2: 0.0 is not allowed with a compliant"
+            " torsion_model; the twist needs the rotor's inertia behind it (give a positive"
+            " inertia, or torsion_model rigid)"
         )
 
 
-@_rule("rectifier_supercap.capacitance_f", "rectifier_supercap.initial_voltage_v", "rectifier_supercap.rated_voltage_v")
-def _storage_voltage(values: Mapping[str, Value]) -> None:
-    if values["rectifier_supercap.capacitance_f"] > 0.0 and values["rectifier_supercap.initial_voltage_v"] > values["rectifier_supercap.rated_voltage_v"]:
+@_rule(
+    "rectifier_supercap.capacitance_f",
+    "rectifier_supercap.initial_voltage_v",
+    "rectifier_supercap.rated_voltage_v",
+)
+def _storage_voltage(values: Mapping[str, Any]) -> None:
+    if (
+        values["rectifier_supercap.capacitance_f"] > 0.0
+        and values["rectifier_supercap.initial_voltage_v"]
+        > values["rectifier_supercap.rated_voltage_v"]
+    ):
         raise ConfigError(
-            f"rectifier_supercap.initial_voltage_v: {values['rectifier_supercap.initial_voltage_v']!r} V is above "
-            f"rectifier_supercap.rated_voltage_v ({values['rectifier_supercap.rated_voltage_v']!r} V)"
+            "rectifier_supercap.initial_voltage_v:"
+            f" {values['rectifier_supercap.initial_voltage_v']!r} V is above"
+            " rectifier_supercap.rated_voltage_v"
+            f" ({values['rectifier_supercap.rated_voltage_v']!r} V)"
         )
 
 
 @_rule("active_controller.mode", "linkage_generator.clutch")
-def _motoring_needs_locked_clutch(values: Mapping[str, Value]) -> None:
+def _motoring_needs_locked_clutch(values: Mapping[str, Any]) -> None:
     mode = values["active_controller.mode"]
-    if mode in MOTORING_MODES and values["linkage_generator.clutch"] != "locked":
+    if mode in MOTORING_MODES and values["linkage_generator.clutch"] != Clutch.LOCKED:
         raise ConfigError(
-            f"active_controller.mode: {mode!r} motors the machine, which needs linkage_generator.clutch 'locked'; "
-            f"a {values['linkage_generator.clutch']!r} clutch carries torque one way only and can only brake (MODEL.md section 5); "
-            "use a semi_* mode with it"
+            f"active_controller.mode: {mode!r} motors the machine, which needs"
+            f" linkage_generator.clutch 'locked'; a {values['linkage_generator.clutch']!r} clutch"
+            " carries torque one way only and can only brake (MODEL.md section 5); use a semi_*"
+            " mode with it"
         )
 
 
-@_rule("active_controller.mode", "linkage_generator.torsion_model", "linkage_generator.electrical_model", "linkage_generator.emf_shape")
-def _inverter_needs(values: Mapping[str, Value]) -> None:
+@_rule(
+    "active_controller.mode",
+    "linkage_generator.torsion_model",
+    "linkage_generator.electrical_model",
+    "linkage_generator.emf_shape",
+)
+def _inverter_needs(values: Mapping[str, Any]) -> None:
     mode = values["active_controller.mode"]
     if mode in INVERTER_MODES:
         for key, needed in (
-            ("linkage_generator.torsion_model", "rigid"),
-            ("linkage_generator.electrical_model", "phase_resolved"),
-            ("linkage_generator.emf_shape", "sinusoidal"),
+            ("linkage_generator.torsion_model", TorsionModel.RIGID),
+            ("linkage_generator.electrical_model", ElectricalModel.PHASE_RESOLVED),
+            ("linkage_generator.emf_shape", EmfShape.SINUSOIDAL),
         ):
             if values[key] != needed:
-                raise ConfigError(f"{key}: {values[key]!r} is not supported with active_controller.mode {mode!r}; the inverter drive needs {needed!r}")
+                raise ConfigError(
+                    f"{key}: {values[key]!r} is not supported with active_controller.mode {mode!r};"
+                    f" the inverter drive needs {needed!r}"
+                )
 
 
 @_rule("active_controller.harvest_below_voltage_v", "active_controller.spend_above_voltage_v")
-def _hysteresis(values: Mapping[str, Value]) -> None:
-    if values["active_controller.harvest_below_voltage_v"] > values["active_controller.spend_above_voltage_v"]:
+def _hysteresis(values: Mapping[str, Any]) -> None:
+    if (
+        values["active_controller.harvest_below_voltage_v"]
+        > values["active_controller.spend_above_voltage_v"]
+    ):
         raise ConfigError(
-            f"active_controller.harvest_below_voltage_v: {values['active_controller.harvest_below_voltage_v']!r} V must not exceed "
-            f"active_controller.spend_above_voltage_v ({values['active_controller.spend_above_voltage_v']!r} V)"
+            "active_controller.harvest_below_voltage_v:"
+            f" {values['active_controller.harvest_below_voltage_v']!r} V must not exceed"
+            " active_controller.spend_above_voltage_v"
+            f" ({values['active_controller.spend_above_voltage_v']!r} V)"
         )
 
 
 @_rule("road_profile.profile", "road_profile.recorded_bag")
-def _recorded_road(values: Mapping[str, Value]) -> None:
-    if values["road_profile.profile"] == "recorded" and not values["road_profile.recorded_bag"]:
-        raise ConfigError("road_profile.recorded_bag: a 'recorded' road needs the bag to replay; give its path (run --road-from BAG)")
+def _recorded_road(values: Mapping[str, Any]) -> None:
+    if (
+        values["road_profile.profile"] == RoadProfile.RECORDED
+        and not values["road_profile.recorded_bag"]
+    ):
+        raise ConfigError(
+            "road_profile.recorded_bag: a 'recorded' road needs the bag to replay; give its path"
+            " (run --road-from BAG)"
+        )
 
 
-@_rule("road_profile.segment_grades", "road_profile.segment_lengths_m", "road_profile.segment_speeds_kmh")
-def _segments(values: Mapping[str, Value]) -> None:
-    lengths = {key: len(values[key]) for key in ("road_profile.segment_grades", "road_profile.segment_lengths_m", "road_profile.segment_speeds_kmh")}
+@_rule(
+    "road_profile.segment_grades",
+    "road_profile.segment_lengths_m",
+    "road_profile.segment_speeds_kmh",
+)
+def _segments(values: Mapping[str, Any]) -> None:
+    lengths = {
+        key: len(values[key])
+        for key in (
+            "road_profile.segment_grades",
+            "road_profile.segment_lengths_m",
+            "road_profile.segment_speeds_kmh",
+        )
+    }
     if len(set(lengths.values())) != 1:
         listed = ", ".join(f"{key} has {count}" for key, count in lengths.items())
-        raise ConfigError(f"variable road segments disagree in number: {listed}; give one entry per segment in each")
+        raise ConfigError(
+            f"variable road segments disagree in number: {listed}; give one entry per segment in"
+            " each"
+        )
 
 
-def check_consistency(values: Mapping[str, Value], available: Collection[str] | None = None) -> None:
-    """Run every cross-key rule, or only those whose keys are all ``available`` (what one node holds).
+def check_consistency(
+    values: Mapping[str, Value], available: Collection[str] | None = None
+) -> None:
+    """Run every cross-key rule, or only those whose keys are all ``available`` (what one node
+    holds).
 
     Raises:
         ConfigError: the first rule broken, naming the keys and what is allowed.
@@ -431,7 +1083,11 @@ def _node_of_section(section: str) -> str | None:
 def _unknown_key(key: str, where: str) -> ConfigError:
     node = key.split(".", 1)[0]
     same_node = [spec.key for spec in SCHEMA if spec.key.split(".", 1)[0] == node]
-    allowed = ", ".join(same_node) if same_node else ", ".join(sorted({spec.key.split(".", 1)[0] for spec in SCHEMA}))
+    allowed = (
+        ", ".join(same_node)
+        if same_node
+        else ", ".join(sorted({spec.key.split(".", 1)[0] for spec in SCHEMA}))
+    )
     return ConfigError(f"{where}: unknown key {key!r}; allowed: {allowed}")
 
 
@@ -440,15 +1096,24 @@ def parse_params_document(document: Any, where: str) -> dict[str, Value]:
     if document is None:
         return {}
     if not isinstance(document, dict):
-        raise ConfigError(f"{where}: expected a mapping of node names to 'ros__parameters', got {type(document).__name__}")
+        raise ConfigError(
+            f"{where}: expected a mapping of node names to 'ros__parameters', got"
+            f" {type(document).__name__}"
+        )
     values: dict[str, Value] = {}
     for section, body in document.items():
         node = _node_of_section(str(section))
         if node is None:
-            allowed = ", ".join((GLOBAL_SECTION,) + NODE_NAMES)
+            allowed = ", ".join((GLOBAL_SECTION, *NODE_NAMES))
             raise ConfigError(f"{where}: unknown node section {section!r}; allowed: {allowed}")
-        if not isinstance(body, dict) or set(body) != {"ros__parameters"} or not isinstance(body["ros__parameters"], dict):
-            raise ConfigError(f"{where}: section {section!r} must hold exactly one mapping, 'ros__parameters'")
+        if (
+            not isinstance(body, dict)
+            or set(body) != {"ros__parameters"}
+            or not isinstance(body["ros__parameters"], dict)
+        ):
+            raise ConfigError(
+                f"{where}: section {section!r} must hold exactly one mapping, 'ros__parameters'"
+            )
         prefix = "" if node == GLOBAL_SECTION else node + "."
         for key, value in _flatten(body["ros__parameters"], prefix, where).items():
             spec = SPECS.get(key)
@@ -479,7 +1144,9 @@ def load_params_file(path: Path) -> dict[str, Value]:
 
 
 def _widen(value: Any) -> Any:
-    """An integer, or a number YAML 1.1 reads as text (``2e-6``, ``nan``, ``inf``), as the float a ``--set`` user meant."""
+    """An integer, or a number YAML 1.1 reads as text (``2e-6``, ``nan``, ``inf``), as the float a
+    ``--set`` user meant.
+    """
     if type(value) is int:
         return float(value)
     if isinstance(value, str):
@@ -491,7 +1158,9 @@ def _widen(value: Any) -> Any:
 
 
 def parse_override(text: str) -> tuple[str, Value]:
-    """Parse one ``--set key=value`` (value in YAML syntax; integers widen to floats where a float is declared)."""
+    """Parse one ``--set key=value`` (value in YAML syntax; integers widen to floats where a float
+    is declared).
+    """
     key, sep, raw = text.partition("=")
     key = key.strip()
     if not sep or not key:
@@ -502,7 +1171,9 @@ def parse_override(text: str) -> tuple[str, Value]:
     try:
         value = yaml.safe_load(raw) if raw.strip() else raw
     except yaml.YAMLError:
-        raise ConfigError(f"--set {key}: cannot parse value {raw!r}; expected {spec.allowed()}") from None
+        raise ConfigError(
+            f"--set {key}: cannot parse value {raw!r}; expected {spec.allowed()}"
+        ) from None
     if spec.kind is float:
         value = [_widen(v) for v in value] if isinstance(value, list) else _widen(value)
     if spec.kind is str and not isinstance(value, (str, list)):
@@ -514,7 +1185,9 @@ def parse_override(text: str) -> tuple[str, Value]:
 
 
 def with_values(config: Config, values: Mapping[str, Value]) -> Config:
-    """A copy of ``config`` with ``values`` set, each checked against the schema and all together for consistency."""
+    """A copy of ``config`` with ``values`` set, each checked against the schema and all together
+    for consistency.
+    """
     merged = dict(config.values)
     for key, value in values.items():
         if key not in SPECS:
@@ -524,8 +1197,14 @@ def with_values(config: Config, values: Mapping[str, Value]) -> Config:
     return Config(values=merged, source=config.source, overrides=config.overrides)
 
 
-def resolve(path: Path | None = None, overrides: list[str] | tuple[str, ...] = (), duration_s: float | None = None) -> Config:
-    """Defaults, then the params file, then ``--set`` overrides, then ``--duration``; all validated."""
+def resolve(
+    path: Path | None = None,
+    overrides: list[str] | tuple[str, ...] = (),
+    duration_s: float | None = None,
+) -> Config:
+    """Defaults, then the params file, then ``--set`` overrides, then ``--duration``; all
+    validated.
+    """
     source = path if path is not None else default_config_path()
     values: dict[str, Value] = {spec.key: spec.default for spec in SCHEMA}
     values.update(load_params_file(source))
@@ -542,6 +1221,14 @@ def parameter_table_markdown() -> str:
     """The README's table of every key: unit, default, allowed values, meaning."""
     lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
     for spec in SCHEMA:
-        default = yaml.safe_dump(spec.default, default_flow_style=True).strip().removesuffix("...").strip()
-        lines.append(f"| `{spec.key}` | {spec.unit or '-'} | `{default}` | {spec.allowed()} | {spec.description} |")
+        default = (
+            yaml.safe_dump(spec.default, default_flow_style=True)
+            .strip()
+            .removesuffix("...")
+            .strip()
+        )
+        lines.append(
+            f"| `{spec.key}` | {spec.unit or '-'} | `{default}` | {spec.allowed()} |"
+            f" {spec.description} |"
+        )
     return "\n".join(lines)

@@ -1,4 +1,5 @@
-"""Identify the prototype's unknown parameters from the paper's bench test (Table 2) by least squares.
+"""Identify the prototype's unknown parameters from the paper's bench test (Table 2) by least
+squares.
 
 The bench rig (``bench_rig``) is run at Table 2's frequencies and the fitted keys
 are moved, in log space (they are all positive), to minimise the relative errors of
@@ -17,8 +18,9 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from suspension_regen.bench_rig import paper_table2, run_bench_point
-from suspension_regen.config import Config, ConfigError
+from suspension_regen.config import Config
 from suspension_regen.config import with_values as config_with_values
+from suspension_regen.errors import ConfigError
 
 DEFAULT_FIT = ("linkage_generator.emf_constant_v_s_per_rad", "linkage_generator.phase_inductance_h")
 FITTABLE = (
@@ -76,12 +78,14 @@ def identify(config: Config, keys: list[str]) -> Identification:
     def residuals(log_values: np.ndarray) -> np.ndarray:
         nonlocal evaluations
         evaluations += 1
-        trial = with_values(config, dict(zip(keys, np.exp(log_values))))
+        trial = with_values(config, dict(zip(keys, np.exp(log_values), strict=True)))
         simulated = np.array([run_bench_point(trial, f).max_voltage_v for f in frequencies])
         return simulated / measured - 1.0
 
-    fit = least_squares(residuals, start, diff_step=1e-3, x_scale=1.0, xtol=1e-10, ftol=1e-10, max_nfev=200)
-    values = dict(zip(keys, np.exp(fit.x).tolist()))
+    fit = least_squares(
+        residuals, start, diff_step=1e-3, x_scale=1.0, xtol=1e-10, ftol=1e-10, max_nfev=200
+    )
+    values = dict(zip(keys, np.exp(fit.x).tolist(), strict=True))
     jacobian = fit.jac
     dof = max(1, len(frequencies) - len(keys))
     variance = float(np.sum(fit.fun**2)) / dof
@@ -94,7 +98,9 @@ def identify(config: Config, keys: list[str]) -> Identification:
     correlation = np.divide(covariance, scale, out=np.zeros_like(covariance), where=scale > 0)
     return Identification(
         values=values,
-        standard_errors={key: values[key] * float(err) for key, err in zip(keys, log_errors)},
+        standard_errors={
+            key: values[key] * float(err) for key, err in zip(keys, log_errors, strict=True)
+        },
         correlation=correlation.round(4).tolist(),
         frequencies_hz=frequencies,
         relative_errors=fit.fun.tolist(),

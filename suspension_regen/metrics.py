@@ -7,14 +7,17 @@ plus references from theory where theory exists.
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
 from suspension_regen.blocks import quarter_car_parameters, road_segments
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
+from suspension_regen.model.controller import ControllerMode
 from suspension_regen.model.energy import EnergyAudit
+from suspension_regen.model.road import RANDOM_PROFILES, RoadProfile
 from suspension_regen.model.theory import damper_power_ceiling_w
 
 
@@ -23,7 +26,9 @@ def _rms(values: np.ndarray) -> float:
 
 
 def uniform_profile(trace: Mapping[str, np.ndarray]) -> tuple[np.ndarray, float] | None:
-    """The road driven, resampled to equal distances (heights, spacing); ``None`` if the car did not move on."""
+    """The road driven, resampled to equal distances (heights, spacing); ``None`` if the car did not
+    move on.
+    """
     distance, height = trace["distance_m"], trace["height_m"]
     steps = np.diff(distance)
     if steps.size == 0 or np.min(steps) <= 0.0:
@@ -87,20 +92,24 @@ def audit_metrics(audit: EnergyAudit) -> dict[str, Any]:
     }
 
 
-def compute_metrics(trace: Mapping[str, np.ndarray], config: Config, audit: EnergyAudit | None = None) -> dict[str, Any]:
-    """Metrics of a run, keyed with their units; the energy chain's too when it ran (the audit's when its ledgers are given)."""
+def compute_metrics(
+    trace: Mapping[str, np.ndarray], config: Config, audit: EnergyAudit | None = None
+) -> dict[str, Any]:
+    """Metrics of a run, keyed with their units; the energy chain's too when it ran (the audit's
+    when its ledgers are given).
+    """
     params = quarter_car_parameters(config)
     profile = config["road_profile.profile"]
     relative_velocity = trace["body_velocity_mps"] - trace["wheel_velocity_mps"]
     static_load = params.static_tire_load_n
-    random_road = profile in ("iso8608", "variable")
-    if profile == "iso8608":
+    random_road = profile in RANDOM_PROFILES
+    if profile == RoadProfile.ISO8608:
         grade: str | None = config["road_profile.grade"]
-    elif profile == "variable":
+    elif profile == RoadProfile.VARIABLE:
         grade = ",".join(config["road_profile.segment_grades"])
     else:
         grade = None
-    roughness = _roughness_estimate_m3(trace) if profile == "iso8608" else None
+    roughness = _roughness_estimate_m3(trace) if profile == RoadProfile.ISO8608 else None
     rate_hz = config["sim.rate_hz"]
     metrics = {
         "profile": profile,
@@ -123,9 +132,13 @@ def compute_metrics(trace: Mapping[str, np.ndarray], config: Config, audit: Ener
         "mean_damper_power_w": float(np.mean(params.damping_n_s_per_m * relative_velocity**2)),
         "damper_power_ceiling_w": _damper_power_ceiling_w(trace, config) if random_road else None,
         "road_roughness_estimate_m3": roughness,
-        "road_grade_estimate": iso8608.classify(roughness) if roughness is not None and math.isfinite(roughness) else None,
+        "road_grade_estimate": (
+            iso8608.classify(roughness)
+            if roughness is not None and math.isfinite(roughness)
+            else None
+        ),
     }
-    if config["active_controller.mode"] != "passive":
+    if config["active_controller.mode"] != ControllerMode.PASSIVE:
         metrics.update(energy_flow_metrics(trace, metrics["duration_s"]))
     if audit is not None:
         metrics.update(audit_metrics(audit))

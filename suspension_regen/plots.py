@@ -3,16 +3,14 @@ storage voltage and energy, and the road's spatial PSD against the ISO 8608 grad
 
 from __future__ import annotations
 
-import os
-import shutil
-import tempfile
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 import numpy as np
 from scipy import signal
 
 from suspension_regen.config import Config
+from suspension_regen.files import new_directory
 from suspension_regen.metrics import uniform_profile
 from suspension_regen.model import iso8608
 
@@ -36,17 +34,11 @@ def _save(plt, figure, path: Path) -> None:
 def write_run_plots(trace: Mapping[str, np.ndarray], config: Config, directory: Path) -> list[Path]:
     """Write the plots into ``directory`` (new or empty), whole or not at all; returns the files."""
     if directory.exists() and not (directory.is_dir() and not any(directory.iterdir())):
-        raise FileExistsError(f"{directory}: already exists and is not an empty directory; choose a new one")
-    directory.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{directory.name}.", dir=directory.parent))
-    try:
+        raise FileExistsError(
+            f"{directory}: already exists and is not an empty directory; choose a new one"
+        )
+    with new_directory(directory) as staging:
         names = _plot_all(trace, config, staging)
-        if directory.exists():
-            directory.rmdir()
-        os.replace(staging, directory)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
     return [directory / name for name in names]
 
 
@@ -73,7 +65,12 @@ def _plot_all(trace: Mapping[str, np.ndarray], config: Config, out: Path) -> lis
         plt, figure, (voltage, energy) = _figure(2)
         voltage.plot(time_s, trace["capacitor_voltage_v"], linewidth=0.8)
         voltage.set_ylabel("capacitor voltage (V)")
-        energy.plot(time_s, 0.5 * config["rectifier_supercap.capacitance_f"] * trace["capacitor_voltage_v"] ** 2, linewidth=0.8, color="tab:green")
+        energy.plot(
+            time_s,
+            0.5 * config["rectifier_supercap.capacitance_f"] * trace["capacitor_voltage_v"] ** 2,
+            linewidth=0.8,
+            color="tab:green",
+        )
         energy.set_ylabel("stored energy (J)")
         energy.set_xlabel("time (s)")
         _save(plt, figure, out / "storage.png")
@@ -81,14 +78,22 @@ def _plot_all(trace: Mapping[str, np.ndarray], config: Config, out: Path) -> lis
     profile = uniform_profile(trace)
     if profile is not None and profile[0].size >= 64:
         heights, spacing = profile
-        n, psd = signal.welch(heights, fs=1.0 / spacing, nperseg=min(4096, heights.size // 4), detrend="linear")
+        n, psd = signal.welch(
+            heights, fs=1.0 / spacing, nperseg=min(4096, heights.size // 4), detrend="linear"
+        )
         plt, figure, (axes,) = _figure()
         keep = n > 0.0
         axes.loglog(n[keep], psd[keep], linewidth=0.8, color="black", label="road driven")
         lines = np.array([n[keep][0], n[keep][-1]])
         for letter, grade in iso8608.GRADES.items():
             n0 = iso8608.REFERENCE_SPATIAL_FREQUENCY_PER_M
-            axes.loglog(lines, grade.nominal_m3 * (lines / n0) ** -iso8608.WAVINESS, linewidth=0.6, linestyle="--", label=f"ISO 8608 {letter}")
+            axes.loglog(
+                lines,
+                grade.nominal_m3 * (lines / n0) ** -iso8608.WAVINESS,
+                linewidth=0.6,
+                linestyle="--",
+                label=f"ISO 8608 {letter}",
+            )
         axes.set_xlabel("spatial frequency n (1/m)")
         axes.set_ylabel("Gq(n) (m^3)")
         axes.legend(fontsize=6, ncol=3)

@@ -14,12 +14,15 @@ choices, each point one such pair of runs, for the comfort-energy plot.
 from __future__ import annotations
 
 import csv
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
-from suspension_regen.config import Config, ConfigError, with_values
+from suspension_regen.config import Config, with_values
+from suspension_regen.errors import ConfigError
+from suspension_regen.model.controller import ControllerMode
 from suspension_regen.simulation import simulate
 
 TABLE3_SPEEDS_KMH = (10.0, 30.0, 40.0, 60.0)
@@ -32,7 +35,9 @@ DEFAULT_VARIANTS: tuple[tuple[str, str], ...] = (
     ("dual", "semi_skyhook"),
     ("one_way", "semi_skyhook"),
 )
-"""(clutch, mode) pairs of the trade-off sweep: the one clutch that can motor, and the three for semi-active load modulation."""
+"""(clutch, mode) pairs of the trade-off sweep: the one clutch that can motor, and the three for
+semi-active load modulation.
+"""
 
 
 @dataclass(frozen=True)
@@ -63,26 +68,41 @@ def paper_table3() -> dict[float, dict[str, float]]:
     """The paper's Table 3 by speed (shipped as package data)."""
     text = resources.files("suspension_regen.data").joinpath("ride_table3.csv").read_text()
     rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
-    return {float(row["speed_kmh"]): {key: float(value) for key, value in row.items()} for row in rows}
+    return {
+        float(row["speed_kmh"]): {key: float(value) for key, value in row.items()} for row in rows
+    }
 
 
 def _on_road(config: Config, speed_kmh: float, grade: str) -> Config:
-    return with_values(config, {"road_profile.profile": "iso8608", "road_profile.grade": grade, "road_profile.speed_kmh": float(speed_kmh)})
+    return with_values(
+        config,
+        {
+            "road_profile.profile": "iso8608",
+            "road_profile.grade": grade,
+            "road_profile.speed_kmh": float(speed_kmh),
+        },
+    )
 
 
 def compare_at(config: Config, speed_kmh: float, grade: str = TABLE3_GRADE) -> RideRow:
     """Run passive and the energy-fed ``config`` on the same road at one speed."""
-    if config["active_controller.mode"] == "passive":
-        raise ConfigError("active_controller.mode: 'passive' has nothing to compare; the ride comparison needs an energy-fed mode")
+    if config["active_controller.mode"] == ControllerMode.PASSIVE:
+        raise ConfigError(
+            "active_controller.mode: 'passive' has nothing to compare; the ride comparison needs an"
+            " energy-fed mode"
+        )
     fed_config = _on_road(config, speed_kmh, grade)
-    passive = simulate(with_values(fed_config, {"active_controller.mode": "passive"})).metrics
+    passive = simulate(
+        with_values(fed_config, {"active_controller.mode": ControllerMode.PASSIVE.value})
+    ).metrics
     fed = simulate(fed_config).metrics
     paper = paper_table3().get(float(speed_kmh)) if grade == TABLE3_GRADE else None
     return RideRow(
         speed_kmh=float(speed_kmh),
         passive_rms_body_accel_mps2=passive["rms_body_accel_mps2"],
         energy_fed_rms_body_accel_mps2=fed["rms_body_accel_mps2"],
-        inhibition_ratio_pct=100.0 * (1.0 - fed["rms_body_accel_mps2"] / passive["rms_body_accel_mps2"]),
+        inhibition_ratio_pct=100.0
+        * (1.0 - fed["rms_body_accel_mps2"] / passive["rms_body_accel_mps2"]),
         harvested_energy_j=fed["harvested_energy_j"],
         actuation_energy_j=fed["actuation_energy_j"],
         net_energy_j=fed["net_energy_j"],
@@ -100,7 +120,9 @@ def compare_at(config: Config, speed_kmh: float, grade: str = TABLE3_GRADE) -> R
     )
 
 
-def ride_comparison(config: Config, speeds_kmh: Sequence[float] = TABLE3_SPEEDS_KMH, grade: str = TABLE3_GRADE) -> list[RideRow]:
+def ride_comparison(
+    config: Config, speeds_kmh: Sequence[float] = TABLE3_SPEEDS_KMH, grade: str = TABLE3_GRADE
+) -> list[RideRow]:
     """:func:`compare_at` at every speed."""
     return [compare_at(config, speed, grade) for speed in speeds_kmh]
 
@@ -133,18 +155,28 @@ def tradeoff(
 ) -> list[TradeoffPoint]:
     """Inhibition ratio and net energy over a sweep of ``SWEEP_KEY`` for each ``(clutch, mode)``."""
     road = _on_road(config, speed_kmh, grade)
-    passive_rms = simulate(with_values(road, {"active_controller.mode": "passive"})).metrics["rms_body_accel_mps2"]
+    passive_rms = simulate(
+        with_values(road, {"active_controller.mode": ControllerMode.PASSIVE.value})
+    ).metrics["rms_body_accel_mps2"]
     points = []
     for clutch, mode in variants:
         for gain in gains:
-            run = with_values(road, {"linkage_generator.clutch": clutch, "active_controller.mode": mode, SWEEP_KEY: float(gain)})
+            run = with_values(
+                road,
+                {
+                    "linkage_generator.clutch": clutch,
+                    "active_controller.mode": mode,
+                    SWEEP_KEY: float(gain),
+                },
+            )
             metrics = simulate(run).metrics
             points.append(
                 TradeoffPoint(
                     clutch=clutch,
                     mode=mode,
                     gain=float(gain),
-                    inhibition_ratio_pct=100.0 * (1.0 - metrics["rms_body_accel_mps2"] / passive_rms),
+                    inhibition_ratio_pct=100.0
+                    * (1.0 - metrics["rms_body_accel_mps2"] / passive_rms),
                     net_energy_j=metrics["net_energy_j"],
                     harvested_energy_j=metrics["harvested_energy_j"],
                     actuation_energy_j=metrics["actuation_energy_j"],
@@ -155,7 +187,9 @@ def tradeoff(
 
 
 def plot_tradeoff(points: Sequence[TradeoffPoint], path: Path, title: str) -> None:
-    """Inhibition ratio against net power, one line per clutch and mode, each point labelled with its gain."""
+    """Inhibition ratio against net power, one line per clutch and mode, each point labelled with
+    its gain.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -167,8 +201,10 @@ def plot_tradeoff(points: Sequence[TradeoffPoint], path: Path, title: str) -> No
         x = [point.net_energy_j / point.duration_s for point in line]
         y = [point.inhibition_ratio_pct for point in line]
         axes.plot(x, y, marker="o", label=f"{variant[1]}, {variant[0]} clutch")
-        for point, xi, yi in zip(line, x, y):
-            axes.annotate(f"{point.gain:g}", (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7)
+        for point, xi, yi in zip(line, x, y, strict=True):
+            axes.annotate(
+                f"{point.gain:g}", (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7
+            )
     axes.axvline(0.0, color="grey", linewidth=0.8)
     axes.axhline(0.0, color="grey", linewidth=0.8)
     axes.set_xlabel("net harvested power (W): harvested minus drawn to motor")

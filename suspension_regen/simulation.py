@@ -21,47 +21,127 @@ from __future__ import annotations
 
 from array import array
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from suspension_regen.blocks import build_controller, build_harvester, build_road, build_storage, period_s, quarter_car_parameters, step_count
+from suspension_regen.blocks import (
+    build_controller,
+    build_harvester,
+    build_road,
+    build_storage,
+    period_s,
+    quarter_car_parameters,
+    step_count,
+)
 from suspension_regen.config import Config
 from suspension_regen.metrics import compute_metrics
-from suspension_regen.model.harvester import DRIVES
+from suspension_regen.model.controller import ControllerMode
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
+from suspension_regen.model.harvester import Drive
 from suspension_regen.model.quarter_car import QuarterCar, QuarterCarState
 from suspension_regen.model.road import RoadSample
 
-PLANT_COLUMNS: tuple[str, ...] = RoadSample._fields + QuarterCarState._fields + ("actuator_force_n", "actuator_work_j")
-ENERGY_COLUMNS: tuple[str, ...] = (
-    "commanded_force_n",
-    "drive_mode",
-    "linkage_force_n",
-    "disc_angle_rad",
-    "disc_speed_rad_s",
-    "disc_torque_n_m",
-    "rotor_angle_rad",
-    "rotor_speed_rad_s",
-    "electromagnetic_torque_n_m",
-    "clutch_engaged",
-    "linkage_end_stop",
-    "phase_current_a_a",
-    "phase_current_b_a",
-    "phase_current_c_a",
-    "dc_peak_current_a",
-    "bus_power_w",
-    "mechanical_power_w",
-    "capacitor_voltage_v",
-    "bus_voltage_v",
-    "bus_current_a",
-)
+
+class Actuation(NamedTuple):
+    """The actuator's part of a step: the force held over it and the work it did on the plant."""
+
+    actuator_force_n: float
+    actuator_work_j: float
+
+
+class EnergyRow(NamedTuple):
+    """The energy chain's signals in one step of a run's trace."""
+
+    commanded_force_n: float
+    drive_mode: float
+    """The drive's code (``model.harvester.Drive.code``)."""
+    linkage_force_n: float
+    disc_angle_rad: float
+    disc_speed_rad_s: float
+    disc_torque_n_m: float
+    rotor_angle_rad: float
+    rotor_speed_rad_s: float
+    electromagnetic_torque_n_m: float
+    clutch_engaged: float
+    linkage_end_stop: float
+    phase_current_a_a: float
+    phase_current_b_a: float
+    phase_current_c_a: float
+    dc_peak_current_a: float
+    bus_power_w: float
+    mechanical_power_w: float
+    capacitor_voltage_v: float
+    bus_voltage_v: float
+    bus_current_a: float
+
+
+PLANT_COLUMNS: tuple[str, ...] = RoadSample._fields + QuarterCarState._fields + Actuation._fields
+ENERGY_COLUMNS: tuple[str, ...] = EnergyRow._fields
+
+
+class EnergyChain:
+    """Controller, linkage-generator and bus composed for one step, as the graph exchanges them."""
+
+    def __init__(self, config: Config) -> None:
+        self.controller = build_controller(config)
+        self.harvester = build_harvester(config)
+        self.storage = build_storage(config)
+        self.period_s = period_s(config)
+        self.mechanical_input_j = 0.0
+
+    def step(self, state: QuarterCarState) -> EnergyRow:
+        """The command, the linkage's response and the bus after it, for a plant at ``state``."""
+        command = self.controller.step(state, self.storage.capacitor_voltage_v)
+        source_v, source_ohm = self.storage.thevenin()
+        harvest = self.harvester.step(
+            state.suspension_travel_m,
+            state.body_velocity_mps - state.wheel_velocity_mps,
+            state.body_accel_mps2 - state.wheel_accel_mps2,
+            source_v,
+            source_ohm,
+            command.force_n,
+            command.drive,
+        )
+        bus = self.storage.step(harvest.dc_charge_c, harvest.dc_square_a2s)
+        return EnergyRow(
+            command.force_n,
+            Drive(command.drive).code,
+            harvest.force_n,
+            harvest.disc_angle_rad,
+            harvest.disc_speed_rad_s,
+            harvest.disc_torque_n_m,
+            harvest.rotor_angle_rad,
+            harvest.rotor_speed_rad_s,
+            harvest.electromagnetic_torque_n_m,
+            float(harvest.engaged),
+            float(harvest.end_stop),
+            *harvest.phase_currents_a,
+            harvest.dc_peak_current_a,
+            harvest.dc_energy_j / self.period_s,
+            harvest.mechanical_energy_j / self.period_s,
+            bus.capacitor_voltage_v,
+            bus.terminal_voltage_v,
+            bus.terminal_current_a,
+        )
+
+    def audit(self, steps: int) -> EnergyAudit:
+        """Where the energy went over ``steps`` steps, from every block's ledger."""
+        return energy_audit(
+            self.mechanical_input_j,
+            self.harvester.ledger,
+            self.storage.ledger,
+            steps,
+            self.storage.capacitor_voltage_v,
+        )
 
 
 @dataclass(frozen=True)
 class RunResult:
-    """Time series of every signal, one row per exchange step, the run's metrics and energy audit."""
+    """Time series of every signal, one row per exchange step, the run's metrics and energy
+    audit.
+    """
 
     config: Config
     trace: dict[str, np.ndarray]
@@ -71,7 +151,11 @@ class RunResult:
 
 def trace_columns(config: Config) -> tuple[str, ...]:
     """Signals a run of this config records: the plant's, and the energy chain's unless passive."""
-    return PLANT_COLUMNS if config["active_controller.mode"] == "passive" else PLANT_COLUMNS + ENERGY_COLUMNS
+    return (
+        PLANT_COLUMNS
+        if config["active_controller.mode"] == ControllerMode.PASSIVE
+        else PLANT_COLUMNS + ENERGY_COLUMNS
+    )
 
 
 def simulate(config: Config) -> RunResult:
@@ -79,74 +163,29 @@ def simulate(config: Config) -> RunResult:
     road = build_road(config)
     first = road.step()
     plant = QuarterCar(quarter_car_parameters(config), period_s(config), first.height_m)
+    chain = (
+        None if config["active_controller.mode"] == ControllerMode.PASSIVE else EnergyChain(config)
+    )
     values = array("d")
     sample = first
     steps = step_count(config)
-    audit: EnergyAudit | None = None
-    if config["active_controller.mode"] == "passive":
-        for _ in range(steps):
-            upcoming = road.step()
-            state = plant.observe(sample.height_m)
-            force = 0.0
-            work = plant.advance(sample.height_m, upcoming.height_m, force)
-            values.extend(sample)
-            values.extend(state)
-            values.append(force)
-            values.append(work)
-            sample = upcoming
-    else:
-        controller = build_controller(config)
-        harvester = build_harvester(config)
-        storage = build_storage(config)
-        dt = period_s(config)
-        mechanical_input = 0.0
-        for _ in range(steps):
-            upcoming = road.step()
-            state = plant.observe(sample.height_m)
-            command = controller.step(state, storage.capacitor_voltage_v)
-            source_v, source_ohm = storage.thevenin()
-            harvest = harvester.step(
-                state.suspension_travel_m,
-                state.body_velocity_mps - state.wheel_velocity_mps,
-                state.body_accel_mps2 - state.wheel_accel_mps2,
-                source_v,
-                source_ohm,
-                command.force_n,
-                command.drive,
-            )
-            bus = storage.step(harvest.dc_charge_c, harvest.dc_square_a2s)
-            force = harvest.force_n
-            work = plant.advance(sample.height_m, upcoming.height_m, force)
-            mechanical_input -= work
-            values.extend(sample)
-            values.extend(state)
-            values.append(force)
-            values.append(work)
-            values.extend(
-                (
-                    command.force_n,
-                    float(DRIVES.index(command.drive)),
-                    harvest.force_n,
-                    harvest.disc_angle_rad,
-                    harvest.disc_speed_rad_s,
-                    harvest.disc_torque_n_m,
-                    harvest.rotor_angle_rad,
-                    harvest.rotor_speed_rad_s,
-                    harvest.electromagnetic_torque_n_m,
-                    float(harvest.engaged),
-                    float(harvest.end_stop),
-                    *harvest.phase_currents_a,
-                    harvest.dc_peak_current_a,
-                    harvest.dc_energy_j / dt,
-                    harvest.mechanical_energy_j / dt,
-                    bus.capacitor_voltage_v,
-                    bus.terminal_voltage_v,
-                    bus.terminal_current_a,
-                )
-            )
-            sample = upcoming
-        audit = energy_audit(mechanical_input, harvester.ledger, storage.ledger, steps, storage.capacitor_voltage_v)
+    for _ in range(steps):
+        upcoming = road.step()
+        state = plant.observe(sample.height_m)
+        energy = None if chain is None else chain.step(state)
+        force = 0.0 if energy is None else energy.linkage_force_n
+        work = plant.advance(sample.height_m, upcoming.height_m, force)
+        values.extend(sample)
+        values.extend(state)
+        values.extend(Actuation(force, work))
+        if chain is not None and energy is not None:
+            chain.mechanical_input_j -= work
+            values.extend(energy)
+        sample = upcoming
+    audit = None if chain is None else chain.audit(steps)
     columns = trace_columns(config)
     table = np.frombuffer(values, dtype=float).reshape(-1, len(columns))
     trace = {name: table[:, column] for column, name in enumerate(columns)}
-    return RunResult(config=config, trace=trace, metrics=compute_metrics(trace, config, audit), audit=audit)
+    return RunResult(
+        config=config, trace=trace, metrics=compute_metrics(trace, config, audit), audit=audit
+    )

@@ -1,6 +1,34 @@
-"""Test-wide isolation: DDS on loopback and a ROS domain of this run's own."""
+"""Test-wide isolation (DDS on loopback, a ROS domain of this run's own) and shared fixtures."""
 
 import os
+import signal
+
+import pytest
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 101))
+
+
+def default_signal_dispositions() -> None:
+    """``preexec_fn`` of a child a test signals: SIGINT and SIGTERM as a terminal's child has them,
+    whatever this test run inherited (a background job of a shell ignores SIGINT).
+    """
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+@pytest.fixture
+def ros_node():
+    """A plain rclpy node of the test's own, outside the graph, and its executor."""
+    import rclpy
+    import rclpy.executors
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("outside_observer", context=context)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    yield node, executor
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.shutdown(context=context)

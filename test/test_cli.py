@@ -6,22 +6,36 @@ import sys
 
 import pytest
 import yaml
+from test_energy_chain import REGEN_METRIC_KEYS
 
 REQUIRED_METRICS = {
-    "rms_body_accel_mps2", "rms_suspension_travel_m", "rms_tire_deflection_m", "mean_damper_power_w",
-    "duration_s", "rate_hz", "speed_kmh", "grade",
+    "rms_body_accel_mps2",
+    "rms_suspension_travel_m",
+    "rms_tire_deflection_m",
+    "mean_damper_power_w",
+    "duration_s",
+    "rate_hz",
+    "speed_kmh",
+    "grade",
 }
 
 
-def cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "suspension_regen.cli", *args], capture_output=True, text=True, cwd=cwd, timeout=300)
+def cli(*args, cwd=None, timeout=300):
+    return subprocess.run(
+        [sys.executable, "-m", "suspension_regen.cli", *args],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=timeout,
+    )
 
 
 def test_simulate_json_prints_one_object_of_metrics():
     done = cli("simulate", "--duration", "5", "--set", "road_profile.grade=C", "--json")
     assert done.returncode == 0, done.stderr
     metrics = json.loads(done.stdout)
-    assert REQUIRED_METRICS <= set(metrics)
+    assert set(metrics) >= REQUIRED_METRICS
     assert metrics["grade"] == "C"
     assert metrics["duration_s"] == 5.0
     assert metrics["rate_hz"] == 1000.0
@@ -37,7 +51,9 @@ def test_simulate_prints_a_readable_table():
 
 def test_out_writes_a_rerunnable_run(tmp_path):
     out = tmp_path / "run"
-    done = cli("simulate", "--duration", "3", "--set", "road_profile.seed=9", "--out", str(out), "--json")
+    done = cli(
+        "simulate", "--duration", "3", "--set", "road_profile.seed=9", "--out", str(out), "--json"
+    )
     assert done.returncode == 0, done.stderr
     assert sorted(p.name for p in out.iterdir()) == ["config.yaml", "metrics.json", "trace.csv"]
     metrics = json.loads((out / "metrics.json").read_text())
@@ -46,14 +62,25 @@ def test_out_writes_a_rerunnable_run(tmp_path):
     assert "body_accel_mps2" in header.split(",") and len(rows) == 3000
     rerun = cli("simulate", "--config", str(out / "config.yaml"), "--json")
     assert json.loads(rerun.stdout) == metrics
-    assert yaml.safe_load((out / "config.yaml").read_text())["/**/road_profile"]["ros__parameters"]["seed"] == 9
+    assert (
+        yaml.safe_load((out / "config.yaml").read_text())["/**/road_profile"]["ros__parameters"][
+            "seed"
+        ]
+        == 9
+    )
 
 
 @pytest.mark.parametrize(
     ("args", "says"),
     [
-        (["--set", "road_profile.grade=J"], "road_profile.grade: 'J' is not allowed; expected one of A, B"),
-        (["--set", "road_profile.speed_kmh=inf"], "road_profile.speed_kmh: inf is not a finite number"),
+        (
+            ["--set", "road_profile.grade=J"],
+            "road_profile.grade: 'J' is not allowed; expected one of A, B",
+        ),
+        (
+            ["--set", "road_profile.speed_kmh=inf"],
+            "road_profile.speed_kmh: inf is not a finite number",
+        ),
         (["--set", "quarter_car.wheel_mas_kg=40"], "unknown key 'quarter_car.wheel_mas_kg'"),
         (["--set", "sim.rate_hz"], "expected KEY=VALUE"),
         (["--config", "absent.yaml"], "absent.yaml: config file not found"),
@@ -66,7 +93,9 @@ def test_out_writes_a_rerunnable_run(tmp_path):
 )
 def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, args, says):
     (tmp_path / "broken.yaml").write_text("road_profile:\n  ros__parameters: {grade: [\n")
-    (tmp_path / "typed.yaml").write_text("quarter_car:\n  ros__parameters:\n    body_mass_kg: 300\n")
+    (tmp_path / "typed.yaml").write_text(
+        "quarter_car:\n  ros__parameters:\n    body_mass_kg: 300\n"
+    )
     done = cli("simulate", *args, "--out", "results", cwd=tmp_path)
     assert done.returncode == 2
     assert says in done.stderr
@@ -96,7 +125,7 @@ def test_simulate_regen_json_has_the_energy_figures():
     done = cli("simulate", "--duration", "3", "--set", "active_controller.mode=regen", "--json")
     assert done.returncode == 0, done.stderr
     metrics = json.loads(done.stdout)
-    for key in ("mean_harvested_power_w", "harvested_energy_j", "actuation_energy_j", "net_energy_j", "peak_voltage_v", "peak_current_a", "peak_power_w", "energy_balance_error", "storage_final_voltage_v"):
+    for key in REGEN_METRIC_KEYS:
         assert isinstance(metrics[key], float), key
 
 
@@ -116,19 +145,61 @@ def test_bench_prints_table_2_beside_the_model():
     ("args", "says"),
     [
         (["bench", "--frequencies", "1,x"], "is not a comma-separated list of frequencies"),
-        (["bench", "--frequencies", "-1"], "every frequency must be a finite number in (0, 100] Hz"),
-        (["bench", "--set", "linkage_generator.clutch=magnetic"], "linkage_generator.clutch: 'magnetic' is not allowed"),
-        (["identify", "--fit", "quarter_car.body_mass_kg"], "'quarter_car.body_mass_kg' cannot be fitted"),
+        (
+            ["bench", "--frequencies", "-1"],
+            "every frequency must be a finite number in (0, 100] Hz",
+        ),
+        (
+            ["bench", "--set", "linkage_generator.clutch=magnetic"],
+            "linkage_generator.clutch: 'magnetic' is not allowed",
+        ),
+        (
+            ["identify", "--fit", "quarter_car.body_mass_kg"],
+            "'quarter_car.body_mass_kg' cannot be fitted",
+        ),
         (["identify", "--out", "exists.yaml"], "'exists.yaml' already exists; choose a new file"),
-        (["simulate", "--set", "linkage_generator.max_angle_deg=175.0"], "beyond the rod-interference angle"),
-        (["simulate", "--set", "linkage_generator.operating_angle_deg=160.0"], "must be above linkage_generator.operating_angle_deg"),
-        (["simulate", "--set", "linkage_generator.min_angle_deg=100.0"], "must be below linkage_generator.operating_angle_deg"),
-        (["simulate", "--set", "rectifier_supercap.initial_voltage_v=50.0"], "is above rectifier_supercap.rated_voltage_v"),
-        (["simulate", "--set", "linkage_generator.pole_pairs=4.5"], "linkage_generator.pole_pairs: float 4.5 has the wrong type"),
-        (["simulate", "--set", "linkage_generator.gear_efficiency=0"], "linkage_generator.gear_efficiency: 0.0 is out of range"),
-        (["simulate", "--set", "rectifier_supercap.esr_ohm=nan"], "rectifier_supercap.esr_ohm: nan is not a finite number"),
-        (["simulate", "--set", "linkage_generator.torsion_model=thin_walled_cylinder", "--set", "linkage_generator.clutch=locked"], "is not supported with linkage_generator.clutch"),
-        (["simulate", "--set", "linkage_generator.torsion_inner_diameter_m=0.02"], "must be below linkage_generator.torsion_outer_diameter_m"),
+        (
+            ["simulate", "--set", "linkage_generator.max_angle_deg=175.0"],
+            "beyond the rod-interference angle",
+        ),
+        (
+            ["simulate", "--set", "linkage_generator.operating_angle_deg=160.0"],
+            "must be above linkage_generator.operating_angle_deg",
+        ),
+        (
+            ["simulate", "--set", "linkage_generator.min_angle_deg=100.0"],
+            "must be below linkage_generator.operating_angle_deg",
+        ),
+        (
+            ["simulate", "--set", "rectifier_supercap.initial_voltage_v=50.0"],
+            "is above rectifier_supercap.rated_voltage_v",
+        ),
+        (
+            ["simulate", "--set", "linkage_generator.pole_pairs=4.5"],
+            "linkage_generator.pole_pairs: float 4.5 has the wrong type",
+        ),
+        (
+            ["simulate", "--set", "linkage_generator.gear_efficiency=0"],
+            "linkage_generator.gear_efficiency: 0.0 is out of range",
+        ),
+        (
+            ["simulate", "--set", "rectifier_supercap.esr_ohm=nan"],
+            "rectifier_supercap.esr_ohm: nan is not a finite number",
+        ),
+        (
+            [
+                "simulate",
+                "--set",
+                "linkage_generator.torsion_model=thin_walled_cylinder",
+                "--set",
+                "linkage_generator.clutch=locked",
+            ],
+            "is not supported with linkage_generator.clutch",
+        ),
+        (
+            ["simulate", "--set", "linkage_generator.torsion_inner_diameter_m=0.02"],
+            "must be below linkage_generator.torsion_outer_diameter_m",
+        ),
     ],
 )
 def test_energy_chain_bad_input_is_one_line_exit_2(tmp_path, args, says):
@@ -142,10 +213,19 @@ def test_energy_chain_bad_input_is_one_line_exit_2(tmp_path, args, says):
 
 def test_identify_writes_a_new_params_file(tmp_path):
     out = tmp_path / "fitted.yaml"
-    done = cli("identify", "--fit", "linkage_generator.emf_constant_v_s_per_rad", "--out", str(out), "--json")
+    done = cli(
+        "identify",
+        "--fit",
+        "linkage_generator.emf_constant_v_s_per_rad",
+        "--out",
+        str(out),
+        "--json",
+    )
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
-    fitted = yaml.safe_load(out.read_text())["/**/linkage_generator"]["ros__parameters"]["emf_constant_v_s_per_rad"]
+    fitted = yaml.safe_load(out.read_text())["/**/linkage_generator"]["ros__parameters"][
+        "emf_constant_v_s_per_rad"
+    ]
     assert fitted == pytest.approx(report["values"]["linkage_generator.emf_constant_v_s_per_rad"])
     assert report["rms_relative_error"] < 0.05
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
@@ -158,7 +238,15 @@ def test_identify_writes_a_new_params_file(tmp_path):
         (["--namespace", "/a//b"], "'/a//b' is not a ROS namespace"),
         (["--set", "road_profile.grade=Q"], "road_profile.grade: 'Q' is not allowed"),
         (["--duration", "0"], "'0' must be a positive, finite number of seconds"),
-        (["--set", "active_controller.mode=active_lqr", "--set", "linkage_generator.clutch=dual"], "needs linkage_generator.clutch 'locked'"),
+        (
+            [
+                "--set",
+                "active_controller.mode=active_lqr",
+                "--set",
+                "linkage_generator.clutch=dual",
+            ],
+            "needs linkage_generator.clutch 'locked'",
+        ),
     ],
 )
 def test_run_bad_input_is_one_line_exit_2_before_any_node_starts(args, says):

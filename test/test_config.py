@@ -1,4 +1,6 @@
-"""Params files, overrides and validation: every bad input names the key, the value and what is allowed."""
+"""Params files, overrides and validation: every bad input names the key, the value and what is
+allowed.
+"""
 
 import math
 import re
@@ -7,7 +9,16 @@ import textwrap
 import pytest
 import yaml
 
-from suspension_regen.config import SCHEMA, SPECS, ConfigError, check_value, default_config_path, load_params_file, parse_override, resolve
+from suspension_regen.config import (
+    SCHEMA,
+    SPECS,
+    check_value,
+    default_config_path,
+    load_params_file,
+    parse_override,
+    resolve,
+)
+from suspension_regen.errors import ConfigError
 
 
 def write(tmp_path, text, name="run.yaml"):
@@ -36,14 +47,17 @@ def test_params_file_round_trips(tmp_path):
 
 
 def test_node_sections_may_be_written_as_ros_names(tmp_path):
-    path = write(tmp_path, """
+    path = write(
+        tmp_path,
+        """
         /road_profile:
           ros__parameters:
             grade: E
         /**/quarter_car:
           ros__parameters:
             body_mass_kg: 400.0
-    """)
+    """,
+    )
     config = resolve(path)
     assert config["road_profile.grade"] == "E"
     assert config["quarter_car.body_mass_kg"] == 400.0
@@ -52,20 +66,65 @@ def test_node_sections_may_be_written_as_ros_names(tmp_path):
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("road_profile:\n  ros__parameters:\n    speed_kmh: 250\n", r"road_profile.speed_kmh: int 250 has the wrong type; expected a float in \(0, 250\] \(write 250.0\)"),
-        ("road_profile:\n  ros__parameters:\n    grade: Z\n", r"road_profile.grade: 'Z' is not allowed; expected one of A, B, C, D, E, F, G, H"),
-        ("road_profile:\n  ros__parameters:\n    speed_kmh: .nan\n", r"road_profile.speed_kmh: nan is not a finite number"),
-        ("quarter_car:\n  ros__parameters:\n    body_mass_kg: .inf\n", r"quarter_car.body_mass_kg: inf is not a finite number"),
-        ("quarter_car:\n  ros__parameters:\n    body_mass_kg: -3.0\n", r"quarter_car.body_mass_kg: -3.0 is out of range; expected a float in \[10, 5000\]"),
-        ("quarter_car:\n  ros__parameters:\n    body_mas_kg: 300.0\n", r"unknown key 'quarter_car.body_mas_kg'; allowed: quarter_car.body_mass_kg"),
-        ("road_profile:\n  ros__parameters:\n    seed: 1.5\n", r"road_profile.seed: float 1.5 has the wrong type; expected an integer"),
-        ("road_profile:\n  ros__parameters:\n    segment_grades: [B, X]\n", r"road_profile.segment_grades\[1\]: 'X' is not allowed"),
-        ("road_profile:\n  ros__parameters:\n    segment_lengths_m: []\n", r"road_profile.segment_lengths_m: list \[\] is not allowed; expected a list of floats"),
-        ("wheel_node:\n  ros__parameters:\n    x: 1.0\n", r"unknown node section 'wheel_node'; allowed: /\*\*, road_profile"),
-        ("road_profile:\n  grade: B\n", r"section 'road_profile' must hold exactly one mapping, 'ros__parameters'"),
-        ("/**:\n  ros__parameters:\n    sim:\n      rate: 10.0\n", r"unknown key 'sim.rate'; allowed: sim.rate_hz, sim.duration_s"),
-        ("road_profile:\n  ros__parameters:\n    sim:\n      rate_hz: 10.0\n", r"unknown key 'road_profile.sim.rate_hz'"),
-        ("active_controller:\n  ros__parameters:\n    mode: turbo\n", r"active_controller.mode: 'turbo' is not allowed; expected one of passive"),
+        (
+            "road_profile:\n  ros__parameters:\n    speed_kmh: 250\n",
+            (
+                r"road_profile.speed_kmh: int 250 has the wrong type; expected a float in \(0,"
+                r" 250\] \(write 250.0\)"
+            ),
+        ),
+        (
+            "road_profile:\n  ros__parameters:\n    grade: Z\n",
+            r"road_profile.grade: 'Z' is not allowed; expected one of A, B, C, D, E, F, G, H",
+        ),
+        (
+            "road_profile:\n  ros__parameters:\n    speed_kmh: .nan\n",
+            r"road_profile.speed_kmh: nan is not a finite number",
+        ),
+        (
+            "quarter_car:\n  ros__parameters:\n    body_mass_kg: .inf\n",
+            r"quarter_car.body_mass_kg: inf is not a finite number",
+        ),
+        (
+            "quarter_car:\n  ros__parameters:\n    body_mass_kg: -3.0\n",
+            r"quarter_car.body_mass_kg: -3.0 is out of range; expected a float in \[10, 5000\]",
+        ),
+        (
+            "quarter_car:\n  ros__parameters:\n    body_mas_kg: 300.0\n",
+            r"unknown key 'quarter_car.body_mas_kg'; allowed: quarter_car.body_mass_kg",
+        ),
+        (
+            "road_profile:\n  ros__parameters:\n    seed: 1.5\n",
+            r"road_profile.seed: float 1.5 has the wrong type; expected an integer",
+        ),
+        (
+            "road_profile:\n  ros__parameters:\n    segment_grades: [B, X]\n",
+            r"road_profile.segment_grades\[1\]: 'X' is not allowed",
+        ),
+        (
+            "road_profile:\n  ros__parameters:\n    segment_lengths_m: []\n",
+            r"road_profile.segment_lengths_m: list \[\] is not allowed; expected a list of floats",
+        ),
+        (
+            "wheel_node:\n  ros__parameters:\n    x: 1.0\n",
+            r"unknown node section 'wheel_node'; allowed: /\*\*, road_profile",
+        ),
+        (
+            "road_profile:\n  grade: B\n",
+            r"section 'road_profile' must hold exactly one mapping, 'ros__parameters'",
+        ),
+        (
+            "/**:\n  ros__parameters:\n    sim:\n      rate: 10.0\n",
+            r"unknown key 'sim.rate'; allowed: sim.rate_hz, sim.duration_s",
+        ),
+        (
+            "road_profile:\n  ros__parameters:\n    sim:\n      rate_hz: 10.0\n",
+            r"unknown key 'road_profile.sim.rate_hz'",
+        ),
+        (
+            "active_controller:\n  ros__parameters:\n    mode: turbo\n",
+            r"active_controller.mode: 'turbo' is not allowed; expected one of passive",
+        ),
         ("- just\n- a list\n", r"expected a mapping of node names to 'ros__parameters', got list"),
     ],
 )
@@ -86,7 +145,12 @@ def test_missing_and_malformed_files(tmp_path):
 
 
 def test_cross_key_checks():
-    with pytest.raises(ConfigError, match=r"road_profile.sine_frequency_hz: 300.0 Hz is not below half of sim.rate_hz \(250 Hz\)"):
+    with pytest.raises(
+        ConfigError,
+        match=(
+            r"road_profile.sine_frequency_hz: 300.0 Hz is not below half of sim.rate_hz \(250 Hz\)"
+        ),
+    ):
         resolve(None, ["sim.rate_hz=500.0", "road_profile.sine_frequency_hz=300.0"])
     with pytest.raises(ConfigError, match="segments disagree in number"):
         resolve(None, ["road_profile.segment_grades=[A, B]"])
@@ -94,7 +158,10 @@ def test_cross_key_checks():
 
 def test_overrides_parse_yaml_and_widen_integers():
     assert parse_override("road_profile.speed_kmh=72") == ("road_profile.speed_kmh", 72.0)
-    assert parse_override("road_profile.segment_speeds_kmh=[30, 50.5]") == ("road_profile.segment_speeds_kmh", [30.0, 50.5])
+    assert parse_override("road_profile.segment_speeds_kmh=[30, 50.5]") == (
+        "road_profile.segment_speeds_kmh",
+        [30.0, 50.5],
+    )
     assert parse_override("road_profile.seed=42") == ("road_profile.seed", 42)
     assert parse_override("road_profile.grade=C") == ("road_profile.grade", "C")
 
@@ -118,7 +185,7 @@ def test_bad_overrides_are_named(text, message):
 
 def test_duration_override_is_checked():
     assert resolve(None, duration_s=5.0)["sim.duration_s"] == 5.0
-    with pytest.raises(ConfigError, match="sim.duration_s"):
+    with pytest.raises(ConfigError, match=r"sim\.duration_s"):
         resolve(None, duration_s=math.inf)
 
 
@@ -128,7 +195,10 @@ def _bad_values(spec):
     wrong = "text" if kind is not str else 1.5
     yield ([wrong] if spec.is_list else wrong), "has the wrong type"
     if spec.choices is not None:
-        yield (["no_such_choice"] if spec.is_list else "no_such_choice"), "is not allowed; expected one of"
+        yield (
+            (["no_such_choice"] if spec.is_list else "no_such_choice"),
+            "is not allowed; expected one of",
+        )
     for bound, step in ((spec.maximum, 1.0), (spec.minimum, -1.0)):
         if bound is not None:
             value = kind(bound + step * max(1.0, abs(bound)))

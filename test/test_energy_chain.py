@@ -1,7 +1,8 @@
-"""The energy chain in the offline runner: audit closure, the road's ceiling, the paper's bench test."""
+"""The energy chain in the offline runner: audit closure, the road's ceiling, the paper's bench
+test.
+"""
 
-import math
-from pathlib import Path
+import itertools
 
 import numpy as np
 import pytest
@@ -13,6 +14,18 @@ from suspension_regen.identify import identify, with_values
 from suspension_regen.simulation import simulate
 
 REGEN = list(HARVEST_ONLY_CAR)
+REGEN_METRIC_KEYS = (
+    "mean_harvested_power_w",
+    "harvested_energy_j",
+    "actuation_energy_j",
+    "net_energy_j",
+    "peak_voltage_v",
+    "peak_current_a",
+    "peak_power_w",
+    "energy_balance_error",
+    "storage_final_voltage_v",
+)
+"""The figures every run with the energy chain reports."""
 
 
 @pytest.mark.parametrize(
@@ -21,35 +34,76 @@ REGEN = list(HARVEST_ONLY_CAR)
         ["road_profile.grade=B", "road_profile.seed=1"],
         ["road_profile.grade=B", "road_profile.seed=7", "linkage_generator.clutch=dual"],
         ["road_profile.grade=B", "road_profile.seed=3", "linkage_generator.clutch=locked"],
-        ["road_profile.profile=sine", "road_profile.sine_frequency_hz=1.5", "road_profile.sine_amplitude_m=0.01"],
-        ["road_profile.profile=sine", "road_profile.sine_frequency_hz=4.0", "road_profile.sine_amplitude_m=0.005"],
+        [
+            "road_profile.profile=sine",
+            "road_profile.sine_frequency_hz=1.5",
+            "road_profile.sine_amplitude_m=0.01",
+        ],
+        [
+            "road_profile.profile=sine",
+            "road_profile.sine_frequency_hz=4.0",
+            "road_profile.sine_amplitude_m=0.005",
+        ],
     ],
 )
 def test_energy_audit_closes_within_one_percent(road):
     result = simulate(resolve(None, REGEN + road + ["sim.duration_s=40.0"]))
     audit = result.audit
+    assert audit is not None
     assert audit.mechanical_input_j > 50.0
     assert audit.relative_error < 0.01, audit.terms_j
     terms = audit.terms_j
-    assert all(terms[k] >= 0.0 for k in ("gear_j", "friction_j", "clutch_j", "copper_j", "diode_j", "load_j", "esr_j", "leakage_j", "shunt_j"))
+    assert all(
+        terms[k] >= 0.0
+        for k in (
+            "gear_j",
+            "friction_j",
+            "clutch_j",
+            "copper_j",
+            "diode_j",
+            "load_j",
+            "esr_j",
+            "leakage_j",
+            "shunt_j",
+        )
+    )
     assert result.metrics["energy_balance_error"] == audit.relative_error
 
 
 def test_audit_terms_are_each_blocks_own():
     """Stored energy is C U^2/2 at the end against the start; the load took U^2/R over the run."""
-    result = simulate(resolve(None, REGEN + ["sim.duration_s=20.0"]))
+    result = simulate(resolve(None, [*REGEN, "sim.duration_s=20.0"]))
+    assert result.audit is not None
     config, trace, terms = result.config, result.trace, result.audit.terms_j
     capacitance = config["rectifier_supercap.capacitance_f"]
     start, end = config["rectifier_supercap.initial_voltage_v"], trace["capacitor_voltage_v"][-1]
-    assert terms["stored_change_j"] == pytest.approx(0.5 * capacitance * (end**2 - start**2), rel=1e-9)
-    load = np.sum(trace["bus_voltage_v"] ** 2) / config["rectifier_supercap.load_resistance_ohm"] / config["sim.rate_hz"]
+    assert terms["stored_change_j"] == pytest.approx(
+        0.5 * capacitance * (end**2 - start**2), rel=1e-9
+    )
+    load = (
+        np.sum(trace["bus_voltage_v"] ** 2)
+        / config["rectifier_supercap.load_resistance_ohm"]
+        / config["sim.rate_hz"]
+    )
     assert terms["load_j"] == pytest.approx(load, rel=0.01)
-    assert result.metrics["harvested_energy_j"] == pytest.approx(sum(terms[k] for k in ("load_j", "esr_j", "leakage_j", "shunt_j", "stored_change_j")), rel=0.01)
+    assert result.metrics["harvested_energy_j"] == pytest.approx(
+        sum(terms[k] for k in ("load_j", "esr_j", "leakage_j", "shunt_j", "stored_change_j")),
+        rel=0.01,
+    )
 
 
-@pytest.mark.parametrize(("letter", "speed_kmh", "clutch"), [("B", 40.0, "one_way"), ("B", 60.0, "dual"), ("C", 30.0, "locked")])
+@pytest.mark.parametrize(
+    ("letter", "speed_kmh", "clutch"),
+    [("B", 40.0, "one_way"), ("B", 60.0, "dual"), ("C", 30.0, "locked")],
+)
 def test_harvest_stays_below_the_roads_ceiling(letter, speed_kmh, clutch):
-    keys = REGEN + [f"road_profile.grade={letter}", f"road_profile.speed_kmh={speed_kmh}", f"linkage_generator.clutch={clutch}", "sim.duration_s=60.0"]
+    keys = [
+        *REGEN,
+        f"road_profile.grade={letter}",
+        f"road_profile.speed_kmh={speed_kmh}",
+        f"linkage_generator.clutch={clutch}",
+        "sim.duration_s=60.0",
+    ]
     metrics = simulate(resolve(None, keys)).metrics
     assert 0.0 < metrics["mean_harvested_power_w"] < metrics["damper_power_ceiling_w"]
     assert metrics["net_energy_j"] == metrics["harvested_energy_j"] - metrics["actuation_energy_j"]
@@ -57,8 +111,8 @@ def test_harvest_stays_below_the_roads_ceiling(letter, speed_kmh, clutch):
 
 
 def test_regen_metrics_are_reported():
-    metrics = simulate(resolve(None, REGEN + ["sim.duration_s=5.0"])).metrics
-    for key in ("mean_harvested_power_w", "harvested_energy_j", "actuation_energy_j", "net_energy_j", "peak_voltage_v", "peak_current_a", "peak_power_w", "energy_balance_error", "storage_final_voltage_v"):
+    metrics = simulate(resolve(None, [*REGEN, "sim.duration_s=5.0"])).metrics
+    for key in REGEN_METRIC_KEYS:
         assert key in metrics
     assert metrics["peak_voltage_v"] >= metrics["storage_final_voltage_v"] * 0.99
 
@@ -80,9 +134,9 @@ def test_bench_voltage_grows_more_slowly_than_frequency_and_between_table_points
     config = resolve(PROTOTYPE)
     frequencies = [0.5, 0.83, 1.0, 1.16, 1.49, 1.82, 2.5]
     volts = [run_bench_point(config, f).max_voltage_v for f in frequencies]
-    assert all(b > a for a, b in zip(volts, volts[1:]))
-    per_hz = [v / f for v, f in zip(volts, frequencies)]
-    assert all(b < a for a, b in zip(per_hz, per_hz[1:]))
+    assert all(b > a for a, b in itertools.pairwise(volts))
+    per_hz = [v / f for v, f in zip(volts, frequencies, strict=True)]
+    assert all(b < a for a, b in itertools.pairwise(per_hz))
     assert volts[0] < volts[1] and volts[1] < volts[2] < volts[3]
 
 
@@ -93,10 +147,19 @@ def test_without_inductance_the_growth_is_nearly_linear():
     assert high / low > 0.85 * 1.82 / 0.83
 
 
+@pytest.mark.slow
 def test_prototype_values_come_from_identify():
-    """From a neutral start the least-squares fit lands on the values config/prototype.yaml holds."""
+    """From a neutral start the least-squares fit lands on the values config/prototype.yaml
+    holds.
+    """
     shipped = resolve(PROTOTYPE)
-    start = with_values(shipped, {"linkage_generator.emf_constant_v_s_per_rad": 0.15, "linkage_generator.phase_inductance_h": 0.03})
+    start = with_values(
+        shipped,
+        {
+            "linkage_generator.emf_constant_v_s_per_rad": 0.15,
+            "linkage_generator.phase_inductance_h": 0.03,
+        },
+    )
     keys = ["linkage_generator.emf_constant_v_s_per_rad", "linkage_generator.phase_inductance_h"]
     result = identify(start, keys)
     for key in keys:
@@ -105,13 +168,28 @@ def test_prototype_values_come_from_identify():
 
 
 def test_car_default_carries_the_identified_generator():
-    car = yaml.safe_load(default_config_path().read_text())["/**/linkage_generator"]["ros__parameters"]
+    car = yaml.safe_load(default_config_path().read_text())["/**/linkage_generator"][
+        "ros__parameters"
+    ]
     bench = yaml.safe_load(PROTOTYPE.read_text())["/**/linkage_generator"]["ros__parameters"]
-    for key in ("emf_constant_v_s_per_rad", "phase_inductance_h", "phase_resistance_ohm", "pole_pairs", "gear_ratio", "rotor_inertia_kg_m2"):
+    for key in (
+        "emf_constant_v_s_per_rad",
+        "phase_inductance_h",
+        "phase_resistance_ohm",
+        "pole_pairs",
+        "gear_ratio",
+        "rotor_inertia_kg_m2",
+    ):
         assert car[key] == bench[key], key
 
 
 def test_compliant_linkage_audit_closes_on_the_road():
-    result = simulate(resolve(None, REGEN + ["linkage_generator.torsion_model=thin_walled_cylinder", "sim.duration_s=30.0"]))
+    result = simulate(
+        resolve(
+            None,
+            [*REGEN, "linkage_generator.torsion_model=thin_walled_cylinder", "sim.duration_s=30.0"],
+        )
+    )
+    assert result.audit is not None
     assert result.audit.relative_error < 0.01
     assert result.audit.terms_j["clutch_j"] == 0.0

@@ -5,10 +5,11 @@ import json
 from pathlib import Path
 
 import pytest
-
-from suspension_regen.config import ConfigError, resolve
-from suspension_regen.ride import TABLE3_SPEEDS_KMH, compare_at, paper_table3, tradeoff
 from test_cli import cli
+
+from suspension_regen.config import resolve
+from suspension_regen.errors import ConfigError
+from suspension_regen.ride import TABLE3_SPEEDS_KMH, compare_at, paper_table3, tradeoff
 
 SHARED_TABLE = Path(__file__).resolve().parents[2] / "shared" / "data" / "ride_table3.csv"
 
@@ -17,15 +18,21 @@ def test_shipped_table3_is_the_papers():
     shipped = paper_table3()
     assert tuple(shipped) == TABLE3_SPEEDS_KMH
     if SHARED_TABLE.is_file():
-        rows = csv.DictReader(line for line in SHARED_TABLE.read_text().splitlines() if not line.startswith("#"))
-        assert {float(r["speed_kmh"]): float(r["inhibition_ratio_pct"]) for r in rows} == {k: v["inhibition_ratio_pct"] for k, v in shipped.items()}
+        rows = csv.DictReader(
+            line for line in SHARED_TABLE.read_text().splitlines() if not line.startswith("#")
+        )
+        assert {float(r["speed_kmh"]): float(r["inhibition_ratio_pct"]) for r in rows} == {
+            k: v["inhibition_ratio_pct"] for k, v in shipped.items()
+        }
 
 
 @pytest.mark.parametrize("speed_kmh", TABLE3_SPEEDS_KMH)
 def test_energy_fed_default_beats_passive_and_pays_for_itself(speed_kmh):
     row = compare_at(resolve(None, duration_s=20.0), speed_kmh)
     assert row.energy_fed_rms_body_accel_mps2 < 0.8 * row.passive_rms_body_accel_mps2
-    assert row.inhibition_ratio_pct == pytest.approx(100.0 * (1.0 - row.energy_fed_rms_body_accel_mps2 / row.passive_rms_body_accel_mps2))
+    assert row.inhibition_ratio_pct == pytest.approx(
+        100.0 * (1.0 - row.energy_fed_rms_body_accel_mps2 / row.passive_rms_body_accel_mps2)
+    )
     assert row.actuation_energy_j > 0.0
     assert row.net_energy_j >= 0.0 and row.self_powered
     assert row.energy_balance_error < 0.01
@@ -37,8 +44,17 @@ def test_passive_has_nothing_to_compare():
 
 
 def test_tradeoff_sweeps_gain_per_clutch():
-    points = tradeoff(resolve(None, duration_s=5.0), gains=(500.0, 5000.0), variants=(("locked", "active_skyhook"), ("one_way", "semi_skyhook")))
-    assert [(p.clutch, p.gain) for p in points] == [("locked", 500.0), ("locked", 5000.0), ("one_way", 500.0), ("one_way", 5000.0)]
+    points = tradeoff(
+        resolve(None, duration_s=5.0),
+        gains=(500.0, 5000.0),
+        variants=(("locked", "active_skyhook"), ("one_way", "semi_skyhook")),
+    )
+    assert [(p.clutch, p.gain) for p in points] == [
+        ("locked", 500.0),
+        ("locked", 5000.0),
+        ("one_way", 500.0),
+        ("one_way", 5000.0),
+    ]
     active = [p for p in points if p.mode == "active_skyhook"]
     assert active[1].actuation_energy_j > active[0].actuation_energy_j
     assert all(p.actuation_energy_j == 0.0 for p in points if p.mode == "semi_skyhook")
@@ -50,7 +66,14 @@ def test_ride_command_prints_rows_beside_the_paper():
     report = json.loads(done.stdout)
     (row,) = report["rows"]
     assert row["speed_kmh"] == 40.0 and row["paper_inhibition_ratio_pct"] == 51.87
-    for key in ("passive_rms_body_accel_mps2", "energy_fed_rms_body_accel_mps2", "inhibition_ratio_pct", "harvested_energy_j", "actuation_energy_j", "net_energy_j"):
+    for key in (
+        "passive_rms_body_accel_mps2",
+        "energy_fed_rms_body_accel_mps2",
+        "inhibition_ratio_pct",
+        "harvested_energy_j",
+        "actuation_energy_j",
+        "net_energy_j",
+    ):
         assert isinstance(row[key], float)
     table = cli("ride", "--duration", "3", "--speeds", "10,60")
     assert table.returncode == 0, table.stderr
@@ -74,7 +97,10 @@ def test_tradeoff_command_writes_a_png(tmp_path):
         (["ride", "--set", "active_controller.mode=passive"], "'passive' has nothing to compare"),
         (["tradeoff", "--out", "exists.png"], "'exists.png' already exists"),
         (["tradeoff", "--out", "plot.jpg"], "'plot.jpg' is not a .png file name"),
-        (["tradeoff", "--out", "new.png", "--gains", "1,-5"], "every gain must be a finite number in [0, 1e6] N s/m"),
+        (
+            ["tradeoff", "--out", "new.png", "--gains", "1,-5"],
+            "every gain must be a finite number in [0, 1e6] N s/m",
+        ),
         (["tradeoff"], "the following arguments are required: --out"),
     ],
 )

@@ -3,7 +3,7 @@
 A controller maps the plant state at the start of a step, and the supercapacitor
 voltage the bus reported after the previous one, to a :class:`Command`: the force on
 the suspension (positive pushes the body up and the wheel down) and the drive mode
-the inverter may use to make it (``model.harvester.DRIVES``). The force is made by
+the inverter may use to make it (a ``model.harvester.Drive``). The force is made by
 the machine through the linkage, so the physics decides how much of it arrives.
 
 Modes (``active_controller.mode``):
@@ -34,19 +34,60 @@ designed on the plant model (:func:`lqr_gains`). Every force is held to
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import NamedTuple
 
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
-from suspension_regen.model.harvester import DRIVE_MOTOR, DRIVE_OFF, DRIVE_REGENERATE
+from suspension_regen.model.harvester import Drive
 from suspension_regen.model.quarter_car import QuarterCarParameters, QuarterCarState
 
-MODES = ("passive", "regen", "semi_skyhook", "semi_groundhook", "active_skyhook", "active_lqr", "energy_aware")
-ENERGY_AWARE_LAWS = ("skyhook", "lqr")
-MOTORING_MODES = ("active_skyhook", "active_lqr", "energy_aware")
+
+class ControllerMode(StrEnum):
+    """What the controller does with the linkage-generator."""
+
+    PASSIVE = "passive"
+    """A conventional damper; no linkage-generator."""
+    REGEN = "regen"
+    """Diode-bridge harvesting, no control."""
+    SEMI_SKYHOOK = "semi_skyhook"
+    SEMI_GROUNDHOOK = "semi_groundhook"
+    ACTIVE_SKYHOOK = "active_skyhook"
+    ACTIVE_LQR = "active_lqr"
+    ENERGY_AWARE = "energy_aware"
+    """Active while the supercapacitor holds energy, semi-active otherwise."""
+
+
+class ControlLaw(StrEnum):
+    """The force law a controlled mode follows."""
+
+    SKYHOOK = "skyhook"
+    GROUNDHOOK = "groundhook"
+    LQR = "lqr"
+
+
+MODES: tuple[ControllerMode, ...] = tuple(ControllerMode)
+ENERGY_AWARE_LAWS: tuple[ControlLaw, ...] = (ControlLaw.SKYHOOK, ControlLaw.LQR)
+MODE_LAWS: dict[ControllerMode, ControlLaw] = {
+    ControllerMode.SEMI_SKYHOOK: ControlLaw.SKYHOOK,
+    ControllerMode.SEMI_GROUNDHOOK: ControlLaw.GROUNDHOOK,
+    ControllerMode.ACTIVE_SKYHOOK: ControlLaw.SKYHOOK,
+    ControllerMode.ACTIVE_LQR: ControlLaw.LQR,
+}
+"""The law of each mode that has a fixed one (``energy_aware`` runs the one it is set to)."""
+MOTORING_MODES: frozenset[ControllerMode] = frozenset(
+    {ControllerMode.ACTIVE_SKYHOOK, ControllerMode.ACTIVE_LQR, ControllerMode.ENERGY_AWARE}
+)
 """Modes that may run the machine as a motor: they need a clutch that carries torque both ways."""
-INVERTER_MODES = ("semi_skyhook", "semi_groundhook") + MOTORING_MODES
+INVERTER_MODES: frozenset[ControllerMode] = MOTORING_MODES | {
+    ControllerMode.SEMI_SKYHOOK,
+    ControllerMode.SEMI_GROUNDHOOK,
+}
+"""Modes that run the machine through the inverter."""
+UNCONTROLLED_MODES: frozenset[ControllerMode] = frozenset(
+    {ControllerMode.PASSIVE, ControllerMode.REGEN}
+)
 
 
 class Command(NamedTuple):
@@ -69,7 +110,7 @@ class ControllerSettings:
     lqr_tire_weight_per_s4: float = 1.0e4
     lqr_force_weight_per_kg2: float = 1.0e-6
     force_limit_n: float = 2000.0
-    energy_aware_law: str = "skyhook"
+    energy_aware_law: str = ControlLaw.SKYHOOK
     spend_above_voltage_v: float = 20.0
     harvest_below_voltage_v: float = 12.0
 
@@ -88,9 +129,10 @@ class LqrDesign:
 
 
 def design_matrices(params: QuarterCarParameters) -> tuple[np.ndarray, np.ndarray]:
-    """``x' = A x + B F`` for ``x = [x_b', x_w', x_b - x_w, x_w - x_g]`` with the road's velocity as the disturbance."""
-    mb, mw = params.body_mass_kg, params.wheel_mass_kg
-    ks, cs, kt = params.spring_stiffness_n_per_m, params.damping_n_s_per_m, params.tire_stiffness_n_per_m
+    """``x' = A x + B F`` for ``x = [x_b', x_w', x_b - x_w, x_w - x_g]`` with the road's velocity as
+    the disturbance.
+    """
+    mb, mw, ks, cs, kt = params.symbols()
     a = np.array(
         [
             [-cs / mb, cs / mb, -ks / mb, 0.0],
@@ -128,7 +170,14 @@ def lqr_gains(params: QuarterCarParameters, settings: ControllerSettings) -> Lqr
 
 
 def _state_vector(plant: QuarterCarState) -> np.ndarray:
-    return np.array([plant.body_velocity_mps, plant.wheel_velocity_mps, plant.suspension_travel_m, plant.tire_deflection_m])
+    return np.array(
+        [
+            plant.body_velocity_mps,
+            plant.wheel_velocity_mps,
+            plant.suspension_travel_m,
+            plant.tire_deflection_m,
+        ]
+    )
 
 
 class Controller:
@@ -136,25 +185,41 @@ class Controller:
 
     def __init__(self, settings: ControllerSettings, plant: QuarterCarParameters) -> None:
         if settings.mode not in MODES:
-            raise ValueError(f"unknown controller mode {settings.mode!r}; allowed: {', '.join(MODES)}")
+            raise ValueError(
+                f"unknown controller mode {settings.mode!r}; allowed: {', '.join(MODES)}"
+            )
         if settings.energy_aware_law not in ENERGY_AWARE_LAWS:
-            raise ValueError(f"unknown energy-aware law {settings.energy_aware_law!r}; allowed: {', '.join(ENERGY_AWARE_LAWS)}")
+            raise ValueError(
+                f"unknown energy-aware law {settings.energy_aware_law!r}; allowed:"
+                f" {', '.join(ENERGY_AWARE_LAWS)}"
+            )
         if settings.harvest_below_voltage_v > settings.spend_above_voltage_v:
             raise ValueError("harvest_below_voltage_v must not exceed spend_above_voltage_v")
         self.settings = settings
-        law = settings.mode.split("_", 1)[-1] if settings.mode != "energy_aware" else settings.energy_aware_law
+        mode = ControllerMode(settings.mode)
+        law = (
+            ControlLaw(settings.energy_aware_law)
+            if mode == ControllerMode.ENERGY_AWARE
+            else MODE_LAWS.get(mode)
+        )
         self._law = law
-        self._lqr = lqr_gains(plant, settings).gains if law == "lqr" else None
+        self._lqr = lqr_gains(plant, settings).gains if law == ControlLaw.LQR else None
         self._spending: bool | None = None
 
     def law_force_n(self, plant: QuarterCarState) -> float:
         """The control law's force, before the mode's limits."""
         s = self.settings
         relative = plant.body_velocity_mps - plant.wheel_velocity_mps
-        if self._law == "skyhook":
-            force = -s.skyhook_damping_n_s_per_m * plant.body_velocity_mps - s.passive_damping_n_s_per_m * relative
-        elif self._law == "groundhook":
-            force = s.groundhook_damping_n_s_per_m * plant.wheel_velocity_mps - s.passive_damping_n_s_per_m * relative
+        if self._law == ControlLaw.SKYHOOK:
+            force = (
+                -s.skyhook_damping_n_s_per_m * plant.body_velocity_mps
+                - s.passive_damping_n_s_per_m * relative
+            )
+        elif self._law == ControlLaw.GROUNDHOOK:
+            force = (
+                s.groundhook_damping_n_s_per_m * plant.wheel_velocity_mps
+                - s.passive_damping_n_s_per_m * relative
+            )
         elif self._lqr is not None:
             force = -float(self._lqr @ _state_vector(plant))
         else:
@@ -164,12 +229,12 @@ class Controller:
     def step(self, plant: QuarterCarState, capacitor_voltage_v: float) -> Command:
         """The command for this step from the plant state and the supercapacitor voltage."""
         mode = self.settings.mode
-        if mode in ("passive", "regen"):
-            return Command(0.0, DRIVE_OFF)
+        if mode in UNCONTROLLED_MODES:
+            return Command(0.0, Drive.OFF)
         force = self.law_force_n(plant)
-        if mode in ("active_skyhook", "active_lqr"):
-            return Command(force, DRIVE_MOTOR)
-        if mode == "energy_aware":
+        if mode in (ControllerMode.ACTIVE_SKYHOOK, ControllerMode.ACTIVE_LQR):
+            return Command(force, Drive.MOTOR)
+        if mode == ControllerMode.ENERGY_AWARE:
             s = self.settings
             if self._spending is None:
                 self._spending = capacitor_voltage_v >= s.spend_above_voltage_v
@@ -178,6 +243,6 @@ class Controller:
             elif not self._spending and capacitor_voltage_v >= s.spend_above_voltage_v:
                 self._spending = True
             if self._spending:
-                return Command(force, DRIVE_MOTOR)
+                return Command(force, Drive.MOTOR)
         relative = plant.body_velocity_mps - plant.wheel_velocity_mps
-        return Command(force if force * relative < 0.0 else 0.0, DRIVE_REGENERATE)
+        return Command(force if force * relative < 0.0 else 0.0, Drive.REGENERATE)

@@ -1,7 +1,9 @@
 """Energy audit of a harvesting run: where every joule the suspension gave the linkage went.
 
-    mechanical input = end stops + linkage twist + gear + friction + clutch + rotor kinetic change
-                     + copper + diode + commutation + switch + magnetic change  (machine, bridge, inverter)
+    mechanical input = end stops + linkage twist + gear + friction + clutch
+                     + rotor kinetic change                               (mechanism)
+                     + copper + diode + commutation + switch
+                     + magnetic change                    (machine, bridge, inverter)
                      + load + ESR + leakage + shunt + stored change             (bus)
 
 Each term is computed by the block it belongs to from its own currents, voltages,
@@ -45,8 +47,12 @@ class EnergyAudit:
 
     @property
     def relative_error(self) -> float:
-        """``|residual|`` over the larger of ``|input|`` and the terms' total magnitude (zero when nothing moved)."""
-        scale = max(abs(self.mechanical_input_j), sum(abs(value) for value in self.terms_j.values()))
+        """``|residual|`` over the larger of ``|input|`` and the terms' total magnitude (zero when
+        nothing moved).
+        """
+        scale = max(
+            abs(self.mechanical_input_j), sum(abs(value) for value in self.terms_j.values())
+        )
         return abs(self.residual_j) / scale if scale > 0.0 else 0.0
 
 
@@ -79,7 +85,13 @@ def storage_terms(storage: StorageLedger) -> dict[str, float]:
     }
 
 
-def audit(mechanical_input_j: float, harvester: HarvesterLedger, storage: StorageLedger, steps: int, final_capacitor_voltage_v: float) -> EnergyAudit:
+def audit(
+    mechanical_input_j: float,
+    harvester: HarvesterLedger,
+    storage: StorageLedger,
+    steps: int,
+    final_capacitor_voltage_v: float,
+) -> EnergyAudit:
     """Collect the blocks' ledgers into one audit, with the run's step counts and final state."""
     terms = {**harvester_terms(harvester), **storage_terms(storage)}
     return EnergyAudit(

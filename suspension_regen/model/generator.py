@@ -1,4 +1,5 @@
-"""Three-phase star-connected permanent-magnet generator feeding the diode bridge (paper section 4.2).
+"""Three-phase star-connected permanent-magnet generator feeding the diode bridge (paper section
+4.2).
 
     u_k = R i_k + (L - M) di_k/dt + e_k,   i_a + i_b + i_c = 0,
     e_k = K_e omega shape(p theta - 2 pi k / 3),   P_e = sum e_k i_k,   T_e = P_e / omega.
@@ -24,8 +25,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
+import numpy.typing as npt
 from numba import njit
 
 from suspension_regen.model.rectifier import (
@@ -37,13 +40,29 @@ from suspension_regen.model.rectifier import (
 )
 
 TWO_THIRDS_PI = 2.0 * math.pi / 3.0
-EMF_SHAPES = ("sinusoidal", "trapezoidal")
-ELECTRICAL_MODELS = ("phase_resolved", "mean_value")
+
+
+class EmfShape(StrEnum):
+    """Back-EMF waveform of the PM machine."""
+
+    SINUSOIDAL = "sinusoidal"
+    TRAPEZOIDAL = "trapezoidal"
+
+
+class ElectricalModel(StrEnum):
+    """How the machine and its bridge are integrated."""
+
+    PHASE_RESOLVED = "phase_resolved"
+    """Phase currents and diodes in sub-steps of the electrical period."""
+    MEAN_VALUE = "mean_value"
+    """The averaged six-pulse bridge, with commutation overlap."""
 
 
 @njit(cache=True)
 def trapezoid(angle_rad: float) -> float:
-    """Unit trapezoidal EMF in phase with ``sin``: flat +-1 over 120 electrical degrees, linear between."""
+    """Unit trapezoidal EMF in phase with ``sin``: flat +-1 over 120 electrical degrees, linear
+    between.
+    """
     x = angle_rad % (2.0 * math.pi)
     sixth = math.pi / 6.0
     if x < sixth:
@@ -66,47 +85,80 @@ class GeneratorParameters:
     phase_resistance_ohm: float
     phase_inductance_h: float
     diode_forward_drop_v: float
-    emf_shape: str = "sinusoidal"
-    electrical_model: str = "phase_resolved"
+    emf_shape: str = EmfShape.SINUSOIDAL
+    electrical_model: str = ElectricalModel.PHASE_RESOLVED
     firing_angle_rad: float = 0.0
     substeps_per_electrical_period: int = 24
 
 
-_TALLY_FIELDS = ("emf_j", "copper_j", "magnetic_j", "diode_j", "commutation_j", "dc_charge_c", "dc_square_a2s", "dc_energy_j", "dc_peak_a", "switch_j")
-EMF, COPPER, MAGNETIC, DIODE, COMMUTATION, DC_CHARGE, DC_SQUARE, DC_ENERGY, DC_PEAK, SWITCH = range(len(_TALLY_FIELDS))
+FloatArray = npt.NDArray[np.float64]
+"""A plain float64 array: the state a compiled kernel works on."""
+
+_TALLY_FIELDS = (
+    "emf_j",
+    "copper_j",
+    "magnetic_j",
+    "diode_j",
+    "commutation_j",
+    "dc_charge_c",
+    "dc_square_a2s",
+    "dc_energy_j",
+    "dc_peak_a",
+    "switch_j",
+)
+EMF, COPPER, MAGNETIC, DIODE, COMMUTATION, DC_CHARGE, DC_SQUARE, DC_ENERGY, DC_PEAK, SWITCH = range(
+    len(_TALLY_FIELDS)
+)
+
+
+class _TallyField:
+    """One named slot of the tally's array, read and written as a float."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.index = _TALLY_FIELDS.index(name)
+
+    def __get__(self, tally: ElectricalTally, owner: type | None = None) -> float:
+        return float(tally.values[self.index])
+
+    def __set__(self, tally: ElectricalTally, value: float) -> None:
+        tally.values[self.index] = value
 
 
 class ElectricalTally:
-    """Energy and charge of the electrical side, accumulated over sub-steps (held in one array the compiled kernel updates)."""
+    """Energy and charge of the electrical side, accumulated over sub-steps (held in one array the
+    compiled kernel updates).
+    """
 
     __slots__ = ("values",)
 
+    emf_j = _TallyField()
+    copper_j = _TallyField()
+    magnetic_j = _TallyField()
+    diode_j = _TallyField()
+    commutation_j = _TallyField()
+    dc_charge_c = _TallyField()
+    dc_square_a2s = _TallyField()
+    dc_energy_j = _TallyField()
+    dc_peak_a = _TallyField()
+    switch_j = _TallyField()
+
     def __init__(self) -> None:
-        self.values = np.zeros(len(_TALLY_FIELDS))
-
-
-def _tally_property(index: int, name: str) -> property:
-    def get(self: ElectricalTally) -> float:
-        return float(self.values[index])
-
-    def set_(self: ElectricalTally, value: float) -> None:
-        self.values[index] = value
-
-    return property(get, set_, doc=f"``{name}`` so far.")
-
-
-for _index, _name in enumerate(_TALLY_FIELDS):
-    setattr(ElectricalTally, _name, _tally_property(_index, _name))
+        self.values: FloatArray = np.zeros(len(_TALLY_FIELDS))
 
 
 class Generator:
     """The machine's electrical state (phase currents) and its sub-step integration."""
 
     def __init__(self, params: GeneratorParameters) -> None:
-        if params.emf_shape not in EMF_SHAPES:
-            raise ValueError(f"unknown EMF shape {params.emf_shape!r}; allowed: {', '.join(EMF_SHAPES)}")
-        if params.electrical_model not in ELECTRICAL_MODELS:
-            raise ValueError(f"unknown electrical model {params.electrical_model!r}; allowed: {', '.join(ELECTRICAL_MODELS)}")
+        if params.emf_shape not in tuple(EmfShape):
+            raise ValueError(
+                f"unknown EMF shape {params.emf_shape!r}; allowed: {', '.join(EmfShape)}"
+            )
+        if params.electrical_model not in tuple(ElectricalModel):
+            raise ValueError(
+                f"unknown electrical model {params.electrical_model!r}; allowed:"
+                f" {', '.join(ElectricalModel)}"
+            )
         self.params = params
         self._current_state = np.zeros(3)
         self.kernel_params = np.array(
@@ -115,8 +167,8 @@ class Generator:
                 params.phase_resistance_ohm,
                 params.phase_inductance_h,
                 params.diode_forward_drop_v,
-                0.0 if params.emf_shape == "sinusoidal" else 1.0,
-                0.0 if params.electrical_model == "phase_resolved" else 1.0,
+                0.0 if params.emf_shape == EmfShape.SINUSOIDAL else 1.0,
+                0.0 if params.electrical_model == ElectricalModel.PHASE_RESOLVED else 1.0,
                 float(params.pole_pairs),
                 firing_factor(params.firing_angle_rad),
             ]
@@ -134,33 +186,83 @@ class Generator:
         return self._current_state
 
     def substep(
-        self, electrical_angle_rad: float, rotor_speed_rad_s: float, duration_s: float, source_v: float, source_ohm: float, tally: ElectricalTally
+        self,
+        electrical_angle_rad: float,
+        rotor_speed_rad_s: float,
+        duration_s: float,
+        source_v: float,
+        source_ohm: float,
+        tally: ElectricalTally,
     ) -> None:
-        """One electrical sub-step at a constant rotor speed (phase-resolved or mean-value, as configured)."""
-        electrical_substep(self._current_state, tally.values, self.kernel_params, electrical_angle_rad, rotor_speed_rad_s, duration_s, source_v, source_ohm)
+        """One electrical sub-step at a constant rotor speed (phase-resolved or mean-value, as
+        configured).
+        """
+        electrical_substep(
+            self._current_state,
+            tally.values,
+            self.kernel_params,
+            electrical_angle_rad,
+            rotor_speed_rad_s,
+            duration_s,
+            source_v,
+            source_ohm,
+        )
 
     def is_idle(self, rotor_speed_rad_s: float, source_v: float) -> bool:
-        """Whether no current flows and none can at this speed: the peak line-to-line EMF stays below the bus plus two diode drops."""
+        """Whether no current flows and none can at this speed: the peak line-to-line EMF stays
+        below the bus plus two diode drops.
+        """
         currents = self._current_state
         if currents[0] != 0.0 or currents[1] != 0.0 or currents[2] != 0.0:
             return False
         p = self.params
-        line_peak = (math.sqrt(3.0) if p.emf_shape == "sinusoidal" else 2.0) * p.emf_constant_v_s_per_rad * abs(rotor_speed_rad_s)
-        if p.electrical_model == "mean_value":
-            line_peak = (SIX_PULSE_MEAN_PER_PHASE_PEAK if p.emf_shape == "sinusoidal" else 2.0) * p.emf_constant_v_s_per_rad * abs(rotor_speed_rad_s) * firing_factor(p.firing_angle_rad)
+        line_peak = (
+            (math.sqrt(3.0) if p.emf_shape == EmfShape.SINUSOIDAL else 2.0)
+            * p.emf_constant_v_s_per_rad
+            * abs(rotor_speed_rad_s)
+        )
+        if p.electrical_model == ElectricalModel.MEAN_VALUE:
+            line_peak = (
+                (SIX_PULSE_MEAN_PER_PHASE_PEAK if p.emf_shape == EmfShape.SINUSOIDAL else 2.0)
+                * p.emf_constant_v_s_per_rad
+                * abs(rotor_speed_rad_s)
+                * firing_factor(p.firing_angle_rad)
+            )
         return line_peak <= source_v + 2.0 * p.diode_forward_drop_v
 
     def substeps_for(self, rotor_speed_rad_s: float, duration_s: float) -> int:
         """Sub-steps needed to resolve the electrical waveform over ``duration_s``."""
-        if self.params.electrical_model == "mean_value":
+        if self.params.electrical_model == ElectricalModel.MEAN_VALUE:
             return 1
-        electrical_turns = abs(rotor_speed_rad_s) * self.params.pole_pairs * duration_s / (2.0 * math.pi)
+        electrical_turns = (
+            abs(rotor_speed_rad_s) * self.params.pole_pairs * duration_s / (2.0 * math.pi)
+        )
         return max(1, math.ceil(electrical_turns * self.params.substeps_per_electrical_period))
 
-    def spin(self, rotor_angle_rad: float, rotor_speed_rad_s: float, duration_s: float, source_v: float, source_ohm: float, tally: ElectricalTally) -> float:
-        """Run the machine at a constant rotor speed for ``duration_s`` in as many sub-steps as it needs; returns the rotor angle after."""
+    def spin(
+        self,
+        rotor_angle_rad: float,
+        rotor_speed_rad_s: float,
+        duration_s: float,
+        source_v: float,
+        source_ohm: float,
+        tally: ElectricalTally,
+    ) -> float:
+        """Run the machine at a constant rotor speed for ``duration_s`` in as many sub-steps as it
+        needs; returns the rotor angle after.
+        """
         count = self.substeps_for(rotor_speed_rad_s, duration_s)
-        return spin_at_speed(self._current_state, tally.values, self.kernel_params, rotor_angle_rad, rotor_speed_rad_s, duration_s / count, count, source_v, source_ohm)
+        return spin_at_speed(
+            self._current_state,
+            tally.values,
+            self.kernel_params,
+            rotor_angle_rad,
+            rotor_speed_rad_s,
+            duration_s / count,
+            count,
+            source_v,
+            source_ohm,
+        )
 
 
 @njit(cache=True)
@@ -169,13 +271,36 @@ def _emf_shape(angle: float, trapezoidal: bool) -> float:
 
 
 @njit(cache=True)
-def _book(tally, e0, e1, e2, c0, c1, c2, m0, m1, m2, n0, n1, n2, weight, h, dc_current, dc_voltage, resistance, inductance, drop):
+def _book(
+    tally: FloatArray,
+    e0: float,
+    e1: float,
+    e2: float,
+    c0: float,
+    c1: float,
+    c2: float,
+    m0: float,
+    m1: float,
+    m2: float,
+    n0: float,
+    n1: float,
+    n2: float,
+    weight: float,
+    h: float,
+    dc_current: float,
+    dc_voltage: float,
+    resistance: float,
+    inductance: float,
+    drop: float,
+) -> None:
     """Book one (sub-)step. With ``i_w`` the weighted current the discrete balance is exact:
     ``e i_w h = R i_w^2 h + L (i1^2 - i0^2) / 2 + L (w - 1/2) (i1 - i0)^2 + diodes + DC``;
     the third term (zero for the midpoint rule) is the integrator's own dissipation."""
     tally[EMF] += (e0 * m0 + e1 * m1 + e2 * m2) * h
     tally[COPPER] += resistance * (m0 * m0 + m1 * m1 + m2 * m2) * h
-    tally[MAGNETIC] += 0.5 * inductance * (n0 * n0 + n1 * n1 + n2 * n2 - c0 * c0 - c1 * c1 - c2 * c2)
+    tally[MAGNETIC] += (
+        0.5 * inductance * (n0 * n0 + n1 * n1 + n2 * n2 - c0 * c0 - c1 * c1 - c2 * c2)
+    )
     if weight != 0.5:
         d0, d1, d2 = n0 - c0, n1 - c1, n2 - c2
         tally[COMMUTATION] += inductance * (weight - 0.5) * (d0 * d0 + d1 * d1 + d2 * d2)
@@ -189,8 +314,19 @@ def _book(tally, e0, e1, e2, c0, c1, c2, m0, m1, m2, n0, n1, n2, weight, h, dc_c
 
 
 @njit(cache=True)
-def _extinguish(tally, c0, c1, c2, n0, n1, n2, inductance):
-    """Force to zero the phase currents that reached (or passed) zero; book the magnetic energy left."""
+def _extinguish(
+    tally: FloatArray,
+    c0: float,
+    c1: float,
+    c2: float,
+    n0: float,
+    n1: float,
+    n2: float,
+    inductance: float,
+) -> tuple[float, float, float]:
+    """Force to zero the phase currents that reached (or passed) zero; book the magnetic energy
+    left.
+    """
     start = (c0, c1, c2)
     end = (n0, n1, n2)
     scale = max(abs(c0), abs(c1), abs(c2))
@@ -209,14 +345,27 @@ def _extinguish(tally, c0, c1, c2, n0, n1, n2, inductance):
         for k in range(3):
             if kept[k] != 0.0:
                 kept[k] -= imbalance
-    lost = 0.5 * inductance * (n0 * n0 + n1 * n1 + n2 * n2 - kept[0] * kept[0] - kept[1] * kept[1] - kept[2] * kept[2])
+    lost = (
+        0.5
+        * inductance
+        * (n0 * n0 + n1 * n1 + n2 * n2 - kept[0] * kept[0] - kept[1] * kept[1] - kept[2] * kept[2])
+    )
     tally[MAGNETIC] -= lost
     tally[COMMUTATION] += lost
     return kept[0], kept[1], kept[2]
 
 
 @njit(cache=True)
-def phase_resolved_substep(currents, tally, params, electrical_angle, speed, h, source_v, source_ohm):
+def phase_resolved_substep(
+    currents: FloatArray,
+    tally: FloatArray,
+    params: FloatArray,
+    electrical_angle: float,
+    speed: float,
+    h: float,
+    source_v: float,
+    source_ohm: float,
+) -> None:
     """One electrical sub-step of the phase-resolved machine on the diode bridge (compiled).
 
     The implicit midpoint rule (backward Euler where the circuit's time constant is
@@ -224,27 +373,81 @@ def phase_resolved_substep(currents, tally, params, electrical_angle, speed, h, 
     solved exactly; where a phase current passes zero the sub-step is split there and
     the diode forced off. ``currents`` (3) and ``tally`` are updated in place.
     """
-    emf_constant, resistance, inductance, drop, trapezoidal = params[0], params[1], params[2], params[3], params[4] != 0.0
+    emf_constant, resistance, inductance, drop, trapezoidal = (
+        params[0],
+        params[1],
+        params[2],
+        params[3],
+        params[4] != 0.0,
+    )
     scale = emf_constant * speed
     e0 = scale * _emf_shape(electrical_angle, trapezoidal)
     e1 = scale * _emf_shape(electrical_angle - TWO_THIRDS_PI, trapezoidal)
     e2 = scale * _emf_shape(electrical_angle + TWO_THIRDS_PI, trapezoidal)
     c0, c1, c2 = currents[0], currents[1], currents[2]
-    if c0 == 0.0 and c1 == 0.0 and c2 == 0.0 and max(e0, e1, e2) - min(e0, e1, e2) <= source_v + 2.0 * drop:
+    if (
+        c0 == 0.0
+        and c1 == 0.0
+        and c2 == 0.0
+        and max(e0, e1, e2) - min(e0, e1, e2) <= source_v + 2.0 * drop
+    ):
         return
     remaining = h
     for _ in range(6):
         weight = 0.5 if inductance >= remaining * (resistance + 0.5 * source_ohm) else 1.0
         gain = inductance / (weight * remaining)
-        m0, m1, m2, dc_current, dc_voltage, _, _ = solve_bridge(e0 + gain * c0, e1 + gain * c1, e2 + gain * c2, resistance + gain, drop, source_v, source_ohm)
+        m0, m1, m2, dc_current, dc_voltage, _, _ = solve_bridge(
+            e0 + gain * c0,
+            e1 + gain * c1,
+            e2 + gain * c2,
+            resistance + gain,
+            drop,
+            source_v,
+            source_ohm,
+        )
         n0, n1, n2 = c0 + (m0 - c0) / weight, c1 + (m1 - c1) / weight, c2 + (m2 - c2) / weight
-        if not ((c0 != 0.0 and n0 * c0 < 0.0) or (c1 != 0.0 and n1 * c1 < 0.0) or (c2 != 0.0 and n2 * c2 < 0.0)):
-            _book(tally, e0, e1, e2, c0, c1, c2, m0, m1, m2, n0, n1, n2, weight, remaining, dc_current, dc_voltage, resistance, inductance, drop)
+        if not (
+            (c0 != 0.0 and n0 * c0 < 0.0)
+            or (c1 != 0.0 and n1 * c1 < 0.0)
+            or (c2 != 0.0 and n2 * c2 < 0.0)
+        ):
+            _book(
+                tally,
+                e0,
+                e1,
+                e2,
+                c0,
+                c1,
+                c2,
+                m0,
+                m1,
+                m2,
+                n0,
+                n1,
+                n2,
+                weight,
+                remaining,
+                dc_current,
+                dc_voltage,
+                resistance,
+                inductance,
+                drop,
+            )
             currents[0], currents[1], currents[2] = n0, n1, n2
             return
         positive = (1 if c0 > 0.0 else 0) | (2 if c1 > 0.0 else 0) | (4 if c2 > 0.0 else 0)
         negative = (1 if c0 < 0.0 else 0) | (2 if c1 < 0.0 else 0) | (4 if c2 < 0.0 else 0)
-        q0, q1, q2, _, _, _ = solve_pattern(e0 + gain * c0, e1 + gain * c1, e2 + gain * c2, resistance + gain, drop, source_v, source_ohm, positive, negative)
+        q0, q1, q2, _, _, _ = solve_pattern(
+            e0 + gain * c0,
+            e1 + gain * c1,
+            e2 + gain * c2,
+            resistance + gain,
+            drop,
+            source_v,
+            source_ohm,
+            positive,
+            negative,
+        )
         fraction = 2.0
         for c, q in ((c0, q0), (c1, q1), (c2, q2)):
             held = c + (q - c) / weight
@@ -253,9 +456,40 @@ def phase_resolved_substep(currents, tally, params, electrical_angle, speed, h, 
         piece = remaining * min(1.0, max(1e-6, fraction)) if fraction <= 1.0 else remaining
         weight = 0.5 if inductance >= piece * (resistance + 0.5 * source_ohm) else 1.0
         gain = inductance / (weight * piece)
-        q0, q1, q2, dc_current, dc_voltage, _ = solve_pattern(e0 + gain * c0, e1 + gain * c1, e2 + gain * c2, resistance + gain, drop, source_v, source_ohm, positive, negative)
+        q0, q1, q2, dc_current, dc_voltage, _ = solve_pattern(
+            e0 + gain * c0,
+            e1 + gain * c1,
+            e2 + gain * c2,
+            resistance + gain,
+            drop,
+            source_v,
+            source_ohm,
+            positive,
+            negative,
+        )
         n0, n1, n2 = c0 + (q0 - c0) / weight, c1 + (q1 - c1) / weight, c2 + (q2 - c2) / weight
-        _book(tally, e0, e1, e2, c0, c1, c2, q0, q1, q2, n0, n1, n2, weight, piece, dc_current, dc_voltage, resistance, inductance, drop)
+        _book(
+            tally,
+            e0,
+            e1,
+            e2,
+            c0,
+            c1,
+            c2,
+            q0,
+            q1,
+            q2,
+            n0,
+            n1,
+            n2,
+            weight,
+            piece,
+            dc_current,
+            dc_voltage,
+            resistance,
+            inductance,
+            drop,
+        )
         c0, c1, c2 = _extinguish(tally, c0, c1, c2, n0, n1, n2, inductance)
         remaining -= piece
         if remaining <= 1e-9 * h:
@@ -264,15 +498,30 @@ def phase_resolved_substep(currents, tally, params, electrical_angle, speed, h, 
 
 
 @njit(cache=True)
-def mean_value_substep(tally, params, speed, h, source_v, source_ohm):
+def mean_value_substep(
+    tally: FloatArray,
+    params: FloatArray,
+    speed: float,
+    h: float,
+    source_v: float,
+    source_ohm: float,
+) -> None:
     """The averaged six-pulse bridge over ``h`` at a constant rotor speed (compiled)."""
-    emf_constant, resistance, inductance, drop, trapezoidal = params[0], params[1], params[2], params[3], params[4] != 0.0
+    emf_constant, resistance, inductance, drop, trapezoidal = (
+        params[0],
+        params[1],
+        params[2],
+        params[3],
+        params[4] != 0.0,
+    )
     pole_pairs, firing = params[6], params[7]
     speed = abs(speed)
     per_peak = 2.0 if trapezoidal else SIX_PULSE_MEAN_PER_PHASE_PEAK
     open_circuit = per_peak * emf_constant * speed * firing
     commutation_ohm = 3.0 * pole_pairs * speed * inductance / math.pi
-    current = mean_value_dc_current_a(open_circuit, resistance, commutation_ohm, drop, source_v, source_ohm)
+    current = mean_value_dc_current_a(
+        open_circuit, resistance, commutation_ohm, drop, source_v, source_ohm
+    )
     if current == 0.0:
         return
     tally[EMF] += (open_circuit - commutation_ohm * current) * current * h
@@ -285,20 +534,51 @@ def mean_value_substep(tally, params, speed, h, source_v, source_ohm):
 
 
 @njit(cache=True)
-def electrical_substep(currents, tally, params, electrical_angle, speed, h, source_v, source_ohm):
-    """One sub-step of the configured electrical model (``params[5]``: 0 phase-resolved, 1 mean-value)."""
+def electrical_substep(
+    currents: FloatArray,
+    tally: FloatArray,
+    params: FloatArray,
+    electrical_angle: float,
+    speed: float,
+    h: float,
+    source_v: float,
+    source_ohm: float,
+) -> None:
+    """One sub-step of the configured electrical model (``params[5]``: 0 phase-resolved, 1
+    mean-value).
+    """
     if params[5] == 0.0:
-        phase_resolved_substep(currents, tally, params, electrical_angle, speed, h, source_v, source_ohm)
+        phase_resolved_substep(
+            currents, tally, params, electrical_angle, speed, h, source_v, source_ohm
+        )
     else:
         mean_value_substep(tally, params, speed, h, source_v, source_ohm)
 
 
 @njit(cache=True)
-def spin_at_speed(currents, tally, params, rotor_angle, speed, h, count, source_v, source_ohm):
+def spin_at_speed(
+    currents: FloatArray,
+    tally: FloatArray,
+    params: FloatArray,
+    rotor_angle: float,
+    speed: float,
+    h: float,
+    count: int,
+    source_v: float,
+    source_ohm: float,
+) -> float:
     """``count`` electrical sub-steps at a constant rotor speed; returns the rotor angle after."""
     pole_pairs = params[6]
     for _ in range(count):
-        electrical_substep(currents, tally, params, pole_pairs * (rotor_angle + 0.5 * speed * h), speed, h, source_v, source_ohm)
+        electrical_substep(
+            currents,
+            tally,
+            params,
+            pole_pairs * (rotor_angle + 0.5 * speed * h),
+            speed,
+            h,
+            source_v,
+            source_ohm,
+        )
         rotor_angle += speed * h
     return rotor_angle
-

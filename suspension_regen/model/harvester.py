@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import NamedTuple
 
 from numba import njit
@@ -48,6 +49,7 @@ from suspension_regen.model.generator import (
     MAGNETIC,
     SWITCH,
     ElectricalTally,
+    FloatArray,
     Generator,
     GeneratorParameters,
     electrical_substep,
@@ -63,11 +65,45 @@ from suspension_regen.model.inverter import (
 )
 from suspension_regen.model.linkage import LinkageInstallation, force_from_torque_n
 
-CLUTCHES = ("one_way", "locked", "dual")
-ENGAGING_STROKES = ("compression", "extension")
-DRIVE_OFF, DRIVE_REGENERATE, DRIVE_MOTOR = "off", "regenerate", "motor"
-DRIVES = (DRIVE_OFF, DRIVE_REGENERATE, DRIVE_MOTOR)
-"""Inverter operation: gates off (diode bridge), braking that only delivers energy, motoring allowed."""
+
+class Clutch(StrEnum):
+    """How the disc drives the rotor."""
+
+    ONE_WAY = "one_way"
+    """A one-way bearing: the rotor is driven on one stroke and freewheels on the other."""
+    LOCKED = "locked"
+    """Both ways: torque passes in either direction, so the machine can also motor."""
+    DUAL = "dual"
+    """A full-wave motion rectifier: both strokes drive the rotor the same way round."""
+
+
+class Stroke(StrEnum):
+    """A direction of suspension travel."""
+
+    COMPRESSION = "compression"
+    EXTENSION = "extension"
+
+
+class Drive(StrEnum):
+    """Inverter operation for one step."""
+
+    OFF = "off"
+    """Gates off: the machine sees a diode bridge."""
+    REGENERATE = "regenerate"
+    """Braking that only ever delivers energy to the bus."""
+    MOTOR = "motor"
+    """Motoring allowed: the bus may spend energy on the suspension."""
+
+    @property
+    def code(self) -> float:
+        """The number a trace's ``drive_mode`` column stores for this drive (its place in
+        ``DRIVES``).
+        """
+        return float(DRIVES.index(self))
+
+
+DRIVES: tuple[Drive, ...] = tuple(Drive)
+"""Every drive, in the order of their trace codes."""
 
 
 @dataclass(frozen=True)
@@ -82,14 +118,18 @@ class DrivetrainParameters:
     bearing_friction_n_m: float
     viscous_friction_n_m_s_per_rad: float
     torsional_stiffness_n_m_per_rad: float = math.inf
-    """Linkage torsional stiffness at the disc (the paper's thin-walled cylinder); ``inf`` is rigid."""
+    """Linkage torsional stiffness at the disc (the paper's thin-walled cylinder); ``inf`` is
+    rigid.
+    """
 
 
 class HarvesterStep(NamedTuple):
     """What the block reports for one exchange step."""
 
     force_n: float
-    """Force on the suspension over the step (positive extends it, as the plant's actuator force)."""
+    """Force on the suspension over the step (positive extends it, as the plant's actuator
+    force).
+    """
     disc_angle_rad: float
     disc_speed_rad_s: float
     disc_torque_n_m: float
@@ -116,17 +156,17 @@ class HarvesterLedger:
     """
 
     __slots__ = (
-        "mechanical_j",
-        "end_stop_j",
-        "gear_j",
-        "friction_j",
         "clutch_j",
+        "electrical",
+        "end_stop_j",
+        "end_stop_steps",
+        "engaged_steps",
+        "friction_j",
+        "gear_j",
+        "mechanical_j",
+        "peak_dc_current_a",
         "rotor_kinetic_change_j",
         "torsion_change_j",
-        "electrical",
-        "engaged_steps",
-        "end_stop_steps",
-        "peak_dc_current_a",
     )
 
     def __init__(self) -> None:
@@ -155,10 +195,13 @@ class Harvester:
         strut_mass_kg: float = math.inf,
         inverter: InverterParameters | None = None,
     ) -> None:
-        if drivetrain.clutch not in CLUTCHES:
-            raise ValueError(f"unknown clutch {drivetrain.clutch!r}; allowed: {', '.join(CLUTCHES)}")
-        if drivetrain.one_way_engages_on not in ENGAGING_STROKES:
-            raise ValueError(f"unknown engaging stroke {drivetrain.one_way_engages_on!r}; allowed: {', '.join(ENGAGING_STROKES)}")
+        if drivetrain.clutch not in tuple(Clutch):
+            raise ValueError(f"unknown clutch {drivetrain.clutch!r}; allowed: {', '.join(Clutch)}")
+        if drivetrain.one_way_engages_on not in tuple(Stroke):
+            raise ValueError(
+                f"unknown engaging stroke {drivetrain.one_way_engages_on!r}; allowed:"
+                f" {', '.join(Stroke)}"
+            )
         self.installation = installation
         self.drivetrain = drivetrain
         self.generator = Generator(generator)
@@ -166,12 +209,12 @@ class Harvester:
         self.strut_mass_kg = strut_mass_kg
         self.inverter = inverter
         self.ledger = HarvesterLedger()
-        self._drive = DRIVE_OFF
+        self._drive: str = Drive.OFF
         self._force_command_n = 0.0
         self._torque_target = 0.0
         self._rotor_speed = 0.0
         self._rotor_angle = 0.0
-        self._drive_sign = 1.0 if drivetrain.one_way_engages_on == "compression" else -1.0
+        self._drive_sign = 1.0 if drivetrain.one_way_engages_on == Stroke.COMPRESSION else -1.0
         self._engaged = False
         self._inertial_force_n = 0.0
         self._inertial_disc_torque = 0.0
@@ -189,21 +232,26 @@ class Harvester:
         return 0.5 * self.drivetrain.rotor_inertia_kg_m2 * self._rotor_speed**2
 
     def _input_speed(self, gear_speed: float) -> tuple[float, float, bool]:
-        """Rotor-side drive speed, its sense relative to the gear (+1 or -1), and whether the clutch engages.
+        """Rotor-side drive speed, its sense relative to the gear (+1 or -1), and whether the clutch
+        engages.
 
         A one-way clutch transmits only a driving torque: it engages (or stays
         engaged) while the input is at least as fast as the rotor would be if it
         coasted through the step.
         """
         clutch = self.drivetrain.clutch
-        if clutch == "locked":
+        if clutch == Clutch.LOCKED:
             return gear_speed, 1.0, True
-        sense = (1.0 if gear_speed >= 0.0 else -1.0) if clutch == "dual" else self._drive_sign
+        sense = (1.0 if gear_speed >= 0.0 else -1.0) if clutch == Clutch.DUAL else self._drive_sign
         drive = max(0.0, sense * gear_speed)
         coasting = self._rotor_speed
         if self._engaged:
             inertia = self.drivetrain.rotor_inertia_kg_m2
-            coasting = self._rotor_speed - self.period_s * self._resisting_torque / inertia if inertia > 0.0 else -math.inf
+            coasting = (
+                self._rotor_speed - self.period_s * self._resisting_torque / inertia
+                if inertia > 0.0
+                else -math.inf
+            )
         return drive, sense, drive > 0.0 and drive >= coasting
 
     def step(
@@ -214,7 +262,7 @@ class Harvester:
         source_v: float,
         source_ohm: float,
         force_command_n: float = 0.0,
-        drive: str = DRIVE_OFF,
+        drive: str = Drive.OFF,
     ) -> HarvesterStep:
         """Advance one exchange period; see the module docstring.
 
@@ -229,8 +277,10 @@ class Harvester:
             drive: how the inverter may run this step, one of ``DRIVES``.
         """
         if drive not in DRIVES:
-            raise ValueError(f"unknown drive {drive!r}; allowed: {', '.join(DRIVES)}")
-        if drive != DRIVE_OFF and (self.inverter is None or not math.isinf(self.drivetrain.torsional_stiffness_n_m_per_rad)):
+            raise ValueError(f"unknown drive {drive!r}; allowed: {', '.join(Drive)}")
+        if drive != Drive.OFF and (
+            self.inverter is None or not math.isinf(self.drivetrain.torsional_stiffness_n_m_per_rad)
+        ):
             raise ValueError("an inverter drive needs inverter parameters and a rigid linkage")
         self._drive, self._force_command_n = drive, force_command_n
         dt = self.period_s
@@ -245,22 +295,42 @@ class Harvester:
         angle_per_travel = 0.0 if end_stop else self.installation.angle_per_travel_rad_per_m(angle)
         disc_speed = angle_per_travel * travel_rate_mps
         rotor_per_travel = d.gear_ratio * angle_per_travel
-        stop_force, stop_energy = self._end_stop(suspension_travel_m, travel_rate_mps, travel_accel_mps2)
+        stop_force, stop_energy = self._end_stop(
+            suspension_travel_m, travel_rate_mps, travel_accel_mps2
+        )
         self._stop_force_change_n, self._stop_force_n = stop_force - self._stop_force_n, stop_force
         start_kinetic = self.rotor_kinetic_energy_j
         rigid = math.isinf(d.torsional_stiffness_n_m_per_rad)
-        if end_stop and d.clutch == "locked" and rigid:
+        if end_stop and d.clutch == Clutch.LOCKED and rigid:
             ledger.end_stop_j += start_kinetic
             self._rotor_speed = 0.0
             self._engaged = False
         if not rigid:
-            gear_accel = 0.0 if end_stop else d.gear_ratio * (
-                angle_per_travel * travel_accel_mps2 + self.installation.angle_curvature_rad_per_m2(angle) * travel_rate_mps**2
+            gear_accel = (
+                0.0
+                if end_stop
+                else d.gear_ratio
+                * (
+                    angle_per_travel * travel_accel_mps2
+                    + self.installation.angle_curvature_rad_per_m2(angle) * travel_rate_mps**2
+                )
             )
-            disc_torque, engaged = self._run_torsion(d.gear_ratio * disc_speed, gear_accel, source_v, source_ohm, tally)
+            disc_torque, engaged = self._run_torsion(
+                d.gear_ratio * disc_speed, gear_accel, source_v, source_ohm, tally
+            )
             self._engaged = engaged
         else:
-            disc_torque, engaged = self._run_rigid(angle, rotor_per_travel, disc_speed, travel_rate_mps, travel_accel_mps2, end_stop, source_v, source_ohm, tally)
+            disc_torque, engaged = self._run_rigid(
+                angle,
+                rotor_per_travel,
+                disc_speed,
+                travel_rate_mps,
+                travel_accel_mps2,
+                end_stop,
+                source_v,
+                source_ohm,
+                tally,
+            )
         ledger.rotor_kinetic_change_j += self.rotor_kinetic_energy_j - start_kinetic
         booked = self._booked_j() - booked_before
         ledger.mechanical_j += booked
@@ -303,16 +373,28 @@ class Harvester:
         source_ohm: float,
         tally: ElectricalTally,
     ) -> tuple[float, bool]:
-        """A rigid linkage: the clutch couples the rotor straight to the gear; returns the disc torque and engagement."""
+        """A rigid linkage: the clutch couples the rotor straight to the gear; returns the disc
+        torque and engagement.
+        """
         d = self.drivetrain
         drive, sense, engaged = self._input_speed(d.gear_ratio * disc_speed)
         if engaged:
-            rotor_accel = sense * self._rotor_acceleration(angle, rotor_per_travel, travel_rate_mps, travel_accel_mps2)
-            if d.clutch != "locked" and d.rotor_inertia_kg_m2 > 0.0 and rotor_accel < -self._resisting_torque / d.rotor_inertia_kg_m2:
+            rotor_accel = sense * self._rotor_acceleration(
+                angle, rotor_per_travel, travel_rate_mps, travel_accel_mps2
+            )
+            if (
+                d.clutch != Clutch.LOCKED
+                and d.rotor_inertia_kg_m2 > 0.0
+                and rotor_accel < -self._resisting_torque / d.rotor_inertia_kg_m2
+            ):
                 engaged = False
         if engaged:
-            self._torque_target = self._rotor_torque_for(self._force_command_n, sense * rotor_per_travel, drive)
-            disc_torque = sense * self._run_engaged(drive, rotor_per_travel, rotor_accel, not self._engaged, source_v, source_ohm, tally)
+            self._torque_target = self._rotor_torque_for(
+                self._force_command_n, sense * rotor_per_travel, drive
+            )
+            disc_torque = sense * self._run_engaged(
+                drive, rotor_per_travel, rotor_accel, not self._engaged, source_v, source_ohm, tally
+            )
         else:
             if self._engaged:
                 self._rotor_speed = self._paid_speed
@@ -323,11 +405,21 @@ class Harvester:
             self._previous_accel = None
         self._engaged = engaged and not end_stop
         if engaged:
-            self._inertial_force_n = -self._inertial_disc_torque * sense * rotor_per_travel / d.gear_ratio
+            self._inertial_force_n = (
+                -self._inertial_disc_torque * sense * rotor_per_travel / d.gear_ratio
+            )
         return disc_torque, engaged
 
-    def _run_torsion(self, gear_speed: float, gear_accel: float, source_v: float, source_ohm: float, tally: ElectricalTally) -> tuple[float, bool]:
-        """A torsionally compliant linkage (the paper's imaginary thin-walled cylinder, section 4.1).
+    def _run_torsion(
+        self,
+        gear_speed: float,
+        gear_accel: float,
+        source_v: float,
+        source_ohm: float,
+        tally: ElectricalTally,
+    ) -> tuple[float, bool]:
+        """A torsionally compliant linkage (the paper's imaginary thin-walled cylinder, section
+        4.1).
 
         The linkage's twist ``psi`` (here at the rotor side, stiffness ``k / i^2``) sits
         between the gear input and the clutch. Over the step the twist grows with the
@@ -342,15 +434,19 @@ class Harvester:
         inertia = d.rotor_inertia_kg_m2
         ratio = d.gear_ratio
         stiffness = d.torsional_stiffness_n_m_per_rad / (ratio * ratio)
-        if d.clutch == "locked":
+        if d.clutch == Clutch.LOCKED:
             sense = 1.0
         else:
-            sense = (1.0 if gear_speed >= 0.0 else -1.0) if d.clutch == "dual" else self._drive_sign
+            both_ways = 1.0 if gear_speed >= 0.0 else -1.0
+            sense = both_ways if d.clutch == Clutch.DUAL else self._drive_sign
         drive, drive_rate = sense * gear_speed, sense * gear_accel
-        one_way = d.clutch != "locked"
+        one_way = d.clutch != Clutch.LOCKED
         twist, speed = self._twist, self._rotor_speed
         torsion_period = 2.0 * math.pi * math.sqrt(inertia / stiffness)
-        count = max(self.generator.substeps_for(max(abs(speed), abs(drive)), dt), math.ceil(20.0 * dt / torsion_period))
+        count = max(
+            self.generator.substeps_for(max(abs(speed), abs(drive)), dt),
+            math.ceil(20.0 * dt / torsion_period),
+        )
         h = dt / count
         pole_pairs = self.generator.params.pole_pairs
         angle = self._rotor_angle
@@ -363,9 +459,18 @@ class Harvester:
             if one_way:
                 mid_speed = max(mid_speed, 0.0)
             emf_before = tally.values[EMF]
-            self.generator.substep(pole_pairs * (angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm, tally)
+            self.generator.substep(
+                pole_pairs * (angle + 0.5 * mid_speed * h),
+                mid_speed,
+                h,
+                source_v,
+                source_ohm,
+                tally,
+            )
             emf = float(tally.values[EMF] - emf_before)
-            friction = bearing_torque_n_m(d.viscous_friction_n_m_s_per_rad, d.bearing_friction_n_m, mid_speed)
+            friction = bearing_torque_n_m(
+                d.viscous_friction_n_m_s_per_rad, d.bearing_friction_n_m, mid_speed
+            )
             ledger.friction_j += friction * mid_speed * h
             resisting = (emf / (mid_speed * h) if mid_speed != 0.0 else 0.0) + friction
             twist += h * (drive + drive_rate * (index + 0.5) * h - mid_speed)
@@ -414,21 +519,42 @@ class Harvester:
         """Everything the drivetrain and machine have booked so far (their share of the audit)."""
         ledger, values = self.ledger, self.ledger.electrical.values
         return (
-            ledger.end_stop_j + ledger.torsion_change_j + ledger.gear_j + ledger.friction_j + ledger.clutch_j + ledger.rotor_kinetic_change_j
-            + float(values[COPPER] + values[DIODE] + values[COMMUTATION] + values[MAGNETIC] + values[SWITCH] + values[DC_ENERGY])
+            ledger.end_stop_j
+            + ledger.torsion_change_j
+            + ledger.gear_j
+            + ledger.friction_j
+            + ledger.clutch_j
+            + ledger.rotor_kinetic_change_j
+            + float(
+                values[COPPER]
+                + values[DIODE]
+                + values[COMMUTATION]
+                + values[MAGNETIC]
+                + values[SWITCH]
+                + values[DC_ENERGY]
+            )
         )
 
     def _through_gear(self, rotor_torque: float, rotor_speed: float) -> float:
-        """Disc torque for a rotor-side torque, losing ``1 - eta`` of the power whichever way it flows; books the loss."""
+        """Disc torque for a rotor-side torque, losing ``1 - eta`` of the power whichever way it
+        flows; books the loss.
+        """
         eta = self.drivetrain.gear_efficiency
         ratio = self.drivetrain.gear_ratio
         driving = rotor_torque * rotor_speed >= 0.0
         disc_torque = ratio * rotor_torque / eta if driving else ratio * rotor_torque * eta
-        self.ledger.gear_j += abs(rotor_torque * rotor_speed) * (1.0 / eta - 1.0 if driving else 1.0 - eta) * self.period_s
+        self.ledger.gear_j += (
+            abs(rotor_torque * rotor_speed)
+            * (1.0 / eta - 1.0 if driving else 1.0 - eta)
+            * self.period_s
+        )
         return disc_torque
 
-    def _rotor_acceleration(self, angle: float, rotor_per_travel: float, rate: float, measured_accel: float) -> float:
-        """Rotor acceleration (gear sense) expected over the step while it stays coupled to the strut.
+    def _rotor_acceleration(
+        self, angle: float, rotor_per_travel: float, rate: float, measured_accel: float
+    ) -> float:
+        """Rotor acceleration (gear sense) expected over the step while it stays coupled to the
+        strut.
 
         The rotor adds ``b = J (i dalpha/ds)^2`` to the strut's inertia (``b / eta`` while
         the strut speeds it up, ``b eta`` while it gives energy back). The strut's other
@@ -448,7 +574,9 @@ class Harvester:
             others = mass * measured_accel - self._inertial_force_n + self._stop_force_change_n
             for transmission in (1.0 / d.gear_efficiency, d.gear_efficiency):
                 added = transmission * inertia * rotor_per_travel**2
-                kinematic_force = transmission * inertia * rotor_per_travel * curvature * rate * rate
+                kinematic_force = (
+                    transmission * inertia * rotor_per_travel * curvature * rate * rate
+                )
                 accel = (others - kinematic_force) / (mass + added)
                 rotor_rate = rotor_per_travel * rate
                 if (rotor_per_travel * accel + curvature * rate * rate) * rotor_rate >= 0.0:
@@ -468,7 +596,8 @@ class Harvester:
         source_ohm: float,
         tally: ElectricalTally,
     ) -> float:
-        """Rotor coupled to the input over the step; returns the mean torque the suspension supplies, rotor-side sense.
+        """Rotor coupled to the input over the step; returns the mean torque the suspension
+        supplies, rotor-side sense.
 
         On engaging from freewheel the coupling is a plastic
         impact between the rotor (``J / eta`` through the gear) and the strut (of mass
@@ -483,7 +612,9 @@ class Harvester:
         common = drive
         impact_torque = 0.0
         if engaging:
-            reflected = self.strut_mass_kg / rotor_per_travel**2 if rotor_per_travel != 0.0 else math.inf
+            reflected = (
+                self.strut_mass_kg / rotor_per_travel**2 if rotor_per_travel != 0.0 else math.inf
+            )
             seen = inertia / d.gear_efficiency
             if math.isinf(reflected):
                 common = drive
@@ -492,42 +623,59 @@ class Harvester:
                 common = (reflected * drive + seen * start) / (reflected + seen)
                 strut_loss = 0.5 * reflected * (drive * drive - common * common)
             gear_loss = (1.0 / d.gear_efficiency - 1.0) * inertia * (common - start) * common
-            ledger.clutch_j += strut_loss - 0.5 * inertia * (common * common - start * start) - gear_loss
+            ledger.clutch_j += (
+                strut_loss - 0.5 * inertia * (common * common - start * start) - gear_loss
+            )
             impact_torque = inertia * (common - start) / dt
         inertial_torque = impact_torque + inertia * rotor_accel
         spin, end = common + 0.5 * rotor_accel * dt, common + rotor_accel * dt
-        if d.clutch != "locked":
+        if d.clutch != Clutch.LOCKED:
             spin, end = max(spin, 0.0), max(end, 0.0)
         self._rotor_speed = common
-        if self._drive != DRIVE_OFF and self.inverter is not None:
+        if self._drive != Drive.OFF and self.inverter is not None:
             self._torque_target -= self.inverter.inertia_compensation * inertia * rotor_accel
         electrical_torque = self._machine_torque(spin, source_v, source_ohm, tally)
-        friction_torque = bearing_torque_n_m(d.viscous_friction_n_m_s_per_rad, d.bearing_friction_n_m, spin)
+        friction_torque = bearing_torque_n_m(
+            d.viscous_friction_n_m_s_per_rad, d.bearing_friction_n_m, spin
+        )
         ledger.friction_j += friction_torque * spin * dt
         direction = spin if spin != 0.0 else drive
         self._paid_speed = end
         self._resisting_torque = electrical_torque + friction_torque
         self._inertial_disc_torque = self._through_gear(inertial_torque, direction)
-        return self._inertial_disc_torque + self._through_gear(electrical_torque + friction_torque, spin)
+        return self._inertial_disc_torque + self._through_gear(
+            electrical_torque + friction_torque, spin
+        )
 
-    def _rotor_torque_for(self, force_n: float, rotor_per_travel: float, rotor_speed: float) -> float:
-        """Rotor torque against the rotation that makes ``force_n`` on the suspension through the gear's efficiency.
+    def _rotor_torque_for(
+        self, force_n: float, rotor_per_travel: float, rotor_speed: float
+    ) -> float:
+        """Rotor torque against the rotation that makes ``force_n`` on the suspension through the
+        gear's efficiency.
 
         A clutch that is not locked cannot carry a motoring torque; the command is held to braking.
         """
-        if rotor_per_travel == 0.0 or self._drive == DRIVE_OFF:
+        if rotor_per_travel == 0.0 or self._drive == Drive.OFF:
             return 0.0
         nominal = -force_n / rotor_per_travel
         eta = self.drivetrain.gear_efficiency
         torque = nominal * eta if nominal * rotor_speed >= 0.0 else nominal / eta
-        if self.drivetrain.clutch != "locked":
+        if self.drivetrain.clutch != Clutch.LOCKED:
             torque = max(torque, 0.0)
         return torque
 
-    def _machine_torque(self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally) -> float:
-        """Run the machine through the step at ``speed``; returns its mean torque against the rotation."""
+    def _machine_torque(
+        self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally
+    ) -> float:
+        """Run the machine through the step at ``speed``; returns its mean torque against the
+        rotation.
+        """
         inverter = self.inverter
-        if self._drive != DRIVE_OFF and inverter is not None and source_v >= inverter.min_bus_voltage_v:
+        if (
+            self._drive != Drive.OFF
+            and inverter is not None
+            and source_v >= inverter.min_bus_voltage_v
+        ):
             torque = self._drive_inverter(speed, source_v, source_ohm, tally, inverter)
             if torque is not None:
                 return torque
@@ -536,8 +684,16 @@ class Harvester:
         emf = float(tally.values[EMF] - emf_before)
         return emf / (speed * self.period_s) if speed != 0.0 else 0.0
 
-    def _drive_inverter(self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally, inverter: InverterParameters) -> float | None:
-        """One step of the current-controlled inverter toward the torque target; books it and returns the torque.
+    def _drive_inverter(
+        self,
+        speed: float,
+        source_v: float,
+        source_ohm: float,
+        tally: ElectricalTally,
+        inverter: InverterParameters,
+    ) -> float | None:
+        """One step of the current-controlled inverter toward the torque target; books it and
+        returns the torque.
 
         ``regenerate`` tries the target, then half of it, then no torque, and keeps the
         first that delivers energy to the bus; if none does it returns ``None`` and the
@@ -551,8 +707,16 @@ class Harvester:
         reactance = pole_pairs * speed * params.phase_inductance_h
         resistance = params.phase_resistance_ohm + inverter.switch_resistance_ohm
         limit = voltage_limit_v(source_v)
-        target = current_target(self._torque_target, params.emf_constant_v_s_per_rad, emf, reactance, resistance, limit, inverter.current_limit_a)
-        candidates = (target,) if self._drive == DRIVE_MOTOR else (target, 0.5 * target, 0j)
+        target = current_target(
+            self._torque_target,
+            params.emf_constant_v_s_per_rad,
+            emf,
+            reactance,
+            resistance,
+            limit,
+            inverter.current_limit_a,
+        )
+        candidates = (target,) if self._drive == Drive.MOTOR else (target, 0.5 * target, 0j)
         for candidate in candidates:
             result = drive_step(
                 start,
@@ -566,7 +730,7 @@ class Harvester:
                 limit,
                 dt,
             )
-            if self._drive == DRIVE_MOTOR or result.dc_energy_j >= 0.0:
+            if self._drive == Drive.MOTOR or result.dc_energy_j >= 0.0:
                 break
         else:
             return None
@@ -581,14 +745,20 @@ class Harvester:
         values[DC_SQUARE] += current * current * dt
         values[DC_PEAK] = max(values[DC_PEAK], abs(current))
         self._rotor_angle = (self._rotor_angle + speed * dt) % (2.0 * math.pi)
-        self.generator.current_state[:] = phases_from_phasor(result.end_current_a, pole_pairs * self._rotor_angle)
+        self.generator.current_state[:] = phases_from_phasor(
+            result.end_current_a, pole_pairs * self._rotor_angle
+        )
         return result.resisting_torque_n_m
 
-    def _spin(self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally) -> None:
+    def _spin(
+        self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally
+    ) -> None:
         if self.generator.is_idle(speed, source_v):
             angle = self._rotor_angle + speed * self.period_s
         else:
-            angle = self.generator.spin(self._rotor_angle, speed, self.period_s, source_v, source_ohm, tally)
+            angle = self.generator.spin(
+                self._rotor_angle, speed, self.period_s, source_v, source_ohm, tally
+            )
         self._rotor_angle = angle % (2.0 * math.pi)
 
     def _run_free(self, source_v: float, source_ohm: float, tally: ElectricalTally) -> None:
@@ -624,16 +794,35 @@ class Harvester:
 
 
 @njit(cache=True)
-def bearing_torque_n_m(viscous_n_m_s_per_rad: float, coulomb_n_m: float, speed_rad_s: float) -> float:
-    """Friction torque of the rotor bearings (viscous plus Coulomb), in the sense of the rotation."""
+def bearing_torque_n_m(
+    viscous_n_m_s_per_rad: float, coulomb_n_m: float, speed_rad_s: float
+) -> float:
+    """Friction torque of the rotor bearings (viscous plus Coulomb), in the sense of the
+    rotation.
+    """
     if speed_rad_s == 0.0:
         return 0.0
     return viscous_n_m_s_per_rad * speed_rad_s + math.copysign(coulomb_n_m, speed_rad_s)
 
 
 @njit(cache=True)
-def coast(currents, tally, params, rotor_angle, speed, inertia, viscous, coulomb, h, count, idle, source_v, source_ohm):
-    """A freewheeling rotor over ``count`` sub-steps, slowed by its electrical load and friction (compiled).
+def coast(
+    currents: FloatArray,
+    tally: FloatArray,
+    params: FloatArray,
+    rotor_angle: float,
+    speed: float,
+    inertia: float,
+    viscous: float,
+    coulomb: float,
+    h: float,
+    count: int,
+    idle: bool,
+    source_v: float,
+    source_ohm: float,
+) -> tuple[float, float, float]:
+    """A freewheeling rotor over ``count`` sub-steps, slowed by its electrical load and friction
+    (compiled).
 
     Returns the rotor angle and speed after, and the friction's energy. A rotor that
     stops inside the step stays stopped; the friction then took what the electrical
@@ -646,7 +835,16 @@ def coast(currents, tally, params, rotor_angle, speed, inertia, viscous, coulomb
         mid_speed = max(0.0, speed - 0.5 * h * torque / inertia)
         emf_before = tally[EMF]
         if not idle:
-            electrical_substep(currents, tally, params, pole_pairs * (rotor_angle + 0.5 * mid_speed * h), mid_speed, h, source_v, source_ohm)
+            electrical_substep(
+                currents,
+                tally,
+                params,
+                pole_pairs * (rotor_angle + 0.5 * mid_speed * h),
+                mid_speed,
+                h,
+                source_v,
+                source_ohm,
+            )
         emf = tally[EMF] - emf_before
         rotor_angle += mid_speed * h
         friction_torque = bearing_torque_n_m(viscous, coulomb, mid_speed)

@@ -48,7 +48,9 @@ class InverterParameters:
     min_bus_voltage_v: float
     """Below this bus voltage the gate drivers are off and the drive is a diode bridge."""
     inertia_compensation: float = 0.0
-    """Share of the rotor's own inertial torque the drive supplies, so the suspension does not feel it."""
+    """Share of the rotor's own inertial torque the drive supplies, so the suspension does not feel
+    it.
+    """
 
 
 class InverterStep(NamedTuple):
@@ -68,8 +70,12 @@ class InverterStep(NamedTuple):
     """Energy delivered to the bus (negative: drawn from it)."""
 
 
-def phasor_from_phases(currents_a: tuple[float, float, float], electrical_angle_rad: float) -> complex:
-    """The current phasor of three balanced phase currents at an electrical angle (Park transform)."""
+def phasor_from_phases(
+    currents_a: tuple[float, float, float], electrical_angle_rad: float
+) -> complex:
+    """The current phasor of three balanced phase currents at an electrical angle (Park
+    transform).
+    """
     q = d = 0.0
     for k, current in enumerate(currents_a):
         phase = electrical_angle_rad - 2.0 * math.pi * k / 3.0
@@ -78,9 +84,14 @@ def phasor_from_phases(currents_a: tuple[float, float, float], electrical_angle_
     return complex(2.0 * q / 3.0, 2.0 * d / 3.0)
 
 
-def phases_from_phasor(current_a: complex, electrical_angle_rad: float) -> tuple[float, float, float]:
+def phases_from_phasor(
+    current_a: complex, electrical_angle_rad: float
+) -> tuple[float, float, float]:
     """Phase currents ``Im(I exp(j phi_k))`` of a phasor at an electrical angle."""
-    rotated = [current_a * cmath.exp(1j * (electrical_angle_rad - 2.0 * math.pi * k / 3.0)) for k in range(3)]
+    rotated = [
+        current_a * cmath.exp(1j * (electrical_angle_rad - 2.0 * math.pi * k / 3.0))
+        for k in range(3)
+    ]
     return rotated[0].imag, rotated[1].imag, rotated[2].imag
 
 
@@ -111,7 +122,10 @@ def current_target(
         else:
             linear = reactance_ohm * emf_v
             discriminant = linear * linear - impedance_squared * constant
-            d = -math.copysign(abs(linear) - math.sqrt(max(discriminant, 0.0)), linear) / impedance_squared
+            d = (
+                -math.copysign(abs(linear) - math.sqrt(max(discriminant, 0.0)), linear)
+                / impedance_squared
+            )
         d = max(-current_limit_a, min(current_limit_a, d))
         room = math.sqrt(max(current_limit_a**2 - d * d, 0.0))
         if abs(q) <= room:
@@ -132,7 +146,9 @@ def drive_step(
     voltage_limit_v: float,
     duration_s: float,
 ) -> InverterStep:
-    """Dead-beat voltage toward ``target_current_a``, clipped, and the step it gives; pure, books nothing."""
+    """Dead-beat voltage toward ``target_current_a``, clipped, and the step it gives; pure, books
+    nothing.
+    """
     dt = duration_s
     total_resistance = resistance_ohm + switch_resistance_ohm
     impedance = complex(total_resistance, reactance_ohm)
@@ -155,7 +171,11 @@ def drive_step(
         fading = (1.0 - decay) / rate
         integral = steady * dt + transient * fading
         real_rate = 2.0 * total_resistance / inductance_h
-        square = abs(steady) ** 2 * dt + 2.0 * (steady.conjugate() * transient * fading).real + abs(transient) ** 2 * (1.0 - math.exp(-real_rate * dt)) / real_rate
+        square = (
+            abs(steady) ** 2 * dt
+            + 2.0 * (steady.conjugate() * transient * fading).real
+            + abs(transient) ** 2 * (1.0 - math.exp(-real_rate * dt)) / real_rate
+        )
     emf_work = THREE_PHASE_POWER_FACTOR * emf_v * integral.real
     copper = THREE_PHASE_POWER_FACTOR * resistance_ohm * square
     switch = THREE_PHASE_POWER_FACTOR * switch_resistance_ohm * square
@@ -163,7 +183,10 @@ def drive_step(
     return InverterStep(
         end_current_a=end,
         voltage_v=complex(voltage),
-        resisting_torque_n_m=THREE_PHASE_POWER_FACTOR * emf_constant_v_s_per_rad * integral.real / dt,
+        resisting_torque_n_m=THREE_PHASE_POWER_FACTOR
+        * emf_constant_v_s_per_rad
+        * integral.real
+        / dt,
         emf_j=emf_work,
         copper_j=copper,
         switch_j=switch,
@@ -177,8 +200,12 @@ def voltage_limit_v(bus_voltage_v: float) -> float:
     return max(bus_voltage_v, 0.0) * SVPWM_PHASE_PEAK_PER_BUS_VOLT
 
 
-def bus_current_a(dc_energy_j: float, source_v: float, source_ohm: float, duration_s: float) -> float:
-    """Constant bus current that carries ``dc_energy_j`` over the step into a Thevenin source ``U = U_s + R_s I``."""
+def bus_current_a(
+    dc_energy_j: float, source_v: float, source_ohm: float, duration_s: float
+) -> float:
+    """Constant bus current that carries ``dc_energy_j`` over the step into a Thevenin source
+    ``U = U_s + R_s I``.
+    """
     power = dc_energy_j / duration_s
     if source_ohm == 0.0:
         return power / source_v if source_v > 0.0 else 0.0

@@ -56,7 +56,9 @@ def grade(letter: str) -> RoadGrade:
     try:
         return GRADES[letter]
     except KeyError:
-        raise ValueError(f"unknown ISO 8608 grade {letter!r}; allowed: {', '.join(GRADES)}") from None
+        raise ValueError(
+            f"unknown ISO 8608 grade {letter!r}; allowed: {', '.join(GRADES)}"
+        ) from None
 
 
 def spatial_psd_m3(spatial_frequency_per_m: np.ndarray, roughness_m3: float) -> np.ndarray:
@@ -99,7 +101,10 @@ def estimate_roughness_m3(
     affordable = 2 ** int(np.floor(np.log2(max(heights.size // 4, 1))))
     segment_length = min(wanted, affordable)
     low = max(low, 8.0 / (segment_length * spacing_m))
-    if low > 0.5 * REFERENCE_SPATIAL_FREQUENCY_PER_M or high < 2.0 * REFERENCE_SPATIAL_FREQUENCY_PER_M:
+    if (
+        low > 0.5 * REFERENCE_SPATIAL_FREQUENCY_PER_M
+        or high < 2.0 * REFERENCE_SPATIAL_FREQUENCY_PER_M
+    ):
         raise ValueError(
             f"a profile of {heights.size * spacing_m:.1f} m sampled every {spacing_m} m cannot "
             f"resolve the band around n0 = {REFERENCE_SPATIAL_FREQUENCY_PER_M} m^-1; it needs "

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 from functools import cached_property
 
 
@@ -32,34 +33,39 @@ class LinkageGeometry:
     def __post_init__(self) -> None:
         if not 0.0 < 2.0 * self.anchor_radius_m < self.rod_length_m:
             raise ValueError(
-                f"anchor radius {self.anchor_radius_m} m must be positive and below half the rod length "
-                f"{self.rod_length_m} m (the rods would have to stretch)"
+                f"anchor radius {self.anchor_radius_m} m must be positive and below half the rod"
+                f" length {self.rod_length_m} m (the rods would have to stretch)"
             )
 
     def height_m(self, angle_rad: float) -> float:
         """Platform height above the disc at disc angle ``angle_rad``."""
-        l, r = self.rod_length_m, self.anchor_radius_m
-        return math.sqrt(l * l - 4.0 * r * r * math.sin(0.5 * angle_rad) ** 2)
+        rod, r = self.rod_length_m, self.anchor_radius_m
+        return math.sqrt(rod * rod - 4.0 * r * r * math.sin(0.5 * angle_rad) ** 2)
 
     def drop_m(self, angle_rad: float) -> float:
         """How far the platform has dropped from its highest position, ``l - H``."""
         return self.rod_length_m - self.height_m(angle_rad)
 
     def angle_rad(self, height_m: float) -> float:
-        """Disc angle in [0, pi] that puts the platform at ``height_m`` (inverse of :meth:`height_m`).
+        """Disc angle in [0, pi] that puts the platform at ``height_m`` (inverse of
+        :meth:`height_m`).
 
         Raises:
             ValueError: the height is outside what the rods can reach.
         """
-        l, r = self.rod_length_m, self.anchor_radius_m
-        lowest = math.sqrt(l * l - 4.0 * r * r)
-        if not lowest - 1e-12 <= height_m <= l + 1e-12:
-            raise ValueError(f"platform height {height_m} m is outside the linkage's reach [{lowest}, {l}] m")
-        half_chord = math.sqrt(max(l * l - height_m * height_m, 0.0)) / (2.0 * r)
+        rod, r = self.rod_length_m, self.anchor_radius_m
+        lowest = math.sqrt(rod * rod - 4.0 * r * r)
+        if not lowest - 1e-12 <= height_m <= rod + 1e-12:
+            raise ValueError(
+                f"platform height {height_m} m is outside the linkage's reach [{lowest}, {rod}] m"
+            )
+        half_chord = math.sqrt(max(rod * rod - height_m * height_m, 0.0)) / (2.0 * r)
         return 2.0 * math.asin(min(half_chord, 1.0))
 
     def angle_per_height_rad_per_m(self, angle_rad: float) -> float:
-        """Velocity ratio ``d(alpha)/dH = -H / (r^2 sin(alpha))``; singular at 0 and pi (dead points)."""
+        """Velocity ratio ``d(alpha)/dH = -H / (r^2 sin(alpha))``; singular at 0 and pi (dead
+        points).
+        """
         r = self.anchor_radius_m
         return -self.height_m(angle_rad) / (r * r * math.sin(angle_rad))
 
@@ -68,15 +74,21 @@ class LinkageGeometry:
         r2 = self.anchor_radius_m**2
         sine = math.sin(angle_rad)
         first = self.angle_per_height_rad_per_m(angle_rad)
-        return -1.0 / (r2 * sine) + self.height_m(angle_rad) * math.cos(angle_rad) * first / (r2 * sine * sine)
+        return -1.0 / (r2 * sine) + self.height_m(angle_rad) * math.cos(angle_rad) * first / (
+            r2 * sine * sine
+        )
 
     def interference_angle_rad(self) -> float:
-        """Largest disc angle before the rods touch: waist ``r cos(alpha/2)`` equals ``D / sqrt(3)``."""
+        """Largest disc angle before the rods touch: waist ``r cos(alpha/2)`` equals
+        ``D / sqrt(3)``.
+        """
         ratio = self.rod_diameter_m / (math.sqrt(3.0) * self.anchor_radius_m)
         return 2.0 * math.acos(min(ratio, 1.0))
 
     def stroke_m(self, with_rod_diameter: bool = True) -> float:
-        """Full platform travel between the highest position and the angle limit (Fig. 10's two curves)."""
+        """Full platform travel between the highest position and the angle limit (Fig. 10's two
+        curves).
+        """
         limit = self.interference_angle_rad() if with_rod_diameter else math.pi
         return self.drop_m(limit)
 
@@ -86,15 +98,30 @@ def force_from_torque_n(torque_n_m: float, angle_per_height_rad_per_m: float) ->
     return torque_n_m * angle_per_height_rad_per_m
 
 
+class TorsionModel(StrEnum):
+    """How the linkage twists under torque."""
+
+    RIGID = "rigid"
+    THIN_WALLED_CYLINDER = "thin_walled_cylinder"
+    """The paper's torsionally compliant rods as an imaginary thin-walled cylinder (section 4.1)."""
+
+
 def hollow_shaft_torsional_stiffness_n_m_per_rad(
-    youngs_modulus_pa: float, poisson_ratio: float, outer_diameter_m: float, inner_diameter_m: float, length_m: float
+    youngs_modulus_pa: float,
+    poisson_ratio: float,
+    outer_diameter_m: float,
+    inner_diameter_m: float,
+    length_m: float,
 ) -> float:
-    """Torsional stiffness ``G I_p / l`` of the paper's imaginary thin-walled cylinder (section 4.1).
+    """Torsional stiffness ``G I_p / l`` of the paper's imaginary thin-walled cylinder (section
+    4.1).
 
     ``G = E / (2 (1 + mu))`` and ``I_p = pi D^4 (1 - (d/D)^4) / 32``.
     """
     shear_modulus = youngs_modulus_pa / (2.0 * (1.0 + poisson_ratio))
-    polar_moment = math.pi * outer_diameter_m**4 * (1.0 - (inner_diameter_m / outer_diameter_m) ** 4) / 32.0
+    polar_moment = (
+        math.pi * outer_diameter_m**4 * (1.0 - (inner_diameter_m / outer_diameter_m) ** 4) / 32.0
+    )
     return shear_modulus * polar_moment / length_m
 
 
@@ -126,14 +153,17 @@ class LinkageInstallation:
         upper = self.geometry.interference_angle_rad()
         if not 0.0 < self.min_angle_rad < self.operating_angle_rad < self.max_angle_rad <= upper:
             raise ValueError(
-                f"angles must satisfy 0 < end stop {math.degrees(self.min_angle_rad):.2f} deg < operating "
-                f"{math.degrees(self.operating_angle_rad):.2f} deg < end stop {math.degrees(self.max_angle_rad):.2f} deg "
-                f"<= rod interference {math.degrees(upper):.2f} deg"
+                f"angles must satisfy 0 < end stop {math.degrees(self.min_angle_rad):.2f} deg <"
+                f" operating {math.degrees(self.operating_angle_rad):.2f} deg < end stop"
+                f" {math.degrees(self.max_angle_rad):.2f} deg <= rod interference"
+                f" {math.degrees(upper):.2f} deg"
             )
 
     def travel_m(self, angle_rad: float) -> float:
         """Suspension travel that puts the disc at ``angle_rad``."""
-        return (self.geometry.height_m(angle_rad) - self.geometry.height_m(self.operating_angle_rad)) / self.stroke_ratio
+        return (
+            self.geometry.height_m(angle_rad) - self.geometry.height_m(self.operating_angle_rad)
+        ) / self.stroke_ratio
 
     @cached_property
     def travel_range_m(self) -> tuple[float, float]:
@@ -150,14 +180,21 @@ class LinkageInstallation:
             return self.min_angle_rad, True
         if suspension_travel_m <= low:
             return self.max_angle_rad, True
-        return self.geometry.angle_rad(self._operating_height_m + self.stroke_ratio * suspension_travel_m), False
+        return (
+            self.geometry.angle_rad(
+                self._operating_height_m + self.stroke_ratio * suspension_travel_m
+            ),
+            False,
+        )
 
     @cached_property
     def _operating_height_m(self) -> float:
         return self.geometry.height_m(self.operating_angle_rad)
 
     def penetration_m(self, suspension_travel_m: float) -> float:
-        """How far the travel is beyond the end stops (positive beyond extension, negative beyond compression)."""
+        """How far the travel is beyond the end stops (positive beyond extension, negative beyond
+        compression).
+        """
         low, high = self.travel_range_m
         if suspension_travel_m > high:
             return suspension_travel_m - high
@@ -174,7 +211,10 @@ class LinkageInstallation:
         penetration = self.penetration_m(suspension_travel_m)
         if penetration == 0.0:
             return 0.0
-        return -self.end_stop_stiffness_n_per_m * penetration - self.end_stop_damping_n_s_per_m * travel_rate_mps
+        return (
+            -self.end_stop_stiffness_n_per_m * penetration
+            - self.end_stop_damping_n_s_per_m * travel_rate_mps
+        )
 
     def angle_per_travel_rad_per_m(self, angle_rad: float) -> float:
         """Disc angle per unit of suspension travel at ``angle_rad``."""

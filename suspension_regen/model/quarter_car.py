@@ -42,11 +42,22 @@ class QuarterCarParameters:
         """Weight of the corner on its tyre, ``(m_b + m_w) g``."""
         return (self.body_mass_kg + self.wheel_mass_kg) * GRAVITY_MPS2
 
+    def symbols(self) -> tuple[float, float, float, float, float]:
+        """``(m_b, m_w, k_s, c_s, k_t)``, the parameters under the names the equations use."""
+        return (
+            self.body_mass_kg,
+            self.wheel_mass_kg,
+            self.spring_stiffness_n_per_m,
+            self.damping_n_s_per_m,
+            self.tire_stiffness_n_per_m,
+        )
+
 
 def continuous_matrices(params: QuarterCarParameters) -> tuple[np.ndarray, np.ndarray]:
-    """State matrices of ``X' = A X + B u`` with ``X = [x_b', x_w', x_b, x_w]``, ``u = [x_g, F]``."""
-    mb, mw = params.body_mass_kg, params.wheel_mass_kg
-    ks, cs, kt = params.spring_stiffness_n_per_m, params.damping_n_s_per_m, params.tire_stiffness_n_per_m
+    """State matrices of ``X' = A X + B u`` with ``X = [x_b', x_w', x_b, x_w]``,
+    ``u = [x_g, F]``.
+    """
+    mb, mw, ks, cs, kt = params.symbols()
     a = np.array(
         [
             [-cs / mb, cs / mb, -ks / mb, ks / mb],
@@ -92,7 +103,9 @@ class QuarterCarState(NamedTuple):
 class QuarterCar:
     """Quarter car stepped exactly at a fixed exchange period."""
 
-    def __init__(self, params: QuarterCarParameters, period_s: float, initial_road_height_m: float = 0.0) -> None:
+    def __init__(
+        self, params: QuarterCarParameters, period_s: float, initial_road_height_m: float = 0.0
+    ) -> None:
         self.params = params
         self.period_s = period_s
         a, b = continuous_matrices(params)
@@ -106,8 +119,13 @@ class QuarterCar:
         from_height = ad[:4, 4] - bd[:4, 0] / period_s
         to_next_height = bd[:4, 0] / period_s
         self._ad = tuple(tuple(float(v) for v in row[:4]) for row in ad[:4])
-        self._bd = tuple((float(h0), float(h1), float(f)) for h0, h1, f in zip(from_height, to_next_height, bd[:4, 1]))
-        self._accel_rows = tuple(tuple(float(v) for v in a[i]) + tuple(float(v) for v in b[i]) for i in range(2))
+        self._bd = tuple(
+            (float(h0), float(h1), float(f))
+            for h0, h1, f in zip(from_height, to_next_height, bd[:4, 1], strict=True)
+        )
+        self._accel_rows = tuple(
+            tuple(float(v) for v in a[i]) + tuple(float(v) for v in b[i]) for i in range(2)
+        )
         self._state = (0.0, 0.0, initial_road_height_m, initial_road_height_m)
         self._held_force_n = 0.0
 
@@ -116,9 +134,16 @@ class QuarterCar:
         vb, vw, xb, xw = self._state
         row_b, row_w = self._accel_rows
         held_force = self._held_force_n
-        body_accel = row_b[0] * vb + row_b[1] * vw + row_b[2] * xb + row_b[3] * xw + row_b[5] * held_force
+        body_accel = (
+            row_b[0] * vb + row_b[1] * vw + row_b[2] * xb + row_b[3] * xw + row_b[5] * held_force
+        )
         wheel_accel = (
-            row_w[0] * vb + row_w[1] * vw + row_w[2] * xb + row_w[3] * xw + row_w[4] * road_height_m + row_w[5] * held_force
+            row_w[0] * vb
+            + row_w[1] * vw
+            + row_w[2] * xb
+            + row_w[3] * xw
+            + row_w[4] * road_height_m
+            + row_w[5] * held_force
         )
         tire_deflection = xw - road_height_m
         return QuarterCarState(
@@ -133,7 +158,9 @@ class QuarterCar:
             -self.params.tire_stiffness_n_per_m * tire_deflection,
         )
 
-    def advance(self, road_height_m: float, next_road_height_m: float, actuator_force_n: float) -> float:
+    def advance(
+        self, road_height_m: float, next_road_height_m: float, actuator_force_n: float
+    ) -> float:
         """Move the state one period on: road ramping to ``next_road_height_m``, force held.
 
         Returns:
@@ -141,7 +168,9 @@ class QuarterCar:
             (exact under the hold: force times the change of suspension travel).
         """
         vb, vw, xb, xw = self._state
-        (a00, a01, a02, a03), (a10, a11, a12, a13), (a20, a21, a22, a23), (a30, a31, a32, a33) = self._ad
+        (a00, a01, a02, a03), (a10, a11, a12, a13), (a20, a21, a22, a23), (a30, a31, a32, a33) = (
+            self._ad
+        )
         (b00, c00, f00), (b10, c10, f10), (b20, c20, f20), (b30, c30, f30) = self._bd
         h0, h1, force = road_height_m, next_road_height_m, actuator_force_n
         xb_next = a20 * vb + a21 * vw + a22 * xb + a23 * xw + b20 * h0 + c20 * h1 + f20 * force

@@ -20,7 +20,8 @@ import math
 
 from numba import njit
 
-#: Mean DC voltage of a six-pulse bridge per phase peak EMF (sinusoidal): 3 sqrt(3) / pi = 2.34 / sqrt(2).
+# : Mean DC voltage of a six-pulse bridge per phase peak EMF (sinusoidal): 3 sqrt(3) / pi = 2.34 /
+# sqrt(2).
 SIX_PULSE_MEAN_PER_PHASE_PEAK = 3.0 * math.sqrt(3.0) / math.pi
 
 
@@ -54,7 +55,9 @@ def solve_pattern(
     n = n_pos + n_neg
     weight = n_pos * n_neg / n
     drive = (n_neg * sum_pos - n_pos * sum_neg) / n
-    dc_current = (drive - weight * (source_v + 2.0 * forward_drop_v)) / (resistance_ohm + weight * source_ohm)
+    dc_current = (drive - weight * (source_v + 2.0 * forward_drop_v)) / (
+        resistance_ohm + weight * source_ohm
+    )
     dc_voltage = source_v + source_ohm * dc_current
     star = (n_pos * (dc_voltage + forward_drop_v) - n_neg * forward_drop_v - sum_pos - sum_neg) / n
     high_rail = star - dc_voltage - forward_drop_v
@@ -69,7 +72,13 @@ def solve_pattern(
 
 
 def solve_bridge(
-    e0: float, e1: float, e2: float, resistance_ohm: float, forward_drop_v: float, source_v: float, source_ohm: float
+    e0: float,
+    e1: float,
+    e2: float,
+    resistance_ohm: float,
+    forward_drop_v: float,
+    source_v: float,
+    source_ohm: float,
 ) -> tuple[float, float, float, float, float, int, int]:
     """Currents of the diode bridge fed by three EMFs behind equal resistances.
 
@@ -95,7 +104,9 @@ def solve_bridge(
     else:
         low, mid, high = 2, 1, 0
     emf = (e0, e1, e2)
-    dc_current = (0.5 * (emf[high] - emf[low]) - 0.5 * (source_v + 2.0 * forward_drop_v)) / (resistance_ohm + 0.5 * source_ohm)
+    dc_current = (0.5 * (emf[high] - emf[low]) - 0.5 * (source_v + 2.0 * forward_drop_v)) / (
+        resistance_ohm + 0.5 * source_ohm
+    )
     if dc_current <= 0.0:
         return 0.0, 0.0, 0.0, 0.0, source_v, 0, 0
     dc_voltage = source_v + source_ohm * dc_current
@@ -111,7 +122,9 @@ def solve_bridge(
         currents[high] = dc_current
         currents[low] = -dc_current
         return currents[0], currents[1], currents[2], dc_current, dc_voltage, positive, negative
-    i0, i1, i2, dc_current, dc_voltage, _ = solve_pattern(e0, e1, e2, resistance_ohm, forward_drop_v, source_v, source_ohm, positive, negative)
+    i0, i1, i2, dc_current, dc_voltage, _ = solve_pattern(
+        e0, e1, e2, resistance_ohm, forward_drop_v, source_v, source_ohm, positive, negative
+    )
     return i0, i1, i2, dc_current, dc_voltage, positive, negative
 
 
@@ -120,7 +133,9 @@ solve_bridge = njit(cache=True)(solve_bridge)
 
 
 def firing_factor(firing_angle_rad: float) -> float:
-    """Mean-output factor of a thyristor bridge: ``cos(a)`` up to 60 deg, ``1 + cos(pi/3 + a)`` above (paper Sec. 4.1)."""
+    """Mean-output factor of a thyristor bridge: ``cos(a)`` up to 60 deg, ``1 + cos(pi/3 + a)``
+    above (paper Sec. 4.1).
+    """
     if firing_angle_rad <= math.pi / 3.0:
         return math.cos(firing_angle_rad)
     return max(0.0, 1.0 + math.cos(math.pi / 3.0 + firing_angle_rad))
@@ -141,5 +156,7 @@ def mean_value_dc_current_a(
     and ``R_c = 3 omega_e L / pi`` the commutation overlap's equivalent resistance (a
     voltage drop that dissipates nothing).
     """
-    current = (open_circuit_dc_v - 2.0 * forward_drop_v - source_v) / (2.0 * phase_resistance_ohm + commutation_ohm + source_ohm)
+    current = (open_circuit_dc_v - 2.0 * forward_drop_v - source_v) / (
+        2.0 * phase_resistance_ohm + commutation_ohm + source_ohm
+    )
     return max(0.0, current)

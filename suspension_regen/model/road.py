@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -23,6 +24,25 @@ import numpy as np
 from suspension_regen.model.iso8608 import REFERENCE_SPATIAL_FREQUENCY_PER_M
 
 _NOISE_CHUNK = 8192
+
+
+class RoadProfile(StrEnum):
+    """The kinds of road a run can drive."""
+
+    ISO8608 = "iso8608"
+    """Random road of one ISO 8608 grade."""
+    VARIABLE = "variable"
+    """Random road in segments, each with its own grade, length and speed."""
+    SINE = "sine"
+    SWEEP = "sweep"
+    """A sine of linearly rising frequency over the run."""
+    BUMP = "bump"
+    POTHOLE = "pothole"
+    RECORDED = "recorded"
+    """The road of a recorded bag, replayed."""
+
+
+RANDOM_PROFILES: frozenset[RoadProfile] = frozenset({RoadProfile.ISO8608, RoadProfile.VARIABLE})
 
 
 class RoadSample(NamedTuple):
@@ -54,7 +74,9 @@ class RoadSegment:
     speed_mps: float
 
 
-def stationary_height_variance_m2(roughness_m3: float, cutoff_spatial_frequency_per_m: float) -> float:
+def stationary_height_variance_m2(
+    roughness_m3: float, cutoff_spatial_frequency_per_m: float
+) -> float:
     """Variance of the filtered-white-noise profile, ``pi n0^2 Gq(n0) / (2 n_c)``."""
     n0 = REFERENCE_SPATIAL_FREQUENCY_PER_M
     return math.pi * n0 * n0 * roughness_m3 / (2.0 * cutoff_spatial_frequency_per_m)
@@ -73,7 +95,7 @@ class RandomRoad:
         if not segments:
             raise ValueError("a random road needs at least one segment")
         self._segments = list(segments)
-        self._ends_m = list(np.cumsum([s.length_m for s in segments[:-1]])) + [math.inf]
+        self._ends_m = [*list(np.cumsum([s.length_m for s in segments[:-1]])), math.inf]
         self._cutoff = cutoff_spatial_frequency_per_m
         self._period_s = period_s
         self._rng = np.random.default_rng(seed)
@@ -86,7 +108,10 @@ class RandomRoad:
         self._innovation_m = 0.0
         self._configure_segment()
         first = self._segments[0]
-        self._height_m = math.sqrt(stationary_height_variance_m2(first.roughness_m3, self._cutoff)) * self._next_noise()
+        self._height_m = (
+            math.sqrt(stationary_height_variance_m2(first.roughness_m3, self._cutoff))
+            * self._next_noise()
+        )
 
     @property
     def segment(self) -> RoadSegment:
@@ -120,7 +145,9 @@ class RandomRoad:
     def step(self) -> RoadSample:
         """Return the sample at the current step and advance one exchange period."""
         segment = self._segments[self._segment_index]
-        sample = RoadSample(self._step_index * self._period_s, self._distance_m, self._height_m, segment.speed_mps)
+        sample = RoadSample(
+            self._step_index * self._period_s, self._distance_m, self._height_m, segment.speed_mps
+        )
         self._step_index += 1
         self._distance_m += segment.speed_mps * self._period_s
         self._height_m = self._decay * self._height_m + self._innovation_m * self._next_noise()
@@ -130,25 +157,44 @@ class RandomRoad:
         return sample
 
 
-class SineRoad:
-    """Sine excitation ``A sin(2 pi f t)``: the bench test's crank input."""
+class _SteadyRoad:
+    """A road driven at constant speed whose height is a function of time and distance."""
 
-    def __init__(self, amplitude_m: float, frequency_hz: float, speed_mps: float, period_s: float) -> None:
-        self._amplitude_m = amplitude_m
-        self._omega = 2.0 * math.pi * frequency_hz
+    def __init__(self, speed_mps: float, period_s: float) -> None:
         self._speed_mps = speed_mps
         self._period_s = period_s
         self._step_index = 0
+
+    def height_m(self, time_s: float, distance_m: float) -> float:
+        """Road height under the tyre at ``time_s``, ``distance_m`` along the road."""
+        raise NotImplementedError
 
     def step(self) -> RoadSample:
         """Return the sample at the current step and advance one exchange period."""
         time_s = self._step_index * self._period_s
         self._step_index += 1
-        return RoadSample(time_s, self._speed_mps * time_s, self._amplitude_m * math.sin(self._omega * time_s), self._speed_mps)
+        distance_m = self._speed_mps * time_s
+        return RoadSample(time_s, distance_m, self.height_m(time_s, distance_m), self._speed_mps)
 
 
-class SweepRoad:
-    """Linear sine sweep from ``start_frequency_hz`` to ``end_frequency_hz`` over ``sweep_duration_s``."""
+class SineRoad(_SteadyRoad):
+    """Sine excitation ``A sin(2 pi f t)``: the bench test's crank input."""
+
+    def __init__(
+        self, amplitude_m: float, frequency_hz: float, speed_mps: float, period_s: float
+    ) -> None:
+        super().__init__(speed_mps, period_s)
+        self._amplitude_m = amplitude_m
+        self._omega = 2.0 * math.pi * frequency_hz
+
+    def height_m(self, time_s: float, distance_m: float) -> float:
+        return self._amplitude_m * math.sin(self._omega * time_s)
+
+
+class SweepRoad(_SteadyRoad):
+    """Linear sine sweep from ``start_frequency_hz`` to ``end_frequency_hz`` over
+    ``sweep_duration_s``.
+    """
 
     def __init__(
         self,
@@ -159,23 +205,22 @@ class SweepRoad:
         speed_mps: float,
         period_s: float,
     ) -> None:
+        super().__init__(speed_mps, period_s)
         self._amplitude_m = amplitude_m
         self._start_hz = start_frequency_hz
         self._rate_hz_per_s = (end_frequency_hz - start_frequency_hz) / sweep_duration_s
-        self._speed_mps = speed_mps
-        self._period_s = period_s
-        self._step_index = 0
 
-    def step(self) -> RoadSample:
-        """Return the sample at the current step and advance one exchange period."""
-        time_s = self._step_index * self._period_s
-        self._step_index += 1
-        phase = 2.0 * math.pi * (self._start_hz * time_s + 0.5 * self._rate_hz_per_s * time_s * time_s)
-        return RoadSample(time_s, self._speed_mps * time_s, self._amplitude_m * math.sin(phase), self._speed_mps)
+    def height_m(self, time_s: float, distance_m: float) -> float:
+        phase = (
+            2.0 * math.pi * (self._start_hz * time_s + 0.5 * self._rate_hz_per_s * time_s * time_s)
+        )
+        return self._amplitude_m * math.sin(phase)
 
 
 class RecordedRoad:
-    """A road driven before: the heights and distances of a recording, one sample per exchange step."""
+    """A road driven before: the heights and distances of a recording, one sample per exchange
+    step.
+    """
 
     def __init__(self, distances_m: list[float], heights_m: list[float], period_s: float) -> None:
         if len(distances_m) != len(heights_m) or len(distances_m) < 2:
@@ -199,10 +244,12 @@ class RecordedRoad:
         following = min(index + 1, len(self._distances_m) - 1)
         previous = following - 1
         speed = (self._distances_m[following] - self._distances_m[previous]) / self._period_s
-        return RoadSample(index * self._period_s, self._distances_m[index], self._heights_m[index], speed)
+        return RoadSample(
+            index * self._period_s, self._distances_m[index], self._heights_m[index], speed
+        )
 
 
-class EventRoad:
+class EventRoad(_SteadyRoad):
     """Flat road with one raised-cosine event: a bump (up) or a pothole (down).
 
     The tyre is a point follower: no enveloping and no loss of contact is modelled
@@ -217,23 +264,21 @@ class EventRoad:
         speed_mps: float,
         period_s: float,
     ) -> None:
-        self._height_m = event_height_m
+        super().__init__(speed_mps, period_s)
+        self._event_height_m = event_height_m
         self._length_m = event_length_m
         self._position_m = event_position_m
-        self._speed_mps = speed_mps
-        self._period_s = period_s
-        self._step_index = 0
 
     def height_at(self, distance_m: float) -> float:
         """Road height at ``distance_m`` from the start."""
         along = distance_m - self._position_m
         if 0.0 <= along <= self._length_m:
-            return 0.5 * self._height_m * (1.0 - math.cos(2.0 * math.pi * along / self._length_m))
+            return (
+                0.5
+                * self._event_height_m
+                * (1.0 - math.cos(2.0 * math.pi * along / self._length_m))
+            )
         return 0.0
 
-    def step(self) -> RoadSample:
-        """Return the sample at the current step and advance one exchange period."""
-        time_s = self._step_index * self._period_s
-        self._step_index += 1
-        distance_m = self._speed_mps * time_s
-        return RoadSample(time_s, distance_m, self.height_at(distance_m), self._speed_mps)
+    def height_m(self, time_s: float, distance_m: float) -> float:
+        return self.height_at(distance_m)

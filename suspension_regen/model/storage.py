@@ -51,7 +51,7 @@ class StorageStep(NamedTuple):
 class StorageLedger:
     """Energy totals of the bus since the start of the run."""
 
-    __slots__ = ("load_j", "esr_j", "leakage_j", "shunt_j", "stored_change_j")
+    __slots__ = ("esr_j", "leakage_j", "load_j", "shunt_j", "stored_change_j")
 
     def __init__(self) -> None:
         self.load_j = 0.0
@@ -75,7 +75,8 @@ class Storage:
     def __init__(self, params: StorageParameters, period_s: float) -> None:
         if params.capacitance_f > 0.0 and params.initial_voltage_v > params.rated_voltage_v:
             raise ValueError(
-                f"initial voltage {params.initial_voltage_v} V is above the rated voltage {params.rated_voltage_v} V"
+                f"initial voltage {params.initial_voltage_v} V is above the rated voltage"
+                f" {params.rated_voltage_v} V"
             )
         self.params = params
         self.period_s = period_s
@@ -98,20 +99,27 @@ class Storage:
         if p.capacitance_f == 0.0:
             return 0.0, p.load_resistance_ohm
         total = p.load_resistance_ohm + p.esr_ohm
-        return self._voltage_v * p.load_resistance_ohm / total, p.load_resistance_ohm * p.esr_ohm / total
+        return (
+            self._voltage_v * p.load_resistance_ohm / total,
+            p.load_resistance_ohm * p.esr_ohm / total,
+        )
 
     def step(self, charge_c: float, square_a2s: float) -> StorageStep:
-        """Take the bridge's charge and ``int I^2 dt`` of one period; return the bus energies of the step."""
+        """Take the bridge's charge and ``int I^2 dt`` of one period; return the bus energies of the
+        step.
+        """
         step = self._step(charge_c, square_a2s)
         self.ledger.add(step)
         return step
 
     def _step(self, charge_c: float, square_a2s: float) -> StorageStep:
         p, dt = self.params, self.period_s
-        source_v, source_ohm = self.thevenin()
+        _source_v, source_ohm = self.thevenin()
         if p.capacitance_f == 0.0:
             load = source_ohm * square_a2s
-            return StorageStep(0.0, source_ohm * charge_c / dt, charge_c / dt, load, 0.0, 0.0, 0.0, 0.0)
+            return StorageStep(
+                0.0, source_ohm * charge_c / dt, charge_c / dt, load, 0.0, 0.0, 0.0, 0.0
+            )
         total = p.load_resistance_ohm + p.esr_ohm
         share = p.load_resistance_ohm / total
         rate = 1.0 / (p.capacitance_f * total) + 1.0 / (p.capacitance_f * p.leakage_resistance_ohm)
@@ -122,9 +130,13 @@ class Storage:
         mean_cap = 0.5 * (start + end)
         # Bus voltage U(t) = U_c (R_L/(R_L+ESR)) + R_s I(t), with U_c at its mean over the step.
         base = mean_cap * share
-        load = (base * base * dt + 2.0 * base * source_ohm * charge_c + source_ohm**2 * square_a2s) / p.load_resistance_ohm
+        load = (
+            base * base * dt + 2.0 * base * source_ohm * charge_c + source_ohm**2 * square_a2s
+        ) / p.load_resistance_ohm
         offset = base - mean_cap
-        esr = (offset * offset * dt + 2.0 * offset * source_ohm * charge_c + source_ohm**2 * square_a2s) / p.esr_ohm
+        esr = (
+            offset * offset * dt + 2.0 * offset * source_ohm * charge_c + source_ohm**2 * square_a2s
+        ) / p.esr_ohm
         leakage = mean_cap * mean_cap * dt / p.leakage_resistance_ohm
         shunt = 0.0
         if end > p.rated_voltage_v:
@@ -132,4 +144,13 @@ class Storage:
             end = p.rated_voltage_v
         stored_change = 0.5 * p.capacitance_f * (end * end - start * start)
         self._voltage_v = end
-        return StorageStep(end, base + source_ohm * mean_current, mean_current, load, esr, leakage, shunt, stored_change)
+        return StorageStep(
+            end,
+            base + source_ohm * mean_current,
+            mean_current,
+            load,
+            esr,
+            leakage,
+            shunt,
+            stored_change,
+        )

@@ -11,13 +11,18 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 from scipy.linalg import solve_continuous_lyapunov
 
 from suspension_regen.model.iso8608 import REFERENCE_SPATIAL_FREQUENCY_PER_M
 from suspension_regen.model.quarter_car import QuarterCarParameters, continuous_matrices
 
 
-def damper_power_ceiling_w(tire_stiffness_n_per_m: float, roughness_m3: float, speed_mps: float) -> float:
+def damper_power_ceiling_w(
+    tire_stiffness_n_per_m: float,
+    roughness_m3: float | npt.NDArray[np.float64],
+    speed_mps: float | npt.NDArray[np.float64],
+) -> float | npt.NDArray[np.float64]:
     """Mean power a passive damper dissipates on an ISO road, ``pi^2 k_t Gq(n0) n0^2 v``.
 
     Independent of masses, spring and damper: the ceiling of what any

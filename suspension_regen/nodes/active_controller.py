@@ -9,32 +9,23 @@ to or from ``passive`` (a different suspension, the conventional damper) is refu
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 from suspension_regen.blocks import build_controller
-from suspension_regen.config import SCHEMA, Config, ConfigError, Value
-from suspension_regen.model.controller import Controller
-from suspension_regen.model.quarter_car import QuarterCarState
+from suspension_regen.config import SCHEMA, Config, Value
+from suspension_regen.errors import ConfigError
+from suspension_regen.model.controller import Controller, ControllerMode
 from suspension_regen.nodes.block_node import BlockNode, Input, run_node
-from suspension_regen.nodes.interfaces import DRIVE_MODE, FORCE_COMMAND, PLANT_STATE, STORAGE_BUS
+from suspension_regen.nodes.interfaces import (
+    DRIVE_MODE,
+    FORCE_COMMAND,
+    PLANT_STATE,
+    STORAGE_BUS,
+    plant_state_of,
+    storage_bus_of,
+)
 
 QUARTER_CAR_KEYS = tuple(spec.key for spec in SCHEMA if spec.key.startswith("quarter_car."))
-
-
-def plant_state_of(message: Any, body_mass_kg: float, wheel_mass_kg: float) -> QuarterCarState:
-    """The plant state a ``quarter_car/state`` message reports."""
-    position, velocity, effort = message.position, message.velocity, message.effort
-    return QuarterCarState(
-        body_velocity_mps=velocity[0],
-        wheel_velocity_mps=velocity[1],
-        body_position_m=position[0],
-        wheel_position_m=position[1],
-        body_accel_mps2=effort[0] / body_mass_kg,
-        wheel_accel_mps2=effort[1] / wheel_mass_kg,
-        suspension_travel_m=position[2],
-        tire_deflection_m=position[3],
-        dynamic_tire_load_n=effort[3],
-    )
 
 
 class ActiveControllerNode(BlockNode):
@@ -42,7 +33,7 @@ class ActiveControllerNode(BlockNode):
 
     block = "active_controller"
     live_keys = frozenset(spec.key for spec in SCHEMA if spec.key.startswith("active_controller."))
-    remote_keys = {"quarter_car": QUARTER_CAR_KEYS}
+    remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {"quarter_car": QUARTER_CAR_KEYS}
     inputs = (Input(PLANT_STATE), Input(STORAGE_BUS))
 
     def __init__(self, **node_options: Any) -> None:
@@ -51,7 +42,7 @@ class ActiveControllerNode(BlockNode):
         self.publisher(DRIVE_MODE)
         self._command = self.message(FORCE_COMMAND, "suspension")
         self._drive = self.message(DRIVE_MODE)
-        self.controller: Controller | None = None
+        self.controller: Controller
 
     def configure(self, config: Config) -> None:
         self.controller = build_controller(config)
@@ -60,10 +51,10 @@ class ActiveControllerNode(BlockNode):
     def check_live(self, changes: dict[str, Value], tentative: dict[str, Value]) -> None:
         mode = changes.get("active_controller.mode")
         current = self.values["active_controller.mode"]
-        if mode is not None and mode != current and "passive" in (mode, current):
+        if mode is not None and mode != current and ControllerMode.PASSIVE in (mode, current):
             raise ConfigError(
-                f"active_controller.mode: {mode!r} cannot replace {current!r} live; passive is a different suspension "
-                "(the conventional damper), start a new run for it"
+                f"active_controller.mode: {mode!r} cannot replace {current!r} live; passive is a"
+                " different suspension (the conventional damper), start a new run for it"
             )
 
     def apply_live(self, changes: dict[str, Value], config: Config) -> None:
@@ -71,7 +62,8 @@ class ActiveControllerNode(BlockNode):
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
-        command = self.controller.step(state, messages[STORAGE_BUS.name].vector.z)
+        bus = storage_bus_of(messages[STORAGE_BUS.name])
+        command = self.controller.step(state, bus.capacitor_voltage_v)
         self._command.wrench.force.z = command.force_n
         self.send(FORCE_COMMAND, self._command, step)
         self._drive.frame_id = command.drive

@@ -1,4 +1,5 @@
-"""rosbag2-compatible bags: an MCAP file (profile ``ros2``, ``cdr`` messages, ``ros2msg`` schemas) beside a ``metadata.yaml``.
+"""rosbag2-compatible bags: an MCAP file (profile ``ros2``, ``cdr`` messages, ``ros2msg`` schemas)
+beside a ``metadata.yaml``.
 
 The writer is made to survive a crash: the chunk in progress is closed and written
 to the file at least every ``FLUSH_S`` (and whenever it reaches ``CHUNK_BYTES``), so a
@@ -23,25 +24,39 @@ from typing import IO, Any
 import yaml
 
 from suspension_regen import __version__
+from suspension_regen.errors import BagError
 from suspension_regen.nodes.mcap_writer import McapWriter
 
 ROSBAG2_VERSION = 9
 CHUNK_BYTES = 1024 * 1024
 FLUSH_S = 0.25
-"""The chunk in progress is closed and written at least this often, so a crash loses well under a second."""
+"""The chunk in progress is closed and written at least this often, so a crash loses well under a
+second.
+"""
 FLUSH_CHECK_EVERY = 64
 METADATA_RECORD = "suspension_regen"
 ROSBAG2_METADATA_RECORD = "rosbag2"
-"""The MCAP metadata record in which rosbag2 keeps the bag's ``metadata.yaml`` content (``serialized_metadata``)."""
+"""The MCAP metadata record in which rosbag2 keeps the bag's ``metadata.yaml`` content
+(``serialized_metadata``).
+"""
 PRIMITIVES = {
-    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
-    "int32", "uint32", "int64", "uint64", "string", "wstring",
+    "bool",
+    "byte",
+    "char",
+    "float32",
+    "float64",
+    "int8",
+    "uint8",
+    "int16",
+    "uint16",
+    "int32",
+    "uint32",
+    "int64",
+    "uint64",
+    "string",
+    "wstring",
 }
 SEPARATOR = "=" * 80
-
-
-class BagError(ValueError):
-    """A bag path or file that cannot be used; the message says why."""
 
 
 def bag_file(path: Path) -> Path:
@@ -51,7 +66,9 @@ def bag_file(path: Path) -> Path:
     if path.is_dir():
         files = sorted(path.glob("*.mcap"))
         if not files:
-            raise BagError(f"{path}: no .mcap file in this directory; expected a rosbag2 bag recorded in MCAP")
+            raise BagError(
+                f"{path}: no .mcap file in this directory; expected a rosbag2 bag recorded in MCAP"
+            )
         return files[0]
     return path
 
@@ -63,7 +80,9 @@ def type_name(message_type: type) -> str:
 
 
 def _share_directories() -> list[Path]:
-    prefixes = [Path(sys.prefix)] + [Path(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    prefixes = [Path(sys.prefix)] + [
+        Path(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p
+    ]
     return [prefix / "share" for prefix in prefixes]
 
 
@@ -73,14 +92,17 @@ def _definition_text(name: str) -> str:
         path = share / package / "msg" / f"{message}.msg"
         if path.is_file():
             return path.read_text()
-    raise BagError(f"cannot find the definition of {name} (looked for {package}/msg/{message}.msg under {', '.join(map(str, _share_directories()))})")
+    raise BagError(
+        f"cannot find the definition of {name} (looked for {package}/msg/{message}.msg under"
+        f" {', '.join(map(str, _share_directories()))})"
+    )
 
 
 def _dependencies(name: str, text: str) -> list[str]:
     package = name.split("/")[0]
     found: list[str] = []
-    for line in text.splitlines():
-        line = line.split("#", 1)[0].strip()
+    for raw_line in text.splitlines():
+        line = raw_line.split("#", 1)[0].strip()
         if not line:
             continue
         field_type = line.split()[0].split("[", 1)[0].split("<=", 1)[0]
@@ -94,7 +116,9 @@ def _dependencies(name: str, text: str) -> list[str]:
 
 
 def full_definition(name: str) -> str:
-    """The ``ros2msg`` schema text of ``name``: its definition, then every dependency's, each once."""
+    """The ``ros2msg`` schema text of ``name``: its definition, then every dependency's, each
+    once.
+    """
     main = _definition_text(name)
     order: list[str] = []
     pending = _dependencies(name, main)
@@ -107,7 +131,9 @@ def full_definition(name: str) -> str:
     sections = [main.rstrip("\n")]
     for dependency in order:
         package, _, message = dependency.split("/")
-        sections.append(f"{SEPARATOR}\nMSG: {package}/{message}\n{_definition_text(dependency).rstrip(chr(10))}")
+        sections.append(
+            f"{SEPARATOR}\nMSG: {package}/{message}\n{_definition_text(dependency).rstrip(chr(10))}"
+        )
     return "\n".join(sections) + "\n"
 
 
@@ -148,7 +174,9 @@ def offered_qos(reliable: bool, transient_local: bool, depth: int) -> list[dict[
 
 def qos_yaml(reliable: bool, transient_local: bool, depth: int) -> str:
     """The ``offered_qos_profiles`` text of an MCAP channel (the YAML of :func:`offered_qos`)."""
-    return yaml.dump(offered_qos(reliable, transient_local, depth), Dumper=_PlainDumper, sort_keys=False)
+    return yaml.dump(
+        offered_qos(reliable, transient_local, depth), Dumper=_PlainDumper, sort_keys=False
+    )
 
 
 class _PlainDumper(yaml.SafeDumper):
@@ -169,7 +197,9 @@ class _Channel:
 
 @dataclass
 class BagWriter:
-    """Writes one bag directory; :meth:`close` finishes the MCAP file and writes ``metadata.yaml``."""
+    """Writes one bag directory; :meth:`close` finishes the MCAP file and writes
+    ``metadata.yaml``.
+    """
 
     directory: Path
     run_info: dict[str, str] = field(default_factory=dict)
@@ -183,36 +213,66 @@ class BagWriter:
             raise BagError(f"{self.directory}: already exists; choose a new bag path")
         self.directory.mkdir(parents=True)
         self.file_name = f"{self.directory.name}_0.mcap"
-        self._stream = open(self.directory / self.file_name, "wb")
+        self._stream = open(self.directory / self.file_name, "wb")  # noqa: SIM115 - closed by close()
         self._flushed_at = time.monotonic()
         self._written = 0
         self._writer = McapWriter(self._stream, chunk_bytes=CHUNK_BYTES)
         self._writer.start(profile="ros2", library=f"suspension_regen {__version__}")
         self._writer.add_metadata(METADATA_RECORD, dict(self.run_info))
 
-    def add_topic(self, topic: str, message_type: type, reliable: bool = True, transient_local: bool = True, depth: int = 1000) -> None:
+    def add_topic(
+        self,
+        topic: str,
+        message_type: type,
+        reliable: bool = True,
+        transient_local: bool = True,
+        depth: int = 1000,
+    ) -> None:
         """Declare a topic of a message class (its schema once per type)."""
         name = type_name(message_type)
-        self.add_raw_topic(topic, name, full_definition(name).encode(), qos_yaml(reliable, transient_local, depth), type_hash(name))
+        self.add_raw_topic(
+            topic,
+            name,
+            full_definition(name).encode(),
+            qos_yaml(reliable, transient_local, depth),
+            type_hash(name),
+        )
 
-    def add_raw_topic(self, topic: str, schema_name: str, definition: bytes, qos: str, topic_type_hash: str) -> None:
-        """Declare a topic from its schema text and channel metadata as they are (recovering a bag)."""
+    def add_raw_topic(
+        self, topic: str, schema_name: str, definition: bytes, qos: str, topic_type_hash: str
+    ) -> None:
+        """Declare a topic from its schema text and channel metadata as they are (recovering a
+        bag).
+        """
+        writer = self._open_writer()
         if schema_name not in self._schemas:
-            self._schemas[schema_name] = self._writer.add_schema(schema_name, "ros2msg", definition)
-        channel_id = self._writer.add_channel(topic, "cdr", self._schemas[schema_name], {"offered_qos_profiles": qos, "topic_type_hash": topic_type_hash})
+            self._schemas[schema_name] = writer.add_schema(schema_name, "ros2msg", definition)
+        channel_id = writer.add_channel(
+            topic,
+            "cdr",
+            self._schemas[schema_name],
+            {"offered_qos_profiles": qos, "topic_type_hash": topic_type_hash},
+        )
         self._channels[topic] = _Channel(topic, schema_name, qos, channel_id)
 
     def write(self, topic: str, data: bytes, time_ns: int) -> None:
         """Append one serialized message, logged at ``time_ns``."""
         channel = self._channels[topic]
-        self._writer.add_message(channel.channel_id, channel.count, time_ns, data)
+        self._open_writer().add_message(channel.channel_id, channel.count, time_ns, data)
         channel.count += 1
         self._written += 1
         if self._written % FLUSH_CHECK_EVERY == 0:
             self.flush_if_due()
 
+    def _open_writer(self) -> McapWriter:
+        if self._writer is None:
+            raise BagError(f"{self.directory}: the bag is closed")
+        return self._writer
+
     def flush_if_due(self) -> None:
-        """Write the chunk in progress to the file if it was last written over ``FLUSH_S`` ago (also between messages, so a stalled run's last messages reach the disk)."""
+        """Write the chunk in progress to the file if it was last written over ``FLUSH_S`` ago (also
+        between messages, so a stalled run's last messages reach the disk).
+        """
         now = time.monotonic()
         if self._writer is not None and now - self._flushed_at > FLUSH_S:
             self._writer.flush()
@@ -224,19 +284,28 @@ class BagWriter:
         return self._written
 
     def close(self) -> None:
-        """Finish the MCAP file (rosbag2's own metadata record, index and summary) and write ``metadata.yaml`` beside it."""
-        if self._writer is None:
+        """Finish the MCAP file (rosbag2's own metadata record, index and summary) and write
+        ``metadata.yaml`` beside it.
+        """
+        if self._writer is None or self._stream is None:
             return
         first_ns, last_ns = self._writer.time_range_ns
-        information = bag_information(self.file_name, self._channels.values(), first_ns, last_ns, self.run_info)
-        self._writer.add_metadata(ROSBAG2_METADATA_RECORD, {"serialized_metadata": yaml.safe_dump(information, sort_keys=False)})
+        information = bag_information(
+            self.file_name, self._channels.values(), first_ns, last_ns, self.run_info
+        )
+        self._writer.add_metadata(
+            ROSBAG2_METADATA_RECORD,
+            {"serialized_metadata": yaml.safe_dump(information, sort_keys=False)},
+        )
         self._writer.finish()
         self._stream.close()
         self._writer = None
         write_metadata(self.directory, information)
 
 
-def bag_information(file_name: str, channels: Any, first_ns: int, last_ns: int, run_info: dict[str, str]) -> dict[str, Any]:
+def bag_information(
+    file_name: str, channels: Any, first_ns: int, last_ns: int, run_info: dict[str, str]
+) -> dict[str, Any]:
     """rosbag2's ``BagMetadata`` (version 9) of a one-file bag.
 
     Version 9 stores each topic's ``offered_qos_profiles`` as a YAML sequence (the
@@ -267,7 +336,14 @@ def bag_information(file_name: str, channels: Any, first_ns: int, last_ns: int, 
         "compression_format": "",
         "compression_mode": "",
         "relative_file_paths": [file_name],
-        "files": [{"path": file_name, "starting_time": {"nanoseconds_since_epoch": first_ns}, "duration": {"nanoseconds": duration}, "message_count": count}],
+        "files": [
+            {
+                "path": file_name,
+                "starting_time": {"nanoseconds_since_epoch": first_ns},
+                "duration": {"nanoseconds": duration},
+                "message_count": count,
+            }
+        ],
         "custom_data": dict(run_info),
         "ros_distro": "jazzy",
     }
@@ -276,5 +352,7 @@ def bag_information(file_name: str, channels: Any, first_ns: int, last_ns: int, 
 def write_metadata(directory: Path, information: dict[str, Any]) -> None:
     """``metadata.yaml``, through a temporary file so it is there whole or not at all."""
     staging = directory / ".metadata.yaml.tmp"
-    staging.write_text(yaml.safe_dump({"rosbag2_bagfile_information": information}, sort_keys=False))
+    staging.write_text(
+        yaml.safe_dump({"rosbag2_bagfile_information": information}, sort_keys=False)
+    )
     os.replace(staging, directory / "metadata.yaml")

@@ -1,4 +1,5 @@
-"""What every block node shares: parameters from the schema, lockstep inputs, diagnostics, a clean main().
+"""What every block node shares: parameters from the schema, lockstep inputs, diagnostics, a clean
+main().
 
 A block node declares its own section's keys and the shared ``sim.*`` keys as ROS
 parameters, with descriptors (description and unit, range, read-only unless the key
@@ -18,12 +19,19 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any, ClassVar, cast
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType, SetParametersResult
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    ParameterType,
+    SetParametersResult,
+)
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -32,12 +40,32 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.task import Future
 
 from suspension_regen.blocks import step_count
-from suspension_regen.config import GLOBAL_SECTION, SCHEMA, SPECS, Config, ConfigError, Value, check_consistency, check_value
-from suspension_regen.nodes.interfaces import CLOCK, DIAGNOSTICS, DIAGNOSTICS_QOS, STEP_QOS, STEP_TOPICS, Topic, stamp, stamp_ns, stamp_of, step_of
+from suspension_regen.config import (
+    GLOBAL_SECTION,
+    SCHEMA,
+    SPECS,
+    Config,
+    Value,
+    check_consistency,
+    check_value,
+)
+from suspension_regen.errors import ConfigError
+from suspension_regen.nodes.interfaces import (
+    CLOCK,
+    DIAGNOSTICS,
+    DIAGNOSTICS_QOS,
+    STEP_QOS,
+    STEP_TOPICS,
+    NodePhase,
+    Topic,
+    stamp,
+    stamp_ns,
+    stamp_of,
+    step_of,
+)
 
 TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
 
-PHASES = ("configuring", "ready", "running", "finished")
 HEARTBEAT_S = 1.0
 REMOTE_RETRY_S = 1.0
 WATCHDOG_PERIOD_S = 0.1
@@ -45,7 +73,9 @@ WATCHDOG_PERIOD_S = 0.1
 
 @dataclass(frozen=True)
 class Input:
-    """A topic a node steps on: the message stamped step ``s`` is used at step ``s + lag``, from ``first_step`` on."""
+    """A topic a node steps on: the message stamped step ``s`` is used at step ``s + lag``, from
+    ``first_step`` on.
+    """
 
     topic: Topic
     lag: int = 0
@@ -60,8 +90,17 @@ def _python_value(value: Any) -> Any:
 
 def _descriptor(spec_key: str, name: str, read_only: bool) -> ParameterDescriptor:
     spec = SPECS[spec_key]
-    kinds = {bool: ParameterType.PARAMETER_BOOL, int: ParameterType.PARAMETER_INTEGER, float: ParameterType.PARAMETER_DOUBLE, str: ParameterType.PARAMETER_STRING}
-    arrays = {float: ParameterType.PARAMETER_DOUBLE_ARRAY, str: ParameterType.PARAMETER_STRING_ARRAY, int: ParameterType.PARAMETER_INTEGER_ARRAY}
+    kinds = {
+        bool: ParameterType.PARAMETER_BOOL,
+        int: ParameterType.PARAMETER_INTEGER,
+        float: ParameterType.PARAMETER_DOUBLE,
+        str: ParameterType.PARAMETER_STRING,
+    }
+    arrays = {
+        float: ParameterType.PARAMETER_DOUBLE_ARRAY,
+        str: ParameterType.PARAMETER_STRING_ARRAY,
+        int: ParameterType.PARAMETER_INTEGER_ARRAY,
+    }
     descriptor = ParameterDescriptor(
         name=name,
         type=arrays[spec.kind] if spec.is_list else kinds[spec.kind],
@@ -69,34 +108,51 @@ def _descriptor(spec_key: str, name: str, read_only: bool) -> ParameterDescripto
         additional_constraints=spec.allowed(),
         read_only=read_only,
     )
-    if spec.kind is float and spec.minimum is not None and spec.maximum is not None and not spec.is_list:
-        descriptor.floating_point_range = [FloatingPointRange(from_value=float(spec.minimum), to_value=float(spec.maximum), step=0.0)]
-    if spec.kind is int and spec.minimum is not None and spec.maximum is not None and not spec.is_list:
-        descriptor.integer_range = [IntegerRange(from_value=int(spec.minimum), to_value=int(spec.maximum), step=0)]
+    low, high = spec.minimum, spec.maximum
+    if low is not None and high is not None and not spec.is_list:
+        if spec.kind is float:
+            descriptor.floating_point_range = [
+                FloatingPointRange(from_value=float(low), to_value=float(high))
+            ]
+        elif spec.kind is int:
+            descriptor.integer_range = [IntegerRange(from_value=int(low), to_value=int(high))]
     return descriptor
 
 
 class BlockNode(Node):
-    """A block of the suspension as a lockstep ROS node; subclasses say what they read, step and publish."""
+    """A block of the suspension as a lockstep ROS node; subclasses say what they read, step and
+    publish.
+    """
 
     block: str = ""
     live_keys: frozenset[str] = frozenset()
-    remote_keys: dict[str, tuple[str, ...]] = {}
+    remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {}
     inputs: tuple[Input, ...] = ()
     steps_past_the_run: int = 0
-    """Steps beyond the run's ``N`` this node still takes (the road's and the plant's closing instant t_N)."""
+    """Steps beyond the run's ``N`` this node still takes (the road's and the plant's closing
+    instant t_N).
+    """
 
     def __init__(self, **node_options: Any) -> None:
         super().__init__(self.block, **node_options)
         self._remote: dict[str, dict[str, Value]] = {}
         self.values = self._declare_schema_parameters()
-        self.declare_parameter("stall_timeout_s", 0.5, ParameterDescriptor(description="Wall seconds without the next step's input before the node reports a stall", read_only=True))
+        self.declare_parameter(
+            "stall_timeout_s",
+            0.5,
+            ParameterDescriptor(
+                description=(
+                    "Wall seconds without the next step's input before the node reports a stall"
+                ),
+                read_only=True,
+            ),
+        )
         self.stall_timeout_s = float(self.get_parameter("stall_timeout_s").value)
-        self.rate_hz: float = self.values["sim.rate_hz"]
+        self.rate_hz = cast(float, self.values["sim.rate_hz"])
         self.period_s = 1.0 / self.rate_hz
         self.run_steps = step_count(Config(self._config_values()))
         self.last_step = self.run_steps - 1 + self.steps_past_the_run
-        self.phase = "configuring"
+        self.phase = NodePhase.CONFIGURING
         self.next_step = 0
         self.config: Config | None = None
         self._remote_clients = {node: AsyncParameterClient(self, node) for node in self.remote_keys}
@@ -108,9 +164,13 @@ class BlockNode(Node):
         self._last_report = 0.0
         self._stalled_on: str | None = None
         self.warnings: list[str] = []
-        self._diagnostics = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS_QOS)
+        self._diagnostics = self.create_publisher(
+            DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS_QOS
+        )
         for item in self.inputs:
-            self.create_subscription(item.topic.type, item.topic.name, self._receiver(item), STEP_QOS)
+            self.create_subscription(
+                item.topic.type, item.topic.name, self._receiver(item), STEP_QOS
+            )
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.create_timer(WATCHDOG_PERIOD_S, self._watch)
 
@@ -118,18 +178,26 @@ class BlockNode(Node):
 
     def _own_specs(self) -> list[tuple[str, str]]:
         """``(key, ROS name)`` of every schema key this node declares."""
-        return [(spec.key, spec.name) for spec in SCHEMA if spec.node in (self.block, GLOBAL_SECTION)]
+        return [
+            (spec.key, spec.name) for spec in SCHEMA if spec.node in (self.block, GLOBAL_SECTION)
+        ]
 
     def _declare_schema_parameters(self) -> dict[str, Value]:
         values: dict[str, Value] = {}
         for key, name in self._own_specs():
             spec = SPECS[key]
-            raw = self.declare_parameter(name, spec.default, ParameterDescriptor(dynamic_typing=True)).value
+            raw = self.declare_parameter(
+                name, spec.default, ParameterDescriptor(dynamic_typing=True)
+            ).value
             value = check_value(spec, _python_value(raw))
             self.undeclare_parameter(name)
-            self.declare_parameter(name, value, _descriptor(key, name, key not in self.live_keys), ignore_override=True)
+            self.declare_parameter(
+                name, value, _descriptor(key, name, key not in self.live_keys), ignore_override=True
+            )
             values[key] = value
-        check_consistency({**{spec.key: spec.default for spec in SCHEMA}, **values}, available=values.keys())
+        check_consistency(
+            {**{spec.key: spec.default for spec in SCHEMA}, **values}, available=values.keys()
+        )
         return values
 
     def _config_values(self) -> dict[str, Value]:
@@ -163,7 +231,9 @@ class BlockNode(Node):
         return SetParametersResult(successful=True)
 
     def check_live(self, changes: dict[str, Value], tentative: dict[str, Value]) -> None:
-        """Refuse a live change this block cannot take (raise ``ConfigError``); the schema checks have passed."""
+        """Refuse a live change this block cannot take (raise ``ConfigError``); the schema checks
+        have passed.
+        """
 
     def apply_live(self, changes: dict[str, Value], config: Config) -> None:
         """Take accepted live changes into the model, before the step they first apply to."""
@@ -173,11 +243,15 @@ class BlockNode(Node):
     def publisher(self, topic: Topic) -> Any:
         """Create (once) the publisher of one of this node's topics."""
         if topic.name not in self._step_publishers:
-            self._step_publishers[topic.name] = self.create_publisher(topic.type, topic.name, STEP_QOS)
+            self._step_publishers[topic.name] = self.create_publisher(
+                topic.type, topic.name, STEP_QOS
+            )
         return self._step_publishers[topic.name]
 
     def message(self, topic: Topic, frame_id: str = "") -> Any:
-        """The one message object this node publishes on ``topic``, filled anew each step (publishing copies it)."""
+        """The one message object this node publishes on ``topic``, filled anew each step
+        (publishing copies it).
+        """
         message = topic.type()
         header = getattr(message, "header", None)
         if header is not None:
@@ -187,15 +261,23 @@ class BlockNode(Node):
     def send(self, topic: Topic, message: Any, step: int) -> None:
         """Stamp ``message`` with ``t_step`` in place and publish it."""
         nanoseconds = stamp_ns(step, self.rate_hz)
-        time_field = message.clock if topic is CLOCK else (message.header.stamp if hasattr(message, "header") else message.stamp)
-        time_field.sec, time_field.nanosec = nanoseconds // 1_000_000_000, nanoseconds % 1_000_000_000
+        time_field = (
+            message.clock
+            if topic is CLOCK
+            else (message.header.stamp if hasattr(message, "header") else message.stamp)
+        )
+        time_field.sec, time_field.nanosec = (
+            nanoseconds // 1_000_000_000,
+            nanoseconds % 1_000_000_000,
+        )
         self._step_publishers[topic.name].publish(message)
 
     def configure(self, config: Config) -> None:
         """Build the model blocks once every parameter is known."""
 
     def _fetch_remote(self) -> None:
-        """Ask each other node for the keys this one needs; a request unanswered for a second is asked again.
+        """Ask each other node for the keys this one needs; a request unanswered for a second is
+        asked again.
 
         A service response can be lost while the server has not yet matched this
         client's response reader, so the first request may never be answered.
@@ -214,7 +296,9 @@ class BlockNode(Node):
             names = [SPECS[key].name for key in keys]
             future = client.get_parameters(names)
             self._remote_pending[node] = (future, now)
-            future.add_done_callback(lambda done, node=node, keys=keys: self._remote_done(node, keys, done))
+            future.add_done_callback(
+                lambda done, node=node, keys=keys: self._remote_done(node, keys, done)
+            )
 
     def _remote_done(self, node: str, keys: tuple[str, ...], future: Any) -> None:
         if future.cancelled() or node in self._remote:
@@ -224,7 +308,7 @@ class BlockNode(Node):
         if response is None or len(response.values) != len(keys):
             return
         values: dict[str, Value] = {}
-        for key, message in zip(keys, response.values):
+        for key, message in zip(keys, response.values, strict=True):
             values[key] = check_value(SPECS[key], _python_value(parameter_value_to_python(message)))
         self._remote[node] = values
 
@@ -241,7 +325,9 @@ class BlockNode(Node):
         self._try_steps()
 
     def is_ready(self) -> bool:
-        """Configured, every publisher matched by the graph's readers, every input by its publisher."""
+        """Configured, every publisher matched by the graph's readers, every input by its
+        publisher.
+        """
         if self.config is None:
             return False
         for topic_name, publisher in self._step_publishers.items():
@@ -265,16 +351,20 @@ class BlockNode(Node):
         return item.lag
 
     def _needed_step(self, item: Input, step: int) -> int | None:
-        """The stamp step of ``item``'s message that ``step`` needs, or ``None`` if it needs none."""
+        """The stamp step of ``item``'s message that ``step`` needs, or ``None`` if it needs
+        none.
+        """
         needed = step - self.lag_of(item)
         return needed if step >= item.first_step and needed >= 0 else None
 
     def may_step(self, step: int) -> bool:
-        """Whether the node may take ``step`` now that its inputs are there (the road waits for its start)."""
+        """Whether the node may take ``step`` now that its inputs are there (the road waits for its
+        start).
+        """
         return True
 
     def _try_steps(self) -> None:
-        if self.config is None or self.phase == "finished":
+        if self.config is None or self.phase == NodePhase.FINISHED:
             return
         while self.next_step <= self.last_step:
             step = self.next_step
@@ -297,14 +387,14 @@ class BlockNode(Node):
                 self.values.update(changes)
                 self.config = Config(self._config_values(), source=self.config.source)
                 self.apply_live(changes, self.config)
-            self.phase = "running"
+            self.phase = NodePhase.RUNNING
             self.on_step(step, messages)
             self.next_step = step + 1
             self._last_progress = time.monotonic()
             if self._stalled_on is not None:
                 self._stalled_on = None
                 self.report(DiagnosticStatus.OK, "running again")
-        self.phase = "finished"
+        self.phase = NodePhase.FINISHED
         self.report(DiagnosticStatus.OK, "finished", self.ledger_values())
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
@@ -318,7 +408,9 @@ class BlockNode(Node):
     # Health -----------------------------------------------------------------------------------
 
     def ledger_values(self) -> dict[str, str]:
-        """Energy and counters this block books over a run, reported when it finishes (floats as exact reprs)."""
+        """Energy and counters this block books over a run, reported when it finishes (floats as
+        exact reprs).
+        """
         return {}
 
     def health_values(self) -> dict[str, str]:
@@ -334,9 +426,15 @@ class BlockNode(Node):
     def report(self, level: int, message: str, extra: dict[str, str] | None = None) -> None:
         """Publish this node's status on ``/diagnostics``."""
         self._last_report = time.monotonic()
-        if self.phase in ("configuring", "ready"):
-            self.phase = "ready" if self.is_ready() else "configuring"
-        values = {"phase": self.phase, "step": str(self.next_step), "steps": str(self.run_steps), **self.health_values(), **(extra or {})}
+        if self.phase in (NodePhase.CONFIGURING, NodePhase.READY):
+            self.phase = NodePhase.READY if self.is_ready() else NodePhase.CONFIGURING
+        values = {
+            "phase": self.phase,
+            "step": str(self.next_step),
+            "steps": str(self.run_steps),
+            **self.health_values(),
+            **(extra or {}),
+        }
         if self.warnings:
             values["warnings"] = " | ".join(self.warnings)
         status = DiagnosticStatus(
@@ -353,23 +451,30 @@ class BlockNode(Node):
     def _watch(self) -> None:
         self._try_configure()
         now = time.monotonic()
-        if self.phase in ("configuring", "ready"):
+        if self.phase in (NodePhase.CONFIGURING, NodePhase.READY):
             if now - self._last_report > 0.2:
                 self.report(DiagnosticStatus.OK, "ready" if self.is_ready() else "configuring")
             return
-        if self.phase == "finished":
+        if self.phase == NodePhase.FINISHED:
             if now - self._last_report > HEARTBEAT_S:
                 self.report(DiagnosticStatus.OK, "finished", self.ledger_values())
             return
         waited = now - self._last_progress
         if waited > self.stall_timeout_s:
             missing = self._missing_input(self.next_step)
-            if missing is not None and (self._stalled_on != missing.name or now - self._last_report > HEARTBEAT_S):
+            if missing is not None and (
+                self._stalled_on != missing.name or now - self._last_report > HEARTBEAT_S
+            ):
                 self._stalled_on = missing.name
                 gone = self.count_publishers(missing.name) == 0
                 owner = missing.publisher or "its publisher"
                 detail = f"{owner} is gone" if gone else f"{owner} has stopped publishing"
-                self.report(DiagnosticStatus.ERROR, f"stalled at step {self.next_step}: no {missing.name} for {waited:.1f} s; {detail}", {"stalled_on": owner})
+                self.report(
+                    DiagnosticStatus.ERROR,
+                    f"stalled at step {self.next_step}: no {missing.name} for {waited:.1f} s;"
+                    f" {detail}",
+                    {"stalled_on": owner},
+                )
                 return
         if now - self._last_report > HEARTBEAT_S:
             self.report(DiagnosticStatus.WARN if self.warnings else DiagnosticStatus.OK, "running")
@@ -383,7 +488,8 @@ class BlockNode(Node):
 
 
 def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
-    """``main()`` of a block node: start, spin until shut down (Ctrl-C, SIGTERM), clean up. Returns the exit status.
+    """``main()`` of a block node: start, spin until shut down (Ctrl-C, SIGTERM), clean up. Returns
+    the exit status.
 
     The events executor spins in slices of 0.1 s: its ``spin()`` busy-waits and does not
     see the shutdown a signal triggers.

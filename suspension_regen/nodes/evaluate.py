@@ -1,4 +1,5 @@
-"""``suspension-regen evaluate``: a run's metrics from its recording, the same keys as ``simulate`` and ``run``.
+"""``suspension-regen evaluate``: a run's metrics from its recording, the same keys as ``simulate``
+and ``run``.
 
 The bag's messages go through the same collector as the live run's monitor
 (:class:`~suspension_regen.nodes.launcher.RunMonitor`), so a run's own bag evaluates to
@@ -15,9 +16,11 @@ from typing import Any
 
 import yaml
 
-from suspension_regen.config import SCHEMA, Config, ConfigError, check_consistency, parse_params_document
+from suspension_regen.config import SCHEMA, Config, check_consistency, parse_params_document
+from suspension_regen.errors import BagError
+from suspension_regen.model.controller import ControllerMode
 from suspension_regen.nodes import interfaces as ifc
-from suspension_regen.nodes.bag import METADATA_RECORD, BagError, bag_file
+from suspension_regen.nodes.bag import METADATA_RECORD, bag_file
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 
@@ -35,7 +38,9 @@ def mcap_file(path: Path) -> Path:
     if head != MCAP_MAGIC:
         raise BagError(f"{path}: not an MCAP file (it does not start with the MCAP magic)")
     if tail != MCAP_MAGIC:
-        raise BagError(f"{path}: the MCAP file is truncated (no footer; the recorder did not finish)")
+        raise BagError(
+            f"{path}: the MCAP file is truncated (no footer; the recorder did not finish)"
+        )
     return path
 
 
@@ -45,14 +50,21 @@ def _config_of(run_info: dict[str, str] | None, config_path: Path | None, where:
     if config_path is not None:
         return resolve(config_path)
     if run_info is None or "config" not in run_info:
-        raise BagError(f"{where}: the bag carries no run config (metadata record {METADATA_RECORD!r}); pass --config FILE")
+        raise BagError(
+            f"{where}: the bag carries no run config (metadata record {METADATA_RECORD!r}); pass"
+            " --config FILE"
+        )
     values = {spec.key: spec.default for spec in SCHEMA}
-    values.update(parse_params_document(yaml.safe_load(run_info["config"]), f"{where} (recorded config)"))
+    values.update(
+        parse_params_document(yaml.safe_load(run_info["config"]), f"{where} (recorded config)")
+    )
     check_consistency(values)
     return Config(values=values, source=f"{where} (recorded config)")
 
 
-def evaluate_bag(path: Path, config_path: Path | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
+def evaluate_bag(
+    path: Path, config_path: Path | None = None
+) -> tuple[dict[str, Any], dict[str, Any]]:
     """Metrics and the signals of a recorded run.
 
     The energy flow (harvested, actuation and net energy, powers, forces) comes from the
@@ -62,20 +74,33 @@ def evaluate_bag(path: Path, config_path: Path | None = None) -> tuple[dict[str,
     ``/diagnostics``) has ``energy_audit`` saying why those are missing.
 
     Raises:
-        BagError: missing, empty, truncated or non-MCAP file, or a bag without the topics the metrics need.
+        BagError: missing, empty, truncated or non-MCAP file, or a bag without the topics the
+        metrics need.
     """
     from mcap.reader import make_reader
     from rclpy.serialization import deserialize_message
 
-    from suspension_regen.nodes.launcher import GraphFault, RunMonitor
+    from suspension_regen.errors import GraphFault
+    from suspension_regen.nodes.launcher import RunMonitor
 
     file = mcap_file(path)
     with open(file, "rb") as handle:
         reader = make_reader(handle)
-        run_info = next((dict(record.metadata) for record in reader.iter_metadata() if record.name == METADATA_RECORD), None)
+        run_info = next(
+            (
+                dict(record.metadata)
+                for record in reader.iter_metadata()
+                if record.name == METADATA_RECORD
+            ),
+            None,
+        )
         config = _config_of(run_info, config_path, path)
         summary = reader.get_summary()
-        topics = {channel.topic for channel in summary.channels.values()} if summary is not None else set()
+        topics = (
+            {channel.topic for channel in summary.channels.values()}
+            if summary is not None
+            else set()
+        )
         namespace = (run_info or {}).get("namespace") or _namespace_of(topics, path)
         monitor = RunMonitor(None, config, namespace)
         needed = {monitor.absolute(topic.name) for topic in monitor.watched}
@@ -89,15 +114,25 @@ def evaluate_bag(path: Path, config_path: Path | None = None) -> tuple[dict[str,
                 monitor.feed_diagnostics(deserialize_message(message.data, ifc.DIAGNOSTICS.type))
             else:
                 monitor.feed(by_name[channel.topic], message.data)
-    short = [topic.name for topic in monitor.watched if monitor.counts[topic.name] < monitor.expected(topic)]
+    short = [
+        topic.name
+        for topic in monitor.watched
+        if monitor.counts[topic.name] < monitor.expected(topic)
+    ]
     if short:
-        raise BagError(f"{path}: the recording stops short on {', '.join(short)} (a run cut off, or another run's bag)")
+        raise BagError(
+            f"{path}: the recording stops short on {', '.join(short)} (a run cut off, or another"
+            " run's bag)"
+        )
     try:
         metrics = monitor.metrics()
     except (GraphFault, KeyError) as error:
         raise BagError(f"{path}: the recording is incomplete: {error}") from None
-    if config["active_controller.mode"] != "passive" and not monitor.has_ledgers():
-        metrics["energy_audit"] = "unavailable: the bag lacks the nodes' final /diagnostics reports (their energy ledgers)"
+    if config["active_controller.mode"] != ControllerMode.PASSIVE and not monitor.has_ledgers():
+        metrics["energy_audit"] = (
+            "unavailable: the bag lacks the nodes' final /diagnostics reports (their energy"
+            " ledgers)"
+        )
     return metrics, monitor.trace()
 
 
@@ -106,18 +141,38 @@ def config_of_bag(path: Path, config_path: Path | None = None) -> Config:
     from mcap.reader import make_reader
 
     with open(mcap_file(path), "rb") as handle:
-        run_info = next((dict(record.metadata) for record in make_reader(handle).iter_metadata() if record.name == METADATA_RECORD), None)
+        run_info = next(
+            (
+                dict(record.metadata)
+                for record in make_reader(handle).iter_metadata()
+                if record.name == METADATA_RECORD
+            ),
+            None,
+        )
     return _config_of(run_info, config_path, path)
 
 
-COMPARED = ("rms_body_accel_mps2", "rms_wheel_accel_mps2", "rms_suspension_travel_m", "rms_dynamic_tire_load_n")
+COMPARED = (
+    "rms_body_accel_mps2",
+    "rms_wheel_accel_mps2",
+    "rms_suspension_travel_m",
+    "rms_dynamic_tire_load_n",
+)
 ENERGY_KEYS = ("harvested_energy_j", "actuation_energy_j", "net_energy_j")
 
 
 def compare(metrics: dict[str, Any], baseline: dict[str, Any]) -> dict[str, Any]:
-    """Inhibition ratios ``1 - run / baseline`` (percent) of the RMS responses, and energy deltas ``run - baseline``."""
-    ratios = {key: 100.0 * (1.0 - metrics[key] / baseline[key]) for key in COMPARED if baseline.get(key)}
-    deltas = {key: metrics.get(key, 0.0) - baseline.get(key, 0.0) for key in ENERGY_KEYS if key in metrics or key in baseline}
+    """Inhibition ratios ``1 - run / baseline`` (percent) of the RMS responses, and energy deltas
+    ``run - baseline``.
+    """
+    ratios = {
+        key: 100.0 * (1.0 - metrics[key] / baseline[key]) for key in COMPARED if baseline.get(key)
+    }
+    deltas = {
+        key: metrics.get(key, 0.0) - baseline.get(key, 0.0)
+        for key in ENERGY_KEYS
+        if key in metrics or key in baseline
+    }
     return {"inhibition_ratio_pct": ratios, "energy_delta_j": deltas}
 
 
@@ -129,4 +184,4 @@ def _namespace_of(topics: set[str], where: Path) -> str:
     return found[0]
 
 
-__all__ = ["BagError", "ConfigError", "evaluate_bag", "mcap_file"]
+__all__ = ["compare", "config_of_bag", "evaluate_bag", "mcap_file"]

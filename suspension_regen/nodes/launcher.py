@@ -1,4 +1,5 @@
-"""``suspension-regen run``: the five block nodes as a graph, watched to the end, with the run's metrics.
+"""``suspension-regen run``: the five block nodes as a graph, watched to the end, with the run's
+metrics.
 
 Each node runs as its own process (or, ``single_process``, all in one executor in
 this process) with the resolved config as its params file. A monitor node here
@@ -23,6 +24,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -31,12 +33,22 @@ import numpy as np
 import yaml
 
 from suspension_regen.blocks import step_count
-from suspension_regen.config import NODE_NAMES, Config, ConfigError
+from suspension_regen.config import NODE_NAMES, Config
+from suspension_regen.errors import GraphFault
 from suspension_regen.metrics import compute_metrics
+from suspension_regen.model.controller import ControllerMode
 from suspension_regen.model.energy import HARVESTER_TERMS, STORAGE_TERMS, EnergyAudit
+from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.bag import BagWriter
+from suspension_regen.simulation import ENERGY_COLUMNS
 
+PUBLISHED_ENERGY_COLUMNS = frozenset(
+    {"commanded_force_n", "drive_mode", "linkage_force_n", "bus_power_w", "bus_voltage_v"}
+    | {"bus_current_a"}
+    | set(ifc.LinkageState._fields)
+)
+"""The energy chain's trace columns that its topics carry (the rest only ``simulate`` records)."""
 STALL_S = 1.0
 STARTUP_S = 60.0
 STOP_GRACE_S = 5.0
@@ -48,13 +60,10 @@ ROS_ENVIRONMENT_DEFAULTS = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
 SHARED_MEMORY = Path("/dev/shm")
 
 
-
-class GraphFault(RuntimeError):
-    """The graph could not finish; the message names the node."""
-
-
 def ros_environment(base: dict[str, str] | None = None) -> dict[str, str]:
-    """The environment every process of the graph runs with: loopback discovery unless the user chose otherwise."""
+    """The environment every process of the graph runs with: loopback discovery unless the user
+    chose otherwise.
+    """
     environment = dict(os.environ if base is None else base)
     for key, value in ROS_ENVIRONMENT_DEFAULTS.items():
         environment.setdefault(key, value)
@@ -86,7 +95,9 @@ class Collected:
 
 
 class RunMonitor:
-    """Subscribes to the graph's topics and diagnostics, and starts the road; a plain rclpy node inside."""
+    """Subscribes to the graph's topics and diagnostics, and starts the road; a plain rclpy node
+    inside.
+    """
 
     def __init__(self, node: Any, config: Config, namespace: str, recorder: Any = None) -> None:
         self.node = node
@@ -95,17 +106,8 @@ class RunMonitor:
         self.namespace = namespace.rstrip("/")
         self.rate_hz = config["sim.rate_hz"]
         self.steps = step_count(config)
-        n = self.steps
-        self.columns: dict[str, np.ndarray] = {
-            name: np.full(n + 1 if name in ("distance_m", "height_m", "capacitor_voltage_v") else n, np.nan)
-            for name in (
-                "distance_m", "height_m", "capacitor_voltage_v",
-                "body_position_m", "wheel_position_m", "body_velocity_mps", "wheel_velocity_mps",
-                "suspension_travel_m", "tire_deflection_m", "body_force_n", "wheel_force_n", "dynamic_tire_load_n",
-                "commanded_force_n", "drive_mode", "linkage_force_n", "bus_power_w", "bus_voltage_v", "bus_current_a",
-                "disc_angle_rad", "disc_speed_rad_s", "disc_torque_n_m", "rotor_angle_rad", "rotor_speed_rad_s", "electromagnetic_torque_n_m",
-            )
-        }
+        self.columns: dict[str, np.ndarray] = {}
+        self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
         self.counts = {topic.name: 0 for topic in ifc.STEP_TOPICS}
         self.last_step = {topic.name: -1 for topic in ifc.STEP_TOPICS}
         self.gaps: list[str] = []
@@ -133,13 +135,22 @@ class RunMonitor:
             return
         from std_srvs.srv import Trigger
 
-        self.subscriptions = [node.create_subscription(topic.type, topic.name, self._receiver(topic), ifc.STEP_QOS, raw=True) for topic in self.watched]
-        node.create_subscription(ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, self._diagnostics, ifc.DIAGNOSTICS_QOS)
+        self.subscriptions = [
+            node.create_subscription(
+                topic.type, topic.name, self._receiver(topic), ifc.STEP_QOS, raw=True
+            )
+            for topic in self.watched
+        ]
+        node.create_subscription(
+            ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, self._diagnostics, ifc.DIAGNOSTICS_QOS
+        )
         self.start_client = node.create_client(Trigger, "road_profile/start")
         if recorder is not None:
             for topic in ifc.STEP_TOPICS:
                 recorder.add_topic(self.absolute(topic.name), topic.type)
-            recorder.add_topic(ifc.DIAGNOSTICS.name, ifc.DIAGNOSTICS.type, transient_local=False, depth=100)
+            recorder.add_topic(
+                ifc.DIAGNOSTICS.name, ifc.DIAGNOSTICS.type, transient_local=False, depth=100
+            )
 
     def absolute(self, name: str) -> str:
         """A topic's full name in this run's namespace."""
@@ -157,7 +168,9 @@ class RunMonitor:
         return receive
 
     def feed(self, name: str, data: bytes) -> None:
-        """Take one serialized step message; only its stamp is read now (decoding waits for the end of the run)."""
+        """Take one serialized step message; only its stamp is read now (decoding waits for the end
+        of the run).
+        """
         step = ifc.step_of_serialized(data, self.rate_hz)
         if step != self.last_step[name] + 1:
             self.gaps.append(f"{name}: step {step} after {self.last_step[name]}")
@@ -177,44 +190,47 @@ class RunMonitor:
                 handler(step, deserialize_message(data, topic.type))
         self._decoded = True
 
+    def _column(self, name: str, per_instant: bool = False) -> np.ndarray:
+        """The values under trace name ``name`` (NaN where no message gave one)."""
+        column = self.columns.get(name)
+        if column is None:
+            column = self.columns[name] = np.full(self.steps + per_instant, np.nan)
+        return column
+
+    def _put(self, step: int, values: Mapping[str, float], per_instant: bool = False) -> None:
+        """Store one message's values under their trace names."""
+        for name, value in values.items():
+            self._column(name, per_instant)[step] = value
+
     def _road(self, step: int, message: Any) -> None:
-        self.columns["distance_m"][step] = message.point.x
-        self.columns["height_m"][step] = message.point.z
+        self._put(step, {"distance_m": message.point.x, "height_m": message.point.z}, True)
 
     def _plant(self, step: int, message: Any) -> None:
-        c = self.columns
-        position, velocity, effort = message.position, message.velocity, message.effort
-        c["body_position_m"][step], c["wheel_position_m"][step] = position[0], position[1]
-        c["suspension_travel_m"][step], c["tire_deflection_m"][step] = position[2], position[3]
-        c["body_velocity_mps"][step], c["wheel_velocity_mps"][step] = velocity[0], velocity[1]
-        c["body_force_n"][step], c["wheel_force_n"][step], c["dynamic_tire_load_n"][step] = effort[0], effort[1], effort[3]
+        self._put(step, ifc.plant_state_of(message, *self.masses)._asdict())
 
     def _command(self, step: int, message: Any) -> None:
-        self.columns["commanded_force_n"][step] = message.wrench.force.z
+        self._put(step, {"commanded_force_n": message.wrench.force.z})
 
     def _drive(self, step: int, message: Any) -> None:
-        from suspension_regen.model.harvester import DRIVES
+        from suspension_regen.model.harvester import Drive
 
-        self.columns["drive_mode"][step] = float(DRIVES.index(message.frame_id))
+        self._put(step, {"drive_mode": Drive(message.frame_id).code})
 
     def _linkage(self, step: int, message: Any) -> None:
-        c = self.columns
-        c["disc_angle_rad"][step], c["rotor_angle_rad"][step] = message.position[0], message.position[1]
-        c["disc_speed_rad_s"][step], c["rotor_speed_rad_s"][step] = message.velocity[0], message.velocity[1]
-        c["disc_torque_n_m"][step], c["electromagnetic_torque_n_m"][step] = message.effort[0], message.effort[1]
+        self._put(step, ifc.linkage_state_of(message)._asdict())
 
     def _force(self, step: int, message: Any) -> None:
-        self.columns["linkage_force_n"][step] = message.wrench.force.z
+        self._put(step, {"linkage_force_n": message.wrench.force.z})
 
     def _power(self, step: int, message: Any) -> None:
-        self.columns["bus_power_w"][step] = message.vector.z
+        self._put(step, {"bus_power_w": ifc.energy_power_of(message).bus_power_w})
 
     def _bus(self, step: int, message: Any) -> None:
-        self.columns["capacitor_voltage_v"][step] = message.vector.z
+        bus = ifc.storage_bus_of(message)
+        self._put(step, {"capacitor_voltage_v": bus.capacitor_voltage_v}, True)
 
     def _storage(self, step: int, message: Any) -> None:
-        self.columns["bus_voltage_v"][step] = message.voltage
-        self.columns["bus_current_a"][step] = message.current
+        self._put(step, {"bus_voltage_v": message.voltage, "bus_current_a": message.current})
 
     def _diagnostics(self, message: Any) -> None:
         if self.recorder is not None:
@@ -231,7 +247,9 @@ class RunMonitor:
                 continue
             node = status.name.rsplit("/", 1)[-1]
             level = status.level[0] if isinstance(status.level, bytes) else int(status.level)
-            self.reports[node] = NodeReport(level, status.message, {kv.key: kv.value for kv in status.values})
+            self.reports[node] = NodeReport(
+                level, status.message, {kv.key: kv.value for kv in status.values}
+            )
 
     # State of the run -----------------------------------------------------------------------
 
@@ -241,7 +259,12 @@ class RunMonitor:
 
     def not_ready(self) -> list[str]:
         """Nodes (and the monitor's own subscriptions) not ready to start."""
-        waiting = [name for name in NODE_NAMES if self.reports.get(name) is None or self.reports[name].values.get("phase") not in ("ready", "running", "finished")]
+        waiting = [
+            name
+            for name in NODE_NAMES
+            if self._phase(name)
+            not in (ifc.NodePhase.READY, ifc.NodePhase.RUNNING, ifc.NodePhase.FINISHED)
+        ]
         if any(subscription.get_publisher_count() == 0 for subscription in self.subscriptions):
             waiting.append("run monitor (topics not matched)")
         if not self.start_client.service_is_ready():
@@ -260,23 +283,38 @@ class RunMonitor:
         """Every topic has all its messages and every node reported its ledger."""
         if any(self.counts[topic.name] < self.expected(topic) for topic in self.watched):
             return False
-        return all(self.reports.get(name) is not None and self.reports[name].values.get("phase") == "finished" for name in NODE_NAMES)
+        return self.has_ledgers()
+
+    def _phase(self, name: str) -> str | None:
+        """The phase node ``name`` last reported, if it reported."""
+        report = self.reports.get(name)
+        return None if report is None else report.values.get("phase")
 
     def stalled_node(self) -> str:
         """The node that owes the first missing message of the earliest unfinished step."""
-        step = min((self.counts[topic.name] for topic in ifc.CHAIN if self.counts[topic.name] < self.expected(topic)), default=self.steps)
+        step = min(
+            (
+                self.counts[topic.name]
+                for topic in ifc.CHAIN
+                if self.counts[topic.name] < self.expected(topic)
+            ),
+            default=self.steps,
+        )
         for topic in ifc.CHAIN:
             if self.counts[topic.name] <= step and self.counts[topic.name] < self.expected(topic):
                 return topic.publisher
         for name in NODE_NAMES:
-            report = self.reports.get(name)
-            if report is None or report.values.get("phase") != "finished":
+            if self._phase(name) != ifc.NodePhase.FINISHED:
                 return name
         return "unknown"
 
     def diagnosed(self) -> str:
         """What the nodes' own diagnostics said about a stall, if anything."""
-        said = [f"{name}: {report.message}" for name, report in self.reports.items() if report.level >= 2]
+        said = [
+            f"{name}: {report.message}"
+            for name, report in self.reports.items()
+            if report.level >= 2
+        ]
         return "; ".join(said)
 
     # Results --------------------------------------------------------------------------------
@@ -284,41 +322,35 @@ class RunMonitor:
     def trace(self) -> dict[str, np.ndarray]:
         """The run's signals in ``simulate``'s column names, one row per step."""
         self._decode()
-        n, c = self.steps, self.columns
+        n, column = self.steps, self._column
         period = 1.0 / self.rate_hz
-        body_mass, wheel_mass = self.config["quarter_car.body_mass_kg"], self.config["quarter_car.wheel_mass_kg"]
+        distance = column("distance_m", per_instant=True)
         trace = {
             "time_s": np.arange(n) * period,
-            "distance_m": c["distance_m"][:n],
-            "height_m": c["height_m"][:n],
-            "speed_mps": np.diff(c["distance_m"]) / period,
-            "body_velocity_mps": c["body_velocity_mps"],
-            "wheel_velocity_mps": c["wheel_velocity_mps"],
-            "body_position_m": c["body_position_m"],
-            "wheel_position_m": c["wheel_position_m"],
-            "body_accel_mps2": c["body_force_n"] / body_mass,
-            "wheel_accel_mps2": c["wheel_force_n"] / wheel_mass,
-            "suspension_travel_m": c["suspension_travel_m"],
-            "tire_deflection_m": c["tire_deflection_m"],
-            "dynamic_tire_load_n": c["dynamic_tire_load_n"],
-            "actuator_force_n": c["linkage_force_n"],
+            "distance_m": distance[:n],
+            "height_m": column("height_m", per_instant=True)[:n],
+            "speed_mps": np.diff(distance) / period,
+            **{name: column(name) for name in QuarterCarState._fields},
+            "actuator_force_n": column("linkage_force_n"),
         }
-        if self.config["active_controller.mode"] != "passive":
-            for name in (
-                "commanded_force_n", "drive_mode", "linkage_force_n", "disc_angle_rad", "disc_speed_rad_s", "disc_torque_n_m",
-                "rotor_angle_rad", "rotor_speed_rad_s", "electromagnetic_torque_n_m", "bus_power_w", "bus_voltage_v", "bus_current_a",
-            ):
-                trace[name] = c[name]
-            trace["capacitor_voltage_v"] = c["capacitor_voltage_v"][1:]
+        if self.config["active_controller.mode"] != ControllerMode.PASSIVE:
+            published = (name for name in ENERGY_COLUMNS if name in PUBLISHED_ENERGY_COLUMNS)
+            trace.update({name: column(name) for name in published})
+            trace["capacitor_voltage_v"] = column("capacitor_voltage_v", per_instant=True)[1:]
         return trace
 
     def has_ledgers(self) -> bool:
         """Whether every node's final report (with its energy ledger) has come."""
-        return all(self.reports.get(name) is not None and self.reports[name].values.get("phase") == "finished" for name in NODE_NAMES)
+        return all(self._phase(name) == ifc.NodePhase.FINISHED for name in NODE_NAMES)
 
     def audit(self) -> EnergyAudit | None:
-        """The energy audit from the nodes' final ledgers (none in passive, or without the ledgers)."""
-        if self.config["active_controller.mode"] == "passive" or not self.has_ledgers():
+        """The energy audit from the nodes' final ledgers (none in passive, or without the
+        ledgers).
+        """
+        if (
+            self.config["active_controller.mode"] == ControllerMode.PASSIVE
+            or not self.has_ledgers()
+        ):
             return None
         linkage = self.reports["linkage_generator"].values
         storage = self.reports["rectifier_supercap"].values
@@ -351,15 +383,29 @@ class GraphRun:
     wall_s: float
 
 
-def _die_with_parent() -> None:
-    """In a child: receive SIGTERM when the launcher dies, so no node outlives it."""
+def _prepare_child() -> None:
+    """In a node's process before it starts: the default reaction to SIGINT and SIGTERM whatever
+    the launcher inherited (a background job of a shell ignores SIGINT), and SIGTERM when the
+    launcher dies, so no node outlives it.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     libc = ctypes.CDLL("libc.so.6", use_errno=True)
     libc.prctl(1, signal.SIGTERM)
 
 
 def node_command(node: str, params_file: Path, namespace: str, realtime: bool) -> list[str]:
     """The command line that starts one block node under ``namespace``."""
-    command = [sys.executable, "-m", f"suspension_regen.nodes.{node}", "--ros-args", "--params-file", str(params_file), "-r", f"__ns:={namespace}"]
+    command = [
+        sys.executable,
+        "-m",
+        f"suspension_regen.nodes.{node}",
+        "--ros-args",
+        "--params-file",
+        str(params_file),
+        "-r",
+        f"__ns:={namespace}",
+    ]
     if node == "road_profile":
         command += ["-p", "autostart:=false", "-p", f"realtime:={'true' if realtime else 'false'}"]
     return command
@@ -378,16 +424,28 @@ class _Children:
                 stdin=subprocess.DEVNULL,
                 stdout=subprocess.DEVNULL,
                 stderr=subprocess.PIPE,
-                preexec_fn=_die_with_parent,
+                preexec_fn=_prepare_child,  # noqa: PLW1509 - no locks taken
             )
 
     def check(self) -> None:
         for node, process in self.processes.items():
             status = process.poll()
             if status is not None:
-                error = (process.stderr.read().decode(errors="replace").strip().splitlines() or [""])[-1] if process.stderr else ""
-                how = f"was killed by signal {-status}" if status < 0 else f"exited with status {status}"
-                raise GraphFault(f"node {node} (pid {process.pid}) {how}" + (f": {error}" if error else ""))
+                error = (
+                    (process.stderr.read().decode(errors="replace").strip().splitlines() or [""])[
+                        -1
+                    ]
+                    if process.stderr
+                    else ""
+                )
+                how = (
+                    f"was killed by signal {-status}"
+                    if status < 0
+                    else f"exited with status {status}"
+                )
+                raise GraphFault(
+                    f"node {node} (pid {process.pid}) {how}" + (f": {error}" if error else "")
+                )
 
     def stop(self) -> None:
         for process in self.processes.values():
@@ -405,7 +463,9 @@ class _Children:
 
 
 def run_info(config: Config, namespace: str) -> dict[str, str]:
-    """What a recording stores to be re-run: the resolved config, seed, namespace, package version."""
+    """What a recording stores to be re-run: the resolved config, seed, namespace, package
+    version.
+    """
     from suspension_regen import __version__
 
     return {
@@ -425,7 +485,8 @@ def run_graph(
     single_process: bool = False,
     record: Path | None = None,
 ) -> GraphRun:
-    """Run the graph on ``config`` to the end and return its metrics; with ``record``, write the run's bag there.
+    """Run the graph on ``config`` to the end and return its metrics; with ``record``, write the
+    run's bag there.
 
     Raises:
         GraphFault: a node died, stalled or never became ready (the message names it).
@@ -443,23 +504,31 @@ def run_graph(
         params_file.write_text(yaml.safe_dump(config.to_params_file(), sort_keys=False))
         arguments = ["suspension-regen", "--ros-args", "-r", f"__ns:={namespace}"]
         if single_process:
-            arguments += ["--params-file", str(params_file), "-p", "autostart:=false", "-p", f"realtime:={'true' if realtime else 'false'}"]
+            arguments += [
+                "--params-file",
+                str(params_file),
+                "-p",
+                "autostart:=false",
+                "-p",
+                f"realtime:={'true' if realtime else 'false'}",
+            ]
         context = rclpy.Context()
         rclpy.init(args=arguments, context=context)
-        signal.signal(signal.SIGTERM, _interrupt)
         children: _Children | None = None
         recorder = BagWriter(record, run_info(config, namespace)) if record is not None else None
         executor = EventsExecutor(context=context)
         nodes: list[Any] = []
         interrupted = faulted = False
         tick = Future()
+        previous_handlers = {
+            number: signal.signal(number, _interrupt) for number in (signal.SIGINT, signal.SIGTERM)
+        }
         try:
             monitor_node = rclpy.create_node("run_monitor", context=context)
             nodes.append(monitor_node)
             monitor = RunMonitor(monitor_node, config, namespace, recorder)
             if single_process:
-                for node_class in block_node_classes():
-                    nodes.append(node_class(context=context))
+                nodes.extend(node_class(context=context) for node_class in block_node_classes())
             else:
                 children = _Children(params_file, namespace, realtime)
             for node in nodes:
@@ -478,12 +547,19 @@ def run_graph(
                         monitor.start()
                         started_at = now
                     elif now - began > STARTUP_S:
-                        raise GraphFault(f"not ready after {STARTUP_S:g} s: {', '.join(monitor.not_ready())}")
+                        raise GraphFault(
+                            f"not ready after {STARTUP_S:g} s: {', '.join(monitor.not_ready())}"
+                        )
                 elif now - monitor.progress_at > STALL_S:
                     culprit = monitor.stalled_node()
-                    raise GraphFault(f"node {culprit} stopped publishing: no progress for {now - monitor.progress_at:.1f} s")
+                    raise GraphFault(
+                        f"node {culprit} stopped publishing: no progress for"
+                        f" {now - monitor.progress_at:.1f} s"
+                    )
             wall_s = time.monotonic() - started_at
-            return GraphRun(config=config, metrics=monitor.metrics(), trace=monitor.trace(), wall_s=wall_s)
+            return GraphRun(
+                config=config, metrics=monitor.metrics(), trace=monitor.trace(), wall_s=wall_s
+            )
         except GraphFault as fault:
             faulted = True
             raise GraphFault(f"{fault}{_what_the_nodes_say(executor, monitor, tick)}") from None
@@ -501,13 +577,17 @@ def run_graph(
                 rclpy.shutdown(context=context)
             if faulted:
                 remove_stale_shared_memory()
+            for number, handler in previous_handlers.items():
+                signal.signal(number, handler)
         if interrupted:
             raise KeyboardInterrupt
         raise AssertionError("unreachable")
 
 
 def _interrupt(_signal: int, _frame: Any) -> None:
-    """SIGTERM ends a run as Ctrl-C does: every node is stopped first."""
+    """SIGINT and SIGTERM end a run the same way, whatever the launcher inherited: every node is
+    stopped first.
+    """
     raise KeyboardInterrupt
 
 
@@ -581,4 +661,4 @@ def block_node_classes() -> list[type]:
     return [classes[name] for name in NODE_NAMES]
 
 
-__all__ = ["ConfigError", "GraphFault", "GraphRun", "run_graph"]
+__all__ = ["GraphRun", "RunMonitor", "run_graph"]

@@ -9,22 +9,40 @@ spent (``energy/power``). In ``passive`` (no linkage fitted) it publishes zeros.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 from suspension_regen.blocks import build_harvester
 from suspension_regen.config import Config
+from suspension_regen.model.controller import ControllerMode
 from suspension_regen.model.energy import harvester_terms
-from suspension_regen.model.harvester import DRIVE_OFF, Harvester
-from suspension_regen.nodes.active_controller import plant_state_of
+from suspension_regen.model.harvester import Drive, Harvester
+from suspension_regen.model.linkage import TorsionModel
 from suspension_regen.nodes.block_node import BlockNode, Input, run_node
-from suspension_regen.nodes.interfaces import DC_OUTPUT, DRIVE_MODE, ENERGY_POWER, FORCE_COMMAND, LINKAGE_FORCE, LINKAGE_JOINTS, LINKAGE_STATE, PLANT_STATE, STORAGE_BUS
+from suspension_regen.nodes.interfaces import (
+    DC_OUTPUT,
+    DRIVE_MODE,
+    ENERGY_POWER,
+    FORCE_COMMAND,
+    LINKAGE_FORCE,
+    LINKAGE_JOINTS,
+    LINKAGE_STATE,
+    PLANT_STATE,
+    STORAGE_BUS,
+    DcOutput,
+    EnergyPower,
+    LinkageState,
+    plant_state_of,
+    put_linkage_state,
+    put_vector,
+    storage_bus_of,
+)
 
 
 class LinkageGeneratorNode(BlockNode):
     """The linkage-generator block."""
 
     block = "linkage_generator"
-    remote_keys = {
+    remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {
         "quarter_car": ("quarter_car.body_mass_kg", "quarter_car.wheel_mass_kg"),
         "active_controller": ("active_controller.mode",),
     }
@@ -43,43 +61,54 @@ class LinkageGeneratorNode(BlockNode):
 
     def configure(self, config: Config) -> None:
         self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
-        self.harvester = None if config["active_controller.mode"] == "passive" else build_harvester(config)
-        self._compliant = config["linkage_generator.torsion_model"] != "rigid"
+        self.harvester = (
+            None
+            if config["active_controller.mode"] == ControllerMode.PASSIVE
+            else build_harvester(config)
+        )
+        self._compliant = config["linkage_generator.torsion_model"] != TorsionModel.RIGID
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
-        joints = self._joints
-        force = charge = square = energy = 0.0
+        force = 0.0
+        dc = DcOutput(0.0, 0.0, 0.0)
+        linkage = LinkageState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         if self.harvester is not None:
             state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
             drive = messages[DRIVE_MODE.name].frame_id
-            if drive != DRIVE_OFF and self._compliant:
-                self.warn("the inverter drive needs a rigid linkage (torsion_model rigid); running as a diode bridge")
-                drive = DRIVE_OFF
-            bus = messages[STORAGE_BUS.name].vector
+            if drive != Drive.OFF and self._compliant:
+                self.warn(
+                    "the inverter drive needs a rigid linkage (torsion_model rigid); running as a"
+                    " diode bridge"
+                )
+                drive = Drive.OFF
+            bus = storage_bus_of(messages[STORAGE_BUS.name])
             harvest = self.harvester.step(
                 state.suspension_travel_m,
                 state.body_velocity_mps - state.wheel_velocity_mps,
                 state.body_accel_mps2 - state.wheel_accel_mps2,
-                bus.x,
-                bus.y,
+                bus.thevenin_voltage_v,
+                bus.thevenin_resistance_ohm,
                 messages[FORCE_COMMAND.name].wrench.force.z,
                 drive,
             )
-            force, charge, square, energy = harvest.force_n, harvest.dc_charge_c, harvest.dc_square_a2s, harvest.dc_energy_j
-            joints.position = [harvest.disc_angle_rad, harvest.rotor_angle_rad]
-            joints.velocity = [harvest.disc_speed_rad_s, harvest.rotor_speed_rad_s]
-            joints.effort = [harvest.disc_torque_n_m, harvest.electromagnetic_torque_n_m]
-        else:
-            joints.position = joints.velocity = joints.effort = [0.0, 0.0]
+            force = harvest.force_n
+            dc = DcOutput(harvest.dc_charge_c, harvest.dc_square_a2s, harvest.dc_energy_j)
+            linkage = LinkageState(
+                harvest.disc_angle_rad,
+                harvest.rotor_angle_rad,
+                harvest.disc_speed_rad_s,
+                harvest.rotor_speed_rad_s,
+                harvest.disc_torque_n_m,
+                harvest.electromagnetic_torque_n_m,
+            )
         self._force.wrench.force.z = force
         self.send(LINKAGE_FORCE, self._force, step)
-        dc = self._dc.vector
-        dc.x, dc.y, dc.z = charge, square, energy
+        put_vector(self._dc, dc)
         self.send(DC_OUTPUT, self._dc, step)
-        self.send(LINKAGE_STATE, joints, step)
-        net = energy / self.period_s
-        power = self._power.vector
-        power.x, power.y, power.z = max(net, 0.0), max(-net, 0.0), net
+        put_linkage_state(self._joints, linkage)
+        self.send(LINKAGE_STATE, self._joints, step)
+        net = dc.dc_energy_j / self.period_s
+        put_vector(self._power, EnergyPower(max(net, 0.0), max(-net, 0.0), net))
         self.send(ENERGY_POWER, self._power, step)
 
     def ledger_values(self) -> dict[str, str]:
@@ -87,11 +116,19 @@ class LinkageGeneratorNode(BlockNode):
             return {}
         ledger = self.harvester.ledger
         values = {key: repr(value) for key, value in harvester_terms(ledger).items()}
-        values.update(engaged_steps=str(ledger.engaged_steps), end_stop_steps=str(ledger.end_stop_steps), peak_dc_current_a=repr(ledger.peak_dc_current_a))
+        values.update(
+            engaged_steps=str(ledger.engaged_steps),
+            end_stop_steps=str(ledger.end_stop_steps),
+            peak_dc_current_a=repr(ledger.peak_dc_current_a),
+        )
         return values
 
     def health_values(self) -> dict[str, str]:
-        return {"fitted": "no (passive)" if self.config is not None and self.harvester is None else "yes"}
+        return {
+            "fitted": (
+                "no (passive)" if self.config is not None and self.harvester is None else "yes"
+            )
+        }
 
 
 def main(args: list[str] | None = None) -> int:

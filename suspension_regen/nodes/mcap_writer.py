@@ -22,8 +22,21 @@ from array import array
 from typing import IO
 
 MAGIC = b"\x89MCAP0\r\n"
-OP_HEADER, OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE, OP_CHUNK = 0x01, 0x02, 0x03, 0x04, 0x05, 0x06
-OP_MESSAGE_INDEX, OP_CHUNK_INDEX, OP_STATISTICS, OP_METADATA, OP_METADATA_INDEX = 0x07, 0x08, 0x0B, 0x0C, 0x0D
+OP_HEADER, OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE, OP_CHUNK = (
+    0x01,
+    0x02,
+    0x03,
+    0x04,
+    0x05,
+    0x06,
+)
+OP_MESSAGE_INDEX, OP_CHUNK_INDEX, OP_STATISTICS, OP_METADATA, OP_METADATA_INDEX = (
+    0x07,
+    0x08,
+    0x0B,
+    0x0C,
+    0x0D,
+)
 OP_SUMMARY_OFFSET, OP_DATA_END = 0x0E, 0x0F
 
 _MESSAGE_HEAD = struct.Struct("<BQHIQQ")
@@ -56,7 +69,9 @@ def _little_endian(values: array) -> bytes:
 
 
 class McapWriter:
-    """Writes one MCAP file to a binary stream, closing a chunk when it reaches ``chunk_bytes`` or on :meth:`flush`."""
+    """Writes one MCAP file to a binary stream, closing a chunk when it reaches ``chunk_bytes`` or
+    on :meth:`flush`.
+    """
 
     def __init__(self, stream: IO[bytes], chunk_bytes: int) -> None:
         self._stream = stream
@@ -85,15 +100,27 @@ class McapWriter:
     def add_schema(self, name: str, encoding: str, data: bytes) -> int:
         """Register a schema; its id (from 1)."""
         schema_id = len(self._schemas) + 1
-        record = _record(OP_SCHEMA, _U16.pack(schema_id) + _text(name) + _text(encoding) + _U32.pack(len(data)) + data)
+        record = _record(
+            OP_SCHEMA,
+            _U16.pack(schema_id) + _text(name) + _text(encoding) + _U32.pack(len(data)) + data,
+        )
         self._schemas.append(record)
         self._chunk += record
         return schema_id
 
-    def add_channel(self, topic: str, message_encoding: str, schema_id: int, metadata: dict[str, str]) -> int:
+    def add_channel(
+        self, topic: str, message_encoding: str, schema_id: int, metadata: dict[str, str]
+    ) -> int:
         """Register a channel of a schema; its id (from 1)."""
         channel_id = len(self._channels) + 1
-        record = _record(OP_CHANNEL, _U16.pack(channel_id) + _U16.pack(schema_id) + _text(topic) + _text(message_encoding) + _string_map(metadata))
+        record = _record(
+            OP_CHANNEL,
+            _U16.pack(channel_id)
+            + _U16.pack(schema_id)
+            + _text(topic)
+            + _text(message_encoding)
+            + _string_map(metadata),
+        )
         self._channels.append(record)
         self._channel_counts[channel_id] = 0
         self._chunk += record
@@ -103,7 +130,11 @@ class McapWriter:
         """A Metadata record in the data section, indexed in the summary."""
         self.flush()
         record = _record(OP_METADATA, _text(name) + _string_map(values))
-        self._summary_metadata_indexes.append(_record(OP_METADATA_INDEX, _U64.pack(self._position) + _U64.pack(len(record)) + _text(name)))
+        self._summary_metadata_indexes.append(
+            _record(
+                OP_METADATA_INDEX, _U64.pack(self._position) + _U64.pack(len(record)) + _text(name)
+            )
+        )
         self._write(record)
 
     def add_message(self, channel_id: int, sequence: int, time_ns: int, data: bytes) -> None:
@@ -114,7 +145,14 @@ class McapWriter:
             index = self._chunk_indexes[channel_id] = array("Q")
         index.append(time_ns)
         index.append(len(chunk))
-        chunk += _MESSAGE_HEAD.pack(OP_MESSAGE, _MESSAGE_FIXED_BYTES + len(data), channel_id, sequence & 0xFFFFFFFF, time_ns, time_ns)
+        chunk += _MESSAGE_HEAD.pack(
+            OP_MESSAGE,
+            _MESSAGE_FIXED_BYTES + len(data),
+            channel_id,
+            sequence & 0xFFFFFFFF,
+            time_ns,
+            time_ns,
+        )
         chunk += data
         if self._chunk_messages == 0:
             self._chunk_start_ns = self._chunk_end_ns = time_ns
@@ -142,7 +180,9 @@ class McapWriter:
         return min(start for start, _ in spans), max(end for _, end in spans)
 
     def flush(self) -> None:
-        """Close the open chunk (with its message indexes) and hand the bytes to the operating system."""
+        """Close the open chunk (with its message indexes) and hand the bytes to the operating
+        system.
+        """
         if self._chunk:
             self._close_chunk()
         self._stream.flush()
@@ -154,7 +194,16 @@ class McapWriter:
         else:
             self._chunk_spans.append((self._chunk_start_ns, self._chunk_end_ns))
         chunk_start = self._position
-        head = _CHUNK_HEAD.pack(OP_CHUNK, 8 + 8 + 8 + 4 + 4 + 8 + len(records), self._chunk_start_ns, self._chunk_end_ns, len(records), zlib.crc32(records), 0, len(records))
+        head = _CHUNK_HEAD.pack(
+            OP_CHUNK,
+            8 + 8 + 8 + 4 + 4 + 8 + len(records),
+            self._chunk_start_ns,
+            self._chunk_end_ns,
+            len(records),
+            zlib.crc32(records),
+            0,
+            len(records),
+        )
         self._write(head)
         self._write(records)
         chunk_length = self._position - chunk_start
@@ -164,11 +213,21 @@ class McapWriter:
             self._channel_counts[channel_id] += len(index) // 2
             offsets += _U16.pack(channel_id) + _U64.pack(self._position)
             entries = _little_endian(index)
-            self._write(_INDEX_HEAD.pack(OP_MESSAGE_INDEX, 2 + 4 + len(entries), channel_id, len(entries)) + entries)
+            self._write(
+                _INDEX_HEAD.pack(OP_MESSAGE_INDEX, 2 + 4 + len(entries), channel_id, len(entries))
+                + entries
+            )
         body = (
-            _U64.pack(self._chunk_start_ns) + _U64.pack(self._chunk_end_ns) + _U64.pack(chunk_start) + _U64.pack(chunk_length)
-            + _U32.pack(len(offsets)) + bytes(offsets) + _U64.pack(self._position - index_start) + _text("")
-            + _U64.pack(len(records)) + _U64.pack(len(records))
+            _U64.pack(self._chunk_start_ns)
+            + _U64.pack(self._chunk_end_ns)
+            + _U64.pack(chunk_start)
+            + _U64.pack(chunk_length)
+            + _U32.pack(len(offsets))
+            + bytes(offsets)
+            + _U64.pack(self._position - index_start)
+            + _text("")
+            + _U64.pack(len(records))
+            + _U64.pack(len(records))
         )
         self._summary_chunk_indexes.append(_record(OP_CHUNK_INDEX, body))
         self._chunk = bytearray()
@@ -183,10 +242,16 @@ class McapWriter:
         summary_start = self._position
         start_ns, end_ns = self.time_range_ns
         statistics = (
-            _U64.pack(self.message_count) + _U16.pack(len(self._schemas)) + _U32.pack(len(self._channels)) + _U32.pack(0)
-            + _U32.pack(len(self._summary_metadata_indexes)) + _U32.pack(len(self._summary_chunk_indexes))
-            + _U64.pack(start_ns) + _U64.pack(end_ns)
-            + _U32.pack(10 * len(self._channel_counts)) + b"".join(_U16.pack(c) + _U64.pack(n) for c, n in self._channel_counts.items())
+            _U64.pack(self.message_count)
+            + _U16.pack(len(self._schemas))
+            + _U32.pack(len(self._channels))
+            + _U32.pack(0)
+            + _U32.pack(len(self._summary_metadata_indexes))
+            + _U32.pack(len(self._summary_chunk_indexes))
+            + _U64.pack(start_ns)
+            + _U64.pack(end_ns)
+            + _U32.pack(10 * len(self._channel_counts))
+            + b"".join(_U16.pack(c) + _U64.pack(n) for c, n in self._channel_counts.items())
         )
         groups = [
             (OP_SCHEMA, self._schemas),
@@ -200,11 +265,20 @@ class McapWriter:
         for opcode, records in groups:
             if records:
                 group = b"".join(records)
-                offsets += _record(OP_SUMMARY_OFFSET, bytes([opcode]) + _U64.pack(summary_start + len(summary)) + _U64.pack(len(group)))
+                offsets += _record(
+                    OP_SUMMARY_OFFSET,
+                    bytes([opcode])
+                    + _U64.pack(summary_start + len(summary))
+                    + _U64.pack(len(group)),
+                )
                 summary += group
         summary_offset_start = summary_start + len(summary)
         summary += offsets
-        footer_fields = _RECORD_HEAD.pack(OP_FOOTER, 8 + 8 + 4) + _U64.pack(summary_start) + _U64.pack(summary_offset_start)
+        footer_fields = (
+            _RECORD_HEAD.pack(OP_FOOTER, 8 + 8 + 4)
+            + _U64.pack(summary_start)
+            + _U64.pack(summary_offset_start)
+        )
         summary_crc = zlib.crc32(footer_fields, zlib.crc32(summary))
         self._write(summary + footer_fields + _U32.pack(summary_crc) + MAGIC)
         self._stream.flush()

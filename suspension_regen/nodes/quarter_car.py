@@ -9,20 +9,29 @@ the conventional damper is fitted (``passive``) it asks of the controller's mode
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 from suspension_regen.blocks import quarter_car_parameters
 from suspension_regen.config import Config
 from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCar
 from suspension_regen.nodes.block_node import BlockNode, Input, run_node
-from suspension_regen.nodes.interfaces import BODY_IMU, LINKAGE_FORCE, PLANT_JOINTS, PLANT_STATE, ROAD_PROFILE
+from suspension_regen.nodes.interfaces import (
+    BODY_IMU,
+    LINKAGE_FORCE,
+    PLANT_JOINTS,
+    PLANT_STATE,
+    ROAD_PROFILE,
+    put_plant_state,
+)
 
 
 class QuarterCarNode(BlockNode):
     """The plant block."""
 
     block = "quarter_car"
-    remote_keys = {"active_controller": ("active_controller.mode",)}
+    remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {
+        "active_controller": ("active_controller.mode",)
+    }
     inputs = (Input(ROAD_PROFILE), Input(LINKAGE_FORCE, lag=1, first_step=1))
     steps_past_the_run = 1
 
@@ -55,16 +64,10 @@ class QuarterCarNode(BlockNode):
             return
         state = self.plant.observe(height)
         p = self.params
-        joints = self._joints
-        joints.position = [state.body_position_m, state.wheel_position_m, state.suspension_travel_m, state.tire_deflection_m]
-        joints.velocity = [
-            state.body_velocity_mps,
-            state.wheel_velocity_mps,
-            state.body_velocity_mps - state.wheel_velocity_mps,
-            state.wheel_velocity_mps - road_rate,
-        ]
-        joints.effort = [p.body_mass_kg * state.body_accel_mps2, p.wheel_mass_kg * state.wheel_accel_mps2, self._force_n, state.dynamic_tire_load_n]
-        self.send(PLANT_STATE, joints, step)
+        put_plant_state(
+            self._joints, state, road_rate, p.body_mass_kg, p.wheel_mass_kg, self._force_n
+        )
+        self.send(PLANT_STATE, self._joints, step)
         self._imu.linear_acceleration.z = state.body_accel_mps2 + GRAVITY_MPS2
         self.send(BODY_IMU, self._imu, step)
 

@@ -11,7 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from suspension_regen.nodes.bag import BagError, BagWriter, bag_file
+from suspension_regen.errors import BagError
+from suspension_regen.nodes.bag import BagWriter, bag_file
 
 EXIT_COMPLETE, EXIT_NOTHING, EXIT_TAIL_LOST = 0, 1, 3
 
@@ -34,7 +35,8 @@ class Recovery:
 
 
 def recover_bag(source: Path, out: Path | None = None) -> Recovery:
-    """Copy every whole record of ``source`` into the new bag ``out`` (default: ``SOURCE-recovered``).
+    """Copy every whole record of ``source`` into the new bag ``out`` (default:
+    ``SOURCE-recovered``).
 
     Raises:
         BagError: the source does not exist, or ``out`` does.
@@ -43,7 +45,11 @@ def recover_bag(source: Path, out: Path | None = None) -> Recovery:
     from mcap.stream_reader import StreamReader
 
     file = bag_file(source)
-    target = out if out is not None else source.with_name(f"{source.name.removesuffix('.mcap')}-recovered")
+    target = (
+        out
+        if out is not None
+        else source.with_name(f"{source.name.removesuffix('.mcap')}-recovered")
+    )
     if target.exists():
         raise BagError(f"{target}: already exists; choose a new output path with -o")
     schemas: dict[int, Schema] = {}
@@ -64,9 +70,13 @@ def recover_bag(source: Path, out: Path | None = None) -> Recovery:
                     kept.append(record)
                 elif isinstance(record, Footer):
                     complete = True
-        except Exception:  # the stream breaks off where the recorder was killed
+        except Exception:  # noqa: BLE001 - the stream breaks off where the recorder was killed
             complete = False
-    usable = [message for message in kept if message.channel_id in channels and channels[message.channel_id].schema_id in schemas]
+    usable = [
+        message
+        for message in kept
+        if message.channel_id in channels and channels[message.channel_id].schema_id in schemas
+    ]
     if not usable:
         return Recovery(0, complete, target)
     writer = BagWriter(target, run_info)
@@ -75,7 +85,13 @@ def recover_bag(source: Path, out: Path | None = None) -> Recovery:
         schema = schemas.get(channel.schema_id)
         if schema is None:
             continue
-        writer.add_raw_topic(channel.topic, schema.name, schema.data, channel.metadata.get("offered_qos_profiles", ""), channel.metadata.get("topic_type_hash", ""))
+        writer.add_raw_topic(
+            channel.topic,
+            schema.name,
+            schema.data,
+            channel.metadata.get("offered_qos_profiles", ""),
+            channel.metadata.get("topic_type_hash", ""),
+        )
         topics[channel_id] = channel.topic
     for message in usable:
         writer.write(topics[message.channel_id], message.data, message.log_time)

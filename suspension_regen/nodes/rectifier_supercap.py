@@ -18,7 +18,14 @@ from suspension_regen.config import Config, Value
 from suspension_regen.model.energy import storage_terms
 from suspension_regen.model.storage import Storage
 from suspension_regen.nodes.block_node import BlockNode, Input, run_node
-from suspension_regen.nodes.interfaces import DC_OUTPUT, STORAGE_BUS, STORAGE_STATE
+from suspension_regen.nodes.interfaces import (
+    DC_OUTPUT,
+    STORAGE_BUS,
+    STORAGE_STATE,
+    StorageBus,
+    dc_output_of,
+    put_vector,
+)
 
 SECONDS_PER_HOUR = 3600.0
 
@@ -39,7 +46,7 @@ class RectifierSupercapNode(BlockNode):
         self._state.power_supply_technology = BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN
         self._state.present = True
         self._state.location = "supercapacitor"
-        self.storage: Storage | None = None
+        self.storage: Storage
         self._shunting = False
 
     def configure(self, config: Config) -> None:
@@ -47,31 +54,47 @@ class RectifierSupercapNode(BlockNode):
         self._publish_bus(0)
 
     def apply_live(self, changes: dict[str, Value], config: Config) -> None:
-        self.storage.params = dataclasses.replace(self.storage.params, load_resistance_ohm=config["rectifier_supercap.load_resistance_ohm"])
+        self.storage.params = dataclasses.replace(
+            self.storage.params,
+            load_resistance_ohm=config["rectifier_supercap.load_resistance_ohm"],
+        )
 
     def _publish_bus(self, step: int) -> None:
         source_v, source_ohm = self.storage.thevenin()
-        vector = self._bus.vector
-        vector.x, vector.y, vector.z = source_v, source_ohm, self.storage.capacitor_voltage_v
+        put_vector(self._bus, StorageBus(source_v, source_ohm, self.storage.capacitor_voltage_v))
         self.send(STORAGE_BUS, self._bus, step)
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
-        dc = messages[DC_OUTPUT.name].vector
-        bus = self.storage.step(dc.x, dc.y)
+        dc = dc_output_of(messages[DC_OUTPUT.name])
+        bus = self.storage.step(dc.dc_charge_c, dc.dc_square_a2s)
         p = self.storage.params
         state = self._state
         state.voltage = bus.terminal_voltage_v
         state.current = bus.terminal_current_a
         state.charge = p.capacitance_f * bus.capacitor_voltage_v / SECONDS_PER_HOUR
-        state.capacity = state.design_capacity = p.capacitance_f * p.rated_voltage_v / SECONDS_PER_HOUR
-        state.percentage = bus.capacitor_voltage_v / p.rated_voltage_v if p.capacitance_f > 0.0 else float("nan")
+        state.capacity = state.design_capacity = (
+            p.capacitance_f * p.rated_voltage_v / SECONDS_PER_HOUR
+        )
+        state.percentage = (
+            bus.capacitor_voltage_v / p.rated_voltage_v if p.capacitance_f > 0.0 else float("nan")
+        )
         charging = bus.terminal_current_a > 0.0
-        state.power_supply_status = BatteryState.POWER_SUPPLY_STATUS_CHARGING if charging else BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
-        state.power_supply_health = BatteryState.POWER_SUPPLY_HEALTH_OVERVOLTAGE if bus.shunt_j > 0.0 else BatteryState.POWER_SUPPLY_HEALTH_GOOD
+        state.power_supply_status = (
+            BatteryState.POWER_SUPPLY_STATUS_CHARGING
+            if charging
+            else BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
+        )
+        state.power_supply_health = (
+            BatteryState.POWER_SUPPLY_HEALTH_OVERVOLTAGE
+            if bus.shunt_j > 0.0
+            else BatteryState.POWER_SUPPLY_HEALTH_GOOD
+        )
         state.cell_voltage = [bus.capacitor_voltage_v]
         self.send(STORAGE_STATE, state, step)
         if bus.shunt_j > 0.0 and not self._shunting:
-            self.warn(f"supercapacitor at its rated {p.rated_voltage_v:g} V: harvested energy is shunted")
+            self.warn(
+                f"supercapacitor at its rated {p.rated_voltage_v:g} V: harvested energy is shunted"
+            )
         self._shunting = bus.shunt_j > 0.0
         self._publish_bus(step + 1)
 
@@ -81,13 +104,17 @@ class RectifierSupercapNode(BlockNode):
         return values
 
     def health_values(self) -> dict[str, str]:
-        if self.storage is None:
+        if self.config is None:
             return {}
         p = self.storage.params
         return {
             "capacitor_voltage_v": f"{self.storage.capacitor_voltage_v:.4f}",
             "stored_energy_j": f"{self.storage.stored_energy_j:.3f}",
-            "state_of_charge": f"{self.storage.capacitor_voltage_v / p.rated_voltage_v:.4f}" if p.capacitance_f > 0.0 else "-",
+            "state_of_charge": (
+                f"{self.storage.capacitor_voltage_v / p.rated_voltage_v:.4f}"
+                if p.capacitance_f > 0.0
+                else "-"
+            ),
         }
 
 

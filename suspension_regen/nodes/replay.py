@@ -1,4 +1,5 @@
-"""``suspension-regen replay``: publish a recording as if live, with its recorded timing and ``/clock``.
+"""``suspension-regen replay``: publish a recording as if live, with its recorded timing and
+``/clock``.
 
 Every recorded message goes out serialized as it was recorded, on its recorded topic
 and type, at its recorded log time (simulation time for this package's bags) scaled
@@ -10,10 +11,11 @@ from __future__ import annotations
 
 import importlib
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
-from suspension_regen.nodes.bag import BagError
+from suspension_regen.errors import BagError
 from suspension_regen.nodes.evaluate import mcap_file
 from suspension_regen.nodes.interfaces import CLOCK, STEP_QOS
 
@@ -24,11 +26,14 @@ def message_class(type_name: str) -> type:
     try:
         return getattr(importlib.import_module(f"{package}.msg"), name)
     except (ImportError, AttributeError):
-        raise BagError(f"message type {type_name} is not installed here; it cannot be replayed") from None
+        raise BagError(
+            f"message type {type_name} is not installed here; it cannot be replayed"
+        ) from None
 
 
 def recorded_qos(offered: str) -> Any:
-    """The QoS to replay a topic with: what its first recorded publisher offered (rosbag2 text, policies by name or number).
+    """The QoS to replay a topic with: what its first recorded publisher offered (rosbag2 text,
+    policies by name or number).
 
     Reliability, durability and depth are kept, as ``ros2 bag play`` keeps them; a
     topic recorded without a profile gets reliable, volatile, depth 10.
@@ -47,37 +52,73 @@ def recorded_qos(offered: str) -> Any:
         profiles = yaml.safe_load(offered) if offered else None
     except yaml.YAMLError:
         profiles = None
-    profile = profiles[0] if isinstance(profiles, list) and profiles and isinstance(profiles[0], dict) else {}
+    profile = (
+        profiles[0]
+        if isinstance(profiles, list) and profiles and isinstance(profiles[0], dict)
+        else {}
+    )
     depth = profile.get("depth")
     return QoSProfile(
         history=HistoryPolicy.KEEP_LAST,
         depth=depth if isinstance(depth, int) and depth > 0 else 10,
-        reliability=policy(ReliabilityPolicy, profile.get("reliability"), ReliabilityPolicy.RELIABLE),
+        reliability=policy(
+            ReliabilityPolicy, profile.get("reliability"), ReliabilityPolicy.RELIABLE
+        ),
         durability=policy(DurabilityPolicy, profile.get("durability"), DurabilityPolicy.VOLATILE),
     )
 
 
-def load_messages(path: Path, topics: Sequence[str] | None) -> tuple[dict[str, tuple[str, str]], list[tuple[str, int, bytes]]]:
-    """Each topic's type and offered QoS text, and ``(topic, log_time_ns, data)`` of a bag in log-time order, the recorded ``/clock`` left out."""
+def load_messages(
+    path: Path, topics: Sequence[str] | None
+) -> tuple[dict[str, tuple[str, str]], list[tuple[str, int, bytes]]]:
+    """Each topic's type and offered QoS text, and ``(topic, log_time_ns, data)`` of a bag in
+    log-time order, the recorded ``/clock`` left out.
+    """
     from mcap.reader import make_reader
 
     with open(mcap_file(path), "rb") as handle:
         reader = make_reader(handle)
         summary = reader.get_summary()
-        types = {channel.topic: (summary.schemas[channel.schema_id].name, channel.metadata.get("offered_qos_profiles", "")) for channel in summary.channels.values()}
+        if summary is None:
+            raise BagError(
+                f"{path}: the bag has no summary (its recording was cut off); run"
+                " `suspension-regen recover` on it first"
+            )
+        types = {
+            channel.topic: (
+                summary.schemas[channel.schema_id].name,
+                channel.metadata.get("offered_qos_profiles", ""),
+            )
+            for channel in summary.channels.values()
+        }
         if topics:
             unknown = sorted(set(topics) - set(types))
             if unknown:
-                raise BagError(f"{path}: no topic {', '.join(unknown)} in the bag; it has {', '.join(sorted(types))}")
-        chosen = [topic for topic in types if topic != CLOCK.name and (not topics or topic in topics)]
-        messages = [(channel.topic, message.log_time, message.data) for _, channel, message in reader.iter_messages(topics=chosen, log_time_order=True)]
+                raise BagError(
+                    f"{path}: no topic {', '.join(unknown)} in the bag; it has"
+                    f" {', '.join(sorted(types))}"
+                )
+        chosen = [
+            topic for topic in types if topic != CLOCK.name and (not topics or topic in topics)
+        ]
+        messages = [
+            (channel.topic, message.log_time, message.data)
+            for _, channel, message in reader.iter_messages(topics=chosen, log_time_order=True)
+        ]
     if not messages:
         raise BagError(f"{path}: no messages to replay")
     return {topic: types[topic] for topic in chosen}, messages
 
 
-def replay(path: Path, rate: float = 1.0, topics: Sequence[str] | None = None, loop: bool = False, delay_s: float = 1.0) -> int:
-    """Publish the bag's messages after ``delay_s`` (for subscribers to match); returns how many went out.
+def replay(
+    path: Path,
+    rate: float = 1.0,
+    topics: Sequence[str] | None = None,
+    loop: bool = False,
+    delay_s: float = 1.0,
+) -> int:
+    """Publish the bag's messages after ``delay_s`` (for subscribers to match); returns how many
+    went out.
 
     Ctrl-C stops it (``KeyboardInterrupt``). The publishers linger ``delay_s`` after the
     last message, so a reader that matched late still gets the history it asks for.
@@ -96,7 +137,8 @@ def replay(path: Path, rate: float = 1.0, topics: Sequence[str] | None = None, l
     sent = 0
     try:
         publishers: dict[str, Any] = {
-            topic: node.create_publisher(message_class(name), topic, recorded_qos(offered)) for topic, (name, offered) in types.items()
+            topic: node.create_publisher(message_class(name), topic, recorded_qos(offered))
+            for topic, (name, offered) in types.items()
         }
         clock = node.create_publisher(Clock, CLOCK.name, STEP_QOS)
         time.sleep(delay_s)

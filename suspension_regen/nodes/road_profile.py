@@ -20,9 +20,10 @@ from rcl_interfaces.msg import ParameterDescriptor
 from std_srvs.srv import Trigger
 
 from suspension_regen.blocks import KMH_TO_MPS, build_road
-from suspension_regen.config import Config, ConfigError, Value
+from suspension_regen.config import Config, Value
+from suspension_regen.errors import ConfigError
 from suspension_regen.model import iso8608
-from suspension_regen.model.road import RandomRoad
+from suspension_regen.model.road import RandomRoad, RoadProfile
 from suspension_regen.nodes.block_node import BlockNode, Input, run_node
 from suspension_regen.nodes.interfaces import CLOCK, ROAD_PROFILE, STORAGE_BUS
 
@@ -37,14 +38,32 @@ class RoadProfileNode(BlockNode):
 
     def __init__(self, **node_options: Any) -> None:
         super().__init__(**node_options)
-        self.declare_parameter("autostart", True, ParameterDescriptor(description="Start stepping as soon as the bus reports (else wait for ~/start)", read_only=True))
-        self.declare_parameter("realtime", False, ParameterDescriptor(description="Pace the steps to the wall clock", read_only=True))
         self.declare_parameter(
-            "lead_steps", 8, ParameterDescriptor(description="Steps the road may run ahead of the bus in lockstep (0: strict)", read_only=True)
+            "autostart",
+            True,
+            ParameterDescriptor(
+                description="Start stepping as soon as the bus reports (else wait for ~/start)",
+                read_only=True,
+            ),
+        )
+        self.declare_parameter(
+            "realtime",
+            False,
+            ParameterDescriptor(description="Pace the steps to the wall clock", read_only=True),
+        )
+        self.declare_parameter(
+            "lead_steps",
+            8,
+            ParameterDescriptor(
+                description="Steps the road may run ahead of the bus in lockstep (0: strict)",
+                read_only=True,
+            ),
         )
         self.started = bool(self.get_parameter("autostart").value)
         self.realtime = bool(self.get_parameter("realtime").value)
-        self.lead_steps = 0 if self.realtime else max(0, int(self.get_parameter("lead_steps").value))
+        self.lead_steps = (
+            0 if self.realtime else max(0, int(self.get_parameter("lead_steps").value))
+        )
         self.late_steps = 0
         self.worst_lateness_s = 0.0
         self._wall_start: float | None = None
@@ -67,12 +86,18 @@ class RoadProfileNode(BlockNode):
 
     def check_live(self, changes: dict[str, Value], tentative: dict[str, Value]) -> None:
         profile = tentative["road_profile.profile"]
-        if profile != "iso8608":
-            raise ConfigError(f"{', '.join(changes)}: live grade and speed changes apply to an iso8608 road; this road is {profile!r}")
+        if profile != RoadProfile.ISO8608:
+            raise ConfigError(
+                f"{', '.join(changes)}: live grade and speed changes apply to an iso8608 road; this"
+                f" road is {profile!r}"
+            )
 
     def apply_live(self, changes: dict[str, Value], config: Config) -> None:
         if isinstance(self.road, RandomRoad):
-            self.road.retune(iso8608.grade(config["road_profile.grade"]).nominal_m3, config["road_profile.speed_kmh"] * KMH_TO_MPS)
+            self.road.retune(
+                iso8608.grade(config["road_profile.grade"]).nominal_m3,
+                config["road_profile.speed_kmh"] * KMH_TO_MPS,
+            )
 
     def lag_of(self, item: Input) -> int:
         return self.lead_steps
@@ -95,7 +120,11 @@ class RoadProfileNode(BlockNode):
             self.late_steps += 1
             self.worst_lateness_s = max(self.worst_lateness_s, lateness)
             if self.late_steps == 1 or self.late_steps % 100 == 0:
-                self.report(DiagnosticStatus.WARN, f"step {step} late by {1000 * lateness:.1f} ms (bus input after its wall time); {self.late_steps} late so far")
+                self.report(
+                    DiagnosticStatus.WARN,
+                    f"step {step} late by {1000 * lateness:.1f} ms (bus input after its wall time);"
+                    f" {self.late_steps} late so far",
+                )
         return True
 
     def _paced(self) -> None:
@@ -112,7 +141,11 @@ class RoadProfileNode(BlockNode):
         self.send(CLOCK, self._clock_message, step)
 
     def health_values(self) -> dict[str, str]:
-        return {"realtime": str(self.realtime), "late_steps": str(self.late_steps), "worst_lateness_ms": f"{1000 * self.worst_lateness_s:.2f}"}
+        return {
+            "realtime": str(self.realtime),
+            "late_steps": str(self.late_steps),
+            "worst_lateness_ms": f"{1000 * self.worst_lateness_s:.2f}",
+        }
 
 
 def main(args: list[str] | None = None) -> int:

@@ -1,11 +1,13 @@
-"""Controllers: laws, semi-active clipping, the energy-aware hysteresis, LQR against the Riccati solution."""
+"""Controllers: laws, semi-active clipping, the energy-aware hysteresis, LQR against the Riccati
+solution.
+"""
 
 import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_lyapunov
 
 from suspension_regen.model.controller import Controller, ControllerSettings, lqr_gains
-from suspension_regen.model.harvester import DRIVE_MOTOR, DRIVE_OFF, DRIVE_REGENERATE
+from suspension_regen.model.harvester import Drive
 from suspension_regen.model.quarter_car import QuarterCarParameters, QuarterCarState
 
 PLANT = QuarterCarParameters(320.0, 45.0, 22000.0, 100.0, 200000.0)
@@ -21,10 +23,15 @@ def random_states(count=200, seed=4):
 
 
 def test_skyhook_and_groundhook_laws():
-    settings = ControllerSettings("active_skyhook", skyhook_damping_n_s_per_m=3000.0, passive_damping_n_s_per_m=300.0)
+    settings = ControllerSettings(
+        "active_skyhook", skyhook_damping_n_s_per_m=3000.0, passive_damping_n_s_per_m=300.0
+    )
     command = Controller(settings, PLANT).step(state(0.1, -0.2), 40.0)
-    assert command == (pytest.approx(-3000.0 * 0.1 - 300.0 * 0.3), DRIVE_MOTOR)
-    ground = ControllerSettings("semi_groundhook", groundhook_damping_n_s_per_m=1000.0, passive_damping_n_s_per_m=0.0)
+    assert command.force_n == pytest.approx(-3000.0 * 0.1 - 300.0 * 0.3)
+    assert command.drive == Drive.MOTOR
+    ground = ControllerSettings(
+        "semi_groundhook", groundhook_damping_n_s_per_m=1000.0, passive_damping_n_s_per_m=0.0
+    )
     assert Controller(ground, PLANT).law_force_n(state(0.0, -0.2)) == pytest.approx(-200.0)
 
 
@@ -32,7 +39,7 @@ def test_skyhook_and_groundhook_laws():
 def test_semi_active_only_ever_brakes_and_only_regenerates(mode):
     controller = Controller(ControllerSettings(mode), PLANT)
     commands = [(s, controller.step(s, 40.0)) for s in random_states()]
-    assert all(c.drive == DRIVE_REGENERATE for _, c in commands)
+    assert all(c.drive == Drive.REGENERATE for _, c in commands)
     assert all(c.force_n * (s.body_velocity_mps - s.wheel_velocity_mps) <= 0.0 for s, c in commands)
     assert sum(c.force_n != 0.0 for _, c in commands) > 50
 
@@ -40,24 +47,42 @@ def test_semi_active_only_ever_brakes_and_only_regenerates(mode):
 def test_passive_and_regen_command_nothing():
     for mode in ("passive", "regen"):
         controller = Controller(ControllerSettings(mode), PLANT)
-        assert all(controller.step(s, 40.0) == (0.0, DRIVE_OFF) for s in random_states(20))
+        assert all(controller.step(s, 40.0) == (0.0, Drive.OFF) for s in random_states(20))
 
 
 def test_force_limit_holds():
-    settings = ControllerSettings("active_skyhook", skyhook_damping_n_s_per_m=1e5, force_limit_n=500.0)
+    settings = ControllerSettings(
+        "active_skyhook", skyhook_damping_n_s_per_m=1e5, force_limit_n=500.0
+    )
     assert Controller(settings, PLANT).law_force_n(state(1.0)) == -500.0
 
 
 def test_energy_aware_spends_only_while_the_capacitor_holds_energy():
-    settings = ControllerSettings("energy_aware", spend_above_voltage_v=36.0, harvest_below_voltage_v=30.0)
+    settings = ControllerSettings(
+        "energy_aware", spend_above_voltage_v=36.0, harvest_below_voltage_v=30.0
+    )
     controller = Controller(settings, PLANT)
     moving = state(0.1, -0.2)
-    drives = [controller.step(moving, voltage).drive for voltage in (33.0, 35.9, 36.0, 33.0, 30.5, 30.0, 33.0, 36.5)]
-    assert drives == [DRIVE_REGENERATE, DRIVE_REGENERATE, DRIVE_MOTOR, DRIVE_MOTOR, DRIVE_MOTOR, DRIVE_REGENERATE, DRIVE_REGENERATE, DRIVE_MOTOR]
+    drives = [
+        controller.step(moving, voltage).drive
+        for voltage in (33.0, 35.9, 36.0, 33.0, 30.5, 30.0, 33.0, 36.5)
+    ]
+    assert drives == [
+        Drive.REGENERATE,
+        Drive.REGENERATE,
+        Drive.MOTOR,
+        Drive.MOTOR,
+        Drive.MOTOR,
+        Drive.REGENERATE,
+        Drive.REGENERATE,
+        Drive.MOTOR,
+    ]
 
 
 def _hamiltonian_riccati(a, b, q, r, n):
-    """The stabilising ARE solution from the stable invariant subspace of the Hamiltonian (independent of scipy's solver)."""
+    """The stabilising ARE solution from the stable invariant subspace of the Hamiltonian
+    (independent of scipy's solver).
+    """
     r_inv = 1.0 / r
     a_t = a - r_inv * b @ n.T
     q_t = q - r_inv * n @ n.T
@@ -72,19 +97,32 @@ def _stationary_cost(design, gains):
     a_closed = design.a - design.b @ gains[None, :]
     road_velocity = np.array([[0.0], [0.0], [0.0], [-1.0]])
     covariance = solve_continuous_lyapunov(a_closed, -road_velocity @ road_velocity.T)
-    weight = design.q - design.n @ gains[None, :] - gains[:, None] @ design.n.T + design.r * np.outer(gains, gains)
+    weight = (
+        design.q
+        - design.n @ gains[None, :]
+        - gains[:, None] @ design.n.T
+        + design.r * np.outer(gains, gains)
+    )
     return float(np.trace(weight @ covariance))
 
 
-@pytest.mark.parametrize("weights", [(1.0, 1e3, 1e3, 1e-6), (1.0, 1e2, 1e4, 1e-5), (0.1, 1e4, 1e3, 1e-7)])
+@pytest.mark.parametrize(
+    "weights", [(1.0, 1e3, 1e3, 1e-6), (1.0, 1e2, 1e4, 1e-5), (0.1, 1e4, 1e3, 1e-7)]
+)
 def test_lqr_gains_are_the_riccati_optimum(weights):
     accel, travel, tire, force = weights
     settings = ControllerSettings(
-        "active_lqr", lqr_body_accel_weight=accel, lqr_travel_weight_per_s4=travel, lqr_tire_weight_per_s4=tire, lqr_force_weight_per_kg2=force
+        "active_lqr",
+        lqr_body_accel_weight=accel,
+        lqr_travel_weight_per_s4=travel,
+        lqr_tire_weight_per_s4=tire,
+        lqr_force_weight_per_kg2=force,
     )
     design = lqr_gains(PLANT, settings)
     independent = _hamiltonian_riccati(design.a, design.b, design.q, design.r, design.n)
-    assert design.riccati == pytest.approx(independent, rel=1e-6, abs=1e-9 * np.abs(independent).max())
+    assert design.riccati == pytest.approx(
+        independent, rel=1e-6, abs=1e-9 * np.abs(independent).max()
+    )
     expected = (design.b.T @ independent + design.n.T)[0] / design.r
     assert design.gains == pytest.approx(expected, rel=1e-6)
     assert np.all(np.linalg.eigvals(design.a - design.b @ design.gains[None, :]).real < 0.0)
@@ -101,11 +139,18 @@ def test_lqr_law_is_state_feedback():
     gains = lqr_gains(PLANT, settings).gains
     s = state(0.05, -0.3, 0.004, -0.001)
     expected = -float(gains @ np.array([0.05, -0.3, 0.004, -0.001]))
-    assert Controller(settings, PLANT).law_force_n(s) == pytest.approx(max(-2000.0, min(2000.0, expected)))
+    assert Controller(settings, PLANT).law_force_n(s) == pytest.approx(
+        max(-2000.0, min(2000.0, expected))
+    )
 
 
 def test_bad_settings_are_refused():
     with pytest.raises(ValueError, match="unknown controller mode 'fuzzy'"):
         Controller(ControllerSettings("fuzzy"), PLANT)
     with pytest.raises(ValueError, match="must not exceed"):
-        Controller(ControllerSettings("energy_aware", spend_above_voltage_v=10.0, harvest_below_voltage_v=20.0), PLANT)
+        Controller(
+            ControllerSettings(
+                "energy_aware", spend_above_voltage_v=10.0, harvest_below_voltage_v=20.0
+            ),
+            PLANT,
+        )

@@ -1,6 +1,8 @@
 """Linkage-generator block: clutch behaviour, force direction, energy booked."""
 
+import itertools
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -12,7 +14,11 @@ RATE_HZ = 1000.0
 
 
 def drive(clutch, travel_of_t, seconds=2.0, source=(0.0, 50.0), **keys):
-    overrides = ["active_controller.mode=regen", f"linkage_generator.clutch={clutch}", f"sim.rate_hz={RATE_HZ}"] + [f"linkage_generator.{k}={v}" for k, v in keys.items()]
+    overrides = [
+        "active_controller.mode=regen",
+        f"linkage_generator.clutch={clutch}",
+        f"sim.rate_hz={RATE_HZ}",
+    ] + [f"linkage_generator.{k}={v}" for k, v in keys.items()]
     harvester = build_harvester(resolve(None, overrides), strut_mass=math.inf)
     dt = 1.0 / RATE_HZ
     steps = []
@@ -22,18 +28,32 @@ def drive(clutch, travel_of_t, seconds=2.0, source=(0.0, 50.0), **keys):
     return harvester, steps
 
 
-def sine(amplitude=0.006, frequency=1.5):
+def sine(
+    amplitude: float = 0.006, frequency: float = 1.5
+) -> Callable[[float], tuple[float, float, float]]:
+    """Travel, its rate and its acceleration of a sine stroke, as functions of time."""
     w = 2 * math.pi * frequency
-    return lambda t: (amplitude * math.sin(w * t), amplitude * w * math.cos(w * t), -amplitude * w * w * math.sin(w * t))
+    return lambda t: (
+        amplitude * math.sin(w * t),
+        amplitude * w * math.cos(w * t),
+        -amplitude * w * w * math.sin(w * t),
+    )
 
 
 @pytest.mark.parametrize("clutch", ["one_way", "locked", "dual"])
 def test_force_only_ever_resists_the_stroke_without_stored_energy(clutch):
-    """No rotor inertia and no winding inductance: nothing can push back, the machine only brakes."""
+    """No rotor inertia and no winding inductance: nothing can push back, the machine only
+    brakes.
+    """
     motion = sine()
     _, steps = drive(clutch, motion, rotor_inertia_kg_m2=0.0, phase_inductance_h=0.0)
     dt = 1.0 / RATE_HZ
-    works = np.array([s.force_n * (motion((i + 1) * dt)[0] - motion(i * dt)[0]) for i, (_, s) in enumerate(steps)])
+    works = np.array(
+        [
+            s.force_n * (motion((i + 1) * dt)[0] - motion(i * dt)[0])
+            for i, (_, s) in enumerate(steps)
+        ]
+    )
     assert np.all(works <= 1e-9)
     assert np.min(works) < -1e-3
 
@@ -46,7 +66,11 @@ def test_one_way_acts_on_compression_only_and_the_rotor_coasts_on_extension():
     assert any(s.engaged and s.force_n > 0.0 for s in compression)
     assert all(s.rotor_speed_rad_s >= 0.0 for _, s in steps)
     speeds = [(rate, s.rotor_speed_rad_s) for rate, s in steps[500:]]
-    assert all(later <= earlier + 1e-12 for (rate, earlier), (_, later) in zip(speeds, speeds[1:]) if rate > 0.05)
+    assert all(
+        later <= earlier + 1e-12
+        for (rate, earlier), (_, later) in itertools.pairwise(speeds)
+        if rate > 0.05
+    )
 
 
 def test_one_way_extension_option_mirrors():
@@ -59,22 +83,28 @@ def test_dual_harvests_both_strokes_more_than_one_way():
     one_way, _ = drive("one_way", sine())
     dual, steps = drive("dual", sine())
     assert dual.ledger.electrical.dc_energy_j > 1.5 * one_way.ledger.electrical.dc_energy_j
-    assert any(s.force_n > 0 for rate, s in steps if rate < -0.05) and any(s.force_n < 0 for rate, s in steps if rate > 0.05)
+    assert any(s.force_n > 0 for rate, s in steps if rate < -0.05) and any(
+        s.force_n < 0 for rate, s in steps if rate > 0.05
+    )
 
 
 @pytest.mark.parametrize("clutch", ["one_way", "locked", "dual"])
 def test_imposed_stroke_energy_closes(clutch):
-    """On the rig (velocity source) the work of the force on the exact imposed stroke equals what the block booked."""
+    """On the rig (velocity source) the work of the force on the exact imposed stroke equals what
+    the block booked.
+    """
     motion = sine(0.006, 1.2)
     harvester, steps = drive(clutch, motion, seconds=4.0)
     dt = 1.0 / RATE_HZ
-    work = sum(-s.force_n * (motion((i + 1) * dt)[0] - motion(i * dt)[0]) for i, (_, s) in enumerate(steps))
+    work = sum(
+        -s.force_n * (motion((i + 1) * dt)[0] - motion(i * dt)[0]) for i, (_, s) in enumerate(steps)
+    )
     assert harvester.ledger.mechanical_j > 0.0
     assert harvester.ledger.mechanical_j == pytest.approx(work, rel=0.01)
 
 
 def test_end_stop_holds_the_disc_and_pushes_back():
-    harvester, steps = drive("locked", lambda t: (0.05, 0.0, 0.0), seconds=0.01)
+    _harvester, steps = drive("locked", lambda t: (0.05, 0.0, 0.0), seconds=0.01)
     assert all(s.end_stop for _, s in steps)
     assert all(s.force_n < 0.0 for _, s in steps)
     assert all(s.disc_speed_rad_s == 0.0 for _, s in steps)
@@ -84,25 +114,38 @@ def test_end_stop_holds_the_disc_and_pushes_back():
 def test_compliant_linkage_twists_by_torque_over_stiffness_and_conserves(clutch):
     """The paper's thin-walled-cylinder model: twist is T / k; the bench's energy still closes."""
     motion = sine(0.006, 1.2)
-    rigid, rigid_steps = drive(clutch, motion, seconds=4.0)
+    rigid, _rigid_steps = drive(clutch, motion, seconds=4.0)
     compliant, steps = drive(clutch, motion, seconds=4.0, torsion_model="thin_walled_cylinder")
     dt = 1.0 / RATE_HZ
-    work = sum(-s.force_n * (motion((i + 1) * dt)[0] - motion(i * dt)[0]) for i, (_, s) in enumerate(steps))
+    work = sum(
+        -s.force_n * (motion((i + 1) * dt)[0] - motion(i * dt)[0]) for i, (_, s) in enumerate(steps)
+    )
     assert compliant.ledger.mechanical_j == pytest.approx(work, rel=0.01)
     stiffness = compliant.drivetrain.torsional_stiffness_n_m_per_rad
     assert 500.0 < stiffness < 1000.0
     peak_torque = max(abs(s.disc_torque_n_m) for _, s in steps)
     assert peak_torque / stiffness < 0.01
-    assert compliant.ledger.electrical.dc_energy_j == pytest.approx(rigid.ledger.electrical.dc_energy_j, rel=0.05)
+    assert compliant.ledger.electrical.dc_energy_j == pytest.approx(
+        rigid.ledger.electrical.dc_energy_j, rel=0.05
+    )
     assert compliant.ledger.clutch_j == 0.0
 
 
 def motor_drive(command_n, current_limit_a, drive="motor", seconds=2.0):
-    """The locked linkage-generator with its inverter on a slow sine stroke, asked for a constant force."""
-    overrides = ["active_controller.mode=active_skyhook", "linkage_generator.clutch=locked", f"linkage_generator.inverter_current_limit_a={current_limit_a}"]
+    """The locked linkage-generator with its inverter on a slow sine stroke, asked for a constant
+    force.
+    """
+    overrides = [
+        "active_controller.mode=active_skyhook",
+        "linkage_generator.clutch=locked",
+        f"linkage_generator.inverter_current_limit_a={current_limit_a}",
+    ]
     harvester = build_harvester(resolve(None, overrides), strut_mass=math.inf)
     motion, dt = sine(amplitude=0.002, frequency=0.5), 1.0 / 1000.0
-    steps = [harvester.step(*motion(i * dt), 40.0, 0.05, command_n, drive) for i in range(int(seconds / dt))]
+    steps = [
+        harvester.step(*motion(i * dt), 40.0, 0.05, command_n, drive)
+        for i in range(int(seconds / dt))
+    ]
     return harvester, steps
 
 
@@ -121,7 +164,14 @@ def test_current_limit_caps_the_force_by_the_kinematics():
     angle = np.array([s.disc_angle_rad for s in steps[200:]])
     per_travel = np.array([harvester.installation.angle_per_travel_rad_per_m(a) for a in angle])
     eta, ratio = harvester.drivetrain.gear_efficiency, harvester.drivetrain.gear_ratio
-    ceiling = 1.5 * harvester.generator.params.emf_constant_v_s_per_rad * 0.2 * ratio * np.abs(per_travel) / eta
+    ceiling = (
+        1.5
+        * harvester.generator.params.emf_constant_v_s_per_rad
+        * 0.2
+        * ratio
+        * np.abs(per_travel)
+        / eta
+    )
     assert np.all(np.abs(force) <= ceiling * 1.01 + 1.0)
     assert np.mean(np.abs(force) / ceiling) > 0.8
     phases = np.abs(np.array([s.phase_currents_a for s in steps]))

@@ -19,7 +19,9 @@ K_E, R, L, R_ON, POLES = 0.2781, 2.0, 0.1082, 0.05, 4
 
 
 def integrate(start, voltage, emf, reactance, dt):
-    """``L dI/dt = E - V - (R + R_on + jX) I`` by a tight Runge-Kutta, with the integrals of I and |I|^2."""
+    """``L dI/dt = E - V - (R + R_on + jX) I`` by a tight Runge-Kutta, with the integrals of I and
+    |I|^2.
+    """
     impedance = complex(R + R_ON, reactance)
 
     def rhs(_, y):
@@ -34,7 +36,12 @@ def integrate(start, voltage, emf, reactance, dt):
 
 @pytest.mark.parametrize(
     ("start", "target", "speed", "bus"),
-    [(0.2 + 0.1j, 1.5 + 0.0j, 60.0, 40.0), (-0.5 + 0.0j, -2.0 + 0.0j, -120.0, 40.0), (1.0 - 0.3j, -1.0 + 0.0j, 250.0, 24.0), (0.0j, 0.5 + 0.0j, 0.0, 40.0)],
+    [
+        (0.2 + 0.1j, 1.5 + 0.0j, 60.0, 40.0),
+        (-0.5 + 0.0j, -2.0 + 0.0j, -120.0, 40.0),
+        (1.0 - 0.3j, -1.0 + 0.0j, 250.0, 24.0),
+        (0.0j, 0.5 + 0.0j, 0.0, 40.0),
+    ],
 )
 def test_closed_form_step_matches_numerical_integration_and_balances(start, target, speed, bus):
     emf, reactance, dt = K_E * speed, POLES * speed * L, 1e-3
@@ -43,9 +50,16 @@ def test_closed_form_step_matches_numerical_integration_and_balances(start, targ
     assert step.end_current_a == pytest.approx(end, abs=1e-9)
     assert step.copper_j == pytest.approx(1.5 * R * square, rel=1e-7, abs=1e-12)
     assert step.emf_j == pytest.approx(1.5 * emf * charge_like, rel=1e-7, abs=1e-12)
-    assert step.resisting_torque_n_m == pytest.approx(1.5 * K_E * charge_like / dt, rel=1e-7, abs=1e-12)
+    assert step.resisting_torque_n_m == pytest.approx(
+        1.5 * K_E * charge_like / dt, rel=1e-7, abs=1e-12
+    )
     # The bus receives what the terminals deliver: 1.5 Re(V conj(int I dt)), switches inside.
-    terminal = 1.5 * (step.voltage_v * np.conj(_current_integral(start, step.voltage_v, emf, reactance, dt))).real
+    terminal = (
+        1.5
+        * (
+            step.voltage_v * np.conj(_current_integral(start, step.voltage_v, emf, reactance, dt))
+        ).real
+    )
     assert step.dc_energy_j == pytest.approx(terminal, rel=1e-7, abs=1e-10)
     assert abs(step.voltage_v) <= voltage_limit_v(bus) * (1 + 1e-12)
 
@@ -63,7 +77,9 @@ def _current_integral(start, voltage, emf, reactance, dt):
 
 
 def test_dead_beat_reaches_the_target_when_the_bus_allows_it():
-    step = drive_step(0j, 0.1 + 0j, K_E * 20.0, POLES * 20.0 * L, R, L, R_ON, K_E, voltage_limit_v(48.0), 1e-3)
+    step = drive_step(
+        0j, 0.1 + 0j, K_E * 20.0, POLES * 20.0 * L, R, L, R_ON, K_E, voltage_limit_v(48.0), 1e-3
+    )
     assert abs(step.voltage_v) < voltage_limit_v(48.0)
     assert step.end_current_a == pytest.approx(0.1 + 0j, abs=1e-12)
 
@@ -80,15 +96,22 @@ def test_voltage_limit_slows_the_current():
 
 def test_motoring_draws_from_the_bus_and_braking_feeds_it():
     speed = 50.0
-    brake = drive_step(0.5 + 0j, 0.5 + 0j, K_E * speed, POLES * speed * L, R, L, R_ON, K_E, voltage_limit_v(48.0), 1e-3)
-    motor = drive_step(-0.5 + 0j, -0.5 + 0j, K_E * speed, POLES * speed * L, R, L, R_ON, K_E, voltage_limit_v(48.0), 1e-3)
+
+    def at_speed(current_a: complex):
+        emf, reactance = K_E * speed, POLES * speed * L
+        limit = voltage_limit_v(48.0)
+        return drive_step(current_a, current_a, emf, reactance, R, L, R_ON, K_E, limit, 1e-3)
+
+    brake, motor = at_speed(0.5 + 0j), at_speed(-0.5 + 0j)
     assert brake.dc_energy_j > 0.0 and brake.resisting_torque_n_m > 0.0
     assert motor.dc_energy_j < 0.0 and motor.resisting_torque_n_m < 0.0
     assert motor.switch_j == pytest.approx(R_ON / R * motor.copper_j)
 
 
 def test_field_weakening_only_where_the_emf_needs_it():
-    low = current_target(0.2, K_E, K_E * 20.0, POLES * 20.0 * L, R + R_ON, voltage_limit_v(48.0), 5.0)
+    low = current_target(
+        0.2, K_E, K_E * 20.0, POLES * 20.0 * L, R + R_ON, voltage_limit_v(48.0), 5.0
+    )
     assert low.imag == 0.0 and low.real == pytest.approx(0.2 / (1.5 * K_E))
     speed = 150.0
     emf, reactance, limit = K_E * speed, POLES * speed * L, voltage_limit_v(48.0)
@@ -110,4 +133,4 @@ def test_park_transform_round_trips_and_keeps_the_magnetic_energy():
     # In phase with the EMF e_k = K_e w sin(phi_k), a real phasor is pure torque current.
     phases = phases_from_phasor(1.0 + 0j, 0.3)
     emfs = [math.sin(0.3 - 2.0 * math.pi * k / 3.0) for k in range(3)]
-    assert sum(e * i for e, i in zip(emfs, phases)) == pytest.approx(1.5)
+    assert sum(e * i for e, i in zip(emfs, phases, strict=True)) == pytest.approx(1.5)

@@ -1,6 +1,5 @@
 """ISO 8608 table, PSD estimation and grade classification."""
 
-import csv
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +14,7 @@ def test_grades_follow_table_1():
     assert list(iso8608.GRADES) == list("ABCDEFGH")
     assert iso8608.grade("A").nominal_m3 == pytest.approx(16e-6)
     assert iso8608.grade("H").upper_m3 == pytest.approx(524288e-6)
-    for letter, grade in iso8608.GRADES.items():
+    for grade in iso8608.GRADES.values():
         assert grade.lower_m3 < grade.nominal_m3 < grade.upper_m3
         assert grade.nominal_m3 == pytest.approx(np.sqrt(grade.lower_m3 * grade.upper_m3))
 
@@ -27,7 +26,7 @@ def test_shipped_table_is_the_papers():
 
 
 def test_unknown_grade_is_refused_with_the_allowed_letters():
-    with pytest.raises(ValueError, match="'Z'.*A, B, C, D, E, F, G, H"):
+    with pytest.raises(ValueError, match=r"'Z'.*A, B, C, D, E, F, G, H"):
         iso8608.grade("Z")
 
 

@@ -1,11 +1,18 @@
-"""Three-bar hyperboloid linkage: the paper's stroke, inverse, velocity ratio, interference, virtual work."""
+"""Three-bar hyperboloid linkage: the paper's stroke, inverse, velocity ratio, interference, virtual
+work.
+"""
 
 import math
 
 import numpy as np
 import pytest
 
-from suspension_regen.model.linkage import LinkageGeometry, LinkageInstallation, force_from_torque_n, hollow_shaft_torsional_stiffness_n_m_per_rad
+from suspension_regen.model.linkage import (
+    LinkageGeometry,
+    LinkageInstallation,
+    force_from_torque_n,
+    hollow_shaft_torsional_stiffness_n_m_per_rad,
+)
 
 PROTOTYPE = LinkageGeometry(rod_length_m=0.140, anchor_radius_m=0.035, rod_diameter_m=0.005)
 
@@ -25,12 +32,14 @@ def test_drop_has_period_two_pi_and_rises_then_falls():
 
 def test_general_anchor_formula_matches_the_closed_form():
     """h = sqrt(l^2 - a^2 - b^2) with the paper's a, b (Eq. 31) for A1 straight below B1."""
-    l, r = 0.140, 0.035
+    rod, r = 0.140, 0.035
     for alpha in np.linspace(0.1, 3.0, 7):
         x_a, y_a, x_b, y_b = r, 0.0, r, 0.0
         a = x_a * math.cos(alpha) - y_a * math.sin(alpha) - x_b
         b = y_a * math.cos(alpha) + x_a * math.sin(alpha) - y_b
-        assert math.sqrt(l * l - a * a - b * b) == pytest.approx(PROTOTYPE.height_m(alpha), rel=1e-12)
+        assert math.sqrt(rod * rod - a * a - b * b) == pytest.approx(
+            PROTOTYPE.height_m(alpha), rel=1e-12
+        )
 
 
 def test_inverse_and_velocity_ratio_and_curvature():
@@ -41,7 +50,9 @@ def test_inverse_and_velocity_ratio_and_curvature():
         numeric = (PROTOTYPE.angle_rad(height + dh) - PROTOTYPE.angle_rad(height - dh)) / (2 * dh)
         assert PROTOTYPE.angle_per_height_rad_per_m(alpha) == pytest.approx(numeric, rel=1e-5)
         dh = 1e-5
-        second = (PROTOTYPE.angle_rad(height + dh) - 2 * alpha + PROTOTYPE.angle_rad(height - dh)) / dh**2
+        second = (
+            PROTOTYPE.angle_rad(height + dh) - 2 * alpha + PROTOTYPE.angle_rad(height - dh)
+        ) / dh**2
         assert PROTOTYPE.angle_curvature_rad_per_m2(alpha) == pytest.approx(second, rel=5e-3)
     with pytest.raises(ValueError, match="outside the linkage's reach"):
         PROTOTYPE.angle_rad(0.2)
@@ -74,10 +85,14 @@ def test_torsional_stiffness_of_the_imaginary_cylinder():
 
 
 def test_installation_maps_travel_and_holds_at_end_stops():
-    inst = LinkageInstallation(PROTOTYPE, math.radians(90), 0.5, math.radians(30), math.radians(150), 2e5, 0.0)
+    inst = LinkageInstallation(
+        PROTOTYPE, math.radians(90), 0.5, math.radians(30), math.radians(150), 2e5, 0.0
+    )
     low, high = inst.travel_range_m
     assert low < 0.0 < high
-    assert inst.disc_angle_rad(0.0) == (pytest.approx(math.radians(90)), False)
+    rest_angle, rest_stopped = inst.disc_angle_rad(0.0)
+    assert rest_angle == pytest.approx(math.radians(90))
+    assert not rest_stopped
     angle, stopped = inst.disc_angle_rad(0.5 * high)
     assert angle < math.radians(90) and not stopped
     assert inst.disc_angle_rad(high + 0.001) == (math.radians(30), True)

@@ -6,7 +6,12 @@ import math
 import numpy as np
 import pytest
 
-from suspension_regen.model.rectifier import firing_factor, mean_value_dc_current_a, solve_bridge, solve_pattern
+from suspension_regen.model.rectifier import (
+    firing_factor,
+    mean_value_dc_current_a,
+    solve_bridge,
+    solve_pattern,
+)
 
 
 def test_nothing_flows_below_bus_plus_two_drops():
@@ -16,15 +21,21 @@ def test_nothing_flows_below_bus_plus_two_drops():
 
 
 def test_two_phase_conduction_closed_form():
-    i0, i1, i2, dc_current, dc_voltage, positive, negative = solve_bridge(10.0, 0.0, -10.0, 2.0, 0.5, 12.0, 1.0)
+    i0, i1, i2, dc_current, dc_voltage, positive, negative = solve_bridge(
+        10.0, 0.0, -10.0, 2.0, 0.5, 12.0, 1.0
+    )
     assert dc_current == pytest.approx((20.0 - 12.0 - 1.0) / (4.0 + 1.0))
     assert i0 + i1 + i2 == pytest.approx(0.0, abs=1e-12)
     assert dc_voltage == pytest.approx(12.0 + dc_current)
     assert (positive, negative) == (1, 4)
 
 
-def _is_consistent(emf, resistance, drop, source_v, source_ohm, positive, negative):
-    *currents, dc_current, u, star = solve_pattern(*emf, resistance, drop, source_v, source_ohm, positive, negative)
+def _is_consistent(
+    emf: tuple[float, float, float], resistance, drop, source_v, source_ohm, positive, negative
+):
+    *currents, dc_current, u, star = solve_pattern(
+        *emf, resistance, drop, source_v, source_ohm, positive, negative
+    )
     for k in range(3):
         terminal = emf[k] + star - resistance * currents[k]
         if positive >> k & 1:
@@ -44,7 +55,8 @@ def test_solution_is_the_unique_consistent_conduction_pattern():
     """Against brute force over every conduction pattern, on random bridges."""
     rng = np.random.default_rng(0)
     for _ in range(300):
-        emf = tuple(rng.normal(0.0, 20.0, 3))
+        e0, e1, e2 = rng.normal(0.0, 20.0, 3).tolist()
+        emf = (e0, e1, e2)
         resistance, drop = rng.uniform(0.1, 10.0), rng.uniform(0.0, 1.0)
         source_v, source_ohm = rng.uniform(0.0, 30.0), rng.uniform(0.0, 5.0)
         valid = []
@@ -54,7 +66,9 @@ def test_solution_is_the_unique_consistent_conduction_pattern():
                 for negative_count in range(1, len(rest) + 1):
                     for negative in itertools.combinations(rest, negative_count):
                         masks = sum(1 << k for k in positive), sum(1 << k for k in negative)
-                        currents = _is_consistent(emf, resistance, drop, source_v, source_ohm, *masks)
+                        currents = _is_consistent(
+                            emf, resistance, drop, source_v, source_ohm, *masks
+                        )
                         if currents is not None:
                             valid.append(currents)
         solution = solve_bridge(*emf, resistance, drop, source_v, source_ohm)
@@ -75,5 +89,7 @@ def test_firing_factor_follows_the_papers_two_branches():
 
 
 def test_mean_value_current():
-    assert mean_value_dc_current_a(30.0, 1.0, 3.0, 0.5, 20.0, 1.0) == pytest.approx((30 - 1 - 20) / (2 + 3 + 1))
+    assert mean_value_dc_current_a(30.0, 1.0, 3.0, 0.5, 20.0, 1.0) == pytest.approx(
+        (30 - 1 - 20) / (2 + 3 + 1)
+    )
     assert mean_value_dc_current_a(20.0, 1.0, 3.0, 0.5, 20.0, 1.0) == 0.0

@@ -6,7 +6,14 @@ import numpy as np
 import pytest
 
 from suspension_regen.model import iso8608
-from suspension_regen.model.road import EventRoad, RandomRoad, RoadSegment, SineRoad, SweepRoad, stationary_height_variance_m2
+from suspension_regen.model.road import (
+    EventRoad,
+    RandomRoad,
+    RoadSegment,
+    SineRoad,
+    SweepRoad,
+    stationary_height_variance_m2,
+)
 
 CUTOFF = 0.011
 
@@ -16,11 +23,16 @@ def drive(road, steps):
     return np.array([s.height_m for s in samples]), samples
 
 
-@pytest.mark.parametrize(("letter", "speed_mps", "period_s"), [("A", 10.0, 0.002), ("C", 20.0, 0.001), ("E", 30.0, 0.002)])
+@pytest.mark.parametrize(
+    ("letter", "speed_mps", "period_s"),
+    [("A", 10.0, 0.002), ("C", 20.0, 0.001), ("E", 30.0, 0.002)],
+)
 def test_generated_psd_recovers_requested_grade(letter, speed_mps, period_s):
     """Welch estimate of a long profile, mapped to spatial frequency, gives Gq(n0) within 15 %."""
     roughness = iso8608.grade(letter).nominal_m3
-    road = RandomRoad([RoadSegment(roughness, math.inf, speed_mps)], CUTOFF, seed=11, period_s=period_s)
+    road = RandomRoad(
+        [RoadSegment(roughness, math.inf, speed_mps)], CUTOFF, seed=11, period_s=period_s
+    )
     heights, _ = drive(road, 400_000)
     estimate = iso8608.estimate_roughness_m3(heights, speed_mps * period_s)
     assert estimate == pytest.approx(roughness, rel=0.15)
@@ -31,7 +43,9 @@ def test_height_variance_is_the_filters_stationary_variance():
     roughness = iso8608.grade("C").nominal_m3
     road = RandomRoad([RoadSegment(roughness, math.inf, 20.0)], CUTOFF, seed=5, period_s=0.01)
     heights, _ = drive(road, 400_000)
-    assert np.var(heights) == pytest.approx(stationary_height_variance_m2(roughness, CUTOFF), rel=0.1)
+    assert np.var(heights) == pytest.approx(
+        stationary_height_variance_m2(roughness, CUTOFF), rel=0.1
+    )
 
 
 def test_same_seed_same_road_other_seed_other_road():
@@ -46,7 +60,11 @@ def test_same_seed_same_road_other_seed_other_road():
 
 
 def test_variable_road_switches_grade_and_speed_at_segment_ends():
-    segments = [RoadSegment(16e-6, 100.0, 10.0), RoadSegment(4096e-6, 200.0, 20.0), RoadSegment(256e-6, 50.0, 5.0)]
+    segments = [
+        RoadSegment(16e-6, 100.0, 10.0),
+        RoadSegment(4096e-6, 200.0, 20.0),
+        RoadSegment(256e-6, 50.0, 5.0),
+    ]
     road = RandomRoad(segments, CUTOFF, seed=2, period_s=0.01)
     _, samples = drive(road, 5000)
     speeds = np.array([s.speed_mps for s in samples])
@@ -61,7 +79,12 @@ def test_variable_road_switches_grade_and_speed_at_segment_ends():
 
 def test_variable_road_roughness_follows_segments():
     smooth, rough = iso8608.grade("B").nominal_m3, iso8608.grade("E").nominal_m3
-    road = RandomRoad([RoadSegment(smooth, 4000.0, 20.0), RoadSegment(rough, math.inf, 20.0)], CUTOFF, seed=4, period_s=0.005)
+    road = RandomRoad(
+        [RoadSegment(smooth, 4000.0, 20.0), RoadSegment(rough, math.inf, 20.0)],
+        CUTOFF,
+        seed=4,
+        period_s=0.005,
+    )
     heights, samples = drive(road, 100_000)
     distance = np.array([s.distance_m for s in samples])
     spacing = 20.0 * 0.005

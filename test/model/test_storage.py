@@ -8,7 +8,14 @@ from suspension_regen.model.storage import Storage, StorageParameters
 
 
 def bus(**changes):
-    values = dict(capacitance_f=10.0, esr_ohm=0.05, leakage_resistance_ohm=1e4, rated_voltage_v=16.0, initial_voltage_v=12.0, load_resistance_ohm=100.0)
+    values = {
+        "capacitance_f": 10.0,
+        "esr_ohm": 0.05,
+        "leakage_resistance_ohm": 1e4,
+        "rated_voltage_v": 16.0,
+        "initial_voltage_v": 12.0,
+        "load_resistance_ohm": 100.0,
+    }
     values.update(changes)
     return Storage(StorageParameters(**values), 0.001)
 
@@ -32,7 +39,9 @@ def test_constant_current_charges_and_energy_splits():
         storage.step(current * 0.001, current**2 * 0.001)
     ledger = storage.ledger
     assert ledger.stored_change_j == pytest.approx(storage.stored_energy_j - start, rel=1e-12)
-    split = ledger.load_j + ledger.esr_j + ledger.leakage_j + ledger.shunt_j + ledger.stored_change_j
+    split = (
+        ledger.load_j + ledger.esr_j + ledger.leakage_j + ledger.shunt_j + ledger.stored_change_j
+    )
     assert split == pytest.approx(delivered, rel=1e-4)
     expected_rise = (current - 12.0 / 100.0) * 5.0 / 10.0
     assert storage.capacitor_voltage_v - 12.0 == pytest.approx(expected_rise, rel=0.02)
@@ -44,7 +53,9 @@ def test_self_discharge_through_load_and_leakage():
         storage.step(0.0, 0.0)
     tau = 10.0 / (1.0 / (1e9 + 0.05) + 1.0 / 1e4)
     assert storage.capacitor_voltage_v == pytest.approx(12.0 * math.exp(-10.0 / tau), rel=1e-6)
-    assert storage.ledger.leakage_j == pytest.approx(0.5 * 10.0 * (12.0**2 - storage.capacitor_voltage_v**2), rel=1e-3)
+    assert storage.ledger.leakage_j == pytest.approx(
+        0.5 * 10.0 * (12.0**2 - storage.capacitor_voltage_v**2), rel=1e-3
+    )
 
 
 def test_never_exceeds_rated_voltage_and_counts_the_shunt():

@@ -1,5 +1,8 @@
-"""The node graph with real nodes: equal to the offline runner, seen by an outside subscriber, two corners, faults."""
+"""The node graph with real nodes: equal to the offline runner, seen by an outside subscriber, two
+corners, faults.
+"""
 
+import itertools
 import json
 import math
 import os
@@ -8,23 +11,40 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import pytest
 import rclpy
+from conftest import default_signal_dispositions
+from geometry_msgs.msg import PointStamped
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import BatteryState
-from geometry_msgs.msg import PointStamped
 
 from suspension_regen.config import resolve
 from suspension_regen.simulation import simulate
+
+pytestmark = pytest.mark.graph
 
 TIMEOUT_S = 240
 
 
 def run_command(*args):
     return [sys.executable, "-m", "suspension_regen.cli", "run", "--no-record", *args]
+
+
+def start_slow_run(duration_s=60.0):
+    """A real-time drive at 100 Hz, by default a minute, long enough for a test to act on it while
+    it runs; started as a terminal would start it (the test may signal it).
+    """
+    return subprocess.Popen(
+        run_command("--duration", str(duration_s), "--realtime", "--set", "sim.rate_hz=100.0"),
+        preexec_fn=default_signal_dispositions,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def flat(metrics, prefix=""):
@@ -46,7 +66,9 @@ def assert_metrics_equal(graph, offline, rel=1e-6):
 
 
 def graph_metrics(*args):
-    done = subprocess.run(run_command("--json", *args), capture_output=True, text=True, timeout=TIMEOUT_S)
+    done = subprocess.run(
+        run_command("--json", *args), check=False, capture_output=True, text=True, timeout=TIMEOUT_S
+    )
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout)
 
@@ -57,7 +79,11 @@ def test_graph_metrics_equal_the_offline_runner():
 
 
 def test_single_process_graph_equals_offline_and_is_deterministic():
-    overrides = ["active_controller.mode=semi_skyhook", "linkage_generator.clutch=one_way", "road_profile.seed=9"]
+    overrides = [
+        "active_controller.mode=semi_skyhook",
+        "linkage_generator.clutch=one_way",
+        "road_profile.seed=9",
+    ]
     sets = [item for override in overrides for item in ("--set", override)]
     first = graph_metrics("--duration", "1.5", "--single-process", *sets)
     second = graph_metrics("--duration", "1.5", "--single-process", *sets)
@@ -66,14 +92,40 @@ def test_single_process_graph_equals_offline_and_is_deterministic():
 
 
 def test_passive_graph_equals_offline():
-    graph = graph_metrics("--duration", "1", "--single-process", "--set", "active_controller.mode=passive", "--set", "sim.rate_hz=500.0")
-    assert_metrics_equal(graph, simulate(resolve(None, ["active_controller.mode=passive", "sim.rate_hz=500.0"], 1.0)).metrics)
+    graph = graph_metrics(
+        "--duration",
+        "1",
+        "--single-process",
+        "--set",
+        "active_controller.mode=passive",
+        "--set",
+        "sim.rate_hz=500.0",
+    )
+    assert_metrics_equal(
+        graph,
+        simulate(
+            resolve(None, ["active_controller.mode=passive", "sim.rate_hz=500.0"], 1.0)
+        ).metrics,
+    )
 
 
 def test_two_namespaced_corners_at_once():
     corners = {"/corner_fl": 1, "/corner_rr": 2}
     processes = {
-        namespace: subprocess.Popen(run_command("--json", "--duration", "1.5", "--namespace", namespace, "--set", f"road_profile.seed={seed}"), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        namespace: subprocess.Popen(
+            run_command(
+                "--json",
+                "--duration",
+                "1.5",
+                "--namespace",
+                namespace,
+                "--set",
+                f"road_profile.seed={seed}",
+            ),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         for namespace, seed in corners.items()
     }
     for namespace, process in processes.items():
@@ -81,19 +133,6 @@ def test_two_namespaced_corners_at_once():
         assert process.returncode == 0, err
         offline = simulate(resolve(None, [f"road_profile.seed={corners[namespace]}"], 1.5)).metrics
         assert_metrics_equal(json.loads(out), offline)
-
-
-@pytest.fixture
-def ros_node():
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = rclpy.create_node("outside_observer", context=context)
-    executor = rclpy.executors.SingleThreadedExecutor(context=context)
-    executor.add_node(node)
-    yield node, executor
-    executor.shutdown()
-    node.destroy_node()
-    rclpy.shutdown(context=context)
 
 
 def spin_until(executor, condition, timeout_s):
@@ -104,7 +143,9 @@ def spin_until(executor, condition, timeout_s):
 
 
 def answered(executor, send, timeout_s=30, resend_s=2.0):
-    """The result of a service call, sent again while unanswered: a response can be lost before the server matches the client."""
+    """The result of a service call, sent again while unanswered: a response can be lost before the
+    server matches the client.
+    """
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         future = send()
@@ -117,22 +158,23 @@ def answered(executor, send, timeout_s=30, resend_s=2.0):
 def test_an_outside_subscriber_receives_storage_state_and_clock(ros_node):
     """A plain rclpy node, default QoS, none of this package's code."""
     node, executor = ros_node
-    states, clocks = [], []
+    states: list[BatteryState] = []
+    clocks: list[Any] = []
     node.create_subscription(BatteryState, "/suspension/storage/state", states.append, 10)
     node.create_subscription(Clock, "/clock", clocks.append, 10)
-    process = subprocess.Popen(run_command("--duration", "4", "--realtime", "--set", "sim.rate_hz=100.0"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    process = start_slow_run(duration_s=4.0)
     try:
         assert spin_until(executor, lambda: len(states) > 20 and len(clocks) > 20, 120)
     finally:
         _, err = process.communicate(timeout=TIMEOUT_S)
     assert process.returncode == 0, err
     times = [c.clock.sec + 1e-9 * c.clock.nanosec for c in clocks]
-    assert all(b > a for a, b in zip(times, times[1:]))
+    assert all(b > a for a, b in itertools.pairwise(times))
     assert all(40.0 < s.voltage < 48.5 and s.present and 0.0 < s.percentage <= 1.0 for s in states)
 
 
 def wait_for_running(executor, node, namespace="/suspension"):
-    profiles = []
+    profiles: list[PointStamped] = []
     node.create_subscription(PointStamped, f"{namespace}/road/profile", profiles.append, 10)
     assert spin_until(executor, lambda: len(profiles) > 5, 120), "the graph did not start"
     return profiles
@@ -141,28 +183,46 @@ def wait_for_running(executor, node, namespace="/suspension"):
 def set_parameter(executor, node, remote, name, value):
     client = AsyncParameterClient(node, remote)
     assert spin_until(executor, client.services_are_ready, 30)
-    return answered(executor, lambda: client.set_parameters([Parameter(name, value=value)])).results[0]
+    return answered(
+        executor, lambda: client.set_parameters([Parameter(name, value=value)])
+    ).results[0]
 
 
 def test_parameters_are_validated_over_the_ros_services_and_take_effect_live(ros_node):
     node, executor = ros_node
-    process = subprocess.Popen(run_command("--duration", "60", "--realtime", "--set", "sim.rate_hz=100.0"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    process = start_slow_run()
     try:
         profiles = wait_for_running(executor, node)
         road = "/suspension/road_profile"
         bad_grade = set_parameter(executor, node, road, "grade", "Z")
-        assert not bad_grade.successful and "road_profile.grade: 'Z' is not allowed; expected one of A, B" in bad_grade.reason
+        assert (
+            not bad_grade.successful
+            and "road_profile.grade: 'Z' is not allowed; expected one of A, B" in bad_grade.reason
+        )
         wrong_type = set_parameter(executor, node, road, "speed_kmh", 50)
         assert not wrong_type.successful
         read_only = set_parameter(executor, node, road, "sim.rate_hz", 200.0)
         assert not read_only.successful and "read-only" in read_only.reason
-        to_passive = set_parameter(executor, node, "/suspension/active_controller", "mode", "passive")
-        assert not to_passive.successful and "passive is a different suspension" in to_passive.reason
+        to_passive = set_parameter(
+            executor, node, "/suspension/active_controller", "mode", "passive"
+        )
+        assert (
+            not to_passive.successful and "passive is a different suspension" in to_passive.reason
+        )
         storage = "/suspension/rectifier_supercap"
         negative_load = set_parameter(executor, node, storage, "load_resistance_ohm", -5.0)
-        assert not negative_load.successful and "load_resistance_ohm out of range" in negative_load.reason
+        assert (
+            not negative_load.successful
+            and "load_resistance_ohm out of range" in negative_load.reason
+        )
         zero_load = set_parameter(executor, node, storage, "load_resistance_ohm", 0.0)
-        assert not zero_load.successful and "rectifier_supercap.load_resistance_ohm: 0.0 is out of range; expected a float in (0, 1e+09]" in zero_load.reason
+        assert (
+            not zero_load.successful
+            and "rectifier_supercap.load_resistance_ohm: 0.0 is out of range;"
+            " expected a float in (0, 1e+09]"
+            in zero_load.reason
+        )
+
         def last_step_m():
             return profiles[-1].point.x - profiles[-2].point.x
 
@@ -170,7 +230,9 @@ def test_parameters_are_validated_over_the_ros_services_and_take_effect_live(ros
         faster = set_parameter(executor, node, road, "speed_kmh", 80.0)
         assert faster.successful, faster.reason
         assert spin_until(executor, lambda: last_step_m() == pytest.approx(80.0 / 3.6 / 100.0), 30)
-        assert set_parameter(executor, node, "/suspension/active_controller", "skyhook_damping_n_s_per_m", 4000.0).successful
+        assert set_parameter(
+            executor, node, "/suspension/active_controller", "skyhook_damping_n_s_per_m", 4000.0
+        ).successful
     finally:
         process.send_signal(signal.SIGINT)
         _, err = process.communicate(timeout=60)
@@ -179,25 +241,35 @@ def test_parameters_are_validated_over_the_ros_services_and_take_effect_live(ros
 
 
 def children_of(pid):
-    found = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout.split()
+    found = subprocess.run(
+        ["pgrep", "-P", str(pid)], check=False, capture_output=True, text=True
+    ).stdout.split()
     return [int(p) for p in found]
 
 
 def shm_files():
-    return {p.name for p in Path("/dev/shm").iterdir() if "fastrtps" in p.name} if Path("/dev/shm").is_dir() else set()
+    return (
+        {p.name for p in Path("/dev/shm").iterdir() if "fastrtps" in p.name}
+        if Path("/dev/shm").is_dir()
+        else set()
+    )
 
 
 def node_pid(launcher_pid, node):
     for pid in children_of(launcher_pid):
-        if f"suspension_regen.nodes.{node}" in Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace"):
+        if f"suspension_regen.nodes.{node}" in Path(f"/proc/{pid}/cmdline").read_bytes().decode(
+            errors="replace"
+        ):
             return pid
     raise AssertionError(f"no {node} child")
 
 
-@pytest.mark.parametrize(("node", "how"), [("quarter_car", signal.SIGKILL), ("linkage_generator", signal.SIGSTOP)])
+@pytest.mark.parametrize(
+    ("node", "how"), [("quarter_car", signal.SIGKILL), ("linkage_generator", signal.SIGSTOP)]
+)
 def test_a_dead_or_stopped_node_stops_the_graph_and_is_named(node, how):
     shm_before = shm_files()
-    process = subprocess.Popen(run_command("--duration", "60", "--realtime", "--set", "sim.rate_hz=100.0"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    process = start_slow_run()
     try:
         context = rclpy.Context()
         rclpy.init(context=context)
@@ -228,21 +300,38 @@ def test_a_dead_or_stopped_node_stops_the_graph_and_is_named(node, how):
     assert shm_files() <= shm_before
 
 
+HALF_STEP_TOPICS = (
+    "road/profile",
+    "quarter_car/state",
+    "controller/force_command",
+    "controller/drive_mode",
+    "linkage/force",
+    "linkage/dc_output",
+    "linkage/state",
+    "energy/power",
+    "storage/bus",
+    "storage/state",
+)
+"""The step topics the run monitor counts, in the order a step publishes them."""
+
+
 @pytest.mark.parametrize(
-    ("stopped", "counts"),
+    ("stopped", "published"),
     [
-        ("linkage_generator", {"road/profile": 29, "quarter_car/state": 29, "controller/force_command": 29, "controller/drive_mode": 29, "linkage/force": 29, "linkage/dc_output": 28, "linkage/state": 28, "energy/power": 28, "storage/bus": 29, "storage/state": 28}),
-        ("rectifier_supercap", {"road/profile": 30, "quarter_car/state": 30, "controller/force_command": 30, "controller/drive_mode": 30, "linkage/force": 30, "linkage/dc_output": 30, "linkage/state": 30, "energy/power": 30, "storage/bus": 30, "storage/state": 29}),
-        ("active_controller", {"road/profile": 30, "quarter_car/state": 30, "controller/force_command": 30, "controller/drive_mode": 29, "linkage/force": 29, "linkage/dc_output": 29, "linkage/state": 29, "energy/power": 29, "storage/bus": 30, "storage/state": 29}),
-        ("quarter_car", {"road/profile": 30, "quarter_car/state": 29, "controller/force_command": 29, "controller/drive_mode": 29, "linkage/force": 29, "linkage/dc_output": 29, "linkage/state": 29, "energy/power": 29, "storage/bus": 30, "storage/state": 29}),
+        ("linkage_generator", (29, 29, 29, 29, 29, 28, 28, 28, 29, 28)),
+        ("rectifier_supercap", (30, 30, 30, 30, 30, 30, 30, 30, 30, 29)),
+        ("active_controller", (30, 30, 30, 29, 29, 29, 29, 29, 30, 29)),
+        ("quarter_car", (30, 29, 29, 29, 29, 29, 29, 29, 30, 29)),
     ],
 )
-def test_a_node_stopped_halfway_through_its_publications_is_the_one_named(stopped, counts):
-    """Real time (the road waits for this step's bus): a node stopped between two of its publications lets the others tie."""
+def test_a_node_stopped_halfway_through_its_publications_is_the_one_named(stopped, published):
+    """Real time (the road waits for this step's bus): a node stopped between two of its
+    publications lets the others tie.
+    """
     from suspension_regen.nodes.launcher import RunMonitor
 
     monitor = RunMonitor(None, resolve(None, duration_s=2.0), "/suspension")
-    monitor.counts.update(counts)
+    monitor.counts.update(zip(HALF_STEP_TOPICS, published, strict=True))
     assert monitor.stalled_node() == stopped
 
 
@@ -250,13 +339,27 @@ def test_a_node_stopped_halfway_through_its_publications_is_the_one_named(stoppe
     ("node", "arguments", "says"),
     [
         ("road_profile", ["-p", "grade:=Z"], "road_profile.grade: 'Z' is not allowed"),
-        ("road_profile", ["-p", "speed_kmh:=50"], "road_profile.speed_kmh: int 50 has the wrong type"),
-        ("rectifier_supercap", ["-p", "initial_voltage_v:=60.0"], "is above rectifier_supercap.rated_voltage_v"),
+        (
+            "road_profile",
+            ["-p", "speed_kmh:=50"],
+            "road_profile.speed_kmh: int 50 has the wrong type",
+        ),
+        (
+            "rectifier_supercap",
+            ["-p", "initial_voltage_v:=60.0"],
+            "is above rectifier_supercap.rated_voltage_v",
+        ),
         ("quarter_car", ["-p", "sim.rate_hz:=nan"], "sim.rate_hz: nan is not a finite number"),
     ],
 )
 def test_a_node_started_with_invalid_parameters_exits_2_naming_the_key(node, arguments, says):
-    done = subprocess.run([sys.executable, "-m", f"suspension_regen.nodes.{node}", "--ros-args", *arguments], capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [sys.executable, "-m", f"suspension_regen.nodes.{node}", "--ros-args", *arguments],
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert done.returncode == 2
     assert says in done.stderr and done.stderr.strip().count("\n") == 0, done.stderr
 
@@ -265,7 +368,16 @@ def test_a_node_takes_the_shipped_params_file_and_describes_its_parameters(ros_n
     observer, executor = ros_node
     shipped = Path(__file__).resolve().parents[2] / "config" / "default.yaml"
     process = subprocess.Popen(
-        [sys.executable, "-m", "suspension_regen.nodes.rectifier_supercap", "--ros-args", "--params-file", str(shipped), "-r", "__ns:=/described"],
+        [
+            sys.executable,
+            "-m",
+            "suspension_regen.nodes.rectifier_supercap",
+            "--ros-args",
+            "--params-file",
+            str(shipped),
+            "-r",
+            "__ns:=/described",
+        ],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
@@ -273,9 +385,13 @@ def test_a_node_takes_the_shipped_params_file_and_describes_its_parameters(ros_n
     try:
         client = AsyncParameterClient(observer, "/described/rectifier_supercap")
         assert spin_until(executor, client.services_are_ready, 60)
-        values = answered(executor, lambda: client.get_parameters(["initial_voltage_v", "sim.rate_hz"]))
+        values = answered(
+            executor, lambda: client.get_parameters(["initial_voltage_v", "sim.rate_hz"])
+        )
         assert [v.double_value for v in values.values] == [46.0, 1000.0]
-        described = answered(executor, lambda: client.describe_parameters(["load_resistance_ohm", "capacitance_f"]))
+        described = answered(
+            executor, lambda: client.describe_parameters(["load_resistance_ohm", "capacitance_f"])
+        )
         load, capacitance = described.descriptors
         assert not load.read_only and capacitance.read_only
         assert "Resistive load" in load.description and "[ohm]" in load.description
@@ -287,7 +403,9 @@ def test_a_node_takes_the_shipped_params_file_and_describes_its_parameters(ros_n
 
 
 def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
-    """At 1 kHz with one process per node this machine cannot keep up: steps come late, none is dropped."""
+    """At 1 kHz with one process per node this machine cannot keep up: steps come late, none is
+    dropped.
+    """
     observer, executor = ros_node
     late = []
 
@@ -300,7 +418,13 @@ def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
     from diagnostic_msgs.msg import DiagnosticArray
 
     observer.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 10)
-    process = subprocess.Popen(run_command("--json", "--duration", "2", "--realtime"), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        run_command("--json", "--duration", "2", "--realtime"),
+        preexec_fn=default_signal_dispositions,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     spin_until(executor, lambda: process.poll() is not None, TIMEOUT_S)
     out, err = process.communicate(timeout=60)
     assert process.returncode == 0, err
@@ -310,7 +434,7 @@ def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
 
 def test_sigterm_stops_every_node(ros_node):
     observer, executor = ros_node
-    process = subprocess.Popen(run_command("--duration", "60", "--realtime", "--set", "sim.rate_hz=100.0"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    process = start_slow_run()
     wait_for_running(executor, observer)
     children = children_of(process.pid)
     process.send_signal(signal.SIGTERM)

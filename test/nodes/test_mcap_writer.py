@@ -1,4 +1,6 @@
-"""The MCAP writer against the reference reader: summary, statistics, CRCs, message indexes, a cut-off file."""
+"""The MCAP writer against the reference reader: summary, statistics, CRCs, message indexes, a
+cut-off file.
+"""
 
 import io
 import struct
@@ -6,6 +8,7 @@ import zlib
 
 import pytest
 from mcap.reader import make_reader
+from mcap.records import Message
 from mcap.stream_reader import StreamReader
 
 from suspension_regen.nodes.mcap_writer import McapWriter
@@ -18,8 +21,14 @@ def written(chunk_bytes=256, finish=True):
     writer = McapWriter(stream, chunk_bytes=chunk_bytes)
     writer.start("ros2", "test")
     writer.add_metadata("run", {"seed": "7", "config": "x: 1"})
-    schemas = [writer.add_schema("pkg/msg/One", "ros2msg", b"float64 x\n"), writer.add_schema("pkg/msg/Two", "ros2msg", b"int32 y\n")]
-    channels = {topic: writer.add_channel(topic, "cdr", schemas[schema - 1], {"k": topic}) for topic, schema in TOPICS.items()}
+    schemas = [
+        writer.add_schema("pkg/msg/One", "ros2msg", b"float64 x\n"),
+        writer.add_schema("pkg/msg/Two", "ros2msg", b"int32 y\n"),
+    ]
+    channels = {
+        topic: writer.add_channel(topic, "cdr", schemas[schema - 1], {"k": topic})
+        for topic, schema in TOPICS.items()
+    }
     sent = []
     for step in range(100):
         for topic, channel in channels.items():
@@ -41,16 +50,32 @@ def test_reference_reader_reads_summary_and_every_message_with_crcs_checked():
     data, sent, _ = written()
     reader = make_reader(io.BytesIO(data), validate_crcs=True)
     summary = reader.get_summary()
-    assert {c.topic: summary.schemas[c.schema_id].name for c in summary.channels.values()} == {"/a": "pkg/msg/One", "/b": "pkg/msg/One", "/c": "pkg/msg/Two"}
-    assert all(c.metadata == {"k": c.topic} and c.message_encoding == "cdr" for c in summary.channels.values())
+    assert summary is not None
+    assert {c.topic: summary.schemas[c.schema_id].name for c in summary.channels.values()} == {
+        "/a": "pkg/msg/One",
+        "/b": "pkg/msg/One",
+        "/c": "pkg/msg/Two",
+    }
+    assert all(
+        c.metadata == {"k": c.topic} and c.message_encoding == "cdr"
+        for c in summary.channels.values()
+    )
     statistics = summary.statistics
+    assert statistics is not None
     assert statistics.message_count == len(sent)
     assert statistics.message_start_time == 10 and statistics.message_end_time == 100_000_500
     by_topic = {c.id: c.topic for c in summary.channels.values()}
-    assert {by_topic[k]: v for k, v in statistics.channel_message_counts.items()} == {t: sum(1 for s in sent if s[0] == t) for t in TOPICS}
+    assert {by_topic[k]: v for k, v in statistics.channel_message_counts.items()} == {
+        t: sum(1 for s in sent if s[0] == t) for t in TOPICS
+    }
     assert statistics.chunk_count == len(summary.chunk_indexes) > 5
-    assert [m.name for m in reader.iter_metadata()] == ["run"] and next(reader.iter_metadata()).metadata["seed"] == "7"
-    read = [(channel.topic, message.log_time, message.sequence, message.data) for _, channel, message in reader.iter_messages(log_time_order=False)]
+    assert [m.name for m in reader.iter_metadata()] == ["run"] and next(
+        reader.iter_metadata()
+    ).metadata["seed"] == "7"
+    read = [
+        (channel.topic, message.log_time, message.sequence, message.data)
+        for _, channel, message in reader.iter_messages(log_time_order=False)
+    ]
     assert sorted(read) == sorted(sent)
     in_order = [message.log_time for _, _, message in reader.iter_messages(log_time_order=True)]
     assert in_order == sorted(in_order)
@@ -66,6 +91,7 @@ def record_at(data, offset):
 def test_every_message_index_entry_points_at_its_message():
     data, sent, _ = written()
     summary = make_reader(io.BytesIO(data)).get_summary()
+    assert summary is not None
     checked = 0
     for chunk_index in summary.chunk_indexes:
         opcode, body = record_at(data, chunk_index.chunk_start_offset)
@@ -81,12 +107,18 @@ def test_every_message_index_entry_points_at_its_message():
             assert opcode == 0x07 and struct.unpack_from("<H", index)[0] == channel_id
             (entries_bytes,) = struct.unpack_from("<I", index, 2)
             entries = struct.unpack_from(f"<{entries_bytes // 8}Q", index, 6)
-            for time_ns, position in zip(entries[::2], entries[1::2]):
-                opcode, length, channel, _, log_time = struct.unpack_from("<BQHIQ", records, position)
+            for time_ns, position in zip(entries[::2], entries[1::2], strict=True):
+                opcode, _length, channel, _, log_time = struct.unpack_from(
+                    "<BQHIQ", records, position
+                )
                 assert (opcode, channel, log_time) == (0x05, channel_id, time_ns)
                 times.append(time_ns)
                 checked += 1
-        assert (start_ns, end_ns) == (chunk_index.message_start_time, chunk_index.message_end_time) == (min(times), max(times))
+        assert (
+            (start_ns, end_ns)
+            == (chunk_index.message_start_time, chunk_index.message_end_time)
+            == (min(times), max(times))
+        )
     assert checked == len(sent)
 
 
@@ -96,9 +128,9 @@ def test_a_file_cut_anywhere_reads_back_up_to_its_last_closed_chunk():
         got = []
         try:
             for record in StreamReader(io.BytesIO(data[:cut]), skip_magic=False).records:
-                if hasattr(record, "log_time"):
-                    got.append(record.sequence)
-        except Exception:
+                if isinstance(record, Message):
+                    got.append(record.sequence)  # noqa: PERF401 - kept up to where the cut breaks the read
+        except Exception:  # noqa: BLE001 - the reader fails where the cut is, however it fails
             pass
         assert 0 < len(got) <= len(sent)
         assert got == [s[2] for s in sent[: len(got)]]
@@ -111,12 +143,19 @@ def test_empty_file_is_valid_and_has_no_messages():
     writer.start("ros2", "test")
     writer.finish()
     reader = make_reader(io.BytesIO(stream.getvalue()), validate_crcs=True)
-    assert reader.get_summary().statistics.message_count == 0
+    summary = reader.get_summary()
+    assert summary is not None and summary.statistics is not None
+    assert summary.statistics.message_count == 0
     assert list(reader.iter_messages()) == []
 
 
 @pytest.mark.parametrize("chunk_bytes", [1, 1 << 20])
 def test_chunk_size_does_not_change_what_is_read(chunk_bytes):
     data, sent, _ = written(chunk_bytes=chunk_bytes)
-    read = [(c.topic, m.log_time, m.sequence, m.data) for _, c, m in make_reader(io.BytesIO(data), validate_crcs=True).iter_messages(log_time_order=False)]
+    read = [
+        (c.topic, m.log_time, m.sequence, m.data)
+        for _, c, m in make_reader(io.BytesIO(data), validate_crcs=True).iter_messages(
+            log_time_order=False
+        )
+    ]
     assert sorted(read) == sorted(sent)

@@ -1,0 +1,21 @@
+"""The package's errors: each names what was wrong and, where it can, what is allowed.
+
+The command line turns ``ConfigError`` and ``BagError`` into one line on stderr and exit
+status 2, and ``GraphFault`` into one line and exit status 1.
+"""
+
+from __future__ import annotations
+
+__all__ = ["BagError", "ConfigError", "GraphFault"]
+
+
+class ConfigError(ValueError):
+    """A config file, key or value that cannot be used; the message says what is allowed."""
+
+
+class BagError(ValueError):
+    """A bag path or file that cannot be used; the message says why."""
+
+
+class GraphFault(RuntimeError):
+    """The graph could not finish; the message names the node."""
