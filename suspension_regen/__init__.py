@@ -1,9 +1,9 @@
 """Energy-regenerating vehicle suspension simulated as a ROS 2 node graph.
 
 Subpackages: ``model`` (the physics, no ROS), ``nodes`` (the rclpy nodes and the
-launcher); modules beside them compose the blocks (``blocks``, ``simulation``),
-configure runs (``config``), compute metrics (``metrics``) and form the command line
-(``cli``). Errors are in ``errors``.
+launcher), ``recording`` (bags: write, evaluate, replay, recover). Modules beside them
+compose the blocks (``blocks``, ``simulation``), configure runs (``config``), compute
+metrics (``metrics``) and form the command line (``cli``). Errors are in ``errors``.
 """
 
 __version__ = "0.1.0"
@@ -22,6 +22,7 @@ __all__ = [
     "model",
     "nodes",
     "plots",
+    "recording",
     "ride",
     "simulation",
 ]

@@ -130,7 +130,7 @@ def recorded_road(config: Config) -> RecordedRoad:
     from mcap_ros2.decoder import DecoderFactory
 
     from suspension_regen.errors import BagError, ConfigError
-    from suspension_regen.nodes.bag import bag_file
+    from suspension_regen.recording.bag import bag_file
 
     where = Path(config["road_profile.recorded_bag"])
     try:

@@ -549,13 +549,13 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
-    from suspension_regen.nodes.evaluate import compare, evaluate_bag
     from suspension_regen.plots import write_run_plots
+    from suspension_regen.recording.evaluate import compare, evaluate_bag
 
     metrics, trace = evaluate_bag(args.bag, args.config)
     baseline = evaluate_bag(args.baseline, None)[0] if args.baseline is not None else None
     if args.plots is not None:
-        from suspension_regen.nodes.evaluate import config_of_bag
+        from suspension_regen.recording.evaluate import config_of_bag
 
         write_run_plots(trace, config_of_bag(args.bag, args.config), args.plots)
     report = (
@@ -568,7 +568,7 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def _replay(args: argparse.Namespace) -> int:
-    from suspension_regen.nodes.replay import replay
+    from suspension_regen.recording.replay import replay
 
     try:
         sent = replay(args.bag, args.rate, args.topics, args.loop, args.delay)
@@ -580,7 +580,7 @@ def _replay(args: argparse.Namespace) -> int:
 
 
 def _recover(args: argparse.Namespace) -> int:
-    from suspension_regen.nodes.recover import recover_bag
+    from suspension_regen.recording.recover import recover_bag
 
     recovery = recover_bag(args.bag, args.out)
     if recovery.messages == 0:

@@ -40,7 +40,7 @@ from suspension_regen.model.controller import ControllerMode
 from suspension_regen.model.energy import HARVESTER_TERMS, STORAGE_TERMS, EnergyAudit
 from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import interfaces as ifc
-from suspension_regen.nodes.bag import BagWriter
+from suspension_regen.recording.bag import BagWriter
 from suspension_regen.simulation import ENERGY_COLUMNS
 
 PUBLISHED_ENERGY_COLUMNS = frozenset(

@@ -20,7 +20,7 @@ from suspension_regen.config import SCHEMA, Config, check_consistency, parse_par
 from suspension_regen.errors import BagError
 from suspension_regen.model.controller import ControllerMode
 from suspension_regen.nodes import interfaces as ifc
-from suspension_regen.nodes.bag import METADATA_RECORD, bag_file
+from suspension_regen.recording.bag import METADATA_RECORD, bag_file
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 

@@ -25,7 +25,7 @@ import yaml
 
 from suspension_regen import __version__
 from suspension_regen.errors import BagError
-from suspension_regen.nodes.mcap_writer import McapWriter
+from suspension_regen.recording.mcap_writer import McapWriter
 
 ROSBAG2_VERSION = 9
 CHUNK_BYTES = 1024 * 1024

@@ -11,7 +11,7 @@ from mcap.reader import make_reader
 from mcap.records import Message
 from mcap.stream_reader import StreamReader
 
-from suspension_regen.nodes.mcap_writer import McapWriter
+from suspension_regen.recording.mcap_writer import McapWriter
 
 TOPICS = {"/a": 1, "/b": 1, "/c": 2}
 

@@ -16,8 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from suspension_regen.errors import BagError
-from suspension_regen.nodes.evaluate import mcap_file
 from suspension_regen.nodes.interfaces import CLOCK, STEP_QOS
+from suspension_regen.recording.evaluate import mcap_file
 
 
 def message_class(type_name: str) -> type:

@@ -20,8 +20,8 @@ from rosbags.typesys import get_types_from_msg
 from test_cli import cli
 
 from suspension_regen.config import resolve
-from suspension_regen.nodes.bag import METADATA_RECORD, BagWriter, full_definition, type_hash
 from suspension_regen.nodes.interfaces import STEP_TOPICS
+from suspension_regen.recording.bag import METADATA_RECORD, BagWriter, full_definition, type_hash
 
 pytestmark = pytest.mark.graph
 
@@ -474,8 +474,8 @@ def test_a_bag_from_another_recorder_evaluates_with_its_config(
 def test_replay_offers_each_topic_its_recorded_qos():
     from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 
-    from suspension_regen.nodes.bag import qos_yaml
-    from suspension_regen.nodes.replay import recorded_qos
+    from suspension_regen.recording.bag import qos_yaml
+    from suspension_regen.recording.replay import recorded_qos
 
     step = recorded_qos(qos_yaml(reliable=True, transient_local=True, depth=1000))
     assert (step.reliability, step.durability, step.depth) == (
@@ -501,7 +501,7 @@ def test_replay_offers_each_topic_its_recorded_qos():
 def test_messages_reach_the_disk_within_the_flush_interval_even_when_no_more_come(tmp_path):
     from mcap.stream_reader import StreamReader
 
-    from suspension_regen.nodes.bag import FLUSH_S
+    from suspension_regen.recording.bag import FLUSH_S
 
     writer = BagWriter(tmp_path / "quiet")
     writer.add_topic("/suspension/road/profile", STEP_TOPICS[0].type)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from suspension_regen.errors import BagError
-from suspension_regen.nodes.bag import BagWriter, bag_file
+from suspension_regen.recording.bag import BagWriter, bag_file
 
 EXIT_COMPLETE, EXIT_NOTHING, EXIT_TAIL_LOST = 0, 1, 3
 
