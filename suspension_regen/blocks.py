@@ -12,24 +12,19 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
-from suspension_regen.model.controller import Controller, ControllerMode, ControllerSettings
-from suspension_regen.model.generator import GeneratorParameters
-from suspension_regen.model.harvester import DrivetrainParameters, Harvester
-from suspension_regen.model.inverter import InverterParameters
+from suspension_regen.model.controller import Controller, ControllerSettings
+from suspension_regen.model.kinds import RANDOM_PROFILES, ControllerMode, RoadProfile, TorsionModel
 from suspension_regen.model.linkage import (
     LinkageGeometry,
     LinkageInstallation,
-    TorsionModel,
     hollow_shaft_torsional_stiffness_n_m_per_rad,
 )
 from suspension_regen.model.quarter_car import QuarterCarParameters
 from suspension_regen.model.road import (
-    RANDOM_PROFILES,
     EventRoad,
     RandomRoad,
     RecordedRoad,
     Road,
-    RoadProfile,
     RoadSegment,
     SineRoad,
     SweepRoad,
@@ -38,6 +33,10 @@ from suspension_regen.model.storage import Storage, StorageParameters
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
+
+    from suspension_regen.model.generator import GeneratorParameters
+    from suspension_regen.model.harvester import Harvester
+    from suspension_regen.model.inverter import InverterParameters
 
 KMH_TO_MPS = 1.0 / 3.6
 
@@ -211,6 +210,8 @@ def linkage_installation(config: Config) -> LinkageInstallation:
 
 def generator_parameters(config: Config) -> GeneratorParameters:
     """The PM machine, bridge diodes and electrical model."""
+    from suspension_regen.model.generator import GeneratorParameters
+
     return _from_keys(
         config,
         GeneratorParameters,
@@ -242,7 +243,11 @@ def torsional_stiffness_n_m_per_rad(config: Config) -> float:
 def build_harvester(config: Config, strut_mass: float | None = None) -> Harvester:
     """The linkage-generator block, driving a strut of ``strut_mass`` (the car's by default;
     ``inf``, a velocity source).
+
+    The energy chain's compiled kernels load here, so only a process that runs it pays for them.
     """
+    from suspension_regen.model.harvester import DrivetrainParameters, Harvester
+
     drivetrain = _from_keys(
         config,
         DrivetrainParameters,
@@ -262,6 +267,8 @@ def build_harvester(config: Config, strut_mass: float | None = None) -> Harveste
 
 def inverter_parameters(config: Config) -> InverterParameters:
     """The inverter drive of the machine (idle, a diode bridge, unless a mode commands it)."""
+    from suspension_regen.model.inverter import InverterParameters
+
     return _from_keys(config, InverterParameters, "linkage_generator.inverter_")
 
 

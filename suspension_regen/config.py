@@ -30,19 +30,21 @@ from typing import Any, cast
 import yaml
 
 from suspension_regen.errors import ConfigError
-from suspension_regen.model.controller import (
+from suspension_regen.model.iso8608 import GRADES
+from suspension_regen.model.kinds import (
     ENERGY_AWARE_LAWS,
     INVERTER_MODES,
     MODES,
     MOTORING_MODES,
+    Clutch,
     ControlLaw,
     ControllerMode,
+    ElectricalModel,
+    EmfShape,
+    RoadProfile,
+    Stroke,
+    TorsionModel,
 )
-from suspension_regen.model.generator import ElectricalModel, EmfShape
-from suspension_regen.model.harvester import Clutch, Stroke
-from suspension_regen.model.iso8608 import GRADES
-from suspension_regen.model.linkage import TorsionModel
-from suspension_regen.model.road import RoadProfile
 
 NODE_NAMES = (
     "road_profile",

@@ -15,9 +15,8 @@ import numpy as np
 from suspension_regen.blocks import quarter_car_parameters, road_segments
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
-from suspension_regen.model.controller import ControllerMode
 from suspension_regen.model.energy import EnergyAudit
-from suspension_regen.model.road import RANDOM_PROFILES, RoadProfile
+from suspension_regen.model.kinds import RANDOM_PROFILES, ControllerMode, RoadProfile
 from suspension_regen.model.theory import damper_power_ceiling_w
 
 

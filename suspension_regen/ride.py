@@ -22,7 +22,7 @@ from typing import Any
 
 from suspension_regen.config import Config, with_values
 from suspension_regen.errors import ConfigError
-from suspension_regen.model.controller import ControllerMode
+from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.simulation import simulate
 
 TABLE3_SPEEDS_KMH = (10.0, 30.0, 40.0, 60.0)

@@ -36,10 +36,9 @@ from suspension_regen.blocks import (
 )
 from suspension_regen.config import Config
 from suspension_regen.metrics import compute_metrics
-from suspension_regen.model.controller import ControllerMode
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
-from suspension_regen.model.harvester import Drive
+from suspension_regen.model.kinds import ControllerMode, Drive
 from suspension_regen.model.quarter_car import QuarterCar, QuarterCarState
 from suspension_regen.model.road import RoadSample
 

@@ -7,7 +7,7 @@ import pytest
 
 from suspension_regen.config import resolve
 from suspension_regen.errors import ConfigError
-from suspension_regen.model.harvester import Drive
+from suspension_regen.model.kinds import Drive
 from suspension_regen.simulation import simulate
 
 MIN_BUS_V = 5.0

@@ -34,60 +34,20 @@ designed on the plant model (:func:`lqr_gains`). Every force is held to
 from __future__ import annotations
 
 from dataclasses import dataclass
-from enum import StrEnum
 from typing import NamedTuple
 
 import numpy as np
-from scipy.linalg import solve_continuous_are
 
-from suspension_regen.model.harvester import Drive
+from suspension_regen.model.kinds import (
+    ENERGY_AWARE_LAWS,
+    MODE_LAWS,
+    MODES,
+    UNCONTROLLED_MODES,
+    ControlLaw,
+    ControllerMode,
+    Drive,
+)
 from suspension_regen.model.quarter_car import QuarterCarParameters, QuarterCarState
-
-
-class ControllerMode(StrEnum):
-    """What the controller does with the linkage-generator."""
-
-    PASSIVE = "passive"
-    """A conventional damper; no linkage-generator."""
-    REGEN = "regen"
-    """Diode-bridge harvesting, no control."""
-    SEMI_SKYHOOK = "semi_skyhook"
-    SEMI_GROUNDHOOK = "semi_groundhook"
-    ACTIVE_SKYHOOK = "active_skyhook"
-    ACTIVE_LQR = "active_lqr"
-    ENERGY_AWARE = "energy_aware"
-    """Active while the supercapacitor holds energy, semi-active otherwise."""
-
-
-class ControlLaw(StrEnum):
-    """The force law a controlled mode follows."""
-
-    SKYHOOK = "skyhook"
-    GROUNDHOOK = "groundhook"
-    LQR = "lqr"
-
-
-MODES: tuple[ControllerMode, ...] = tuple(ControllerMode)
-ENERGY_AWARE_LAWS: tuple[ControlLaw, ...] = (ControlLaw.SKYHOOK, ControlLaw.LQR)
-MODE_LAWS: dict[ControllerMode, ControlLaw] = {
-    ControllerMode.SEMI_SKYHOOK: ControlLaw.SKYHOOK,
-    ControllerMode.SEMI_GROUNDHOOK: ControlLaw.GROUNDHOOK,
-    ControllerMode.ACTIVE_SKYHOOK: ControlLaw.SKYHOOK,
-    ControllerMode.ACTIVE_LQR: ControlLaw.LQR,
-}
-"""The law of each mode that has a fixed one (``energy_aware`` runs the one it is set to)."""
-MOTORING_MODES: frozenset[ControllerMode] = frozenset(
-    {ControllerMode.ACTIVE_SKYHOOK, ControllerMode.ACTIVE_LQR, ControllerMode.ENERGY_AWARE}
-)
-"""Modes that may run the machine as a motor: they need a clutch that carries torque both ways."""
-INVERTER_MODES: frozenset[ControllerMode] = MOTORING_MODES | {
-    ControllerMode.SEMI_SKYHOOK,
-    ControllerMode.SEMI_GROUNDHOOK,
-}
-"""Modes that run the machine through the inverter."""
-UNCONTROLLED_MODES: frozenset[ControllerMode] = frozenset(
-    {ControllerMode.PASSIVE, ControllerMode.REGEN}
-)
 
 
 class Command(NamedTuple):
@@ -164,6 +124,8 @@ def lqr_gains(params: QuarterCarParameters, settings: ControllerSettings) -> Lqr
     q = c.T @ c
     n = c.T @ d
     r = float((d.T @ d)[0, 0] + settings.lqr_force_weight_per_kg2)
+    from scipy.linalg import solve_continuous_are  # only the LQR modes pay its import
+
     riccati = solve_continuous_are(a, b, q, np.array([[r]]), s=n)
     gains = (b.T @ riccati + n.T) / r
     return LqrDesign(gains=gains[0], riccati=riccati, a=a, b=b, q=q, r=r, n=n)

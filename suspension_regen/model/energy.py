@@ -18,9 +18,13 @@ stored change against a small net input), the sum of every term's magnitude.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
+from typing import TYPE_CHECKING
 
-from suspension_regen.model.harvester import HarvesterLedger
 from suspension_regen.model.storage import StorageLedger
+
+if TYPE_CHECKING:
+    from suspension_regen.model.harvester import HarvesterLedger
 
 
 @dataclass(frozen=True)
@@ -105,7 +109,15 @@ def audit(
     )
 
 
-HARVESTER_TERMS: tuple[str, ...] = tuple(harvester_terms(HarvesterLedger()))
-"""Names of the linkage-generator's audit terms, in audit order."""
+@cache
+def harvester_term_names() -> tuple[str, ...]:
+    """Names of the linkage-generator's audit terms, in audit order (read off a fresh ledger, so
+    the harvester's compiled kernels load only when asked).
+    """
+    from suspension_regen.model.harvester import HarvesterLedger
+
+    return tuple(harvester_terms(HarvesterLedger()))
+
+
 STORAGE_TERMS: tuple[str, ...] = tuple(storage_terms(StorageLedger()))
 """Names of the bus's audit terms, in audit order."""

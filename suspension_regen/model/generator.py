@@ -25,12 +25,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import StrEnum
 
 import numpy as np
 import numpy.typing as npt
 from numba import njit
 
+from suspension_regen.model.kinds import ElectricalModel, EmfShape
 from suspension_regen.model.rectifier import (
     SIX_PULSE_MEAN_PER_PHASE_PEAK,
     firing_factor,
@@ -40,22 +40,6 @@ from suspension_regen.model.rectifier import (
 )
 
 TWO_THIRDS_PI = 2.0 * math.pi / 3.0
-
-
-class EmfShape(StrEnum):
-    """Back-EMF waveform of the PM machine."""
-
-    SINUSOIDAL = "sinusoidal"
-    TRAPEZOIDAL = "trapezoidal"
-
-
-class ElectricalModel(StrEnum):
-    """How the machine and its bridge are integrated."""
-
-    PHASE_RESOLVED = "phase_resolved"
-    """Phase currents and diodes in sub-steps of the electrical period."""
-    MEAN_VALUE = "mean_value"
-    """The averaged six-pulse bridge, with commutation overlap."""
 
 
 @njit(cache=True)

@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import StrEnum
 from typing import NamedTuple
 
 from numba import njit
@@ -63,47 +62,8 @@ from suspension_regen.model.inverter import (
     phasor_from_phases,
     voltage_limit_v,
 )
+from suspension_regen.model.kinds import DRIVES, Clutch, Drive, Stroke
 from suspension_regen.model.linkage import LinkageInstallation, force_from_torque_n
-
-
-class Clutch(StrEnum):
-    """How the disc drives the rotor."""
-
-    ONE_WAY = "one_way"
-    """A one-way bearing: the rotor is driven on one stroke and freewheels on the other."""
-    LOCKED = "locked"
-    """Both ways: torque passes in either direction, so the machine can also motor."""
-    DUAL = "dual"
-    """A full-wave motion rectifier: both strokes drive the rotor the same way round."""
-
-
-class Stroke(StrEnum):
-    """A direction of suspension travel."""
-
-    COMPRESSION = "compression"
-    EXTENSION = "extension"
-
-
-class Drive(StrEnum):
-    """Inverter operation for one step."""
-
-    OFF = "off"
-    """Gates off: the machine sees a diode bridge."""
-    REGENERATE = "regenerate"
-    """Braking that only ever delivers energy to the bus."""
-    MOTOR = "motor"
-    """Motoring allowed: the bus may spend energy on the suspension."""
-
-    @property
-    def code(self) -> float:
-        """The number a trace's ``drive_mode`` column stores for this drive (its place in
-        ``DRIVES``).
-        """
-        return float(DRIVES.index(self))
-
-
-DRIVES: tuple[Drive, ...] = tuple(Drive)
-"""Every drive, in the order of their trace codes."""
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from importlib import resources
 
 import numpy as np
-from scipy import signal
 
 REFERENCE_SPATIAL_FREQUENCY_PER_M = 0.1
 WAVINESS = 2.0
@@ -111,6 +110,8 @@ def estimate_roughness_m3(
             f"at least {4 * 8.0 / (0.5 * REFERENCE_SPATIAL_FREQUENCY_PER_M):.0f} m "
             f"sampled at most every {1.0 / (8.0 * REFERENCE_SPATIAL_FREQUENCY_PER_M):.2f} m"
         )
+    from scipy import signal  # only estimation needs it: a node never pays its import
+
     n, psd = signal.welch(
         heights, fs=1.0 / spacing_m, nperseg=segment_length, detrend="linear", scaling="density"
     )

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import StrEnum
 from functools import cached_property
 
 
@@ -96,14 +95,6 @@ class LinkageGeometry:
 def force_from_torque_n(torque_n_m: float, angle_per_height_rad_per_m: float) -> float:
     """Platform force balancing a disc torque by virtual work, ``F = T d(alpha)/dH``."""
     return torque_n_m * angle_per_height_rad_per_m
-
-
-class TorsionModel(StrEnum):
-    """How the linkage twists under torque."""
-
-    RIGID = "rigid"
-    THIN_WALLED_CYLINDER = "thin_walled_cylinder"
-    """The paper's torsionally compliant rods as an imaginary thin-walled cylinder (section 4.1)."""
 
 
 def hollow_shaft_torsional_stiffness_n_m_per_rad(

@@ -22,7 +22,6 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-from scipy.linalg import expm
 
 GRAVITY_MPS2 = 9.80665
 
@@ -76,6 +75,8 @@ def zero_order_hold(a: np.ndarray, b: np.ndarray, period_s: float) -> tuple[np.n
     augmented = np.zeros((n + m, n + m))
     augmented[:n, :n] = a
     augmented[:n, n:] = b
+    from scipy.linalg import expm  # loaded by the plant alone, not by every block
+
     exponential = expm(augmented * period_s)
     return exponential[:n, :n], exponential[:n, n:]
 

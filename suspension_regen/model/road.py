@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import StrEnum
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -24,25 +23,6 @@ import numpy as np
 from suspension_regen.model.iso8608 import REFERENCE_SPATIAL_FREQUENCY_PER_M
 
 _NOISE_CHUNK = 8192
-
-
-class RoadProfile(StrEnum):
-    """The kinds of road a run can drive."""
-
-    ISO8608 = "iso8608"
-    """Random road of one ISO 8608 grade."""
-    VARIABLE = "variable"
-    """Random road in segments, each with its own grade, length and speed."""
-    SINE = "sine"
-    SWEEP = "sweep"
-    """A sine of linearly rising frequency over the run."""
-    BUMP = "bump"
-    POTHOLE = "pothole"
-    RECORDED = "recorded"
-    """The road of a recorded bag, replayed."""
-
-
-RANDOM_PROFILES: frozenset[RoadProfile] = frozenset({RoadProfile.ISO8608, RoadProfile.VARIABLE})
 
 
 class RoadSample(NamedTuple):

@@ -12,7 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.linalg import solve_continuous_lyapunov
 
 from suspension_regen.model.iso8608 import REFERENCE_SPATIAL_FREQUENCY_PER_M
 from suspension_regen.model.quarter_car import QuarterCarParameters, continuous_matrices
@@ -62,6 +61,8 @@ def stationary_response(
     a[4, 4] = -2.0 * math.pi * cutoff_spatial_frequency_per_m * speed_mps
     noise_input = np.zeros((5, 1))
     noise_input[4, 0] = 2.0 * math.pi * n0 * math.sqrt(roughness_m3 * speed_mps)
+    from scipy.linalg import solve_continuous_lyapunov
+
     covariance = solve_continuous_lyapunov(a, -0.5 * noise_input @ noise_input.T)
 
     def rms(row: np.ndarray) -> float:

@@ -14,7 +14,8 @@ from typing import Any, ClassVar
 from suspension_regen.blocks import build_controller
 from suspension_regen.config import SCHEMA, Config, Value
 from suspension_regen.errors import ConfigError
-from suspension_regen.model.controller import Controller, ControllerMode
+from suspension_regen.model.controller import Controller
+from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.nodes.block_node import BlockNode, Input, run_node
 from suspension_regen.nodes.interfaces import (
     DRIVE_MODE,

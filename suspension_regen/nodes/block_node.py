@@ -17,10 +17,12 @@ naming the topic and the node that owes it.
 
 from __future__ import annotations
 
+import itertools
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, ClassVar, cast
 
 import rclpy
@@ -48,6 +50,7 @@ from suspension_regen.config import (
     Value,
     check_consistency,
     check_value,
+    load_params_file,
 )
 from suspension_regen.errors import ConfigError
 from suspension_regen.nodes.interfaces import (
@@ -133,8 +136,14 @@ class BlockNode(Node):
     instant t_N).
     """
 
-    def __init__(self, **node_options: Any) -> None:
+    def __init__(
+        self, shared_values: Mapping[str, Value] | None = None, **node_options: Any
+    ) -> None:
+        """``shared_values``: the keys of the params file every node of the graph was given (the
+        launcher's), so that another node's keys need no parameter-service round trip.
+        """
         super().__init__(self.block, **node_options)
+        self._shared = dict(shared_values or {})
         self._remote: dict[str, dict[str, Value]] = {}
         self.values = self._declare_schema_parameters()
         self.declare_parameter(
@@ -284,6 +293,9 @@ class BlockNode(Node):
         """
         now = time.monotonic()
         for node, client in self._remote_clients.items():
+            keys = self.remote_keys[node]
+            if node not in self._remote and all(key in self._shared for key in keys):
+                self._remote[node] = {key: self._shared[key] for key in keys}
             if node in self._remote or not client.services_are_ready():
                 continue
             pending = self._remote_pending.get(node)
@@ -292,7 +304,6 @@ class BlockNode(Node):
                 if now - sent < REMOTE_RETRY_S:
                     continue
                 future.cancel()
-            keys = self.remote_keys[node]
             names = [SPECS[key].name for key in keys]
             future = client.get_parameters(names)
             self._remote_pending[node] = (future, now)
@@ -487,6 +498,17 @@ class BlockNode(Node):
         return None
 
 
+def _params_file_values(arguments: list[str]) -> dict[str, Value]:
+    """Every key the ``--params-file`` arguments of a node's ROS arguments set (the graph's shared
+    file, when the launcher started the node).
+    """
+    values: dict[str, Value] = {}
+    for flag, path in itertools.pairwise(arguments):
+        if flag == "--params-file":
+            values.update(load_params_file(Path(path)))
+    return values
+
+
 def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     """``main()`` of a block node: start, spin until shut down (Ctrl-C, SIGTERM), clean up. Returns
     the exit status.
@@ -494,10 +516,11 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     The events executor spins in slices of 0.1 s: its ``spin()`` busy-waits and does not
     see the shutdown a signal triggers.
     """
-    rclpy.init(args=args if args is not None else sys.argv)
+    arguments = args if args is not None else sys.argv
+    rclpy.init(args=arguments)
     node: BlockNode | None = None
     try:
-        node = node_class()
+        node = node_class(shared_values=_params_file_values(arguments))
         executor = EventsExecutor()
         executor.add_node(node)
         never = Future()

@@ -36,8 +36,8 @@ from suspension_regen.blocks import step_count
 from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphFault
 from suspension_regen.metrics import compute_metrics
-from suspension_regen.model.controller import ControllerMode
-from suspension_regen.model.energy import HARVESTER_TERMS, STORAGE_TERMS, EnergyAudit
+from suspension_regen.model.energy import STORAGE_TERMS, EnergyAudit, harvester_term_names
+from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.recording.bag import BagWriter
@@ -55,8 +55,15 @@ STOP_GRACE_S = 5.0
 NOTICE_S = 1.5
 """How long a fault waits for the other nodes' own reports before stopping them."""
 EXIT_FAULT = 1
-ROS_ENVIRONMENT_DEFAULTS = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
-"""Discovery stays on loopback (Fast DDS then talks over UDP on 127.0.0.1 and shared memory)."""
+FASTDDS_PROFILE = Path(__file__).resolve().parent.parent / "data" / "fastdds_profile.xml"
+"""Fast DDS participant defaults that let the graph's processes discover each other at once."""
+ROS_ENVIRONMENT_DEFAULTS = {
+    "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
+    "FASTRTPS_DEFAULT_PROFILES_FILE": str(FASTDDS_PROFILE),
+}
+"""Discovery stays on loopback (Fast DDS then talks over UDP on 127.0.0.1 and shared memory), and
+announces itself often enough that no process waits for the others; a user's own choices win.
+"""
 SHARED_MEMORY = Path("/dev/shm")
 
 
@@ -212,7 +219,7 @@ class RunMonitor:
         self._put(step, {"commanded_force_n": message.wrench.force.z})
 
     def _drive(self, step: int, message: Any) -> None:
-        from suspension_regen.model.harvester import Drive
+        from suspension_regen.model.kinds import Drive
 
         self._put(step, {"drive_mode": Drive(message.frame_id).code})
 
@@ -354,7 +361,7 @@ class RunMonitor:
             return None
         linkage = self.reports["linkage_generator"].values
         storage = self.reports["rectifier_supercap"].values
-        terms = {key: float(linkage[key]) for key in HARVESTER_TERMS}
+        terms = {key: float(linkage[key]) for key in harvester_term_names()}
         terms.update({key: float(storage[key]) for key in STORAGE_TERMS})
         return EnergyAudit(
             float(self.reports["quarter_car"].values["mechanical_input_j"]),
@@ -528,7 +535,10 @@ def run_graph(
             nodes.append(monitor_node)
             monitor = RunMonitor(monitor_node, config, namespace, recorder)
             if single_process:
-                nodes.extend(node_class(context=context) for node_class in block_node_classes())
+                nodes.extend(
+                    node_class(shared_values=config.values, context=context)
+                    for node_class in block_node_classes()
+                )
             else:
                 children = _Children(params_file, namespace, realtime)
             for node in nodes:

@@ -13,10 +13,9 @@ from typing import Any, ClassVar
 
 from suspension_regen.blocks import build_harvester
 from suspension_regen.config import Config
-from suspension_regen.model.controller import ControllerMode
 from suspension_regen.model.energy import harvester_terms
-from suspension_regen.model.harvester import Drive, Harvester
-from suspension_regen.model.linkage import TorsionModel
+from suspension_regen.model.harvester import Harvester
+from suspension_regen.model.kinds import ControllerMode, Drive, TorsionModel
 from suspension_regen.nodes.block_node import BlockNode, Input, run_node
 from suspension_regen.nodes.interfaces import (
     DC_OUTPUT,

@@ -23,7 +23,8 @@ from suspension_regen.blocks import KMH_TO_MPS, build_road
 from suspension_regen.config import Config, Value
 from suspension_regen.errors import ConfigError
 from suspension_regen.model import iso8608
-from suspension_regen.model.road import RandomRoad, RoadProfile
+from suspension_regen.model.kinds import RoadProfile
+from suspension_regen.model.road import RandomRoad
 from suspension_regen.nodes.block_node import BlockNode, Input, run_node
 from suspension_regen.nodes.interfaces import CLOCK, ROAD_PROFILE, STORAGE_BUS
 

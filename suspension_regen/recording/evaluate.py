@@ -18,7 +18,7 @@ import yaml
 
 from suspension_regen.config import SCHEMA, Config, check_consistency, parse_params_document
 from suspension_regen.errors import BagError
-from suspension_regen.model.controller import ControllerMode
+from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.recording.bag import METADATA_RECORD, bag_file
 

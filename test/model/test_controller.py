@@ -7,7 +7,7 @@ import pytest
 from scipy.linalg import solve_continuous_lyapunov
 
 from suspension_regen.model.controller import Controller, ControllerSettings, lqr_gains
-from suspension_regen.model.harvester import Drive
+from suspension_regen.model.kinds import Drive
 from suspension_regen.model.quarter_car import QuarterCarParameters, QuarterCarState
 
 PLANT = QuarterCarParameters(320.0, 45.0, 22000.0, 100.0, 200000.0)
