@@ -22,6 +22,8 @@ from suspension_regen.nodes.interfaces import (
     FORCE_COMMAND,
     PLANT_STATE,
     STORAGE_BUS,
+    drive_mode,
+    force_command,
     plant_state_of,
     storage_bus_of,
 )
@@ -41,8 +43,6 @@ class ActiveControllerNode(BlockNode):
         super().__init__(**node_options)
         self.publisher(FORCE_COMMAND)
         self.publisher(DRIVE_MODE)
-        self._command = self.message(FORCE_COMMAND, "suspension")
-        self._drive = self.message(DRIVE_MODE)
         self.controller: Controller
 
     def configure(self, config: Config) -> None:
@@ -65,10 +65,9 @@ class ActiveControllerNode(BlockNode):
         state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
         bus = storage_bus_of(messages[STORAGE_BUS.name])
         command = self.controller.step(state, bus.capacitor_voltage_v)
-        self._command.wrench.force.z = command.force_n
-        self.send(FORCE_COMMAND, self._command, step)
-        self._drive.frame_id = command.drive
-        self.send(DRIVE_MODE, self._drive, step)
+        time_ns = self.time_ns(step)
+        self.send(FORCE_COMMAND, force_command(time_ns, command.force_n))
+        self.send(DRIVE_MODE, drive_mode(time_ns, command.drive))
 
 
 def main(args: list[str] | None = None) -> int:

@@ -54,7 +54,6 @@ from suspension_regen.config import (
 )
 from suspension_regen.errors import ConfigError
 from suspension_regen.nodes.interfaces import (
-    CLOCK,
     DIAGNOSTICS,
     DIAGNOSTICS_QOS,
     STEP_QOS,
@@ -62,9 +61,8 @@ from suspension_regen.nodes.interfaces import (
     NodePhase,
     Topic,
     stamp,
-    stamp_ns,
-    stamp_of,
-    step_of,
+    step_of_bytes,
+    time_ns_of,
 )
 
 TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
@@ -178,7 +176,7 @@ class BlockNode(Node):
         )
         for item in self.inputs:
             self.create_subscription(
-                item.topic.type, item.topic.name, self._receiver(item), STEP_QOS
+                item.topic.type, item.topic.name, self._receiver(item), STEP_QOS, raw=True
             )
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.create_timer(WATCHDOG_PERIOD_S, self._watch)
@@ -257,29 +255,13 @@ class BlockNode(Node):
             )
         return self._step_publishers[topic.name]
 
-    def message(self, topic: Topic, frame_id: str = "") -> Any:
-        """The one message object this node publishes on ``topic``, filled anew each step
-        (publishing copies it).
-        """
-        message = topic.type()
-        header = getattr(message, "header", None)
-        if header is not None:
-            header.frame_id = frame_id
-        return message
+    def time_ns(self, step: int) -> int:
+        """``t_step`` in integer nanoseconds, the stamp of the step's messages."""
+        return time_ns_of(step, self.rate_hz)
 
-    def send(self, topic: Topic, message: Any, step: int) -> None:
-        """Stamp ``message`` with ``t_step`` in place and publish it."""
-        nanoseconds = stamp_ns(step, self.rate_hz)
-        time_field = (
-            message.clock
-            if topic is CLOCK
-            else (message.header.stamp if hasattr(message, "header") else message.stamp)
-        )
-        time_field.sec, time_field.nanosec = (
-            nanoseconds // 1_000_000_000,
-            nanoseconds % 1_000_000_000,
-        )
-        self._step_publishers[topic.name].publish(message)
+    def send(self, topic: Topic, data: bytes) -> None:
+        """Publish one serialized message (the layouts of ``interfaces`` make them)."""
+        self._step_publishers[topic.name].publish(data)
 
     def configure(self, config: Config) -> None:
         """Build the model blocks once every parameter is known."""
@@ -351,8 +333,8 @@ class BlockNode(Node):
     def _receiver(self, item: Input) -> Callable[[Any], None]:
         buffer = self._buffers[item.topic.name]
 
-        def receive(message: Any) -> None:
-            buffer[step_of(stamp_of(message), self.rate_hz)] = message
+        def receive(data: bytes) -> None:
+            buffer[step_of_bytes(data, self.rate_hz)] = data
             self._try_steps()
 
         return receive

@@ -43,10 +43,9 @@ Field use (SI units), topic by topic:
 
 from __future__ import annotations
 
-import struct
 from dataclasses import dataclass
 from enum import StrEnum
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
@@ -56,7 +55,9 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import BatteryState, Imu, JointState
 from std_msgs.msg import Header
 
-from suspension_regen.model.quarter_car import QuarterCarState
+from suspension_regen.model.kinds import Drive
+from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState
+from suspension_regen.nodes import cdr
 
 DEFAULT_NAMESPACE = "/suspension"
 
@@ -156,46 +157,135 @@ the run monitor always watches); the first one missing names a stalled node, als
 halfway through its publications.
 """
 
-# Message layouts: each is written and read here only. -------------------------------------------
+# Message layouts: each is written and read here only, as CDR bytes (nodes/cdr.py). -------------
 
 PLANT_JOINTS = ["body", "wheel", "suspension", "tire"]
 LINKAGE_JOINTS = ["disc", "rotor"]
+FRAMES = {
+    ROAD_PROFILE.name: "road",
+    PLANT_STATE.name: "suspension",
+    BODY_IMU.name: "body",
+    FORCE_COMMAND.name: "suspension",
+    LINKAGE_STATE.name: "linkage",
+    LINKAGE_FORCE.name: "suspension",
+    DC_OUTPUT.name: "bus",
+    ENERGY_POWER.name: "bus",
+    STORAGE_BUS.name: "bus",
+    STORAGE_STATE.name: "bus",
+}
+"""The header frame of each step topic (``controller/drive_mode`` carries the drive there)."""
+_NO_VALUES = (0.0,) * 12
 
 
-def put_plant_state(
-    message: JointState,
+def _vector_template(topic: Topic) -> cdr.Template:
+    return cdr.Template(cdr.vector3_stamped(0, FRAMES[topic.name], 0.0, 0.0, 0.0))
+
+
+def _wrench_template(topic: Topic) -> cdr.Template:
+    return cdr.Template(cdr.wrench_stamped(0, FRAMES[topic.name], _NO_VALUES[:3], _NO_VALUES[:3]))
+
+
+def _joints_template(topic: Topic, names: list[str]) -> cdr.Template:
+    zeros = [0.0] * len(names)
+    fields = cdr.JointStateFields(0, FRAMES[topic.name], names, zeros, zeros, zeros)
+    return cdr.Template(cdr.joint_state(fields))
+
+
+_ROAD = cdr.Template(cdr.point_stamped(0, FRAMES[ROAD_PROFILE.name], 0.0, 0.0, 0.0))
+_CLOCK = cdr.Template(cdr.clock(0))
+_PLANT = _joints_template(PLANT_STATE, PLANT_JOINTS)
+_LINKAGE = _joints_template(LINKAGE_STATE, LINKAGE_JOINTS)
+_IMU = cdr.Template(
+    cdr.imu(
+        cdr.ImuFields(
+            0,
+            FRAMES[BODY_IMU.name],
+            cdr.NO_ORIENTATION,
+            cdr.UNKNOWN_COVARIANCE,
+            (0.0, 0.0, 0.0),
+            cdr.ZERO_COVARIANCE,
+            (0.0, 0.0, 0.0),
+            cdr.ZERO_COVARIANCE,
+        )
+    )
+)
+_COMMAND = _wrench_template(FORCE_COMMAND)
+_LINKAGE_FORCE = _wrench_template(LINKAGE_FORCE)
+_VECTORS = {topic.name: _vector_template(topic) for topic in (DC_OUTPUT, ENERGY_POWER, STORAGE_BUS)}
+_DRIVES = {drive: cdr.Template(cdr.header(0, drive)) for drive in Drive}
+_BATTERY = cdr.Template(
+    cdr.battery_state(
+        cdr.BatteryStateFields(
+            0,
+            FRAMES[STORAGE_STATE.name],
+            *(0.0,) * 7,
+            0,
+            0,
+            BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN,
+            True,
+            [0.0],
+            [],
+            "supercapacitor",
+            "",
+        )
+    )
+)
+
+
+def road_profile(time_ns: int, distance_m: float, height_m: float) -> bytes:
+    """``road/profile``: the distance travelled and the road's height under the tyre."""
+    return _ROAD.render(time_ns, (distance_m, 0.0, height_m))
+
+
+def road_profile_of(data: bytes) -> tuple[float, float]:
+    """Distance travelled and road height of a ``road/profile`` message."""
+    _, _, (distance_m, _, height_m) = cdr.read_vector(data)
+    return distance_m, height_m
+
+
+def clock(time_ns: int) -> bytes:
+    """``/clock``."""
+    return _CLOCK.render(time_ns)
+
+
+def plant_state(
+    time_ns: int,
     state: QuarterCarState,
     road_rate_mps: float,
     body_mass_kg: float,
     wheel_mass_kg: float,
     actuator_force_n: float,
-) -> None:
-    """Fill ``quarter_car/state``: positions, rates and forces of the body, wheel, suspension and
-    tyre joints (``PLANT_JOINTS``).
+) -> bytes:
+    """``quarter_car/state``: positions, rates and forces of the body, wheel, suspension and tyre
+    joints (``PLANT_JOINTS``).
     """
-    message.position = [
-        state.body_position_m,
-        state.wheel_position_m,
-        state.suspension_travel_m,
-        state.tire_deflection_m,
-    ]
-    message.velocity = [
-        state.body_velocity_mps,
-        state.wheel_velocity_mps,
-        state.body_velocity_mps - state.wheel_velocity_mps,
-        state.wheel_velocity_mps - road_rate_mps,
-    ]
-    message.effort = [
-        body_mass_kg * state.body_accel_mps2,
-        wheel_mass_kg * state.wheel_accel_mps2,
-        actuator_force_n,
-        state.dynamic_tire_load_n,
-    ]
+    return _PLANT.render(
+        time_ns,
+        (
+            state.body_position_m,
+            state.wheel_position_m,
+            state.suspension_travel_m,
+            state.tire_deflection_m,
+        ),
+        (
+            state.body_velocity_mps,
+            state.wheel_velocity_mps,
+            state.body_velocity_mps - state.wheel_velocity_mps,
+            state.wheel_velocity_mps - road_rate_mps,
+        ),
+        (
+            body_mass_kg * state.body_accel_mps2,
+            wheel_mass_kg * state.wheel_accel_mps2,
+            actuator_force_n,
+            state.dynamic_tire_load_n,
+        ),
+    )
 
 
-def plant_state_of(message: Any, body_mass_kg: float, wheel_mass_kg: float) -> QuarterCarState:
+def plant_state_of(data: bytes, body_mass_kg: float, wheel_mass_kg: float) -> QuarterCarState:
     """The plant state a ``quarter_car/state`` message reports."""
-    position, velocity, effort = message.position, message.velocity, message.effort
+    fields = cdr.read_joint_state(data)
+    position, velocity, effort = fields.position, fields.velocity, fields.effort
     return QuarterCarState(
         body_velocity_mps=velocity[0],
         wheel_velocity_mps=velocity[1],
@@ -209,6 +299,44 @@ def plant_state_of(message: Any, body_mass_kg: float, wheel_mass_kg: float) -> Q
     )
 
 
+def body_imu(time_ns: int, body_accel_mps2: float) -> bytes:
+    """``quarter_car/body_imu``: the specific force along z (REP 145), no orientation."""
+    return _IMU.render(
+        time_ns,
+        cdr.NO_ORIENTATION,
+        cdr.UNKNOWN_COVARIANCE,
+        (0.0, 0.0, 0.0),
+        cdr.ZERO_COVARIANCE,
+        (0.0, 0.0, body_accel_mps2 + GRAVITY_MPS2),
+        cdr.ZERO_COVARIANCE,
+    )
+
+
+def force_command(time_ns: int, force_n: float) -> bytes:
+    """``controller/force_command``: the commanded force along z, body up."""
+    return _COMMAND.render(time_ns, (0.0, 0.0, force_n, 0.0, 0.0, 0.0))
+
+
+def linkage_force(time_ns: int, force_n: float) -> bytes:
+    """``linkage/force``: the linkage's force on the suspension along z."""
+    return _LINKAGE_FORCE.render(time_ns, (0.0, 0.0, force_n, 0.0, 0.0, 0.0))
+
+
+def force_of(data: bytes) -> float:
+    """The force along z of a ``controller/force_command`` or ``linkage/force`` message."""
+    return cdr.read_wrench(data)[2][2]
+
+
+def drive_mode(time_ns: int, drive: str) -> bytes:
+    """``controller/drive_mode``: the inverter drive, named in the header's frame."""
+    return _DRIVES[Drive(drive)].render(time_ns)
+
+
+def drive_of(data: bytes) -> str:
+    """The drive a ``controller/drive_mode`` message names."""
+    return cdr.read_header(data)[1]
+
+
 class LinkageState(NamedTuple):
     """What ``linkage/state`` carries, joint by joint (``LINKAGE_JOINTS``)."""
 
@@ -220,17 +348,15 @@ class LinkageState(NamedTuple):
     electromagnetic_torque_n_m: float
 
 
-def put_linkage_state(message: JointState, state: LinkageState) -> None:
-    """Fill ``linkage/state``."""
-    message.position = [state.disc_angle_rad, state.rotor_angle_rad]
-    message.velocity = [state.disc_speed_rad_s, state.rotor_speed_rad_s]
-    message.effort = [state.disc_torque_n_m, state.electromagnetic_torque_n_m]
+def linkage_state(time_ns: int, state: LinkageState) -> bytes:
+    """``linkage/state``."""
+    return _LINKAGE.render(time_ns, state[0:2], state[2:4], state[4:6])
 
 
-def linkage_state_of(message: Any) -> LinkageState:
+def linkage_state_of(data: bytes) -> LinkageState:
     """The values a ``linkage/state`` message carries."""
-    position, velocity, effort = message.position, message.velocity, message.effort
-    return LinkageState(position[0], position[1], velocity[0], velocity[1], effort[0], effort[1])
+    fields = cdr.read_joint_state(data)
+    return LinkageState(*fields.position[:2], *fields.velocity[:2], *fields.effort[:2])
 
 
 class DcOutput(NamedTuple):
@@ -259,68 +385,88 @@ class StorageBus(NamedTuple):
     capacitor_voltage_v: float
 
 
-Vector3Layout = DcOutput | EnergyPower | StorageBus
+def dc_output(time_ns: int, values: DcOutput) -> bytes:
+    """``linkage/dc_output``."""
+    return _VECTORS[DC_OUTPUT.name].render(time_ns, values)
 
 
-def put_vector(message: Vector3Stamped, values: Vector3Layout) -> None:
-    """Fill a Vector3Stamped with one of the layouts above, in field order x, y, z."""
-    vector = message.vector
-    vector.x, vector.y, vector.z = values
+def energy_power(time_ns: int, values: EnergyPower) -> bytes:
+    """``energy/power``."""
+    return _VECTORS[ENERGY_POWER.name].render(time_ns, values)
 
 
-def dc_output_of(message: Any) -> DcOutput:
+def storage_bus(time_ns: int, values: StorageBus) -> bytes:
+    """``storage/bus``."""
+    return _VECTORS[STORAGE_BUS.name].render(time_ns, values)
+
+
+def dc_output_of(data: bytes) -> DcOutput:
     """The values of a ``linkage/dc_output`` message."""
-    vector = message.vector
-    return DcOutput(vector.x, vector.y, vector.z)
+    return DcOutput(*cdr.read_vector(data)[2])
 
 
-def energy_power_of(message: Any) -> EnergyPower:
+def energy_power_of(data: bytes) -> EnergyPower:
     """The values of an ``energy/power`` message."""
-    vector = message.vector
-    return EnergyPower(vector.x, vector.y, vector.z)
+    return EnergyPower(*cdr.read_vector(data)[2])
 
 
-def storage_bus_of(message: Any) -> StorageBus:
+def storage_bus_of(data: bytes) -> StorageBus:
     """The values of a ``storage/bus`` message."""
-    vector = message.vector
-    return StorageBus(vector.x, vector.y, vector.z)
+    return StorageBus(*cdr.read_vector(data)[2])
 
 
-def stamp_ns(step: int, rate_hz: float) -> int:
+class StorageState(NamedTuple):
+    """What ``storage/state`` reports of the bus over a step (BatteryState's 32-bit floats)."""
+
+    voltage_v: float
+    current_a: float
+    charge_ah: float
+    capacity_ah: float
+    percentage: float
+    """State of charge, 0 to 1 (NaN without a capacitor)."""
+    power_supply_status: int
+    power_supply_health: int
+    capacitor_voltage_v: float
+
+
+def storage_state(time_ns: int, state: StorageState) -> bytes:
+    """``storage/state``: a BatteryState of the supercapacitor, its voltage as the one cell."""
+    return _BATTERY.render(
+        time_ns,
+        (
+            state.voltage_v,
+            0.0,
+            state.current_a,
+            state.charge_ah,
+            state.capacity_ah,
+            state.capacity_ah,
+            state.percentage,
+            state.power_supply_status,
+            state.power_supply_health,
+            BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN,
+            True,
+        ),
+        (state.capacitor_voltage_v,),
+    )
+
+
+def storage_state_of(data: bytes) -> tuple[float, float]:
+    """Mean voltage and current of a ``storage/state`` message."""
+    fields = cdr.read_battery_state(data)
+    return fields.voltage, fields.current
+
+
+def time_ns_of(step: int, rate_hz: float) -> int:
     """Integer nanoseconds of ``t_k``."""
     return round(step * 1.0e9 / rate_hz)
 
 
+def step_of_bytes(data: bytes, rate_hz: float) -> int:
+    """The step of a serialized step message (from the stamp it starts with)."""
+    return round(cdr.stamp_ns(data) * rate_hz / 1.0e9)
+
+
 def stamp(step: int, rate_hz: float) -> Time:
-    """``t_k`` as a message time."""
-    nanoseconds = stamp_ns(step, rate_hz)
-    return Time(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
-
-
-def stamp_of(message: Any) -> Time:
-    """The simulation time a step message carries (its header's, a bare header's, or the
-    clock's).
-    """
-    header = getattr(message, "header", None)
-    if header is not None:
-        return header.stamp
-    return message.clock if isinstance(message, Clock) else message.stamp
-
-
-def stamp_ns_serialized(data: bytes) -> int:
-    """Nanoseconds of the stamp of a serialized (CDR) message whose first field is its stamp (a
-    header's, or the clock's).
-    """
-    little_endian = data[1] == 1
-    sec, nanosec = struct.unpack_from("<iI" if little_endian else ">iI", data, 4)
-    return sec * 1_000_000_000 + nanosec
-
-
-def step_of_serialized(data: bytes, rate_hz: float) -> int:
-    """The step of a serialized message whose first field is its stamp."""
-    return round(stamp_ns_serialized(data) * rate_hz / 1.0e9)
-
-
-def step_of(time: Time, rate_hz: float) -> int:
-    """The step a stamp belongs to."""
-    return round((time.sec * 1_000_000_000 + time.nanosec) * rate_hz / 1.0e9)
+    """``t_k`` as a message time (for the typed ``/diagnostics``)."""
+    sec, nanosec = cdr.split_ns(time_ns_of(step, rate_hz))
+    return Time(sec=sec, nanosec=nanosec)

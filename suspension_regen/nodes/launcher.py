@@ -37,8 +37,9 @@ from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphFault
 from suspension_regen.metrics import compute_metrics
 from suspension_regen.model.energy import STORAGE_TERMS, EnergyAudit, harvester_term_names
-from suspension_regen.model.kinds import ControllerMode
+from suspension_regen.model.kinds import ControllerMode, Drive
 from suspension_regen.model.quarter_car import QuarterCarState
+from suspension_regen.nodes import cdr
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.recording.bag import BagWriter
 from suspension_regen.simulation import ENERGY_COLUMNS
@@ -170,7 +171,7 @@ class RunMonitor:
         def receive(data: bytes) -> None:
             self.feed(name, data)
             if self.recorder is not None:
-                self.recorder.write(full, data, ifc.stamp_ns_serialized(data))
+                self.recorder.write(full, data, cdr.stamp_ns(data))
 
         return receive
 
@@ -178,7 +179,7 @@ class RunMonitor:
         """Take one serialized step message; only its stamp is read now (decoding waits for the end
         of the run).
         """
-        step = ifc.step_of_serialized(data, self.rate_hz)
+        step = ifc.step_of_bytes(data, self.rate_hz)
         if step != self.last_step[name] + 1:
             self.gaps.append(f"{name}: step {step} after {self.last_step[name]}")
         self.last_step[name] = step
@@ -188,13 +189,11 @@ class RunMonitor:
             self.raw[name].append((step, data))
 
     def _decode(self) -> None:
-        from rclpy.serialization import deserialize_message
-
         if self._decoded:
             return
         for topic, handler in self.handlers.items():
             for step, data in self.raw[topic.name]:
-                handler(step, deserialize_message(data, topic.type))
+                handler(step, data)
         self._decoded = True
 
     def _column(self, name: str, per_instant: bool = False) -> np.ndarray:
@@ -209,42 +208,42 @@ class RunMonitor:
         for name, value in values.items():
             self._column(name, per_instant)[step] = value
 
-    def _road(self, step: int, message: Any) -> None:
-        self._put(step, {"distance_m": message.point.x, "height_m": message.point.z}, True)
+    def _road(self, step: int, data: bytes) -> None:
+        distance_m, height_m = ifc.road_profile_of(data)
+        self._put(step, {"distance_m": distance_m, "height_m": height_m}, True)
 
-    def _plant(self, step: int, message: Any) -> None:
-        self._put(step, ifc.plant_state_of(message, *self.masses)._asdict())
+    def _plant(self, step: int, data: bytes) -> None:
+        self._put(step, ifc.plant_state_of(data, *self.masses)._asdict())
 
-    def _command(self, step: int, message: Any) -> None:
-        self._put(step, {"commanded_force_n": message.wrench.force.z})
+    def _command(self, step: int, data: bytes) -> None:
+        self._put(step, {"commanded_force_n": ifc.force_of(data)})
 
-    def _drive(self, step: int, message: Any) -> None:
-        from suspension_regen.model.kinds import Drive
+    def _drive(self, step: int, data: bytes) -> None:
+        self._put(step, {"drive_mode": Drive(ifc.drive_of(data)).code})
 
-        self._put(step, {"drive_mode": Drive(message.frame_id).code})
+    def _linkage(self, step: int, data: bytes) -> None:
+        self._put(step, ifc.linkage_state_of(data)._asdict())
 
-    def _linkage(self, step: int, message: Any) -> None:
-        self._put(step, ifc.linkage_state_of(message)._asdict())
+    def _force(self, step: int, data: bytes) -> None:
+        self._put(step, {"linkage_force_n": ifc.force_of(data)})
 
-    def _force(self, step: int, message: Any) -> None:
-        self._put(step, {"linkage_force_n": message.wrench.force.z})
+    def _power(self, step: int, data: bytes) -> None:
+        self._put(step, {"bus_power_w": ifc.energy_power_of(data).bus_power_w})
 
-    def _power(self, step: int, message: Any) -> None:
-        self._put(step, {"bus_power_w": ifc.energy_power_of(message).bus_power_w})
-
-    def _bus(self, step: int, message: Any) -> None:
-        bus = ifc.storage_bus_of(message)
+    def _bus(self, step: int, data: bytes) -> None:
+        bus = ifc.storage_bus_of(data)
         self._put(step, {"capacitor_voltage_v": bus.capacitor_voltage_v}, True)
 
-    def _storage(self, step: int, message: Any) -> None:
-        self._put(step, {"bus_voltage_v": message.voltage, "bus_current_a": message.current})
+    def _storage(self, step: int, data: bytes) -> None:
+        voltage_v, current_a = ifc.storage_state_of(data)
+        self._put(step, {"bus_voltage_v": voltage_v, "bus_current_a": current_a})
 
     def _diagnostics(self, message: Any) -> None:
         if self.recorder is not None:
             from rclpy.serialization import serialize_message
 
             data = serialize_message(message)
-            self.recorder.write(ifc.DIAGNOSTICS.name, data, ifc.stamp_ns_serialized(data))
+            self.recorder.write(ifc.DIAGNOSTICS.name, data, cdr.stamp_ns(data))
         self.feed_diagnostics(message)
 
     def feed_diagnostics(self, message: Any) -> None:

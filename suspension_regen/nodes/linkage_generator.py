@@ -23,16 +23,19 @@ from suspension_regen.nodes.interfaces import (
     ENERGY_POWER,
     FORCE_COMMAND,
     LINKAGE_FORCE,
-    LINKAGE_JOINTS,
     LINKAGE_STATE,
     PLANT_STATE,
     STORAGE_BUS,
     DcOutput,
     EnergyPower,
     LinkageState,
+    dc_output,
+    drive_of,
+    energy_power,
+    force_of,
+    linkage_force,
+    linkage_state,
     plant_state_of,
-    put_linkage_state,
-    put_vector,
     storage_bus_of,
 )
 
@@ -51,11 +54,6 @@ class LinkageGeneratorNode(BlockNode):
         super().__init__(**node_options)
         for topic in (LINKAGE_FORCE, DC_OUTPUT, LINKAGE_STATE, ENERGY_POWER):
             self.publisher(topic)
-        self._force = self.message(LINKAGE_FORCE, "suspension")
-        self._dc = self.message(DC_OUTPUT, "bus")
-        self._joints = self.message(LINKAGE_STATE, "linkage")
-        self._joints.name = LINKAGE_JOINTS
-        self._power = self.message(ENERGY_POWER, "bus")
         self.harvester: Harvester | None = None
 
     def configure(self, config: Config) -> None:
@@ -73,7 +71,7 @@ class LinkageGeneratorNode(BlockNode):
         linkage = LinkageState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         if self.harvester is not None:
             state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
-            drive = messages[DRIVE_MODE.name].frame_id
+            drive = drive_of(messages[DRIVE_MODE.name])
             if drive != Drive.OFF and self._compliant:
                 self.warn(
                     "the inverter drive needs a rigid linkage (torsion_model rigid); running as a"
@@ -87,7 +85,7 @@ class LinkageGeneratorNode(BlockNode):
                 state.body_accel_mps2 - state.wheel_accel_mps2,
                 bus.thevenin_voltage_v,
                 bus.thevenin_resistance_ohm,
-                messages[FORCE_COMMAND.name].wrench.force.z,
+                force_of(messages[FORCE_COMMAND.name]),
                 drive,
             )
             force = harvest.force_n
@@ -100,15 +98,14 @@ class LinkageGeneratorNode(BlockNode):
                 harvest.disc_torque_n_m,
                 harvest.electromagnetic_torque_n_m,
             )
-        self._force.wrench.force.z = force
-        self.send(LINKAGE_FORCE, self._force, step)
-        put_vector(self._dc, dc)
-        self.send(DC_OUTPUT, self._dc, step)
-        put_linkage_state(self._joints, linkage)
-        self.send(LINKAGE_STATE, self._joints, step)
+        time_ns = self.time_ns(step)
+        self.send(LINKAGE_FORCE, linkage_force(time_ns, force))
+        self.send(DC_OUTPUT, dc_output(time_ns, dc))
+        self.send(LINKAGE_STATE, linkage_state(time_ns, linkage))
         net = dc.dc_energy_j / self.period_s
-        put_vector(self._power, EnergyPower(max(net, 0.0), max(-net, 0.0), net))
-        self.send(ENERGY_POWER, self._power, step)
+        self.send(
+            ENERGY_POWER, energy_power(time_ns, EnergyPower(max(net, 0.0), max(-net, 0.0), net))
+        )
 
     def ledger_values(self) -> dict[str, str]:
         if self.harvester is None:

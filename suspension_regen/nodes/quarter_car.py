@@ -13,15 +13,17 @@ from typing import Any, ClassVar
 
 from suspension_regen.blocks import quarter_car_parameters
 from suspension_regen.config import Config
-from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCar
+from suspension_regen.model.quarter_car import QuarterCar
 from suspension_regen.nodes.block_node import BlockNode, Input, run_node
 from suspension_regen.nodes.interfaces import (
     BODY_IMU,
     LINKAGE_FORCE,
-    PLANT_JOINTS,
     PLANT_STATE,
     ROAD_PROFILE,
-    put_plant_state,
+    body_imu,
+    force_of,
+    plant_state,
+    road_profile_of,
 )
 
 
@@ -39,10 +41,6 @@ class QuarterCarNode(BlockNode):
         super().__init__(**node_options)
         self.publisher(PLANT_STATE)
         self.publisher(BODY_IMU)
-        self._joints = self.message(PLANT_STATE, "suspension")
-        self._joints.name = PLANT_JOINTS
-        self._imu = self.message(BODY_IMU, "body")
-        self._imu.orientation_covariance[0] = -1.0
         self.plant: QuarterCar | None = None
         self.mechanical_input_j = 0.0
         self._height_m = 0.0
@@ -52,24 +50,23 @@ class QuarterCarNode(BlockNode):
         self.params = quarter_car_parameters(config)
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
-        height = messages[ROAD_PROFILE.name].point.z
+        _, height = road_profile_of(messages[ROAD_PROFILE.name])
         if self.plant is None:
             self.plant = QuarterCar(self.params, self.period_s, height)
         else:
-            self._force_n = messages[LINKAGE_FORCE.name].wrench.force.z
+            self._force_n = force_of(messages[LINKAGE_FORCE.name])
             self.mechanical_input_j -= self.plant.advance(self._height_m, height, self._force_n)
         road_rate = (height - self._height_m) / self.period_s if step > 0 else 0.0
         self._height_m = height
         if step >= self.run_steps:
             return
         state = self.plant.observe(height)
-        p = self.params
-        put_plant_state(
-            self._joints, state, road_rate, p.body_mass_kg, p.wheel_mass_kg, self._force_n
+        p, time_ns = self.params, self.time_ns(step)
+        self.send(
+            PLANT_STATE,
+            plant_state(time_ns, state, road_rate, p.body_mass_kg, p.wheel_mass_kg, self._force_n),
         )
-        self.send(PLANT_STATE, self._joints, step)
-        self._imu.linear_acceleration.z = state.body_accel_mps2 + GRAVITY_MPS2
-        self.send(BODY_IMU, self._imu, step)
+        self.send(BODY_IMU, body_imu(time_ns, state.body_accel_mps2))
 
     def ledger_values(self) -> dict[str, str]:
         return {"mechanical_input_j": repr(self.mechanical_input_j)}

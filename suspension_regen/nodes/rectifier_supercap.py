@@ -9,6 +9,7 @@ next step's bridge and controller see). The load resistance may change live.
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any
 
 from sensor_msgs.msg import BatteryState
@@ -23,8 +24,10 @@ from suspension_regen.nodes.interfaces import (
     STORAGE_BUS,
     STORAGE_STATE,
     StorageBus,
+    StorageState,
     dc_output_of,
-    put_vector,
+    storage_bus,
+    storage_state,
 )
 
 SECONDS_PER_HOUR = 3600.0
@@ -41,11 +44,6 @@ class RectifierSupercapNode(BlockNode):
         super().__init__(**node_options)
         self.publisher(STORAGE_BUS)
         self.publisher(STORAGE_STATE)
-        self._bus = self.message(STORAGE_BUS, "bus")
-        self._state = self.message(STORAGE_STATE, "bus")
-        self._state.power_supply_technology = BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN
-        self._state.present = True
-        self._state.location = "supercapacitor"
         self.storage: Storage
         self._shunting = False
 
@@ -61,36 +59,34 @@ class RectifierSupercapNode(BlockNode):
 
     def _publish_bus(self, step: int) -> None:
         source_v, source_ohm = self.storage.thevenin()
-        put_vector(self._bus, StorageBus(source_v, source_ohm, self.storage.capacitor_voltage_v))
-        self.send(STORAGE_BUS, self._bus, step)
+        bus = StorageBus(source_v, source_ohm, self.storage.capacitor_voltage_v)
+        self.send(STORAGE_BUS, storage_bus(self.time_ns(step), bus))
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         dc = dc_output_of(messages[DC_OUTPUT.name])
         bus = self.storage.step(dc.dc_charge_c, dc.dc_square_a2s)
         p = self.storage.params
-        state = self._state
-        state.voltage = bus.terminal_voltage_v
-        state.current = bus.terminal_current_a
-        state.charge = p.capacitance_f * bus.capacitor_voltage_v / SECONDS_PER_HOUR
-        state.capacity = state.design_capacity = (
-            p.capacitance_f * p.rated_voltage_v / SECONDS_PER_HOUR
+        state = StorageState(
+            voltage_v=bus.terminal_voltage_v,
+            current_a=bus.terminal_current_a,
+            charge_ah=p.capacitance_f * bus.capacitor_voltage_v / SECONDS_PER_HOUR,
+            capacity_ah=p.capacitance_f * p.rated_voltage_v / SECONDS_PER_HOUR,
+            percentage=(
+                bus.capacitor_voltage_v / p.rated_voltage_v if p.capacitance_f > 0.0 else math.nan
+            ),
+            power_supply_status=(
+                BatteryState.POWER_SUPPLY_STATUS_CHARGING
+                if bus.terminal_current_a > 0.0
+                else BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
+            ),
+            power_supply_health=(
+                BatteryState.POWER_SUPPLY_HEALTH_OVERVOLTAGE
+                if bus.shunt_j > 0.0
+                else BatteryState.POWER_SUPPLY_HEALTH_GOOD
+            ),
+            capacitor_voltage_v=bus.capacitor_voltage_v,
         )
-        state.percentage = (
-            bus.capacitor_voltage_v / p.rated_voltage_v if p.capacitance_f > 0.0 else float("nan")
-        )
-        charging = bus.terminal_current_a > 0.0
-        state.power_supply_status = (
-            BatteryState.POWER_SUPPLY_STATUS_CHARGING
-            if charging
-            else BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
-        )
-        state.power_supply_health = (
-            BatteryState.POWER_SUPPLY_HEALTH_OVERVOLTAGE
-            if bus.shunt_j > 0.0
-            else BatteryState.POWER_SUPPLY_HEALTH_GOOD
-        )
-        state.cell_voltage = [bus.capacitor_voltage_v]
-        self.send(STORAGE_STATE, state, step)
+        self.send(STORAGE_STATE, storage_state(self.time_ns(step), state))
         if bus.shunt_j > 0.0 and not self._shunting:
             self.warn(
                 f"supercapacitor at its rated {p.rated_voltage_v:g} V: harvested energy is shunted"

@@ -26,7 +26,13 @@ from suspension_regen.model import iso8608
 from suspension_regen.model.kinds import RoadProfile
 from suspension_regen.model.road import RandomRoad
 from suspension_regen.nodes.block_node import BlockNode, Input, run_node
-from suspension_regen.nodes.interfaces import CLOCK, ROAD_PROFILE, STORAGE_BUS
+from suspension_regen.nodes.interfaces import (
+    CLOCK,
+    ROAD_PROFILE,
+    STORAGE_BUS,
+    clock,
+    road_profile,
+)
 
 
 class RoadProfileNode(BlockNode):
@@ -72,8 +78,6 @@ class RoadProfileNode(BlockNode):
         self.road: Any = None
         self.publisher(ROAD_PROFILE)
         self.publisher(CLOCK)
-        self._profile = self.message(ROAD_PROFILE, "road")
-        self._clock_message = self.message(CLOCK)
         self.create_service(Trigger, "~/start", self._on_start)
 
     def _on_start(self, _request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
@@ -136,10 +140,9 @@ class RoadProfileNode(BlockNode):
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         sample = self.road.step()
-        point = self._profile.point
-        point.x, point.z = sample.distance_m, sample.height_m
-        self.send(ROAD_PROFILE, self._profile, step)
-        self.send(CLOCK, self._clock_message, step)
+        time_ns = self.time_ns(step)
+        self.send(ROAD_PROFILE, road_profile(time_ns, sample.distance_m, sample.height_m))
+        self.send(CLOCK, clock(time_ns))
 
     def health_values(self) -> dict[str, str]:
         return {
