@@ -257,13 +257,44 @@ def joint_state(fields: JointStateFields) -> Encoder:
     return encoder
 
 
+def _after_string(data: bytes, offset: int) -> int:
+    """The offset just past the string whose length field is at ``offset``."""
+    return offset + 4 + int(_U32.unpack_from(data, offset)[0])
+
+
+def _aligned(offset: int, size: int) -> int:
+    return offset + (-(offset - 4) % size)
+
+
+def _read_doubles(data: bytes, offset: int) -> tuple[list[float], int]:
+    """A ``sequence<double>`` whose count is at ``offset`` (4-aligned), and the offset past it."""
+    (count,) = _U32.unpack_from(data, offset)
+    offset += 4
+    if not count:
+        return [], offset
+    offset = _aligned(offset, 8)
+    return list(struct.unpack_from(f"<{count}d", data, offset)), offset + 8 * count
+
+
 def read_joint_state(data: bytes) -> JointStateFields:
-    """The fields of a serialized ``sensor_msgs/JointState``."""
-    reader = MessageReader(data)
-    time_ns, frame_id = reader.header()
-    return JointStateFields(
-        time_ns, frame_id, reader.strings(), reader.doubles(), reader.doubles(), reader.doubles()
-    )
+    """The fields of a serialized ``sensor_msgs/JointState`` (the step's hot path: inlined)."""
+    sec, nanosec = _STAMP.unpack_from(data, 4)
+    end = _after_string(data, 12)
+    frame_id = data[16 : end - 1].decode()
+    offset = _aligned(end, 4)
+    (count,) = _U32.unpack_from(data, offset)
+    offset += 4
+    names = []
+    for _ in range(count):
+        offset = _aligned(offset, 4)
+        end = _after_string(data, offset)
+        names.append(data[offset + 4 : end - 1].decode())
+        offset = end
+    position, offset = _read_doubles(data, _aligned(offset, 4))
+    velocity, offset = _read_doubles(data, _aligned(offset, 4))
+    effort, _ = _read_doubles(data, _aligned(offset, 4))
+    time_ns = sec * NANOSECONDS_PER_SECOND + nanosec
+    return JointStateFields(time_ns, frame_id, names, position, velocity, effort)
 
 
 class ImuFields(NamedTuple):
@@ -354,17 +385,15 @@ def read_battery_state(data: bytes) -> BatteryStateFields:
 
 def read_vector(data: bytes) -> tuple[int, str, tuple[float, float, float]]:
     """Stamp, frame and the three doubles after the header of a PointStamped or Vector3Stamped."""
-    reader = MessageReader(data)
-    time_ns, frame_id = reader.header()
-    x, y, z = (float(v) for v in reader.unpack(_VECTOR, 8))
-    return time_ns, frame_id, (x, y, z)
+    end = _after_string(data, 12)
+    x, y, z = _VECTOR.unpack_from(data, _aligned(end, 8))
+    return stamp_ns(data), data[16 : end - 1].decode(), (x, y, z)
 
 
 def read_wrench(data: bytes) -> tuple[int, str, tuple[float, ...]]:
     """Stamp, frame and force then torque of a WrenchStamped."""
-    reader = MessageReader(data)
-    time_ns, frame_id = reader.header()
-    return time_ns, frame_id, tuple(float(v) for v in reader.unpack(_WRENCH, 8))
+    end = _after_string(data, 12)
+    return stamp_ns(data), data[16 : end - 1].decode(), _WRENCH.unpack_from(data, _aligned(end, 8))
 
 
 def read_header(data: bytes) -> tuple[int, str]:
