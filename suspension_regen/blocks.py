@@ -6,6 +6,7 @@ config gives the same physics in either.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -263,6 +264,18 @@ def build_harvester(config: Config, strut_mass: float | None = None) -> Harveste
         mass,
         inverter_parameters(config),
     )
+
+
+def warm_up_harvester(config: Config) -> None:
+    """Step a throwaway linkage-generator once in every drive, so that its compiled kernels are
+    loaded (from numba's cache, or compiled) before a run starts rather than in its first steps.
+    """
+    from suspension_regen.model.kinds import Drive
+
+    harvester = build_harvester(config)
+    for drive in Drive:
+        with contextlib.suppress(ValueError):  # a compliant linkage takes no inverter drive
+            harvester.step(0.0, 0.05, 0.0, 40.0, 0.05, 100.0, drive)
 
 
 def inverter_parameters(config: Config) -> InverterParameters:

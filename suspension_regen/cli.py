@@ -542,7 +542,7 @@ def _run(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
         return 130
-    _print_metrics(outcome.metrics, args.json)
+    _print_metrics({**outcome.metrics, **outcome.facts}, args.json)
     if record is not None:
         print(f"recorded {record}", file=sys.stderr)
     return 0

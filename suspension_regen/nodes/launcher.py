@@ -18,6 +18,7 @@ same on ``/diagnostics``), or a node that is not ready after ``STARTUP_S``.
 from __future__ import annotations
 
 import ctypes
+import math
 import os
 import signal
 import subprocess
@@ -137,6 +138,7 @@ class RunMonitor:
         self.raw: dict[str, list[tuple[int, bytes]]] = {topic.name: [] for topic in handlers}
         self._decoded = False
         self.started = False
+        self.startup_s = math.nan
         self._start_future: Any = None
         self.subscriptions: list[Any] = []
         if node is None:
@@ -281,6 +283,7 @@ class RunMonitor:
         """Ask the road to take its first step."""
         from std_srvs.srv import Trigger
 
+        self.startup_s = process_age_s()
         self.started = True
         self.progress_at = time.monotonic()
         self._start_future = self.start_client.call_async(Trigger.Request())
@@ -372,6 +375,26 @@ class RunMonitor:
             final_capacitor_voltage_v=float(storage["final_capacitor_voltage_v"]),
         )
 
+    def run_facts(self, stepping_s: float, realtime: bool) -> dict[str, Any]:
+        """How the run went: real-time factor and start-up; for ``realtime`` the road's count of
+        late steps, its worst lateness and the 99th percentile of its steps' latency.
+        """
+        facts: dict[str, Any] = {
+            "wall_s": math.nan,
+            "real_time_factor": self.steps / self.rate_hz / stepping_s,
+            "startup_s": self.startup_s,
+        }
+        if realtime:
+            road = self.reports["road_profile"].values
+            late = int(road["late_steps"])
+            facts.update(
+                late_steps=late,
+                late_step_fraction=late / self.steps,
+                worst_lateness_ms=float(road["worst_lateness_ms"]),
+                step_latency_p99_ms=float(road["step_latency_p99_ms"]),
+            )
+        return facts
+
     def metrics(self) -> dict[str, Any]:
         """The same metrics as ``simulate`` computes, from what the graph published."""
         if self.gaps:
@@ -379,14 +402,40 @@ class RunMonitor:
         return compute_metrics(self.trace(), self.config, self.audit())
 
 
+RUN_FACTS = (
+    "wall_s",
+    "real_time_factor",
+    "startup_s",
+    "late_steps",
+    "late_step_fraction",
+    "worst_lateness_ms",
+    "step_latency_p99_ms",
+)
+"""Keys of a graph run's own facts (how it ran, not what it simulated), printed beside its
+metrics; the last four only for ``--realtime``.
+"""
+
+
+def process_age_s() -> float:
+    """Seconds since this process was started (by the kernel's count, from the command on)."""
+    with open("/proc/self/stat") as stat:
+        started_ticks = int(stat.read().rsplit(")", 1)[1].split()[19])
+    return time.clock_gettime(time.CLOCK_BOOTTIME) - started_ticks / os.sysconf("SC_CLK_TCK")
+
+
 @dataclass(frozen=True)
 class GraphRun:
-    """What a graph run leaves: the metrics, the signals, the config."""
+    """What a graph run leaves: the metrics, the signals, the config, and how it ran.
+
+    ``wall_s`` is the stepping alone (first step to last); ``facts`` holds the run facts
+    (``RUN_FACTS``), ``wall_s`` there being the whole run from the command on.
+    """
 
     config: Config
     metrics: dict[str, Any]
     trace: dict[str, np.ndarray]
     wall_s: float
+    facts: dict[str, Any] = field(default_factory=dict)
 
 
 def _prepare_child() -> None:
@@ -566,8 +615,12 @@ def run_graph(
                         f" {now - monitor.progress_at:.1f} s"
                     )
             wall_s = time.monotonic() - started_at
-            return GraphRun(
-                config=config, metrics=monitor.metrics(), trace=monitor.trace(), wall_s=wall_s
+            outcome = GraphRun(
+                config=config,
+                metrics=monitor.metrics(),
+                trace=monitor.trace(),
+                wall_s=wall_s,
+                facts=monitor.run_facts(wall_s, realtime),
             )
         except GraphFault as fault:
             faulted = True
@@ -590,7 +643,8 @@ def run_graph(
                 signal.signal(number, handler)
         if interrupted:
             raise KeyboardInterrupt
-        raise AssertionError("unreachable")
+        outcome.facts["wall_s"] = process_age_s()
+        return outcome
 
 
 def _interrupt(_signal: int, _frame: Any) -> None:

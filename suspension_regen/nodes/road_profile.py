@@ -12,6 +12,7 @@ reported on ``/diagnostics``, never dropped.
 
 from __future__ import annotations
 
+import math
 import time
 from typing import Any
 
@@ -33,6 +34,42 @@ from suspension_regen.nodes.interfaces import (
     clock,
     road_profile,
 )
+
+
+class LatencyHistogram:
+    """How late steps were taken, in logarithmic bins of 2 %: quantiles in flat memory.
+
+    A step's latency is how long after its wall-clock time (``t_k`` from the first step) the
+    road could take it; zero when it was on time.
+    """
+
+    FIRST_S = 1e-6
+    RATIO = 1.02
+
+    def __init__(self) -> None:
+        self.counts: dict[int, int] = {}
+        self.on_time = 0
+        self.total = 0
+
+    def add(self, latency_s: float) -> None:
+        self.total += 1
+        if latency_s < self.FIRST_S:
+            self.on_time += 1
+            return
+        index = int(math.log(latency_s / self.FIRST_S) / math.log(self.RATIO))
+        self.counts[index] = self.counts.get(index, 0) + 1
+
+    def quantile_s(self, fraction: float) -> float:
+        """The latency that ``fraction`` of the steps did not exceed (a bin's upper edge)."""
+        needed = math.ceil(fraction * self.total)
+        if needed <= self.on_time:
+            return 0.0
+        seen = self.on_time
+        for index in sorted(self.counts):
+            seen += self.counts[index]
+            if seen >= needed:
+                return float(self.FIRST_S * self.RATIO ** (index + 1))
+        return math.inf
 
 
 class RoadProfileNode(BlockNode):
@@ -73,6 +110,7 @@ class RoadProfileNode(BlockNode):
         )
         self.late_steps = 0
         self.worst_lateness_s = 0.0
+        self.latency = LatencyHistogram()
         self._wall_start: float | None = None
         self._pacer: Any = None
         self.road: Any = None
@@ -121,6 +159,8 @@ class RoadProfileNode(BlockNode):
                 self._pacer = self.create_timer(max(due - now, 1e-4), self._paced)
             return False
         lateness = now - due
+        if step > 0:
+            self.latency.add(max(lateness, 0.0))
         if step > 0 and lateness > self.period_s:
             self.late_steps += 1
             self.worst_lateness_s = max(self.worst_lateness_s, lateness)
@@ -148,7 +188,9 @@ class RoadProfileNode(BlockNode):
         return {
             "realtime": str(self.realtime),
             "late_steps": str(self.late_steps),
-            "worst_lateness_ms": f"{1000 * self.worst_lateness_s:.2f}",
+            "paced_steps": str(self.latency.total),
+            "worst_lateness_ms": repr(1000 * self.worst_lateness_s),
+            "step_latency_p99_ms": repr(1000 * self.latency.quantile_s(0.99)),
         }
 
 

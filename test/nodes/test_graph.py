@@ -23,6 +23,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import BatteryState
 
 from suspension_regen.config import resolve
+from suspension_regen.nodes.launcher import RUN_FACTS
 from suspension_regen.simulation import simulate
 
 pytestmark = pytest.mark.graph
@@ -56,7 +57,9 @@ def flat(metrics, prefix=""):
 
 
 def assert_metrics_equal(graph, offline, rel=1e-6):
-    graph, offline = dict(flat(graph)), dict(flat(offline))
+    """The physics metrics agree; the graph's run facts (``RUN_FACTS``) are its own."""
+    graph = {key: value for key, value in flat(graph) if key not in RUN_FACTS}
+    offline = dict(flat(offline))
     assert graph.keys() == offline.keys()
     for key, expected in offline.items():
         if isinstance(expected, float) and math.isfinite(expected):
@@ -76,6 +79,9 @@ def graph_metrics(*args):
 def test_graph_metrics_equal_the_offline_runner():
     graph = graph_metrics("--duration", "2")
     assert_metrics_equal(graph, simulate(resolve(None, duration_s=2.0)).metrics)
+    assert 0.0 < graph["startup_s"] < graph["wall_s"]
+    assert graph["real_time_factor"] > 2.0 / graph["wall_s"]
+    assert not {"late_steps", "step_latency_p99_ms"} & graph.keys()
 
 
 def test_single_process_graph_equals_offline_and_is_deterministic():
@@ -429,7 +435,11 @@ def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
     out, err = process.communicate(timeout=60)
     assert process.returncode == 0, err
     assert max(late, default=0) > 0
-    assert_metrics_equal(json.loads(out), simulate(resolve(None, duration_s=2.0)).metrics)
+    printed = json.loads(out)
+    assert_metrics_equal(printed, simulate(resolve(None, duration_s=2.0)).metrics)
+    assert printed["late_steps"] == max(late) and printed["late_steps"] > 0
+    assert printed["late_step_fraction"] == printed["late_steps"] / 2000
+    assert 1.0 < printed["step_latency_p99_ms"] <= 1.02 * printed["worst_lateness_ms"]
 
 
 def test_sigterm_stops_every_node(ros_node):

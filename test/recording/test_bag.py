@@ -21,6 +21,7 @@ from test_cli import cli
 
 from suspension_regen.config import resolve
 from suspension_regen.nodes.interfaces import STEP_TOPICS
+from suspension_regen.nodes.launcher import RUN_FACTS
 from suspension_regen.recording.bag import METADATA_RECORD, BagWriter, full_definition, type_hash
 
 pytestmark = pytest.mark.graph
@@ -63,7 +64,9 @@ def recorded(tmp_path_factory):
         cwd=where,
     )
     assert done.returncode == 0, done.stderr
-    return where / "bag", json.loads(done.stdout)
+    printed = json.loads(done.stdout)
+    assert set(RUN_FACTS[:3]) <= printed.keys()
+    return where / "bag", {key: value for key, value in printed.items() if key not in RUN_FACTS}
 
 
 def test_schemas_carry_every_dependency_definition():
