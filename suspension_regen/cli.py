@@ -22,6 +22,7 @@ from suspension_regen import __version__
 from suspension_regen.config import default_config_path, resolve
 from suspension_regen.errors import BagError, ConfigError
 from suspension_regen.files import new_directory, new_file
+from suspension_regen.progress import Progress
 
 EXIT_BAD_INPUT = 2
 
@@ -411,7 +412,8 @@ def _simulate(args: argparse.Namespace) -> int:
     from suspension_regen.simulation import simulate
 
     config = resolve(args.config, args.overrides, args.duration)
-    result = simulate(config)
+    with Progress(config["sim.duration_s"], "simulate") as progress:
+        result = simulate(config, progress)
     if args.out is not None:
         write_run_directory(args.out, result.trace, result.metrics, config.to_params_file())
     _print_metrics(result.metrics, args.json)
@@ -529,13 +531,15 @@ def _run(args: argparse.Namespace) -> int:
     if record is not None and record.exists():
         raise ConfigError(f"--record: {str(record)!r} already exists; choose a new bag path")
     try:
-        outcome = run_graph(
-            config,
-            namespace=args.namespace,
-            realtime=args.realtime,
-            single_process=args.single_process,
-            record=record,
-        )
+        with Progress(config["sim.duration_s"], "run") as progress:
+            outcome = run_graph(
+                config,
+                namespace=args.namespace,
+                realtime=args.realtime,
+                single_process=args.single_process,
+                record=record,
+                progress=progress,
+            )
     except GraphFault as fault:
         print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
         return 1
@@ -599,7 +603,9 @@ def _ride(args: argparse.Namespace) -> int:
     from suspension_regen.ride import TABLE3_SPEEDS_KMH, ride_comparison, row_dict
 
     config = resolve(args.config, args.overrides, args.duration)
-    rows = ride_comparison(config, args.speeds or TABLE3_SPEEDS_KMH)
+    speeds = args.speeds or TABLE3_SPEEDS_KMH
+    with Progress(2 * len(speeds) * config["sim.duration_s"], "ride") as progress:
+        rows = ride_comparison(config, speeds, progress=progress)
     if args.json:
         print(
             json.dumps(
@@ -645,10 +651,19 @@ def _ride(args: argparse.Namespace) -> int:
 def _tradeoff(args: argparse.Namespace) -> int:
     from dataclasses import asdict
 
-    from suspension_regen.ride import DEFAULT_GAINS, SWEEP_KEY, plot_tradeoff, tradeoff
+    from suspension_regen.ride import (
+        DEFAULT_GAINS,
+        DEFAULT_VARIANTS,
+        SWEEP_KEY,
+        plot_tradeoff,
+        tradeoff,
+    )
 
     config = resolve(args.config, args.overrides, args.duration)
-    points = tradeoff(config, args.gains or DEFAULT_GAINS, speed_kmh=args.speed)
+    gains = args.gains or DEFAULT_GAINS
+    runs = 1 + len(gains) * len(DEFAULT_VARIANTS)
+    with Progress(runs * config["sim.duration_s"], "tradeoff") as progress:
+        points = tradeoff(config, gains, speed_kmh=args.speed, progress=progress)
     title = (
         f"grade B, {args.speed:g} km/h, {config['sim.duration_s']:g} s per run; labels:"
         f" {SWEEP_KEY.split('.')[-1]}"

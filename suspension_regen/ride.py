@@ -23,6 +23,7 @@ from typing import Any
 from suspension_regen.config import Config, with_values
 from suspension_regen.errors import ConfigError
 from suspension_regen.model.kinds import ControllerMode
+from suspension_regen.progress import Progress
 from suspension_regen.simulation import simulate
 
 TABLE3_SPEEDS_KMH = (10.0, 30.0, 40.0, 60.0)
@@ -84,7 +85,9 @@ def _on_road(config: Config, speed_kmh: float, grade: str) -> Config:
     )
 
 
-def compare_at(config: Config, speed_kmh: float, grade: str = TABLE3_GRADE) -> RideRow:
+def compare_at(
+    config: Config, speed_kmh: float, grade: str = TABLE3_GRADE, progress: Progress | None = None
+) -> RideRow:
     """Run passive and the energy-fed ``config`` on the same road at one speed."""
     if config["active_controller.mode"] == ControllerMode.PASSIVE:
         raise ConfigError(
@@ -93,9 +96,10 @@ def compare_at(config: Config, speed_kmh: float, grade: str = TABLE3_GRADE) -> R
         )
     fed_config = _on_road(config, speed_kmh, grade)
     passive = simulate(
-        with_values(fed_config, {"active_controller.mode": ControllerMode.PASSIVE.value})
+        with_values(fed_config, {"active_controller.mode": ControllerMode.PASSIVE.value}),
+        progress,
     ).metrics
-    fed = simulate(fed_config).metrics
+    fed = simulate(fed_config, progress).metrics
     paper = paper_table3().get(float(speed_kmh)) if grade == TABLE3_GRADE else None
     return RideRow(
         speed_kmh=float(speed_kmh),
@@ -121,10 +125,13 @@ def compare_at(config: Config, speed_kmh: float, grade: str = TABLE3_GRADE) -> R
 
 
 def ride_comparison(
-    config: Config, speeds_kmh: Sequence[float] = TABLE3_SPEEDS_KMH, grade: str = TABLE3_GRADE
+    config: Config,
+    speeds_kmh: Sequence[float] = TABLE3_SPEEDS_KMH,
+    grade: str = TABLE3_GRADE,
+    progress: Progress | None = None,
 ) -> list[RideRow]:
     """:func:`compare_at` at every speed."""
-    return [compare_at(config, speed, grade) for speed in speeds_kmh]
+    return [compare_at(config, speed, grade, progress) for speed in speeds_kmh]
 
 
 def row_dict(row: RideRow) -> dict[str, Any]:
@@ -152,11 +159,12 @@ def tradeoff(
     variants: Sequence[tuple[str, str]] = DEFAULT_VARIANTS,
     speed_kmh: float = 40.0,
     grade: str = TABLE3_GRADE,
+    progress: Progress | None = None,
 ) -> list[TradeoffPoint]:
     """Inhibition ratio and net energy over a sweep of ``SWEEP_KEY`` for each ``(clutch, mode)``."""
     road = _on_road(config, speed_kmh, grade)
     passive_rms = simulate(
-        with_values(road, {"active_controller.mode": ControllerMode.PASSIVE.value})
+        with_values(road, {"active_controller.mode": ControllerMode.PASSIVE.value}), progress
     ).metrics["rms_body_accel_mps2"]
     points = []
     for clutch, mode in variants:
@@ -169,7 +177,7 @@ def tradeoff(
                     SWEEP_KEY: float(gain),
                 },
             )
-            metrics = simulate(run).metrics
+            metrics = simulate(run, progress).metrics
             points.append(
                 TradeoffPoint(
                     clutch=clutch,

@@ -41,6 +41,7 @@ from suspension_regen.model.energy import audit as energy_audit
 from suspension_regen.model.kinds import ControllerMode, Drive
 from suspension_regen.model.quarter_car import QuarterCar, QuarterCarState
 from suspension_regen.model.road import RoadSample
+from suspension_regen.progress import Progress
 
 
 class Actuation(NamedTuple):
@@ -157,8 +158,13 @@ def trace_columns(config: Config) -> tuple[str, ...]:
     )
 
 
-def simulate(config: Config) -> RunResult:
-    """Run the blocks for ``sim.duration_s`` and compute the metrics."""
+PROGRESS_EVERY_STEPS = 1000
+
+
+def simulate(config: Config, progress: Progress | None = None) -> RunResult:
+    """Run the blocks for ``sim.duration_s`` and compute the metrics (``progress`` counts the
+    simulated time as it goes).
+    """
     road = build_road(config)
     first = road.step()
     plant = QuarterCar(quarter_car_parameters(config), period_s(config), first.height_m)
@@ -168,7 +174,9 @@ def simulate(config: Config) -> RunResult:
     values = array("d")
     sample = first
     steps = step_count(config)
-    for _ in range(steps):
+    for step in range(steps):
+        if progress is not None and step % PROGRESS_EVERY_STEPS == 0 and step:
+            progress.advance(PROGRESS_EVERY_STEPS * period_s(config))
         upcoming = road.step()
         state = plant.observe(sample.height_m)
         energy = None if chain is None else chain.step(state)

@@ -42,6 +42,7 @@ from suspension_regen.model.kinds import ControllerMode, Drive
 from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import cdr
 from suspension_regen.nodes import interfaces as ifc
+from suspension_regen.progress import Progress
 from suspension_regen.recording.bag import BagWriter
 from suspension_regen.simulation import ENERGY_COLUMNS
 
@@ -375,6 +376,15 @@ class RunMonitor:
             final_capacitor_voltage_v=float(storage["final_capacitor_voltage_v"]),
         )
 
+    def progress(self, realtime: bool) -> tuple[float, int | None]:
+        """Simulated seconds every node has stepped through, and the late steps the road last
+        reported (``None`` in lockstep).
+        """
+        done = self.counts[ifc.CHAIN[-1].name] / self.rate_hz
+        road = self.reports.get("road_profile")
+        late = int(road.values.get("late_steps", "0")) if road is not None else 0
+        return done, late if realtime else None
+
     def run_facts(self, stepping_s: float, realtime: bool) -> dict[str, Any]:
         """How the run went: real-time factor and start-up; for ``realtime`` the road's count of
         late steps, its worst lateness and the 99th percentile of its steps' latency.
@@ -539,9 +549,10 @@ def run_graph(
     realtime: bool = False,
     single_process: bool = False,
     record: Path | None = None,
+    progress: Progress | None = None,
 ) -> GraphRun:
     """Run the graph on ``config`` to the end and return its metrics; with ``record``, write the
-    run's bag there.
+    run's bag there; ``progress`` follows the steps done (and, in real time, the late ones).
 
     Raises:
         GraphFault: a node died, stalled or never became ready (the message names it).
@@ -599,6 +610,8 @@ def run_graph(
                     children.check()
                 if recorder is not None:
                     recorder.flush_if_due()
+                if progress is not None:
+                    progress.update(*monitor.progress(realtime))
                 now = time.monotonic()
                 if not monitor.started:
                     if not monitor.not_ready():

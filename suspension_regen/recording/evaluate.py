@@ -20,6 +20,7 @@ from suspension_regen.config import SCHEMA, Config, check_consistency, parse_par
 from suspension_regen.errors import BagError
 from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.nodes import interfaces as ifc
+from suspension_regen.progress import Progress
 from suspension_regen.recording.bag import METADATA_RECORD, bag_file
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -109,11 +110,14 @@ def evaluate_bag(
             raise BagError(f"{path}: the bag lacks topics the metrics need: {', '.join(missing)}")
         needed |= {ifc.DIAGNOSTICS.name} & topics
         by_name = {monitor.absolute(topic.name): topic.name for topic in monitor.watched}
-        for _, channel, message in reader.iter_messages(topics=sorted(needed)):
-            if channel.topic == ifc.DIAGNOSTICS.name:
-                monitor.feed_diagnostics(deserialize_message(message.data, ifc.DIAGNOSTICS.type))
-            else:
-                monitor.feed(by_name[channel.topic], message.data)
+        with Progress(config["sim.duration_s"], "evaluate") as progress:
+            for _, channel, message in reader.iter_messages(topics=sorted(needed)):
+                if channel.topic == ifc.DIAGNOSTICS.name:
+                    diagnostics = deserialize_message(message.data, ifc.DIAGNOSTICS.type)
+                    monitor.feed_diagnostics(diagnostics)
+                else:
+                    monitor.feed(by_name[channel.topic], message.data)
+                    progress.update(message.log_time * 1e-9)
     short = [
         topic.name
         for topic in monitor.watched
