@@ -10,6 +10,7 @@ import argparse
 import csv
 import json
 import math
+import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -25,6 +26,7 @@ from suspension_regen.files import new_directory, new_file
 from suspension_regen.progress import Progress
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -545,7 +547,7 @@ def _run(args: argparse.Namespace) -> int:
         return 1
     except KeyboardInterrupt:
         print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     _print_metrics({**outcome.metrics, **outcome.facts}, args.json)
     if record is not None:
         print(f"recorded {record}", file=sys.stderr)
@@ -578,7 +580,7 @@ def _replay(args: argparse.Namespace) -> int:
         sent = replay(args.bag, args.rate, args.topics, args.loop, args.delay)
     except KeyboardInterrupt:
         print("suspension-regen: replay interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     print(f"replayed {sent} messages from {args.bag}")
     return 0
 
@@ -691,8 +693,30 @@ def _tradeoff(args: argparse.Namespace) -> int:
     return 0
 
 
+def _interrupted(_signal: int, _frame: Any) -> None:
+    raise KeyboardInterrupt
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit status."""
+    """Run the CLI; returns the exit status.
+
+    SIGINT and SIGTERM interrupt any command the same way, whatever this process inherited (a
+    background job of a shell ignores SIGINT): exit status 130 and one line on stderr.
+    """
+    previous = {
+        number: signal.signal(number, _interrupted) for number in (signal.SIGINT, signal.SIGTERM)
+    }
+    try:
+        return _command(argv)
+    except KeyboardInterrupt:
+        print("suspension-regen: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+
+
+def _command(argv: Sequence[str] | None) -> int:
     args = build_parser().parse_args(argv)
     try:
         commands = {

@@ -54,7 +54,8 @@ PUBLISHED_ENERGY_COLUMNS = frozenset(
 """The energy chain's trace columns that its topics carry (the rest only ``simulate`` records)."""
 STALL_S = 1.0
 STARTUP_S = 60.0
-STOP_GRACE_S = 5.0
+STOP_GRACE_S = 1.2
+"""How long a stopping node may take before it is killed (a run ends within 2 s of Ctrl-C)."""
 NOTICE_S = 1.5
 """How long a fault waits for the other nodes' own reports before stopping them."""
 EXIT_FAULT = 1
@@ -477,10 +478,13 @@ def node_command(node: str, params_file: Path, namespace: str, realtime: bool) -
 
 
 class _Children:
-    """The node processes of a multi-process run."""
+    """The node processes of a multi-process run (none until :meth:`start`)."""
 
-    def __init__(self, params_file: Path, namespace: str, realtime: bool) -> None:
+    def __init__(self) -> None:
         self.processes: dict[str, subprocess.Popen[bytes]] = {}
+
+    def start(self, params_file: Path, namespace: str, realtime: bool) -> None:
+        """Start one process per node, each registered as soon as it exists."""
         environment = ros_environment()
         for node in NODE_NAMES:
             self.processes[node] = subprocess.Popen(
@@ -512,19 +516,25 @@ class _Children:
                     f"node {node} (pid {process.pid}) {how}" + (f": {error}" if error else "")
                 )
 
-    def stop(self) -> None:
+    def stop(self) -> bool:
+        """Ask every node to stop (SIGINT), kill those still there after ``STOP_GRACE_S``; returns
+        whether any had to be killed (they leave shared memory behind).
+        """
         for process in self.processes.values():
             if process.poll() is None:
                 process.send_signal(signal.SIGINT)
         deadline = time.monotonic() + STOP_GRACE_S
+        killed = False
         for process in self.processes.values():
             try:
                 process.wait(timeout=max(0.0, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
                 process.kill()
                 process.wait()
+                killed = True
             if process.stderr is not None:
                 process.stderr.close()
+        return killed
 
 
 def run_info(config: Config, namespace: str) -> dict[str, str]:
@@ -559,105 +569,128 @@ def run_graph(
         ConfigError: a node refused its parameters (single process).
         KeyboardInterrupt: on Ctrl-C or SIGTERM, after every node has been stopped.
     """
+    previous_handlers = {
+        number: signal.signal(number, _interrupt) for number in (signal.SIGINT, signal.SIGTERM)
+    }
+    try:
+        apply_ros_environment()
+        with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
+            params_file = Path(scratch) / "params.yaml"
+            params_file.write_text(yaml.safe_dump(config.to_params_file(), sort_keys=False))
+            return _run_graph(
+                config, params_file, namespace, realtime, single_process, record, progress
+            )
+    finally:
+        for number, handler in previous_handlers.items():
+            signal.signal(number, handler)
+
+
+def _run_graph(
+    config: Config,
+    params_file: Path,
+    namespace: str,
+    realtime: bool,
+    single_process: bool,
+    record: Path | None,
+    progress: Progress | None,
+) -> GraphRun:
+    """:func:`run_graph` once its signal handlers and params file are in place: whatever happens
+    from here on, every node is stopped and the bag closed before it returns or raises.
+    """
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
+    from rclpy.signals import SignalHandlerOptions
     from rclpy.task import Future
 
-    apply_ros_environment()
-    with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
-        params_file = Path(scratch) / "params.yaml"
-        params_file.write_text(yaml.safe_dump(config.to_params_file(), sort_keys=False))
-        arguments = ["suspension-regen", "--ros-args", "-r", f"__ns:={namespace}"]
-        if single_process:
-            arguments += [
-                "--params-file",
-                str(params_file),
-                "-p",
-                "autostart:=false",
-                "-p",
-                f"realtime:={'true' if realtime else 'false'}",
-            ]
-        context = rclpy.Context()
-        rclpy.init(args=arguments, context=context)
-        children: _Children | None = None
+    arguments = ["suspension-regen", "--ros-args", "-r", f"__ns:={namespace}"]
+    if single_process:
+        arguments += [
+            "--params-file",
+            str(params_file),
+            "-p",
+            "autostart:=false",
+            "-p",
+            f"realtime:={'true' if realtime else 'false'}",
+        ]
+    context = rclpy.Context()
+    children = _Children()
+    recorder: BagWriter | None = None
+    executor: Any = None
+    nodes: list[Any] = []
+    interrupted = faulted = False
+    tick = Future()
+    try:
+        rclpy.init(args=arguments, context=context, signal_handler_options=SignalHandlerOptions.NO)
         recorder = BagWriter(record, run_info(config, namespace)) if record is not None else None
         executor = EventsExecutor(context=context)
-        nodes: list[Any] = []
-        interrupted = faulted = False
-        tick = Future()
-        previous_handlers = {
-            number: signal.signal(number, _interrupt) for number in (signal.SIGINT, signal.SIGTERM)
-        }
-        try:
-            monitor_node = rclpy.create_node("run_monitor", context=context)
-            nodes.append(monitor_node)
-            monitor = RunMonitor(monitor_node, config, namespace, recorder)
-            if single_process:
-                nodes.extend(
-                    node_class(shared_values=config.values, context=context)
-                    for node_class in block_node_classes()
-                )
-            else:
-                children = _Children(params_file, namespace, realtime)
-            for node in nodes:
-                executor.add_node(node)
-            began = time.monotonic()
-            started_at = 0.0
-            while not monitor.complete():
-                executor.spin_until_future_complete(tick, timeout_sec=0.05)
-                if children is not None:
-                    children.check()
-                if recorder is not None:
-                    recorder.flush_if_due()
-                if progress is not None:
-                    progress.update(*monitor.progress(realtime))
-                now = time.monotonic()
-                if not monitor.started:
-                    if not monitor.not_ready():
-                        monitor.start()
-                        started_at = now
-                    elif now - began > STARTUP_S:
-                        raise GraphFault(
-                            f"not ready after {STARTUP_S:g} s: {', '.join(monitor.not_ready())}"
-                        )
-                elif now - monitor.progress_at > STALL_S:
-                    culprit = monitor.stalled_node()
-                    raise GraphFault(
-                        f"node {culprit} stopped publishing: no progress for"
-                        f" {now - monitor.progress_at:.1f} s"
-                    )
-            wall_s = time.monotonic() - started_at
-            outcome = GraphRun(
-                config=config,
-                metrics=monitor.metrics(),
-                trace=monitor.trace(),
-                wall_s=wall_s,
-                facts=monitor.run_facts(wall_s, realtime),
+        monitor_node = rclpy.create_node("run_monitor", context=context)
+        nodes.append(monitor_node)
+        monitor = RunMonitor(monitor_node, config, namespace, recorder)
+        if single_process:
+            nodes.extend(  # one by one: each made before an interrupt is destroyed
+                node_class(shared_values=config.values, context=context)
+                for node_class in block_node_classes()
             )
-        except GraphFault as fault:
-            faulted = True
-            raise GraphFault(f"{fault}{_what_the_nodes_say(executor, monitor, tick)}") from None
-        except (ExternalShutdownException, KeyboardInterrupt):
-            interrupted = True
-        finally:
-            if children is not None:
-                children.stop()
+        else:
+            children.start(params_file, namespace, realtime)
+        for node in nodes:
+            executor.add_node(node)
+        began = time.monotonic()
+        started_at = 0.0
+        while not monitor.complete():
+            executor.spin_until_future_complete(tick, timeout_sec=0.05)
+            children.check()
             if recorder is not None:
-                recorder.close()
+                recorder.flush_if_due()
+            if progress is not None:
+                progress.update(*monitor.progress(realtime))
+            now = time.monotonic()
+            if not monitor.started:
+                if not monitor.not_ready():
+                    monitor.start()
+                    started_at = now
+                elif now - began > STARTUP_S:
+                    raise GraphFault(
+                        f"not ready after {STARTUP_S:g} s: {', '.join(monitor.not_ready())}"
+                    )
+            elif now - monitor.progress_at > STALL_S:
+                culprit = monitor.stalled_node()
+                raise GraphFault(
+                    f"node {culprit} stopped publishing: no progress for"
+                    f" {now - monitor.progress_at:.1f} s"
+                )
+        wall_s = time.monotonic() - started_at
+        outcome = GraphRun(
+            config=config,
+            metrics=monitor.metrics(),
+            trace=monitor.trace(),
+            wall_s=wall_s,
+            facts=monitor.run_facts(wall_s, realtime),
+        )
+    except GraphFault as fault:
+        faulted = True
+        raise GraphFault(f"{fault}{_what_the_nodes_say(executor, monitor, tick)}") from None
+    except (ExternalShutdownException, KeyboardInterrupt):
+        interrupted = True
+    finally:
+        for number in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(number, signal.SIG_IGN)
+        killed = children.stop()
+        if recorder is not None:
+            recorder.close()
+        if executor is not None:
             executor.shutdown()
-            for node in nodes:
-                node.destroy_node()
-            if context.ok():
-                rclpy.shutdown(context=context)
-            if faulted:
-                remove_stale_shared_memory()
-            for number, handler in previous_handlers.items():
-                signal.signal(number, handler)
-        if interrupted:
-            raise KeyboardInterrupt
-        outcome.facts["wall_s"] = process_age_s()
-        return outcome
+        for node in nodes:
+            node.destroy_node()
+        if context.ok():
+            rclpy.shutdown(context=context)
+        if faulted or killed:
+            remove_stale_shared_memory()
+    if interrupted:
+        raise KeyboardInterrupt
+    outcome.facts["wall_s"] = process_age_s()
+    return outcome
 
 
 def _interrupt(_signal: int, _frame: Any) -> None:
