@@ -558,7 +558,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     from suspension_regen.plots import write_run_plots
     from suspension_regen.recording.evaluate import compare, evaluate_bag
 
-    metrics, trace = evaluate_bag(args.bag, args.config)
+    metrics, trace = evaluate_bag(args.bag, args.config, keep_trace=args.plots is not None)
     baseline = evaluate_bag(args.baseline, None)[0] if args.baseline is not None else None
     if args.plots is not None:
         from suspension_regen.recording.evaluate import config_of_bag

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from suspension_regen.blocks import quarter_car_parameters, road_segments
+from suspension_regen.blocks import quarter_car_parameters, road_segments, step_count
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
 from suspension_regen.model.energy import EnergyAudit
@@ -20,13 +20,46 @@ from suspension_regen.model.kinds import RANDOM_PROFILES, ControllerMode, RoadPr
 from suspension_regen.model.theory import damper_power_ceiling_w
 
 
-def _rms(values: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(np.square(values))))
+class Moments:
+    """Count, sum, sum of squares and extremes of one signal, fed one value or many at a time."""
+
+    __slots__ = ("count", "largest", "smallest", "squares", "total")
+
+    def __init__(self) -> None:
+        self.count = 0
+        self.total = 0.0
+        self.squares = 0.0
+        self.largest = -math.inf
+        self.smallest = math.inf
+
+    def add(self, value: float) -> None:
+        self.count += 1
+        self.total += value
+        self.squares += value * value
+        self.largest = max(self.largest, value)
+        self.smallest = min(self.smallest, value)
+
+    def add_array(self, values: np.ndarray) -> None:
+        if values.size == 0:
+            return
+        self.count += int(values.size)
+        self.total += float(np.sum(values))
+        self.squares += float(np.sum(np.square(values)))
+        self.largest = max(self.largest, float(np.max(values)))
+        self.smallest = min(self.smallest, float(np.min(values)))
+
+    @property
+    def mean(self) -> float:
+        return self.total / self.count if self.count else math.nan
+
+    @property
+    def rms(self) -> float:
+        return math.sqrt(self.squares / self.count) if self.count else math.nan
 
 
 def uniform_profile(trace: Mapping[str, np.ndarray]) -> tuple[np.ndarray, float] | None:
     """The road driven, resampled to equal distances (heights, spacing); ``None`` if the car did not
-    move on.
+    move on (for plots of a whole trace).
     """
     distance, height = trace["distance_m"], trace["height_m"]
     steps = np.diff(distance)
@@ -37,45 +70,249 @@ def uniform_profile(trace: Mapping[str, np.ndarray]) -> tuple[np.ndarray, float]
     return np.interp(uniform, distance, height), spacing
 
 
-def _roughness_estimate_m3(trace: Mapping[str, np.ndarray]) -> float | None:
-    """Gq(n0) of the road actually driven, from heights resampled to equal distances."""
-    profile = uniform_profile(trace)
-    if profile is None:
-        return None
-    try:
-        return iso8608.estimate_roughness_m3(*profile)
-    except ValueError:
-        return None
+class ProfileEstimate:
+    """Gq(n0) of the road driven, its heights resampled on the fly to equal distances.
+
+    The spacing is the first step's travel; Welch's segment is planned for the run's expected
+    number of samples (``iso8608.welch_plan``). A road that stops, or is too short to resolve
+    the band around n0, has no estimate.
+    """
+
+    def __init__(self, expected_samples: int) -> None:
+        self.expected_samples = expected_samples
+        self.welch: iso8608.StreamingWelch | None = None
+        self.spacing_m = 0.0
+        self.next_m = 0.0
+        self.previous: tuple[float, float] | None = None
+        self.usable = True
+        self._grid: list[float] = []
+
+    def add(self, distance_m: float, height_m: float) -> None:
+        if not self.usable:
+            return
+        if self.previous is None:
+            self.previous = (distance_m, height_m)
+            self.next_m = distance_m
+            return
+        d0, h0 = self.previous
+        if distance_m <= d0:
+            self.usable = False
+            return
+        if self.welch is None:
+            self.spacing_m = distance_m - d0
+            try:
+                plan = iso8608.welch_plan(self.spacing_m, self.expected_samples)
+            except ValueError:
+                self.usable = False
+                return
+            self.welch = iso8608.StreamingWelch(plan)
+        grid = self._grid
+        while self.next_m < distance_m:
+            grid.append(h0 + (height_m - h0) * (self.next_m - d0) / (distance_m - d0))
+            self.next_m += self.spacing_m
+        if len(grid) >= 4096:
+            self.welch.feed(grid)
+            grid.clear()
+        self.previous = (distance_m, height_m)
+
+    def roughness_m3(self) -> float | None:
+        if not self.usable or self.welch is None:
+            return None
+        self.welch.feed(self._grid)
+        self._grid.clear()
+        try:
+            return self.welch.roughness_m3()
+        except ValueError:
+            return None
 
 
-def _damper_power_ceiling_w(trace: Mapping[str, np.ndarray], config: Config) -> float:
-    """Time average of ``pi^2 k_t Gq(n0) n0^2 v`` over the segments driven."""
-    segments = road_segments(config)
-    ends = np.cumsum([segment.length_m for segment in segments[:-1]])
-    index = np.searchsorted(ends, trace["distance_m"], side="right")
-    roughness = np.array([segment.roughness_m3 for segment in segments])[index]
-    kt = config["quarter_car.tire_stiffness_n_per_m"]
-    return float(np.mean(damper_power_ceiling_w(kt, roughness, trace["speed_mps"])))
+class MetricsAccumulator:
+    """The run metrics of a config, accumulated step by step in memory that does not grow.
 
+    ``simulate`` feeds it whole arrays, the graph's monitor and ``evaluate`` one message at a time;
+    both give the same metrics (to rounding).
+    """
 
-def energy_flow_metrics(trace: Mapping[str, np.ndarray], duration_s: float) -> dict[str, Any]:
-    """Harvesting figures of a run with the energy chain that its published signals give."""
-    rate_hz = trace["time_s"].size / duration_s
-    bus_power = trace["bus_power_w"]
-    harvested = float(np.sum(np.maximum(bus_power, 0.0))) / rate_hz
-    actuation = float(np.sum(np.maximum(-bus_power, 0.0))) / rate_hz
-    return {
-        "mean_harvested_power_w": harvested / duration_s,
-        "harvested_energy_j": harvested,
-        "actuation_energy_j": actuation,
-        "net_energy_j": harvested - actuation,
-        "peak_voltage_v": float(np.max(trace["bus_voltage_v"])),
-        "peak_power_w": float(np.max(bus_power)),
-        "peak_actuation_power_w": float(np.max(-bus_power, initial=0.0)),
-        "rms_commanded_force_n": _rms(trace["commanded_force_n"]),
-        "rms_linkage_force_n": _rms(trace["linkage_force_n"]),
-        "motoring_fraction": float(np.mean(bus_power < 0.0)),
-    }
+    def __init__(self, config: Config) -> None:
+        self.config = config
+        self.params = quarter_car_parameters(config)
+        self.rate_hz = float(config["sim.rate_hz"])
+        self.profile = config["road_profile.profile"]
+        self.random_road = self.profile in RANDOM_PROFILES
+        self.roughness_estimate = (
+            ProfileEstimate(step_count(config)) if self.profile == RoadProfile.ISO8608 else None
+        )
+        if self.random_road:
+            segments = road_segments(config)
+            self._segment_ends = np.cumsum([segment.length_m for segment in segments[:-1]])
+            self._segment_roughness = np.array([segment.roughness_m3 for segment in segments])
+        self.steps = 0
+        self.speed = Moments()
+        self.ceiling_sum = 0.0
+        self.last_distance_m = math.nan
+        self.last_speed_mps = math.nan
+        self.body_accel, self.wheel_accel = Moments(), Moments()
+        self.travel, self.tire_deflection, self.tire_load = Moments(), Moments(), Moments()
+        self.lift_off_steps = 0
+        self.damper_power = Moments()
+        self.bus_power, self.bus_voltage = Moments(), Moments()
+        self.harvested_sum = self.actuation_sum = 0.0
+        self.motoring_steps = 0
+        self.commanded_force, self.linkage_force = Moments(), Moments()
+
+    def _ceiling_weights(self, distances_m: np.ndarray) -> np.ndarray:
+        index = np.searchsorted(self._segment_ends, distances_m, side="right")
+        return np.asarray(self._segment_roughness[index])
+
+    def add_road(self, distance_m: float, height_m: float, speed_mps: float) -> None:
+        """The road under the tyre at one step, and the speed over it."""
+        self.add_road_arrays(np.array([distance_m]), np.array([height_m]), np.array([speed_mps]))
+
+    def add_road_arrays(
+        self, distances_m: np.ndarray, heights_m: np.ndarray, speeds_mps: np.ndarray
+    ) -> None:
+        """The road at consecutive steps."""
+        if distances_m.size == 0:
+            return
+        self.steps += int(distances_m.size)
+        self.speed.add_array(speeds_mps)
+        if self.random_road:
+            self.ceiling_sum += float(np.sum(self._ceiling_weights(distances_m) * speeds_mps))
+        if self.roughness_estimate is not None:
+            for distance_m, height_m in zip(distances_m.tolist(), heights_m.tolist(), strict=True):
+                self.roughness_estimate.add(distance_m, height_m)
+        self.last_distance_m = float(distances_m[-1])
+        self.last_speed_mps = float(speeds_mps[-1])
+
+    def add_plant(
+        self,
+        body_accel_mps2: np.ndarray,
+        wheel_accel_mps2: np.ndarray,
+        travel_m: np.ndarray,
+        tire_deflection_m: np.ndarray,
+        tire_load_n: np.ndarray,
+        relative_velocity_mps: np.ndarray,
+    ) -> None:
+        """The plant's outputs at consecutive steps."""
+        self.body_accel.add_array(body_accel_mps2)
+        self.wheel_accel.add_array(wheel_accel_mps2)
+        self.travel.add_array(travel_m)
+        self.tire_deflection.add_array(tire_deflection_m)
+        self.tire_load.add_array(tire_load_n)
+        self.lift_off_steps += int(np.sum(tire_load_n < -self.params.static_tire_load_n))
+        self.damper_power.add_array(self.params.damping_n_s_per_m * relative_velocity_mps**2)
+
+    def add_energy(
+        self,
+        bus_power_w: np.ndarray | None = None,
+        bus_voltage_v: np.ndarray | None = None,
+        commanded_force_n: np.ndarray | None = None,
+        linkage_force_n: np.ndarray | None = None,
+    ) -> None:
+        """Any of the energy chain's signals at consecutive steps (each from its own topic)."""
+        if bus_power_w is not None:
+            self.bus_power.add_array(bus_power_w)
+            self.harvested_sum += float(np.sum(np.maximum(bus_power_w, 0.0)))
+            self.actuation_sum += float(np.sum(np.maximum(-bus_power_w, 0.0)))
+            self.motoring_steps += int(np.sum(bus_power_w < 0.0))
+        if bus_voltage_v is not None:
+            self.bus_voltage.add_array(bus_voltage_v)
+        if commanded_force_n is not None:
+            self.commanded_force.add_array(commanded_force_n)
+        if linkage_force_n is not None:
+            self.linkage_force.add_array(linkage_force_n)
+
+    def add_trace(self, trace: Mapping[str, np.ndarray]) -> None:
+        """Every step of a whole trace (``simulate``'s columns)."""
+        self.add_road_arrays(trace["distance_m"], trace["height_m"], trace["speed_mps"])
+        self.add_plant(
+            trace["body_accel_mps2"],
+            trace["wheel_accel_mps2"],
+            trace["suspension_travel_m"],
+            trace["tire_deflection_m"],
+            trace["dynamic_tire_load_n"],
+            trace["body_velocity_mps"] - trace["wheel_velocity_mps"],
+        )
+        if self.config["active_controller.mode"] != ControllerMode.PASSIVE:
+            self.add_energy(
+                trace["bus_power_w"],
+                trace["bus_voltage_v"],
+                trace["commanded_force_n"],
+                trace["linkage_force_n"],
+            )
+
+    def energy_flow_metrics(self) -> dict[str, Any]:
+        """Harvesting figures of a run with the energy chain that its published signals give."""
+        duration_s = self.steps / self.rate_hz
+        harvested = self.harvested_sum / self.rate_hz
+        actuation = self.actuation_sum / self.rate_hz
+        power = self.bus_power
+        return {
+            "mean_harvested_power_w": harvested / duration_s,
+            "harvested_energy_j": harvested,
+            "actuation_energy_j": actuation,
+            "net_energy_j": harvested - actuation,
+            "peak_voltage_v": self.bus_voltage.largest,
+            "peak_power_w": power.largest,
+            "peak_actuation_power_w": max(-power.smallest, 0.0),
+            "rms_commanded_force_n": self.commanded_force.rms,
+            "rms_linkage_force_n": self.linkage_force.rms,
+            "motoring_fraction": self.motoring_steps / power.count if power.count else math.nan,
+        }
+
+    def metrics(self, audit: EnergyAudit | None = None) -> dict[str, Any]:
+        """Metrics of the run so far, keyed with their units; the energy chain's too when it ran
+        (the audit's when its ledgers are given).
+        """
+        config, params = self.config, self.params
+        if self.profile == RoadProfile.ISO8608:
+            grade: str | None = config["road_profile.grade"]
+        elif self.profile == RoadProfile.VARIABLE:
+            grade = ",".join(config["road_profile.segment_grades"])
+        else:
+            grade = None
+        roughness = (
+            self.roughness_estimate.roughness_m3() if self.roughness_estimate is not None else None
+        )
+        kt = config["quarter_car.tire_stiffness_n_per_m"]
+        ceiling = (
+            float(damper_power_ceiling_w(kt, 1.0, 1.0)) * self.ceiling_sum / self.steps
+            if self.random_road
+            else None
+        )
+        static_load = params.static_tire_load_n
+        metrics: dict[str, Any] = {
+            "profile": self.profile,
+            "grade": grade,
+            "seed": config["road_profile.seed"] if self.random_road else None,
+            "mode": config["active_controller.mode"],
+            "rate_hz": self.rate_hz,
+            "steps": self.steps,
+            "duration_s": self.steps / self.rate_hz,
+            "distance_m": self.last_distance_m + self.last_speed_mps / self.rate_hz,
+            "speed_kmh": self.speed.mean * 3.6,
+            "rms_body_accel_mps2": self.body_accel.rms,
+            "rms_wheel_accel_mps2": self.wheel_accel.rms,
+            "rms_suspension_travel_m": self.travel.rms,
+            "max_abs_suspension_travel_m": max(self.travel.largest, -self.travel.smallest),
+            "rms_tire_deflection_m": self.tire_deflection.rms,
+            "rms_dynamic_tire_load_n": self.tire_load.rms,
+            "rms_relative_dynamic_tire_load": self.tire_load.rms / static_load,
+            "wheel_lift_off_fraction": self.lift_off_steps / self.steps,
+            "mean_damper_power_w": self.damper_power.mean,
+            "damper_power_ceiling_w": ceiling,
+            "road_roughness_estimate_m3": roughness,
+            "road_grade_estimate": (
+                iso8608.classify(roughness)
+                if roughness is not None and math.isfinite(roughness)
+                else None
+            ),
+        }
+        if config["active_controller.mode"] != ControllerMode.PASSIVE:
+            metrics.update(self.energy_flow_metrics())
+        if audit is not None:
+            metrics.update(audit_metrics(audit))
+        return metrics
 
 
 def audit_metrics(audit: EnergyAudit) -> dict[str, Any]:
@@ -94,51 +331,7 @@ def audit_metrics(audit: EnergyAudit) -> dict[str, Any]:
 def compute_metrics(
     trace: Mapping[str, np.ndarray], config: Config, audit: EnergyAudit | None = None
 ) -> dict[str, Any]:
-    """Metrics of a run, keyed with their units; the energy chain's too when it ran (the audit's
-    when its ledgers are given).
-    """
-    params = quarter_car_parameters(config)
-    profile = config["road_profile.profile"]
-    relative_velocity = trace["body_velocity_mps"] - trace["wheel_velocity_mps"]
-    static_load = params.static_tire_load_n
-    random_road = profile in RANDOM_PROFILES
-    if profile == RoadProfile.ISO8608:
-        grade: str | None = config["road_profile.grade"]
-    elif profile == RoadProfile.VARIABLE:
-        grade = ",".join(config["road_profile.segment_grades"])
-    else:
-        grade = None
-    roughness = _roughness_estimate_m3(trace) if profile == RoadProfile.ISO8608 else None
-    rate_hz = config["sim.rate_hz"]
-    metrics = {
-        "profile": profile,
-        "grade": grade,
-        "seed": config["road_profile.seed"] if random_road else None,
-        "mode": config["active_controller.mode"],
-        "rate_hz": rate_hz,
-        "steps": int(trace["time_s"].size),
-        "duration_s": trace["time_s"].size / rate_hz,
-        "distance_m": float(trace["distance_m"][-1] + trace["speed_mps"][-1] / rate_hz),
-        "speed_kmh": float(np.mean(trace["speed_mps"]) * 3.6),
-        "rms_body_accel_mps2": _rms(trace["body_accel_mps2"]),
-        "rms_wheel_accel_mps2": _rms(trace["wheel_accel_mps2"]),
-        "rms_suspension_travel_m": _rms(trace["suspension_travel_m"]),
-        "max_abs_suspension_travel_m": float(np.max(np.abs(trace["suspension_travel_m"]))),
-        "rms_tire_deflection_m": _rms(trace["tire_deflection_m"]),
-        "rms_dynamic_tire_load_n": _rms(trace["dynamic_tire_load_n"]),
-        "rms_relative_dynamic_tire_load": _rms(trace["dynamic_tire_load_n"]) / static_load,
-        "wheel_lift_off_fraction": float(np.mean(trace["dynamic_tire_load_n"] < -static_load)),
-        "mean_damper_power_w": float(np.mean(params.damping_n_s_per_m * relative_velocity**2)),
-        "damper_power_ceiling_w": _damper_power_ceiling_w(trace, config) if random_road else None,
-        "road_roughness_estimate_m3": roughness,
-        "road_grade_estimate": (
-            iso8608.classify(roughness)
-            if roughness is not None and math.isfinite(roughness)
-            else None
-        ),
-    }
-    if config["active_controller.mode"] != ControllerMode.PASSIVE:
-        metrics.update(energy_flow_metrics(trace, metrics["duration_s"]))
-    if audit is not None:
-        metrics.update(audit_metrics(audit))
-    return metrics
+    """Metrics of a whole trace (what :class:`MetricsAccumulator` gives, fed it at once)."""
+    accumulator = MetricsAccumulator(config)
+    accumulator.add_trace(trace)
+    return accumulator.metrics(audit)

@@ -36,7 +36,7 @@ import yaml
 from suspension_regen.blocks import step_count
 from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphFault
-from suspension_regen.metrics import compute_metrics
+from suspension_regen.metrics import MetricsAccumulator
 from suspension_regen.model.energy import STORAGE_TERMS, EnergyAudit, harvester_term_names
 from suspension_regen.model.kinds import ControllerMode, Drive
 from suspension_regen.model.quarter_car import QuarterCarState
@@ -52,6 +52,8 @@ PUBLISHED_ENERGY_COLUMNS = frozenset(
     | set(ifc.LinkageState._fields)
 )
 """The energy chain's trace columns that its topics carry (the rest only ``simulate`` records)."""
+PENDING_STEPS = 1024
+"""Steps of values the monitor queues before it hands them to the metrics as arrays."""
 STALL_S = 1.0
 STARTUP_S = 60.0
 STOP_GRACE_S = 1.2
@@ -96,21 +98,22 @@ class NodeReport:
     values: dict[str, str]
 
 
-@dataclass
-class Collected:
-    """Per-step values the monitor took from the topics."""
-
-    steps: int
-    columns: dict[str, np.ndarray] = field(default_factory=dict)
-    counts: dict[str, int] = field(default_factory=dict)
-
-
 class RunMonitor:
     """Subscribes to the graph's topics and diagnostics, and starts the road; a plain rclpy node
     inside.
     """
 
-    def __init__(self, node: Any, config: Config, namespace: str, recorder: Any = None) -> None:
+    def __init__(
+        self,
+        node: Any,
+        config: Config,
+        namespace: str,
+        recorder: Any = None,
+        keep_trace: bool = False,
+    ) -> None:
+        """``keep_trace``: also keep every step's signals (memory grows with the run), for
+        plots; the metrics never need them.
+        """
         self.node = node
         self.recorder = recorder
         self.config = config
@@ -118,6 +121,13 @@ class RunMonitor:
         self.rate_hz = config["sim.rate_hz"]
         self.steps = step_count(config)
         self.columns: dict[str, np.ndarray] = {}
+        self.keep_trace = keep_trace
+        self.accumulator = MetricsAccumulator(config)
+        self.energy_chain = config["active_controller.mode"] != ControllerMode.PASSIVE
+        self._pending: dict[str, list[Any]] = {
+            name: [] for name in ("road", "plant", "power", "voltage", "command", "force")
+        }
+        self._road_previous: tuple[float, float] | None = None
         self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
         self.counts = {topic.name: 0 for topic in ifc.STEP_TOPICS}
         self.last_step = {topic.name: -1 for topic in ifc.STEP_TOPICS}
@@ -136,9 +146,8 @@ class RunMonitor:
             ifc.STORAGE_STATE: self._storage,
         }
         self.handlers = handlers
+        self._handlers_by_name = {topic.name: handler for topic, handler in handlers.items()}
         self.watched = tuple(handlers) if recorder is None else ifc.STEP_TOPICS
-        self.raw: dict[str, list[tuple[int, bytes]]] = {topic.name: [] for topic in handlers}
-        self._decoded = False
         self.started = False
         self.startup_s = math.nan
         self._start_future: Any = None
@@ -180,25 +189,48 @@ class RunMonitor:
         return receive
 
     def feed(self, name: str, data: bytes) -> None:
-        """Take one serialized step message; only its stamp is read now (decoding waits for the end
-        of the run).
-        """
+        """Take one serialized step message: its values go into the metrics as they come."""
         step = ifc.step_of_bytes(data, self.rate_hz)
         if step != self.last_step[name] + 1:
             self.gaps.append(f"{name}: step {step} after {self.last_step[name]}")
         self.last_step[name] = step
         self.counts[name] += 1
         self.progress_at = time.monotonic()
-        if name in self.raw:
-            self.raw[name].append((step, data))
+        handler = self._handlers_by_name.get(name)
+        if handler is not None:
+            handler(step, data)
+
+    def _queue(self, name: str, values: Any) -> None:
+        pending = self._pending[name]
+        pending.append(values)
+        if len(pending) >= PENDING_STEPS:
+            self._flush(name)
+
+    def _flush(self, name: str) -> None:
+        """Hand the values queued under ``name`` to the metrics as arrays."""
+        pending = self._pending[name]
+        if not pending:
+            return
+        columns = [np.array(column, dtype=float) for column in zip(*pending, strict=True)]
+        pending.clear()
+        acc = self.accumulator
+        if name == "road":
+            acc.add_road_arrays(*columns)
+        elif name == "plant":
+            acc.add_plant(*columns)
+        elif name == "power":
+            acc.add_energy(bus_power_w=columns[0])
+        elif name == "voltage":
+            acc.add_energy(bus_voltage_v=columns[0])
+        elif name == "command":
+            acc.add_energy(commanded_force_n=columns[0])
+        else:
+            acc.add_energy(linkage_force_n=columns[0])
 
     def _decode(self) -> None:
-        if self._decoded:
-            return
-        for topic, handler in self.handlers.items():
-            for step, data in self.raw[topic.name]:
-                handler(step, data)
-        self._decoded = True
+        """Flush what is still queued (the metrics are complete once every message is in)."""
+        for name in self._pending:
+            self._flush(name)
 
     def _column(self, name: str, per_instant: bool = False) -> np.ndarray:
         """The values under trace name ``name`` (NaN where no message gave one)."""
@@ -214,33 +246,70 @@ class RunMonitor:
 
     def _road(self, step: int, data: bytes) -> None:
         distance_m, height_m = ifc.road_profile_of(data)
-        self._put(step, {"distance_m": distance_m, "height_m": height_m}, True)
+        previous = self._road_previous
+        if previous is not None and step <= self.steps:
+            speed_mps = (distance_m - previous[0]) * self.rate_hz
+            self._queue("road", (previous[0], previous[1], speed_mps))
+        self._road_previous = (distance_m, height_m)
+        if self.keep_trace:
+            self._put(step, {"distance_m": distance_m, "height_m": height_m}, True)
 
     def _plant(self, step: int, data: bytes) -> None:
-        self._put(step, ifc.plant_state_of(data, *self.masses)._asdict())
+        state = ifc.plant_state_of(data, *self.masses)
+        self._queue(
+            "plant",
+            (
+                state.body_accel_mps2,
+                state.wheel_accel_mps2,
+                state.suspension_travel_m,
+                state.tire_deflection_m,
+                state.dynamic_tire_load_n,
+                state.body_velocity_mps - state.wheel_velocity_mps,
+            ),
+        )
+        if self.keep_trace:
+            self._put(step, state._asdict())
 
     def _command(self, step: int, data: bytes) -> None:
-        self._put(step, {"commanded_force_n": ifc.force_of(data)})
+        force_n = ifc.force_of(data)
+        if self.energy_chain:
+            self._queue("command", (force_n,))
+        if self.keep_trace:
+            self._put(step, {"commanded_force_n": force_n})
 
     def _drive(self, step: int, data: bytes) -> None:
-        self._put(step, {"drive_mode": Drive(ifc.drive_of(data)).code})
+        if self.keep_trace:
+            self._put(step, {"drive_mode": Drive(ifc.drive_of(data)).code})
 
     def _linkage(self, step: int, data: bytes) -> None:
-        self._put(step, ifc.linkage_state_of(data)._asdict())
+        if self.keep_trace:
+            self._put(step, ifc.linkage_state_of(data)._asdict())
 
     def _force(self, step: int, data: bytes) -> None:
-        self._put(step, {"linkage_force_n": ifc.force_of(data)})
+        force_n = ifc.force_of(data)
+        if self.energy_chain:
+            self._queue("force", (force_n,))
+        if self.keep_trace:
+            self._put(step, {"linkage_force_n": force_n})
 
     def _power(self, step: int, data: bytes) -> None:
-        self._put(step, {"bus_power_w": ifc.energy_power_of(data).bus_power_w})
+        power_w = ifc.energy_power_of(data).bus_power_w
+        if self.energy_chain:
+            self._queue("power", (power_w,))
+        if self.keep_trace:
+            self._put(step, {"bus_power_w": power_w})
 
     def _bus(self, step: int, data: bytes) -> None:
-        bus = ifc.storage_bus_of(data)
-        self._put(step, {"capacitor_voltage_v": bus.capacitor_voltage_v}, True)
+        if self.keep_trace:
+            bus = ifc.storage_bus_of(data)
+            self._put(step, {"capacitor_voltage_v": bus.capacitor_voltage_v}, True)
 
     def _storage(self, step: int, data: bytes) -> None:
         voltage_v, current_a = ifc.storage_state_of(data)
-        self._put(step, {"bus_voltage_v": voltage_v, "bus_current_a": current_a})
+        if self.energy_chain:
+            self._queue("voltage", (voltage_v,))
+        if self.keep_trace:
+            self._put(step, {"bus_voltage_v": voltage_v, "bus_current_a": current_a})
 
     def _diagnostics(self, message: Any) -> None:
         if self.recorder is not None:
@@ -331,8 +400,11 @@ class RunMonitor:
     # Results --------------------------------------------------------------------------------
 
     def trace(self) -> dict[str, np.ndarray]:
-        """The run's signals in ``simulate``'s column names, one row per step."""
-        self._decode()
+        """The run's signals in ``simulate``'s column names, one row per step (with
+        ``keep_trace``; empty otherwise).
+        """
+        if not self.keep_trace:
+            return {}
         n, column = self.steps, self._column
         period = 1.0 / self.rate_hz
         distance = column("distance_m", per_instant=True)
@@ -410,7 +482,8 @@ class RunMonitor:
         """The same metrics as ``simulate`` computes, from what the graph published."""
         if self.gaps:
             raise GraphFault(f"messages were lost on the way to the run monitor: {self.gaps[0]}")
-        return compute_metrics(self.trace(), self.config, self.audit())
+        self._decode()
+        return self.accumulator.metrics(self.audit())
 
 
 RUN_FACTS = (

@@ -64,9 +64,10 @@ def _config_of(run_info: dict[str, str] | None, config_path: Path | None, where:
 
 
 def evaluate_bag(
-    path: Path, config_path: Path | None = None
+    path: Path, config_path: Path | None = None, keep_trace: bool = False
 ) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Metrics and the signals of a recorded run.
+    """Metrics and (``keep_trace``, for plots) the signals of a recorded run, the bag streamed:
+    its size does not matter, unless the signals are kept.
 
     The energy flow (harvested, actuation and net energy, powers, forces) comes from the
     published signals; the audit and the figures only the blocks' ledgers hold (mechanical
@@ -103,7 +104,7 @@ def evaluate_bag(
             else set()
         )
         namespace = (run_info or {}).get("namespace") or _namespace_of(topics, path)
-        monitor = RunMonitor(None, config, namespace)
+        monitor = RunMonitor(None, config, namespace, keep_trace=keep_trace)
         needed = {monitor.absolute(topic.name) for topic in monitor.watched}
         missing = sorted(needed - topics)
         if missing:

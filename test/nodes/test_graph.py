@@ -56,6 +56,11 @@ def flat(metrics, prefix=""):
             yield prefix + key, value
 
 
+def physics(metrics):
+    """A run's metrics without its run facts (how long it took, how late its steps were)."""
+    return {key: value for key, value in metrics.items() if key not in RUN_FACTS}
+
+
 def assert_metrics_equal(graph, offline, rel=1e-6):
     """The physics metrics agree; the graph's run facts (``RUN_FACTS``) are its own."""
     graph = {key: value for key, value in flat(graph) if key not in RUN_FACTS}
@@ -93,7 +98,7 @@ def test_single_process_graph_equals_offline_and_is_deterministic():
     sets = [item for override in overrides for item in ("--set", override)]
     first = graph_metrics("--duration", "1.5", "--single-process", *sets)
     second = graph_metrics("--duration", "1.5", "--single-process", *sets)
-    assert first == second
+    assert physics(first) == physics(second)
     assert_metrics_equal(first, simulate(resolve(None, overrides, 1.5)).metrics)
 
 
