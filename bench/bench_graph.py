@@ -1,83 +1,139 @@
-"""Benchmark: the lockstep node graph's real-time factor, single- and multi-process, beside the
-offline runner.
+"""Benchmark: the node graph as a user starts it, beside the offline runner in the same run.
 
-On the default config (the energy-fed car), at 500 Hz and 1 kHz, runs the offline
-runner and the graph (all five nodes in one executor, and one process per node) on
-the same drive, in the same process run, and prints simulated seconds per wall second
-of stepping (start-up, which the graph spends starting processes and matching
-topics, is printed apart), the graph's ratio to the offline runner, and a cProfile of
-a short single-process run (where the time goes).
+Every figure comes from ``suspension-regen run ... --json`` started as a subprocess (its own
+run facts: ``startup_s`` from the command to the first step, ``real_time_factor`` over the
+stepping, the real-time lateness keys) and from ``simulate`` of the same drive here:
 
-    .venv/bin/python bench/bench_graph.py [--duration S] [--repeat N]
+1. start-up, multi- and single-process (targets: at most 3 s and 2 s);
+2. lockstep real-time factor at 500 Hz and 1 kHz, single- and multi-process, beside
+   ``simulate`` (targets at 1 kHz: 1.5 x multi-process, 5 x single-process), and the per-step
+   wall budget that explains a miss;
+3. ``--realtime`` at 1 kHz: late steps (target: at most 0.1 % over a 60 s multi-process drive);
+4. peak RSS of a 10-minute lockstep run against a 1-minute run (target: within 30 MB), recorded.
+
+    .venv/bin/python bench/bench_graph.py [--duration S] [--repeat N] [--memory-minutes M]
 """
 
 from __future__ import annotations
 
-import cProfile
-import functools
-import io
-import math
+import argparse
+import json
 import os
-import pstats
+import subprocess
 import sys
+import tempfile
 import time
-from pathlib import Path
 
 from suspension_regen.config import resolve
-from suspension_regen.nodes.launcher import run_graph
 from suspension_regen.simulation import simulate
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from timing import arguments, best_of
+STARTUP_TARGETS_S = {"multi": 3.0, "single": 2.0}
+SPEED_TARGETS = {("multi", 1000.0): 1.5, ("single", 1000.0): 5.0}
+LATE_TARGET = 0.001
+MEMORY_TARGET_MB = 30.0
 
-TARGETS = {("single", 500.0): 10.0, ("multi", 500.0): 1.0}
+
+def run_command(duration_s: float, *extra: str) -> tuple[dict[str, float], float]:
+    """The run's printed metrics and facts, and the peak RSS (MB) of the launcher's process
+    (all of the graph's in a single-process run), by ``/usr/bin/time``.
+    """
+    with tempfile.TemporaryDirectory() as scratch:
+        command = [sys.executable, "-m", "suspension_regen.cli", "run", "--json"]
+        peak_file = os.path.join(scratch, "peak_kb")
+        done = subprocess.run(
+            [
+                "/usr/bin/time",
+                "-f",
+                "%M",
+                "-o",
+                peak_file,
+                *command,
+                "--duration",
+                f"{duration_s}",
+                *list(extra),
+            ],
+            capture_output=True,
+            text=True,
+            cwd=scratch,
+            check=False,
+            env={**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"},
+        )
+        if done.returncode != 0:
+            raise SystemExit(f"run failed: {done.stderr.strip()}")
+        with open(peak_file) as handle:
+            peak_mb = float(handle.read().split()[-1]) / 1024.0
+    return json.loads(done.stdout), peak_mb
+
+
+def mode_flags(mode: str) -> list[str]:
+    return ["--single-process"] if mode == "single" else []
+
+
+def verdict(value: float, target: float, larger_is_better: bool) -> str:
+    met = value >= target if larger_is_better else value <= target
+    return f"target {target:g}: {'met' if met else 'MISSED'}"
 
 
 def main() -> None:
-    args = arguments(__doc__ or "", 20.0, 1)
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
+    parser.add_argument("--duration", type=float, default=20.0, help="lockstep drive (s)")
+    parser.add_argument("--repeat", type=int, default=2, help="runs per figure, best kept")
+    parser.add_argument("--realtime-duration", type=float, default=60.0, help="real-time drive")
+    parser.add_argument("--memory-minutes", type=float, default=10.0, help="long drive (min)")
+    args = parser.parse_args()
 
-    print(
-        f"{args.duration:g} s drives of the default config, best of {args.repeat}; factors are"
-        " simulated s per wall s of stepping"
-    )
+    print(f"lockstep drives of {args.duration:g} s on the default config, best of {args.repeat}")
     for rate in (500.0, 1000.0):
         config = resolve(None, [f"sim.rate_hz={rate}"], args.duration)
-        offline_s, _ = best_of(args.repeat, functools.partial(simulate, config))
-        offline = args.duration / offline_s
-        print(f"  {rate:g} Hz  offline runner                  {offline:8.1f} x real time")
-        for label, single in (("single", True), ("multi", False)):
-            best = (math.inf, math.inf)
-            for _ in range(max(1, args.repeat)):
-                began = time.perf_counter()
-                run = run_graph(config, single_process=single)
-                total = time.perf_counter() - began
-                if run.wall_s < best[0]:
-                    best = (run.wall_s, total - run.wall_s)
-            factor = args.duration / best[0]
-            target = TARGETS.get((label, rate))
-            verdict = (
-                ""
-                if target is None
-                else f"  target {target:g} x: {'met' if factor >= target else 'MISSED'}"
+        began = time.perf_counter()
+        simulate(config)
+        offline = args.duration / (time.perf_counter() - began)
+        print(f"  {rate:g} Hz  simulate                {offline:8.1f} x real time")
+        for mode in ("single", "multi"):
+            runs = [
+                run_command(args.duration, "--no-record", "--set", f"sim.rate_hz={rate}")
+                if mode == "multi"
+                else run_command(
+                    args.duration, "--no-record", "--single-process", "--set", f"sim.rate_hz={rate}"
+                )
+                for _ in range(max(1, args.repeat))
+            ]
+            factor = max(run[0]["real_time_factor"] for run in runs)
+            startup = min(run[0]["startup_s"] for run in runs)
+            target = SPEED_TARGETS.get((mode, rate))
+            budget_us = 1e6 / (factor * rate)
+            line = (
+                f"  {rate:g} Hz  graph, {mode}-process  {factor:8.2f} x real time"
+                f"  ({offline / factor:5.1f} x slower than simulate; {budget_us:6.0f} us of wall"
+                f" per step)  start-up {startup:.2f} s"
+                f" ({verdict(startup, STARTUP_TARGETS_S[mode], False)})"
             )
-            print(
-                f"  {rate:g} Hz  graph, {label}-process {'':<9} {factor:8.2f} x real time "
-                f" {offline / factor:6.1f} x slower than offline  (start-up {best[1]:.1f}"
-                f" s){verdict}"
-            )
+            if target is not None:
+                line += f"  speed {verdict(factor, target, True)}"
+            print(line)
 
-    config = resolve(None, ["sim.rate_hz=500.0"], min(args.duration, 5.0))
-    profile = cProfile.Profile()
-    profile.enable()
-    run_graph(config, single_process=True)
-    profile.disable()
-    report = io.StringIO()
-    pstats.Stats(profile, stream=report).sort_stats("tottime").print_stats(12)
-    print("where a single-process run's time goes (cProfile, 500 Hz, own time per function):")
-    for line in report.getvalue().splitlines():
-        if "{" in line or "suspension_regen" in line or "ncalls" in line or "msg/" in line:
-            print("   ", line.strip()[:150])
+    print(f"--realtime, 1 kHz, {args.realtime_duration:g} s")
+    for mode in ("single", "multi"):
+        facts, _ = run_command(
+            args.realtime_duration, "--no-record", "--realtime", *mode_flags(mode)
+        )
+        print(
+            f"  {mode}-process: {facts['late_steps']} late steps of"
+            f" {round(args.realtime_duration * 1000)} ({100 * facts['late_step_fraction']:.3f} %,"
+            f" {verdict(facts['late_step_fraction'], LATE_TARGET, False)}), worst"
+            f" {facts['worst_lateness_ms']:.1f} ms,"
+            f" p99 latency {facts['step_latency_p99_ms']:.2f} ms"
+        )
+
+    print("peak RSS of a recorded single-process lockstep run (everything in one process)")
+    _, short_mb = run_command(60.0, "--single-process", "--record", "short")
+    long_s = 60.0 * args.memory_minutes
+    long, long_mb = run_command(long_s, "--single-process", "--record", "long")
+    print(
+        f"  1 min: {short_mb:.0f} MB; {args.memory_minutes:g} min: {long_mb:.0f} MB; growth"
+        f" {long_mb - short_mb:+.0f} MB ({verdict(long_mb - short_mb, MEMORY_TARGET_MB, False)});"
+        f" {long['real_time_factor']:.2f} x real time"
+    )
 
 
 if __name__ == "__main__":

@@ -17,9 +17,11 @@ naming the topic and the node that owes it.
 
 from __future__ import annotations
 
+import gc
 import itertools
 import sys
 import time
+from collections import deque
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -70,6 +72,68 @@ TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
 HEARTBEAT_S = 1.0
 REMOTE_RETRY_S = 1.0
 WATCHDOG_PERIOD_S = 0.1
+
+
+class LocalBus:
+    """Hands each step message to the readers in this process directly (a single-process graph).
+
+    rclpy has no intra-process path: a delivery through DDS costs 7-22 us here, most of a
+    step. Nodes composed in one process publish on DDS as always (for every outside reader)
+    and give the same bytes to their co-located readers through this bus instead of DDS
+    subscriptions. Deliveries are queued and handed out in order from one loop, so a node is
+    never re-entered while it steps; after ``SLICE_S`` of wall time the loop yields to the
+    executor (a one-shot timer resumes it: the events executor takes no guard conditions), so
+    timers, services and signals are served.
+    """
+
+    SLICE_S = 0.02
+
+    def __init__(self) -> None:
+        self._readers: dict[str, list[Callable[[bytes], None]]] = {}
+        self._queue: deque[tuple[Callable[[bytes], None], bytes]] = deque()
+        self._draining = False
+        self._node: Any = None
+        self._resume: Any = None
+
+    def attach(self, node: Any) -> None:
+        """Let ``node``'s executor resume the deliveries a time slice left queued."""
+        self._node = node
+
+    def _resumed(self) -> None:
+        if self._resume is not None:
+            self._node.destroy_timer(self._resume)
+            self._resume = None
+        self.drain()
+
+    def subscribe(self, topic_name: str, reader: Callable[[bytes], None]) -> None:
+        self._readers.setdefault(topic_name, []).append(reader)
+
+    def publish(self, topic_name: str, data: bytes) -> None:
+        """Queue ``data`` for every reader of the topic (:meth:`drain` hands it over)."""
+        for reader in self._readers.get(topic_name, ()):
+            self._queue.append((reader, data))
+
+    def drain(self) -> None:
+        """Deliver what is queued, for one time slice at most; a node calls it when it is done
+        stepping (and a reader's own call, from inside the loop, returns at once).
+        """
+        if self._draining:
+            return
+        self._draining = True
+        deadline = time.monotonic() + self.SLICE_S
+        queue = self._queue
+        delivered = 0
+        try:
+            while queue:
+                reader, data = queue.popleft()
+                reader(data)
+                delivered += 1
+                if delivered % 64 == 0 and time.monotonic() > deadline:
+                    break
+        finally:
+            self._draining = False
+        if queue and self._node is not None and self._resume is None:
+            self._resume = self._node.create_timer(1e-4, self._resumed)
 
 
 @dataclass(frozen=True)
@@ -135,10 +199,14 @@ class BlockNode(Node):
     """
 
     def __init__(
-        self, shared_values: Mapping[str, Value] | None = None, **node_options: Any
+        self,
+        shared_values: Mapping[str, Value] | None = None,
+        local_bus: LocalBus | None = None,
+        **node_options: Any,
     ) -> None:
         """``shared_values``: the keys of the params file every node of the graph was given (the
-        launcher's), so that another node's keys need no parameter-service round trip.
+        launcher's), so that another node's keys need no parameter-service round trip;
+        ``local_bus``: the inputs come from nodes in this process, through it.
         """
         super().__init__(self.block, **node_options)
         self._shared = dict(shared_values or {})
@@ -174,10 +242,14 @@ class BlockNode(Node):
         self._diagnostics = self.create_publisher(
             DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS_QOS
         )
+        self.local_bus = local_bus
         for item in self.inputs:
-            self.create_subscription(
-                item.topic.type, item.topic.name, self._receiver(item), STEP_QOS, raw=True
-            )
+            if local_bus is not None:
+                local_bus.subscribe(item.topic.name, self._receiver(item))
+            else:
+                self.create_subscription(
+                    item.topic.type, item.topic.name, self._receiver(item), STEP_QOS, raw=True
+                )
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.create_timer(WATCHDOG_PERIOD_S, self._watch)
 
@@ -262,6 +334,8 @@ class BlockNode(Node):
     def send(self, topic: Topic, data: bytes) -> None:
         """Publish one serialized message (the layouts of ``interfaces`` make them)."""
         self._step_publishers[topic.name].publish(data)
+        if self.local_bus is not None:
+            self.local_bus.publish(topic.name, data)
 
     def configure(self, config: Config) -> None:
         """Build the model blocks once every parameter is known."""
@@ -323,6 +397,8 @@ class BlockNode(Node):
         """
         if self.config is None:
             return False
+        if self.local_bus is not None:
+            return True
         for topic_name, publisher in self._step_publishers.items():
             if publisher.get_subscription_count() < len(TOPICS_BY_NAME[topic_name].readers):
                 return False
@@ -357,6 +433,11 @@ class BlockNode(Node):
         return True
 
     def _try_steps(self) -> None:
+        self._step_while_possible()
+        if self.local_bus is not None:
+            self.local_bus.drain()
+
+    def _step_while_possible(self) -> None:
         if self.config is None or self.phase == NodePhase.FINISHED:
             return
         while self.next_step <= self.last_step:
@@ -505,6 +586,7 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
         node = node_class(shared_values=_params_file_values(arguments))
         executor = EventsExecutor()
         executor.add_node(node)
+        gc.freeze()  # what start-up built stays: full collections no longer pause the steps
         never = Future()
         while rclpy.ok():
             executor.spin_until_future_complete(never, timeout_sec=0.1)

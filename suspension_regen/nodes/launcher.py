@@ -18,6 +18,7 @@ same on ``/diagnostics``), or a node that is not ready after ``STARTUP_S``.
 from __future__ import annotations
 
 import ctypes
+import gc
 import math
 import os
 import signal
@@ -110,6 +111,7 @@ class RunMonitor:
         namespace: str,
         recorder: Any = None,
         keep_trace: bool = False,
+        local_bus: Any = None,
     ) -> None:
         """``keep_trace``: also keep every step's signals (memory grows with the run), for
         plots; the metrics never need them.
@@ -156,12 +158,16 @@ class RunMonitor:
             return
         from std_srvs.srv import Trigger
 
-        self.subscriptions = [
-            node.create_subscription(
-                topic.type, topic.name, self._receiver(topic), ifc.STEP_QOS, raw=True
-            )
-            for topic in self.watched
-        ]
+        if local_bus is not None:
+            for topic in self.watched:
+                local_bus.subscribe(topic.name, self._receiver(topic))
+        else:
+            self.subscriptions = [
+                node.create_subscription(
+                    topic.type, topic.name, self._receiver(topic), ifc.STEP_QOS, raw=True
+                )
+                for topic in self.watched
+            ]
         node.create_subscription(
             ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, self._diagnostics, ifc.DIAGNOSTICS_QOS
         )
@@ -699,16 +705,21 @@ def _run_graph(
         executor = EventsExecutor(context=context)
         monitor_node = rclpy.create_node("run_monitor", context=context)
         nodes.append(monitor_node)
-        monitor = RunMonitor(monitor_node, config, namespace, recorder)
-        if single_process:
+        from suspension_regen.nodes.block_node import LocalBus
+
+        local_bus = LocalBus() if single_process else None
+        monitor = RunMonitor(monitor_node, config, namespace, recorder, local_bus=local_bus)
+        if local_bus is not None:
+            local_bus.attach(monitor_node)
             nodes.extend(  # one by one: each made before an interrupt is destroyed
-                node_class(shared_values=config.values, context=context)
+                node_class(shared_values=config.values, local_bus=local_bus, context=context)
                 for node_class in block_node_classes()
             )
         else:
             children.start(params_file, namespace, realtime)
         for node in nodes:
             executor.add_node(node)
+        gc.freeze()  # what start-up built stays: full collections no longer pause the steps
         began = time.monotonic()
         started_at = 0.0
         while not monitor.complete():
