@@ -414,8 +414,8 @@ def test_a_node_takes_the_shipped_params_file_and_describes_its_parameters(ros_n
 
 
 def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
-    """At 1 kHz with one process per node this machine cannot keep up: steps come late, none is
-    dropped.
+    """A node made slow on purpose (stopped for 0.3 s) in a 100 Hz real-time run: the steps it
+    held up are counted late, on /diagnostics and in the printed run facts, and none is lost.
     """
     observer, executor = ros_node
     late = []
@@ -429,22 +429,29 @@ def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
     from diagnostic_msgs.msg import DiagnosticArray
 
     observer.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 10)
+    overrides = ["sim.rate_hz=100.0"]
     process = subprocess.Popen(
-        run_command("--json", "--duration", "2", "--realtime"),
+        run_command("--json", "--duration", "4", "--realtime", "--set", overrides[0]),
         preexec_fn=default_signal_dispositions,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
+    wait_for_running(executor, observer)
+    slow = node_pid(process.pid, "linkage_generator")
+    os.kill(slow, signal.SIGSTOP)
+    time.sleep(0.3)
+    os.kill(slow, signal.SIGCONT)
     spin_until(executor, lambda: process.poll() is not None, TIMEOUT_S)
     out, err = process.communicate(timeout=60)
     assert process.returncode == 0, err
-    assert max(late, default=0) > 0
     printed = json.loads(out)
-    assert_metrics_equal(printed, simulate(resolve(None, duration_s=2.0)).metrics)
-    assert printed["late_steps"] == max(late) and printed["late_steps"] > 0
-    assert printed["late_step_fraction"] == printed["late_steps"] / 2000
-    assert 1.0 < printed["step_latency_p99_ms"] <= 1.02 * printed["worst_lateness_ms"]
+    assert_metrics_equal(printed, simulate(resolve(None, overrides, duration_s=4.0)).metrics)
+    assert 20 <= printed["late_steps"] <= 100, printed["late_steps"]
+    assert max(late) == printed["late_steps"]
+    assert printed["late_step_fraction"] == printed["late_steps"] / 400
+    assert 300.0 <= printed["worst_lateness_ms"] < 600.0
+    assert printed["step_latency_p99_ms"] <= 1.02 * printed["worst_lateness_ms"]
 
 
 def test_sigterm_stops_every_node(ros_node):
