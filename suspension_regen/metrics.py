@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -20,17 +21,15 @@ from suspension_regen.model.kinds import RANDOM_PROFILES, ControllerMode, RoadPr
 from suspension_regen.model.theory import damper_power_ceiling_w
 
 
+@dataclass(slots=True)
 class Moments:
     """Count, sum, sum of squares and extremes of one signal, fed one value or many at a time."""
 
-    __slots__ = ("count", "largest", "smallest", "squares", "total")
-
-    def __init__(self) -> None:
-        self.count = 0
-        self.total = 0.0
-        self.squares = 0.0
-        self.largest = -math.inf
-        self.smallest = math.inf
+    count: int = 0
+    total: float = 0.0
+    squares: float = 0.0
+    largest: float = -math.inf
+    smallest: float = math.inf
 
     def add(self, value: float) -> None:
         self.count += 1

@@ -410,8 +410,10 @@ class BlockNode(Node):
         buffer = self._buffers[item.topic.name]
 
         def receive(data: bytes) -> None:
-            buffer[step_of_bytes(data, self.rate_hz)] = data
-            self._try_steps()
+            step = step_of_bytes(data, self.rate_hz)
+            buffer[step] = data
+            if step == self._needed_step(item, self.next_step):
+                self._try_steps()
 
         return receive
 

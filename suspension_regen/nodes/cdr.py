@@ -14,6 +14,9 @@ here are zero; rclpy leaves its padding uninitialised and sizes an empty ``doubl
 the alignment its elements would need, so the two agree on every byte that carries data (a
 property test checks this, and that rclpy reads these bytes back to equal messages).
 
+The readers remember their last few answers: in one process, the same bytes reach several
+readers (the controller, the linkage-generator and the monitor all read the plant's state).
+
 Every step message starts with its stamp (a header's, or the clock's), right after the
 encapsulation header: :func:`stamp_ns` reads it from any of them.
 """
@@ -23,6 +26,7 @@ from __future__ import annotations
 import math
 import struct
 from collections.abc import Sequence
+from functools import lru_cache
 from typing import NamedTuple
 
 __all__ = [
@@ -276,6 +280,7 @@ def _read_doubles(data: bytes, offset: int) -> tuple[list[float], int]:
     return list(struct.unpack_from(f"<{count}d", data, offset)), offset + 8 * count
 
 
+@lru_cache(maxsize=16)
 def read_joint_state(data: bytes) -> JointStateFields:
     """The fields of a serialized ``sensor_msgs/JointState`` (the step's hot path: inlined)."""
     sec, nanosec = _STAMP.unpack_from(data, 4)
@@ -355,6 +360,7 @@ def battery_state(fields: BatteryStateFields) -> Encoder:
     return encoder
 
 
+@lru_cache(maxsize=16)
 def read_battery_state(data: bytes) -> BatteryStateFields:
     """The fields of a serialized ``sensor_msgs/BatteryState``."""
     reader = MessageReader(data)
@@ -383,6 +389,7 @@ def read_battery_state(data: bytes) -> BatteryStateFields:
     )
 
 
+@lru_cache(maxsize=16)
 def read_vector(data: bytes) -> tuple[int, str, tuple[float, float, float]]:
     """Stamp, frame and the three doubles after the header of a PointStamped or Vector3Stamped."""
     end = _after_string(data, 12)
@@ -390,12 +397,14 @@ def read_vector(data: bytes) -> tuple[int, str, tuple[float, float, float]]:
     return stamp_ns(data), data[16 : end - 1].decode(), (x, y, z)
 
 
+@lru_cache(maxsize=16)
 def read_wrench(data: bytes) -> tuple[int, str, tuple[float, ...]]:
     """Stamp, frame and force then torque of a WrenchStamped."""
     end = _after_string(data, 12)
     return stamp_ns(data), data[16 : end - 1].decode(), _WRENCH.unpack_from(data, _aligned(end, 8))
 
 
+@lru_cache(maxsize=16)
 def read_header(data: bytes) -> tuple[int, str]:
     """Stamp and frame of a ``std_msgs/Header``."""
     return MessageReader(data).header()

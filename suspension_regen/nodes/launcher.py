@@ -276,12 +276,15 @@ class RunMonitor:
         if self.keep_trace:
             self._put(step, state._asdict())
 
-    def _command(self, step: int, data: bytes) -> None:
-        force_n = ifc.force_of(data)
+    def _energy_signal(self, step: int, queued: str, column: str, value: float) -> None:
+        """One of the energy chain's signals: into the metrics (and the trace, if kept)."""
         if self.energy_chain:
-            self._queue("command", (force_n,))
+            self._queue(queued, (value,))
         if self.keep_trace:
-            self._put(step, {"commanded_force_n": force_n})
+            self._put(step, {column: value})
+
+    def _command(self, step: int, data: bytes) -> None:
+        self._energy_signal(step, "command", "commanded_force_n", ifc.force_of(data))
 
     def _drive(self, step: int, data: bytes) -> None:
         if self.keep_trace:
@@ -292,18 +295,11 @@ class RunMonitor:
             self._put(step, ifc.linkage_state_of(data)._asdict())
 
     def _force(self, step: int, data: bytes) -> None:
-        force_n = ifc.force_of(data)
-        if self.energy_chain:
-            self._queue("force", (force_n,))
-        if self.keep_trace:
-            self._put(step, {"linkage_force_n": force_n})
+        self._energy_signal(step, "force", "linkage_force_n", ifc.force_of(data))
 
     def _power(self, step: int, data: bytes) -> None:
         power_w = ifc.energy_power_of(data).bus_power_w
-        if self.energy_chain:
-            self._queue("power", (power_w,))
-        if self.keep_trace:
-            self._put(step, {"bus_power_w": power_w})
+        self._energy_signal(step, "power", "bus_power_w", power_w)
 
     def _bus(self, step: int, data: bytes) -> None:
         if self.keep_trace:
