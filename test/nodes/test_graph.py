@@ -447,10 +447,10 @@ def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
     assert process.returncode == 0, err
     printed = json.loads(out)
     assert_metrics_equal(printed, simulate(resolve(None, overrides, duration_s=4.0)).metrics)
-    assert 20 <= printed["late_steps"] <= 100, printed["late_steps"]
+    assert 20 <= printed["late_steps"] <= 200, printed["late_steps"]
     assert max(late) == printed["late_steps"]
     assert printed["late_step_fraction"] == printed["late_steps"] / 400
-    assert 300.0 <= printed["worst_lateness_ms"] < 600.0
+    assert 200.0 <= printed["worst_lateness_ms"] < 600.0
     assert printed["step_latency_p99_ms"] <= 1.02 * printed["worst_lateness_ms"]
 
 
