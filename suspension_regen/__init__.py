@@ -18,6 +18,7 @@ __all__ = [
     "errors",
     "files",
     "identify",
+    "interrupts",
     "metrics",
     "model",
     "nodes",

@@ -10,7 +10,6 @@ import argparse
 import csv
 import json
 import math
-import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -23,6 +22,7 @@ from suspension_regen import __version__
 from suspension_regen.config import default_config_path, resolve
 from suspension_regen.errors import BagError, ConfigError
 from suspension_regen.files import new_directory, new_file
+from suspension_regen.interrupts import SIGNALLED, interruptible
 from suspension_regen.progress import Progress
 
 EXIT_BAD_INPUT = 2
@@ -693,27 +693,22 @@ def _tradeoff(args: argparse.Namespace) -> int:
     return 0
 
 
-def _interrupted(_signal: int, _frame: Any) -> None:
-    raise KeyboardInterrupt
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status.
 
     SIGINT and SIGTERM interrupt any command the same way, whatever this process inherited (a
     background job of a shell ignores SIGINT): exit status 130 and one line on stderr.
     """
-    previous = {
-        number: signal.signal(number, _interrupted) for number in (signal.SIGINT, signal.SIGTERM)
-    }
+    SIGNALLED.clear()
     try:
-        return _command(argv)
+        with interruptible():
+            status = _command(argv)
+            if SIGNALLED.is_set():  # the exception was lost where the signal landed
+                raise KeyboardInterrupt
+            return status
     except KeyboardInterrupt:
         print("suspension-regen: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    finally:
-        for number, handler in previous.items():
-            signal.signal(number, handler)
 
 
 def _command(argv: Sequence[str] | None) -> int:

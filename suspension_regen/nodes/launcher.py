@@ -37,6 +37,7 @@ import yaml
 from suspension_regen.blocks import step_count
 from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphFault
+from suspension_regen.interrupts import SIGNALLED, interruptible
 from suspension_regen.metrics import MetricsAccumulator
 from suspension_regen.model.energy import STORAGE_TERMS, EnergyAudit, harvester_term_names
 from suspension_regen.model.kinds import ControllerMode, Drive
@@ -644,10 +645,7 @@ def run_graph(
         ConfigError: a node refused its parameters (single process).
         KeyboardInterrupt: on Ctrl-C or SIGTERM, after every node has been stopped.
     """
-    previous_handlers = {
-        number: signal.signal(number, _interrupt) for number in (signal.SIGINT, signal.SIGTERM)
-    }
-    try:
+    with interruptible():
         apply_ros_environment()
         with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
             params_file = Path(scratch) / "params.yaml"
@@ -655,9 +653,6 @@ def run_graph(
             return _run_graph(
                 config, params_file, namespace, realtime, single_process, record, progress
             )
-    finally:
-        for number, handler in previous_handlers.items():
-            signal.signal(number, handler)
 
 
 def _run_graph(
@@ -719,6 +714,8 @@ def _run_graph(
         began = time.monotonic()
         started_at = 0.0
         while not monitor.complete():
+            if SIGNALLED.is_set():
+                raise KeyboardInterrupt
             executor.spin_until_future_complete(tick, timeout_sec=0.05)
             children.check()
             if recorder is not None:
@@ -767,17 +764,11 @@ def _run_graph(
             rclpy.shutdown(context=context)
         if faulted or killed:
             remove_stale_shared_memory()
-    if interrupted:
+    if interrupted or SIGNALLED.is_set():
+        SIGNALLED.clear()
         raise KeyboardInterrupt
     outcome.facts["wall_s"] = process_age_s()
     return outcome
-
-
-def _interrupt(_signal: int, _frame: Any) -> None:
-    """SIGINT and SIGTERM end a run the same way, whatever the launcher inherited: every node is
-    stopped first.
-    """
-    raise KeyboardInterrupt
 
 
 def remove_stale_shared_memory(directory: Path = SHARED_MEMORY) -> list[str]:
