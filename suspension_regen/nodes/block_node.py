@@ -412,7 +412,7 @@ class BlockNode(Node):
         def receive(data: bytes) -> None:
             step = step_of_bytes(data, self.rate_hz)
             buffer[step] = data
-            if step == self._needed_step(item, self.next_step):
+            if step == self.next_step - self.lag_of(item):
                 self._try_steps()
 
         return receive
@@ -442,22 +442,27 @@ class BlockNode(Node):
     def _step_while_possible(self) -> None:
         if self.config is None or self.phase == NodePhase.FINISHED:
             return
+        plan = [
+            (item.topic.name, self._buffers[item.topic.name], self.lag_of(item), item.first_step)
+            for item in self.inputs
+        ]
         while self.next_step <= self.last_step:
             step = self.next_step
             messages: dict[str, Any] = {}
-            for item in self.inputs:
-                needed = self._needed_step(item, step)
-                if needed is None:
+            taken: list[tuple[dict[int, Any], int]] = []
+            for name, buffer, lag, first_step in plan:
+                needed = step - lag
+                if step < first_step or needed < 0:
                     continue
-                message = self._buffers[item.topic.name].get(needed)
+                message = buffer.get(needed)
                 if message is None:
                     return
-                messages[item.topic.name] = (needed, message)
+                messages[name] = message
+                taken.append((buffer, needed))
             if not self.may_step(step):
                 return
-            for name, (needed, _) in messages.items():
-                del self._buffers[name][needed]
-            messages = {name: message for name, (_, message) in messages.items()}
+            for buffer, needed in taken:
+                del buffer[needed]
             if self._pending_live:
                 changes, self._pending_live = self._pending_live, {}
                 self.values.update(changes)
