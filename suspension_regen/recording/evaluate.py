@@ -17,7 +17,7 @@ from typing import Any
 import yaml
 
 from suspension_regen.config import SCHEMA, Config, check_consistency, parse_params_document
-from suspension_regen.errors import BagError
+from suspension_regen.errors import BagError, ConfigError
 from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.progress import Progress
@@ -63,6 +63,14 @@ def _config_of(run_info: dict[str, str] | None, config_path: Path | None, where:
     return Config(values=values, source=f"{where} (recorded config)")
 
 
+def corrupt(path: Path, error: Exception) -> BagError:
+    """The one-line refusal of a bag whose bytes broke a reader (flipped or cut-off data)."""
+    detail = (str(error).splitlines() or [""])[0][:120]
+    return BagError(
+        f"{path}: the bag cannot be read, it is corrupt ({error.__class__.__name__}: {detail})"
+    )
+
+
 def evaluate_bag(
     path: Path, config_path: Path | None = None, keep_trace: bool = False
 ) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -79,6 +87,17 @@ def evaluate_bag(
         BagError: missing, empty, truncated or non-MCAP file, or a bag without the topics the
         metrics need.
     """
+    try:
+        return _evaluate_bag(path, config_path, keep_trace)
+    except (BagError, ConfigError):
+        raise
+    except Exception as error:  # noqa: BLE001 - corrupt bytes break the readers in any way
+        raise corrupt(path, error) from None
+
+
+def _evaluate_bag(
+    path: Path, config_path: Path | None, keep_trace: bool
+) -> tuple[dict[str, Any], dict[str, Any]]:
     from mcap.reader import make_reader
     from rclpy.serialization import deserialize_message
 
@@ -145,15 +164,20 @@ def config_of_bag(path: Path, config_path: Path | None = None) -> Config:
     """The config a bag was recorded with (or ``config_path``'s)."""
     from mcap.reader import make_reader
 
-    with open(mcap_file(path), "rb") as handle:
-        run_info = next(
-            (
-                dict(record.metadata)
-                for record in make_reader(handle).iter_metadata()
-                if record.name == METADATA_RECORD
-            ),
-            None,
-        )
+    try:
+        with open(mcap_file(path), "rb") as handle:
+            run_info = next(
+                (
+                    dict(record.metadata)
+                    for record in make_reader(handle).iter_metadata()
+                    if record.name == METADATA_RECORD
+                ),
+                None,
+            )
+    except BagError:
+        raise
+    except Exception as error:  # noqa: BLE001 - corrupt bytes break the readers in any way
+        raise corrupt(path, error) from None
     return _config_of(run_info, config_path, path)
 
 
