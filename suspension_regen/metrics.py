@@ -198,7 +198,8 @@ class MetricsAccumulator:
         self.travel.add_array(travel_m)
         self.tire_deflection.add_array(tire_deflection_m)
         self.tire_load.add_array(tire_load_n)
-        self.lift_off_steps += int(np.sum(tire_load_n < -self.params.static_tire_load_n))
+        airborne = tire_load_n <= -self.params.static_tire_load_n * (1.0 - 1e-12)
+        self.lift_off_steps += int(np.sum(airborne))
         self.damper_power.add_array(self.params.damping_n_s_per_m * relative_velocity_mps**2)
 
     def add_energy(
@@ -259,9 +260,14 @@ class MetricsAccumulator:
             "motoring_fraction": self.motoring_steps / power.count if power.count else math.nan,
         }
 
-    def metrics(self, audit: EnergyAudit | None = None) -> dict[str, Any]:
+    def metrics(
+        self, audit: EnergyAudit | None = None, air_time_s: float | None = None
+    ) -> dict[str, Any]:
         """Metrics of the run so far, keyed with their units; the energy chain's too when it ran
         (the audit's when its ledgers are given).
+
+        ``air_time_s``: the plant's exact time in the air; without it the lift-off fraction is
+        that of the steps that began with the wheel in the air.
         """
         config, params = self.config, self.params
         if self.profile == RoadProfile.ISO8608:
@@ -297,7 +303,11 @@ class MetricsAccumulator:
             "rms_tire_deflection_m": self.tire_deflection.rms,
             "rms_dynamic_tire_load_n": self.tire_load.rms,
             "rms_relative_dynamic_tire_load": self.tire_load.rms / static_load,
-            "wheel_lift_off_fraction": self.lift_off_steps / self.steps,
+            "wheel_lift_off_fraction": (
+                self.lift_off_steps / self.steps
+                if air_time_s is None
+                else air_time_s / (self.steps / self.rate_hz)
+            ),
             "mean_damper_power_w": self.damper_power.mean,
             "damper_power_ceiling_w": ceiling,
             "road_roughness_estimate_m3": roughness,
@@ -328,9 +338,12 @@ def audit_metrics(audit: EnergyAudit) -> dict[str, Any]:
 
 
 def compute_metrics(
-    trace: Mapping[str, np.ndarray], config: Config, audit: EnergyAudit | None = None
+    trace: Mapping[str, np.ndarray],
+    config: Config,
+    audit: EnergyAudit | None = None,
+    air_time_s: float | None = None,
 ) -> dict[str, Any]:
     """Metrics of a whole trace (what :class:`MetricsAccumulator` gives, fed it at once)."""
     accumulator = MetricsAccumulator(config)
     accumulator.add_trace(trace)
-    return accumulator.metrics(audit)
+    return accumulator.metrics(audit, air_time_s)

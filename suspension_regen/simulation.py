@@ -194,5 +194,8 @@ def simulate(config: Config, progress: Progress | None = None) -> RunResult:
     table = np.frombuffer(values, dtype=float).reshape(-1, len(columns))
     trace = {name: table[:, column] for column, name in enumerate(columns)}
     return RunResult(
-        config=config, trace=trace, metrics=compute_metrics(trace, config, audit), audit=audit
+        config=config,
+        trace=trace,
+        metrics=compute_metrics(trace, config, audit, plant.air_time_s),
+        audit=audit,
     )

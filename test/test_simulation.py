@@ -102,7 +102,14 @@ def _amplitude(signal, t, frequency_hz):
 
 @pytest.mark.parametrize("frequency_hz", [1.0, 1.49, 4.0, 11.0])
 def test_sine_steady_state_matches_frequency_response(frequency_hz):
-    amplitude_m = 0.01
+    """The linear response, on a sine small enough that the tyre never leaves the road (at
+    wheel hop, 1 cm would throw the wheel into the air; the unilateral tyre is tested apart).
+    """
+    params = quarter_car_parameters(resolve(None, ["active_controller.mode=passive"]))
+    tire_per_m = abs(frequency_response(params, frequency_hz).tire_deflection_per_m)
+    amplitude_m = min(
+        0.01, 0.5 * params.static_tire_load_n / (params.tire_stiffness_n_per_m * tire_per_m)
+    )
     result = run(
         road_profile__profile="sine",
         road_profile__sine_frequency_hz=frequency_hz,
@@ -121,6 +128,7 @@ def test_sine_steady_state_matches_frequency_response(frequency_hz):
     ]:
         measured = _amplitude(trace[column][steady], t, frequency_hz)
         assert measured == pytest.approx(abs(expected) * amplitude_m, rel=0.01), column
+    assert result.metrics["wheel_lift_off_fraction"] == 0.0
 
 
 def test_same_seed_same_run_other_seed_other_run():

@@ -14,6 +14,15 @@ deflection, a small difference of two large heights).
 Each exchange step has two halves, so that the blocks that act on the plant can see
 its state before they act: ``observe(road_height)`` reports the state at the start of
 the step, ``advance(road_height, next_road_height, force)`` moves it to the next.
+
+The tyre pushes and never pulls: its force is ``F_s + k_t (x_g - x_w)`` with the static
+load ``F_s = (m_b + m_w) g`` while that is positive, and zero while the wheel is in the
+air (``m_w x_w'' = k_s (x_b - x_w) + c_s (x_b' - x_w') - F_s - F``). Both phases are linear
+and are integrated exactly; where the tyre force changes sign inside a step, the moment
+of lift-off or touchdown is found (bisection on the exact solution) and the step goes on
+from there in the other phase. A step whose tyre force stays clear of zero takes the
+contact phase's precomputed propagator, so roads without lift-off give exactly the
+results of the linear plant.
 """
 
 from __future__ import annotations
@@ -24,6 +33,13 @@ from typing import NamedTuple
 import numpy as np
 
 GRAVITY_MPS2 = 9.80665
+CONTACT_CLEARANCE = 0.01
+"""A step whose tyre force stays above this share of the static load at both ends cannot leave
+the road within it (the force departs from a straight line between its ends by ``k_t a T^2 / 8``,
+a few newtons for any wheel acceleration a plant reaches at these periods)."""
+PHASE_SAMPLES = 16
+"""Points per step at which a step near the air looks for a change of phase before bisecting."""
+MAX_PHASE_CHANGES = 8
 
 
 @dataclass(frozen=True)
@@ -81,6 +97,25 @@ def zero_order_hold(a: np.ndarray, b: np.ndarray, period_s: float) -> tuple[np.n
     return exponential[:n, :n], exponential[:n, n:]
 
 
+def phase_matrix(params: QuarterCarParameters, in_contact: bool) -> np.ndarray:
+    """``z' = M z`` for ``z = [x_b', x_w', x_b, x_w, x_g, x_g', F, 1]``: the plant in contact
+    (linear tyre) or in flight (no tyre force), with the road ramping and the force held.
+    """
+    mb, mw, ks, cs, kt = params.symbols()
+    static = params.static_tire_load_n
+    m = np.zeros((8, 8))
+    m[0, :4] = [-cs / mb, cs / mb, -ks / mb, ks / mb]
+    m[0, 6] = 1.0 / mb
+    if in_contact:
+        m[1, :5] = [cs / mw, -cs / mw, ks / mw, -(ks + kt) / mw, kt / mw]
+    else:
+        m[1, :4] = [cs / mw, -cs / mw, ks / mw, -ks / mw]
+        m[1, 7] = -static / mw
+    m[1, 6] = -1.0 / mw
+    m[2, 0] = m[3, 1] = m[4, 5] = 1.0
+    return m
+
+
 class QuarterCarState(NamedTuple):
     """Plant state and outputs at the start of an exchange step.
 
@@ -129,6 +164,16 @@ class QuarterCar:
         )
         self._state = (0.0, 0.0, initial_road_height_m, initial_road_height_m)
         self._held_force_n = 0.0
+        self.in_contact = True
+        self.air_time_s = 0.0
+        """Time the wheel has spent in the air since the start (lift-off to touchdown, exact)."""
+        self._static_load_n = params.static_tire_load_n
+        self._clearance_n = CONTACT_CLEARANCE * self._static_load_n
+        self._phase_matrices = {phase: phase_matrix(params, phase) for phase in (True, False)}
+        from scipy.linalg import expm
+
+        self._expm = expm
+        self._flight_step = expm(self._phase_matrices[False] * period_s)
 
     def observe(self, road_height_m: float) -> QuarterCarState:
         """State at the start of this step, with this step's road height."""
@@ -147,16 +192,12 @@ class QuarterCar:
             + row_w[5] * held_force
         )
         tire_deflection = xw - road_height_m
+        tire_load = -self.params.tire_stiffness_n_per_m * tire_deflection
+        if not self.in_contact:
+            wheel_accel += (-self._static_load_n - tire_load) / self.params.wheel_mass_kg
+            tire_load = -self._static_load_n
         return QuarterCarState(
-            vb,
-            vw,
-            xb,
-            xw,
-            body_accel,
-            wheel_accel,
-            xb - xw,
-            tire_deflection,
-            -self.params.tire_stiffness_n_per_m * tire_deflection,
+            vb, vw, xb, xw, body_accel, wheel_accel, xb - xw, tire_deflection, tire_load
         )
 
     def advance(
@@ -169,6 +210,8 @@ class QuarterCar:
             (exact under the hold: force times the change of suspension travel).
         """
         vb, vw, xb, xw = self._state
+        if not self.in_contact or self._tire_force_n(xw, road_height_m) < self._clearance_n:
+            return self._advance_in_phases(road_height_m, next_road_height_m, actuator_force_n)
         (a00, a01, a02, a03), (a10, a11, a12, a13), (a20, a21, a22, a23), (a30, a31, a32, a33) = (
             self._ad
         )
@@ -176,6 +219,8 @@ class QuarterCar:
         h0, h1, force = road_height_m, next_road_height_m, actuator_force_n
         xb_next = a20 * vb + a21 * vw + a22 * xb + a23 * xw + b20 * h0 + c20 * h1 + f20 * force
         xw_next = a30 * vb + a31 * vw + a32 * xb + a33 * xw + b30 * h0 + c30 * h1 + f30 * force
+        if self._tire_force_n(xw_next, h1) < self._clearance_n:
+            return self._advance_in_phases(road_height_m, next_road_height_m, actuator_force_n)
         self._state = (
             a00 * vb + a01 * vw + a02 * xb + a03 * xw + b00 * h0 + c00 * h1 + f00 * force,
             a10 * vb + a11 * vw + a12 * xb + a13 * xw + b10 * h0 + c10 * h1 + f10 * force,
@@ -184,3 +229,86 @@ class QuarterCar:
         )
         self._held_force_n = force
         return force * (xb_next - xw_next - (xb - xw))
+
+    def _tire_force_n(self, wheel_position_m: float, road_height_m: float) -> float:
+        """The contact force the tyre would carry, ``F_s + k_t (x_g - x_w)`` (negative: in air)."""
+        return self._static_load_n + self.params.tire_stiffness_n_per_m * (
+            road_height_m - wheel_position_m
+        )
+
+    def _advance_in_phases(
+        self, road_height_m: float, next_road_height_m: float, actuator_force_n: float
+    ) -> float:
+        """One step near or in the air: the exact solution of each phase, switched at every
+        lift-off and touchdown inside the step.
+        """
+        period = self.period_s
+        vb, vw, xb, xw = self._state
+        slope = (next_road_height_m - road_height_m) / period
+        z = np.array([vb, vw, xb, xw, road_height_m, slope, actuator_force_n, 1.0])
+        elapsed = 0.0
+        contact = self._contact_at(z)
+        for _ in range(MAX_PHASE_CHANGES):
+            remaining = period - elapsed
+            end = self._propagate(z, contact, remaining)
+            change = self._first_change(z, contact, remaining, end)
+            if change is None:
+                if not contact:
+                    self.air_time_s += remaining
+                z = end
+                break
+            if not contact:
+                self.air_time_s += change
+            z = self._propagate(z, contact, change)
+            elapsed += change
+            contact = not contact
+        self.in_contact = contact
+        self._state = (float(z[0]), float(z[1]), float(z[2]), float(z[3]))
+        self._held_force_n = actuator_force_n
+        return actuator_force_n * (self._state[2] - self._state[3] - (xb - xw))
+
+    def _contact_at(self, z: np.ndarray) -> bool:
+        """The phase a state starts in: in contact while the tyre would push (or when it just
+        touched down and is pressing on)."""
+        force = self._tire_force_n(float(z[3]), float(z[4]))
+        if force != 0.0:
+            return force > 0.0
+        return float(z[5] - z[1]) >= 0.0
+
+    def _propagate(self, z: np.ndarray, contact: bool, duration_s: float) -> np.ndarray:
+        if duration_s <= 0.0:
+            return z
+        if not contact and duration_s == self.period_s:
+            return np.asarray(self._flight_step @ z)
+        return np.asarray(self._expm(self._phase_matrices[contact] * duration_s) @ z)
+
+    def _first_change(
+        self, z: np.ndarray, contact: bool, duration_s: float, end: np.ndarray
+    ) -> float | None:
+        """When inside ``duration_s`` the tyre force first crosses zero the wrong way for
+        ``contact`` (to within 1e-12 of the period), or ``None``."""
+
+        def wrong(state: np.ndarray) -> bool:
+            force = self._tire_force_n(float(state[3]), float(state[4]))
+            return force < 0.0 if contact else force > 0.0
+
+        samples = PHASE_SAMPLES
+        previous = 0.0
+        found: float | None = None
+        for index in range(1, samples + 1):
+            at = duration_s * index / samples
+            state = end if index == samples else self._propagate(z, contact, at)
+            if wrong(state):
+                found = at
+                break
+            previous = at
+        if found is None:
+            return None
+        low, high = previous, found
+        while high - low > 1e-12 * self.period_s:
+            middle = 0.5 * (low + high)
+            if wrong(self._propagate(z, contact, middle)):
+                high = middle
+            else:
+                low = middle
+        return high

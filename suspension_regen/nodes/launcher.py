@@ -486,7 +486,11 @@ class RunMonitor:
         if self.gaps:
             raise GraphFault(f"messages were lost on the way to the run monitor: {self.gaps[0]}")
         self._decode()
-        return self.accumulator.metrics(self.audit())
+        plant = self.reports.get("quarter_car")
+        air_time = plant.values.get("air_time_s") if plant is not None else None
+        return self.accumulator.metrics(
+            self.audit(), float(air_time) if air_time is not None else None
+        )
 
 
 RUN_FACTS = (

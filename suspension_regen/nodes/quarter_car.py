@@ -69,7 +69,8 @@ class QuarterCarNode(BlockNode):
         self.send(BODY_IMU, body_imu(time_ns, state.body_accel_mps2))
 
     def ledger_values(self) -> dict[str, str]:
-        return {"mechanical_input_j": repr(self.mechanical_input_j)}
+        air_time_s = 0.0 if self.plant is None else self.plant.air_time_s
+        return {"mechanical_input_j": repr(self.mechanical_input_j), "air_time_s": repr(air_time_s)}
 
 
 def main(args: list[str] | None = None) -> int:

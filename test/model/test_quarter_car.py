@@ -99,3 +99,100 @@ def test_accelerations_are_consistent_with_velocities():
     assert np.allclose(
         np.diff(vb), 0.5 * (ab[1:] + ab[:-1]) * 0.0005, atol=1e-6 * np.max(np.abs(vb))
     )
+
+
+class _TyreForceZero:
+    """The event where the tyre force ``F_s + k_t (x_g - x_w)`` reaches zero (ends the solve)."""
+
+    terminal = True
+
+    def __init__(self, static, kt, road, direction):
+        self.static, self.kt, self.road, self.direction = static, kt, road, direction
+
+    def __call__(self, time, x):
+        return self.static + self.kt * (self.road(time) - x[3])
+
+
+def _piecewise_reference(params, period_s, heights, forces):
+    """The unilateral plant integrated by an adaptive solver with the lift-off and touchdown events
+    located by the solver: the reference for the exact stepping.
+    """
+    mb, mw, ks, cs, kt = params.symbols()
+    static = params.static_tire_load_n
+    state = np.array([0.0, 0.0, heights[0], heights[0]])
+    contact, air_time, states = True, 0.0, [state]
+    for step in range(len(forces)):
+        h0, h1, force = heights[step], heights[step + 1], forces[step]
+        slope = (h1 - h0) / period_s
+
+        def road(t, h0=h0, slope=slope):
+            return h0 + slope * t
+
+        t, end = 0.0, period_s
+        while t < end:
+
+            def rates(time, x, contact=contact, force=force):
+                vb, vw, xb, xw = x
+                suspension = ks * (xb - xw) + cs * (vb - vw)
+                tire = kt * (road(time) - xw) if contact else -static
+                return [(-suspension + force) / mb, (suspension + tire - force) / mw, vb, vw]
+
+            crossing = _TyreForceZero(static, kt, road, -1.0 if contact else 1.0)
+            solution = solve_ivp(
+                rates, (t, end), state, method="DOP853", rtol=1e-12, atol=1e-14, events=crossing
+            )
+            reached = solution.t[-1]
+            if not contact:
+                air_time += reached - t
+            state, t = solution.y[:, -1], reached
+            if solution.status == 1:
+                contact = not contact
+        states.append(state)
+    return np.array(states), air_time
+
+
+def test_the_tyre_never_pulls_and_flight_is_exact():
+    """A wheel-hop sine throws the wheel into the air; each step, lift-off and touchdown
+    located inside it, agrees with an adaptive integration of the unilateral plant."""
+    period_s, frequency_hz, amplitude_m = 1e-3, 11.0, 0.012
+    steps = 400
+    times = np.arange(steps + 1) * period_s
+    heights = amplitude_m * np.sin(2 * np.pi * frequency_hz * times)
+    forces = np.zeros(steps)
+    plant = QuarterCar(CAR, period_s, heights[0])
+    states = [np.array(plant._state)]
+    loads = []
+    for step in range(steps):
+        loads.append(plant.observe(heights[step]).dynamic_tire_load_n)
+        plant.advance(heights[step], heights[step + 1], forces[step])
+        states.append(np.array(plant._state))
+    reference, air_time = _piecewise_reference(CAR, period_s, heights, forces)
+    assert air_time > 0.02
+    assert plant.air_time_s == pytest.approx(air_time, abs=1e-9)
+    scale = np.max(np.abs(reference), axis=0)
+    assert np.max(np.abs(np.array(states) - reference) / scale) < 1e-8
+    assert min(loads) >= -CAR.static_tire_load_n * (1 + 1e-12)
+
+
+def test_a_road_that_keeps_the_tyre_on_gives_the_linear_plant():
+    """No lift-off, no change: every step equals the linear plant's exact step, to rounding."""
+    period_s, steps = 1e-3, 2000
+    rng = np.random.default_rng(4)
+    heights = np.cumsum(rng.normal(0.0, 2e-5, steps + 1))
+    forces = rng.normal(0.0, 200.0, steps)
+    a, b = continuous_matrices(CAR)
+    ramp = np.zeros((5, 5))
+    ramp[:4, :4], ramp[:4, 4] = a, b[:, 0]
+    inputs = np.zeros((5, 2))
+    inputs[4, 0], inputs[:4, 1] = 1.0, b[:, 1]
+    ad, bd = zero_order_hold(ramp, inputs, period_s)
+    plant = QuarterCar(CAR, period_s, heights[0])
+    linear = np.array([0.0, 0.0, heights[0], heights[0]])
+    for step in range(steps):
+        plant.observe(heights[step])
+        plant.advance(heights[step], heights[step + 1], forces[step])
+        h0, h1 = heights[step], heights[step + 1]
+        slope = (h1 - h0) / period_s
+        linear = ad[:4, :4] @ linear + ad[:4, 4] * h0 + bd[:4, 0] * slope + bd[:4, 1] * forces[step]
+        assert np.allclose(plant._state, linear, rtol=1e-12, atol=1e-15)
+    assert plant.air_time_s == 0.0 and plant.in_contact
