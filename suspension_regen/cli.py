@@ -20,13 +20,14 @@ import yaml
 
 from suspension_regen import __version__
 from suspension_regen.config import default_config_path, resolve
-from suspension_regen.errors import BagError, ConfigError
+from suspension_regen.errors import BagError, ConfigError, DivergenceError
 from suspension_regen.files import new_directory, new_file
 from suspension_regen.interrupts import SIGNALLED, interruptible
 from suspension_regen.progress import Progress
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
+EXIT_FAILED = 1
 
 
 class _Parser(argparse.ArgumentParser):
@@ -729,6 +730,9 @@ def _command(argv: Sequence[str] | None) -> int:
     except (ConfigError, BagError) as error:
         print(f"suspension-regen: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except DivergenceError as error:
+        print(f"suspension-regen: run failed: {error}", file=sys.stderr)
+        return EXIT_FAILED
 
 
 if __name__ == "__main__":

@@ -1,12 +1,12 @@
 """The package's errors: each names what was wrong and, where it can, what is allowed.
 
 The command line turns ``ConfigError`` and ``BagError`` into one line on stderr and exit
-status 2, and ``GraphFault`` into one line and exit status 1.
+status 2, and ``GraphFault`` and ``DivergenceError`` into one line and exit status 1.
 """
 
 from __future__ import annotations
 
-__all__ = ["BagError", "ConfigError", "GraphFault"]
+__all__ = ["BagError", "ConfigError", "DivergenceError", "GraphFault"]
 
 
 class ConfigError(ValueError):
@@ -15,6 +15,10 @@ class ConfigError(ValueError):
 
 class BagError(ValueError):
     """A bag path or file that cannot be used; the message says why."""
+
+
+class DivergenceError(ArithmeticError):
+    """A run whose numbers blew up: the message names the step and the block."""
 
 
 class GraphFault(RuntimeError):

@@ -19,6 +19,7 @@ The plant starts at rest in static equilibrium on the first road sample.
 
 from __future__ import annotations
 
+import math
 from array import array
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -35,6 +36,7 @@ from suspension_regen.blocks import (
     step_count,
 )
 from suspension_regen.config import Config
+from suspension_regen.errors import DivergenceError
 from suspension_regen.metrics import compute_metrics
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
@@ -161,6 +163,18 @@ def trace_columns(config: Config) -> tuple[str, ...]:
 PROGRESS_EVERY_STEPS = 1000
 
 
+def _diverged_block(state: QuarterCarState, work: float, energy: EnergyRow | None) -> str:
+    """The first block, in the order a step passes through them, whose output is not finite."""
+    if energy is not None:
+        if not math.isfinite(energy.commanded_force_n):
+            return "active_controller"
+        if not math.isfinite(sum(energy[2:17])):
+            return "linkage_generator"
+        if not math.isfinite(sum(energy[17:])):
+            return "rectifier_supercap"
+    return "quarter_car"
+
+
 def simulate(config: Config, progress: Progress | None = None) -> RunResult:
     """Run the blocks for ``sim.duration_s`` and compute the metrics (``progress`` counts the
     simulated time as it goes).
@@ -174,14 +188,32 @@ def simulate(config: Config, progress: Progress | None = None) -> RunResult:
     values = array("d")
     sample = first
     steps = step_count(config)
+    block = ""
     for step in range(steps):
         if progress is not None and step % PROGRESS_EVERY_STEPS == 0 and step:
             progress.advance(PROGRESS_EVERY_STEPS * period_s(config))
-        upcoming = road.step()
-        state = plant.observe(sample.height_m)
-        energy = None if chain is None else chain.step(state)
-        force = 0.0 if energy is None else energy.linkage_force_n
-        work = plant.advance(sample.height_m, upcoming.height_m, force)
+        try:
+            block = "road_profile"
+            upcoming = road.step()
+            block = "quarter_car"
+            state = plant.observe(sample.height_m)
+            block = "linkage_generator"
+            energy = None if chain is None else chain.step(state)
+            force = 0.0 if energy is None else energy.linkage_force_n
+            block = "quarter_car"
+            work = plant.advance(sample.height_m, upcoming.height_m, force)
+        except (ArithmeticError, ValueError) as error:
+            raise DivergenceError(
+                f"step {step}: the {block} block failed ({error.__class__.__name__}: {error});"
+                " the run diverged"
+            ) from None
+        if not math.isfinite(work + state.body_position_m + state.wheel_velocity_mps) or (
+            energy is not None and not math.isfinite(sum(energy))
+        ):
+            raise DivergenceError(
+                f"step {step}: the {_diverged_block(state, work, energy)} block's state is no"
+                " longer finite; the run diverged"
+            )
         values.extend(sample)
         values.extend(state)
         values.extend(Actuation(force, work))

@@ -54,7 +54,7 @@ from suspension_regen.config import (
     check_value,
     load_params_file,
 )
-from suspension_regen.errors import ConfigError
+from suspension_regen.errors import ConfigError, DivergenceError
 from suspension_regen.nodes.interfaces import (
     DIAGNOSTICS,
     DIAGNOSTICS_QOS,
@@ -243,6 +243,8 @@ class BlockNode(Node):
             DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS_QOS
         )
         self.local_bus = local_bus
+        self.failure: DivergenceError | None = None
+        """Why a node composed in the launcher's process stopped stepping, if it failed."""
         for item in self.inputs:
             if local_bus is not None:
                 local_bus.subscribe(item.topic.name, self._receiver(item))
@@ -469,7 +471,18 @@ class BlockNode(Node):
                 self.config = Config(self._config_values(), source=self.config.source)
                 self.apply_live(changes, self.config)
             self.phase = NodePhase.RUNNING
-            self.on_step(step, messages)
+            try:
+                self.on_step(step, messages)
+            except (ArithmeticError, ValueError) as error:
+                failure = DivergenceError(
+                    f"step {step}: the {self.block} block failed ({error.__class__.__name__}:"
+                    f" {error}); the run diverged"
+                )
+                if self.local_bus is None:
+                    raise failure from None
+                self.failure = failure  # the launcher in this process raises it after its spin
+                self.phase = NodePhase.FINISHED
+                return
             self.next_step = step + 1
             self._last_progress = time.monotonic()
             if self._stalled_on is not None:
@@ -600,6 +613,9 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     except ConfigError as error:
         print(f"{node_class.block}: error: {error}", file=sys.stderr)
         return 2
+    except DivergenceError as error:
+        print(f"{node_class.block}: error: {error}", file=sys.stderr)
+        return 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

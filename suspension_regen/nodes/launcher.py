@@ -722,6 +722,10 @@ def _run_graph(
                 raise KeyboardInterrupt
             executor.spin_until_future_complete(tick, timeout_sec=0.05)
             children.check()
+            for node in nodes:
+                failure = getattr(node, "failure", None)
+                if failure is not None:
+                    raise failure
             if recorder is not None:
                 recorder.flush_if_due()
             if progress is not None:

@@ -6,6 +6,7 @@ import itertools
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -463,3 +464,26 @@ def test_sigterm_stops_every_node(ros_node):
     _, err = process.communicate(timeout=60)
     assert process.returncode == 130 and "every node stopped" in err
     assert len(children) == 5 and all(not Path(f"/proc/{pid}").exists() for pid in children)
+
+
+@pytest.mark.parametrize("single", [True, False], ids=["single-process", "multi-process"])
+def test_a_graph_that_diverges_stops_with_one_line_naming_the_step_and_the_block(single):
+    diverging = [
+        "active_controller.groundhook_damping_n_s_per_m=496506.6990299619",
+        "linkage_generator.end_stop_stiffness_n_per_m=40164425.633430414",
+        "linkage_generator.gear_efficiency=0.27783913078445066",
+        "quarter_car.wheel_mass_kg=2.575007089311805",
+    ]
+    sets = [item for override in diverging for item in ("--set", override)]
+    mode = ["--single-process"] if single else []
+    done = subprocess.run(
+        run_command("--duration", "0.5", *mode, *sets),
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT_S,
+    )
+    assert done.returncode == 1
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in done.stderr, done.stderr
+    assert re.search(r"step \d+: the linkage_generator block failed", lines[0]), lines[0]
