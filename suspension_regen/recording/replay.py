@@ -17,7 +17,7 @@ from typing import Any
 
 from suspension_regen.errors import BagError
 from suspension_regen.nodes.interfaces import CLOCK, STEP_QOS
-from suspension_regen.recording.evaluate import mcap_file
+from suspension_regen.recording.evaluate import corrupt, mcap_file
 
 
 def message_class(type_name: str) -> type:
@@ -73,7 +73,22 @@ def load_messages(
 ) -> tuple[dict[str, tuple[str, str]], list[tuple[str, int, bytes]]]:
     """Each topic's type and offered QoS text, and ``(topic, log_time_ns, data)`` of a bag in
     log-time order, the recorded ``/clock`` left out.
+
+    Raises:
+        BagError: no bag, no summary, an unknown topic asked for, nothing to replay, or bytes
+            so corrupt that the reader fails.
     """
+    try:
+        return _load_messages(path, topics)
+    except BagError:
+        raise
+    except Exception as error:  # noqa: BLE001 - corrupt bytes break the readers in any way
+        raise corrupt(path, error) from None
+
+
+def _load_messages(
+    path: Path, topics: Sequence[str] | None
+) -> tuple[dict[str, tuple[str, str]], list[tuple[str, int, bytes]]]:
     from mcap.reader import make_reader
 
     with open(mcap_file(path), "rb") as handle:

@@ -2,7 +2,8 @@
 documented status (0, 2, or recover's 3 and 1) and at most one line on stderr, never a
 traceback; ``recover`` never changes its source and writes nothing outside ``-o``.
 
-The bags are a small real recording cut at arbitrary offsets or with bytes flipped.
+The bags are a small real recording cut at arbitrary offsets or with bytes flipped; what
+``replay`` reads of them (before it starts publishing) is checked the same way.
 """
 
 import contextlib
@@ -17,6 +18,8 @@ from hypothesis import strategies as st
 from test_cli import cli
 
 from suspension_regen import cli as command_line
+from suspension_regen.errors import BagError
+from suspension_regen.recording.replay import load_messages
 
 pytestmark = pytest.mark.graph
 
@@ -68,6 +71,10 @@ def check(workdir, data, metadata):
         status, err = run_in_process(arguments)
         assert status in STATUSES[name], (name, status, err)
         assert "Traceback" not in err and len(err.strip().splitlines()) <= 1, (name, err)
+    try:
+        load_messages(bag, None)
+    except BagError as error:
+        assert "\n" not in str(error)
     after = digest(workdir)
     assert {path: sha for path, sha in after.items() if path.parts[0] == "bag"} == before
     assert {path.parts[0] for path in after} <= {"bag", "out"}
