@@ -23,20 +23,13 @@ from suspension_regen.model.theory import damper_power_ceiling_w
 
 @dataclass(slots=True)
 class Moments:
-    """Count, sum, sum of squares and extremes of one signal, fed one value or many at a time."""
+    """Count, sum, sum of squares and extremes of one signal, fed arrays of its values."""
 
     count: int = 0
     total: float = 0.0
     squares: float = 0.0
     largest: float = -math.inf
     smallest: float = math.inf
-
-    def add(self, value: float) -> None:
-        self.count += 1
-        self.total += value
-        self.squares += value * value
-        self.largest = max(self.largest, value)
-        self.smallest = min(self.smallest, value)
 
     def add_array(self, values: np.ndarray) -> None:
         if values.size == 0:
@@ -162,10 +155,6 @@ class MetricsAccumulator:
     def _ceiling_weights(self, distances_m: np.ndarray) -> np.ndarray:
         index = np.searchsorted(self._segment_ends, distances_m, side="right")
         return np.asarray(self._segment_roughness[index])
-
-    def add_road(self, distance_m: float, height_m: float, speed_mps: float) -> None:
-        """The road under the tyre at one step, and the speed over it."""
-        self.add_road_arrays(np.array([distance_m]), np.array([height_m]), np.array([speed_mps]))
 
     def add_road_arrays(
         self, distances_m: np.ndarray, heights_m: np.ndarray, speeds_mps: np.ndarray

@@ -244,6 +244,8 @@ class BlockNode(Node):
         )
         self.local_bus = local_bus
         self.failure: DivergenceError | None = None
+        self._input_plan: list[tuple[str, dict[int, Any], int, int]] = []
+        """Per input, once configured: topic, buffer, lag and first step (the stepping loop's)."""
         """Why a node composed in the launcher's process stopped stepping, if it failed."""
         for item in self.inputs:
             if local_bus is not None:
@@ -390,6 +392,10 @@ class BlockNode(Node):
         config = Config(self._config_values(), source=f"node {self.get_fully_qualified_name()}")
         check_consistency(config.values, available=self._known_keys())
         self.config = config
+        self._input_plan = [
+            (item.topic.name, self._buffers[item.topic.name], self.lag_of(item), item.first_step)
+            for item in self.inputs
+        ]
         self.configure(config)
         self._try_steps()
 
@@ -444,10 +450,7 @@ class BlockNode(Node):
     def _step_while_possible(self) -> None:
         if self.config is None or self.phase == NodePhase.FINISHED:
             return
-        plan = [
-            (item.topic.name, self._buffers[item.topic.name], self.lag_of(item), item.first_step)
-            for item in self.inputs
-        ]
+        plan = self._input_plan
         while self.next_step <= self.last_step:
             step = self.next_step
             messages: dict[str, Any] = {}

@@ -23,7 +23,6 @@ encapsulation header: :func:`stamp_ns` reads it from any of them.
 
 from __future__ import annotations
 
-import math
 import struct
 from collections.abc import Sequence
 from functools import lru_cache
@@ -414,4 +413,3 @@ UNKNOWN_COVARIANCE = (-1.0,) + (0.0,) * 8
 """A covariance whose first element is -1: the quantity is not reported (REP 145)."""
 ZERO_COVARIANCE = (0.0,) * 9
 NO_ORIENTATION = (0.0, 0.0, 0.0, 1.0)
-NAN = math.nan

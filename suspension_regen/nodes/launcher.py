@@ -234,7 +234,7 @@ class RunMonitor:
         else:
             acc.add_energy(linkage_force_n=columns[0])
 
-    def _decode(self) -> None:
+    def _flush_all(self) -> None:
         """Flush what is still queued (the metrics are complete once every message is in)."""
         for name in self._pending:
             self._flush(name)
@@ -485,7 +485,7 @@ class RunMonitor:
         """The same metrics as ``simulate`` computes, from what the graph published."""
         if self.gaps:
             raise GraphFault(f"messages were lost on the way to the run monitor: {self.gaps[0]}")
-        self._decode()
+        self._flush_all()
         plant = self.reports.get("quarter_car")
         air_time = plant.values.get("air_time_s") if plant is not None else None
         return self.accumulator.metrics(

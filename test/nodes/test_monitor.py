@@ -29,7 +29,7 @@ def peak_bytes(steps):
     tracemalloc.start()
     try:
         monitor = fed_monitor(steps)
-        monitor._decode()
+        monitor._flush_all()
         return tracemalloc.get_traced_memory()[1], monitor
     finally:
         tracemalloc.stop()
