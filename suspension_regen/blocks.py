@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import itertools
 import math
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -20,7 +21,7 @@ from suspension_regen.model.linkage import (
     LinkageInstallation,
     hollow_shaft_torsional_stiffness_n_m_per_rad,
 )
-from suspension_regen.model.quarter_car import QuarterCarParameters
+from suspension_regen.model.quarter_car import EndStops, QuarterCar, QuarterCarParameters
 from suspension_regen.model.road import (
     EventRoad,
     RandomRoad,
@@ -165,7 +166,14 @@ def recorded_road(config: Config) -> RecordedRoad:
         raise ConfigError(
             f"road_profile.recorded_bag: {str(where)!r} has no road/profile to replay"
         )
-    recorded_rate = 1.0e9 / ((stamps[-1] - stamps[0]) / (len(stamps) - 1))
+    steps_ns = [later - earlier for earlier, later in itertools.pairwise(stamps)]
+    typical_ns = sorted(steps_ns)[len(steps_ns) // 2]
+    if typical_ns <= 0 or any(abs(step - typical_ns) > 1e-6 * typical_ns for step in steps_ns):
+        raise ConfigError(
+            f"road_profile.recorded_bag: {str(where)!r}: the road's time stamps are not evenly"
+            " spaced, one sample per step (the recording is damaged); it cannot be replayed"
+        )
+    recorded_rate = 1.0e9 / typical_ns
     if abs(recorded_rate / config["sim.rate_hz"] - 1.0) > 1e-6:
         raise ConfigError(
             f"road_profile.recorded_bag: the road was recorded at {recorded_rate:g} Hz; set"
@@ -206,6 +214,45 @@ def linkage_installation(config: Config) -> LinkageInstallation:
         operating_angle_rad=math.radians(config["linkage_generator.operating_angle_deg"]),
         min_angle_rad=math.radians(config["linkage_generator.min_angle_deg"]),
         max_angle_rad=math.radians(config["linkage_generator.max_angle_deg"]),
+    )
+
+
+END_STOP_KEYS: tuple[str, ...] = tuple(
+    "linkage_generator." + name
+    for name in (
+        "rod_length_m",
+        "anchor_radius_m",
+        "rod_diameter_m",
+        "operating_angle_deg",
+        "min_angle_deg",
+        "max_angle_deg",
+        "stroke_ratio",
+        "end_stop_stiffness_n_per_m",
+        "end_stop_damping_n_s_per_m",
+    )
+)
+"""The linkage's keys that place its end stops and their bump stops (the plant needs them)."""
+
+
+def end_stops(config: Config) -> EndStops | None:
+    """The bump stops beyond the linkage's end stops, which the plant integrates; none on the
+    passive car, which has no linkage.
+    """
+    if config["active_controller.mode"] == ControllerMode.PASSIVE:
+        return None
+    compression, extension = linkage_installation(config).travel_range_m
+    return EndStops(
+        compression,
+        extension,
+        config["linkage_generator.end_stop_stiffness_n_per_m"],
+        config["linkage_generator.end_stop_damping_n_s_per_m"],
+    )
+
+
+def build_plant(config: Config, initial_road_height_m: float) -> QuarterCar:
+    """The quarter car with its end stops, at rest on the first road height."""
+    return QuarterCar(
+        quarter_car_parameters(config), period_s(config), initial_road_height_m, end_stops(config)
     )
 
 

@@ -250,13 +250,17 @@ class MetricsAccumulator:
         }
 
     def metrics(
-        self, audit: EnergyAudit | None = None, air_time_s: float | None = None
+        self,
+        audit: EnergyAudit | None = None,
+        air_time_s: float | None = None,
+        end_stop_time_s: float | None = None,
     ) -> dict[str, Any]:
         """Metrics of the run so far, keyed with their units; the energy chain's too when it ran
         (the audit's when its ledgers are given).
 
-        ``air_time_s``: the plant's exact time in the air; without it the lift-off fraction is
-        that of the steps that began with the wheel in the air.
+        ``air_time_s``, ``end_stop_time_s``: the plant's exact time with the wheel in the air and
+        the travel beyond an end stop; without them the fractions are those of the steps that
+        began so.
         """
         config, params = self.config, self.params
         if self.profile == RoadProfile.ISO8608:
@@ -310,6 +314,8 @@ class MetricsAccumulator:
             metrics.update(self.energy_flow_metrics())
         if audit is not None:
             metrics.update(audit_metrics(audit))
+            if end_stop_time_s is not None:
+                metrics["linkage_end_stop_fraction"] = end_stop_time_s / (self.steps / self.rate_hz)
         return metrics
 
 
@@ -331,8 +337,9 @@ def compute_metrics(
     config: Config,
     audit: EnergyAudit | None = None,
     air_time_s: float | None = None,
+    end_stop_time_s: float | None = None,
 ) -> dict[str, Any]:
     """Metrics of a whole trace (what :class:`MetricsAccumulator` gives, fed it at once)."""
     accumulator = MetricsAccumulator(config)
     accumulator.add_trace(trace)
-    return accumulator.metrics(audit, air_time_s)
+    return accumulator.metrics(audit, air_time_s, end_stop_time_s)

@@ -29,10 +29,10 @@ import numpy as np
 from suspension_regen.blocks import (
     build_controller,
     build_harvester,
+    build_plant,
     build_road,
     build_storage,
     period_s,
-    quarter_car_parameters,
     step_count,
 )
 from suspension_regen.config import Config
@@ -41,7 +41,7 @@ from suspension_regen.metrics import compute_metrics
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
 from suspension_regen.model.kinds import ControllerMode, Drive
-from suspension_regen.model.quarter_car import QuarterCar, QuarterCarState
+from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.model.road import RoadSample
 from suspension_regen.progress import Progress
 
@@ -128,14 +128,17 @@ class EnergyChain:
             bus.terminal_current_a,
         )
 
-    def audit(self, steps: int) -> EnergyAudit:
-        """Where the energy went over ``steps`` steps, from every block's ledger."""
+    def audit(self, steps: int, stops_j: float) -> EnergyAudit:
+        """Where the energy went over ``steps`` steps, from every block's ledger (``stops_j``: the
+        plant's bump stops' share).
+        """
         return energy_audit(
             self.mechanical_input_j,
             self.harvester.ledger,
             self.storage.ledger,
             steps,
             self.storage.capacitor_voltage_v,
+            stops_j,
         )
 
 
@@ -181,7 +184,7 @@ def simulate(config: Config, progress: Progress | None = None) -> RunResult:
     """
     road = build_road(config)
     first = road.step()
-    plant = QuarterCar(quarter_car_parameters(config), period_s(config), first.height_m)
+    plant = build_plant(config, first.height_m)
     chain = (
         None if config["active_controller.mode"] == ControllerMode.PASSIVE else EnergyChain(config)
     )
@@ -221,13 +224,13 @@ def simulate(config: Config, progress: Progress | None = None) -> RunResult:
             chain.mechanical_input_j -= work
             values.extend(energy)
         sample = upcoming
-    audit = None if chain is None else chain.audit(steps)
+    audit = None if chain is None else chain.audit(steps, plant.end_stop_j)
     columns = trace_columns(config)
     table = np.frombuffer(values, dtype=float).reshape(-1, len(columns))
     trace = {name: table[:, column] for column, name in enumerate(columns)}
     return RunResult(
         config=config,
         trace=trace,
-        metrics=compute_metrics(trace, config, audit, plant.air_time_s),
+        metrics=compute_metrics(trace, config, audit, plant.air_time_s, plant.end_stop_time_s),
         audit=audit,
     )

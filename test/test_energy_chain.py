@@ -70,6 +70,39 @@ def test_energy_audit_closes_within_one_percent(road):
     assert result.metrics["energy_balance_error"] == audit.relative_error
 
 
+ROUGH_CASES = [
+    ("C", 80.0, "active_lqr", "locked"),
+    ("C", 50.0, "semi_groundhook", "one_way"),
+    ("D", 20.0, "energy_aware", "locked"),
+    ("D", 50.0, "regen", "dual"),
+    ("D", 80.0, "semi_skyhook", "one_way"),
+    ("E", 20.0, "regen", "dual"),
+    ("E", 20.0, "semi_skyhook", "locked"),
+    ("E", 50.0, "semi_groundhook", "one_way"),
+]
+
+
+@pytest.mark.parametrize(("grade", "speed_kmh", "mode", "clutch"), ROUGH_CASES)
+def test_the_audit_closes_on_rough_roads(grade, speed_kmh, mode, clutch):
+    """Grades C to E, 20 to 80 km/h, with the linkage on its end stops and the wheel in the air
+    (from D on) for much of the drive: the audit still closes within 1 %, the stops' energy in
+    its own term (``bench/audit_rough.py`` prints the worst case over a larger set)."""
+    overrides = [
+        f"road_profile.grade={grade}",
+        f"road_profile.speed_kmh={speed_kmh}",
+        f"active_controller.mode={mode}",
+        f"linkage_generator.clutch={clutch}",
+    ]
+    result = simulate(resolve(None, overrides, 10.0))
+    metrics, audit = result.metrics, result.audit
+    assert audit is not None
+    if grade != "C":
+        assert metrics["linkage_end_stop_fraction"] > 0.05
+        assert metrics["wheel_lift_off_fraction"] > 0.01
+        assert audit.terms_j["end_stop_j"] > 0.1 * audit.mechanical_input_j
+    assert audit.relative_error < 0.01, (audit.residual_j, audit.terms_j)
+
+
 def test_audit_terms_are_each_blocks_own():
     """Stored energy is C U^2/2 at the end against the start; the load took U^2/R over the run."""
     result = simulate(resolve(None, [*REGEN, "sim.duration_s=20.0"]))

@@ -89,17 +89,37 @@ def storage_terms(storage: StorageLedger) -> dict[str, float]:
     }
 
 
+def with_stops(
+    mechanical_input_j: float, terms_j: dict[str, float], stops_j: float
+) -> tuple[float, dict[str, float]]:
+    """The input and terms with the bump stops' energy added to both.
+
+    The plant integrates the bump stops beyond the linkage's end stops (they act between body
+    and wheel, and their contact is located inside the step), so what they took from the
+    suspension is part of what the linkage's end took, and it is the end-stop term's, beside
+    the rotor's kinetic energy that an end stop arrests.
+    """
+    return mechanical_input_j + stops_j, {**terms_j, "end_stop_j": terms_j["end_stop_j"] + stops_j}
+
+
 def audit(
     mechanical_input_j: float,
     harvester: HarvesterLedger,
     storage: StorageLedger,
     steps: int,
     final_capacitor_voltage_v: float,
+    stops_j: float = 0.0,
 ) -> EnergyAudit:
-    """Collect the blocks' ledgers into one audit, with the run's step counts and final state."""
-    terms = {**harvester_terms(harvester), **storage_terms(storage)}
+    """Collect the blocks' ledgers into one audit, with the run's step counts and final state.
+
+    ``mechanical_input_j`` is the work the linkage's force took from the plant, ``stops_j``
+    what the plant's bump stops took.
+    """
+    total_input, terms = with_stops(
+        mechanical_input_j, {**harvester_terms(harvester), **storage_terms(storage)}, stops_j
+    )
     return EnergyAudit(
-        mechanical_input_j,
+        total_input,
         terms,
         steps=steps,
         engaged_steps=harvester.engaged_steps,

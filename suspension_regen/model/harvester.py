@@ -180,10 +180,8 @@ class Harvester:
         self._inertial_disc_torque = 0.0
         self._previous_accel: float | None = None
         self._paid_speed = 0.0
+        self._paid_motion: tuple[float, float, float, float] | None = None
         self._twist = 0.0
-        self._stop_potential_j = 0.0
-        self._stop_force_n = 0.0
-        self._stop_force_change_n = 0.0
         self._resisting_torque = 0.0
 
     @property
@@ -252,13 +250,12 @@ class Harvester:
         values[DC_PEAK] = 0.0
         booked_before = self._booked_j()
         angle, end_stop = self.installation.disc_angle_rad(suspension_travel_m)
+        if end_stop and d.clutch != Clutch.LOCKED:
+            self._settle_paid_speed(angle)
+        self._paid_motion = None
         angle_per_travel = 0.0 if end_stop else self.installation.angle_per_travel_rad_per_m(angle)
         disc_speed = angle_per_travel * travel_rate_mps
         rotor_per_travel = d.gear_ratio * angle_per_travel
-        stop_force, stop_energy = self._end_stop(
-            suspension_travel_m, travel_rate_mps, travel_accel_mps2
-        )
-        self._stop_force_change_n, self._stop_force_n = stop_force - self._stop_force_n, stop_force
         start_kinetic = self.rotor_kinetic_energy_j
         rigid = math.isinf(d.torsional_stiffness_n_m_per_rad)
         if end_stop and d.clutch == Clutch.LOCKED and rigid:
@@ -296,10 +293,7 @@ class Harvester:
         ledger.mechanical_j += booked
         emf = values[EMF] - before[0]
         rotor = self._rotor_speed
-        ledger.end_stop_j += stop_energy
-        booked += stop_energy
-        ledger.mechanical_j += stop_energy
-        force = -force_from_torque_n(disc_torque, angle_per_travel) + stop_force
+        force = -force_from_torque_n(disc_torque, angle_per_travel)
         ledger.engaged_steps += bool(engaged)
         ledger.end_stop_steps += bool(end_stop)
         ledger.peak_dc_current_a = max(ledger.peak_dc_current_a, float(values[DC_PEAK]))
@@ -339,8 +333,13 @@ class Harvester:
         d = self.drivetrain
         drive, sense, engaged = self._input_speed(d.gear_ratio * disc_speed)
         if engaged:
-            rotor_accel = sense * self._rotor_acceleration(
-                angle, rotor_per_travel, travel_rate_mps, travel_accel_mps2
+            rotor_accel = (
+                0.0
+                if end_stop
+                else sense
+                * self._rotor_acceleration(
+                    angle, rotor_per_travel, travel_rate_mps, travel_accel_mps2
+                )
             )
             if (
                 d.clutch != Clutch.LOCKED
@@ -355,9 +354,11 @@ class Harvester:
             disc_torque = sense * self._run_engaged(
                 drive, rotor_per_travel, rotor_accel, not self._engaged, source_v, source_ohm, tally
             )
+            self._paid_motion = (self._rotor_speed, rotor_accel, sense, angle)
         else:
             if self._engaged:
                 self._rotor_speed = self._paid_speed
+            self._paid_motion = None
             self._run_free(source_v, source_ohm, tally)
             disc_torque = 0.0
             self._inertial_force_n = 0.0
@@ -369,6 +370,24 @@ class Harvester:
                 -self._inertial_disc_torque * sense * rotor_per_travel / d.gear_ratio
             )
         return disc_torque, engaged
+
+    def _settle_paid_speed(self, angle: float) -> None:
+        """The speed a rotor that was coupled to the strut over the last step keeps when the disc
+        reached an end stop inside it and the one-way or dual clutch lets the rotor overrun:
+        from how far the disc really turned before the stop held it (the plant's motion, not the
+        start-of-step prediction the step's inertial force was computed from),
+        ``w^2 = w0^2 + 2 a d(theta)`` for the acceleration ``a`` that force paid for. The
+        kinetic energy that differs from the step's own booking is booked now.
+        """
+        if self._paid_motion is None:
+            return
+        common, accel, sense, previous_angle = self._paid_motion
+        advance = sense * self.drivetrain.gear_ratio * (angle - previous_angle)
+        speed = math.sqrt(max(common * common + 2.0 * accel * advance, 0.0))
+        inertia = self.drivetrain.rotor_inertia_kg_m2
+        self.ledger.rotor_kinetic_change_j += 0.5 * inertia * (speed * speed - common * common)
+        self._rotor_speed = speed
+        self._paid_speed = speed
 
     def _run_torsion(
         self,
@@ -449,32 +468,6 @@ class Harvester:
         disc_side = self._through_gear(mean_spring, drive if drive != 0.0 else mean_spring)
         return sense * disc_side, mean_spring != 0.0
 
-    def _end_stop(self, travel: float, rate: float, accel: float) -> tuple[float, float]:
-        """Bump-stop force over the step and the stop's energy booked now.
-
-        The elastic energy is a function of the travel, booked as it changes; the force
-        is its discrete gradient over the step's predicted travel (so the work it does
-        on that travel is exactly the change of elastic energy, entering and leaving
-        the stop included). The damping dissipates ``c v^2 dt`` at the mid-step rate.
-        """
-        dt = self.period_s
-        installation = self.installation
-        potential = installation.end_stop_potential_j(travel)
-        energy = potential - self._stop_potential_j
-        self._stop_potential_j = potential
-        middle_rate = rate + 0.5 * accel * dt
-        step = rate * dt + 0.5 * accel * dt * dt
-        end_potential = installation.end_stop_potential_j(travel + step)
-        if potential == 0.0 and end_potential == 0.0:
-            return 0.0, energy
-        if abs(step) > 1e-12:
-            elastic = -(end_potential - potential) / step
-        else:
-            elastic = installation.end_stop_force_n(travel, 0.0)
-        damping = installation.end_stop_damping_n_s_per_m
-        energy += damping * middle_rate * middle_rate * dt
-        return elastic - damping * middle_rate, energy
-
     def _booked_j(self) -> float:
         """Everything the drivetrain and machine have booked so far (their share of the audit)."""
         ledger, values = self.ledger, self.ledger.electrical.values
@@ -519,8 +512,7 @@ class Harvester:
         The rotor adds ``b = J (i dalpha/ds)^2`` to the strut's inertia (``b / eta`` while
         the strut speeds it up, ``b eta`` while it gives energy back). The strut's other
         forces are estimated from the acceleration measured just before the step, less
-        the inertial force applied over the last one and the end stops' change of
-        force since, so the reaction is implicit in
+        the inertial force applied over the last one, so the reaction is implicit in
         ``b`` (stable for any inertia), and extrapolated half a step to the step's
         middle; the kinematic term ``i d2alpha/ds2 v^2`` of the hyperboloid is added.
         """
@@ -531,7 +523,7 @@ class Harvester:
         if math.isinf(mass):
             accel = measured_accel
         else:
-            others = mass * measured_accel - self._inertial_force_n + self._stop_force_change_n
+            others = mass * measured_accel - self._inertial_force_n
             for transmission in (1.0 / d.gear_efficiency, d.gear_efficiency):
                 added = transmission * inertia * rotor_per_travel**2
                 kinematic_force = (

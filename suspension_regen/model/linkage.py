@@ -128,8 +128,9 @@ class LinkageInstallation:
         min_angle_rad: end stop toward the upper dead point (full extension).
         max_angle_rad: end stop toward the lower dead point (full compression); at
             most the rod-interference angle.
-        end_stop_stiffness_n_per_m: bump-stop stiffness at the suspension beyond the ends.
-        end_stop_damping_n_s_per_m: bump-stop damping while it is pressed.
+
+    The bump stops beyond the end stops act between body and wheel, and the plant integrates
+    them (``model.quarter_car.EndStops``, at ``travel_range_m``).
     """
 
     geometry: LinkageGeometry
@@ -137,8 +138,6 @@ class LinkageInstallation:
     stroke_ratio: float
     min_angle_rad: float
     max_angle_rad: float
-    end_stop_stiffness_n_per_m: float = 0.0
-    end_stop_damping_n_s_per_m: float = 0.0
 
     def __post_init__(self) -> None:
         upper = self.geometry.interference_angle_rad()
@@ -181,31 +180,6 @@ class LinkageInstallation:
     @cached_property
     def _operating_height_m(self) -> float:
         return self.geometry.height_m(self.operating_angle_rad)
-
-    def penetration_m(self, suspension_travel_m: float) -> float:
-        """How far the travel is beyond the end stops (positive beyond extension, negative beyond
-        compression).
-        """
-        low, high = self.travel_range_m
-        if suspension_travel_m > high:
-            return suspension_travel_m - high
-        if suspension_travel_m < low:
-            return suspension_travel_m - low
-        return 0.0
-
-    def end_stop_potential_j(self, suspension_travel_m: float) -> float:
-        """Elastic energy held in the bump stop at this travel."""
-        return 0.5 * self.end_stop_stiffness_n_per_m * self.penetration_m(suspension_travel_m) ** 2
-
-    def end_stop_force_n(self, suspension_travel_m: float, travel_rate_mps: float) -> float:
-        """Bump-stop force (positive extends) at this travel and rate."""
-        penetration = self.penetration_m(suspension_travel_m)
-        if penetration == 0.0:
-            return 0.0
-        return (
-            -self.end_stop_stiffness_n_per_m * penetration
-            - self.end_stop_damping_n_s_per_m * travel_rate_mps
-        )
 
     def angle_per_travel_rad_per_m(self, angle_rad: float) -> float:
         """Disc angle per unit of suspension travel at ``angle_rad``."""

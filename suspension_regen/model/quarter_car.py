@@ -17,12 +17,17 @@ the step, ``advance(road_height, next_road_height, force)`` moves it to the next
 
 The tyre pushes and never pulls: its force is ``F_s + k_t (x_g - x_w)`` with the static
 load ``F_s = (m_b + m_w) g`` while that is positive, and zero while the wheel is in the
-air (``m_w x_w'' = k_s (x_b - x_w) + c_s (x_b' - x_w') - F_s - F``). Both phases are linear
-and are integrated exactly; where the tyre force changes sign inside a step, the moment
-of lift-off or touchdown is found (bisection on the exact solution) and the step goes on
-from there in the other phase. A step whose tyre force stays clear of zero takes the
-contact phase's precomputed propagator, so roads without lift-off give exactly the
-results of the linear plant.
+air (``m_w x_w'' = k_s (x_b - x_w) + c_s (x_b' - x_w') - F_s - F``). The linkage's end
+stops (``EndStops``) act between body and wheel as well: beyond the travel at which the
+linkage reaches an end stop, a bump stop pushes back with ``-k_e p - c_e (x_b' - x_w')``,
+``p`` the travel beyond the stop. Every phase (tyre on or off; free travel or either
+stop) is linear and is integrated exactly; where a step changes phase inside it, the
+moment (lift-off, touchdown, reaching or leaving a stop) is found on the exact solution
+and the step goes on from there in the next phase. The stops' energy, elastic and
+damped, comes from the same exact solution (the damping's ``c_e \\int (x_b' - x_w')^2 dt``
+as Van Loan's integral of the matrix exponential). A step that stays clear of every
+change of phase takes the free phase's precomputed propagator, so runs that never lift
+off or reach a stop give exactly the results of the linear plant.
 """
 
 from __future__ import annotations
@@ -33,13 +38,23 @@ from typing import NamedTuple
 import numpy as np
 
 GRAVITY_MPS2 = 9.80665
+CHORD_ACCEL_BOUND_MPS2 = 500.0
+"""An acceleration no free-phase motion of a corner reaches (the wheel hop of a 45 kg wheel on a
+200 kN/m tyre over a 5 cm step is about 50 m/s^2): the tyre force and the travel depart from the
+straight line between their values at a step's two ends by at most ``a T^2 / 8`` times their
+gain, so a step that is clearer than that of a change of phase at both ends cannot change phase
+within it."""
 CONTACT_CLEARANCE = 0.01
-"""A step whose tyre force stays above this share of the static load at both ends cannot leave
-the road within it (the force departs from a straight line between its ends by ``k_t a T^2 / 8``,
-a few newtons for any wheel acceleration a plant reaches at these periods)."""
+"""A step whose tyre force stays above this share of the static load (or the chord bound, if
+larger) at both ends cannot leave the road within it."""
 PHASE_SAMPLES = 16
-"""Points per step at which a step near the air looks for a change of phase before bisecting."""
+"""Points per step at which a step near a change of phase looks for one before locating it."""
 MAX_PHASE_CHANGES = 8
+"""Changes of phase located within one step; the rest of a step that chatters more than this
+stays in the phase it is in."""
+FREE, EXTENSION_STOP, COMPRESSION_STOP = 0, 1, -1
+"""Where the travel is: between the end stops, beyond the extension stop, beyond the
+compression stop."""
 
 
 @dataclass(frozen=True)
@@ -65,6 +80,58 @@ class QuarterCarParameters:
             self.spring_stiffness_n_per_m,
             self.damping_n_s_per_m,
             self.tire_stiffness_n_per_m,
+        )
+
+
+@dataclass(frozen=True)
+class EndStops:
+    """The bump stops beyond the linkage's end stops, acting on the suspension travel.
+
+    Attributes:
+        compression_travel_m: travel (negative) at which the linkage reaches its compression
+            stop.
+        extension_travel_m: travel (positive) at which it reaches its extension stop.
+        stiffness_n_per_m: bump-stop stiffness beyond either.
+        damping_n_s_per_m: bump-stop damping while one is pressed.
+    """
+
+    compression_travel_m: float
+    extension_travel_m: float
+    stiffness_n_per_m: float
+    damping_n_s_per_m: float
+
+    def zone(self, suspension_travel_m: float) -> int:
+        """``FREE``, ``EXTENSION_STOP`` or ``COMPRESSION_STOP`` for this travel."""
+        if suspension_travel_m > self.extension_travel_m:
+            return EXTENSION_STOP
+        if suspension_travel_m < self.compression_travel_m:
+            return COMPRESSION_STOP
+        return FREE
+
+    def edge_m(self, zone: int) -> float:
+        """The travel at which ``zone``'s stop begins (zero for the free zone)."""
+        if zone == EXTENSION_STOP:
+            return self.extension_travel_m
+        if zone == COMPRESSION_STOP:
+            return self.compression_travel_m
+        return 0.0
+
+    def potential_j(self, suspension_travel_m: float) -> float:
+        """Elastic energy the stops hold at this travel."""
+        zone = self.zone(suspension_travel_m)
+        if zone == FREE:
+            return 0.0
+        beyond = suspension_travel_m - self.edge_m(zone)
+        return 0.5 * self.stiffness_n_per_m * beyond * beyond
+
+    def force_n(self, suspension_travel_m: float, travel_rate_mps: float) -> float:
+        """The stops' force on the suspension (positive extends it)."""
+        zone = self.zone(suspension_travel_m)
+        if zone == FREE:
+            return 0.0
+        return (
+            -self.stiffness_n_per_m * (suspension_travel_m - self.edge_m(zone))
+            - self.damping_n_s_per_m * travel_rate_mps
         )
 
 
@@ -97,9 +164,15 @@ def zero_order_hold(a: np.ndarray, b: np.ndarray, period_s: float) -> tuple[np.n
     return exponential[:n, :n], exponential[:n, n:]
 
 
-def phase_matrix(params: QuarterCarParameters, in_contact: bool) -> np.ndarray:
+def phase_matrix(
+    params: QuarterCarParameters,
+    in_contact: bool,
+    zone: int = FREE,
+    stops: EndStops | None = None,
+) -> np.ndarray:
     """``z' = M z`` for ``z = [x_b', x_w', x_b, x_w, x_g, x_g', F, 1]``: the plant in contact
-    (linear tyre) or in flight (no tyre force), with the road ramping and the force held.
+    (linear tyre) or in flight (no tyre force), free or against a stop, with the road ramping
+    and the force held.
     """
     mb, mw, ks, cs, kt = params.symbols()
     static = params.static_tire_load_n
@@ -112,8 +185,31 @@ def phase_matrix(params: QuarterCarParameters, in_contact: bool) -> np.ndarray:
         m[1, :4] = [cs / mw, -cs / mw, ks / mw, -ks / mw]
         m[1, 7] = -static / mw
     m[1, 6] = -1.0 / mw
+    if zone != FREE and stops is not None:
+        ke, ce, edge = stops.stiffness_n_per_m, stops.damping_n_s_per_m, stops.edge_m(zone)
+        stop_row = np.array([-ce, ce, -ke, ke, 0.0, 0.0, 0.0, ke * edge])
+        m[0] += stop_row / mb
+        m[1] -= stop_row / mw
     m[2, 0] = m[3, 1] = m[4, 5] = 1.0
     return m
+
+
+def _van_loan(
+    matrix: np.ndarray, weight: np.ndarray, duration_s: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """``exp(M t)`` and ``\\int_0^t exp(M' s) W exp(M s) ds`` (Van Loan, 1978), so that the
+    integral of ``z' W z`` along the exact solution from ``z0`` is ``z0' G z0``.
+    """
+    from scipy.linalg import expm
+
+    n = matrix.shape[0]
+    block = np.zeros((2 * n, 2 * n))
+    block[:n, :n] = -matrix.T
+    block[:n, n:] = weight
+    block[n:, n:] = matrix
+    exponential = expm(block * duration_s)
+    propagator = exponential[n:, n:]
+    return propagator, propagator.T @ exponential[:n, n:]
 
 
 class QuarterCarState(NamedTuple):
@@ -137,13 +233,26 @@ class QuarterCarState(NamedTuple):
 
 
 class QuarterCar:
-    """Quarter car stepped exactly at a fixed exchange period."""
+    """Quarter car stepped exactly at a fixed exchange period.
+
+    Attributes:
+        air_time_s: time the wheel has spent in the air since the start (lift-off to touchdown,
+            exact).
+        end_stop_time_s: time the travel has spent beyond an end stop (exact).
+        end_stop_j: energy the stops have taken from the suspension (the elastic energy they
+            hold now and what their damping dissipated).
+    """
 
     def __init__(
-        self, params: QuarterCarParameters, period_s: float, initial_road_height_m: float = 0.0
+        self,
+        params: QuarterCarParameters,
+        period_s: float,
+        initial_road_height_m: float = 0.0,
+        stops: EndStops | None = None,
     ) -> None:
         self.params = params
         self.period_s = period_s
+        self.stops = stops
         a, b = continuous_matrices(params)
         road_ramp = np.zeros((5, 5))
         road_ramp[:4, :4] = a
@@ -165,37 +274,63 @@ class QuarterCar:
         self._state = (0.0, 0.0, initial_road_height_m, initial_road_height_m)
         self._held_force_n = 0.0
         self.in_contact = True
+        self.zone = FREE
         self.air_time_s = 0.0
-        """Time the wheel has spent in the air since the start (lift-off to touchdown, exact)."""
+        self.end_stop_time_s = 0.0
+        self.end_stop_j = 0.0
         self._static_load_n = params.static_tire_load_n
-        self._clearance_n = CONTACT_CLEARANCE * self._static_load_n
-        self._phase_matrices = {phase: phase_matrix(params, phase) for phase in (True, False)}
+        chord = CHORD_ACCEL_BOUND_MPS2 * period_s * period_s / 8.0
+        self._clearance_n = max(
+            CONTACT_CLEARANCE * self._static_load_n, params.tire_stiffness_n_per_m * chord
+        )
+        if stops is None:
+            self._free_travel_m = (-np.inf, np.inf)
+        else:
+            self._free_travel_m = (
+                stops.compression_travel_m + chord,
+                stops.extension_travel_m - chord,
+            )
+        damping = 0.0 if stops is None else stops.damping_n_s_per_m
+        rate = np.zeros(8)
+        rate[0], rate[1] = 1.0, -1.0
+        self._dissipation_weight = damping * np.outer(rate, rate)
+        self._phase_matrices: dict[tuple[bool, int], np.ndarray] = {}
+        self._full_steps: dict[tuple[bool, int], tuple[np.ndarray, np.ndarray]] = {}
+        self._samples: dict[tuple[bool, int], np.ndarray] = {}
         from scipy.linalg import expm
 
         self._expm = expm
-        self._flight_step = expm(self._phase_matrices[False] * period_s)
 
     def observe(self, road_height_m: float) -> QuarterCarState:
         """State at the start of this step, with this step's road height."""
         vb, vw, xb, xw = self._state
-        row_b, row_w = self._accel_rows
         held_force = self._held_force_n
-        body_accel = (
-            row_b[0] * vb + row_b[1] * vw + row_b[2] * xb + row_b[3] * xw + row_b[5] * held_force
-        )
-        wheel_accel = (
-            row_w[0] * vb
-            + row_w[1] * vw
-            + row_w[2] * xb
-            + row_w[3] * xw
-            + row_w[4] * road_height_m
-            + row_w[5] * held_force
-        )
         tire_deflection = xw - road_height_m
         tire_load = -self.params.tire_stiffness_n_per_m * tire_deflection
-        if not self.in_contact:
-            wheel_accel += (-self._static_load_n - tire_load) / self.params.wheel_mass_kg
-            tire_load = -self._static_load_n
+        if self.in_contact and self.zone == FREE:
+            row_b, row_w = self._accel_rows
+            body_accel = (
+                row_b[0] * vb
+                + row_b[1] * vw
+                + row_b[2] * xb
+                + row_b[3] * xw
+                + row_b[5] * held_force
+            )
+            wheel_accel = (
+                row_w[0] * vb
+                + row_w[1] * vw
+                + row_w[2] * xb
+                + row_w[3] * xw
+                + row_w[4] * road_height_m
+                + row_w[5] * held_force
+            )
+        else:
+            rates = self._phase((self.in_contact, self.zone))[:2] @ np.array(
+                [vb, vw, xb, xw, road_height_m, 0.0, held_force, 1.0]
+            )
+            body_accel, wheel_accel = float(rates[0]), float(rates[1])
+            if not self.in_contact:
+                tire_load = -self._static_load_n
         return QuarterCarState(
             vb, vw, xb, xw, body_accel, wheel_accel, xb - xw, tire_deflection, tire_load
         )
@@ -210,7 +345,13 @@ class QuarterCar:
             (exact under the hold: force times the change of suspension travel).
         """
         vb, vw, xb, xw = self._state
-        if not self.in_contact or self._tire_force_n(xw, road_height_m) < self._clearance_n:
+        low, high = self._free_travel_m
+        if (
+            not self.in_contact
+            or self.zone != FREE
+            or self._tire_force_n(xw, road_height_m) < self._clearance_n
+            or not low < xb - xw < high
+        ):
             return self._advance_in_phases(road_height_m, next_road_height_m, actuator_force_n)
         (a00, a01, a02, a03), (a10, a11, a12, a13), (a20, a21, a22, a23), (a30, a31, a32, a33) = (
             self._ad
@@ -219,7 +360,10 @@ class QuarterCar:
         h0, h1, force = road_height_m, next_road_height_m, actuator_force_n
         xb_next = a20 * vb + a21 * vw + a22 * xb + a23 * xw + b20 * h0 + c20 * h1 + f20 * force
         xw_next = a30 * vb + a31 * vw + a32 * xb + a33 * xw + b30 * h0 + c30 * h1 + f30 * force
-        if self._tire_force_n(xw_next, h1) < self._clearance_n:
+        if (
+            self._tire_force_n(xw_next, h1) < self._clearance_n
+            or not low < xb_next - xw_next < high
+        ):
             return self._advance_in_phases(road_height_m, next_road_height_m, actuator_force_n)
         self._state = (
             a00 * vb + a01 * vw + a02 * xb + a03 * xw + b00 * h0 + c00 * h1 + f00 * force,
@@ -236,79 +380,162 @@ class QuarterCar:
             road_height_m - wheel_position_m
         )
 
+    def _phase(self, phase: tuple[bool, int]) -> np.ndarray:
+        matrix = self._phase_matrices.get(phase)
+        if matrix is None:
+            matrix = phase_matrix(self.params, phase[0], phase[1], self.stops)
+            self._phase_matrices[phase] = matrix
+        return matrix
+
     def _advance_in_phases(
         self, road_height_m: float, next_road_height_m: float, actuator_force_n: float
     ) -> float:
-        """One step near or in the air: the exact solution of each phase, switched at every
-        lift-off and touchdown inside the step.
+        """One step near or across a change of phase: the exact solution of each phase, switched
+        at every lift-off, touchdown, and arrival at or departure from a stop inside the step.
         """
         period = self.period_s
         vb, vw, xb, xw = self._state
         slope = (next_road_height_m - road_height_m) / period
         z = np.array([vb, vw, xb, xw, road_height_m, slope, actuator_force_n, 1.0])
+        start_potential = 0.0 if self.stops is None else self.stops.potential_j(xb - xw)
+        phase = self._phase_at(z, (self.in_contact, self.zone))
         elapsed = 0.0
-        contact = self._contact_at(z)
-        for _ in range(MAX_PHASE_CHANGES):
+        dissipated = 0.0
+        for changes in range(MAX_PHASE_CHANGES + 1):
             remaining = period - elapsed
-            end = self._propagate(z, contact, remaining)
-            change = self._first_change(z, contact, remaining, end)
+            end, heat = self._propagate(z, phase, remaining)
+            change = (
+                self._first_change(z, phase, remaining, end)
+                if changes < MAX_PHASE_CHANGES
+                else None
+            )
+            duration = remaining if change is None else change
+            if change is not None:
+                end, heat = self._propagate(z, phase, change)
+            self._book_phase_time(phase, duration)
+            dissipated += heat
+            z = end
+            elapsed += duration
             if change is None:
-                if not contact:
-                    self.air_time_s += remaining
-                z = end
                 break
-            if not contact:
-                self.air_time_s += change
-            z = self._propagate(z, contact, change)
-            elapsed += change
-            contact = not contact
-        self.in_contact = contact
+            phase = self._phase_at(z, phase)
+        self.in_contact, self.zone = phase
         self._state = (float(z[0]), float(z[1]), float(z[2]), float(z[3]))
         self._held_force_n = actuator_force_n
+        if self.stops is not None:
+            end_potential = self.stops.potential_j(self._state[2] - self._state[3])
+            self.end_stop_j += end_potential - start_potential + dissipated
         return actuator_force_n * (self._state[2] - self._state[3] - (xb - xw))
 
-    def _contact_at(self, z: np.ndarray) -> bool:
-        """The phase a state starts in: in contact while the tyre would push (or when it just
-        touched down and is pressing on)."""
+    def _book_phase_time(self, phase: tuple[bool, int], duration_s: float) -> None:
+        if not phase[0]:
+            self.air_time_s += duration_s
+        if phase[1] != FREE:
+            self.end_stop_time_s += duration_s
+
+    def _phase_at(self, z: np.ndarray, previous: tuple[bool, int]) -> tuple[bool, int]:
+        """The phase a state is in: the tyre in contact while it would push (or when it just
+        touched down and is pressing on), the zone of its travel (on a stop's edge, the zone it
+        is moving into). ``previous`` decides a state exactly at an edge that is not moving."""
         force = self._tire_force_n(float(z[3]), float(z[4]))
         if force != 0.0:
-            return force > 0.0
-        return float(z[5] - z[1]) >= 0.0
+            contact = force > 0.0
+        else:
+            closing = float(z[5] - z[1])
+            contact = closing >= 0.0 if closing != 0.0 else previous[0]
+        zone = FREE
+        if self.stops is not None:
+            travel, rate = float(z[2] - z[3]), float(z[0] - z[1])
+            zone = self.stops.zone(travel)
+            if zone == FREE:
+                if travel == self.stops.extension_travel_m and rate > 0.0:
+                    zone = EXTENSION_STOP
+                elif travel == self.stops.compression_travel_m and rate < 0.0:
+                    zone = COMPRESSION_STOP
+        return contact, zone
 
-    def _propagate(self, z: np.ndarray, contact: bool, duration_s: float) -> np.ndarray:
+    def _in_phase(self, state: np.ndarray, phase: tuple[bool, int]) -> bool:
+        """Whether ``state`` is still in ``phase`` (ties at an edge count as still in it)."""
+        force = self._tire_force_n(float(state[3]), float(state[4]))
+        if (force < 0.0) if phase[0] else (force > 0.0):
+            return False
+        if self.stops is None:
+            return True
+        travel = float(state[2] - state[3])
+        stops = self.stops
+        if phase[1] == FREE:
+            return stops.compression_travel_m <= travel <= stops.extension_travel_m
+        if phase[1] == EXTENSION_STOP:
+            return travel >= stops.extension_travel_m
+        return travel <= stops.compression_travel_m
+
+    def _propagate(
+        self, z: np.ndarray, phase: tuple[bool, int], duration_s: float
+    ) -> tuple[np.ndarray, float]:
+        """The exact state ``duration_s`` on in ``phase``, and the stop damping's heat over it."""
         if duration_s <= 0.0:
-            return z
-        if not contact and duration_s == self.period_s:
-            return np.asarray(self._flight_step @ z)
-        return np.asarray(self._expm(self._phase_matrices[contact] * duration_s) @ z)
+            return z, 0.0
+        stopped = phase[1] != FREE
+        if duration_s == self.period_s:
+            full = self._full_steps.get(phase)
+            if full is None:
+                full = (
+                    _van_loan(self._phase(phase), self._dissipation_weight, duration_s)
+                    if stopped
+                    else (self._expm(self._phase(phase) * duration_s), np.zeros((8, 8)))
+                )
+                self._full_steps[phase] = full
+            propagator, heat = full
+            return np.asarray(propagator @ z), float(z @ heat @ z) if stopped else 0.0
+        if stopped:
+            propagator, heat = _van_loan(self._phase(phase), self._dissipation_weight, duration_s)
+            return np.asarray(propagator @ z), float(z @ heat @ z)
+        return np.asarray(self._expm(self._phase(phase) * duration_s) @ z), 0.0
+
+    def _sample_propagators(self, phase: tuple[bool, int]) -> np.ndarray:
+        """``exp(M T i / n)`` for ``i = 1..n``, the sample points of a whole step in ``phase``."""
+        samples = self._samples.get(phase)
+        if samples is None:
+            matrix = self._phase(phase)
+            samples = np.array(
+                [
+                    self._expm(matrix * self.period_s * index / PHASE_SAMPLES)
+                    for index in range(1, PHASE_SAMPLES + 1)
+                ]
+            )
+            self._samples[phase] = samples
+        return samples
 
     def _first_change(
-        self, z: np.ndarray, contact: bool, duration_s: float, end: np.ndarray
+        self, z: np.ndarray, phase: tuple[bool, int], duration_s: float, end: np.ndarray
     ) -> float | None:
-        """When inside ``duration_s`` the tyre force first crosses zero the wrong way for
-        ``contact`` (to within 1e-12 of the period), or ``None``."""
-
-        def wrong(state: np.ndarray) -> bool:
-            force = self._tire_force_n(float(state[3]), float(state[4]))
-            return force < 0.0 if contact else force > 0.0
-
+        """When inside ``duration_s`` the state first leaves ``phase`` (to within 1e-12 of the
+        period), or ``None``."""
         samples = PHASE_SAMPLES
         previous = 0.0
         found: float | None = None
+        whole = duration_s == self.period_s
+        states = self._sample_propagators(phase) @ z if whole else None
         for index in range(1, samples + 1):
             at = duration_s * index / samples
-            state = end if index == samples else self._propagate(z, contact, at)
-            if wrong(state):
+            if index == samples:
+                state = end
+            elif states is not None:
+                state = states[index - 1]
+            else:
+                state = self._expm(self._phase(phase) * at) @ z
+            if not self._in_phase(state, phase):
                 found = at
                 break
             previous = at
         if found is None:
             return None
+        matrix = self._phase(phase)
         low, high = previous, found
         while high - low > 1e-12 * self.period_s:
             middle = 0.5 * (low + high)
-            if wrong(self._propagate(z, contact, middle)):
-                high = middle
-            else:
+            if self._in_phase(self._expm(matrix * middle) @ z, phase):
                 low = middle
+            else:
+                high = middle
         return high

@@ -39,7 +39,12 @@ from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphFault
 from suspension_regen.interrupts import SIGNALLED, interruptible
 from suspension_regen.metrics import MetricsAccumulator
-from suspension_regen.model.energy import STORAGE_TERMS, EnergyAudit, harvester_term_names
+from suspension_regen.model.energy import (
+    STORAGE_TERMS,
+    EnergyAudit,
+    harvester_term_names,
+    with_stops,
+)
 from suspension_regen.model.kinds import ControllerMode, Drive
 from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import cdr
@@ -440,10 +445,14 @@ class RunMonitor:
             return None
         linkage = self.reports["linkage_generator"].values
         storage = self.reports["rectifier_supercap"].values
+        plant = self.reports["quarter_car"].values
         terms = {key: float(linkage[key]) for key in harvester_term_names()}
         terms.update({key: float(storage[key]) for key in STORAGE_TERMS})
+        mechanical_input_j, terms = with_stops(
+            float(plant["mechanical_input_j"]), terms, float(plant["end_stop_j"])
+        )
         return EnergyAudit(
-            float(self.reports["quarter_car"].values["mechanical_input_j"]),
+            mechanical_input_j,
             terms,
             steps=self.steps,
             engaged_steps=int(linkage["engaged_steps"]),
@@ -487,10 +496,11 @@ class RunMonitor:
             raise GraphFault(f"messages were lost on the way to the run monitor: {self.gaps[0]}")
         self._flush_all()
         plant = self.reports.get("quarter_car")
-        air_time = plant.values.get("air_time_s") if plant is not None else None
-        return self.accumulator.metrics(
-            self.audit(), float(air_time) if air_time is not None else None
-        )
+        times = [
+            float(plant.values[key]) if plant is not None and key in plant.values else None
+            for key in ("air_time_s", "end_stop_time_s")
+        ]
+        return self.accumulator.metrics(self.audit(), *times)
 
 
 RUN_FACTS = (

@@ -9,12 +9,13 @@ the conventional damper is fitted (``passive``) it asks of the controller's mode
 
 from __future__ import annotations
 
+import functools
 from typing import Any, ClassVar
 
-from suspension_regen.blocks import quarter_car_parameters
+from suspension_regen.blocks import END_STOP_KEYS, build_plant, quarter_car_parameters
 from suspension_regen.config import Config
 from suspension_regen.model.quarter_car import QuarterCar
-from suspension_regen.nodes.block_node import BlockNode, Input, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     BODY_IMU,
     LINKAGE_FORCE,
@@ -32,7 +33,8 @@ class QuarterCarNode(BlockNode):
 
     block = "quarter_car"
     remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {
-        "active_controller": ("active_controller.mode",)
+        "active_controller": ("active_controller.mode",),
+        "linkage_generator": END_STOP_KEYS,
     }
     inputs = (Input(ROAD_PROFILE), Input(LINKAGE_FORCE, lag=1, first_step=1))
     steps_past_the_run = 1
@@ -48,11 +50,12 @@ class QuarterCarNode(BlockNode):
 
     def configure(self, config: Config) -> None:
         self.params = quarter_car_parameters(config)
+        self._new_plant = functools.partial(build_plant, config)
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         _, height = road_profile_of(messages[ROAD_PROFILE.name])
         if self.plant is None:
-            self.plant = QuarterCar(self.params, self.period_s, height)
+            self.plant = self._new_plant(height)
         else:
             self._force_n = force_of(messages[LINKAGE_FORCE.name])
             self.mechanical_input_j -= self.plant.advance(self._height_m, height, self._force_n)
@@ -61,6 +64,7 @@ class QuarterCarNode(BlockNode):
         if step >= self.run_steps:
             return
         state = self.plant.observe(height)
+        require_finite(*state)
         p, time_ns = self.params, self.time_ns(step)
         self.send(
             PLANT_STATE,
@@ -69,8 +73,13 @@ class QuarterCarNode(BlockNode):
         self.send(BODY_IMU, body_imu(time_ns, state.body_accel_mps2))
 
     def ledger_values(self) -> dict[str, str]:
-        air_time_s = 0.0 if self.plant is None else self.plant.air_time_s
-        return {"mechanical_input_j": repr(self.mechanical_input_j), "air_time_s": repr(air_time_s)}
+        plant = self.plant
+        return {
+            "mechanical_input_j": repr(self.mechanical_input_j),
+            "air_time_s": repr(0.0 if plant is None else plant.air_time_s),
+            "end_stop_time_s": repr(0.0 if plant is None else plant.end_stop_time_s),
+            "end_stop_j": repr(0.0 if plant is None else plant.end_stop_j),
+        }
 
 
 def main(args: list[str] | None = None) -> int:

@@ -103,10 +103,11 @@ def test_imposed_stroke_energy_closes(clutch):
     assert harvester.ledger.mechanical_j == pytest.approx(work, rel=0.01)
 
 
-def test_end_stop_holds_the_disc_and_pushes_back():
+def test_end_stop_holds_the_disc_and_the_linkage_carries_no_force():
+    """Beyond an end stop the disc is held: no speed, no torque; the plant's bump stop pushes."""
     _harvester, steps = drive("locked", lambda t: (0.05, 0.0, 0.0), seconds=0.01)
     assert all(s.end_stop for _, s in steps)
-    assert all(s.force_n < 0.0 for _, s in steps)
+    assert all(s.force_n == 0.0 for _, s in steps)
     assert all(s.disc_speed_rad_s == 0.0 for _, s in steps)
 
 

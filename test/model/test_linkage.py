@@ -86,7 +86,7 @@ def test_torsional_stiffness_of_the_imaginary_cylinder():
 
 def test_installation_maps_travel_and_holds_at_end_stops():
     inst = LinkageInstallation(
-        PROTOTYPE, math.radians(90), 0.5, math.radians(30), math.radians(150), 2e5, 0.0
+        PROTOTYPE, math.radians(90), 0.5, math.radians(30), math.radians(150)
     )
     low, high = inst.travel_range_m
     assert low < 0.0 < high
@@ -97,9 +97,5 @@ def test_installation_maps_travel_and_holds_at_end_stops():
     assert angle < math.radians(90) and not stopped
     assert inst.disc_angle_rad(high + 0.001) == (math.radians(30), True)
     assert inst.disc_angle_rad(low - 0.001) == (math.radians(150), True)
-    assert inst.end_stop_force_n(high + 0.001, 0.0) == pytest.approx(-200.0)
-    assert inst.end_stop_force_n(low - 0.001, 0.0) == pytest.approx(200.0)
-    assert inst.end_stop_force_n(0.0, 1.0) == 0.0
-    assert inst.end_stop_potential_j(high + 0.001) == pytest.approx(0.5 * 2e5 * 1e-6)
     with pytest.raises(ValueError, match="angles must satisfy"):
         LinkageInstallation(PROTOTYPE, math.radians(160), 0.5, math.radians(30), math.radians(150))

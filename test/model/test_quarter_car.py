@@ -8,6 +8,7 @@ from scipy.integrate import solve_ivp
 from scipy.signal import cont2discrete
 
 from suspension_regen.model.quarter_car import (
+    EndStops,
     QuarterCar,
     QuarterCarParameters,
     continuous_matrices,
@@ -101,26 +102,25 @@ def test_accelerations_are_consistent_with_velocities():
     )
 
 
-class _TyreForceZero:
-    """The event where the tyre force ``F_s + k_t (x_g - x_w)`` reaches zero (ends the solve)."""
-
-    terminal = True
-
-    def __init__(self, static, kt, road, direction):
-        self.static, self.kt, self.road, self.direction = static, kt, road, direction
-
-    def __call__(self, time, x):
-        return self.static + self.kt * (self.road(time) - x[3])
+def _event(function, direction):
+    function.terminal, function.direction = True, direction
+    return function
 
 
-def _piecewise_reference(params, period_s, heights, forces):
-    """The unilateral plant integrated by an adaptive solver with the lift-off and touchdown events
-    located by the solver: the reference for the exact stepping.
+def _piecewise_reference(params, period_s, heights, forces, stops=None):
+    """The unilateral plant, bump stops included, integrated by an adaptive solver with every
+    lift-off, touchdown and arrival at or departure from a stop located by the solver: the
+    reference for the exact stepping. A fifth state integrates the stops' damping heat.
+
+    Returns the states at the step ends, the time in the air, the time against a stop, and the
+    energy the stops took (elastic energy at the end plus heat).
     """
     mb, mw, ks, cs, kt = params.symbols()
     static = params.static_tire_load_n
-    state = np.array([0.0, 0.0, heights[0], heights[0]])
-    contact, air_time, states = True, 0.0, [state]
+    low, high = (stops.compression_travel_m, stops.extension_travel_m) if stops else (-1, 1)
+    ke, ce = (stops.stiffness_n_per_m, stops.damping_n_s_per_m) if stops else (0.0, 0.0)
+    state = np.array([0.0, 0.0, heights[0], heights[0], 0.0])
+    contact, zone, air_time, stop_time, states = True, 0, 0.0, 0.0, [state[:4]]
     for step in range(len(forces)):
         h0, h1, force = heights[step], heights[step + 1], forces[step]
         slope = (h1 - h0) / period_s
@@ -131,24 +131,50 @@ def _piecewise_reference(params, period_s, heights, forces):
         t, end = 0.0, period_s
         while t < end:
 
-            def rates(time, x, contact=contact, force=force):
-                vb, vw, xb, xw = x
+            def rates(time, x, contact=contact, zone=zone, force=force):
+                vb, vw, xb, xw, _ = x
                 suspension = ks * (xb - xw) + cs * (vb - vw)
+                edge = high if zone == 1 else low
+                stop = -ke * (xb - xw - edge) - ce * (vb - vw) if zone else 0.0
                 tire = kt * (road(time) - xw) if contact else -static
-                return [(-suspension + force) / mb, (suspension + tire - force) / mw, vb, vw]
+                return [
+                    (-suspension + force + stop) / mb,
+                    (suspension + tire - force - stop) / mw,
+                    vb,
+                    vw,
+                    ce * (vb - vw) ** 2 if zone else 0.0,
+                ]
 
-            crossing = _TyreForceZero(static, kt, road, -1.0 if contact else 1.0)
+            events = [
+                _event(lambda time, x: static + kt * (road(time) - x[3]), -1.0 if contact else 1.0)
+            ]
+            if zone == 0:
+                events += [
+                    _event(lambda time, x: x[2] - x[3] - high, 1.0),
+                    _event(lambda time, x: x[2] - x[3] - low, -1.0),
+                ]
+            else:
+                edge = high if zone == 1 else low
+                events.append(_event(lambda time, x, edge=edge: x[2] - x[3] - edge, -float(zone)))
             solution = solve_ivp(
-                rates, (t, end), state, method="DOP853", rtol=1e-12, atol=1e-14, events=crossing
+                rates, (t, end), state, method="DOP853", rtol=1e-12, atol=1e-14, events=events
             )
             reached = solution.t[-1]
-            if not contact:
-                air_time += reached - t
+            air_time += 0.0 if contact else reached - t
+            stop_time += reached - t if zone else 0.0
             state, t = solution.y[:, -1], reached
             if solution.status == 1:
-                contact = not contact
-        states.append(state)
-    return np.array(states), air_time
+                fired = next(i for i, times in enumerate(solution.t_events) if len(times))
+                if fired == 0:
+                    contact = not contact
+                elif zone == 0:
+                    zone = 1 if fired == 1 else -1
+                else:
+                    zone = 0
+        states.append(state[:4])
+    travel = state[2] - state[3]
+    beyond = travel - high if travel > high else travel - low if travel < low else 0.0
+    return np.array(states), air_time, stop_time, 0.5 * ke * beyond**2 + state[4]
 
 
 def test_the_tyre_never_pulls_and_flight_is_exact():
@@ -166,7 +192,7 @@ def test_the_tyre_never_pulls_and_flight_is_exact():
         loads.append(plant.observe(heights[step]).dynamic_tire_load_n)
         plant.advance(heights[step], heights[step + 1], forces[step])
         states.append(np.array(plant._state))
-    reference, air_time = _piecewise_reference(CAR, period_s, heights, forces)
+    reference, air_time, _, _ = _piecewise_reference(CAR, period_s, heights, forces)
     assert air_time > 0.02
     assert plant.air_time_s == pytest.approx(air_time, abs=1e-9)
     scale = np.max(np.abs(reference), axis=0)
@@ -196,3 +222,52 @@ def test_a_road_that_keeps_the_tyre_on_gives_the_linear_plant():
         linear = ad[:4, :4] @ linear + ad[:4, 4] * h0 + bd[:4, 0] * slope + bd[:4, 1] * forces[step]
         assert np.allclose(plant._state, linear, rtol=1e-12, atol=1e-15)
     assert plant.air_time_s == 0.0 and plant.in_contact
+
+
+STOPS = EndStops(-0.015, 0.012, 2e5, 2000.0)
+
+
+def test_bump_stops_and_flight_together_are_exact():
+    """A held force that throws the travel against both stops while a wheel-hop road lifts the
+    wheel off: states, time in the air, time against a stop and the stops' energy (elastic and
+    damped) agree with an adaptive integration that locates every change of phase."""
+    car = QuarterCarParameters(320.0, 45.0, 22000.0, 100.0, 200000.0)
+    period_s, steps = 1e-3, 600
+    times = np.arange(steps + 1) * period_s
+    heights = 0.004 * np.sin(2 * np.pi * 11.0 * times)
+    forces = 2500.0 * np.sign(np.sin(2 * np.pi * 4.0 * times[:-1]))
+    plant = QuarterCar(car, period_s, heights[0], STOPS)
+    states = [np.array(plant._state)]
+    for step in range(steps):
+        plant.observe(heights[step])
+        plant.advance(heights[step], heights[step + 1], forces[step])
+        states.append(np.array(plant._state))
+    reference, air_time, stop_time, stop_energy = _piecewise_reference(
+        car, period_s, heights, forces, STOPS
+    )
+    assert air_time > 0.05 and stop_time > 0.1
+    scale = np.max(np.abs(reference), axis=0)
+    assert np.max(np.abs(np.array(states) - reference) / scale) < 1e-8
+    assert plant.air_time_s == pytest.approx(air_time, abs=1e-9)
+    assert plant.end_stop_time_s == pytest.approx(stop_time, abs=1e-9)
+    assert plant.end_stop_j == pytest.approx(stop_energy, rel=1e-8)
+
+
+def test_the_plant_conserves_energy_through_the_stops():
+    """On a flat road, the actuator's work less what the stops took is the change of the plant's
+    kinetic and elastic energy (the tyre's potential that of a spring that lets go at the static
+    deflection): the stops' energy is what they really took, in contact and in flight."""
+    car = QuarterCarParameters(320.0, 45.0, 22000.0, 0.0, 200000.0)
+    plant = QuarterCar(car, 1e-3, 0.0, STOPS)
+    work = 0.0
+    for step in range(800):
+        plant.observe(0.0)
+        work += plant.advance(0.0, 0.0, 3000.0 * np.sign(np.sin(2 * np.pi * 3.0 * step * 1e-3)))
+    vb, vw, xb, xw = plant._state
+    mb, mw, ks, _, kt = car.symbols()
+    static = car.static_tire_load_n
+    lift = static / kt
+    tire = 0.5 * kt * xw**2 if xw < lift else static * xw - 0.5 * static * lift
+    mechanical = 0.5 * (mb * vb**2 + mw * vw**2 + ks * (xb - xw) ** 2) + tire
+    assert plant.end_stop_time_s > 0.1 and plant.air_time_s > 0.1
+    assert work - plant.end_stop_j == pytest.approx(mechanical, rel=1e-9)
