@@ -154,9 +154,8 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         "km/h",
         "Vehicle speed on `iso8608`, `bump` and `pothole` roads (distance only on `sine`,"
         " `sweep`).",
-        0.0,
+        0.1,
         250.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "road_profile.seed",
@@ -170,19 +169,18 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         "road_profile.cutoff_spatial_frequency_per_m",
         0.011,
         "1/m",
-        "Low cut-off n_c of the filtered white noise (f0 = n_c v).",
-        0.0,
+        "Low cut-off n_c of the filtered white noise (f0 = n_c v); the road's height variance"
+        " grows as 1 / n_c, so it stays above 1/1000 m (waves up to a kilometre long).",
+        0.001,
         0.05,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "road_profile.sine_frequency_hz",
         1.49,
         "Hz",
         "Frequency of a `sine` road; below half of `sim.rate_hz`.",
-        0.0,
+        0.01,
         1000.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "road_profile.sine_amplitude_m",
@@ -197,18 +195,16 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         0.5,
         "Hz",
         "Start frequency of a linear `sweep` spanning `sim.duration_s`.",
-        0.0,
+        0.01,
         1000.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "road_profile.sweep_end_frequency_hz",
         25.0,
         "Hz",
         "End frequency of a `sweep`; below half of `sim.rate_hz`.",
-        0.0,
+        0.01,
         1000.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "road_profile.event_height_m",
@@ -224,9 +220,8 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         0.5,
         "m",
         "Length of the bump or pothole along the road.",
-        0.0,
+        0.01,
         20.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "road_profile.event_position_m",
@@ -375,9 +370,8 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         0.5,
         "",
         "Linkage platform travel per unit of suspension travel (installation lever).",
-        0.0,
+        0.01,
         10.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "linkage_generator.torsion_model",
@@ -393,9 +387,8 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         "m",
         "Outer diameter D of the imaginary thin-walled cylinder (twice the contact-circle radius"
         " plus the rod diameter).",
-        0.0,
+        0.0001,
         1.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "linkage_generator.torsion_inner_diameter_m",
@@ -429,9 +422,8 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         0.9,
         "",
         "Efficiency of linkage and gear, eta (both directions of power flow).",
-        0.0,
+        0.1,
         1.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "linkage_generator.clutch",
@@ -473,18 +465,16 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         0.1,
         "V s/rad",
         "Phase peak EMF per rotor rad/s, K_e.",
-        0.0,
+        0.0001,
         100.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "linkage_generator.phase_resistance_ohm",
         2.0,
         "ohm",
         "Phase winding resistance, R.",
-        0.0,
+        0.001,
         1.0e4,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "linkage_generator.phase_inductance_h",
@@ -546,9 +536,8 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         5.0,
         "A",
         "Peak phase current the machine and inverter allow.",
-        0.0,
+        0.001,
         1000.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "linkage_generator.inverter_min_bus_voltage_v",
@@ -580,27 +569,24 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         0.05,
         "ohm",
         "Equivalent series resistance of the supercapacitor.",
-        0.0,
+        1.0e-6,
         100.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "rectifier_supercap.leakage_resistance_ohm",
         1.0e4,
         "ohm",
         "Self-discharge (leakage) resistance across the capacitor.",
-        0.0,
+        1.0,
         1.0e12,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "rectifier_supercap.rated_voltage_v",
         32.0,
         "V",
         "Rated voltage the capacitor never exceeds; charge beyond it is shunted.",
-        0.0,
+        1.0,
         1000.0,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "rectifier_supercap.initial_voltage_v",
@@ -615,9 +601,8 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         100.0,
         "ohm",
         "Resistive load across the bus (the consumers; 50 ohm on the paper's bench).",
-        0.0,
+        0.01,
         1.0e9,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "active_controller.mode",
@@ -682,9 +667,8 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         1.0e-6,
         "1/kg^2",
         "LQR weight of actuator force squared.",
-        0.0,
+        1.0e-12,
         1.0e6,
-        minimum_exclusive=True,
     ),
     ParameterSpec(
         "active_controller.force_limit_n",
@@ -1046,6 +1030,105 @@ def _segments(values: Mapping[str, Any]) -> None:
             f"variable road segments disagree in number: {listed}; give one entry per segment in"
             " each"
         )
+
+
+LAW_GAIN_KEYS = {
+    "skyhook": "active_controller.skyhook_damping_n_s_per_m",
+    "groundhook": "active_controller.groundhook_damping_n_s_per_m",
+}
+"""The gain that sets each damping law's loop bandwidth."""
+
+
+@_rule(
+    "sim.rate_hz",
+    *(spec.key for spec in SCHEMA if spec.key.startswith(("active_controller.", "quarter_car."))),
+)
+def _sampled_loop_stable(values: Mapping[str, Any]) -> None:
+    """The control law, computed from the state at the start of each step and held over it,
+    must give a stable sampled loop: a law too stiff for the rate makes the force chatter at
+    its limit and the run's figures meaningless (the continuous-time law may be stable)."""
+    import numpy as np
+
+    from suspension_regen.model.controller import (
+        ControllerSettings,
+        feedback_gains,
+        law_of,
+        sampled_loop_radius,
+    )
+    from suspension_regen.model.quarter_car import QuarterCarParameters
+
+    def section(prefix: str) -> dict[str, Any]:
+        return {
+            key[len(prefix) :]: value for key, value in values.items() if key.startswith(prefix)
+        }
+
+    settings_values = {
+        name: value
+        for name, value in section("active_controller.").items()
+        if name in ControllerSettings.__dataclass_fields__
+    }
+    settings = ControllerSettings(**settings_values)
+    law = law_of(settings)
+    plant_values = section("quarter_car.")
+    plant = QuarterCarParameters(
+        plant_values["body_mass_kg"],
+        plant_values["wheel_mass_kg"],
+        plant_values["spring_stiffness_n_per_m"],
+        plant_values["parasitic_damping_n_s_per_m"],
+        plant_values["tire_stiffness_n_per_m"],
+    )
+    try:
+        gains = feedback_gains(settings, plant)
+    except (np.linalg.LinAlgError, ValueError) as error:
+        raise ConfigError(
+            "active_controller.lqr_force_weight_per_kg2: the LQR design has no stabilising"
+            " solution for these weights on this quarter car"
+            f" ({error}); bring the lqr_* weights closer to each other"
+        ) from None
+    if law is None or gains is None:
+        return
+    rate = float(values["sim.rate_hz"])
+    radius = sampled_loop_radius(plant, gains, 1.0 / rate)
+    if radius <= 1.0:
+        return
+    top = SPECS["sim.rate_hz"].maximum or rate
+    needed_rate_hz: int | None = None
+    if sampled_loop_radius(plant, gains, 1.0 / top) <= 1.0:
+        low, high = rate, top
+        while high - low > 0.01 * low:
+            middle = 0.5 * (low + high)
+            if sampled_loop_radius(plant, gains, 1.0 / middle) > 1.0:
+                low = middle
+            else:
+                high = middle
+        needed_rate_hz = math.ceil(high)
+    gain_key = LAW_GAIN_KEYS.get(law)
+    if gain_key is None:
+        lower = "a larger active_controller.lqr_force_weight_per_kg2"
+    else:
+        scale_low, scale_high = 0.0, 1.0
+        for _ in range(40):
+            middle = 0.5 * (scale_low + scale_high)
+            scaled_values = {
+                **settings_values,
+                gain_key.split(".", 1)[1]: middle * values[gain_key],
+            }
+            scaled = feedback_gains(ControllerSettings(**scaled_values), plant)
+            if scaled is not None and sampled_loop_radius(plant, scaled, 1.0 / rate) > 1.0:
+                scale_high = middle
+            else:
+                scale_low = middle
+        lower = f"{gain_key} <= {scale_low * values[gain_key]:.4g}"
+    remedy = (
+        f"it needs sim.rate_hz >= {needed_rate_hz}, or {lower} at this rate"
+        if needed_rate_hz is not None
+        else f"no rate up to {top:g} Hz is enough; it needs {lower}"
+    )
+    raise ConfigError(
+        f"sim.rate_hz: at {rate:g} Hz the {law} law of active_controller.mode"
+        f" {values['active_controller.mode']} makes the sampled control loop unstable (spectral"
+        f" radius {radius:.3g} on this quarter car); {remedy}"
+    )
 
 
 def check_consistency(

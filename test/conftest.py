@@ -2,6 +2,9 @@
 
 import os
 import signal
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -32,3 +35,25 @@ def ros_node():
     executor.shutdown()
     node.destroy_node()
     rclpy.shutdown(context=context)
+
+
+FAULTS = Path(__file__).parent / "faults"
+
+
+def faulty_run(block, *arguments, cwd):
+    """The CLI with one block's step returning NaN from step 40 on (``test/faults``, loaded at
+    start-up by every Python process the command starts)."""
+    return subprocess.run(
+        [sys.executable, "-m", "suspension_regen.cli", *arguments],
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=cwd,
+        stdin=subprocess.DEVNULL,
+        env={
+            **os.environ,
+            "PYTHONPATH": os.pathsep.join([str(FAULTS), os.environ.get("PYTHONPATH", "")]),
+            "SUSPENSION_REGEN_TEST_FAULT": block,
+        },
+    )

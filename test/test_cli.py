@@ -253,22 +253,3 @@ def test_run_bad_input_is_one_line_exit_2_before_any_node_starts(args, says):
     done = cli("run", *args)
     assert done.returncode == 2
     assert says in done.stderr and len(done.stderr.strip().splitlines()) == 1
-
-
-def test_a_run_that_diverges_stops_with_one_line_naming_the_step_and_the_block(tmp_path):
-    """A stiff end stop on a featherweight wheel (inside every key's range): the numbers blow up,
-    and the run says where instead of printing them or a traceback; nothing is written.
-    """
-    done = cli(
-        "simulate",
-        *["--duration", "0.5", "--out", str(tmp_path / "out")],
-        *["--set", "active_controller.groundhook_damping_n_s_per_m=496506.6990299619"],
-        *["--set", "linkage_generator.end_stop_stiffness_n_per_m=40164425.633430414"],
-        *["--set", "linkage_generator.gear_efficiency=0.27783913078445066"],
-        *["--set", "quarter_car.wheel_mass_kg=2.575007089311805"],
-    )
-    assert done.returncode == 1
-    lines = done.stderr.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in done.stderr
-    assert "step " in lines[0] and "the linkage_generator block" in lines[0]
-    assert not (tmp_path / "out").exists() and done.stdout == ""

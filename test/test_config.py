@@ -69,7 +69,7 @@ def test_node_sections_may_be_written_as_ros_names(tmp_path):
         (
             "road_profile:\n  ros__parameters:\n    speed_kmh: 250\n",
             (
-                r"road_profile.speed_kmh: int 250 has the wrong type; expected a float in \(0,"
+                r"road_profile.speed_kmh: int 250 has the wrong type; expected a float in \[0.1,"
                 r" 250\] \(write 250.0\)"
             ),
         ),

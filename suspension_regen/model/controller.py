@@ -158,12 +158,7 @@ class Controller:
         if settings.harvest_below_voltage_v > settings.spend_above_voltage_v:
             raise ValueError("harvest_below_voltage_v must not exceed spend_above_voltage_v")
         self.settings = settings
-        mode = ControllerMode(settings.mode)
-        law = (
-            ControlLaw(settings.energy_aware_law)
-            if mode == ControllerMode.ENERGY_AWARE
-            else MODE_LAWS.get(mode)
-        )
+        law = law_of(settings)
         self._law = law
         self._lqr = lqr_gains(plant, settings).gains if law == ControlLaw.LQR else None
         self._spending: bool | None = None
@@ -208,3 +203,38 @@ class Controller:
                 return Command(force, Drive.MOTOR)
         relative = plant.body_velocity_mps - plant.wheel_velocity_mps
         return Command(force if force * relative < 0.0 else 0.0, Drive.REGENERATE)
+
+
+def law_of(settings: ControllerSettings) -> ControlLaw | None:
+    """The law a mode runs (``energy_aware``: the one it is set to), ``None`` for no law."""
+    mode = ControllerMode(settings.mode)
+    if mode == ControllerMode.ENERGY_AWARE:
+        return ControlLaw(settings.energy_aware_law)
+    return MODE_LAWS.get(mode)
+
+
+def feedback_gains(settings: ControllerSettings, plant: QuarterCarParameters) -> np.ndarray | None:
+    """The control law as state feedback ``F = -K x``, ``x = [x_b', x_w', x_b - x_w, x_w - x_g]``
+    (the mode's law, or the energy-aware one's), or ``None`` for a mode with no law.
+    """
+    law = law_of(settings)
+    passive = settings.passive_damping_n_s_per_m
+    if law == ControlLaw.SKYHOOK:
+        return np.array([settings.skyhook_damping_n_s_per_m + passive, -passive, 0.0, 0.0])
+    if law == ControlLaw.GROUNDHOOK:
+        return np.array([passive, -settings.groundhook_damping_n_s_per_m - passive, 0.0, 0.0])
+    if law == ControlLaw.LQR:
+        return lqr_gains(plant, settings).gains
+    return None
+
+
+def sampled_loop_radius(plant: QuarterCarParameters, gains: np.ndarray, period_s: float) -> float:
+    """Spectral radius of the loop the exchange closes: the plant stepped exactly over a period
+    with the law's force, computed from the state at the start of it, held (above 1: the
+    sampled loop is unstable, whatever the law does in continuous time).
+    """
+    from suspension_regen.model.quarter_car import zero_order_hold
+
+    a, b = design_matrices(plant)
+    ad, bd = zero_order_hold(a, b, period_s)
+    return float(np.max(np.abs(np.linalg.eigvals(ad - bd @ gains[np.newaxis, :]))))

@@ -16,7 +16,7 @@ from suspension_regen.config import SCHEMA, Config, Value
 from suspension_regen.errors import ConfigError
 from suspension_regen.model.controller import Controller
 from suspension_regen.model.kinds import ControllerMode
-from suspension_regen.nodes.block_node import BlockNode, Input, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     DRIVE_MODE,
     FORCE_COMMAND,
@@ -65,6 +65,7 @@ class ActiveControllerNode(BlockNode):
         state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
         bus = storage_bus_of(messages[STORAGE_BUS.name])
         command = self.controller.step(state, bus.capacitor_voltage_v)
+        require_finite(command.force_n)
         time_ns = self.time_ns(step)
         self.send(FORCE_COMMAND, force_command(time_ns, command.force_n))
         self.send(DRIVE_MODE, drive_mode(time_ns, command.drive))

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import gc
 import itertools
+import math
 import sys
 import time
 from collections import deque
@@ -182,6 +183,16 @@ def _descriptor(spec_key: str, name: str, read_only: bool) -> ParameterDescripto
         elif spec.kind is int:
             descriptor.integer_range = [IntegerRange(from_value=int(low), to_value=int(high))]
     return descriptor
+
+
+def require_finite(*values: float) -> None:
+    """A block's output must stay finite; a run whose state is no longer finite has diverged.
+
+    Raises:
+        FloatingPointError: a value is NaN or infinite (the node names its step and block).
+    """
+    if not all(math.isfinite(value) for value in values):
+        raise FloatingPointError("its output is no longer finite")
 
 
 class BlockNode(Node):

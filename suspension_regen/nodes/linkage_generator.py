@@ -16,7 +16,7 @@ from suspension_regen.config import Config
 from suspension_regen.model.energy import harvester_terms
 from suspension_regen.model.harvester import Harvester
 from suspension_regen.model.kinds import ControllerMode, Drive, TorsionModel
-from suspension_regen.nodes.block_node import BlockNode, Input, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     DC_OUTPUT,
     DRIVE_MODE,
@@ -87,6 +87,7 @@ class LinkageGeneratorNode(BlockNode):
                 force_of(messages[FORCE_COMMAND.name]),
                 drive,
             )
+            require_finite(*harvest[:7], *harvest[9:14], *harvest[14])
             force = harvest.force_n
             dc = DcOutput(harvest.dc_charge_c, harvest.dc_square_a2s, harvest.dc_energy_j)
             linkage = LinkageState(

@@ -18,7 +18,7 @@ from suspension_regen.blocks import build_storage
 from suspension_regen.config import Config, Value
 from suspension_regen.model.energy import storage_terms
 from suspension_regen.model.storage import Storage
-from suspension_regen.nodes.block_node import BlockNode, Input, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     DC_OUTPUT,
     STORAGE_BUS,
@@ -65,6 +65,7 @@ class RectifierSupercapNode(BlockNode):
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         dc = dc_output_of(messages[DC_OUTPUT.name])
         bus = self.storage.step(dc.dc_charge_c, dc.dc_square_a2s)
+        require_finite(*bus)
         p = self.storage.params
         state = StorageState(
             voltage_v=bus.terminal_voltage_v,

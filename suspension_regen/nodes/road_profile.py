@@ -26,7 +26,7 @@ from suspension_regen.errors import ConfigError
 from suspension_regen.model import iso8608
 from suspension_regen.model.kinds import RoadProfile
 from suspension_regen.model.road import RandomRoad
-from suspension_regen.nodes.block_node import BlockNode, Input, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     CLOCK,
     ROAD_PROFILE,
@@ -180,6 +180,7 @@ class RoadProfileNode(BlockNode):
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         sample = self.road.step()
+        require_finite(*sample)
         time_ns = self.time_ns(step)
         self.send(ROAD_PROFILE, road_profile(time_ns, sample.distance_m, sample.height_m))
         self.send(CLOCK, clock(time_ns))

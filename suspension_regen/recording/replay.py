@@ -10,6 +10,7 @@ recording's clock. ``topics`` picks some of them; ``loop`` starts over at the en
 from __future__ import annotations
 
 import importlib
+import itertools
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -18,6 +19,10 @@ from typing import Any
 from suspension_regen.errors import BagError
 from suspension_regen.nodes.interfaces import CLOCK, STEP_QOS
 from suspension_regen.recording.evaluate import corrupt, mcap_file
+
+MAX_GAP_NS = 60 * 10**9
+"""Longest pause between two messages a replay accepts: the graph publishes every step, so a
+longer one is a damaged stamp, which would hold the replay for as long."""
 
 
 def message_class(type_name: str) -> type:
@@ -122,6 +127,12 @@ def _load_messages(
         ]
     if not messages:
         raise BagError(f"{path}: no messages to replay")
+    gaps = [later[1] - earlier[1] for earlier, later in itertools.pairwise(messages)]
+    if gaps and max(gaps) > MAX_GAP_NS:
+        raise BagError(
+            f"{path}: the messages' time stamps jump by {max(gaps) / 1e9:.3g} s (more than"
+            f" {MAX_GAP_NS / 1e9:g} s: the recording is damaged); it cannot be replayed"
+        )
     return {topic: types[topic] for topic in chosen}, messages
 
 

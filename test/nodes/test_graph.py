@@ -16,7 +16,7 @@ from typing import Any
 
 import pytest
 import rclpy
-from conftest import default_signal_dispositions
+from conftest import default_signal_dispositions, faulty_run
 from geometry_msgs.msg import PointStamped
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
@@ -227,13 +227,17 @@ def test_parameters_are_validated_over_the_ros_services_and_take_effect_live(ros
             not negative_load.successful
             and "load_resistance_ohm out of range" in negative_load.reason
         )
-        zero_load = set_parameter(executor, node, storage, "load_resistance_ohm", 0.0)
+        controller = "/suspension/active_controller"
+        law = set_parameter(executor, node, controller, "energy_aware_law", "skyhook")
+        assert law.successful, law.reason
+        stiff = set_parameter(executor, node, controller, "skyhook_damping_n_s_per_m", 1.0e5)
         assert (
-            not zero_load.successful
-            and "rectifier_supercap.load_resistance_ohm: 0.0 is out of range;"
-            " expected a float in (0, 1e+09]"
-            in zero_load.reason
-        )
+            not stiff.successful
+            and "at 100 Hz the skyhook law of active_controller.mode energy_aware makes the sampled"
+            " control loop unstable"
+            in stiff.reason
+            and "it needs sim.rate_hz >= " in stiff.reason
+        ), stiff.reason
 
         def last_step_m():
             return profiles[-1].point.x - profiles[-2].point.x
@@ -467,23 +471,17 @@ def test_sigterm_stops_every_node(ros_node):
 
 
 @pytest.mark.parametrize("single", [True, False], ids=["single-process", "multi-process"])
-def test_a_graph_that_diverges_stops_with_one_line_naming_the_step_and_the_block(single):
-    diverging = [
-        "active_controller.groundhook_damping_n_s_per_m=496506.6990299619",
-        "linkage_generator.end_stop_stiffness_n_per_m=40164425.633430414",
-        "linkage_generator.gear_efficiency=0.27783913078445066",
-        "quarter_car.wheel_mass_kg=2.575007089311805",
-    ]
-    sets = [item for override in diverging for item in ("--set", override)]
+def test_a_graph_whose_state_stops_being_finite_names_the_step_and_the_block(single, tmp_path):
+    """The bus voltage turns NaN at step 40 (injected by ``test/faults``): the run ends with one
+    line naming the step and the block, exit 1, no bag."""
     mode = ["--single-process"] if single else []
-    done = subprocess.run(
-        run_command("--duration", "0.5", *mode, *sets),
-        check=False,
-        capture_output=True,
-        text=True,
-        timeout=TIMEOUT_S,
+    done = faulty_run(
+        "rectifier_supercap",
+        *run_command("--duration", "0.5", *mode)[3:],
+        cwd=tmp_path,
     )
     assert done.returncode == 1
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in done.stderr, done.stderr
-    assert re.search(r"step \d+: the linkage_generator block failed", lines[0]), lines[0]
+    assert re.search(r"step 40: the rectifier_supercap block", lines[0]), lines[0]
+    assert list(tmp_path.iterdir()) == []
