@@ -10,6 +10,7 @@ import argparse
 import csv
 import json
 import math
+import os
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -397,28 +398,33 @@ def _print_metrics(metrics: dict[str, Any], as_json: bool) -> None:
         print(f"{key:<{width}}  {shown}")
 
 
-def write_run_directory(
-    out: Path, trace: dict[str, Any], metrics: dict[str, Any], params_file: dict[str, Any]
-) -> None:
-    """Write a run's outputs into ``out``, whole or not at all."""
-    with new_directory(out) as staging:
-        names = list(trace)
-        with open(staging / "trace.csv", "w", newline="") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(names)
-            writer.writerows(zip(*(trace[name].tolist() for name in names), strict=True))
-        (staging / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-        (staging / "config.yaml").write_text(yaml.safe_dump(params_file, sort_keys=False))
+def write_run_files(directory: Path, metrics: dict[str, Any], params_file: dict[str, Any]) -> None:
+    """A run's ``metrics.json`` and resolved ``config.yaml`` beside its ``trace.csv``."""
+    (directory / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+    (directory / "config.yaml").write_text(yaml.safe_dump(params_file, sort_keys=False))
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from suspension_regen.simulation import simulate
+    from suspension_regen.simulation import simulate, trace_columns
 
     config = resolve(args.config, args.overrides, args.duration)
-    with Progress(config["sim.duration_s"], "simulate") as progress:
-        result = simulate(config, progress)
-    if args.out is not None:
-        write_run_directory(args.out, result.trace, result.metrics, config.to_params_file())
+    if args.out is None:
+        with Progress(config["sim.duration_s"], "simulate") as progress:
+            result = simulate(config, progress, keep_trace=False)
+    else:
+        with new_directory(args.out) as staging:
+            with open(staging / "trace.csv", "w", newline="") as handle:
+                writer = csv.writer(handle)
+                writer.writerow(trace_columns(config))
+
+                def write_block(block: dict[str, Any]) -> None:
+                    writer.writerows(
+                        zip(*(column.tolist() for column in block.values()), strict=True)
+                    )
+
+                with Progress(config["sim.duration_s"], "simulate") as progress:
+                    result = simulate(config, progress, keep_trace=False, on_block=write_block)
+            write_run_files(staging, result.metrics, config.to_params_file())
     _print_metrics(result.metrics, args.json)
     return 0
 
@@ -710,6 +716,26 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("suspension-regen: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except ImportError:
+        if not SIGNALLED.is_set():
+            raise
+        print("suspension-regen: interrupted", file=sys.stderr)  # while a C extension loaded
+        return EXIT_INTERRUPTED
+
+
+def console_main() -> None:
+    """Console entry point ``suspension-regen``: :func:`main`'s status as the process's.
+
+    An interrupted command leaves at once with 130: the interpreter would otherwise report a
+    Ctrl-C that landed while an extension module was loading as its own death by SIGINT, even
+    though the command caught it and stopped cleanly.
+    """
+    status = main()
+    if status == EXIT_INTERRUPTED:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+    sys.exit(status)
 
 
 def _command(argv: Sequence[str] | None) -> int:
@@ -736,4 +762,4 @@ def _command(argv: Sequence[str] | None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    console_main()

@@ -330,16 +330,3 @@ def audit_metrics(audit: EnergyAudit) -> dict[str, Any]:
         "energy_balance_error": audit.relative_error,
         "energy_audit_j": {**audit.terms_j, "residual_j": audit.residual_j},
     }
-
-
-def compute_metrics(
-    trace: Mapping[str, np.ndarray],
-    config: Config,
-    audit: EnergyAudit | None = None,
-    air_time_s: float | None = None,
-    end_stop_time_s: float | None = None,
-) -> dict[str, Any]:
-    """Metrics of a whole trace (what :class:`MetricsAccumulator` gives, fed it at once)."""
-    accumulator = MetricsAccumulator(config)
-    accumulator.add_trace(trace)
-    return accumulator.metrics(audit, air_time_s, end_stop_time_s)

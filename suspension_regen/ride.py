@@ -98,8 +98,9 @@ def compare_at(
     passive = simulate(
         with_values(fed_config, {"active_controller.mode": ControllerMode.PASSIVE.value}),
         progress,
+        keep_trace=False,
     ).metrics
-    fed = simulate(fed_config, progress).metrics
+    fed = simulate(fed_config, progress, keep_trace=False).metrics
     paper = paper_table3().get(float(speed_kmh)) if grade == TABLE3_GRADE else None
     return RideRow(
         speed_kmh=float(speed_kmh),
@@ -164,7 +165,9 @@ def tradeoff(
     """Inhibition ratio and net energy over a sweep of ``SWEEP_KEY`` for each ``(clutch, mode)``."""
     road = _on_road(config, speed_kmh, grade)
     passive_rms = simulate(
-        with_values(road, {"active_controller.mode": ControllerMode.PASSIVE.value}), progress
+        with_values(road, {"active_controller.mode": ControllerMode.PASSIVE.value}),
+        progress,
+        keep_trace=False,
     ).metrics["rms_body_accel_mps2"]
     points = []
     for clutch, mode in variants:
@@ -177,7 +180,7 @@ def tradeoff(
                     SWEEP_KEY: float(gain),
                 },
             )
-            metrics = simulate(run, progress).metrics
+            metrics = simulate(run, progress, keep_trace=False).metrics
             points.append(
                 TradeoffPoint(
                     clutch=clutch,

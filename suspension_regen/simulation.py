@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from array import array
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -37,7 +38,7 @@ from suspension_regen.blocks import (
 )
 from suspension_regen.config import Config
 from suspension_regen.errors import DivergenceError
-from suspension_regen.metrics import compute_metrics
+from suspension_regen.metrics import MetricsAccumulator
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
 from suspension_regen.model.kinds import ControllerMode, Drive
@@ -144,8 +145,8 @@ class EnergyChain:
 
 @dataclass(frozen=True)
 class RunResult:
-    """Time series of every signal, one row per exchange step, the run's metrics and energy
-    audit.
+    """Time series of every signal, one row per exchange step (empty unless kept), the run's
+    metrics and energy audit.
     """
 
     config: Config
@@ -164,6 +165,11 @@ def trace_columns(config: Config) -> tuple[str, ...]:
 
 
 PROGRESS_EVERY_STEPS = 1000
+BLOCK_STEPS = 4096
+"""Steps a run holds before it hands them on (to its metrics, to ``on_block``): its memory, unless
+the trace is kept."""
+
+TraceBlock = dict[str, np.ndarray]
 
 
 def _diverged_block(state: QuarterCarState, work: float, energy: EnergyRow | None) -> str:
@@ -178,9 +184,19 @@ def _diverged_block(state: QuarterCarState, work: float, energy: EnergyRow | Non
     return "quarter_car"
 
 
-def simulate(config: Config, progress: Progress | None = None) -> RunResult:
+def simulate(
+    config: Config,
+    progress: Progress | None = None,
+    keep_trace: bool = True,
+    on_block: Callable[[TraceBlock], None] | None = None,
+) -> RunResult:
     """Run the blocks for ``sim.duration_s`` and compute the metrics (``progress`` counts the
     simulated time as it goes).
+
+    The metrics are accumulated as the run goes, ``BLOCK_STEPS`` steps at a time, and each block
+    of the trace is handed to ``on_block`` (to stream it to a file); only with ``keep_trace``
+    does the result hold the whole trace, so a run without it stays flat in memory however long
+    it is.
     """
     road = build_road(config)
     first = road.step()
@@ -188,6 +204,19 @@ def simulate(config: Config, progress: Progress | None = None) -> RunResult:
     chain = (
         None if config["active_controller.mode"] == ControllerMode.PASSIVE else EnergyChain(config)
     )
+    columns = trace_columns(config)
+    accumulator = MetricsAccumulator(config)
+    kept: list[np.ndarray] = []
+
+    def hand_on(values: array[float]) -> None:
+        table = np.array(values, dtype=float).reshape(-1, len(columns))
+        block_trace = {name: table[:, column] for column, name in enumerate(columns)}
+        accumulator.add_trace(block_trace)
+        if on_block is not None:
+            on_block(block_trace)
+        if keep_trace:
+            kept.append(table)
+
     values = array("d")
     sample = first
     steps = step_count(config)
@@ -224,13 +253,16 @@ def simulate(config: Config, progress: Progress | None = None) -> RunResult:
             chain.mechanical_input_j -= work
             values.extend(energy)
         sample = upcoming
+        if (step + 1) % BLOCK_STEPS == 0:
+            hand_on(values)
+            values = array("d")
+    if values:
+        hand_on(values)
     audit = None if chain is None else chain.audit(steps, plant.end_stop_j)
-    columns = trace_columns(config)
-    table = np.frombuffer(values, dtype=float).reshape(-1, len(columns))
-    trace = {name: table[:, column] for column, name in enumerate(columns)}
+    table = np.concatenate(kept) if kept else np.zeros((0, len(columns)))
     return RunResult(
         config=config,
-        trace=trace,
-        metrics=compute_metrics(trace, config, audit, plant.air_time_s, plant.end_stop_time_s),
+        trace={name: table[:, column] for column, name in enumerate(columns)},
+        metrics=accumulator.metrics(audit, plant.air_time_s, plant.end_stop_time_s),
         audit=audit,
     )

@@ -174,3 +174,20 @@ def test_variable_road_reports_its_segments_and_mean_speed():
     assert metrics["grade"] == "A,D"
     assert 36.0 < metrics["speed_kmh"] < 72.0
     assert metrics["distance_m"] == pytest.approx(100.0 + 20.0 * (20.0 - 10.0), rel=1e-3)
+
+
+def test_a_run_that_does_not_keep_its_trace_gives_the_same_metrics_and_blocks():
+    """Metrics accumulated block by block equal those of the kept trace; the blocks handed on are
+    the trace, in order."""
+    config = resolve(None, ["road_profile.grade=C"], 9.0)
+    kept = simulate(config)
+    blocks: list[dict[str, np.ndarray]] = []
+    streamed = simulate(config, keep_trace=False, on_block=blocks.append)
+    assert streamed.trace["time_s"].size == 0 and len(blocks) == 3
+    for name, column in kept.trace.items():
+        assert np.array_equal(np.concatenate([block[name] for block in blocks]), column)
+    for key, value in kept.metrics.items():
+        if isinstance(value, float):
+            assert streamed.metrics[key] == pytest.approx(value, rel=1e-12, abs=1e-15), key
+        else:
+            assert streamed.metrics[key] == value, key
