@@ -10,6 +10,7 @@ import contextlib
 import dataclasses
 import itertools
 import math
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from suspension_regen.config import Config
@@ -313,16 +314,42 @@ def build_harvester(config: Config, strut_mass: float | None = None) -> Harveste
     )
 
 
+@contextlib.contextmanager
+def compile_lock() -> Iterator[None]:
+    """One process at a time loads or compiles the energy chain's kernels.
+
+    numba's on-disk cache races when several processes write it at once (the node processes of
+    graphs started together, a sweep's workers); the others wait here, then load what the first
+    wrote. The lock is a file in the temporary directory, which every user can write whatever
+    the install (numba itself falls back to a cache directory under the user's home when the
+    package's own directory is read-only).
+    """
+    import fcntl
+    import os
+    import tempfile
+    from pathlib import Path
+
+    path = Path(tempfile.gettempdir()) / f"suspension_regen-kernels-{os.getuid()}.lock"
+    with open(path, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
 def warm_up_harvester(config: Config) -> None:
     """Step a throwaway linkage-generator once in every drive, so that its compiled kernels are
-    loaded (from numba's cache, or compiled) before a run starts rather than in its first steps.
+    loaded (from numba's cache, or compiled, one process at a time) before a run starts rather
+    than in its first steps.
     """
     from suspension_regen.model.kinds import Drive
 
-    harvester = build_harvester(config)
-    for drive in Drive:
-        with contextlib.suppress(ValueError):  # a compliant linkage takes no inverter drive
-            harvester.step(0.0, 0.05, 0.0, 40.0, 0.05, 100.0, drive)
+    with compile_lock():
+        harvester = build_harvester(config)
+        for drive in Drive:
+            with contextlib.suppress(ValueError):  # a compliant linkage takes no inverter drive
+                harvester.step(0.0, 0.05, 0.0, 40.0, 0.05, 100.0, drive)
 
 
 def inverter_parameters(config: Config) -> InverterParameters:

@@ -748,14 +748,18 @@ class Config:
 
 
 def default_config_path(name: str = "default.yaml") -> Path:
-    """``config/NAME`` of the installed package (its ament share), else of the source tree."""
+    """``config/NAME`` of the installed package (its ament share, under the environment's prefix,
+    an ament prefix, or beside the package for ``pip install --target``), else of the source
+    tree.
+    """
     relative = Path("share") / "suspension_regen" / "config" / name
-    prefixes = [Path(sys.prefix)] + [
-        Path(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p
+    beside = Path(__file__).resolve().parent.parent
+    prefixes = [
+        Path(sys.prefix),
+        *(Path(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p),
+        beside,
     ]
-    candidates = [prefix / relative for prefix in prefixes] + [
-        Path(__file__).resolve().parent.parent / "config" / name
-    ]
+    candidates = [prefix / relative for prefix in prefixes] + [beside / "config" / name]
     for candidate in candidates:
         if candidate.is_file():
             return candidate

@@ -35,6 +35,7 @@ from suspension_regen.blocks import (
     build_storage,
     period_s,
     step_count,
+    warm_up_harvester,
 )
 from suspension_regen.config import Config
 from suspension_regen.errors import DivergenceError
@@ -201,9 +202,10 @@ def simulate(
     road = build_road(config)
     first = road.step()
     plant = build_plant(config, first.height_m)
-    chain = (
-        None if config["active_controller.mode"] == ControllerMode.PASSIVE else EnergyChain(config)
-    )
+    chain = None
+    if config["active_controller.mode"] != ControllerMode.PASSIVE:
+        warm_up_harvester(config)
+        chain = EnergyChain(config)
     columns = trace_columns(config)
     accumulator = MetricsAccumulator(config)
     kept: list[np.ndarray] = []
