@@ -1,0 +1,79 @@
+"""Per-step physics time of each block, as the graph's nodes pay it (issue 12): each block's step
+methods timed inside a ``simulate`` of the default config (the same model code the nodes call),
+in microseconds per step, beside the whole step.
+
+    .venv/bin/python bench/bench_blocks.py [--duration S] [--set KEY=VALUE]...
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import time
+from collections import defaultdict
+from collections.abc import Callable
+from typing import Any
+
+from suspension_regen.config import resolve
+from suspension_regen.model.controller import Controller
+from suspension_regen.model.harvester import Harvester
+from suspension_regen.model.quarter_car import QuarterCar
+from suspension_regen.model.road import RandomRoad
+from suspension_regen.model.storage import Storage
+from suspension_regen.simulation import simulate
+
+NODES: dict[str, list[tuple[type, str]]] = {
+    "road_profile": [(RandomRoad, "step")],
+    "quarter_car": [(QuarterCar, "observe"), (QuarterCar, "advance")],
+    "active_controller": [(Controller, "step")],
+    "linkage_generator": [(Harvester, "step")],
+    "rectifier_supercap": [(Storage, "step")],
+}
+
+
+def timed(spent: dict[str, float], node: str, method: Callable[..., Any]) -> Callable[..., Any]:
+    @functools.wraps(method)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        start = time.perf_counter()
+        try:
+            return method(*args, **kwargs)
+        finally:
+            spent[node] += time.perf_counter() - start
+
+    return wrapper
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=60.0)
+    parser.add_argument("--set", action="append", default=[], dest="overrides")
+    args = parser.parse_args()
+    config = resolve(None, args.overrides, args.duration)
+    simulate(resolve(None, args.overrides, 1.0), keep_trace=False)
+    spent: dict[str, float] = defaultdict(float)
+    originals = []
+    for node, methods in NODES.items():
+        for owner, name in methods:
+            original = getattr(owner, name)
+            originals.append((owner, name, original))
+            setattr(owner, name, timed(spent, node, original))
+    try:
+        start = time.perf_counter()
+        result = simulate(config, keep_trace=False)
+        wall = time.perf_counter() - start
+    finally:
+        for owner, name, original in originals:
+            setattr(owner, name, original)
+    steps = result.metrics["steps"]
+    print(
+        f"{args.duration:g} s on the default config ({' '.join(args.overrides) or 'no overrides'}),"
+        f" {steps} steps: {wall / steps * 1e6:.1f} us per step in all,"
+        f" {args.duration / wall:.1f} x real time"
+    )
+    for node in NODES:
+        print(f"  {node:20s} {spent[node] / steps * 1e6:8.1f} us per step")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
