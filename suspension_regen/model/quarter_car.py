@@ -32,6 +32,9 @@ off or reach a stop give exactly the results of the linear plant.
 
 from __future__ import annotations
 
+import functools
+import itertools
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -454,20 +457,25 @@ class QuarterCar:
                     zone = COMPRESSION_STOP
         return contact, zone
 
+    def _margins(self, state: np.ndarray, phase: tuple[bool, int]) -> list[float]:
+        """How far ``state`` is from leaving ``phase``, one value per way out (the tyre force, the
+        travel to each edge it can cross); all are at least zero while it is in the phase."""
+        force = self._tire_force_n(float(state[3]), float(state[4]))
+        margins = [force if phase[0] else -force]
+        stops = self.stops
+        if stops is not None:
+            travel = float(state[2] - state[3])
+            if phase[1] == FREE:
+                margins += [stops.extension_travel_m - travel, travel - stops.compression_travel_m]
+            elif phase[1] == EXTENSION_STOP:
+                margins.append(travel - stops.extension_travel_m)
+            else:
+                margins.append(stops.compression_travel_m - travel)
+        return margins
+
     def _in_phase(self, state: np.ndarray, phase: tuple[bool, int]) -> bool:
         """Whether ``state`` is still in ``phase`` (ties at an edge count as still in it)."""
-        force = self._tire_force_n(float(state[3]), float(state[4]))
-        if (force < 0.0) if phase[0] else (force > 0.0):
-            return False
-        if self.stops is None:
-            return True
-        travel = float(state[2] - state[3])
-        stops = self.stops
-        if phase[1] == FREE:
-            return stops.compression_travel_m <= travel <= stops.extension_travel_m
-        if phase[1] == EXTENSION_STOP:
-            return travel >= stops.extension_travel_m
-        return travel <= stops.compression_travel_m
+        return min(self._margins(state, phase)) >= 0.0
 
     def _propagate(
         self, z: np.ndarray, phase: tuple[bool, int], duration_s: float
@@ -531,11 +539,49 @@ class QuarterCar:
         if found is None:
             return None
         matrix = self._phase(phase)
-        low, high = previous, found
-        while high - low > 1e-12 * self.period_s:
-            middle = 0.5 * (low + high)
-            if self._in_phase(self._expm(matrix * middle) @ z, phase):
-                low = middle
+
+        def margins_at(time_s: float) -> list[float]:
+            return self._margins(self._expm(matrix * time_s) @ z, phase)
+
+        def margin_of(way: int, time_s: float) -> float:
+            return margins_at(time_s)[way]
+
+        at_low = margins_at(previous) if previous > 0.0 else self._margins(z, phase)
+        at_high = margins_at(found)
+        return min(
+            self._crossing(functools.partial(margin_of, way), previous, found, low, high)
+            for way, (low, high) in enumerate(zip(at_low, at_high, strict=True))
+            if high < 0.0
+        )
+
+    def _crossing(
+        self,
+        margin: Callable[[float], float],
+        low_s: float,
+        high_s: float,
+        low_value: float,
+        high_value: float,
+    ) -> float:
+        """The first time past which ``margin`` (at least zero at ``low_s``, negative at
+        ``high_s``) is negative, to within 1e-12 of the period: regula falsi with the Illinois
+        modification, so that both ends of the bracket close in a few evaluations."""
+        tolerance = 1e-12 * self.period_s
+        moved = 0
+        for count in itertools.count():
+            if high_s - low_s <= tolerance:
+                break
+            guess = (low_s * high_value - high_s * low_value) / (high_value - low_value)
+            if count % 4 == 3 or not low_s < guess < high_s:
+                guess = 0.5 * (low_s + high_s)
+            value = margin(guess)
+            if value < 0.0:
+                high_s, high_value = guess, value
+                if moved == -1:
+                    low_value *= 0.5
+                moved = -1
             else:
-                high = middle
-        return high
+                low_s, low_value = guess, value
+                if moved == 1:
+                    high_value *= 0.5
+                moved = 1
+        return high_s
