@@ -303,6 +303,15 @@ class BagWriter:
         write_metadata(self.directory, information)
 
 
+def offered_profiles(qos_text: str) -> Any:
+    """A channel's offered QoS profiles as metadata.yaml lists them; none if its text is not
+    YAML (a damaged bag that ``recover`` copies)."""
+    try:
+        return yaml.safe_load(qos_text) or []
+    except yaml.YAMLError:
+        return []
+
+
 def bag_information(
     file_name: str, channels: Any, first_ns: int, last_ns: int, run_info: dict[str, str]
 ) -> dict[str, Any]:
@@ -326,7 +335,7 @@ def bag_information(
                     "name": channel.topic,
                     "type": channel.type_name,
                     "serialization_format": "cdr",
-                    "offered_qos_profiles": yaml.safe_load(channel.qos) or [],
+                    "offered_qos_profiles": offered_profiles(channel.qos),
                     "type_description_hash": type_hash(channel.type_name),
                 },
                 "message_count": channel.count,

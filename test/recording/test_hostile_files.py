@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from test_cli import cli
 
@@ -159,7 +159,10 @@ def swapped_types(metadata, shift):
 
 
 @settings(
-    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=40,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
 )
 @given(st.floats(0.0, 1.0))
 def test_a_bag_cut_anywhere(recording, tmp_path, fraction):
@@ -168,9 +171,13 @@ def test_a_bag_cut_anywhere(recording, tmp_path, fraction):
 
 
 @settings(
-    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=40,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
 )
 @given(st.lists(st.tuples(st.floats(0.0, 1.0), st.integers(0, 7)), min_size=1, max_size=30))
+@example(flips=[(0.9921875, 5)])  # a channel's QoS text no longer YAML: recover used to crash
 def test_a_bag_with_bytes_flipped(recording, tmp_path, flips):
     data, metadata = recording
     flipped = bytearray(data)
@@ -206,7 +213,10 @@ STAMPS = {
 
 
 @settings(
-    max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=12,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
 )
 @given(
     st.lists(st.integers(0, 20), min_size=1, max_size=12),
@@ -222,7 +232,10 @@ def test_a_bag_with_schemas_types_and_stamps_scrambled(
 
 
 @settings(
-    max_examples=6, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=6,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
 )
 @given(st.floats(0.0, 1.0))
 def test_replay_of_a_bag_cut_anywhere(recording, tmp_path, fraction):
