@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import io
 import itertools
 import math
 from collections.abc import Iterator
@@ -143,7 +144,8 @@ def recorded_road(config: Config) -> RecordedRoad:
     heights: list[float] = []
     stamps: list[int] = []
     try:
-        with open(file, "rb") as handle:
+        # the schema parser prints its complaint about a damaged schema; the error below says it
+        with open(file, "rb") as handle, contextlib.redirect_stderr(io.StringIO()):
             reader = make_reader(handle, decoder_factories=[DecoderFactory()])
             summary = reader.get_summary()
             topics = (
@@ -163,6 +165,11 @@ def recorded_road(config: Config) -> RecordedRoad:
             f" {error})"
         ) from None
     needed = step_count(config) + 1
+    if not all(map(math.isfinite, distances + heights)):
+        raise ConfigError(
+            f"road_profile.recorded_bag: {str(where)!r}: the recorded road holds heights or"
+            " distances that are not finite numbers (the recording is damaged)"
+        )
     if len(heights) < 2:
         raise ConfigError(
             f"road_profile.recorded_bag: {str(where)!r} has no road/profile to replay"

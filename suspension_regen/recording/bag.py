@@ -138,10 +138,15 @@ def full_definition(name: str) -> str:
 
 
 def type_hash(name: str) -> str:
-    """The RIHS01 type hash the installed interface declares (empty if it declares none)."""
+    """The RIHS01 type hash the installed interface declares (empty if it declares none, or the
+    name is not ``package/msg/Type``, as in a damaged bag that ``recover`` copies).
+    """
     import json
 
-    package, _, message = name.split("/")
+    parts = name.split("/")
+    if len(parts) != 3 or not all(parts):
+        return ""
+    package, _, message = parts
     for share in _share_directories():
         path = share / package / "msg" / f"{message}.json"
         if path.is_file():

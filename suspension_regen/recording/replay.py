@@ -27,10 +27,10 @@ longer one is a damaged stamp, which would hold the replay for as long."""
 
 def message_class(type_name: str) -> type:
     """The generated class of ``pkg/msg/Type``."""
-    package, _, name = type_name.split("/")
     try:
+        package, _, name = type_name.split("/")
         return getattr(importlib.import_module(f"{package}.msg"), name)
-    except (ImportError, AttributeError):
+    except (ImportError, AttributeError, ValueError, TypeError):
         raise BagError(
             f"message type {type_name} is not installed here; it cannot be replayed"
         ) from None
