@@ -358,7 +358,6 @@ class Harvester:
         else:
             if self._engaged:
                 self._rotor_speed = self._paid_speed
-            self._paid_motion = None
             self._run_free(source_v, source_ohm, tally)
             disc_torque = 0.0
             self._inertial_force_n = 0.0

@@ -127,16 +127,6 @@ class EndStops:
         beyond = suspension_travel_m - self.edge_m(zone)
         return 0.5 * self.stiffness_n_per_m * beyond * beyond
 
-    def force_n(self, suspension_travel_m: float, travel_rate_mps: float) -> float:
-        """The stops' force on the suspension (positive extends it)."""
-        zone = self.zone(suspension_travel_m)
-        if zone == FREE:
-            return 0.0
-        return (
-            -self.stiffness_n_per_m * (suspension_travel_m - self.edge_m(zone))
-            - self.damping_n_s_per_m * travel_rate_mps
-        )
-
 
 def continuous_matrices(params: QuarterCarParameters) -> tuple[np.ndarray, np.ndarray]:
     """State matrices of ``X' = A X + B u`` with ``X = [x_b', x_w', x_b, x_w]``,
@@ -473,10 +463,6 @@ class QuarterCar:
                 margins.append(stops.compression_travel_m - travel)
         return margins
 
-    def _in_phase(self, state: np.ndarray, phase: tuple[bool, int]) -> bool:
-        """Whether ``state`` is still in ``phase`` (ties at an edge count as still in it)."""
-        return min(self._margins(state, phase)) >= 0.0
-
     def _propagate(
         self, z: np.ndarray, phase: tuple[bool, int], duration_s: float
     ) -> tuple[np.ndarray, float]:
@@ -520,7 +506,8 @@ class QuarterCar:
         """When inside ``duration_s`` the state first leaves ``phase`` (to within 1e-12 of the
         period), or ``None``."""
         samples = PHASE_SAMPLES
-        previous = 0.0
+        matrix = self._phase(phase)
+        previous, at_low = 0.0, self._margins(z, phase)
         found: float | None = None
         whole = duration_s == self.period_s
         states = self._sample_propagators(phase) @ z if whole else None
@@ -531,23 +518,18 @@ class QuarterCar:
             elif states is not None:
                 state = states[index - 1]
             else:
-                state = self._expm(self._phase(phase) * at) @ z
-            if not self._in_phase(state, phase):
-                found = at
+                state = self._expm(matrix * at) @ z
+            margins = self._margins(state, phase)
+            if min(margins) < 0.0:
+                found, at_high = at, margins
                 break
-            previous = at
+            previous, at_low = at, margins
         if found is None:
             return None
-        matrix = self._phase(phase)
-
-        def margins_at(time_s: float) -> list[float]:
-            return self._margins(self._expm(matrix * time_s) @ z, phase)
 
         def margin_of(way: int, time_s: float) -> float:
-            return margins_at(time_s)[way]
+            return self._margins(self._expm(matrix * time_s) @ z, phase)[way]
 
-        at_low = margins_at(previous) if previous > 0.0 else self._margins(z, phase)
-        at_high = margins_at(found)
         return min(
             self._crossing(functools.partial(margin_of, way), previous, found, low, high)
             for way, (low, high) in enumerate(zip(at_low, at_high, strict=True))

@@ -191,7 +191,7 @@ def require_finite(*values: float) -> None:
     Raises:
         FloatingPointError: a value is NaN or infinite (the node names its step and block).
     """
-    if not all(math.isfinite(value) for value in values):
+    if not math.isfinite(sum(values)):  # a NaN, or infinities of either sign, make it NaN or inf
         raise FloatingPointError("its output is no longer finite")
 
 

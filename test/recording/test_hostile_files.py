@@ -32,6 +32,16 @@ STATUSES = {"evaluate": {0, 2}, "recover": {0, 1, 2, 3}, "run": {0, 2}, "replay"
 STARTED = 0
 
 
+def repeatable(examples):
+    """The same ``examples`` drawn on every run (CI repeats itself), beside a module fixture."""
+    return settings(
+        max_examples=examples,
+        deadline=None,
+        derandomize=True,
+        suppress_health_check=[HealthCheck.function_scoped_fixture],
+    )
+
+
 @pytest.fixture(scope="module")
 def recording(tmp_path_factory):
     where = tmp_path_factory.mktemp("hostile")
@@ -158,24 +168,14 @@ def swapped_types(metadata, shift):
     return yaml.safe_dump(document)
 
 
-@settings(
-    max_examples=40,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.function_scoped_fixture],
-)
+@repeatable(40)
 @given(st.floats(0.0, 1.0))
 def test_a_bag_cut_anywhere(recording, tmp_path, fraction):
     data, metadata = recording
     check(tmp_path / "work", data[: int(fraction * len(data))], metadata)
 
 
-@settings(
-    max_examples=40,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.function_scoped_fixture],
-)
+@repeatable(40)
 @given(st.lists(st.tuples(st.floats(0.0, 1.0), st.integers(0, 7)), min_size=1, max_size=30))
 @example(flips=[(0.9921875, 5)])  # a channel's QoS text no longer YAML: recover used to crash
 def test_a_bag_with_bytes_flipped(recording, tmp_path, flips):
@@ -212,12 +212,7 @@ STAMPS = {
 }
 
 
-@settings(
-    max_examples=12,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.function_scoped_fixture],
-)
+@repeatable(12)
 @given(
     st.lists(st.integers(0, 20), min_size=1, max_size=12),
     st.sampled_from(sorted(STAMPS)),
@@ -231,12 +226,7 @@ def test_a_bag_with_schemas_types_and_stamps_scrambled(
     check(tmp_path / "work", scrambled, swapped_types(metadata, shift), replay_too=True)
 
 
-@settings(
-    max_examples=6,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.function_scoped_fixture],
-)
+@repeatable(6)
 @given(st.floats(0.0, 1.0))
 def test_replay_of_a_bag_cut_anywhere(recording, tmp_path, fraction):
     data, metadata = recording
