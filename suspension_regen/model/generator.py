@@ -155,6 +155,7 @@ class Generator:
                 0.0 if params.electrical_model == ElectricalModel.PHASE_RESOLVED else 1.0,
                 float(params.pole_pairs),
                 firing_factor(params.firing_angle_rad),
+                float(params.substeps_per_electrical_period),
             ]
         )
 
@@ -196,32 +197,11 @@ class Generator:
         """Whether no current flows and none can at this speed: the peak line-to-line EMF stays
         below the bus plus two diode drops.
         """
-        currents = self._current_state
-        if currents[0] != 0.0 or currents[1] != 0.0 or currents[2] != 0.0:
-            return False
-        p = self.params
-        line_peak = (
-            (math.sqrt(3.0) if p.emf_shape == EmfShape.SINUSOIDAL else 2.0)
-            * p.emf_constant_v_s_per_rad
-            * abs(rotor_speed_rad_s)
-        )
-        if p.electrical_model == ElectricalModel.MEAN_VALUE:
-            line_peak = (
-                (SIX_PULSE_MEAN_PER_PHASE_PEAK if p.emf_shape == EmfShape.SINUSOIDAL else 2.0)
-                * p.emf_constant_v_s_per_rad
-                * abs(rotor_speed_rad_s)
-                * firing_factor(p.firing_angle_rad)
-            )
-        return line_peak <= source_v + 2.0 * p.diode_forward_drop_v
+        return bool(is_idle(self._current_state, self.kernel_params, rotor_speed_rad_s, source_v))
 
     def substeps_for(self, rotor_speed_rad_s: float, duration_s: float) -> int:
         """Sub-steps needed to resolve the electrical waveform over ``duration_s``."""
-        if self.params.electrical_model == ElectricalModel.MEAN_VALUE:
-            return 1
-        electrical_turns = (
-            abs(rotor_speed_rad_s) * self.params.pole_pairs * duration_s / (2.0 * math.pi)
-        )
-        return max(1, math.ceil(electrical_turns * self.params.substeps_per_electrical_period))
+        return int(substeps_for(self.kernel_params, rotor_speed_rad_s, duration_s))
 
     def spin(
         self,
@@ -247,6 +227,35 @@ class Generator:
             source_v,
             source_ohm,
         )
+
+
+@njit(cache=True)
+def is_idle(currents: FloatArray, params: FloatArray, speed_rad_s: float, source_v: float) -> bool:
+    """Whether no current flows and none can at this speed (compiled; see
+    :meth:`Generator.is_idle`)."""
+    if currents[0] != 0.0 or currents[1] != 0.0 or currents[2] != 0.0:
+        return False
+    sinusoidal = params[4] == 0.0
+    if params[5] != 0.0:
+        line_peak = (
+            (SIX_PULSE_MEAN_PER_PHASE_PEAK if sinusoidal else 2.0)
+            * params[0]
+            * abs(speed_rad_s)
+            * params[7]
+        )
+    else:
+        line_peak = (math.sqrt(3.0) if sinusoidal else 2.0) * params[0] * abs(speed_rad_s)
+    return bool(line_peak <= source_v + 2.0 * params[3])
+
+
+@njit(cache=True)
+def substeps_for(params: FloatArray, speed_rad_s: float, duration_s: float) -> int:
+    """Sub-steps that resolve the electrical waveform over ``duration_s`` (compiled; one for the
+    mean-value model)."""
+    if params[5] != 0.0:
+        return 1
+    electrical_turns = abs(speed_rad_s) * params[6] * duration_s / (2.0 * math.pi)
+    return int(max(1, math.ceil(electrical_turns * params[8])))
 
 
 @njit(cache=True)

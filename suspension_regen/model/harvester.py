@@ -34,6 +34,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+import numpy as np
 from numba import njit
 
 from suspension_regen.model.generator import (
@@ -52,6 +53,9 @@ from suspension_regen.model.generator import (
     Generator,
     GeneratorParameters,
     electrical_substep,
+    is_idle,
+    spin_at_speed,
+    substeps_for,
 )
 from suspension_regen.model.inverter import (
     InverterParameters,
@@ -63,7 +67,12 @@ from suspension_regen.model.inverter import (
     voltage_limit_v,
 )
 from suspension_regen.model.kinds import DRIVES, Clutch, Drive, Stroke
-from suspension_regen.model.linkage import LinkageInstallation, force_from_torque_n
+from suspension_regen.model.linkage import (
+    LinkageInstallation,
+    angle_curvature_rad_per_m2,
+    angle_per_height_rad_per_m,
+    disc_angle_for_height_rad,
+)
 
 
 @dataclass(frozen=True)
@@ -108,43 +117,125 @@ class HarvesterStep(NamedTuple):
     phase_currents_a: tuple[float, float, float]
 
 
+(
+    P_RATIO,
+    P_EFFICIENCY,
+    P_CLUTCH,
+    P_DRIVE_SIGN,
+    P_INERTIA,
+    P_COULOMB,
+    P_VISCOUS,
+    P_TORSION,
+    P_STRUT_MASS,
+    P_PERIOD,
+    P_INVERTER,
+    P_SWITCH_OHM,
+    P_CURRENT_LIMIT,
+    P_MIN_BUS,
+    P_INERTIA_COMPENSATION,
+    P_ROD,
+    P_RADIUS,
+    P_STROKE_RATIO,
+    P_MIN_ANGLE,
+    P_MAX_ANGLE,
+    P_OPERATING_HEIGHT,
+    P_TRAVEL_LOW,
+    P_TRAVEL_HIGH,
+) = range(23)
+"""Slots of the block's parameter array (``Harvester.kernel_params``)."""
+PARAMETER_SLOTS = 23
+(
+    S_ROTOR_SPEED,
+    S_ROTOR_ANGLE,
+    S_ENGAGED,
+    S_INERTIAL_FORCE,
+    S_INERTIAL_DISC_TORQUE,
+    S_PREVIOUS_ACCEL,
+    S_HAS_PREVIOUS_ACCEL,
+    S_PAID_SPEED,
+    S_HAS_PAID,
+    S_PAID_COMMON,
+    S_PAID_ACCEL,
+    S_PAID_SENSE,
+    S_PAID_ANGLE,
+    S_TWIST,
+    S_RESISTING,
+    S_TORQUE_TARGET,
+    S_DRIVE,
+    S_FORCE_COMMAND,
+    L_MECHANICAL,
+    L_END_STOP,
+    L_GEAR,
+    L_FRICTION,
+    L_CLUTCH,
+    L_ROTOR_KINETIC,
+    L_TORSION,
+    L_ENGAGED_STEPS,
+    L_END_STOP_STEPS,
+    L_PEAK_DC,
+) = range(28)
+"""Slots of the block's state array: the rotor, the clutch, what the last step paid for, and the
+ledger (``L_``)."""
+STATE_SLOTS = 28
+OUTPUT_SLOTS = len(HarvesterStep._fields) + 2
+"""Slots of a step's output array: ``HarvesterStep``'s fields, the three phase currents apart."""
+LOCKED_CODE, ONE_WAY_CODE, DUAL_CODE = 0.0, 1.0, 2.0
+CLUTCH_CODES = {Clutch.LOCKED: LOCKED_CODE, Clutch.ONE_WAY: ONE_WAY_CODE, Clutch.DUAL: DUAL_CODE}
+OFF_CODE, MOTOR_CODE = Drive.OFF.code, Drive.MOTOR.code
+
+
+class _LedgerField:
+    """One named slot of the harvester's state array, read and written as a float."""
+
+    def __init__(self, index: int) -> None:
+        self.index = index
+
+    def __get__(self, ledger: HarvesterLedger, owner: type | None = None) -> float:
+        return float(ledger.state[self.index])
+
+    def __set__(self, ledger: HarvesterLedger, value: float) -> None:
+        ledger.state[self.index] = value
+
+
 class HarvesterLedger:
-    """Energy totals of the mechanical and electrical side since the start of the run.
+    """Energy totals of the mechanical and electrical side since the start of the run, read from
+    the arrays the compiled step updates.
 
     ``mechanical_j`` is the sum of everything booked (drivetrain losses, rotor
     kinetic energy, machine losses and the energy delivered to the bus).
     """
 
-    __slots__ = (
-        "clutch_j",
-        "electrical",
-        "end_stop_j",
-        "end_stop_steps",
-        "engaged_steps",
-        "friction_j",
-        "gear_j",
-        "mechanical_j",
-        "peak_dc_current_a",
-        "rotor_kinetic_change_j",
-        "torsion_change_j",
-    )
+    __slots__ = ("electrical", "state")
 
-    def __init__(self) -> None:
-        self.mechanical_j = 0.0
-        self.end_stop_j = 0.0
-        self.gear_j = 0.0
-        self.friction_j = 0.0
-        self.clutch_j = 0.0
-        self.rotor_kinetic_change_j = 0.0
-        self.torsion_change_j = 0.0
-        self.electrical = ElectricalTally()
-        self.engaged_steps = 0
-        self.end_stop_steps = 0
-        self.peak_dc_current_a = 0.0
+    mechanical_j = _LedgerField(L_MECHANICAL)
+    end_stop_j = _LedgerField(L_END_STOP)
+    gear_j = _LedgerField(L_GEAR)
+    friction_j = _LedgerField(L_FRICTION)
+    clutch_j = _LedgerField(L_CLUTCH)
+    rotor_kinetic_change_j = _LedgerField(L_ROTOR_KINETIC)
+    torsion_change_j = _LedgerField(L_TORSION)
+    peak_dc_current_a = _LedgerField(L_PEAK_DC)
+
+    def __init__(
+        self, state: FloatArray | None = None, electrical: ElectricalTally | None = None
+    ) -> None:
+        self.state = np.zeros(STATE_SLOTS) if state is None else state
+        self.electrical = ElectricalTally() if electrical is None else electrical
+
+    @property
+    def engaged_steps(self) -> int:
+        """Steps in which the clutch carried torque."""
+        return int(self.state[L_ENGAGED_STEPS])
+
+    @property
+    def end_stop_steps(self) -> int:
+        """Steps that began with the disc at an end stop."""
+        return int(self.state[L_END_STOP_STEPS])
 
 
 class Harvester:
-    """The linkage-generator block, stepped once per exchange period."""
+    """The linkage-generator block, stepped once per exchange period: the compiled
+    :func:`harvester_step` on the block's arrays."""
 
     def __init__(
         self,
@@ -168,49 +259,17 @@ class Harvester:
         self.period_s = period_s
         self.strut_mass_kg = strut_mass_kg
         self.inverter = inverter
-        self.ledger = HarvesterLedger()
-        self._drive: str = Drive.OFF
-        self._force_command_n = 0.0
-        self._torque_target = 0.0
-        self._rotor_speed = 0.0
-        self._rotor_angle = 0.0
-        self._drive_sign = 1.0 if drivetrain.one_way_engages_on == Stroke.COMPRESSION else -1.0
-        self._engaged = False
-        self._inertial_force_n = 0.0
-        self._inertial_disc_torque = 0.0
-        self._previous_accel: float | None = None
-        self._paid_speed = 0.0
-        self._paid_motion: tuple[float, float, float, float] | None = None
-        self._twist = 0.0
-        self._resisting_torque = 0.0
+        self.state = np.zeros(STATE_SLOTS)
+        self.ledger = HarvesterLedger(self.state)
+        self.kernel_params = kernel_parameters(
+            installation, drivetrain, period_s, strut_mass_kg, inverter
+        )
+        self._out = np.zeros(OUTPUT_SLOTS)
 
     @property
     def rotor_kinetic_energy_j(self) -> float:
         """``J w^2 / 2`` now."""
-        return 0.5 * self.drivetrain.rotor_inertia_kg_m2 * self._rotor_speed**2
-
-    def _input_speed(self, gear_speed: float) -> tuple[float, float, bool]:
-        """Rotor-side drive speed, its sense relative to the gear (+1 or -1), and whether the clutch
-        engages.
-
-        A one-way clutch transmits only a driving torque: it engages (or stays
-        engaged) while the input is at least as fast as the rotor would be if it
-        coasted through the step.
-        """
-        clutch = self.drivetrain.clutch
-        if clutch == Clutch.LOCKED:
-            return gear_speed, 1.0, True
-        sense = (1.0 if gear_speed >= 0.0 else -1.0) if clutch == Clutch.DUAL else self._drive_sign
-        drive = max(0.0, sense * gear_speed)
-        coasting = self._rotor_speed
-        if self._engaged:
-            inertia = self.drivetrain.rotor_inertia_kg_m2
-            coasting = (
-                self._rotor_speed - self.period_s * self._resisting_torque / inertia
-                if inertia > 0.0
-                else -math.inf
-            )
-        return drive, sense, drive > 0.0 and drive >= coasting
+        return 0.5 * self.drivetrain.rotor_inertia_kg_m2 * float(self.state[S_ROTOR_SPEED]) ** 2
 
     def step(
         self,
@@ -236,512 +295,719 @@ class Harvester:
         """
         if drive not in DRIVES:
             raise ValueError(f"unknown drive {drive!r}; allowed: {', '.join(Drive)}")
-        if drive != Drive.OFF and (
-            self.inverter is None or not math.isinf(self.drivetrain.torsional_stiffness_n_m_per_rad)
-        ):
-            raise ValueError("an inverter drive needs inverter parameters and a rigid linkage")
-        self._drive, self._force_command_n = drive, force_command_n
-        dt = self.period_s
-        d = self.drivetrain
-        ledger = self.ledger
-        tally = ledger.electrical
-        values = tally.values
-        before = (values[EMF], values[DC_CHARGE], values[DC_SQUARE], values[DC_ENERGY])
-        values[DC_PEAK] = 0.0
-        booked_before = self._booked_j()
-        angle, end_stop = self.installation.disc_angle_rad(suspension_travel_m)
-        if end_stop and d.clutch != Clutch.LOCKED:
-            self._settle_paid_speed(angle)
-        self._paid_motion = None
-        angle_per_travel = 0.0 if end_stop else self.installation.angle_per_travel_rad_per_m(angle)
-        disc_speed = angle_per_travel * travel_rate_mps
-        rotor_per_travel = d.gear_ratio * angle_per_travel
-        start_kinetic = self.rotor_kinetic_energy_j
-        rigid = math.isinf(d.torsional_stiffness_n_m_per_rad)
-        if end_stop and d.clutch == Clutch.LOCKED and rigid:
-            ledger.end_stop_j += start_kinetic
-            self._rotor_speed = 0.0
-            self._engaged = False
-        if not rigid:
-            gear_accel = (
-                0.0
-                if end_stop
-                else d.gear_ratio
-                * (
-                    angle_per_travel * travel_accel_mps2
-                    + self.installation.angle_curvature_rad_per_m2(angle) * travel_rate_mps**2
-                )
-            )
-            disc_torque, engaged = self._run_torsion(
-                d.gear_ratio * disc_speed, gear_accel, source_v, source_ohm, tally
-            )
-            self._engaged = engaged
-        else:
-            disc_torque, engaged = self._run_rigid(
-                angle,
-                rotor_per_travel,
-                disc_speed,
-                travel_rate_mps,
-                travel_accel_mps2,
-                end_stop,
-                source_v,
-                source_ohm,
-                tally,
-            )
-        ledger.rotor_kinetic_change_j += self.rotor_kinetic_energy_j - start_kinetic
-        booked = self._booked_j() - booked_before
-        ledger.mechanical_j += booked
-        emf = values[EMF] - before[0]
-        rotor = self._rotor_speed
-        force = -force_from_torque_n(disc_torque, angle_per_travel)
-        ledger.engaged_steps += bool(engaged)
-        ledger.end_stop_steps += bool(end_stop)
-        ledger.peak_dc_current_a = max(ledger.peak_dc_current_a, float(values[DC_PEAK]))
-        return HarvesterStep(
-            force_n=force,
-            disc_angle_rad=angle,
-            disc_speed_rad_s=disc_speed,
-            disc_torque_n_m=disc_torque,
-            rotor_angle_rad=self._rotor_angle,
-            rotor_speed_rad_s=rotor,
-            electromagnetic_torque_n_m=float(emf / (rotor * dt)) if rotor != 0.0 else 0.0,
-            engaged=engaged,
-            end_stop=end_stop,
-            dc_charge_c=float(values[DC_CHARGE] - before[1]),
-            dc_square_a2s=float(values[DC_SQUARE] - before[2]),
-            dc_peak_current_a=float(values[DC_PEAK]),
-            dc_energy_j=float(values[DC_ENERGY] - before[3]),
-            mechanical_energy_j=booked,
-            phase_currents_a=self.generator.currents_a,
+        out = self._out
+        harvester_step(
+            self.state,
+            self.kernel_params,
+            self.generator.current_state,
+            self.ledger.electrical.values,
+            self.generator.kernel_params,
+            suspension_travel_m,
+            travel_rate_mps,
+            travel_accel_mps2,
+            source_v,
+            source_ohm,
+            force_command_n,
+            Drive(drive).code,
+            out,
         )
+        return step_from_output(out)
 
-    def _run_rigid(
-        self,
-        angle: float,
-        rotor_per_travel: float,
-        disc_speed: float,
-        travel_rate_mps: float,
-        travel_accel_mps2: float,
-        end_stop: bool,
-        source_v: float,
-        source_ohm: float,
-        tally: ElectricalTally,
-    ) -> tuple[float, bool]:
-        """A rigid linkage: the clutch couples the rotor straight to the gear; returns the disc
-        torque and engagement.
-        """
-        d = self.drivetrain
-        drive, sense, engaged = self._input_speed(d.gear_ratio * disc_speed)
-        if engaged:
-            rotor_accel = (
-                0.0
-                if end_stop
-                else sense
-                * self._rotor_acceleration(
-                    angle, rotor_per_travel, travel_rate_mps, travel_accel_mps2
-                )
-            )
-            if (
-                d.clutch != Clutch.LOCKED
-                and d.rotor_inertia_kg_m2 > 0.0
-                and rotor_accel < -self._resisting_torque / d.rotor_inertia_kg_m2
-            ):
-                engaged = False
-        if engaged:
-            self._torque_target = self._rotor_torque_for(
-                self._force_command_n, sense * rotor_per_travel, drive
-            )
-            disc_torque = sense * self._run_engaged(
-                drive, rotor_per_travel, rotor_accel, not self._engaged, source_v, source_ohm, tally
-            )
-            self._paid_motion = (self._rotor_speed, rotor_accel, sense, angle)
-        else:
-            if self._engaged:
-                self._rotor_speed = self._paid_speed
-            self._run_free(source_v, source_ohm, tally)
-            disc_torque = 0.0
-            self._inertial_force_n = 0.0
-        if not (engaged and self._engaged):
-            self._previous_accel = None
-        self._engaged = engaged and not end_stop
-        if engaged:
-            self._inertial_force_n = (
-                -self._inertial_disc_torque * sense * rotor_per_travel / d.gear_ratio
-            )
-        return disc_torque, engaged
 
-    def _settle_paid_speed(self, angle: float) -> None:
-        """The speed a rotor that was coupled to the strut over the last step keeps when the disc
-        reached an end stop inside it and the one-way or dual clutch lets the rotor overrun:
-        from how far the disc really turned before the stop held it (the plant's motion, not the
-        start-of-step prediction the step's inertial force was computed from),
-        ``w^2 = w0^2 + 2 a d(theta)`` for the acceleration ``a`` that force paid for. The
-        kinetic energy that differs from the step's own booking is booked now.
-        """
-        if self._paid_motion is None:
-            return
-        common, accel, sense, previous_angle = self._paid_motion
-        advance = sense * self.drivetrain.gear_ratio * (angle - previous_angle)
-        speed = math.sqrt(max(common * common + 2.0 * accel * advance, 0.0))
-        inertia = self.drivetrain.rotor_inertia_kg_m2
-        self.ledger.rotor_kinetic_change_j += 0.5 * inertia * (speed * speed - common * common)
-        self._rotor_speed = speed
-        self._paid_speed = speed
+def step_from_output(out: FloatArray) -> HarvesterStep:
+    """The ``HarvesterStep`` a step's output array holds."""
+    values = out.tolist()
+    return HarvesterStep(
+        force_n=values[0],
+        disc_angle_rad=values[1],
+        disc_speed_rad_s=values[2],
+        disc_torque_n_m=values[3],
+        rotor_angle_rad=values[4],
+        rotor_speed_rad_s=values[5],
+        electromagnetic_torque_n_m=values[6],
+        engaged=bool(values[7]),
+        end_stop=bool(values[8]),
+        dc_charge_c=values[9],
+        dc_square_a2s=values[10],
+        dc_peak_current_a=values[11],
+        dc_energy_j=values[12],
+        mechanical_energy_j=values[13],
+        phase_currents_a=(values[14], values[15], values[16]),
+    )
 
-    def _run_torsion(
-        self,
-        gear_speed: float,
-        gear_accel: float,
-        source_v: float,
-        source_ohm: float,
-        tally: ElectricalTally,
-    ) -> tuple[float, bool]:
-        """A torsionally compliant linkage (the paper's imaginary thin-walled cylinder, section
-        4.1).
 
-        The linkage's twist ``psi`` (here at the rotor side, stiffness ``k / i^2``) sits
-        between the gear input and the clutch. Over the step the twist grows with the
-        input speed less the rotor's, and the rotor follows the spring's torque less its
-        electrical load and friction (leapfrog sub-steps resolving the torsional mode
-        and the electrical period), the input ramping with the strut's measured
-        acceleration. A one-way clutch carries only a twisting spring and
-        slips once it would unload; no impact is needed, the spring takes up the speed
-        difference. Returns the mean disc torque and whether the spring carried torque.
-        """
-        d, dt, ledger = self.drivetrain, self.period_s, self.ledger
-        inertia = d.rotor_inertia_kg_m2
-        ratio = d.gear_ratio
-        stiffness = d.torsional_stiffness_n_m_per_rad / (ratio * ratio)
-        if d.clutch == Clutch.LOCKED:
-            sense = 1.0
-        else:
-            both_ways = 1.0 if gear_speed >= 0.0 else -1.0
-            sense = both_ways if d.clutch == Clutch.DUAL else self._drive_sign
-        drive, drive_rate = sense * gear_speed, sense * gear_accel
-        one_way = d.clutch != Clutch.LOCKED
-        twist, speed = self._twist, self._rotor_speed
-        torsion_period = 2.0 * math.pi * math.sqrt(inertia / stiffness)
-        count = max(
-            self.generator.substeps_for(max(abs(speed), abs(drive)), dt),
-            math.ceil(20.0 * dt / torsion_period),
-        )
-        h = dt / count
-        pole_pairs = self.generator.params.pole_pairs
-        angle = self._rotor_angle
-        resisting = self._resisting_torque
-        start_potential = 0.5 * stiffness * twist * twist
-        spring_impulse = 0.0
-        for index in range(count):
-            spring = stiffness * twist
-            mid_speed = speed + 0.5 * h * (spring - resisting) / inertia
-            if one_way:
-                mid_speed = max(mid_speed, 0.0)
-            emf_before = tally.values[EMF]
-            self.generator.substep(
-                pole_pairs * (angle + 0.5 * mid_speed * h),
-                mid_speed,
-                h,
-                source_v,
-                source_ohm,
-                tally,
-            )
-            emf = float(tally.values[EMF] - emf_before)
-            friction = bearing_torque_n_m(
-                d.viscous_friction_n_m_s_per_rad, d.bearing_friction_n_m, mid_speed
-            )
-            ledger.friction_j += friction * mid_speed * h
-            resisting = (emf / (mid_speed * h) if mid_speed != 0.0 else 0.0) + friction
-            twist += h * (drive + drive_rate * (index + 0.5) * h - mid_speed)
-            if one_way:
-                twist = max(twist, 0.0)
-            new_spring = stiffness * twist
-            speed += h * (0.5 * (spring + new_spring) - resisting) / inertia
-            if one_way:
-                speed = max(speed, 0.0)
-            spring_impulse += 0.5 * (spring + new_spring) * h
-            angle += mid_speed * h
-        self._twist, self._rotor_speed, self._resisting_torque = twist, speed, resisting
-        self._rotor_angle = angle % (2.0 * math.pi)
-        ledger.torsion_change_j += 0.5 * stiffness * twist * twist - start_potential
-        mean_spring = spring_impulse / dt
-        disc_side = self._through_gear(mean_spring, drive if drive != 0.0 else mean_spring)
-        return sense * disc_side, mean_spring != 0.0
+def kernel_parameters(
+    installation: LinkageInstallation,
+    drivetrain: DrivetrainParameters,
+    period_s: float,
+    strut_mass_kg: float,
+    inverter: InverterParameters | None,
+) -> FloatArray:
+    """The parameter array :func:`harvester_step` reads (slots ``P_``)."""
+    geometry = installation.geometry
+    low, high = installation.travel_range_m
+    values = {
+        P_RATIO: drivetrain.gear_ratio,
+        P_EFFICIENCY: drivetrain.gear_efficiency,
+        P_CLUTCH: CLUTCH_CODES[Clutch(drivetrain.clutch)],
+        P_DRIVE_SIGN: 1.0 if drivetrain.one_way_engages_on == Stroke.COMPRESSION else -1.0,
+        P_INERTIA: drivetrain.rotor_inertia_kg_m2,
+        P_COULOMB: drivetrain.bearing_friction_n_m,
+        P_VISCOUS: drivetrain.viscous_friction_n_m_s_per_rad,
+        P_TORSION: drivetrain.torsional_stiffness_n_m_per_rad,
+        P_STRUT_MASS: strut_mass_kg,
+        P_PERIOD: period_s,
+        P_INVERTER: 0.0 if inverter is None else 1.0,
+        P_SWITCH_OHM: 0.0 if inverter is None else inverter.switch_resistance_ohm,
+        P_CURRENT_LIMIT: 0.0 if inverter is None else inverter.current_limit_a,
+        P_MIN_BUS: 0.0 if inverter is None else inverter.min_bus_voltage_v,
+        P_INERTIA_COMPENSATION: 0.0 if inverter is None else inverter.inertia_compensation,
+        P_ROD: geometry.rod_length_m,
+        P_RADIUS: geometry.anchor_radius_m,
+        P_STROKE_RATIO: installation.stroke_ratio,
+        P_MIN_ANGLE: installation.min_angle_rad,
+        P_MAX_ANGLE: installation.max_angle_rad,
+        P_OPERATING_HEIGHT: geometry.height_m(installation.operating_angle_rad),
+        P_TRAVEL_LOW: low,
+        P_TRAVEL_HIGH: high,
+    }
+    array = np.zeros(PARAMETER_SLOTS)
+    for slot, value in values.items():
+        array[slot] = value
+    return array
 
-    def _booked_j(self) -> float:
-        """Everything the drivetrain and machine have booked so far (their share of the audit)."""
-        ledger, values = self.ledger, self.ledger.electrical.values
-        return (
-            ledger.end_stop_j
-            + ledger.torsion_change_j
-            + ledger.gear_j
-            + ledger.friction_j
-            + ledger.clutch_j
-            + ledger.rotor_kinetic_change_j
-            + float(
-                values[COPPER]
-                + values[DIODE]
-                + values[COMMUTATION]
-                + values[MAGNETIC]
-                + values[SWITCH]
-                + values[DC_ENERGY]
+
+@njit(cache=True)
+def _disc_angle(p: FloatArray, travel_m: float) -> tuple[float, bool]:
+    """Disc angle for a suspension travel and whether an end stop holds it
+    (``LinkageInstallation.disc_angle_rad``)."""
+    if travel_m >= p[P_TRAVEL_HIGH]:
+        return p[P_MIN_ANGLE], True
+    if travel_m <= p[P_TRAVEL_LOW]:
+        return p[P_MAX_ANGLE], True
+    height = p[P_OPERATING_HEIGHT] + p[P_STROKE_RATIO] * travel_m
+    return disc_angle_for_height_rad(p[P_ROD], p[P_RADIUS], height), False
+
+
+@njit(cache=True)
+def _angle_per_travel(p: FloatArray, angle: float) -> float:
+    return float(p[P_STROKE_RATIO] * angle_per_height_rad_per_m(p[P_ROD], p[P_RADIUS], angle))
+
+
+@njit(cache=True)
+def _angle_curvature(p: FloatArray, angle: float) -> float:
+    return float(p[P_STROKE_RATIO] ** 2 * angle_curvature_rad_per_m2(p[P_ROD], p[P_RADIUS], angle))
+
+
+@njit(cache=True)
+def harvester_step(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    suspension_travel_m: float,
+    travel_rate_mps: float,
+    travel_accel_mps2: float,
+    source_v: float,
+    source_ohm: float,
+    force_command_n: float,
+    drive: float,
+    out: FloatArray,
+) -> None:
+    """One exchange period of the linkage-generator (see the module docstring), compiled: ``s``
+    the block's state (slots ``S_``, ``L_``), ``p`` its parameters, ``currents``, ``tally`` and
+    ``gp`` the machine's phase currents, electrical tally and parameters; the step's outputs go
+    to ``out`` (``HarvesterStep``'s fields in order, the phase currents apart)."""
+    if drive != OFF_CODE and (p[P_INVERTER] == 0.0 or not math.isinf(p[P_TORSION])):
+        raise ValueError("an inverter drive needs inverter parameters and a rigid linkage")
+    s[S_DRIVE], s[S_FORCE_COMMAND] = drive, force_command_n
+    dt, ratio, inertia = p[P_PERIOD], p[P_RATIO], p[P_INERTIA]
+    before_emf, before_charge = tally[EMF], tally[DC_CHARGE]
+    before_square, before_energy = tally[DC_SQUARE], tally[DC_ENERGY]
+    tally[DC_PEAK] = 0.0
+    booked_before = _booked_j(s, tally)
+    angle, end_stop = _disc_angle(p, suspension_travel_m)
+    if end_stop and p[P_CLUTCH] != LOCKED_CODE:
+        _settle_paid_speed(s, p, angle)
+    s[S_HAS_PAID] = 0.0
+    angle_per_travel = 0.0 if end_stop else _angle_per_travel(p, angle)
+    disc_speed = angle_per_travel * travel_rate_mps
+    rotor_per_travel = ratio * angle_per_travel
+    start_kinetic = 0.5 * inertia * s[S_ROTOR_SPEED] ** 2
+    rigid = math.isinf(p[P_TORSION])
+    if end_stop and p[P_CLUTCH] == LOCKED_CODE and rigid:
+        s[L_END_STOP] += start_kinetic
+        s[S_ROTOR_SPEED] = 0.0
+        s[S_ENGAGED] = 0.0
+    if not rigid:
+        gear_accel = (
+            0.0
+            if end_stop
+            else ratio
+            * (
+                angle_per_travel * travel_accel_mps2
+                + _angle_curvature(p, angle) * travel_rate_mps**2
             )
         )
-
-    def _through_gear(self, rotor_torque: float, rotor_speed: float) -> float:
-        """Disc torque for a rotor-side torque, losing ``1 - eta`` of the power whichever way it
-        flows; books the loss.
-        """
-        eta = self.drivetrain.gear_efficiency
-        ratio = self.drivetrain.gear_ratio
-        driving = rotor_torque * rotor_speed >= 0.0
-        disc_torque = ratio * rotor_torque / eta if driving else ratio * rotor_torque * eta
-        self.ledger.gear_j += (
-            abs(rotor_torque * rotor_speed)
-            * (1.0 / eta - 1.0 if driving else 1.0 - eta)
-            * self.period_s
+        disc_torque, engaged = _run_torsion(
+            s, p, currents, tally, gp, ratio * disc_speed, gear_accel, source_v, source_ohm
         )
-        return disc_torque
-
-    def _rotor_acceleration(
-        self, angle: float, rotor_per_travel: float, rate: float, measured_accel: float
-    ) -> float:
-        """Rotor acceleration (gear sense) expected over the step while it stays coupled to the
-        strut.
-
-        The rotor adds ``b = J (i dalpha/ds)^2`` to the strut's inertia (``b / eta`` while
-        the strut speeds it up, ``b eta`` while it gives energy back). The strut's other
-        forces are estimated from the acceleration measured just before the step, less
-        the inertial force applied over the last one, so the reaction is implicit in
-        ``b`` (stable for any inertia), and extrapolated half a step to the step's
-        middle; the kinematic term ``i d2alpha/ds2 v^2`` of the hyperboloid is added.
-        """
-        d = self.drivetrain
-        inertia = d.rotor_inertia_kg_m2
-        curvature = d.gear_ratio * self.installation.angle_curvature_rad_per_m2(angle)
-        mass = self.strut_mass_kg
-        if math.isinf(mass):
-            accel = measured_accel
-        else:
-            others = mass * measured_accel - self._inertial_force_n
-            for transmission in (1.0 / d.gear_efficiency, d.gear_efficiency):
-                added = transmission * inertia * rotor_per_travel**2
-                kinematic_force = (
-                    transmission * inertia * rotor_per_travel * curvature * rate * rate
-                )
-                accel = (others - kinematic_force) / (mass + added)
-                rotor_rate = rotor_per_travel * rate
-                if (rotor_per_travel * accel + curvature * rate * rate) * rotor_rate >= 0.0:
-                    break
-        previous, self._previous_accel = self._previous_accel, accel
-        if previous is not None:
-            accel += 0.5 * (accel - previous)
-        return rotor_per_travel * accel + curvature * rate * rate
-
-    def _run_engaged(
-        self,
-        drive: float,
-        rotor_per_travel: float,
-        rotor_accel: float,
-        engaging: bool,
-        source_v: float,
-        source_ohm: float,
-        tally: ElectricalTally,
-    ) -> float:
-        """Rotor coupled to the input over the step; returns the mean torque the suspension
-        supplies, rotor-side sense.
-
-        On engaging from freewheel the coupling is a plastic
-        impact between the rotor (``J / eta`` through the gear) and the strut (of mass
-        ``strut_mass_kg``, seen at the rotor as ``m / (i dalpha/ds)^2``): both end it at
-        one common speed; what the strut loses beyond the rotor's gain and the gear's
-        loss is lost in the clutch. Then, and while it stays engaged, the rotor follows
-        the strut and its inertia reacts to ``rotor_accel`` without loss.
-        """
-        d, dt, ledger = self.drivetrain, self.period_s, self.ledger
-        inertia = d.rotor_inertia_kg_m2
-        start = self._rotor_speed
-        common = drive
-        impact_torque = 0.0
-        if engaging:
-            reflected = (
-                self.strut_mass_kg / rotor_per_travel**2 if rotor_per_travel != 0.0 else math.inf
-            )
-            seen = inertia / d.gear_efficiency
-            if math.isinf(reflected):
-                common = drive
-                strut_loss = seen * (drive - start) * drive
-            else:
-                common = (reflected * drive + seen * start) / (reflected + seen)
-                strut_loss = 0.5 * reflected * (drive * drive - common * common)
-            gear_loss = (1.0 / d.gear_efficiency - 1.0) * inertia * (common - start) * common
-            ledger.clutch_j += (
-                strut_loss - 0.5 * inertia * (common * common - start * start) - gear_loss
-            )
-            impact_torque = inertia * (common - start) / dt
-        inertial_torque = impact_torque + inertia * rotor_accel
-        spin, end = common + 0.5 * rotor_accel * dt, common + rotor_accel * dt
-        if d.clutch != Clutch.LOCKED:
-            spin, end = max(spin, 0.0), max(end, 0.0)
-        self._rotor_speed = common
-        if self._drive != Drive.OFF and self.inverter is not None:
-            self._torque_target -= self.inverter.inertia_compensation * inertia * rotor_accel
-        electrical_torque = self._machine_torque(spin, source_v, source_ohm, tally)
-        friction_torque = bearing_torque_n_m(
-            d.viscous_friction_n_m_s_per_rad, d.bearing_friction_n_m, spin
-        )
-        ledger.friction_j += friction_torque * spin * dt
-        direction = spin if spin != 0.0 else drive
-        self._paid_speed = end
-        self._resisting_torque = electrical_torque + friction_torque
-        self._inertial_disc_torque = self._through_gear(inertial_torque, direction)
-        return self._inertial_disc_torque + self._through_gear(
-            electrical_torque + friction_torque, spin
-        )
-
-    def _rotor_torque_for(
-        self, force_n: float, rotor_per_travel: float, rotor_speed: float
-    ) -> float:
-        """Rotor torque against the rotation that makes ``force_n`` on the suspension through the
-        gear's efficiency.
-
-        A clutch that is not locked cannot carry a motoring torque; the command is held to braking.
-        """
-        if rotor_per_travel == 0.0 or self._drive == Drive.OFF:
-            return 0.0
-        nominal = -force_n / rotor_per_travel
-        eta = self.drivetrain.gear_efficiency
-        torque = nominal * eta if nominal * rotor_speed >= 0.0 else nominal / eta
-        if self.drivetrain.clutch != Clutch.LOCKED:
-            torque = max(torque, 0.0)
-        return torque
-
-    def _machine_torque(
-        self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally
-    ) -> float:
-        """Run the machine through the step at ``speed``; returns its mean torque against the
-        rotation.
-        """
-        inverter = self.inverter
-        if (
-            self._drive != Drive.OFF
-            and inverter is not None
-            and source_v >= inverter.min_bus_voltage_v
-        ):
-            torque = self._drive_inverter(speed, source_v, source_ohm, tally, inverter)
-            if torque is not None:
-                return torque
-        emf_before = tally.values[EMF]
-        self._spin(speed, source_v, source_ohm, tally)
-        emf = float(tally.values[EMF] - emf_before)
-        return emf / (speed * self.period_s) if speed != 0.0 else 0.0
-
-    def _drive_inverter(
-        self,
-        speed: float,
-        source_v: float,
-        source_ohm: float,
-        tally: ElectricalTally,
-        inverter: InverterParameters,
-    ) -> float | None:
-        """One step of the current-controlled inverter toward the torque target; books it and
-        returns the torque.
-
-        ``regenerate`` tries the target, then half of it, then no torque, and keeps the
-        first that delivers energy to the bus; if none does it returns ``None`` and the
-        gates stay off for the step.
-        """
-        params, dt = self.generator.params, self.period_s
-        pole_pairs = params.pole_pairs
-        start_angle = pole_pairs * self._rotor_angle
-        start = phasor_from_phases(self.generator.currents_a, start_angle)
-        emf = params.emf_constant_v_s_per_rad * speed
-        reactance = pole_pairs * speed * params.phase_inductance_h
-        resistance = params.phase_resistance_ohm + inverter.switch_resistance_ohm
-        limit = voltage_limit_v(source_v)
-        target = current_target(
-            self._torque_target,
-            params.emf_constant_v_s_per_rad,
-            emf,
-            reactance,
-            resistance,
-            limit,
-            inverter.current_limit_a,
-        )
-        candidates = (target,) if self._drive == Drive.MOTOR else (target, 0.5 * target, 0j)
-        for candidate in candidates:
-            result = drive_step(
-                start,
-                candidate,
-                emf,
-                reactance,
-                params.phase_resistance_ohm,
-                params.phase_inductance_h,
-                inverter.switch_resistance_ohm,
-                params.emf_constant_v_s_per_rad,
-                limit,
-                dt,
-            )
-            if self._drive == Drive.MOTOR or result.dc_energy_j >= 0.0:
-                break
-        else:
-            return None
-        values = tally.values
-        current = bus_current_a(result.dc_energy_j, source_v, source_ohm, dt)
-        values[EMF] += result.emf_j
-        values[COPPER] += result.copper_j
-        values[SWITCH] += result.switch_j
-        values[MAGNETIC] += result.magnetic_change_j
-        values[DC_ENERGY] += result.dc_energy_j
-        values[DC_CHARGE] += current * dt
-        values[DC_SQUARE] += current * current * dt
-        values[DC_PEAK] = max(values[DC_PEAK], abs(current))
-        self._rotor_angle = (self._rotor_angle + speed * dt) % (2.0 * math.pi)
-        self.generator.current_state[:] = phases_from_phasor(
-            result.end_current_a, pole_pairs * self._rotor_angle
-        )
-        return result.resisting_torque_n_m
-
-    def _spin(
-        self, speed: float, source_v: float, source_ohm: float, tally: ElectricalTally
-    ) -> None:
-        if self.generator.is_idle(speed, source_v):
-            angle = self._rotor_angle + speed * self.period_s
-        else:
-            angle = self.generator.spin(
-                self._rotor_angle, speed, self.period_s, source_v, source_ohm, tally
-            )
-        self._rotor_angle = angle % (2.0 * math.pi)
-
-    def _run_free(self, source_v: float, source_ohm: float, tally: ElectricalTally) -> None:
-        """Rotor freewheeling over the step, slowed by the generator's load and friction."""
-        d, ledger = self.drivetrain, self.ledger
-        inertia = d.rotor_inertia_kg_m2
-        speed = self._rotor_speed
-        if inertia == 0.0 or speed == 0.0:
-            self._rotor_speed = 0.0
-            self._spin(0.0, source_v, source_ohm, tally)
-            return
-        generator = self.generator
-        idle = generator.is_idle(speed, source_v)
-        count = 1 if idle else generator.substeps_for(speed, self.period_s)
-        angle, speed, friction = coast(
-            generator.current_state,
-            tally.values,
-            generator.kernel_params,
-            self._rotor_angle,
-            speed,
-            inertia,
-            d.viscous_friction_n_m_s_per_rad,
-            d.bearing_friction_n_m,
-            self.period_s / count,
-            count,
-            idle,
+        s[S_ENGAGED] = 1.0 if engaged else 0.0
+    else:
+        disc_torque, engaged = _run_rigid(
+            s,
+            p,
+            currents,
+            tally,
+            gp,
+            angle,
+            rotor_per_travel,
+            disc_speed,
+            travel_rate_mps,
+            travel_accel_mps2,
+            end_stop,
             source_v,
             source_ohm,
         )
-        ledger.friction_j += friction
-        self._rotor_speed = speed
-        self._rotor_angle = angle % (2.0 * math.pi)
+    s[L_ROTOR_KINETIC] += 0.5 * inertia * s[S_ROTOR_SPEED] ** 2 - start_kinetic
+    booked = _booked_j(s, tally) - booked_before
+    s[L_MECHANICAL] += booked
+    emf = tally[EMF] - before_emf
+    rotor = s[S_ROTOR_SPEED]
+    s[L_ENGAGED_STEPS] += 1.0 if engaged else 0.0
+    s[L_END_STOP_STEPS] += 1.0 if end_stop else 0.0
+    s[L_PEAK_DC] = max(s[L_PEAK_DC], tally[DC_PEAK])
+    out[0] = -(disc_torque * angle_per_travel)
+    out[1] = angle
+    out[2] = disc_speed
+    out[3] = disc_torque
+    out[4] = s[S_ROTOR_ANGLE]
+    out[5] = rotor
+    out[6] = emf / (rotor * dt) if rotor != 0.0 else 0.0
+    out[7] = 1.0 if engaged else 0.0
+    out[8] = 1.0 if end_stop else 0.0
+    out[9] = tally[DC_CHARGE] - before_charge
+    out[10] = tally[DC_SQUARE] - before_square
+    out[11] = tally[DC_PEAK]
+    out[12] = tally[DC_ENERGY] - before_energy
+    out[13] = booked
+    out[14], out[15], out[16] = currents[0], currents[1], currents[2]
+
+
+@njit(cache=True)
+def _input_speed(s: FloatArray, p: FloatArray, gear_speed: float) -> tuple[float, float, bool]:
+    """Rotor-side drive speed, its sense relative to the gear (+1 or -1), and whether the clutch
+    engages.
+
+    A one-way clutch transmits only a driving torque: it engages (or stays
+    engaged) while the input is at least as fast as the rotor would be if it
+    coasted through the step.
+    """
+    clutch = p[P_CLUTCH]
+    if clutch == LOCKED_CODE:
+        return gear_speed, 1.0, True
+    sense = (1.0 if gear_speed >= 0.0 else -1.0) if clutch == DUAL_CODE else p[P_DRIVE_SIGN]
+    drive = max(0.0, sense * gear_speed)
+    coasting = s[S_ROTOR_SPEED]
+    if s[S_ENGAGED] != 0.0:
+        inertia = p[P_INERTIA]
+        coasting = (
+            s[S_ROTOR_SPEED] - p[P_PERIOD] * s[S_RESISTING] / inertia
+            if inertia > 0.0
+            else -math.inf
+        )
+    return drive, sense, drive > 0.0 and drive >= coasting
+
+
+@njit(cache=True)
+def _run_rigid(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    angle: float,
+    rotor_per_travel: float,
+    disc_speed: float,
+    travel_rate_mps: float,
+    travel_accel_mps2: float,
+    end_stop: bool,
+    source_v: float,
+    source_ohm: float,
+) -> tuple[float, bool]:
+    """A rigid linkage: the clutch couples the rotor straight to the gear; returns the disc
+    torque and engagement.
+    """
+    ratio, inertia = p[P_RATIO], p[P_INERTIA]
+    drive, sense, engaged = _input_speed(s, p, ratio * disc_speed)
+    rotor_accel = 0.0
+    if engaged:
+        if not end_stop:
+            rotor_accel = sense * _rotor_acceleration(
+                s, p, angle, rotor_per_travel, travel_rate_mps, travel_accel_mps2
+            )
+        if p[P_CLUTCH] != LOCKED_CODE and inertia > 0.0 and rotor_accel < -s[S_RESISTING] / inertia:
+            engaged = False
+    was_engaged = s[S_ENGAGED] != 0.0
+    if engaged:
+        s[S_TORQUE_TARGET] = _rotor_torque_for(
+            s, p, s[S_FORCE_COMMAND], sense * rotor_per_travel, drive
+        )
+        disc_torque = sense * _run_engaged(
+            s,
+            p,
+            currents,
+            tally,
+            gp,
+            drive,
+            rotor_per_travel,
+            rotor_accel,
+            not was_engaged,
+            source_v,
+            source_ohm,
+        )
+        s[S_HAS_PAID] = 1.0
+        s[S_PAID_COMMON] = s[S_ROTOR_SPEED]
+        s[S_PAID_ACCEL] = rotor_accel
+        s[S_PAID_SENSE] = sense
+        s[S_PAID_ANGLE] = angle
+    else:
+        if was_engaged:
+            s[S_ROTOR_SPEED] = s[S_PAID_SPEED]
+        _run_free(s, p, currents, tally, gp, source_v, source_ohm)
+        disc_torque = 0.0
+        s[S_INERTIAL_FORCE] = 0.0
+    if not (engaged and was_engaged):
+        s[S_HAS_PREVIOUS_ACCEL] = 0.0
+    s[S_ENGAGED] = 1.0 if engaged and not end_stop else 0.0
+    if engaged:
+        s[S_INERTIAL_FORCE] = -s[S_INERTIAL_DISC_TORQUE] * sense * rotor_per_travel / ratio
+    return disc_torque, engaged
+
+
+@njit(cache=True)
+def _settle_paid_speed(s: FloatArray, p: FloatArray, angle: float) -> None:
+    """The speed a rotor that was coupled to the strut over the last step keeps when the disc
+    reached an end stop inside it and the one-way or dual clutch lets the rotor overrun:
+    from how far the disc really turned before the stop held it (the plant's motion, not the
+    start-of-step prediction the step's inertial force was computed from),
+    ``w^2 = w0^2 + 2 a d(theta)`` for the acceleration ``a`` that force paid for. The
+    kinetic energy that differs from the step's own booking is booked now.
+    """
+    if s[S_HAS_PAID] == 0.0:
+        return
+    common, accel = s[S_PAID_COMMON], s[S_PAID_ACCEL]
+    advance = s[S_PAID_SENSE] * p[P_RATIO] * (angle - s[S_PAID_ANGLE])
+    speed = math.sqrt(max(common * common + 2.0 * accel * advance, 0.0))
+    s[L_ROTOR_KINETIC] += 0.5 * p[P_INERTIA] * (speed * speed - common * common)
+    s[S_ROTOR_SPEED] = speed
+    s[S_PAID_SPEED] = speed
+
+
+@njit(cache=True)
+def _run_torsion(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    gear_speed: float,
+    gear_accel: float,
+    source_v: float,
+    source_ohm: float,
+) -> tuple[float, bool]:
+    """A torsionally compliant linkage (the paper's imaginary thin-walled cylinder, section
+    4.1).
+
+    The linkage's twist ``psi`` (here at the rotor side, stiffness ``k / i^2``) sits
+    between the gear input and the clutch. Over the step the twist grows with the
+    input speed less the rotor's, and the rotor follows the spring's torque less its
+    electrical load and friction (leapfrog sub-steps resolving the torsional mode
+    and the electrical period), the input ramping with the strut's measured
+    acceleration. A one-way clutch carries only a twisting spring and
+    slips once it would unload; no impact is needed, the spring takes up the speed
+    difference. Returns the mean disc torque and whether the spring carried torque.
+    """
+    dt, inertia, ratio = p[P_PERIOD], p[P_INERTIA], p[P_RATIO]
+    stiffness = p[P_TORSION] / (ratio * ratio)
+    clutch = p[P_CLUTCH]
+    if clutch == LOCKED_CODE:
+        sense = 1.0
+    elif clutch == DUAL_CODE:
+        sense = 1.0 if gear_speed >= 0.0 else -1.0
+    else:
+        sense = p[P_DRIVE_SIGN]
+    drive, drive_rate = sense * gear_speed, sense * gear_accel
+    one_way = clutch != LOCKED_CODE
+    twist, speed = s[S_TWIST], s[S_ROTOR_SPEED]
+    torsion_period = 2.0 * math.pi * math.sqrt(inertia / stiffness)
+    count = max(
+        substeps_for(gp, max(abs(speed), abs(drive)), dt),
+        math.ceil(20.0 * dt / torsion_period),
+    )
+    h = dt / count
+    pole_pairs = gp[6]
+    angle = s[S_ROTOR_ANGLE]
+    resisting = s[S_RESISTING]
+    start_potential = 0.5 * stiffness * twist * twist
+    spring_impulse = 0.0
+    for index in range(count):
+        spring = stiffness * twist
+        mid_speed = speed + 0.5 * h * (spring - resisting) / inertia
+        if one_way:
+            mid_speed = max(mid_speed, 0.0)
+        emf_before = tally[EMF]
+        electrical_substep(
+            currents,
+            tally,
+            gp,
+            pole_pairs * (angle + 0.5 * mid_speed * h),
+            mid_speed,
+            h,
+            source_v,
+            source_ohm,
+        )
+        emf = tally[EMF] - emf_before
+        friction = bearing_torque_n_m(p[P_VISCOUS], p[P_COULOMB], mid_speed)
+        s[L_FRICTION] += friction * mid_speed * h
+        resisting = (emf / (mid_speed * h) if mid_speed != 0.0 else 0.0) + friction
+        twist += h * (drive + drive_rate * (index + 0.5) * h - mid_speed)
+        if one_way:
+            twist = max(twist, 0.0)
+        new_spring = stiffness * twist
+        speed += h * (0.5 * (spring + new_spring) - resisting) / inertia
+        if one_way:
+            speed = max(speed, 0.0)
+        spring_impulse += 0.5 * (spring + new_spring) * h
+        angle += mid_speed * h
+    s[S_TWIST], s[S_ROTOR_SPEED], s[S_RESISTING] = twist, speed, resisting
+    s[S_ROTOR_ANGLE] = angle % (2.0 * math.pi)
+    s[L_TORSION] += 0.5 * stiffness * twist * twist - start_potential
+    mean_spring = spring_impulse / dt
+    disc_side = _through_gear(s, p, mean_spring, drive if drive != 0.0 else mean_spring)
+    return sense * disc_side, mean_spring != 0.0
+
+
+@njit(cache=True)
+def _booked_j(s: FloatArray, tally: FloatArray) -> float:
+    """Everything the drivetrain and machine have booked so far (their share of the audit)."""
+    return float(
+        s[L_END_STOP]
+        + s[L_TORSION]
+        + s[L_GEAR]
+        + s[L_FRICTION]
+        + s[L_CLUTCH]
+        + s[L_ROTOR_KINETIC]
+        + (
+            tally[COPPER]
+            + tally[DIODE]
+            + tally[COMMUTATION]
+            + tally[MAGNETIC]
+            + tally[SWITCH]
+            + tally[DC_ENERGY]
+        )
+    )
+
+
+@njit(cache=True)
+def _through_gear(s: FloatArray, p: FloatArray, rotor_torque: float, rotor_speed: float) -> float:
+    """Disc torque for a rotor-side torque, losing ``1 - eta`` of the power whichever way it
+    flows; books the loss.
+    """
+    eta, ratio = p[P_EFFICIENCY], p[P_RATIO]
+    driving = rotor_torque * rotor_speed >= 0.0
+    disc_torque = ratio * rotor_torque / eta if driving else ratio * rotor_torque * eta
+    s[L_GEAR] += (
+        abs(rotor_torque * rotor_speed) * (1.0 / eta - 1.0 if driving else 1.0 - eta) * p[P_PERIOD]
+    )
+    return float(disc_torque)
+
+
+@njit(cache=True)
+def _rotor_acceleration(
+    s: FloatArray,
+    p: FloatArray,
+    angle: float,
+    rotor_per_travel: float,
+    rate: float,
+    measured_accel: float,
+) -> float:
+    """Rotor acceleration (gear sense) expected over the step while it stays coupled to the
+    strut.
+
+    The rotor adds ``b = J (i dalpha/ds)^2`` to the strut's inertia (``b / eta`` while
+    the strut speeds it up, ``b eta`` while it gives energy back). The strut's other
+    forces are estimated from the acceleration measured just before the step, less
+    the inertial force applied over the last one, so the reaction is implicit in
+    ``b`` (stable for any inertia), and extrapolated half a step to the step's
+    middle; the kinematic term ``i d2alpha/ds2 v^2`` of the hyperboloid is added.
+    """
+    inertia, eta = p[P_INERTIA], p[P_EFFICIENCY]
+    curvature = p[P_RATIO] * _angle_curvature(p, angle)
+    mass = p[P_STRUT_MASS]
+    if math.isinf(mass):
+        accel = measured_accel
+    else:
+        others = mass * measured_accel - s[S_INERTIAL_FORCE]
+        accel = 0.0
+        for pass_index in range(2):
+            transmission = 1.0 / eta if pass_index == 0 else eta
+            added = transmission * inertia * rotor_per_travel**2
+            kinematic_force = transmission * inertia * rotor_per_travel * curvature * rate * rate
+            accel = (others - kinematic_force) / (mass + added)
+            rotor_rate = rotor_per_travel * rate
+            if (rotor_per_travel * accel + curvature * rate * rate) * rotor_rate >= 0.0:
+                break
+    had_previous, previous = s[S_HAS_PREVIOUS_ACCEL] != 0.0, s[S_PREVIOUS_ACCEL]
+    s[S_PREVIOUS_ACCEL], s[S_HAS_PREVIOUS_ACCEL] = accel, 1.0
+    if had_previous:
+        accel += 0.5 * (accel - previous)
+    return float(rotor_per_travel * accel + curvature * rate * rate)
+
+
+@njit(cache=True)
+def _run_engaged(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    drive: float,
+    rotor_per_travel: float,
+    rotor_accel: float,
+    engaging: bool,
+    source_v: float,
+    source_ohm: float,
+) -> float:
+    """Rotor coupled to the input over the step; returns the mean torque the suspension
+    supplies, rotor-side sense.
+
+    On engaging from freewheel the coupling is a plastic
+    impact between the rotor (``J / eta`` through the gear) and the strut (of mass
+    ``strut_mass_kg``, seen at the rotor as ``m / (i dalpha/ds)^2``): both end it at
+    one common speed; what the strut loses beyond the rotor's gain and the gear's
+    loss is lost in the clutch. Then, and while it stays engaged, the rotor follows
+    the strut and its inertia reacts to ``rotor_accel`` without loss.
+    """
+    dt, inertia, eta = p[P_PERIOD], p[P_INERTIA], p[P_EFFICIENCY]
+    start = s[S_ROTOR_SPEED]
+    common = drive
+    impact_torque = 0.0
+    if engaging:
+        reflected = p[P_STRUT_MASS] / rotor_per_travel**2 if rotor_per_travel != 0.0 else math.inf
+        seen = inertia / eta
+        if math.isinf(reflected):
+            common = drive
+            strut_loss = seen * (drive - start) * drive
+        else:
+            common = (reflected * drive + seen * start) / (reflected + seen)
+            strut_loss = 0.5 * reflected * (drive * drive - common * common)
+        gear_loss = (1.0 / eta - 1.0) * inertia * (common - start) * common
+        s[L_CLUTCH] += strut_loss - 0.5 * inertia * (common * common - start * start) - gear_loss
+        impact_torque = inertia * (common - start) / dt
+    inertial_torque = impact_torque + inertia * rotor_accel
+    spin, end = common + 0.5 * rotor_accel * dt, common + rotor_accel * dt
+    if p[P_CLUTCH] != LOCKED_CODE:
+        spin, end = max(spin, 0.0), max(end, 0.0)
+    s[S_ROTOR_SPEED] = common
+    if s[S_DRIVE] != OFF_CODE and p[P_INVERTER] != 0.0:
+        s[S_TORQUE_TARGET] -= p[P_INERTIA_COMPENSATION] * inertia * rotor_accel
+    electrical_torque = _machine_torque(s, p, currents, tally, gp, spin, source_v, source_ohm)
+    friction_torque = bearing_torque_n_m(p[P_VISCOUS], p[P_COULOMB], spin)
+    s[L_FRICTION] += friction_torque * spin * dt
+    direction = spin if spin != 0.0 else drive
+    s[S_PAID_SPEED] = end
+    s[S_RESISTING] = electrical_torque + friction_torque
+    s[S_INERTIAL_DISC_TORQUE] = _through_gear(s, p, inertial_torque, direction)
+    return float(
+        s[S_INERTIAL_DISC_TORQUE] + _through_gear(s, p, electrical_torque + friction_torque, spin)
+    )
+
+
+@njit(cache=True)
+def _rotor_torque_for(
+    s: FloatArray, p: FloatArray, force_n: float, rotor_per_travel: float, rotor_speed: float
+) -> float:
+    """Rotor torque against the rotation that makes ``force_n`` on the suspension through the
+    gear's efficiency.
+
+    A clutch that is not locked cannot carry a motoring torque; the command is held to braking.
+    """
+    if rotor_per_travel == 0.0 or s[S_DRIVE] == OFF_CODE:
+        return 0.0
+    nominal = -force_n / rotor_per_travel
+    eta = p[P_EFFICIENCY]
+    torque = nominal * eta if nominal * rotor_speed >= 0.0 else nominal / eta
+    if p[P_CLUTCH] != LOCKED_CODE:
+        torque = max(torque, 0.0)
+    return float(torque)
+
+
+@njit(cache=True)
+def _machine_torque(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    speed: float,
+    source_v: float,
+    source_ohm: float,
+) -> float:
+    """Run the machine through the step at ``speed``; returns its mean torque against the
+    rotation.
+    """
+    if s[S_DRIVE] != OFF_CODE and p[P_INVERTER] != 0.0 and source_v >= p[P_MIN_BUS]:
+        torque, driven = _drive_inverter(s, p, currents, tally, gp, speed, source_v, source_ohm)
+        if driven:
+            return torque
+    emf_before = tally[EMF]
+    _spin(s, p, currents, tally, gp, speed, source_v, source_ohm)
+    emf = tally[EMF] - emf_before
+    return emf / (speed * p[P_PERIOD]) if speed != 0.0 else 0.0
+
+
+@njit(cache=True)
+def _drive_inverter(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    speed: float,
+    source_v: float,
+    source_ohm: float,
+) -> tuple[float, bool]:
+    """One step of the current-controlled inverter toward the torque target; books it and
+    returns the torque, and whether the gates were on.
+
+    ``regenerate`` tries the target, then half of it, then no torque, and keeps the
+    first that delivers energy to the bus; if none does the gates stay off for the step.
+    """
+    dt = p[P_PERIOD]
+    emf_constant, resistance_ohm, inductance_h, pole_pairs = gp[0], gp[1], gp[2], gp[6]
+    start = phasor_from_phases(
+        (currents[0], currents[1], currents[2]), pole_pairs * s[S_ROTOR_ANGLE]
+    )
+    emf = emf_constant * speed
+    reactance = pole_pairs * speed * inductance_h
+    limit = voltage_limit_v(source_v)
+    target = current_target(
+        s[S_TORQUE_TARGET],
+        emf_constant,
+        emf,
+        reactance,
+        resistance_ohm + p[P_SWITCH_OHM],
+        limit,
+        p[P_CURRENT_LIMIT],
+    )
+    motoring = s[S_DRIVE] == MOTOR_CODE
+    result = drive_step(
+        start,
+        target,
+        emf,
+        reactance,
+        resistance_ohm,
+        inductance_h,
+        p[P_SWITCH_OHM],
+        emf_constant,
+        limit,
+        dt,
+    )
+    tries = 1 if motoring else 3
+    for attempt in range(1, tries + 1):
+        if motoring or result.dc_energy_j >= 0.0:
+            break
+        if attempt == tries:
+            return 0.0, False
+        candidate = 0.5 * target if attempt == 1 else 0j
+        result = drive_step(
+            start,
+            candidate,
+            emf,
+            reactance,
+            resistance_ohm,
+            inductance_h,
+            p[P_SWITCH_OHM],
+            emf_constant,
+            limit,
+            dt,
+        )
+    current = bus_current_a(result.dc_energy_j, source_v, source_ohm, dt)
+    tally[EMF] += result.emf_j
+    tally[COPPER] += result.copper_j
+    tally[SWITCH] += result.switch_j
+    tally[MAGNETIC] += result.magnetic_change_j
+    tally[DC_ENERGY] += result.dc_energy_j
+    tally[DC_CHARGE] += current * dt
+    tally[DC_SQUARE] += current * current * dt
+    tally[DC_PEAK] = max(tally[DC_PEAK], abs(current))
+    s[S_ROTOR_ANGLE] = (s[S_ROTOR_ANGLE] + speed * dt) % (2.0 * math.pi)
+    a, b, c = phases_from_phasor(result.end_current_a, pole_pairs * s[S_ROTOR_ANGLE])
+    currents[0], currents[1], currents[2] = a, b, c
+    return result.resisting_torque_n_m, True
+
+
+@njit(cache=True)
+def _spin(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    speed: float,
+    source_v: float,
+    source_ohm: float,
+) -> None:
+    dt = p[P_PERIOD]
+    if is_idle(currents, gp, speed, source_v):
+        angle = s[S_ROTOR_ANGLE] + speed * dt
+    else:
+        count = substeps_for(gp, speed, dt)
+        angle = spin_at_speed(
+            currents, tally, gp, s[S_ROTOR_ANGLE], speed, dt / count, count, source_v, source_ohm
+        )
+    s[S_ROTOR_ANGLE] = angle % (2.0 * math.pi)
+
+
+@njit(cache=True)
+def _run_free(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    source_v: float,
+    source_ohm: float,
+) -> None:
+    """Rotor freewheeling over the step, slowed by the generator's load and friction."""
+    inertia = p[P_INERTIA]
+    speed = s[S_ROTOR_SPEED]
+    if inertia == 0.0 or speed == 0.0:
+        s[S_ROTOR_SPEED] = 0.0
+        _spin(s, p, currents, tally, gp, 0.0, source_v, source_ohm)
+        return
+    idle = is_idle(currents, gp, speed, source_v)
+    count = 1 if idle else substeps_for(gp, speed, p[P_PERIOD])
+    angle, speed, friction = coast(
+        currents,
+        tally,
+        gp,
+        s[S_ROTOR_ANGLE],
+        speed,
+        inertia,
+        p[P_VISCOUS],
+        p[P_COULOMB],
+        p[P_PERIOD] / count,
+        count,
+        idle,
+        source_v,
+        source_ohm,
+    )
+    s[L_FRICTION] += friction
+    s[S_ROTOR_SPEED] = speed
+    s[S_ROTOR_ANGLE] = angle % (2.0 * math.pi)
 
 
 @njit(cache=True)

@@ -19,6 +19,50 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 
+from numba import njit
+
+
+@njit(cache=True)
+def platform_height_m(rod_length_m: float, anchor_radius_m: float, angle_rad: float) -> float:
+    """``H(alpha) = sqrt(l^2 - 4 r^2 sin^2(alpha / 2))`` (compiled)."""
+    return math.sqrt(
+        rod_length_m * rod_length_m
+        - 4.0 * anchor_radius_m * anchor_radius_m * math.sin(0.5 * angle_rad) ** 2
+    )
+
+
+@njit(cache=True)
+def disc_angle_for_height_rad(
+    rod_length_m: float, anchor_radius_m: float, height_m: float
+) -> float:
+    """The disc angle in [0, pi] of a platform height within reach (compiled)."""
+    half_chord = math.sqrt(max(rod_length_m * rod_length_m - height_m * height_m, 0.0)) / (
+        2.0 * anchor_radius_m
+    )
+    return 2.0 * math.asin(min(half_chord, 1.0))
+
+
+@njit(cache=True)
+def angle_per_height_rad_per_m(
+    rod_length_m: float, anchor_radius_m: float, angle_rad: float
+) -> float:
+    """``d(alpha)/dH = -H / (r^2 sin(alpha))`` (compiled)."""
+    return -platform_height_m(rod_length_m, anchor_radius_m, angle_rad) / (
+        anchor_radius_m * anchor_radius_m * math.sin(angle_rad)
+    )
+
+
+@njit(cache=True)
+def angle_curvature_rad_per_m2(
+    rod_length_m: float, anchor_radius_m: float, angle_rad: float
+) -> float:
+    """``d2(alpha)/dH2`` (compiled)."""
+    r2 = anchor_radius_m * anchor_radius_m
+    sine = math.sin(angle_rad)
+    first = angle_per_height_rad_per_m(rod_length_m, anchor_radius_m, angle_rad)
+    height = platform_height_m(rod_length_m, anchor_radius_m, angle_rad)
+    return -1.0 / (r2 * sine) + height * math.cos(angle_rad) * first / (r2 * sine * sine)
+
 
 @dataclass(frozen=True)
 class LinkageGeometry:
@@ -38,8 +82,7 @@ class LinkageGeometry:
 
     def height_m(self, angle_rad: float) -> float:
         """Platform height above the disc at disc angle ``angle_rad``."""
-        rod, r = self.rod_length_m, self.anchor_radius_m
-        return math.sqrt(rod * rod - 4.0 * r * r * math.sin(0.5 * angle_rad) ** 2)
+        return float(platform_height_m(self.rod_length_m, self.anchor_radius_m, angle_rad))
 
     def drop_m(self, angle_rad: float) -> float:
         """How far the platform has dropped from its highest position, ``l - H``."""
@@ -58,24 +101,17 @@ class LinkageGeometry:
             raise ValueError(
                 f"platform height {height_m} m is outside the linkage's reach [{lowest}, {rod}] m"
             )
-        half_chord = math.sqrt(max(rod * rod - height_m * height_m, 0.0)) / (2.0 * r)
-        return 2.0 * math.asin(min(half_chord, 1.0))
+        return float(disc_angle_for_height_rad(rod, r, height_m))
 
     def angle_per_height_rad_per_m(self, angle_rad: float) -> float:
         """Velocity ratio ``d(alpha)/dH = -H / (r^2 sin(alpha))``; singular at 0 and pi (dead
         points).
         """
-        r = self.anchor_radius_m
-        return -self.height_m(angle_rad) / (r * r * math.sin(angle_rad))
+        return float(angle_per_height_rad_per_m(self.rod_length_m, self.anchor_radius_m, angle_rad))
 
     def angle_curvature_rad_per_m2(self, angle_rad: float) -> float:
         """``d2(alpha)/dH2``, from ``d/dH (-H / (r^2 sin alpha))``."""
-        r2 = self.anchor_radius_m**2
-        sine = math.sin(angle_rad)
-        first = self.angle_per_height_rad_per_m(angle_rad)
-        return -1.0 / (r2 * sine) + self.height_m(angle_rad) * math.cos(angle_rad) * first / (
-            r2 * sine * sine
-        )
+        return float(angle_curvature_rad_per_m2(self.rod_length_m, self.anchor_radius_m, angle_rad))
 
     def interference_angle_rad(self) -> float:
         """Largest disc angle before the rods touch: waist ``r cos(alpha/2)`` equals
