@@ -1,6 +1,7 @@
 """Per-step physics time of each block, as the graph's nodes pay it (issue 12): each block's step
-methods timed inside a ``simulate`` of the default config (the same model code the nodes call),
-in microseconds per step, beside the whole step.
+methods (the wrappers around the compiled steps, which the nodes call) timed while the blocks are
+stepped one call at a time from Python, as the nodes step them, in microseconds per step; beside
+it, the whole step of that Python-stepped loop and of ``simulate``'s compiled loop.
 
     .venv/bin/python bench/bench_blocks.py [--duration S] [--set KEY=VALUE]...
 """
@@ -9,9 +10,11 @@ from __future__ import annotations
 
 import argparse
 import functools
+import sys
 import time
 from collections import defaultdict
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 from suspension_regen.config import resolve
@@ -21,6 +24,9 @@ from suspension_regen.model.quarter_car import QuarterCar
 from suspension_regen.model.road import RandomRoad
 from suspension_regen.model.storage import Storage
 from suspension_regen.simulation import simulate
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import step_blocks
 
 NODES: dict[str, list[tuple[type, str]]] = {
     "road_profile": [(RandomRoad, "step")],
@@ -50,6 +56,10 @@ def main() -> int:
     args = parser.parse_args()
     config = resolve(None, args.overrides, args.duration)
     simulate(resolve(None, args.overrides, 1.0), keep_trace=False)
+    step_blocks(resolve(None, args.overrides, 1.0))
+    start = time.perf_counter()
+    result = simulate(config, keep_trace=False)
+    compiled_wall = time.perf_counter() - start
     spent: dict[str, float] = defaultdict(float)
     originals = []
     for node, methods in NODES.items():
@@ -59,7 +69,7 @@ def main() -> int:
             setattr(owner, name, timed(spent, node, original))
     try:
         start = time.perf_counter()
-        result = simulate(config, keep_trace=False)
+        step_blocks(config)
         wall = time.perf_counter() - start
     finally:
         for owner, name, original in originals:
@@ -67,11 +77,18 @@ def main() -> int:
     steps = result.metrics["steps"]
     print(
         f"{args.duration:g} s on the default config ({' '.join(args.overrides) or 'no overrides'}),"
-        f" {steps} steps: {wall / steps * 1e6:.1f} us per step in all,"
-        f" {args.duration / wall:.1f} x real time"
+        f" {steps} steps"
+    )
+    print(
+        f"  blocks stepped from Python, as the nodes step them: {wall / steps * 1e6:.1f} us per"
+        f" step in all ({args.duration / wall:.1f} x real time); of which"
     )
     for node in NODES:
-        print(f"  {node:20s} {spent[node] / steps * 1e6:8.1f} us per step")
+        print(f"    {node:20s} {spent[node] / steps * 1e6:8.2f} us per step")
+    print(
+        f"  simulate's compiled loop: {compiled_wall / steps * 1e6:.2f} us per step"
+        f" ({args.duration / compiled_wall:.0f} x real time)"
+    )
     return 0
 
 

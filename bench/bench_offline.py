@@ -25,7 +25,8 @@ from suspension_regen.simulation import simulate
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import arguments, best_of
 
-TARGET_REAL_TIME_FACTOR = 200.0
+TARGET_LSIM_RATIO = 2.0
+"""The runner is to be at least this many times as fast as scipy's lsim with a zero-order hold."""
 
 
 def main() -> None:
@@ -34,6 +35,7 @@ def main() -> None:
     config = resolve(
         None, ["sim.rate_hz=1000.0", "active_controller.mode=passive"], duration_s=args.duration
     )
+    simulate(resolve(None, ["active_controller.mode=passive"], duration_s=1.0))
     runner_s, result = best_of(args.repeat, lambda: simulate(config))
 
     a, b = continuous_matrices(quarter_car_parameters(config))
@@ -51,7 +53,7 @@ def main() -> None:
     travel = result.trace["suspension_travel_m"]
     scale = float(np.max(np.abs(travel)))
     rows = [
-        ("offline runner (step interface)", runner_s),
+        ("offline runner (compiled loop)", runner_s),
         ("scipy.signal.lsim, zero-order hold", zoh_s),
         ("scipy.signal.lsim, linear interpolation", foh_s),
     ]
@@ -73,10 +75,11 @@ def main() -> None:
         "  max |runner - lsim(zoh)|    suspension travel:"
         f" {np.max(np.abs(travel - zoh_travel)) / scale:.2e} of its peak"
     )
-    factor = args.duration / runner_s
-    verdict = "meets" if factor >= TARGET_REAL_TIME_FACTOR else "MISSES"
+    ratio = zoh_s / runner_s
+    verdict = "meets" if ratio >= TARGET_LSIM_RATIO else "MISSES"
     print(
-        f"  runner {verdict} the target of {TARGET_REAL_TIME_FACTOR:g} x real time ({factor:.0f} x)"
+        f"  runner {verdict} the target of {TARGET_LSIM_RATIO:g} x the speed of lsim(zoh)"
+        f" ({ratio:.2f} x)"
     )
 
 

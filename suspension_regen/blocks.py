@@ -345,18 +345,31 @@ def compile_lock() -> Iterator[None]:
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-def warm_up_harvester(config: Config) -> None:
-    """Step a throwaway linkage-generator once in every drive, so that its compiled kernels are
-    loaded (from numba's cache, or compiled, one process at a time) before a run starts rather
-    than in its first steps.
+def warm_up(config: Config, block: str) -> None:
+    """Step a throwaway copy of ``block`` (a node name) once, so that its compiled step is loaded
+    (from numba's cache, or compiled, one process at a time) before a run starts rather than in
+    its first steps: numba compiles a step, and everything it calls, at its first call.
     """
     from suspension_regen.model.kinds import Drive
+    from suspension_regen.model.quarter_car import QuarterCarState
 
     with compile_lock():
-        harvester = build_harvester(config)
-        for drive in Drive:
-            with contextlib.suppress(ValueError):  # a compliant linkage takes no inverter drive
-                harvester.step(0.0, 0.05, 0.0, 40.0, 0.05, 100.0, drive)
+        if block == "road_profile":
+            SineRoad(0.0, 1.0, 1.0, period_s(config)).step()  # every road has the same step
+        elif block == "quarter_car":
+            plant = build_plant(config, 0.0)
+            plant.observe(0.0)
+            plant.advance(0.0, 0.0, 0.0)
+        elif block == "active_controller":
+            build_controller(config).step(
+                QuarterCarState(*[0.0] * len(QuarterCarState._fields)), 0.0
+            )
+        elif block == "linkage_generator":
+            build_harvester(config).step(0.0, 0.05, 0.0, 40.0, 0.05, 0.0, Drive.OFF)
+        elif block == "rectifier_supercap":
+            build_storage(config).step(0.0, 0.0)
+        else:
+            raise ValueError(f"no block {block!r}")
 
 
 def inverter_parameters(config: Config) -> InverterParameters:

@@ -79,33 +79,51 @@ class ProfileEstimate:
         self.usable = True
         self._grid: list[float] = []
 
-    def add(self, distance_m: float, height_m: float) -> None:
-        if not self.usable:
+    def add_arrays(self, distances_m: np.ndarray, heights_m: np.ndarray) -> None:
+        """The road at consecutive steps: each point of the equal-distance grid (``spacing_m``
+        apart, by repeated addition) that they pass is the straight line between the two samples
+        around it.
+        """
+        if not self.usable or distances_m.size == 0:
             return
         if self.previous is None:
-            self.previous = (distance_m, height_m)
-            self.next_m = distance_m
-            return
+            self.previous = (float(distances_m[0]), float(heights_m[0]))
+            self.next_m = self.previous[0]
+            distances_m, heights_m = distances_m[1:], heights_m[1:]
+            if distances_m.size == 0:
+                return
         d0, h0 = self.previous
-        if distance_m <= d0:
-            self.usable = False
-            return
         if self.welch is None:
-            self.spacing_m = distance_m - d0
+            self.spacing_m = float(distances_m[0]) - d0
             try:
                 plan = iso8608.welch_plan(self.spacing_m, self.expected_samples)
             except ValueError:
                 self.usable = False
                 return
             self.welch = iso8608.StreamingWelch(plan)
-        grid = self._grid
-        while self.next_m < distance_m:
-            grid.append(h0 + (height_m - h0) * (self.next_m - d0) / (distance_m - d0))
-            self.next_m += self.spacing_m
-        if len(grid) >= 4096:
-            self.welch.feed(grid)
-            grid.clear()
-        self.previous = (distance_m, height_m)
+        starts = np.concatenate(([d0], distances_m[:-1]))
+        if not np.all(distances_m > starts):
+            self.usable = False
+            return
+        last = float(distances_m[-1])
+        count = max(0, math.ceil((last - self.next_m) / self.spacing_m)) + 2
+        steps = np.full(count, self.spacing_m)
+        steps[0] = self.next_m
+        grid_m = np.cumsum(steps)
+        passed = int(np.searchsorted(grid_m, last, side="left"))
+        points = grid_m[:passed]
+        after = np.searchsorted(distances_m, points, side="right")
+        start_m = np.concatenate(([d0], distances_m))[after]
+        start_h = np.concatenate(([h0], heights_m))[after]
+        end_m, end_h = distances_m[after], heights_m[after]
+        self._grid.extend(
+            (start_h + (end_h - start_h) * (points - start_m) / (end_m - start_m)).tolist()
+        )
+        self.next_m = float(grid_m[passed])
+        if len(self._grid) >= 4096:
+            self.welch.feed(self._grid)
+            self._grid.clear()
+        self.previous = (last, float(heights_m[-1]))
 
     def roughness_m3(self) -> float | None:
         if not self.usable or self.welch is None:
@@ -167,8 +185,7 @@ class MetricsAccumulator:
         if self.random_road:
             self.ceiling_sum += float(np.sum(self._ceiling_weights(distances_m) * speeds_mps))
         if self.roughness_estimate is not None:
-            for distance_m, height_m in zip(distances_m.tolist(), heights_m.tolist(), strict=True):
-                self.roughness_estimate.add(distance_m, height_m)
+            self.roughness_estimate.add_arrays(distances_m, heights_m)
         self.last_distance_m = float(distances_m[-1])
         self.last_speed_mps = float(speeds_mps[-1])
 

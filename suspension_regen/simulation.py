@@ -20,7 +20,6 @@ The plant starts at rest in static equilibrium on the first road sample.
 from __future__ import annotations
 
 import math
-from array import array
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -33,16 +32,24 @@ from suspension_regen.blocks import (
     build_plant,
     build_road,
     build_storage,
+    compile_lock,
     period_s,
     step_count,
-    warm_up_harvester,
 )
 from suspension_regen.config import Config
 from suspension_regen.errors import DivergenceError
 from suspension_regen.metrics import MetricsAccumulator
+from suspension_regen.model.chain import (
+    CONTROLLER_BLOCK,
+    LINKAGE_BLOCK,
+    PLANT_BLOCK,
+    ROAD_BLOCK,
+    STORAGE_BLOCK,
+    run_steps,
+)
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
-from suspension_regen.model.kinds import ControllerMode, Drive
+from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.model.road import RoadSample
 from suspension_regen.progress import Progress
@@ -85,65 +92,6 @@ PLANT_COLUMNS: tuple[str, ...] = RoadSample._fields + QuarterCarState._fields + 
 ENERGY_COLUMNS: tuple[str, ...] = EnergyRow._fields
 
 
-class EnergyChain:
-    """Controller, linkage-generator and bus composed for one step, as the graph exchanges them."""
-
-    def __init__(self, config: Config) -> None:
-        self.controller = build_controller(config)
-        self.harvester = build_harvester(config)
-        self.storage = build_storage(config)
-        self.period_s = period_s(config)
-        self.mechanical_input_j = 0.0
-
-    def step(self, state: QuarterCarState) -> EnergyRow:
-        """The command, the linkage's response and the bus after it, for a plant at ``state``."""
-        command = self.controller.step(state, self.storage.capacitor_voltage_v)
-        source_v, source_ohm = self.storage.thevenin()
-        harvest = self.harvester.step(
-            state.suspension_travel_m,
-            state.body_velocity_mps - state.wheel_velocity_mps,
-            state.body_accel_mps2 - state.wheel_accel_mps2,
-            source_v,
-            source_ohm,
-            command.force_n,
-            command.drive,
-        )
-        bus = self.storage.step(harvest.dc_charge_c, harvest.dc_square_a2s)
-        return EnergyRow(
-            command.force_n,
-            Drive(command.drive).code,
-            harvest.force_n,
-            harvest.disc_angle_rad,
-            harvest.disc_speed_rad_s,
-            harvest.disc_torque_n_m,
-            harvest.rotor_angle_rad,
-            harvest.rotor_speed_rad_s,
-            harvest.electromagnetic_torque_n_m,
-            float(harvest.engaged),
-            float(harvest.end_stop),
-            *harvest.phase_currents_a,
-            harvest.dc_peak_current_a,
-            harvest.dc_energy_j / self.period_s,
-            harvest.mechanical_energy_j / self.period_s,
-            bus.capacitor_voltage_v,
-            bus.terminal_voltage_v,
-            bus.terminal_current_a,
-        )
-
-    def audit(self, steps: int, stops_j: float) -> EnergyAudit:
-        """Where the energy went over ``steps`` steps, from every block's ledger (``stops_j``: the
-        plant's bump stops' share).
-        """
-        return energy_audit(
-            self.mechanical_input_j,
-            self.harvester.ledger,
-            self.storage.ledger,
-            steps,
-            self.storage.capacitor_voltage_v,
-            stops_j,
-        )
-
-
 @dataclass(frozen=True)
 class RunResult:
     """Time series of every signal, one row per exchange step (empty unless kept), the run's
@@ -165,22 +113,29 @@ def trace_columns(config: Config) -> tuple[str, ...]:
     )
 
 
-PROGRESS_EVERY_STEPS = 1000
 BLOCK_STEPS = 4096
-"""Steps a run holds before it hands them on (to its metrics, to ``on_block``): its memory, unless
-the trace is kept."""
+"""Steps a run holds before it hands them on (to its metrics, to ``on_block``, to ``progress``):
+its memory, unless the trace is kept."""
 
 TraceBlock = dict[str, np.ndarray]
+_BLOCK_NAMES = {
+    ROAD_BLOCK: "road_profile",
+    PLANT_BLOCK: "quarter_car",
+    CONTROLLER_BLOCK: "active_controller",
+    LINKAGE_BLOCK: "linkage_generator",
+    STORAGE_BLOCK: "rectifier_supercap",
+}
 
 
-def _diverged_block(state: QuarterCarState, work: float, energy: EnergyRow | None) -> str:
+def _diverged_block(row: np.ndarray) -> str:
     """The first block, in the order a step passes through them, whose output is not finite."""
-    if energy is not None:
-        if not math.isfinite(energy.commanded_force_n):
+    energy = row[len(PLANT_COLUMNS) :]
+    if energy.size:
+        if not math.isfinite(energy[0]):
             return "active_controller"
-        if not math.isfinite(sum(energy[2:17])):
+        if not math.isfinite(float(np.sum(energy[2:17]))):
             return "linkage_generator"
-        if not math.isfinite(sum(energy[17:])):
+        if not math.isfinite(float(np.sum(energy[17:]))):
             return "rectifier_supercap"
     return "quarter_car"
 
@@ -194,77 +149,93 @@ def simulate(
     """Run the blocks for ``sim.duration_s`` and compute the metrics (``progress`` counts the
     simulated time as it goes).
 
-    The metrics are accumulated as the run goes, ``BLOCK_STEPS`` steps at a time, and each block
-    of the trace is handed to ``on_block`` (to stream it to a file); only with ``keep_trace``
-    does the result hold the whole trace, so a run without it stays flat in memory however long
-    it is.
+    The blocks step in the compiled loop ``model.chain.run_steps``, ``BLOCK_STEPS`` steps at a
+    time; the metrics are accumulated block by block, and each block of the trace is handed to
+    ``on_block`` (to stream it to a file); only with ``keep_trace`` does the result hold the whole
+    trace, so a run without it stays flat in memory however long it is.
     """
     road = build_road(config)
     first = road.step()
+    sample = np.array(first)
     plant = build_plant(config, first.height_m)
-    chain = None
-    if config["active_controller.mode"] != ControllerMode.PASSIVE:
-        warm_up_harvester(config)
-        chain = EnergyChain(config)
+    with_chain = config["active_controller.mode"] != ControllerMode.PASSIVE
+    controller = build_controller(config)
+    harvester = build_harvester(config)
+    storage = build_storage(config)
     columns = trace_columns(config)
     accumulator = MetricsAccumulator(config)
     kept: list[np.ndarray] = []
+    table = np.zeros((BLOCK_STEPS, len(PLANT_COLUMNS) + len(ENERGY_COLUMNS)))
+    record = np.zeros(4)
+    steps = step_count(config)
+    done = 0
 
-    def hand_on(values: array[float]) -> None:
-        table = np.array(values, dtype=float).reshape(-1, len(columns))
-        block_trace = {name: table[:, column] for column, name in enumerate(columns)}
+    def run(count: int) -> int:
+        return int(
+            run_steps(
+                count,
+                sample,
+                road.state,
+                road.kernel_arrays,
+                plant.state,
+                plant.kernel_arrays,
+                with_chain,
+                controller.state,
+                controller.kernel_params,
+                harvester.state,
+                harvester.kernel_params,
+                harvester.generator.current_state,
+                harvester.ledger.electrical.values,
+                harvester.generator.kernel_params,
+                storage.state,
+                storage.kernel_params,
+                record,
+                done,
+                table,
+            )
+        )
+
+    with compile_lock():  # the loop and every step it calls compile, or load, at its first call
+        run(0)
+    while done < steps:
+        count = min(BLOCK_STEPS, steps - done)
+        road.reserve(count)
+        try:
+            ran = run(count)
+        except (ArithmeticError, ValueError) as error:
+            raise DivergenceError(
+                f"step {int(record[0])}: the {_BLOCK_NAMES[int(record[1])]} block failed"
+                f" ({error.__class__.__name__}: {error}); the run diverged"
+            ) from None
+        if record[3]:
+            raise DivergenceError(
+                f"step {done + ran}: the {_diverged_block(table[ran, : len(columns)])} block's"
+                " state is no longer finite; the run diverged"
+            )
+        block_table = table[:ran, : len(columns)].copy()
+        block_trace = {name: block_table[:, column] for column, name in enumerate(columns)}
         accumulator.add_trace(block_trace)
         if on_block is not None:
             on_block(block_trace)
         if keep_trace:
-            kept.append(table)
-
-    values = array("d")
-    sample = first
-    steps = step_count(config)
-    block = ""
-    for step in range(steps):
-        if progress is not None and step % PROGRESS_EVERY_STEPS == 0 and step:
-            progress.advance(PROGRESS_EVERY_STEPS * period_s(config))
-        try:
-            block = "road_profile"
-            upcoming = road.step()
-            block = "quarter_car"
-            state = plant.observe(sample.height_m)
-            block = "linkage_generator"
-            energy = None if chain is None else chain.step(state)
-            force = 0.0 if energy is None else energy.linkage_force_n
-            block = "quarter_car"
-            work = plant.advance(sample.height_m, upcoming.height_m, force)
-        except (ArithmeticError, ValueError) as error:
-            raise DivergenceError(
-                f"step {step}: the {block} block failed ({error.__class__.__name__}: {error});"
-                " the run diverged"
-            ) from None
-        if not math.isfinite(work + state.body_position_m + state.wheel_velocity_mps) or (
-            energy is not None and not math.isfinite(sum(energy))
-        ):
-            raise DivergenceError(
-                f"step {step}: the {_diverged_block(state, work, energy)} block's state is no"
-                " longer finite; the run diverged"
-            )
-        values.extend(sample)
-        values.extend(state)
-        values.extend(Actuation(force, work))
-        if chain is not None and energy is not None:
-            chain.mechanical_input_j -= work
-            values.extend(energy)
-        sample = upcoming
-        if (step + 1) % BLOCK_STEPS == 0:
-            hand_on(values)
-            values = array("d")
-    if values:
-        hand_on(values)
-    audit = None if chain is None else chain.audit(steps, plant.end_stop_j)
-    table = np.concatenate(kept) if kept else np.zeros((0, len(columns)))
+            kept.append(block_table)
+        done += ran
+        if progress is not None:
+            progress.advance(ran * period_s(config))
+    audit = None
+    if with_chain:
+        audit = energy_audit(
+            float(record[2]),
+            harvester.ledger,
+            storage.ledger,
+            steps,
+            storage.capacitor_voltage_v,
+            plant.end_stop_j,
+        )
+    trace_table = np.concatenate(kept) if kept else np.zeros((0, len(columns)))
     return RunResult(
         config=config,
-        trace={name: table[:, column] for column, name in enumerate(columns)},
+        trace={name: trace_table[:, column] for column, name in enumerate(columns)},
         metrics=accumulator.metrics(audit, plant.air_time_s, plant.end_stop_time_s),
         audit=audit,
     )

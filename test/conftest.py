@@ -12,6 +12,21 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 101))
 
 
+@pytest.fixture(scope="session", autouse=True)
+def compiled_kernels():
+    """Every block's compiled step and ``simulate``'s loop loaded before the first test: on a fresh
+    checkout they compile here, once, in one process, rather than in the first tests' node
+    processes at once (each of which would wait for the others' compiles)."""
+    from suspension_regen.blocks import warm_up
+    from suspension_regen.config import NODE_NAMES, resolve
+    from suspension_regen.simulation import simulate
+
+    config = resolve(None, [], 0.01)
+    for block in NODE_NAMES:
+        warm_up(config, block)
+    simulate(config)
+
+
 def default_signal_dispositions() -> None:
     """``preexec_fn`` of a child a test signals: SIGINT and SIGTERM as a terminal's child has them,
     whatever this test run inherited (a background job of a shell ignores SIGINT).

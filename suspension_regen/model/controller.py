@@ -37,12 +37,14 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
+from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.kinds import (
+    DRIVES,
     ENERGY_AWARE_LAWS,
     MODE_LAWS,
     MODES,
-    UNCONTROLLED_MODES,
     ControlLaw,
     ControllerMode,
     Drive,
@@ -131,19 +133,37 @@ def lqr_gains(params: QuarterCarParameters, settings: ControllerSettings) -> Lqr
     return LqrDesign(gains=gains[0], riccati=riccati, a=a, b=b, q=q, r=r, n=n)
 
 
-def _state_vector(plant: QuarterCarState) -> np.ndarray:
-    return np.array(
-        [
-            plant.body_velocity_mps,
-            plant.wheel_velocity_mps,
-            plant.suspension_travel_m,
-            plant.tire_deflection_m,
-        ]
-    )
+MODE_CODES = {mode: float(index) for index, mode in enumerate(MODES)}
+"""The number the compiled step knows each mode by (its place in ``MODES``)."""
+LAW_CODES = {None: 0.0, ControlLaw.SKYHOOK: 1.0, ControlLaw.GROUNDHOOK: 2.0, ControlLaw.LQR: 3.0}
+NO_LAW, SKYHOOK_LAW, GROUNDHOOK_LAW, LQR_LAW = 0.0, 1.0, 2.0, 3.0
+ACTIVE_SKYHOOK_CODE = MODE_CODES[ControllerMode.ACTIVE_SKYHOOK]
+ACTIVE_LQR_CODE = MODE_CODES[ControllerMode.ACTIVE_LQR]
+ENERGY_AWARE_CODE = MODE_CODES[ControllerMode.ENERGY_AWARE]
+UNCONTROLLED_CODES = (
+    MODE_CODES[ControllerMode.PASSIVE],
+    MODE_CODES[ControllerMode.REGEN],
+)
+OFF_CODE, REGENERATE_CODE, MOTOR_CODE = Drive.OFF.code, Drive.REGENERATE.code, Drive.MOTOR.code
+(
+    K_MODE,
+    K_LAW,
+    K_SKYHOOK,
+    K_GROUNDHOOK,
+    K_PASSIVE,
+    K_FORCE_LIMIT,
+    K_SPEND_ABOVE,
+    K_HARVEST_BELOW,
+    K_GAINS,
+) = range(9)
+"""Slots of the controller's parameter array; the four LQR gains from ``K_GAINS`` on."""
+UNDECIDED, HARVESTING, SPENDING = -1.0, 0.0, 1.0
+"""The energy-aware mode's state: not yet decided, harvesting, spending."""
 
 
 class Controller:
-    """The controller of one mode; :meth:`step` once per exchange step."""
+    """The controller of one mode; :meth:`step` once per exchange step, the compiled
+    :func:`controller_step` on its arrays."""
 
     def __init__(self, settings: ControllerSettings, plant: QuarterCarParameters) -> None:
         if settings.mode not in MODES:
@@ -159,50 +179,103 @@ class Controller:
             raise ValueError("harvest_below_voltage_v must not exceed spend_above_voltage_v")
         self.settings = settings
         law = law_of(settings)
-        self._law = law
-        self._lqr = lqr_gains(plant, settings).gains if law == ControlLaw.LQR else None
-        self._spending: bool | None = None
+        params = np.zeros(K_GAINS + 4)
+        params[K_MODE] = MODE_CODES[ControllerMode(settings.mode)]
+        params[K_LAW] = LAW_CODES[law]
+        params[K_SKYHOOK] = settings.skyhook_damping_n_s_per_m
+        params[K_GROUNDHOOK] = settings.groundhook_damping_n_s_per_m
+        params[K_PASSIVE] = settings.passive_damping_n_s_per_m
+        params[K_FORCE_LIMIT] = settings.force_limit_n
+        params[K_SPEND_ABOVE] = settings.spend_above_voltage_v
+        params[K_HARVEST_BELOW] = settings.harvest_below_voltage_v
+        if law == ControlLaw.LQR:
+            params[K_GAINS:] = lqr_gains(plant, settings).gains
+        self.kernel_params = params
+        self.state = np.array([UNDECIDED])
 
     def law_force_n(self, plant: QuarterCarState) -> float:
         """The control law's force, before the mode's limits."""
-        s = self.settings
-        relative = plant.body_velocity_mps - plant.wheel_velocity_mps
-        if self._law == ControlLaw.SKYHOOK:
-            force = (
-                -s.skyhook_damping_n_s_per_m * plant.body_velocity_mps
-                - s.passive_damping_n_s_per_m * relative
+        return float(
+            law_force_n(
+                self.kernel_params,
+                plant.body_velocity_mps,
+                plant.wheel_velocity_mps,
+                plant.suspension_travel_m,
+                plant.tire_deflection_m,
             )
-        elif self._law == ControlLaw.GROUNDHOOK:
-            force = (
-                s.groundhook_damping_n_s_per_m * plant.wheel_velocity_mps
-                - s.passive_damping_n_s_per_m * relative
-            )
-        elif self._lqr is not None:
-            force = -float(self._lqr @ _state_vector(plant))
-        else:
-            return 0.0
-        return max(-s.force_limit_n, min(s.force_limit_n, force))
+        )
 
     def step(self, plant: QuarterCarState, capacitor_voltage_v: float) -> Command:
         """The command for this step from the plant state and the supercapacitor voltage."""
-        mode = self.settings.mode
-        if mode in UNCONTROLLED_MODES:
-            return Command(0.0, Drive.OFF)
-        force = self.law_force_n(plant)
-        if mode in (ControllerMode.ACTIVE_SKYHOOK, ControllerMode.ACTIVE_LQR):
-            return Command(force, Drive.MOTOR)
-        if mode == ControllerMode.ENERGY_AWARE:
-            s = self.settings
-            if self._spending is None:
-                self._spending = capacitor_voltage_v >= s.spend_above_voltage_v
-            elif self._spending and capacitor_voltage_v <= s.harvest_below_voltage_v:
-                self._spending = False
-            elif not self._spending and capacitor_voltage_v >= s.spend_above_voltage_v:
-                self._spending = True
-            if self._spending:
-                return Command(force, Drive.MOTOR)
-        relative = plant.body_velocity_mps - plant.wheel_velocity_mps
-        return Command(force if force * relative < 0.0 else 0.0, Drive.REGENERATE)
+        force, drive = controller_step(
+            self.state,
+            self.kernel_params,
+            plant.body_velocity_mps,
+            plant.wheel_velocity_mps,
+            plant.suspension_travel_m,
+            plant.tire_deflection_m,
+            capacitor_voltage_v,
+        )
+        return Command(force, DRIVES[int(drive)])
+
+
+@njit(cache=True)
+def law_force_n(
+    k: FloatArray,
+    body_velocity_mps: float,
+    wheel_velocity_mps: float,
+    suspension_travel_m: float,
+    tire_deflection_m: float,
+) -> float:
+    """The control law's force, held to the force limit (compiled)."""
+    relative = body_velocity_mps - wheel_velocity_mps
+    law = k[K_LAW]
+    if law == SKYHOOK_LAW:
+        force = -k[K_SKYHOOK] * body_velocity_mps - k[K_PASSIVE] * relative
+    elif law == GROUNDHOOK_LAW:
+        force = k[K_GROUNDHOOK] * wheel_velocity_mps - k[K_PASSIVE] * relative
+    elif law == LQR_LAW:
+        state = np.array(
+            [body_velocity_mps, wheel_velocity_mps, suspension_travel_m, tire_deflection_m]
+        )
+        force = -np.dot(k[K_GAINS:], state)
+    else:
+        return 0.0
+    limit = k[K_FORCE_LIMIT]
+    return float(max(-limit, min(limit, force)))
+
+
+@njit(cache=True)
+def controller_step(
+    s: FloatArray,
+    k: FloatArray,
+    body_velocity_mps: float,
+    wheel_velocity_mps: float,
+    suspension_travel_m: float,
+    tire_deflection_m: float,
+    capacitor_voltage_v: float,
+) -> tuple[float, float]:
+    """The command for this step, as a force and a drive code (compiled; ``s`` holds the
+    energy-aware mode's state)."""
+    mode = k[K_MODE]
+    if mode in UNCONTROLLED_CODES:
+        return 0.0, OFF_CODE
+    force = law_force_n(
+        k, body_velocity_mps, wheel_velocity_mps, suspension_travel_m, tire_deflection_m
+    )
+    if mode in (ACTIVE_SKYHOOK_CODE, ACTIVE_LQR_CODE):
+        return force, MOTOR_CODE
+    if mode == ENERGY_AWARE_CODE:
+        if s[0] == UNDECIDED:
+            s[0] = SPENDING if capacitor_voltage_v >= k[K_SPEND_ABOVE] else HARVESTING
+        elif s[0] == SPENDING and capacitor_voltage_v <= k[K_HARVEST_BELOW]:
+            s[0] = HARVESTING
+        elif s[0] == HARVESTING and capacitor_voltage_v >= k[K_SPEND_ABOVE]:
+            s[0] = SPENDING
+        if s[0] == SPENDING:
+            return force, MOTOR_CODE
+    relative = body_velocity_mps - wheel_velocity_mps
+    return (force if force * relative < 0.0 else 0.0), REGENERATE_CODE
 
 
 def law_of(settings: ControllerSettings) -> ControlLaw | None:

@@ -27,9 +27,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 from numba import njit
 
+from suspension_regen.model.arrays import FloatArray, Slot
 from suspension_regen.model.kinds import ElectricalModel, EmfShape
 from suspension_regen.model.rectifier import (
     SIX_PULSE_MEAN_PER_PHASE_PEAK,
@@ -75,9 +75,6 @@ class GeneratorParameters:
     substeps_per_electrical_period: int = 24
 
 
-FloatArray = npt.NDArray[np.float64]
-"""A plain float64 array: the state a compiled kernel works on."""
-
 _TALLY_FIELDS = (
     "emf_j",
     "copper_j",
@@ -95,19 +92,6 @@ EMF, COPPER, MAGNETIC, DIODE, COMMUTATION, DC_CHARGE, DC_SQUARE, DC_ENERGY, DC_P
 )
 
 
-class _TallyField:
-    """One named slot of the tally's array, read and written as a float."""
-
-    def __set_name__(self, owner: type, name: str) -> None:
-        self.index = _TALLY_FIELDS.index(name)
-
-    def __get__(self, tally: ElectricalTally, owner: type | None = None) -> float:
-        return float(tally.values[self.index])
-
-    def __set__(self, tally: ElectricalTally, value: float) -> None:
-        tally.values[self.index] = value
-
-
 class ElectricalTally:
     """Energy and charge of the electrical side, accumulated over sub-steps (held in one array the
     compiled kernel updates).
@@ -115,16 +99,16 @@ class ElectricalTally:
 
     __slots__ = ("values",)
 
-    emf_j = _TallyField()
-    copper_j = _TallyField()
-    magnetic_j = _TallyField()
-    diode_j = _TallyField()
-    commutation_j = _TallyField()
-    dc_charge_c = _TallyField()
-    dc_square_a2s = _TallyField()
-    dc_energy_j = _TallyField()
-    dc_peak_a = _TallyField()
-    switch_j = _TallyField()
+    emf_j = Slot(EMF, "values")
+    copper_j = Slot(COPPER, "values")
+    magnetic_j = Slot(MAGNETIC, "values")
+    diode_j = Slot(DIODE, "values")
+    commutation_j = Slot(COMMUTATION, "values")
+    dc_charge_c = Slot(DC_CHARGE, "values")
+    dc_square_a2s = Slot(DC_SQUARE, "values")
+    dc_energy_j = Slot(DC_ENERGY, "values")
+    dc_peak_a = Slot(DC_PEAK, "values")
+    switch_j = Slot(SWITCH, "values")
 
     def __init__(self) -> None:
         self.values: FloatArray = np.zeros(len(_TALLY_FIELDS))

@@ -37,6 +37,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from suspension_regen.model.arrays import FloatArray, Slot
 from suspension_regen.model.generator import (
     COMMUTATION,
     COPPER,
@@ -49,7 +50,6 @@ from suspension_regen.model.generator import (
     MAGNETIC,
     SWITCH,
     ElectricalTally,
-    FloatArray,
     Generator,
     GeneratorParameters,
     electrical_substep,
@@ -184,19 +184,6 @@ CLUTCH_CODES = {Clutch.LOCKED: LOCKED_CODE, Clutch.ONE_WAY: ONE_WAY_CODE, Clutch
 OFF_CODE, MOTOR_CODE = Drive.OFF.code, Drive.MOTOR.code
 
 
-class _LedgerField:
-    """One named slot of the harvester's state array, read and written as a float."""
-
-    def __init__(self, index: int) -> None:
-        self.index = index
-
-    def __get__(self, ledger: HarvesterLedger, owner: type | None = None) -> float:
-        return float(ledger.state[self.index])
-
-    def __set__(self, ledger: HarvesterLedger, value: float) -> None:
-        ledger.state[self.index] = value
-
-
 class HarvesterLedger:
     """Energy totals of the mechanical and electrical side since the start of the run, read from
     the arrays the compiled step updates.
@@ -207,14 +194,14 @@ class HarvesterLedger:
 
     __slots__ = ("electrical", "state")
 
-    mechanical_j = _LedgerField(L_MECHANICAL)
-    end_stop_j = _LedgerField(L_END_STOP)
-    gear_j = _LedgerField(L_GEAR)
-    friction_j = _LedgerField(L_FRICTION)
-    clutch_j = _LedgerField(L_CLUTCH)
-    rotor_kinetic_change_j = _LedgerField(L_ROTOR_KINETIC)
-    torsion_change_j = _LedgerField(L_TORSION)
-    peak_dc_current_a = _LedgerField(L_PEAK_DC)
+    mechanical_j = Slot(L_MECHANICAL)
+    end_stop_j = Slot(L_END_STOP)
+    gear_j = Slot(L_GEAR)
+    friction_j = Slot(L_FRICTION)
+    clutch_j = Slot(L_CLUTCH)
+    rotor_kinetic_change_j = Slot(L_ROTOR_KINETIC)
+    torsion_change_j = Slot(L_TORSION)
+    peak_dc_current_a = Slot(L_PEAK_DC)
 
     def __init__(
         self, state: FloatArray | None = None, electrical: ElectricalTally | None = None

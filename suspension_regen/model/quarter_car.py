@@ -32,13 +32,15 @@ off or reach a stop give exactly the results of the linear plant.
 
 from __future__ import annotations
 
-import functools
-import itertools
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
+
+from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.matrix_exponential import expm
+from suspension_regen.model.matrix_exponential import product as _product
 
 GRAVITY_MPS2 = 9.80665
 CHORD_ACCEL_BOUND_MPS2 = 500.0
@@ -187,24 +189,6 @@ def phase_matrix(
     return m
 
 
-def _van_loan(
-    matrix: np.ndarray, weight: np.ndarray, duration_s: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """``exp(M t)`` and ``\\int_0^t exp(M' s) W exp(M s) ds`` (Van Loan, 1978), so that the
-    integral of ``z' W z`` along the exact solution from ``z0`` is ``z0' G z0``.
-    """
-    from scipy.linalg import expm
-
-    n = matrix.shape[0]
-    block = np.zeros((2 * n, 2 * n))
-    block[:n, :n] = -matrix.T
-    block[:n, n:] = weight
-    block[n:, n:] = matrix
-    exponential = expm(block * duration_s)
-    propagator = exponential[n:, n:]
-    return propagator, propagator.T @ exponential[:n, n:]
-
-
 class QuarterCarState(NamedTuple):
     """Plant state and outputs at the start of an exchange step.
 
@@ -225,15 +209,54 @@ class QuarterCarState(NamedTuple):
     """k_t (x_g - x_w): tyre load above the static load; below -static load the wheel lifts off."""
 
 
+(
+    S_BODY_VELOCITY,
+    S_WHEEL_VELOCITY,
+    S_BODY_POSITION,
+    S_WHEEL_POSITION,
+    S_HELD_FORCE,
+    S_IN_CONTACT,
+    S_ZONE,
+    S_AIR_TIME,
+    S_END_STOP_TIME,
+    S_END_STOP_J,
+) = range(10)
+"""Slots of the plant's state array."""
+STATE_SLOTS = 10
+(
+    C_STATIC_LOAD,
+    C_TIRE_STIFFNESS,
+    C_CLEARANCE,
+    C_FREE_LOW,
+    C_FREE_HIGH,
+    C_HAS_STOPS,
+    C_COMPRESSION,
+    C_EXTENSION,
+    C_STOP_STIFFNESS,
+    C_PERIOD,
+) = range(10)
+"""Slots of the plant's scalar parameters (the first of its kernel arrays)."""
+PHASES = (
+    (True, FREE),
+    (True, EXTENSION_STOP),
+    (True, COMPRESSION_STOP),
+    (False, FREE),
+    (False, EXTENSION_STOP),
+    (False, COMPRESSION_STOP),
+)
+"""Every phase of the plant, in the order of the kernel arrays' first index."""
+
+
 class QuarterCar:
-    """Quarter car stepped exactly at a fixed exchange period.
+    """Quarter car stepped exactly at a fixed exchange period: the compiled :func:`plant_observe`
+    and :func:`plant_advance` on the plant's arrays.
 
     Attributes:
-        air_time_s: time the wheel has spent in the air since the start (lift-off to touchdown,
-            exact).
-        end_stop_time_s: time the travel has spent beyond an end stop (exact).
-        end_stop_j: energy the stops have taken from the suspension (the elastic energy they
-            hold now and what their damping dissipated).
+        kernel_arrays: the plant's parameters as the compiled step reads them: scalars, the free
+            phase's propagator, its road and force inputs, its acceleration rows, and per phase
+            (``PHASES``) the phase matrix, the whole-step propagator and stop heat, the
+            propagators to the step's sample points, and the stop damping's weight.
+        state: the state array (slots ``S_``).
     """
 
     def __init__(
@@ -246,87 +269,48 @@ class QuarterCar:
         self.params = params
         self.period_s = period_s
         self.stops = stops
-        a, b = continuous_matrices(params)
-        road_ramp = np.zeros((5, 5))
-        road_ramp[:4, :4] = a
-        road_ramp[:4, 4] = b[:, 0]
-        ramp_input = np.zeros((5, 2))
-        ramp_input[4, 0] = 1.0
-        ramp_input[:4, 1] = b[:, 1]
-        ad, bd = zero_order_hold(road_ramp, ramp_input, period_s)
-        from_height = ad[:4, 4] - bd[:4, 0] / period_s
-        to_next_height = bd[:4, 0] / period_s
-        self._ad = tuple(tuple(float(v) for v in row[:4]) for row in ad[:4])
-        self._bd = tuple(
-            (float(h0), float(h1), float(f))
-            for h0, h1, f in zip(from_height, to_next_height, bd[:4, 1], strict=True)
-        )
-        self._accel_rows = tuple(
-            tuple(float(v) for v in a[i]) + tuple(float(v) for v in b[i]) for i in range(2)
-        )
-        self._state = (0.0, 0.0, initial_road_height_m, initial_road_height_m)
-        self._held_force_n = 0.0
-        self.in_contact = True
-        self.zone = FREE
-        self.air_time_s = 0.0
-        self.end_stop_time_s = 0.0
-        self.end_stop_j = 0.0
-        self._static_load_n = params.static_tire_load_n
-        chord = CHORD_ACCEL_BOUND_MPS2 * period_s * period_s / 8.0
-        self._clearance_n = max(
-            CONTACT_CLEARANCE * self._static_load_n, params.tire_stiffness_n_per_m * chord
-        )
-        if stops is None:
-            self._free_travel_m = (-np.inf, np.inf)
-        else:
-            self._free_travel_m = (
-                stops.compression_travel_m + chord,
-                stops.extension_travel_m - chord,
-            )
-        damping = 0.0 if stops is None else stops.damping_n_s_per_m
-        rate = np.zeros(8)
-        rate[0], rate[1] = 1.0, -1.0
-        self._dissipation_weight = damping * np.outer(rate, rate)
-        self._phase_matrices: dict[tuple[bool, int], np.ndarray] = {}
-        self._full_steps: dict[tuple[bool, int], tuple[np.ndarray, np.ndarray]] = {}
-        self._samples: dict[tuple[bool, int], np.ndarray] = {}
-        from scipy.linalg import expm
+        self.kernel_arrays = kernel_arrays(params, period_s, stops)
+        self.state = np.zeros(STATE_SLOTS)
+        self.state[S_BODY_POSITION] = self.state[S_WHEEL_POSITION] = initial_road_height_m
+        self.state[S_IN_CONTACT] = 1.0
+        self._out = np.zeros(len(QuarterCarState._fields))
 
-        self._expm = expm
+    @property
+    def positions_and_velocities(self) -> tuple[float, float, float, float]:
+        """``(x_b', x_w', x_b, x_w)`` now."""
+        vb, vw, xb, xw = self.state[:4].tolist()
+        return vb, vw, xb, xw
+
+    @property
+    def in_contact(self) -> bool:
+        """Whether the tyre is on the road."""
+        return bool(self.state[S_IN_CONTACT])
+
+    @property
+    def zone(self) -> int:
+        """``FREE``, ``EXTENSION_STOP`` or ``COMPRESSION_STOP``: where the travel is."""
+        return int(self.state[S_ZONE])
+
+    @property
+    def air_time_s(self) -> float:
+        """Time the wheel has spent in the air since the start (lift-off to touchdown, exact)."""
+        return float(self.state[S_AIR_TIME])
+
+    @property
+    def end_stop_time_s(self) -> float:
+        """Time the travel has spent beyond an end stop (exact)."""
+        return float(self.state[S_END_STOP_TIME])
+
+    @property
+    def end_stop_j(self) -> float:
+        """Energy the stops have taken from the suspension (the elastic energy they hold now and
+        what their damping dissipated)."""
+        return float(self.state[S_END_STOP_J])
 
     def observe(self, road_height_m: float) -> QuarterCarState:
         """State at the start of this step, with this step's road height."""
-        vb, vw, xb, xw = self._state
-        held_force = self._held_force_n
-        tire_deflection = xw - road_height_m
-        tire_load = -self.params.tire_stiffness_n_per_m * tire_deflection
-        if self.in_contact and self.zone == FREE:
-            row_b, row_w = self._accel_rows
-            body_accel = (
-                row_b[0] * vb
-                + row_b[1] * vw
-                + row_b[2] * xb
-                + row_b[3] * xw
-                + row_b[5] * held_force
-            )
-            wheel_accel = (
-                row_w[0] * vb
-                + row_w[1] * vw
-                + row_w[2] * xb
-                + row_w[3] * xw
-                + row_w[4] * road_height_m
-                + row_w[5] * held_force
-            )
-        else:
-            rates = self._phase((self.in_contact, self.zone))[:2] @ np.array(
-                [vb, vw, xb, xw, road_height_m, 0.0, held_force, 1.0]
-            )
-            body_accel, wheel_accel = float(rates[0]), float(rates[1])
-            if not self.in_contact:
-                tire_load = -self._static_load_n
-        return QuarterCarState(
-            vb, vw, xb, xw, body_accel, wheel_accel, xb - xw, tire_deflection, tire_load
-        )
+        plant_observe(self.state, self.kernel_arrays, road_height_m, self._out)
+        return QuarterCarState(*self._out.tolist())
 
     def advance(
         self, road_height_m: float, next_road_height_m: float, actuator_force_n: float
@@ -337,233 +321,499 @@ class QuarterCar:
             The work the actuator force did on the plant during the step, in J
             (exact under the hold: force times the change of suspension travel).
         """
-        vb, vw, xb, xw = self._state
-        low, high = self._free_travel_m
-        if (
-            not self.in_contact
-            or self.zone != FREE
-            or self._tire_force_n(xw, road_height_m) < self._clearance_n
-            or not low < xb - xw < high
-        ):
-            return self._advance_in_phases(road_height_m, next_road_height_m, actuator_force_n)
-        (a00, a01, a02, a03), (a10, a11, a12, a13), (a20, a21, a22, a23), (a30, a31, a32, a33) = (
-            self._ad
-        )
-        (b00, c00, f00), (b10, c10, f10), (b20, c20, f20), (b30, c30, f30) = self._bd
-        h0, h1, force = road_height_m, next_road_height_m, actuator_force_n
-        xb_next = a20 * vb + a21 * vw + a22 * xb + a23 * xw + b20 * h0 + c20 * h1 + f20 * force
-        xw_next = a30 * vb + a31 * vw + a32 * xb + a33 * xw + b30 * h0 + c30 * h1 + f30 * force
-        if (
-            self._tire_force_n(xw_next, h1) < self._clearance_n
-            or not low < xb_next - xw_next < high
-        ):
-            return self._advance_in_phases(road_height_m, next_road_height_m, actuator_force_n)
-        self._state = (
-            a00 * vb + a01 * vw + a02 * xb + a03 * xw + b00 * h0 + c00 * h1 + f00 * force,
-            a10 * vb + a11 * vw + a12 * xb + a13 * xw + b10 * h0 + c10 * h1 + f10 * force,
-            xb_next,
-            xw_next,
-        )
-        self._held_force_n = force
-        return force * (xb_next - xw_next - (xb - xw))
-
-    def _tire_force_n(self, wheel_position_m: float, road_height_m: float) -> float:
-        """The contact force the tyre would carry, ``F_s + k_t (x_g - x_w)`` (negative: in air)."""
-        return self._static_load_n + self.params.tire_stiffness_n_per_m * (
-            road_height_m - wheel_position_m
-        )
-
-    def _phase(self, phase: tuple[bool, int]) -> np.ndarray:
-        matrix = self._phase_matrices.get(phase)
-        if matrix is None:
-            matrix = phase_matrix(self.params, phase[0], phase[1], self.stops)
-            self._phase_matrices[phase] = matrix
-        return matrix
-
-    def _advance_in_phases(
-        self, road_height_m: float, next_road_height_m: float, actuator_force_n: float
-    ) -> float:
-        """One step near or across a change of phase: the exact solution of each phase, switched
-        at every lift-off, touchdown, and arrival at or departure from a stop inside the step.
-        """
-        period = self.period_s
-        vb, vw, xb, xw = self._state
-        slope = (next_road_height_m - road_height_m) / period
-        z = np.array([vb, vw, xb, xw, road_height_m, slope, actuator_force_n, 1.0])
-        start_potential = 0.0 if self.stops is None else self.stops.potential_j(xb - xw)
-        phase = self._phase_at(z, (self.in_contact, self.zone))
-        elapsed = 0.0
-        dissipated = 0.0
-        for changes in range(MAX_PHASE_CHANGES + 1):
-            remaining = period - elapsed
-            end, heat = self._propagate(z, phase, remaining)
-            change = (
-                self._first_change(z, phase, remaining, end)
-                if changes < MAX_PHASE_CHANGES
-                else None
+        return float(
+            plant_advance(
+                self.state, self.kernel_arrays, road_height_m, next_road_height_m, actuator_force_n
             )
-            duration = remaining if change is None else change
-            if change is not None:
-                end, heat = self._propagate(z, phase, change)
-            self._book_phase_time(phase, duration)
-            dissipated += heat
-            z = end
-            elapsed += duration
-            if change is None:
-                break
-            phase = self._phase_at(z, phase)
-        self.in_contact, self.zone = phase
-        self._state = (float(z[0]), float(z[1]), float(z[2]), float(z[3]))
-        self._held_force_n = actuator_force_n
-        if self.stops is not None:
-            end_potential = self.stops.potential_j(self._state[2] - self._state[3])
-            self.end_stop_j += end_potential - start_potential + dissipated
-        return actuator_force_n * (self._state[2] - self._state[3] - (xb - xw))
+        )
 
-    def _book_phase_time(self, phase: tuple[bool, int], duration_s: float) -> None:
-        if not phase[0]:
-            self.air_time_s += duration_s
-        if phase[1] != FREE:
-            self.end_stop_time_s += duration_s
 
-    def _phase_at(self, z: np.ndarray, previous: tuple[bool, int]) -> tuple[bool, int]:
-        """The phase a state is in: the tyre in contact while it would push (or when it just
-        touched down and is pressing on), the zone of its travel (on a stop's edge, the zone it
-        is moving into). ``previous`` decides a state exactly at an edge that is not moving."""
-        force = self._tire_force_n(float(z[3]), float(z[4]))
-        if force != 0.0:
-            contact = force > 0.0
+PlantArrays = tuple[
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+]
+
+
+def kernel_arrays(
+    params: QuarterCarParameters, period_s: float, stops: EndStops | None
+) -> PlantArrays:
+    """The arrays the compiled plant steps read (``QuarterCar.kernel_arrays``)."""
+    a, b = continuous_matrices(params)
+    road_ramp = np.zeros((5, 5))
+    road_ramp[:4, :4] = a
+    road_ramp[:4, 4] = b[:, 0]
+    ramp_input = np.zeros((5, 2))
+    ramp_input[4, 0] = 1.0
+    ramp_input[:4, 1] = b[:, 1]
+    ad, bd = zero_order_hold(road_ramp, ramp_input, period_s)
+    inputs = np.column_stack([ad[:4, 4] - bd[:4, 0] / period_s, bd[:4, 0] / period_s, bd[:4, 1]])
+    rows = np.column_stack([a[:2], b[:2]])
+    static = params.static_tire_load_n
+    chord = CHORD_ACCEL_BOUND_MPS2 * period_s * period_s / 8.0
+    scalars = np.zeros(10)
+    scalars[C_STATIC_LOAD] = static
+    scalars[C_TIRE_STIFFNESS] = params.tire_stiffness_n_per_m
+    scalars[C_CLEARANCE] = max(CONTACT_CLEARANCE * static, params.tire_stiffness_n_per_m * chord)
+    scalars[C_PERIOD] = period_s
+    if stops is None:
+        scalars[C_FREE_LOW], scalars[C_FREE_HIGH] = -np.inf, np.inf
+    else:
+        scalars[C_FREE_LOW] = stops.compression_travel_m + chord
+        scalars[C_FREE_HIGH] = stops.extension_travel_m - chord
+        scalars[C_HAS_STOPS] = 1.0
+        scalars[C_COMPRESSION] = stops.compression_travel_m
+        scalars[C_EXTENSION] = stops.extension_travel_m
+        scalars[C_STOP_STIFFNESS] = stops.stiffness_n_per_m
+    damping = 0.0 if stops is None else stops.damping_n_s_per_m
+    rate = np.zeros(8)
+    rate[0], rate[1] = 1.0, -1.0
+    weight = damping * np.outer(rate, rate)
+    matrices = np.array([phase_matrix(params, contact, zone, stops) for contact, zone in PHASES])
+    full = np.zeros_like(matrices)
+    heat = np.zeros_like(matrices)
+    samples = np.zeros((len(PHASES), PHASE_SAMPLES, 8, 8))
+    for index, (_, zone) in enumerate(PHASES):
+        matrix = matrices[index]
+        if zone != FREE:
+            full[index], heat[index] = _van_loan(matrix, weight, period_s)
         else:
-            closing = float(z[5] - z[1])
-            contact = closing >= 0.0 if closing != 0.0 else previous[0]
-        zone = FREE
-        if self.stops is not None:
-            travel, rate = float(z[2] - z[3]), float(z[0] - z[1])
-            zone = self.stops.zone(travel)
-            if zone == FREE:
-                if travel == self.stops.extension_travel_m and rate > 0.0:
-                    zone = EXTENSION_STOP
-                elif travel == self.stops.compression_travel_m and rate < 0.0:
-                    zone = COMPRESSION_STOP
-        return contact, zone
+            full[index] = expm(matrix * period_s)
+        for sample in range(PHASE_SAMPLES):
+            samples[index, sample] = expm(matrix * period_s * (sample + 1) / PHASE_SAMPLES)
+    return (
+        scalars,
+        np.ascontiguousarray(ad[:4, :4]),
+        np.ascontiguousarray(inputs),
+        np.ascontiguousarray(rows),
+        matrices,
+        full,
+        heat,
+        samples,
+        weight,
+    )
 
-    def _margins(self, state: np.ndarray, phase: tuple[bool, int]) -> list[float]:
-        """How far ``state`` is from leaving ``phase``, one value per way out (the tyre force, the
-        travel to each edge it can cross); all are at least zero while it is in the phase."""
-        force = self._tire_force_n(float(state[3]), float(state[4]))
-        margins = [force if phase[0] else -force]
-        stops = self.stops
-        if stops is not None:
-            travel = float(state[2] - state[3])
-            if phase[1] == FREE:
-                margins += [stops.extension_travel_m - travel, travel - stops.compression_travel_m]
-            elif phase[1] == EXTENSION_STOP:
-                margins.append(travel - stops.extension_travel_m)
-            else:
-                margins.append(stops.compression_travel_m - travel)
-        return margins
 
-    def _propagate(
-        self, z: np.ndarray, phase: tuple[bool, int], duration_s: float
-    ) -> tuple[np.ndarray, float]:
-        """The exact state ``duration_s`` on in ``phase``, and the stop damping's heat over it."""
-        if duration_s <= 0.0:
-            return z, 0.0
-        stopped = phase[1] != FREE
-        if duration_s == self.period_s:
-            full = self._full_steps.get(phase)
-            if full is None:
-                full = (
-                    _van_loan(self._phase(phase), self._dissipation_weight, duration_s)
-                    if stopped
-                    else (self._expm(self._phase(phase) * duration_s), np.zeros((8, 8)))
-                )
-                self._full_steps[phase] = full
-            propagator, heat = full
-            return np.asarray(propagator @ z), float(z @ heat @ z) if stopped else 0.0
-        if stopped:
-            propagator, heat = _van_loan(self._phase(phase), self._dissipation_weight, duration_s)
-            return np.asarray(propagator @ z), float(z @ heat @ z)
-        return np.asarray(self._expm(self._phase(phase) * duration_s) @ z), 0.0
+@njit(cache=True)
+def _apply(matrix: FloatArray, z: FloatArray) -> FloatArray:
+    """``M z`` by a plain loop (numba's ``@`` goes through BLAS and is slow to compile)."""
+    out = np.zeros(matrix.shape[0])
+    for row in range(matrix.shape[0]):
+        total = 0.0
+        for column in range(z.size):
+            total += matrix[row, column] * z[column]
+        out[row] = total
+    return out
 
-    def _sample_propagators(self, phase: tuple[bool, int]) -> np.ndarray:
-        """``exp(M T i / n)`` for ``i = 1..n``, the sample points of a whole step in ``phase``."""
-        samples = self._samples.get(phase)
-        if samples is None:
-            matrix = self._phase(phase)
-            samples = np.array(
-                [
-                    self._expm(matrix * self.period_s * index / PHASE_SAMPLES)
-                    for index in range(1, PHASE_SAMPLES + 1)
-                ]
-            )
-            self._samples[phase] = samples
-        return samples
 
-    def _first_change(
-        self, z: np.ndarray, phase: tuple[bool, int], duration_s: float, end: np.ndarray
-    ) -> float | None:
-        """When inside ``duration_s`` the state first leaves ``phase`` (to within 1e-12 of the
-        period), or ``None``."""
-        samples = PHASE_SAMPLES
-        matrix = self._phase(phase)
-        previous, at_low = 0.0, self._margins(z, phase)
-        found: float | None = None
-        whole = duration_s == self.period_s
-        states = self._sample_propagators(phase) @ z if whole else None
-        for index in range(1, samples + 1):
-            at = duration_s * index / samples
-            if index == samples:
-                state = end
-            elif states is not None:
-                state = states[index - 1]
-            else:
-                state = self._expm(matrix * at) @ z
-            margins = self._margins(state, phase)
-            if min(margins) < 0.0:
-                found, at_high = at, margins
-                break
-            previous, at_low = at, margins
-        if found is None:
-            return None
+@njit(cache=True)
+def _quadratic(weight: FloatArray, z: FloatArray) -> float:
+    """``z' W z``."""
+    total = 0.0
+    for row in range(z.size):
+        for column in range(z.size):
+            total += z[row] * weight[row, column] * z[column]
+    return total
 
-        def margin_of(way: int, time_s: float) -> float:
-            return self._margins(self._expm(matrix * time_s) @ z, phase)[way]
 
-        return min(
-            self._crossing(functools.partial(margin_of, way), previous, found, low, high)
-            for way, (low, high) in enumerate(zip(at_low, at_high, strict=True))
-            if high < 0.0
+@njit(cache=True)
+def _phase_index(in_contact: bool, zone: int) -> int:
+    return (0 if in_contact else 3) + (0 if zone == FREE else (1 if zone == EXTENSION_STOP else 2))
+
+
+@njit(cache=True)
+def plant_observe(
+    s: FloatArray, arrays: PlantArrays, road_height_m: float, out: FloatArray
+) -> None:
+    """The plant's state at the start of this step, with this step's road height, into ``out``
+    (``QuarterCarState``'s fields in order)."""
+    scalars, rows, matrices = arrays[0], arrays[3], arrays[4]
+    vb, vw, xb, xw = (
+        s[S_BODY_VELOCITY],
+        s[S_WHEEL_VELOCITY],
+        s[S_BODY_POSITION],
+        s[S_WHEEL_POSITION],
+    )
+    held_force = s[S_HELD_FORCE]
+    tire_deflection = xw - road_height_m
+    tire_load = -scalars[C_TIRE_STIFFNESS] * tire_deflection
+    in_contact, zone = s[S_IN_CONTACT] != 0.0, int(s[S_ZONE])
+    if in_contact and zone == FREE:
+        body_accel = (
+            rows[0, 0] * vb
+            + rows[0, 1] * vw
+            + rows[0, 2] * xb
+            + rows[0, 3] * xw
+            + rows[0, 5] * held_force
         )
+        wheel_accel = (
+            rows[1, 0] * vb
+            + rows[1, 1] * vw
+            + rows[1, 2] * xb
+            + rows[1, 3] * xw
+            + rows[1, 4] * road_height_m
+            + rows[1, 5] * held_force
+        )
+    else:
+        matrix = matrices[_phase_index(in_contact, zone)]
+        z = np.array([vb, vw, xb, xw, road_height_m, 0.0, held_force, 1.0])
+        rates = _apply(matrix, z)
+        body_accel, wheel_accel = rates[0], rates[1]
+        if not in_contact:
+            tire_load = -scalars[C_STATIC_LOAD]
+    out[0], out[1], out[2], out[3] = vb, vw, xb, xw
+    out[4], out[5], out[6] = body_accel, wheel_accel, xb - xw
+    out[7], out[8] = tire_deflection, tire_load
 
-    def _crossing(
-        self,
-        margin: Callable[[float], float],
-        low_s: float,
-        high_s: float,
-        low_value: float,
-        high_value: float,
-    ) -> float:
-        """The first time past which ``margin`` (at least zero at ``low_s``, negative at
-        ``high_s``) is negative, to within 1e-12 of the period: regula falsi with the Illinois
-        modification, so that both ends of the bracket close in a few evaluations."""
-        tolerance = 1e-12 * self.period_s
-        moved = 0
-        for count in itertools.count():
-            if high_s - low_s <= tolerance:
-                break
-            guess = (low_s * high_value - high_s * low_value) / (high_value - low_value)
-            if count % 4 == 3 or not low_s < guess < high_s:
-                guess = 0.5 * (low_s + high_s)
-            value = margin(guess)
-            if value < 0.0:
-                high_s, high_value = guess, value
-                if moved == -1:
-                    low_value *= 0.5
-                moved = -1
-            else:
-                low_s, low_value = guess, value
-                if moved == 1:
-                    high_value *= 0.5
-                moved = 1
-        return high_s
+
+@njit(cache=True)
+def _tire_force_n(scalars: FloatArray, wheel_position_m: float, road_height_m: float) -> float:
+    """The contact force the tyre would carry, ``F_s + k_t (x_g - x_w)`` (negative: in air)."""
+    return float(
+        scalars[C_STATIC_LOAD] + scalars[C_TIRE_STIFFNESS] * (road_height_m - wheel_position_m)
+    )
+
+
+@njit(cache=True)
+def plant_advance(
+    s: FloatArray,
+    arrays: PlantArrays,
+    road_height_m: float,
+    next_road_height_m: float,
+    actuator_force_n: float,
+) -> float:
+    """Move the plant one period on, the road ramping to ``next_road_height_m`` and the force
+    held; returns the work the force did on it (see :meth:`QuarterCar.advance`)."""
+    scalars, ad, inputs = arrays[0], arrays[1], arrays[2]
+    vb, vw, xb, xw = (
+        s[S_BODY_VELOCITY],
+        s[S_WHEEL_VELOCITY],
+        s[S_BODY_POSITION],
+        s[S_WHEEL_POSITION],
+    )
+    low, high, clearance = scalars[C_FREE_LOW], scalars[C_FREE_HIGH], scalars[C_CLEARANCE]
+    if (
+        s[S_IN_CONTACT] == 0.0
+        or s[S_ZONE] != FREE
+        or _tire_force_n(scalars, xw, road_height_m) < clearance
+        or not low < xb - xw < high
+    ):
+        return _advance_in_phases(s, arrays, road_height_m, next_road_height_m, actuator_force_n)
+    h0, h1, force = road_height_m, next_road_height_m, actuator_force_n
+    xb_next = (
+        ad[2, 0] * vb
+        + ad[2, 1] * vw
+        + ad[2, 2] * xb
+        + ad[2, 3] * xw
+        + inputs[2, 0] * h0
+        + inputs[2, 1] * h1
+        + inputs[2, 2] * force
+    )
+    xw_next = (
+        ad[3, 0] * vb
+        + ad[3, 1] * vw
+        + ad[3, 2] * xb
+        + ad[3, 3] * xw
+        + inputs[3, 0] * h0
+        + inputs[3, 1] * h1
+        + inputs[3, 2] * force
+    )
+    if _tire_force_n(scalars, xw_next, h1) < clearance or not low < xb_next - xw_next < high:
+        return _advance_in_phases(s, arrays, road_height_m, next_road_height_m, actuator_force_n)
+    s[S_BODY_VELOCITY] = (
+        ad[0, 0] * vb
+        + ad[0, 1] * vw
+        + ad[0, 2] * xb
+        + ad[0, 3] * xw
+        + inputs[0, 0] * h0
+        + inputs[0, 1] * h1
+        + inputs[0, 2] * force
+    )
+    s[S_WHEEL_VELOCITY] = (
+        ad[1, 0] * vb
+        + ad[1, 1] * vw
+        + ad[1, 2] * xb
+        + ad[1, 3] * xw
+        + inputs[1, 0] * h0
+        + inputs[1, 1] * h1
+        + inputs[1, 2] * force
+    )
+    s[S_BODY_POSITION], s[S_WHEEL_POSITION] = xb_next, xw_next
+    s[S_HELD_FORCE] = force
+    return float(force * (xb_next - xw_next - (xb - xw)))
+
+
+@njit(cache=True)
+def _zone_of(scalars: FloatArray, travel_m: float) -> int:
+    if scalars[C_HAS_STOPS] == 0.0:
+        return FREE
+    if travel_m > scalars[C_EXTENSION]:
+        return EXTENSION_STOP
+    if travel_m < scalars[C_COMPRESSION]:
+        return COMPRESSION_STOP
+    return FREE
+
+
+@njit(cache=True)
+def _stop_potential_j(scalars: FloatArray, travel_m: float) -> float:
+    """Elastic energy the stops hold at this travel (``EndStops.potential_j``)."""
+    zone = _zone_of(scalars, travel_m)
+    if zone == FREE:
+        return 0.0
+    edge = scalars[C_EXTENSION] if zone == EXTENSION_STOP else scalars[C_COMPRESSION]
+    beyond = travel_m - edge
+    return float(0.5 * scalars[C_STOP_STIFFNESS] * beyond * beyond)
+
+
+@njit(cache=True)
+def _advance_in_phases(
+    s: FloatArray,
+    arrays: PlantArrays,
+    road_height_m: float,
+    next_road_height_m: float,
+    actuator_force_n: float,
+) -> float:
+    """One step near or across a change of phase: the exact solution of each phase, switched
+    at every lift-off, touchdown, and arrival at or departure from a stop inside the step.
+    """
+    scalars = arrays[0]
+    period = scalars[C_PERIOD]
+    vb, vw, xb, xw = (
+        s[S_BODY_VELOCITY],
+        s[S_WHEEL_VELOCITY],
+        s[S_BODY_POSITION],
+        s[S_WHEEL_POSITION],
+    )
+    slope = (next_road_height_m - road_height_m) / period
+    z = np.array([vb, vw, xb, xw, road_height_m, slope, actuator_force_n, 1.0])
+    start_potential = _stop_potential_j(scalars, xb - xw)
+    in_contact, zone = _phase_at(scalars, z, s[S_IN_CONTACT] != 0.0, int(s[S_ZONE]))
+    elapsed = 0.0
+    dissipated = 0.0
+    for changes in range(MAX_PHASE_CHANGES + 1):
+        remaining = period - elapsed
+        end, heat = _propagate(arrays, z, in_contact, zone, remaining)
+        change = (
+            _first_change(arrays, z, in_contact, zone, remaining, end)
+            if changes < MAX_PHASE_CHANGES
+            else -1.0
+        )
+        duration = remaining if change < 0.0 else change
+        if change >= 0.0:
+            end, heat = _propagate(arrays, z, in_contact, zone, change)
+        if not in_contact:
+            s[S_AIR_TIME] += duration
+        if zone != FREE:
+            s[S_END_STOP_TIME] += duration
+        dissipated += heat
+        z = end
+        elapsed += duration
+        if change < 0.0:
+            break
+        in_contact, zone = _phase_at(scalars, z, in_contact, zone)
+    s[S_IN_CONTACT] = 1.0 if in_contact else 0.0
+    s[S_ZONE] = zone
+    s[S_BODY_VELOCITY], s[S_WHEEL_VELOCITY] = z[0], z[1]
+    s[S_BODY_POSITION], s[S_WHEEL_POSITION] = z[2], z[3]
+    s[S_HELD_FORCE] = actuator_force_n
+    travel = z[2] - z[3]
+    if scalars[C_HAS_STOPS] != 0.0:
+        s[S_END_STOP_J] += _stop_potential_j(scalars, travel) - start_potential + dissipated
+    return float(actuator_force_n * (travel - (xb - xw)))
+
+
+@njit(cache=True)
+def _phase_at(
+    scalars: FloatArray, z: FloatArray, previous_contact: bool, previous_zone: int
+) -> tuple[bool, int]:
+    """The phase a state is in: the tyre in contact while it would push (or when it just
+    touched down and is pressing on), the zone of its travel (on a stop's edge, the zone it
+    is moving into). The previous phase decides a state exactly at an edge that is not
+    moving."""
+    force = _tire_force_n(scalars, z[3], z[4])
+    if force != 0.0:
+        contact = force > 0.0
+    else:
+        closing = z[5] - z[1]
+        contact = closing >= 0.0 if closing != 0.0 else previous_contact
+    zone = FREE
+    if scalars[C_HAS_STOPS] != 0.0:
+        travel, rate = z[2] - z[3], z[0] - z[1]
+        zone = _zone_of(scalars, travel)
+        if zone == FREE:
+            if travel == scalars[C_EXTENSION] and rate > 0.0:
+                zone = EXTENSION_STOP
+            elif travel == scalars[C_COMPRESSION] and rate < 0.0:
+                zone = COMPRESSION_STOP
+    return contact, zone
+
+
+@njit(cache=True)
+def _margins(
+    scalars: FloatArray, state: FloatArray, in_contact: bool, zone: int, out: FloatArray
+) -> int:
+    """How far ``state`` is from leaving its phase, one value per way out (the tyre force, the
+    travel to each edge it can cross), into ``out``; all are at least zero while it is in the
+    phase. Returns how many ways out there are."""
+    force = _tire_force_n(scalars, state[3], state[4])
+    out[0] = force if in_contact else -force
+    if scalars[C_HAS_STOPS] == 0.0:
+        return 1
+    travel = state[2] - state[3]
+    if zone == FREE:
+        out[1] = scalars[C_EXTENSION] - travel
+        out[2] = travel - scalars[C_COMPRESSION]
+        return 3
+    out[1] = (
+        travel - scalars[C_EXTENSION] if zone == EXTENSION_STOP else scalars[C_COMPRESSION] - travel
+    )
+    return 2
+
+
+@njit(cache=True)
+def _van_loan(
+    matrix: FloatArray, weight: FloatArray, duration_s: float
+) -> tuple[FloatArray, FloatArray]:
+    """``exp(M t)`` and ``\\int_0^t exp(M' s) W exp(M s) ds`` (Van Loan, 1978), so that the
+    integral of ``z' W z`` along the exact solution from ``z0`` is ``z0' G z0``.
+    """
+    n = matrix.shape[0]
+    block = np.zeros((2 * n, 2 * n))
+    block[:n, :n] = -matrix.T
+    block[:n, n:] = weight
+    block[n:, n:] = matrix
+    exponential = expm(block * duration_s)
+    propagator = np.ascontiguousarray(exponential[n:, n:])
+    return propagator, _product(
+        np.ascontiguousarray(propagator.T), np.ascontiguousarray(exponential[:n, n:])
+    )
+
+
+@njit(cache=True)
+def _propagate(
+    arrays: PlantArrays, z: FloatArray, in_contact: bool, zone: int, duration_s: float
+) -> tuple[FloatArray, float]:
+    """The exact state ``duration_s`` on in the phase, and the stop damping's heat over it."""
+    if duration_s <= 0.0:
+        return z, 0.0
+    index = _phase_index(in_contact, zone)
+    stopped = zone != FREE
+    if duration_s == arrays[0][C_PERIOD]:
+        end = _apply(arrays[5][index], z)
+        return end, _quadratic(arrays[6][index], z) if stopped else 0.0
+    if stopped:
+        propagator, heat = _van_loan(arrays[4][index], arrays[8], duration_s)
+        return _apply(propagator, z), _quadratic(heat, z)
+    return _apply(expm(arrays[4][index] * duration_s), z), 0.0
+
+
+@njit(cache=True)
+def _first_change(
+    arrays: PlantArrays,
+    z: FloatArray,
+    in_contact: bool,
+    zone: int,
+    duration_s: float,
+    end: FloatArray,
+) -> float:
+    """When inside ``duration_s`` the state first leaves its phase (to within 1e-12 of the
+    period), or -1."""
+    scalars = arrays[0]
+    index = _phase_index(in_contact, zone)
+    matrix = arrays[4][index]
+    at_low = np.zeros(3)
+    at_high = np.zeros(3)
+    ways = _margins(scalars, z, in_contact, zone, at_low)
+    previous, found = 0.0, -1.0
+    whole = duration_s == scalars[C_PERIOD]
+    margins = np.zeros(3)
+    for sample in range(1, PHASE_SAMPLES + 1):
+        at = duration_s * sample / PHASE_SAMPLES
+        if sample == PHASE_SAMPLES:
+            state = end
+        elif whole:
+            state = _apply(arrays[7][index, sample - 1], z)
+        else:
+            state = _apply(expm(matrix * at), z)
+        _margins(scalars, state, in_contact, zone, margins)
+        if _lowest(margins, ways) < 0.0:
+            found = at
+            at_high[:] = margins
+            break
+        previous = at
+        at_low[:] = margins
+    if found < 0.0:
+        return -1.0
+    first = np.inf
+    for way in range(ways):
+        if at_high[way] < 0.0:
+            first = min(
+                first,
+                _crossing(
+                    scalars,
+                    matrix,
+                    z,
+                    in_contact,
+                    zone,
+                    way,
+                    previous,
+                    found,
+                    at_low[way],
+                    at_high[way],
+                ),
+            )
+    return float(first)
+
+
+@njit(cache=True)
+def _lowest(margins: FloatArray, ways: int) -> float:
+    lowest = margins[0]
+    for way in range(1, ways):
+        lowest = min(lowest, margins[way])
+    return float(lowest)
+
+
+@njit(cache=True)
+def _crossing(
+    scalars: FloatArray,
+    matrix: FloatArray,
+    z: FloatArray,
+    in_contact: bool,
+    zone: int,
+    way: int,
+    low_s: float,
+    high_s: float,
+    low_value: float,
+    high_value: float,
+) -> float:
+    """The first time past which margin ``way`` (at least zero at ``low_s``, negative at
+    ``high_s``) is negative, to within 1e-12 of the period: regula falsi with the Illinois
+    modification, so that both ends of the bracket close in a few evaluations."""
+    tolerance = 1e-12 * scalars[C_PERIOD]
+    margins = np.zeros(3)
+    moved = 0
+    count = 0
+    while high_s - low_s > tolerance:
+        guess = (low_s * high_value - high_s * low_value) / (high_value - low_value)
+        if count % 4 == 3 or not low_s < guess < high_s:
+            guess = 0.5 * (low_s + high_s)
+        count += 1
+        _margins(scalars, _apply(expm(matrix * guess), z), in_contact, zone, margins)
+        value = margins[way]
+        if value < 0.0:
+            high_s, high_value = guess, value
+            if moved == -1:
+                low_value *= 0.5
+            moved = -1
+        else:
+            low_s, low_value = guess, value
+            if moved == 1:
+                high_value *= 0.5
+            moved = 1
+    return float(high_s)

@@ -16,10 +16,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple, Protocol
+from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
+from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.iso8608 import REFERENCE_SPATIAL_FREQUENCY_PER_M
 
 _NOISE_CHUNK = 8192
@@ -34,14 +36,6 @@ class RoadSample(NamedTuple):
     speed_mps: float
 
 
-class Road(Protocol):
-    """What every road block offers the runner and the road node."""
-
-    def step(self) -> RoadSample:
-        """Return the sample at the current step and advance one exchange period."""
-        ...
-
-
 @dataclass(frozen=True)
 class RoadSegment:
     """A stretch of random road of one roughness, driven at one speed.
@@ -54,15 +48,87 @@ class RoadSegment:
     speed_mps: float
 
 
+@njit(cache=True)
 def stationary_height_variance_m2(
     roughness_m3: float, cutoff_spatial_frequency_per_m: float
 ) -> float:
     """Variance of the filtered-white-noise profile, ``pi n0^2 Gq(n0) / (2 n_c)``."""
     n0 = REFERENCE_SPATIAL_FREQUENCY_PER_M
-    return math.pi * n0 * n0 * roughness_m3 / (2.0 * cutoff_spatial_frequency_per_m)
+    return float(math.pi * n0 * n0 * roughness_m3 / (2.0 * cutoff_spatial_frequency_per_m))
 
 
-class RandomRoad:
+RANDOM, SINE, SWEEP, EVENT, RECORDED = 0.0, 1.0, 2.0, 3.0, 4.0
+"""Kinds of road, as the compiled step tells them apart."""
+(
+    R_KIND,
+    R_PERIOD,
+    R_SPEED,
+    R_AMPLITUDE,
+    R_FREQUENCY,
+    R_SWEEP_RATE,
+    R_EVENT_LENGTH,
+    R_EVENT_POSITION,
+    R_CUTOFF,
+) = range(9)
+"""Slots of a road's scalar parameters (the first of its kernel arrays); a sine's and a sweep's
+amplitude and (start) frequency, an event's height in ``R_AMPLITUDE``."""
+(
+    RS_STEP,
+    RS_DISTANCE,
+    RS_HEIGHT,
+    RS_SEGMENT,
+    RS_NOISE_INDEX,
+    RS_DECAY,
+    RS_INNOVATION,
+) = range(7)
+"""Slots of a road's state array."""
+RoadArrays = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
+
+
+class Road:
+    """A road block, as the runner and the road node use it: its step is the compiled
+    :func:`road_step` on its arrays.
+
+    Attributes:
+        state: the state array (slots ``RS_``).
+        kernel_arrays: scalars (slots ``R_``), random segments (roughness, length, speed per row),
+            where each segment ends, the noise drawn ahead, and a recording's distances and
+            heights.
+    """
+
+    def __init__(
+        self,
+        scalars: dict[int, float],
+        segments: FloatArray | None = None,
+        recorded: FloatArray | None = None,
+    ) -> None:
+        values = np.zeros(9)
+        for slot, value in scalars.items():
+            values[slot] = value
+        no_segments = np.zeros((1, 3))
+        segments = no_segments if segments is None else segments
+        ends = np.append(np.cumsum(segments[:-1, 1]), math.inf)
+        self.kernel_arrays: RoadArrays = (
+            values,
+            segments,
+            ends,
+            np.zeros(0),
+            np.zeros((2, 0)) if recorded is None else recorded,
+        )
+        self.state = np.zeros(7)
+        self._out = np.zeros(len(RoadSample._fields))
+
+    def reserve(self, steps: int) -> None:
+        """Make ready for ``steps`` more steps (a random road draws its noise ahead)."""
+
+    def step(self) -> RoadSample:
+        """Return the sample at the current step and advance one exchange period."""
+        self.reserve(1)
+        road_step(self.state, self.kernel_arrays, self._out)
+        return RoadSample(*self._out.tolist())
+
+
+class RandomRoad(Road):
     """ISO 8608 random road made of one or more segments, seeded and reproducible."""
 
     def __init__(
@@ -74,104 +140,81 @@ class RandomRoad:
     ) -> None:
         if not segments:
             raise ValueError("a random road needs at least one segment")
-        self._segments = list(segments)
-        self._ends_m = [*list(np.cumsum([s.length_m for s in segments[:-1]])), math.inf]
-        self._cutoff = cutoff_spatial_frequency_per_m
-        self._period_s = period_s
-        self._rng = np.random.default_rng(seed)
-        self._noise: list[float] = []
-        self._noise_index = 0
-        self._step_index = 0
-        self._distance_m = 0.0
-        self._segment_index = 0
-        self._decay = 0.0
-        self._innovation_m = 0.0
-        self._configure_segment()
-        first = self._segments[0]
-        self._height_m = (
-            math.sqrt(stationary_height_variance_m2(first.roughness_m3, self._cutoff))
-            * self._next_noise()
+        super().__init__(
+            {
+                R_KIND: RANDOM,
+                R_PERIOD: period_s,
+                R_CUTOFF: cutoff_spatial_frequency_per_m,
+            },
+            segments=np.array(
+                [[s.roughness_m3, s.length_m, s.speed_mps] for s in segments], dtype=float
+            ),
         )
+        self._rng = np.random.default_rng(seed)
+        _configure_segment(self.state, self.kernel_arrays)
+        self.reserve(1)
+        first = segments[0]
+        self.state[RS_HEIGHT] = (
+            math.sqrt(
+                stationary_height_variance_m2(first.roughness_m3, cutoff_spatial_frequency_per_m)
+            )
+            * self._take_noise()
+        )
+
+    def _take_noise(self) -> float:
+        index = int(self.state[RS_NOISE_INDEX])
+        self.state[RS_NOISE_INDEX] = index + 1
+        return float(self.kernel_arrays[3][index])
+
+    def reserve(self, steps: int) -> None:
+        """Draw noise ahead, ``_NOISE_CHUNK`` values at a time, until ``steps`` more steps have
+        theirs (the draws are the same whatever the blocks the steps come in)."""
+        scalars, segments, ends, noise, recorded = self.kernel_arrays
+        index = int(self.state[RS_NOISE_INDEX])
+        left = noise.size - index
+        if left >= steps:
+            return
+        chunks = [noise[index:]]
+        while left < steps:
+            chunks.append(self._rng.standard_normal(_NOISE_CHUNK))
+            left += _NOISE_CHUNK
+        self.kernel_arrays = (scalars, segments, ends, np.concatenate(chunks), recorded)
+        self.state[RS_NOISE_INDEX] = 0.0
 
     @property
     def segment(self) -> RoadSegment:
         """The segment under the tyre now."""
-        return self._segments[self._segment_index]
-
-    def _configure_segment(self) -> None:
-        segment = self.segment
-        travel_m = segment.speed_mps * self._period_s
-        self._decay = math.exp(-2.0 * math.pi * self._cutoff * travel_m)
-        variance = stationary_height_variance_m2(segment.roughness_m3, self._cutoff)
-        self._innovation_m = math.sqrt(variance * (1.0 - self._decay * self._decay))
-
-    def _next_noise(self) -> float:
-        if self._noise_index == len(self._noise):
-            self._noise = self._rng.standard_normal(_NOISE_CHUNK).tolist()
-            self._noise_index = 0
-        value = self._noise[self._noise_index]
-        self._noise_index += 1
-        return value
+        roughness, length, speed = self.kernel_arrays[1][int(self.state[RS_SEGMENT])].tolist()
+        return RoadSegment(roughness, length, speed)
 
     def retune(self, roughness_m3: float, speed_mps: float) -> None:
         """Change the roughness and speed of the segment under the tyre from the next step on.
 
         The height carries on from where it is, so the profile stays continuous.
         """
-        current = self._segments[self._segment_index]
-        self._segments[self._segment_index] = RoadSegment(roughness_m3, current.length_m, speed_mps)
-        self._configure_segment()
-
-    def step(self) -> RoadSample:
-        """Return the sample at the current step and advance one exchange period."""
-        segment = self._segments[self._segment_index]
-        sample = RoadSample(
-            self._step_index * self._period_s, self._distance_m, self._height_m, segment.speed_mps
-        )
-        self._step_index += 1
-        self._distance_m += segment.speed_mps * self._period_s
-        self._height_m = self._decay * self._height_m + self._innovation_m * self._next_noise()
-        if self._distance_m >= self._ends_m[self._segment_index]:
-            self._segment_index += 1
-            self._configure_segment()
-        return sample
+        row = self.kernel_arrays[1][int(self.state[RS_SEGMENT])]
+        row[0], row[2] = roughness_m3, speed_mps
+        _configure_segment(self.state, self.kernel_arrays)
 
 
-class _SteadyRoad:
-    """A road driven at constant speed whose height is a function of time and distance."""
-
-    def __init__(self, speed_mps: float, period_s: float) -> None:
-        self._speed_mps = speed_mps
-        self._period_s = period_s
-        self._step_index = 0
-
-    def height_m(self, time_s: float, distance_m: float) -> float:
-        """Road height under the tyre at ``time_s``, ``distance_m`` along the road."""
-        raise NotImplementedError
-
-    def step(self) -> RoadSample:
-        """Return the sample at the current step and advance one exchange period."""
-        time_s = self._step_index * self._period_s
-        self._step_index += 1
-        distance_m = self._speed_mps * time_s
-        return RoadSample(time_s, distance_m, self.height_m(time_s, distance_m), self._speed_mps)
-
-
-class SineRoad(_SteadyRoad):
+class SineRoad(Road):
     """Sine excitation ``A sin(2 pi f t)``: the bench test's crank input."""
 
     def __init__(
         self, amplitude_m: float, frequency_hz: float, speed_mps: float, period_s: float
     ) -> None:
-        super().__init__(speed_mps, period_s)
-        self._amplitude_m = amplitude_m
-        self._omega = 2.0 * math.pi * frequency_hz
+        super().__init__(
+            {
+                R_KIND: SINE,
+                R_PERIOD: period_s,
+                R_SPEED: speed_mps,
+                R_AMPLITUDE: amplitude_m,
+                R_FREQUENCY: frequency_hz,
+            }
+        )
 
-    def height_m(self, time_s: float, distance_m: float) -> float:
-        return self._amplitude_m * math.sin(self._omega * time_s)
 
-
-class SweepRoad(_SteadyRoad):
+class SweepRoad(Road):
     """Linear sine sweep from ``start_frequency_hz`` to ``end_frequency_hz`` over
     ``sweep_duration_s``.
     """
@@ -185,19 +228,19 @@ class SweepRoad(_SteadyRoad):
         speed_mps: float,
         period_s: float,
     ) -> None:
-        super().__init__(speed_mps, period_s)
-        self._amplitude_m = amplitude_m
-        self._start_hz = start_frequency_hz
-        self._rate_hz_per_s = (end_frequency_hz - start_frequency_hz) / sweep_duration_s
-
-    def height_m(self, time_s: float, distance_m: float) -> float:
-        phase = (
-            2.0 * math.pi * (self._start_hz * time_s + 0.5 * self._rate_hz_per_s * time_s * time_s)
+        super().__init__(
+            {
+                R_KIND: SWEEP,
+                R_PERIOD: period_s,
+                R_SPEED: speed_mps,
+                R_AMPLITUDE: amplitude_m,
+                R_FREQUENCY: start_frequency_hz,
+                R_SWEEP_RATE: (end_frequency_hz - start_frequency_hz) / sweep_duration_s,
+            }
         )
-        return self._amplitude_m * math.sin(phase)
 
 
-class RecordedRoad:
+class RecordedRoad(Road):
     """A road driven before: the heights and distances of a recording, one sample per exchange
     step.
     """
@@ -205,31 +248,18 @@ class RecordedRoad:
     def __init__(self, distances_m: list[float], heights_m: list[float], period_s: float) -> None:
         if len(distances_m) != len(heights_m) or len(distances_m) < 2:
             raise ValueError("a recorded road needs at least two samples of distance and height")
-        self._distances_m = distances_m
-        self._heights_m = heights_m
-        self._period_s = period_s
-        self._step_index = 0
+        super().__init__(
+            {R_KIND: RECORDED, R_PERIOD: period_s},
+            recorded=np.array([distances_m, heights_m], dtype=float),
+        )
 
     @property
     def samples(self) -> int:
         """Samples recorded (the instants t_0 .. t_N of the recorded run)."""
-        return len(self._heights_m)
-
-    def step(self) -> RoadSample:
-        """Return the recorded sample at the current step and advance one exchange period."""
-        index = self._step_index
-        if index >= len(self._heights_m):
-            raise ValueError(f"the recorded road ends after {len(self._heights_m)} samples")
-        self._step_index += 1
-        following = min(index + 1, len(self._distances_m) - 1)
-        previous = following - 1
-        speed = (self._distances_m[following] - self._distances_m[previous]) / self._period_s
-        return RoadSample(
-            index * self._period_s, self._distances_m[index], self._heights_m[index], speed
-        )
+        return int(self.kernel_arrays[4].shape[1])
 
 
-class EventRoad(_SteadyRoad):
+class EventRoad(Road):
     """Flat road with one raised-cosine event: a bump (up) or a pothole (down).
 
     The tyre is a point follower: no enveloping and no loss of contact is modelled
@@ -244,21 +274,94 @@ class EventRoad(_SteadyRoad):
         speed_mps: float,
         period_s: float,
     ) -> None:
-        super().__init__(speed_mps, period_s)
-        self._event_height_m = event_height_m
-        self._length_m = event_length_m
-        self._position_m = event_position_m
+        super().__init__(
+            {
+                R_KIND: EVENT,
+                R_PERIOD: period_s,
+                R_SPEED: speed_mps,
+                R_AMPLITUDE: event_height_m,
+                R_EVENT_LENGTH: event_length_m,
+                R_EVENT_POSITION: event_position_m,
+            }
+        )
 
     def height_at(self, distance_m: float) -> float:
         """Road height at ``distance_m`` from the start."""
-        along = distance_m - self._position_m
-        if 0.0 <= along <= self._length_m:
-            return (
-                0.5
-                * self._event_height_m
-                * (1.0 - math.cos(2.0 * math.pi * along / self._length_m))
-            )
-        return 0.0
+        return float(_event_height_m(self.kernel_arrays[0], distance_m))
 
-    def height_m(self, time_s: float, distance_m: float) -> float:
-        return self.height_at(distance_m)
+
+@njit(cache=True)
+def _configure_segment(s: FloatArray, arrays: RoadArrays) -> None:
+    """The exact Ornstein-Uhlenbeck step of the segment under the tyre."""
+    scalars, segments = arrays[0], arrays[1]
+    roughness, speed = segments[int(s[RS_SEGMENT]), 0], segments[int(s[RS_SEGMENT]), 2]
+    travel_m = speed * scalars[R_PERIOD]
+    decay = math.exp(-2.0 * math.pi * scalars[R_CUTOFF] * travel_m)
+    variance = stationary_height_variance_m2(roughness, scalars[R_CUTOFF])
+    s[RS_DECAY] = decay
+    s[RS_INNOVATION] = math.sqrt(variance * (1.0 - decay * decay))
+
+
+@njit(cache=True)
+def _event_height_m(scalars: FloatArray, distance_m: float) -> float:
+    along = distance_m - scalars[R_EVENT_POSITION]
+    length = scalars[R_EVENT_LENGTH]
+    if 0.0 <= along <= length:
+        return float(0.5 * scalars[R_AMPLITUDE] * (1.0 - math.cos(2.0 * math.pi * along / length)))
+    return 0.0
+
+
+@njit(cache=True)
+def road_step(s: FloatArray, arrays: RoadArrays, out: FloatArray) -> None:
+    """The sample at the current step into ``out`` (``RoadSample``'s fields), and one exchange
+    period on (compiled; a random road's noise must have been drawn ahead)."""
+    scalars = arrays[0]
+    kind, period = scalars[R_KIND], scalars[R_PERIOD]
+    index = int(s[RS_STEP])
+    if kind == RANDOM:
+        segments, ends, noise = arrays[1], arrays[2], arrays[3]
+        segment = int(s[RS_SEGMENT])
+        speed = segments[segment, 2]
+        out[0], out[1], out[2], out[3] = index * period, s[RS_DISTANCE], s[RS_HEIGHT], speed
+        s[RS_STEP] = index + 1
+        s[RS_DISTANCE] += speed * period
+        noise_index = int(s[RS_NOISE_INDEX])
+        s[RS_HEIGHT] = s[RS_DECAY] * s[RS_HEIGHT] + s[RS_INNOVATION] * noise[noise_index]
+        s[RS_NOISE_INDEX] = noise_index + 1
+        if s[RS_DISTANCE] >= ends[segment]:
+            s[RS_SEGMENT] = segment + 1
+            _configure_segment(s, arrays)
+        return
+    if kind == RECORDED:
+        recorded = arrays[4]
+        count = recorded.shape[1]
+        if index >= count:
+            raise ValueError("the recorded road has ended: it has fewer samples than the run")
+        s[RS_STEP] = index + 1
+        following = min(index + 1, count - 1)
+        previous = following - 1
+        speed = (recorded[0, following] - recorded[0, previous]) / period
+        out[0], out[1], out[2], out[3] = (
+            index * period,
+            recorded[0, index],
+            recorded[1, index],
+            speed,
+        )
+        return
+    time_s = index * period
+    s[RS_STEP] = index + 1
+    speed = scalars[R_SPEED]
+    distance_m = speed * time_s
+    amplitude = scalars[R_AMPLITUDE]
+    if kind == SINE:
+        height = amplitude * math.sin(2.0 * math.pi * scalars[R_FREQUENCY] * time_s)
+    elif kind == SWEEP:
+        phase = (
+            2.0
+            * math.pi
+            * (scalars[R_FREQUENCY] * time_s + 0.5 * scalars[R_SWEEP_RATE] * time_s * time_s)
+        )
+        height = amplitude * math.sin(phase)
+    else:
+        height = _event_height_m(scalars, distance_m)
+    out[0], out[1], out[2], out[3] = time_s, distance_m, height, speed

@@ -20,6 +20,11 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+import numpy as np
+from numba import njit
+
+from suspension_regen.model.arrays import FloatArray, Slot
+
 
 @dataclass(frozen=True)
 class StorageParameters:
@@ -48,29 +53,44 @@ class StorageStep(NamedTuple):
     stored_change_j: float
 
 
+(
+    B_VOLTAGE,
+    B_LOAD_J,
+    B_ESR_J,
+    B_LEAKAGE_J,
+    B_SHUNT_J,
+    B_STORED_CHANGE_J,
+) = range(6)
+"""Slots of the bus's state array: the capacitor voltage, then the ledger."""
+(
+    Q_CAPACITANCE,
+    Q_ESR,
+    Q_LEAKAGE,
+    Q_RATED,
+    Q_LOAD,
+    Q_PERIOD,
+) = range(6)
+"""Slots of the bus's parameter array."""
+
+
 class StorageLedger:
-    """Energy totals of the bus since the start of the run."""
+    """Energy totals of the bus since the start of the run, read from the bus's state array."""
 
-    __slots__ = ("esr_j", "leakage_j", "load_j", "shunt_j", "stored_change_j")
+    __slots__ = ("state",)
 
-    def __init__(self) -> None:
-        self.load_j = 0.0
-        self.esr_j = 0.0
-        self.leakage_j = 0.0
-        self.shunt_j = 0.0
-        self.stored_change_j = 0.0
+    load_j = Slot(B_LOAD_J)
+    esr_j = Slot(B_ESR_J)
+    leakage_j = Slot(B_LEAKAGE_J)
+    shunt_j = Slot(B_SHUNT_J)
+    stored_change_j = Slot(B_STORED_CHANGE_J)
 
-    def add(self, step: StorageStep) -> None:
-        """Book one step's energies."""
-        self.load_j += step.load_j
-        self.esr_j += step.esr_j
-        self.leakage_j += step.leakage_j
-        self.shunt_j += step.shunt_j
-        self.stored_change_j += step.stored_change_j
+    def __init__(self, state: FloatArray | None = None) -> None:
+        self.state = np.zeros(6) if state is None else state
 
 
 class Storage:
-    """The DC bus stepped once per exchange period."""
+    """The DC bus stepped once per exchange period: the compiled :func:`storage_step` on its
+    arrays."""
 
     def __init__(self, params: StorageParameters, period_s: float) -> None:
         if params.capacitance_f > 0.0 and params.initial_voltage_v > params.rated_voltage_v:
@@ -80,77 +100,98 @@ class Storage:
             )
         self.params = params
         self.period_s = period_s
-        self.ledger = StorageLedger()
-        self._voltage_v = params.initial_voltage_v if params.capacitance_f > 0.0 else 0.0
+        self.kernel_params = np.array(
+            [
+                params.capacitance_f,
+                params.esr_ohm,
+                params.leakage_resistance_ohm,
+                params.rated_voltage_v,
+                params.load_resistance_ohm,
+                period_s,
+            ]
+        )
+        self.state = np.zeros(6)
+        self.state[B_VOLTAGE] = params.initial_voltage_v if params.capacitance_f > 0.0 else 0.0
+        self.ledger = StorageLedger(self.state)
+        self._out = np.zeros(len(StorageStep._fields))
 
     @property
     def capacitor_voltage_v(self) -> float:
         """Capacitor voltage now."""
-        return self._voltage_v
+        return float(self.state[B_VOLTAGE])
 
     @property
     def stored_energy_j(self) -> float:
         """``C U_c^2 / 2``."""
-        return 0.5 * self.params.capacitance_f * self._voltage_v**2
+        return 0.5 * self.params.capacitance_f * self.capacitor_voltage_v**2
 
     def thevenin(self) -> tuple[float, float]:
         """``(U_s, R_s)``: the bus as the bridge sees it now."""
-        p = self.params
-        if p.capacitance_f == 0.0:
-            return 0.0, p.load_resistance_ohm
-        total = p.load_resistance_ohm + p.esr_ohm
-        return (
-            self._voltage_v * p.load_resistance_ohm / total,
-            p.load_resistance_ohm * p.esr_ohm / total,
-        )
+        source_v, source_ohm = thevenin(self.state, self.kernel_params)
+        return float(source_v), float(source_ohm)
 
     def step(self, charge_c: float, square_a2s: float) -> StorageStep:
         """Take the bridge's charge and ``int I^2 dt`` of one period; return the bus energies of the
-        step.
+        step (and book them).
         """
-        step = self._step(charge_c, square_a2s)
-        self.ledger.add(step)
-        return step
+        storage_step(self.state, self.kernel_params, charge_c, square_a2s, self._out)
+        return StorageStep(*self._out.tolist())
 
-    def _step(self, charge_c: float, square_a2s: float) -> StorageStep:
-        p, dt = self.params, self.period_s
-        _source_v, source_ohm = self.thevenin()
-        if p.capacitance_f == 0.0:
-            load = source_ohm * square_a2s
-            return StorageStep(
-                0.0, source_ohm * charge_c / dt, charge_c / dt, load, 0.0, 0.0, 0.0, 0.0
-            )
-        total = p.load_resistance_ohm + p.esr_ohm
-        share = p.load_resistance_ohm / total
-        rate = 1.0 / (p.capacitance_f * total) + 1.0 / (p.capacitance_f * p.leakage_resistance_ohm)
-        decay = math.exp(-rate * dt)
-        mean_current = charge_c / dt
-        start = self._voltage_v
-        end = start * decay + share * mean_current / (p.capacitance_f * rate) * (1.0 - decay)
-        mean_cap = 0.5 * (start + end)
-        # Bus voltage U(t) = U_c (R_L/(R_L+ESR)) + R_s I(t), with U_c at its mean over the step.
-        base = mean_cap * share
-        load = (
-            base * base * dt + 2.0 * base * source_ohm * charge_c + source_ohm**2 * square_a2s
-        ) / p.load_resistance_ohm
-        offset = base - mean_cap
-        esr = (
-            offset * offset * dt + 2.0 * offset * source_ohm * charge_c + source_ohm**2 * square_a2s
-        ) / p.esr_ohm
-        leakage = mean_cap * mean_cap * dt / p.leakage_resistance_ohm
-        shunt = 0.0
-        if end > p.rated_voltage_v:
-            shunt = 0.5 * p.capacitance_f * (end * end - p.rated_voltage_v**2)
-            end = p.rated_voltage_v
-        stored_change = 0.5 * p.capacitance_f * (end * end - start * start)
-        self._voltage_v = end
-        return StorageStep(
-            end,
-            base + source_ohm * mean_current,
-            mean_current,
-            load,
-            esr,
-            leakage,
-            shunt,
-            stored_change,
-        )
+
+@njit(cache=True)
+def thevenin(s: FloatArray, q: FloatArray) -> tuple[float, float]:
+    """``(U_s, R_s)``: the bus as the bridge sees it now (compiled)."""
+    if q[Q_CAPACITANCE] == 0.0:
+        return 0.0, q[Q_LOAD]
+    load, esr = q[Q_LOAD], q[Q_ESR]
+    total = load + esr
+    return s[B_VOLTAGE] * load / total, load * esr / total
+
+
+@njit(cache=True)
+def storage_step(
+    s: FloatArray, q: FloatArray, charge_c: float, square_a2s: float, out: FloatArray
+) -> None:
+    """One exchange period of the bus (compiled): the state and ledger in ``s`` move on, the
+    step's ``StorageStep`` fields go to ``out``."""
+    dt, capacitance = q[Q_PERIOD], q[Q_CAPACITANCE]
+    _source_v, source_ohm = thevenin(s, q)
+    if capacitance == 0.0:
+        load = source_ohm * square_a2s
+        out[:] = 0.0
+        out[1], out[2], out[3] = source_ohm * charge_c / dt, charge_c / dt, load
+        s[B_LOAD_J] += load
+        return
+    load_ohm, esr_ohm, leakage_ohm = q[Q_LOAD], q[Q_ESR], q[Q_LEAKAGE]
+    total = load_ohm + esr_ohm
+    share = load_ohm / total
+    rate = 1.0 / (capacitance * total) + 1.0 / (capacitance * leakage_ohm)
+    decay = math.exp(-rate * dt)
+    mean_current = charge_c / dt
+    start = s[B_VOLTAGE]
+    end = start * decay + share * mean_current / (capacitance * rate) * (1.0 - decay)
+    mean_cap = 0.5 * (start + end)
+    # Bus voltage U(t) = U_c (R_L/(R_L+ESR)) + R_s I(t), with U_c at its mean over the step.
+    base = mean_cap * share
+    load = (
+        base * base * dt + 2.0 * base * source_ohm * charge_c + source_ohm**2 * square_a2s
+    ) / load_ohm
+    offset = base - mean_cap
+    esr = (
+        offset * offset * dt + 2.0 * offset * source_ohm * charge_c + source_ohm**2 * square_a2s
+    ) / esr_ohm
+    leakage = mean_cap * mean_cap * dt / leakage_ohm
+    shunt = 0.0
+    rated = q[Q_RATED]
+    if end > rated:
+        shunt = 0.5 * capacitance * (end * end - rated**2)
+        end = rated
+    stored_change = 0.5 * capacitance * (end * end - start * start)
+    s[B_VOLTAGE] = end
+    s[B_LOAD_J] += load
+    s[B_ESR_J] += esr
+    s[B_LEAKAGE_J] += leakage
+    s[B_SHUNT_J] += shunt
+    s[B_STORED_CHANGE_J] += stored_change
+    out[0], out[1], out[2], out[3] = end, base + source_ohm * mean_current, mean_current, load
+    out[4], out[5], out[6], out[7] = esr, leakage, shunt, stored_change

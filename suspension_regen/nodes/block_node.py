@@ -44,7 +44,7 @@ from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.task import Future
 
-from suspension_regen.blocks import step_count
+from suspension_regen.blocks import step_count, warm_up
 from suspension_regen.config import (
     GLOBAL_SECTION,
     SCHEMA,
@@ -407,6 +407,8 @@ class BlockNode(Node):
             (item.topic.name, self._buffers[item.topic.name], self.lag_of(item), item.first_step)
             for item in self.inputs
         ]
+        if self.block:
+            warm_up(config, self.block)
         self.configure(config)
         self._try_steps()
 

@@ -62,7 +62,10 @@ PUBLISHED_ENERGY_COLUMNS = frozenset(
 PENDING_STEPS = 1024
 """Steps of values the monitor queues before it hands them to the metrics as arrays."""
 STALL_S = 1.0
-STARTUP_S = 60.0
+STARTUP_S = 120.0
+"""How long the nodes may take to become ready: on a fresh install each compiles its block's
+kernels first, one process at a time (about 45 s in all on a 2-core machine), then loads them
+in well under a second."""
 STOP_GRACE_S = 1.2
 """How long a stopping node may take before it is killed (a run ends within 2 s of Ctrl-C)."""
 NOTICE_S = 1.5

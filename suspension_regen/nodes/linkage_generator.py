@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Any, ClassVar
 
-from suspension_regen.blocks import build_harvester, warm_up_harvester
+from suspension_regen.blocks import build_harvester
 from suspension_regen.config import Config
 from suspension_regen.model.energy import harvester_terms
 from suspension_regen.model.harvester import Harvester
@@ -60,7 +60,6 @@ class LinkageGeneratorNode(BlockNode):
         self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
         self.harvester = None
         if config["active_controller.mode"] != ControllerMode.PASSIVE:
-            warm_up_harvester(config)
             self.harvester = build_harvester(config)
         self._compliant = config["linkage_generator.torsion_model"] != TorsionModel.RIGID
 

@@ -1,30 +1,43 @@
 """Fault injection for the divergence tests: with ``SUSPENSION_REGEN_TEST_FAULT`` set to a
 block, that block's step gives non-finite numbers from its 40th step on, in every process that
-has this directory on its path (Python imports ``sitecustomize`` at start-up)."""
+has this directory on its path (Python imports ``sitecustomize`` at start-up).
+
+The fault is in the block's compiled step itself, so that the nodes (which call it through the
+block's wrapper) and ``simulate`` (whose compiled loop calls it directly) both meet it. The loop
+is compiled again in such a process, without the cache, so that it links the faulty step."""
 
 import os
 
 BLOCK = os.environ.get("SUSPENSION_REGEN_TEST_FAULT")
 FIRST_BAD_STEP = 40
 
-
-def _break(owner, method, replace):
-    original = getattr(owner, method)
-    calls = [0]
-
-    def broken(self, *args, **kwargs):
-        result = original(self, *args, **kwargs)
-        calls[0] += 1
-        return replace(result) if calls[0] > FIRST_BAD_STEP else result
-
-    setattr(owner, method, broken)
-
-
 if BLOCK == "rectifier_supercap":
+    import numpy as np
+    from numba import njit
+
     from suspension_regen.model import storage
 
-    _break(
-        storage.Storage,
-        "step",
-        lambda result: result._replace(capacitor_voltage_v=float("nan")),
-    )
+    COUNTER = storage.B_STORED_CHANGE_J + 1
+    """A slot after the bus's own, counting its steps."""
+    working_step = storage.storage_step
+
+    @njit
+    def faulty_step(s, q, charge_c, square_a2s, out):
+        working_step(s, q, charge_c, square_a2s, out)
+        s[COUNTER] += 1.0
+        if s[COUNTER] > FIRST_BAD_STEP:
+            out[0] = np.nan
+
+    storage.storage_step = faulty_step
+    working_init = storage.Storage.__init__
+
+    def init_with_counter(self, *args, **kwargs):
+        working_init(self, *args, **kwargs)
+        self.state = np.append(self.state, 0.0)
+        self.ledger.state = self.state
+
+    setattr(storage.Storage, "__init__", init_with_counter)  # noqa: B010 (mypy: no method assignment)
+
+    from suspension_regen.model import chain
+
+    chain.run_steps = njit(chain.run_steps.py_func)

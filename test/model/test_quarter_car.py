@@ -186,12 +186,12 @@ def test_the_tyre_never_pulls_and_flight_is_exact():
     heights = amplitude_m * np.sin(2 * np.pi * frequency_hz * times)
     forces = np.zeros(steps)
     plant = QuarterCar(CAR, period_s, heights[0])
-    states = [np.array(plant._state)]
+    states = [np.array(plant.positions_and_velocities)]
     loads = []
     for step in range(steps):
         loads.append(plant.observe(heights[step]).dynamic_tire_load_n)
         plant.advance(heights[step], heights[step + 1], forces[step])
-        states.append(np.array(plant._state))
+        states.append(np.array(plant.positions_and_velocities))
     reference, air_time, _, _ = _piecewise_reference(CAR, period_s, heights, forces)
     assert air_time > 0.02
     assert plant.air_time_s == pytest.approx(air_time, abs=1e-9)
@@ -220,7 +220,7 @@ def test_a_road_that_keeps_the_tyre_on_gives_the_linear_plant():
         h0, h1 = heights[step], heights[step + 1]
         slope = (h1 - h0) / period_s
         linear = ad[:4, :4] @ linear + ad[:4, 4] * h0 + bd[:4, 0] * slope + bd[:4, 1] * forces[step]
-        assert np.allclose(plant._state, linear, rtol=1e-12, atol=1e-15)
+        assert np.allclose(plant.positions_and_velocities, linear, rtol=1e-12, atol=1e-15)
     assert plant.air_time_s == 0.0 and plant.in_contact
 
 
@@ -237,11 +237,11 @@ def test_bump_stops_and_flight_together_are_exact():
     heights = 0.004 * np.sin(2 * np.pi * 11.0 * times)
     forces = 2500.0 * np.sign(np.sin(2 * np.pi * 4.0 * times[:-1]))
     plant = QuarterCar(car, period_s, heights[0], STOPS)
-    states = [np.array(plant._state)]
+    states = [np.array(plant.positions_and_velocities)]
     for step in range(steps):
         plant.observe(heights[step])
         plant.advance(heights[step], heights[step + 1], forces[step])
-        states.append(np.array(plant._state))
+        states.append(np.array(plant.positions_and_velocities))
     reference, air_time, stop_time, stop_energy = _piecewise_reference(
         car, period_s, heights, forces, STOPS
     )
@@ -263,7 +263,7 @@ def test_the_plant_conserves_energy_through_the_stops():
     for step in range(800):
         plant.observe(0.0)
         work += plant.advance(0.0, 0.0, 3000.0 * np.sign(np.sin(2 * np.pi * 3.0 * step * 1e-3)))
-    vb, vw, xb, xw = plant._state
+    vb, vw, xb, xw = plant.positions_and_velocities
     mb, mw, ks, _, kt = car.symbols()
     static = car.static_tire_load_n
     lift = static / kt

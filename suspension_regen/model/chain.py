@@ -1,0 +1,131 @@
+"""The blocks of one corner composed in a compiled loop, with the node graph's exchange semantics.
+
+Each step, in the order the graph's messages flow within it (see ``suspension_regen.simulation``):
+the road's sample now and one step ahead, the plant's state with this step's road height, the
+controller's command from that state and the capacitor voltage after the previous step, the
+linkage-generator's response to the state, the command and the bus as it stood, the bus taking
+the linkage's charge, and the plant advancing under the linkage's force. Every block is its own
+compiled step (``road_step``, ``plant_observe`` / ``plant_advance``, ``controller_step``,
+``harvester_step``, ``storage_step``), the same ones the nodes call; this loop only hands their
+outputs on, and writes one row per step of the run's trace.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.controller import controller_step
+from suspension_regen.model.harvester import OUTPUT_SLOTS, harvester_step
+from suspension_regen.model.quarter_car import PlantArrays, plant_advance, plant_observe
+from suspension_regen.model.road import RoadArrays, road_step
+from suspension_regen.model.storage import storage_step, thevenin
+
+PLANT_WIDTH = 15
+"""Trace columns of the road and plant: the road sample (4), the plant state (9), the actuator's
+force and work."""
+ENERGY_WIDTH = 20
+"""Trace columns of the energy chain (``simulation.EnergyRow``)."""
+ROAD_BLOCK, PLANT_BLOCK, CONTROLLER_BLOCK, LINKAGE_BLOCK, STORAGE_BLOCK = range(5)
+"""Where a step was, for the message of a block that fails."""
+(
+    AT_STEP,
+    AT_BLOCK,
+    MECHANICAL_INPUT_J,
+    DIVERGED,
+) = range(4)
+"""Slots of the loop's own record: the step and block it is in, the work the suspension did on the
+linkage (the energy audit's input), and whether a step's state was no longer finite."""
+
+
+@njit(cache=True)
+def run_steps(
+    steps: int,
+    sample: FloatArray,
+    road_s: FloatArray,
+    road_a: RoadArrays,
+    plant_s: FloatArray,
+    plant_a: PlantArrays,
+    with_chain: bool,
+    controller_s: FloatArray,
+    controller_k: FloatArray,
+    harvester_s: FloatArray,
+    harvester_p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    generator_p: FloatArray,
+    storage_s: FloatArray,
+    storage_q: FloatArray,
+    record: FloatArray,
+    first_step: int,
+    table: FloatArray,
+) -> int:
+    """Run ``steps`` steps from the road sample ``sample`` (updated to the next one), one row of
+    ``table`` per step; returns the steps done, which is fewer when a step's state was no longer
+    finite (``record[DIVERGED]`` is then set, and that step's row is the next one)."""
+    upcoming = np.zeros(4)
+    state = np.zeros(9)
+    harvest = np.zeros(OUTPUT_SLOTS)
+    bus = np.zeros(8)
+    period = road_a[0][1]
+    for index in range(steps):
+        record[AT_STEP] = first_step + index
+        record[AT_BLOCK] = ROAD_BLOCK
+        road_step(road_s, road_a, upcoming)
+        record[AT_BLOCK] = PLANT_BLOCK
+        plant_observe(plant_s, plant_a, sample[2], state)
+        row = table[index]
+        force = 0.0
+        if with_chain:
+            record[AT_BLOCK] = CONTROLLER_BLOCK
+            command, drive = controller_step(
+                controller_s, controller_k, state[0], state[1], state[6], state[7], storage_s[0]
+            )
+            record[AT_BLOCK] = LINKAGE_BLOCK
+            source_v, source_ohm = thevenin(storage_s, storage_q)
+            harvester_step(
+                harvester_s,
+                harvester_p,
+                currents,
+                tally,
+                generator_p,
+                state[6],
+                state[0] - state[1],
+                state[4] - state[5],
+                source_v,
+                source_ohm,
+                command,
+                drive,
+                harvest,
+            )
+            record[AT_BLOCK] = STORAGE_BLOCK
+            storage_step(storage_s, storage_q, harvest[9], harvest[10], bus)
+            force = harvest[0]
+            energy = row[PLANT_WIDTH:]
+            energy[0], energy[1] = command, drive
+            energy[2:11] = harvest[:9]
+            energy[11], energy[12], energy[13] = harvest[14], harvest[15], harvest[16]
+            energy[14] = harvest[11]
+            energy[15] = harvest[12] / period
+            energy[16] = harvest[13] / period
+            energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
+        record[AT_BLOCK] = PLANT_BLOCK
+        work = plant_advance(plant_s, plant_a, sample[2], upcoming[2], force)
+        row[:4] = sample
+        row[4:13] = state
+        row[13], row[14] = force, work
+        sample[:] = upcoming
+        finite = math.isfinite(work + state[2] + state[1])
+        if with_chain:
+            record[MECHANICAL_INPUT_J] -= work
+            total = 0.0
+            for column in range(PLANT_WIDTH, PLANT_WIDTH + ENERGY_WIDTH):
+                total += row[column]
+            finite = finite and math.isfinite(total)
+        if not finite:
+            record[DIVERGED] = 1.0
+            return index
+    return steps
