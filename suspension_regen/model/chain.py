@@ -15,9 +15,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.compiled import kernel
 from suspension_regen.model.controller import controller_step
 from suspension_regen.model.harvester import OUTPUT_SLOTS, harvester_step
 from suspension_regen.model.quarter_car import PlantArrays, plant_advance, plant_observe
@@ -41,7 +41,7 @@ ROAD_BLOCK, PLANT_BLOCK, CONTROLLER_BLOCK, LINKAGE_BLOCK, STORAGE_BLOCK = range(
 linkage (the energy audit's input), and whether a step's state was no longer finite."""
 
 
-@njit(cache=True)
+@kernel
 def run_steps(
     steps: int,
     sample: FloatArray,

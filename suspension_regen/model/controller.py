@@ -37,9 +37,9 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.compiled import kernel
 from suspension_regen.model.kinds import (
     DRIVES,
     ENERGY_AWARE_LAWS,
@@ -219,7 +219,7 @@ class Controller:
         return Command(force, DRIVES[int(drive)])
 
 
-@njit(cache=True)
+@kernel
 def law_force_n(
     k: FloatArray,
     body_velocity_mps: float,
@@ -245,7 +245,7 @@ def law_force_n(
     return float(max(-limit, min(limit, force)))
 
 
-@njit(cache=True)
+@kernel
 def controller_step(
     s: FloatArray,
     k: FloatArray,

@@ -27,9 +27,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from suspension_regen.model.arrays import FloatArray, Slot
+from suspension_regen.model.compiled import kernel
 from suspension_regen.model.kinds import ElectricalModel, EmfShape
 from suspension_regen.model.rectifier import (
     SIX_PULSE_MEAN_PER_PHASE_PEAK,
@@ -42,7 +42,7 @@ from suspension_regen.model.rectifier import (
 TWO_THIRDS_PI = 2.0 * math.pi / 3.0
 
 
-@njit(cache=True)
+@kernel
 def trapezoid(angle_rad: float) -> float:
     """Unit trapezoidal EMF in phase with ``sin``: flat +-1 over 120 electrical degrees, linear
     between.
@@ -213,7 +213,7 @@ class Generator:
         )
 
 
-@njit(cache=True)
+@kernel
 def is_idle(currents: FloatArray, params: FloatArray, speed_rad_s: float, source_v: float) -> bool:
     """Whether no current flows and none can at this speed (compiled; see
     :meth:`Generator.is_idle`)."""
@@ -232,7 +232,7 @@ def is_idle(currents: FloatArray, params: FloatArray, speed_rad_s: float, source
     return bool(line_peak <= source_v + 2.0 * params[3])
 
 
-@njit(cache=True)
+@kernel
 def substeps_for(params: FloatArray, speed_rad_s: float, duration_s: float) -> int:
     """Sub-steps that resolve the electrical waveform over ``duration_s`` (compiled; one for the
     mean-value model)."""
@@ -242,12 +242,12 @@ def substeps_for(params: FloatArray, speed_rad_s: float, duration_s: float) -> i
     return int(max(1, math.ceil(electrical_turns * params[8])))
 
 
-@njit(cache=True)
+@kernel
 def _emf_shape(angle: float, trapezoidal: bool) -> float:
     return trapezoid(angle) if trapezoidal else math.sin(angle)
 
 
-@njit(cache=True)
+@kernel
 def _book(
     tally: FloatArray,
     e0: float,
@@ -290,7 +290,7 @@ def _book(
             tally[DC_PEAK] = dc_current
 
 
-@njit(cache=True)
+@kernel
 def _extinguish(
     tally: FloatArray,
     c0: float,
@@ -332,7 +332,7 @@ def _extinguish(
     return kept[0], kept[1], kept[2]
 
 
-@njit(cache=True)
+@kernel
 def phase_resolved_substep(
     currents: FloatArray,
     tally: FloatArray,
@@ -474,7 +474,7 @@ def phase_resolved_substep(
     currents[0], currents[1], currents[2] = c0, c1, c2
 
 
-@njit(cache=True)
+@kernel
 def mean_value_substep(
     tally: FloatArray,
     params: FloatArray,
@@ -510,7 +510,7 @@ def mean_value_substep(
     tally[DC_PEAK] = max(tally[DC_PEAK], current)
 
 
-@njit(cache=True)
+@kernel
 def electrical_substep(
     currents: FloatArray,
     tally: FloatArray,
@@ -532,7 +532,7 @@ def electrical_substep(
         mean_value_substep(tally, params, speed, h, source_v, source_ohm)
 
 
-@njit(cache=True)
+@kernel
 def spin_at_speed(
     currents: FloatArray,
     tally: FloatArray,

@@ -35,9 +35,9 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from suspension_regen.model.arrays import FloatArray, Slot
+from suspension_regen.model.compiled import kernel
 from suspension_regen.model.generator import (
     COMMUTATION,
     COPPER,
@@ -364,7 +364,7 @@ def kernel_parameters(
     return array
 
 
-@njit(cache=True)
+@kernel
 def _disc_angle(p: FloatArray, travel_m: float) -> tuple[float, bool]:
     """Disc angle for a suspension travel and whether an end stop holds it
     (``LinkageInstallation.disc_angle_rad``)."""
@@ -376,17 +376,17 @@ def _disc_angle(p: FloatArray, travel_m: float) -> tuple[float, bool]:
     return disc_angle_for_height_rad(p[P_ROD], p[P_RADIUS], height), False
 
 
-@njit(cache=True)
+@kernel
 def _angle_per_travel(p: FloatArray, angle: float) -> float:
     return float(p[P_STROKE_RATIO] * angle_per_height_rad_per_m(p[P_ROD], p[P_RADIUS], angle))
 
 
-@njit(cache=True)
+@kernel
 def _angle_curvature(p: FloatArray, angle: float) -> float:
     return float(p[P_STROKE_RATIO] ** 2 * angle_curvature_rad_per_m2(p[P_ROD], p[P_RADIUS], angle))
 
 
-@njit(cache=True)
+@kernel
 def harvester_step(
     s: FloatArray,
     p: FloatArray,
@@ -482,7 +482,7 @@ def harvester_step(
     out[14], out[15], out[16] = currents[0], currents[1], currents[2]
 
 
-@njit(cache=True)
+@kernel
 def _input_speed(s: FloatArray, p: FloatArray, gear_speed: float) -> tuple[float, float, bool]:
     """Rotor-side drive speed, its sense relative to the gear (+1 or -1), and whether the clutch
     engages.
@@ -507,7 +507,7 @@ def _input_speed(s: FloatArray, p: FloatArray, gear_speed: float) -> tuple[float
     return drive, sense, drive > 0.0 and drive >= coasting
 
 
-@njit(cache=True)
+@kernel
 def _run_rigid(
     s: FloatArray,
     p: FloatArray,
@@ -573,7 +573,7 @@ def _run_rigid(
     return disc_torque, engaged
 
 
-@njit(cache=True)
+@kernel
 def _settle_paid_speed(s: FloatArray, p: FloatArray, angle: float) -> None:
     """The speed a rotor that was coupled to the strut over the last step keeps when the disc
     reached an end stop inside it and the one-way or dual clutch lets the rotor overrun:
@@ -592,7 +592,7 @@ def _settle_paid_speed(s: FloatArray, p: FloatArray, angle: float) -> None:
     s[S_PAID_SPEED] = speed
 
 
-@njit(cache=True)
+@kernel
 def _run_torsion(
     s: FloatArray,
     p: FloatArray,
@@ -676,7 +676,7 @@ def _run_torsion(
     return sense * disc_side, mean_spring != 0.0
 
 
-@njit(cache=True)
+@kernel
 def _booked_j(s: FloatArray, tally: FloatArray) -> float:
     """Everything the drivetrain and machine have booked so far (their share of the audit)."""
     return float(
@@ -697,7 +697,7 @@ def _booked_j(s: FloatArray, tally: FloatArray) -> float:
     )
 
 
-@njit(cache=True)
+@kernel
 def _through_gear(s: FloatArray, p: FloatArray, rotor_torque: float, rotor_speed: float) -> float:
     """Disc torque for a rotor-side torque, losing ``1 - eta`` of the power whichever way it
     flows; books the loss.
@@ -711,7 +711,7 @@ def _through_gear(s: FloatArray, p: FloatArray, rotor_torque: float, rotor_speed
     return float(disc_torque)
 
 
-@njit(cache=True)
+@kernel
 def _rotor_acceleration(
     s: FloatArray,
     p: FloatArray,
@@ -753,7 +753,7 @@ def _rotor_acceleration(
     return float(rotor_per_travel * accel + curvature * rate * rate)
 
 
-@njit(cache=True)
+@kernel
 def _run_engaged(
     s: FloatArray,
     p: FloatArray,
@@ -812,7 +812,7 @@ def _run_engaged(
     )
 
 
-@njit(cache=True)
+@kernel
 def _rotor_torque_for(
     s: FloatArray, p: FloatArray, force_n: float, rotor_per_travel: float, rotor_speed: float
 ) -> float:
@@ -831,7 +831,7 @@ def _rotor_torque_for(
     return float(torque)
 
 
-@njit(cache=True)
+@kernel
 def _machine_torque(
     s: FloatArray,
     p: FloatArray,
@@ -855,7 +855,7 @@ def _machine_torque(
     return emf / (speed * p[P_PERIOD]) if speed != 0.0 else 0.0
 
 
-@njit(cache=True)
+@kernel
 def _drive_inverter(
     s: FloatArray,
     p: FloatArray,
@@ -936,7 +936,7 @@ def _drive_inverter(
     return result.resisting_torque_n_m, True
 
 
-@njit(cache=True)
+@kernel
 def _spin(
     s: FloatArray,
     p: FloatArray,
@@ -958,7 +958,7 @@ def _spin(
     s[S_ROTOR_ANGLE] = angle % (2.0 * math.pi)
 
 
-@njit(cache=True)
+@kernel
 def _run_free(
     s: FloatArray,
     p: FloatArray,
@@ -997,7 +997,7 @@ def _run_free(
     s[S_ROTOR_ANGLE] = angle % (2.0 * math.pi)
 
 
-@njit(cache=True)
+@kernel
 def bearing_torque_n_m(
     viscous_n_m_s_per_rad: float, coulomb_n_m: float, speed_rad_s: float
 ) -> float:
@@ -1009,7 +1009,7 @@ def bearing_torque_n_m(
     return viscous_n_m_s_per_rad * speed_rad_s + math.copysign(coulomb_n_m, speed_rad_s)
 
 
-@njit(cache=True)
+@kernel
 def coast(
     currents: FloatArray,
     tally: FloatArray,

@@ -32,7 +32,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from numba import njit
+from suspension_regen.model.compiled import kernel
 
 SVPWM_PHASE_PEAK_PER_BUS_VOLT = 1.0 / math.sqrt(3.0)
 THREE_PHASE_POWER_FACTOR = 1.5
@@ -72,7 +72,7 @@ class InverterStep(NamedTuple):
     """Energy delivered to the bus (negative: drawn from it)."""
 
 
-@njit(cache=True)
+@kernel
 def phasor_from_phases(
     currents_a: tuple[float, float, float], electrical_angle_rad: float
 ) -> complex:
@@ -87,7 +87,7 @@ def phasor_from_phases(
     return complex(2.0 * q / 3.0, 2.0 * d / 3.0)
 
 
-@njit(cache=True)
+@kernel
 def phases_from_phasor(
     current_a: complex, electrical_angle_rad: float
 ) -> tuple[float, float, float]:
@@ -99,7 +99,7 @@ def phases_from_phasor(
     return rotated[0].imag, rotated[1].imag, rotated[2].imag
 
 
-@njit(cache=True)
+@kernel
 def current_target(
     resisting_torque_n_m: float,
     emf_constant_v_s_per_rad: float,
@@ -139,7 +139,7 @@ def current_target(
     return complex(q, d)
 
 
-@njit(cache=True)
+@kernel
 def drive_step(
     start_current_a: complex,
     target_current_a: complex,
@@ -201,13 +201,13 @@ def drive_step(
     )
 
 
-@njit(cache=True)
+@kernel
 def voltage_limit_v(bus_voltage_v: float) -> float:
     """Largest phase voltage amplitude the inverter makes from a bus voltage."""
     return max(bus_voltage_v, 0.0) * SVPWM_PHASE_PEAK_PER_BUS_VOLT
 
 
-@njit(cache=True)
+@kernel
 def bus_current_a(
     dc_energy_j: float, source_v: float, source_ohm: float, duration_s: float
 ) -> float:

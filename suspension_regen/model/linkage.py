@@ -19,10 +19,10 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 
-from numba import njit
+from suspension_regen.model.compiled import kernel
 
 
-@njit(cache=True)
+@kernel
 def platform_height_m(rod_length_m: float, anchor_radius_m: float, angle_rad: float) -> float:
     """``H(alpha) = sqrt(l^2 - 4 r^2 sin^2(alpha / 2))`` (compiled)."""
     return math.sqrt(
@@ -31,7 +31,7 @@ def platform_height_m(rod_length_m: float, anchor_radius_m: float, angle_rad: fl
     )
 
 
-@njit(cache=True)
+@kernel
 def disc_angle_for_height_rad(
     rod_length_m: float, anchor_radius_m: float, height_m: float
 ) -> float:
@@ -42,7 +42,7 @@ def disc_angle_for_height_rad(
     return 2.0 * math.asin(min(half_chord, 1.0))
 
 
-@njit(cache=True)
+@kernel
 def angle_per_height_rad_per_m(
     rod_length_m: float, anchor_radius_m: float, angle_rad: float
 ) -> float:
@@ -52,7 +52,7 @@ def angle_per_height_rad_per_m(
     )
 
 
-@njit(cache=True)
+@kernel
 def angle_curvature_rad_per_m2(
     rod_length_m: float, anchor_radius_m: float, angle_rad: float
 ) -> float:

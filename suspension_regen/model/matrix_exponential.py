@@ -14,9 +14,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.compiled import kernel
 
 _THETA = (1.495585217958292e-2, 2.539398330063230e-1, 9.504178996162932e-1, 2.097847961257068)
 _LOW_DEGREE_COEFFICIENTS = (
@@ -58,7 +58,7 @@ _B13 = (
 )
 
 
-@njit(cache=True)
+@kernel
 def _one_norm(matrix: FloatArray) -> float:
     norm = 0.0
     for column in range(matrix.shape[1]):
@@ -69,7 +69,7 @@ def _one_norm(matrix: FloatArray) -> float:
     return norm
 
 
-@njit(cache=True)
+@kernel
 def product(a: FloatArray, b: FloatArray) -> FloatArray:
     """``a b`` by plain loops (numba's ``@`` goes through BLAS and is slow to compile)."""
     rows, inner, columns = a.shape[0], a.shape[1], b.shape[1]
@@ -82,7 +82,7 @@ def product(a: FloatArray, b: FloatArray) -> FloatArray:
     return out
 
 
-@njit(cache=True)
+@kernel
 def _solve(a: FloatArray, b: FloatArray) -> FloatArray:
     """``a^-1 b`` by Gaussian elimination with partial pivoting (small matrices; numba's
     ``np.linalg.solve`` takes many seconds to compile)."""
@@ -113,13 +113,13 @@ def _solve(a: FloatArray, b: FloatArray) -> FloatArray:
     return x
 
 
-@njit(cache=True)
+@kernel
 def _pade_solve(u: FloatArray, v: FloatArray) -> FloatArray:
     """``(V - U)^-1 (V + U)``, the Pade approximant from its odd and even parts."""
     return _solve(v - u, v + u)
 
 
-@njit(cache=True)
+@kernel
 def _low_degree(matrix: FloatArray, degree: int) -> FloatArray:
     n = matrix.shape[0]
     square = product(matrix, matrix)
@@ -137,7 +137,7 @@ def _low_degree(matrix: FloatArray, degree: int) -> FloatArray:
     return _pade_solve(product(matrix, odd), even)
 
 
-@njit(cache=True)
+@kernel
 def expm(matrix: FloatArray) -> FloatArray:
     """``exp(matrix)`` of a square float64 matrix."""
     norm = _one_norm(matrix)

@@ -36,9 +36,9 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.compiled import kernel
 from suspension_regen.model.matrix_exponential import expm
 from suspension_regen.model.matrix_exponential import product as _product
 
@@ -400,7 +400,7 @@ def kernel_arrays(
     )
 
 
-@njit(cache=True)
+@kernel
 def _apply(matrix: FloatArray, z: FloatArray) -> FloatArray:
     """``M z`` by a plain loop (numba's ``@`` goes through BLAS and is slow to compile)."""
     out = np.zeros(matrix.shape[0])
@@ -412,7 +412,7 @@ def _apply(matrix: FloatArray, z: FloatArray) -> FloatArray:
     return out
 
 
-@njit(cache=True)
+@kernel
 def _quadratic(weight: FloatArray, z: FloatArray) -> float:
     """``z' W z``."""
     total = 0.0
@@ -422,12 +422,12 @@ def _quadratic(weight: FloatArray, z: FloatArray) -> float:
     return total
 
 
-@njit(cache=True)
+@kernel
 def _phase_index(in_contact: bool, zone: int) -> int:
     return (0 if in_contact else 3) + (0 if zone == FREE else (1 if zone == EXTENSION_STOP else 2))
 
 
-@njit(cache=True)
+@kernel
 def plant_observe(
     s: FloatArray, arrays: PlantArrays, road_height_m: float, out: FloatArray
 ) -> None:
@@ -472,7 +472,7 @@ def plant_observe(
     out[7], out[8] = tire_deflection, tire_load
 
 
-@njit(cache=True)
+@kernel
 def _tire_force_n(scalars: FloatArray, wheel_position_m: float, road_height_m: float) -> float:
     """The contact force the tyre would carry, ``F_s + k_t (x_g - x_w)`` (negative: in air)."""
     return float(
@@ -480,7 +480,7 @@ def _tire_force_n(scalars: FloatArray, wheel_position_m: float, road_height_m: f
     )
 
 
-@njit(cache=True)
+@kernel
 def plant_advance(
     s: FloatArray,
     arrays: PlantArrays,
@@ -549,7 +549,7 @@ def plant_advance(
     return float(force * (xb_next - xw_next - (xb - xw)))
 
 
-@njit(cache=True)
+@kernel
 def _zone_of(scalars: FloatArray, travel_m: float) -> int:
     if scalars[C_HAS_STOPS] == 0.0:
         return FREE
@@ -560,7 +560,7 @@ def _zone_of(scalars: FloatArray, travel_m: float) -> int:
     return FREE
 
 
-@njit(cache=True)
+@kernel
 def _stop_potential_j(scalars: FloatArray, travel_m: float) -> float:
     """Elastic energy the stops hold at this travel (``EndStops.potential_j``)."""
     zone = _zone_of(scalars, travel_m)
@@ -571,7 +571,7 @@ def _stop_potential_j(scalars: FloatArray, travel_m: float) -> float:
     return float(0.5 * scalars[C_STOP_STIFFNESS] * beyond * beyond)
 
 
-@njit(cache=True)
+@kernel
 def _advance_in_phases(
     s: FloatArray,
     arrays: PlantArrays,
@@ -628,7 +628,7 @@ def _advance_in_phases(
     return float(actuator_force_n * (travel - (xb - xw)))
 
 
-@njit(cache=True)
+@kernel
 def _phase_at(
     scalars: FloatArray, z: FloatArray, previous_contact: bool, previous_zone: int
 ) -> tuple[bool, int]:
@@ -654,7 +654,7 @@ def _phase_at(
     return contact, zone
 
 
-@njit(cache=True)
+@kernel
 def _margins(
     scalars: FloatArray, state: FloatArray, in_contact: bool, zone: int, out: FloatArray
 ) -> int:
@@ -676,7 +676,7 @@ def _margins(
     return 2
 
 
-@njit(cache=True)
+@kernel
 def _van_loan(
     matrix: FloatArray, weight: FloatArray, duration_s: float
 ) -> tuple[FloatArray, FloatArray]:
@@ -695,7 +695,7 @@ def _van_loan(
     )
 
 
-@njit(cache=True)
+@kernel
 def _propagate(
     arrays: PlantArrays, z: FloatArray, in_contact: bool, zone: int, duration_s: float
 ) -> tuple[FloatArray, float]:
@@ -713,7 +713,7 @@ def _propagate(
     return _apply(expm(arrays[4][index] * duration_s), z), 0.0
 
 
-@njit(cache=True)
+@kernel
 def _first_change(
     arrays: PlantArrays,
     z: FloatArray,
@@ -771,7 +771,7 @@ def _first_change(
     return float(first)
 
 
-@njit(cache=True)
+@kernel
 def _lowest(margins: FloatArray, ways: int) -> float:
     lowest = margins[0]
     for way in range(1, ways):
@@ -779,7 +779,7 @@ def _lowest(margins: FloatArray, ways: int) -> float:
     return float(lowest)
 
 
-@njit(cache=True)
+@kernel
 def _crossing(
     scalars: FloatArray,
     matrix: FloatArray,

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from suspension_regen.model.compiled import kernel
 
 # : Mean DC voltage of a six-pulse bridge per phase peak EMF (sinusoidal): 3 sqrt(3) / pi = 2.34 /
 # sqrt(2).
@@ -128,8 +128,8 @@ def solve_bridge(
     return i0, i1, i2, dc_current, dc_voltage, positive, negative
 
 
-solve_pattern = njit(cache=True)(solve_pattern)
-solve_bridge = njit(cache=True)(solve_bridge)
+solve_pattern = kernel(solve_pattern)
+solve_bridge = kernel(solve_bridge)
 
 
 def firing_factor(firing_angle_rad: float) -> float:
@@ -141,7 +141,7 @@ def firing_factor(firing_angle_rad: float) -> float:
     return max(0.0, 1.0 + math.cos(math.pi / 3.0 + firing_angle_rad))
 
 
-@njit(cache=True)
+@kernel
 def mean_value_dc_current_a(
     open_circuit_dc_v: float,
     phase_resistance_ohm: float,

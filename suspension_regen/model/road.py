@@ -19,9 +19,9 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.compiled import kernel
 from suspension_regen.model.iso8608 import REFERENCE_SPATIAL_FREQUENCY_PER_M
 
 _NOISE_CHUNK = 8192
@@ -48,7 +48,7 @@ class RoadSegment:
     speed_mps: float
 
 
-@njit(cache=True)
+@kernel
 def stationary_height_variance_m2(
     roughness_m3: float, cutoff_spatial_frequency_per_m: float
 ) -> float:
@@ -290,7 +290,7 @@ class EventRoad(Road):
         return float(_event_height_m(self.kernel_arrays[0], distance_m))
 
 
-@njit(cache=True)
+@kernel
 def _configure_segment(s: FloatArray, arrays: RoadArrays) -> None:
     """The exact Ornstein-Uhlenbeck step of the segment under the tyre."""
     scalars, segments = arrays[0], arrays[1]
@@ -302,7 +302,7 @@ def _configure_segment(s: FloatArray, arrays: RoadArrays) -> None:
     s[RS_INNOVATION] = math.sqrt(variance * (1.0 - decay * decay))
 
 
-@njit(cache=True)
+@kernel
 def _event_height_m(scalars: FloatArray, distance_m: float) -> float:
     along = distance_m - scalars[R_EVENT_POSITION]
     length = scalars[R_EVENT_LENGTH]
@@ -311,7 +311,7 @@ def _event_height_m(scalars: FloatArray, distance_m: float) -> float:
     return 0.0
 
 
-@njit(cache=True)
+@kernel
 def road_step(s: FloatArray, arrays: RoadArrays, out: FloatArray) -> None:
     """The sample at the current step into ``out`` (``RoadSample``'s fields), and one exchange
     period on (compiled; a random road's noise must have been drawn ahead)."""

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from suspension_regen.model.arrays import FloatArray, Slot
+from suspension_regen.model.compiled import kernel
 
 
 @dataclass(frozen=True)
@@ -138,7 +138,7 @@ class Storage:
         return StorageStep(*self._out.tolist())
 
 
-@njit(cache=True)
+@kernel
 def thevenin(s: FloatArray, q: FloatArray) -> tuple[float, float]:
     """``(U_s, R_s)``: the bus as the bridge sees it now (compiled)."""
     if q[Q_CAPACITANCE] == 0.0:
@@ -148,7 +148,7 @@ def thevenin(s: FloatArray, q: FloatArray) -> tuple[float, float]:
     return s[B_VOLTAGE] * load / total, load * esr / total
 
 
-@njit(cache=True)
+@kernel
 def storage_step(
     s: FloatArray, q: FloatArray, charge_c: float, square_a2s: float, out: FloatArray
 ) -> None:
