@@ -45,9 +45,9 @@ def arguments(doc: str, duration_s: float, repeat: int) -> argparse.Namespace:
 def step_blocks(config: Any) -> float:
     """The blocks of ``config`` stepped one call at a time from Python, as the graph's nodes step
     them (each block's wrapper around its compiled step), in the exchange order of
-    ``model.chain.run_steps``; the benchmarks' baseline for the compiled loop. Returns the work
-    the suspension did on the linkage (the energy audit's input), which equals the compiled
-    loop's to rounding.
+    ``model.chain.run_steps``; the benchmarks' baseline for the compiled loop. Returns the energy
+    audit's input (the work the suspension did on the linkage and on the bump stops), which
+    equals the compiled loop's to rounding.
     """
     from suspension_regen.blocks import (
         build_controller,
@@ -89,4 +89,4 @@ def step_blocks(config: Any) -> float:
             force = harvest.force_n
         mechanical_input_j -= plant.advance(sample.height_m, upcoming.height_m, force)
         sample = upcoming
-    return mechanical_input_j
+    return mechanical_input_j + plant.end_stop_j

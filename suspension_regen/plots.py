@@ -3,8 +3,9 @@ storage voltage and energy, and the road's spatial PSD against the ISO 8608 grad
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy import signal
@@ -100,3 +101,46 @@ def _plot_all(trace: Mapping[str, np.ndarray], config: Config, out: Path) -> lis
         _save(plt, figure, out / "road_psd.png")
         names.append("road_psd.png")
     return names
+
+
+def pareto_plot(
+    study: Any, front: Sequence[Any], names: Sequence[str], constraint: str, path: Path
+) -> None:
+    """Every finished design of a two-objective study (feasible and not) and its Pareto front,
+    as a PNG written whole at ``path``."""
+    import os
+
+    from optuna.trial import TrialState
+
+    plt, figure, axes = _figure()
+    axis = axes[0]
+    trials = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+    feasible = [t for t in trials if max(t.constraints.values(), default=1.0) <= 0.0]
+    infeasible = [t for t in trials if max(t.constraints.values(), default=1.0) > 0.0]
+    for group, style, label in (
+        (infeasible, {"color": "0.7", "marker": "x"}, f"infeasible ({constraint} > 0)"),
+        (feasible, {"color": "tab:blue", "marker": "o", "alpha": 0.5}, "feasible"),
+    ):
+        if group:
+            axis.scatter(
+                [t.values[0] for t in group],
+                [t.values[1] for t in group],
+                s=14,
+                label=label,
+                **style,
+            )
+    if front:
+        axis.plot(
+            [t.values[0] for t in front],
+            [t.values[1] for t in front],
+            "o-",
+            color="tab:red",
+            label="Pareto front",
+        )
+    axis.set_xlabel(names[0])
+    axis.set_ylabel(names[1])
+    axis.grid(True, alpha=0.3)
+    axis.legend(loc="best", fontsize=8)
+    staging = path.with_name(f".{path.name}.partial.png")
+    _save(plt, figure, staging)
+    os.replace(staging, path)

@@ -151,8 +151,9 @@ def simulate(
 
     The blocks step in the compiled loop ``model.chain.run_steps``, ``BLOCK_STEPS`` steps at a
     time; the metrics are accumulated block by block, and each block of the trace is handed to
-    ``on_block`` (to stream it to a file); only with ``keep_trace`` does the result hold the whole
-    trace, so a run without it stays flat in memory however long it is.
+    ``on_block`` (to stream it to a file; its arrays are reused for the next block); only with
+    ``keep_trace`` does the result hold the whole trace, so a run without it stays flat in memory
+    however long it is.
     """
     road = build_road(config)
     first = road.step()
@@ -212,13 +213,14 @@ def simulate(
                 f"step {done + ran}: the {_diverged_block(table[ran, : len(columns)])} block's"
                 " state is no longer finite; the run diverged"
             )
-        block_table = table[:ran, : len(columns)].copy()
+        block_table = table[:ran, : len(columns)]
+        if keep_trace:
+            block_table = block_table.copy()
+            kept.append(block_table)
         block_trace = {name: block_table[:, column] for column, name in enumerate(columns)}
         accumulator.add_trace(block_trace)
         if on_block is not None:
             on_block(block_trace)
-        if keep_trace:
-            kept.append(block_table)
         done += ran
         if progress is not None:
             progress.advance(ran * period_s(config))

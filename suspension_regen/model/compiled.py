@@ -72,4 +72,4 @@ Function = TypeVar("Function", bound=Callable[..., Any])
 def kernel(function: Function) -> Function:
     """``function`` compiled by numba (nopython), cached on disk under the model's stamp; typed as
     the function it compiles."""
-    return cast(Function, njit(cache=True)(function))
+    return cast(Function, njit(cache=True, nogil=True)(function))

@@ -40,4 +40,27 @@ if BLOCK == "rectifier_supercap":
 
     from suspension_regen.model import chain
 
-    chain.run_steps = njit(chain.run_steps.py_func)
+    vars(chain)["run_steps"] = njit(vars(chain)["run_steps"].py_func)
+
+if BLOCK == "sweep_worker":
+    from pathlib import Path
+
+    from suspension_regen.studies import sweep
+
+    MARKER = Path(os.environ["SUSPENSION_REGEN_TEST_FAULT_MARKER"])
+    working_task = sweep.run_task
+
+    def dying_task(values):
+        """The first task any worker runs kills that worker mid-task; the rest run as usual."""
+        from distributed import get_worker
+
+        try:
+            get_worker()
+        except ValueError:  # not in a worker: the command's own metric probe
+            return working_task(values)
+        if not MARKER.exists():
+            MARKER.touch()
+            os._exit(3)
+        return working_task(values)
+
+    sweep.run_task = dying_task

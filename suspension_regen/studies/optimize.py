@@ -1,0 +1,439 @@
+"""``suspension-regen optimize``: multi-objective design search on the same Dask client as a
+sweep.
+
+Optuna's NSGA-II, ask and tell: each design it asks for becomes one task per road seed (each a
+``simulate``), the designs in flight as many as the cluster has workers, and each design's
+scores are told back as its drives finish. The suspension's problem (:func:`suspension_problem`)
+maximises the body-acceleration inhibition against the passive car on the same roads and
+minimises the RMS dynamic tyre load against the passive car's, both averaged over the seeds,
+subject to a net energy of at least zero over the drive (a constraint: a design that spends
+more than it harvests is infeasible, not penalised). The study is stored in ``DIR/study.log``
+(Optuna's journal), so ``--resume`` continues it.
+
+A spec is YAML::
+
+    base: my_car.yaml                               # optional, as for a sweep
+    set: {road_profile.speed_kmh: 40.0, sim.duration_s: 60.0}
+    design:
+      active_controller.skyhook_damping_n_s_per_m: [200.0, 6000.0]   # bounds
+      linkage_generator.gear_ratio: [5.0, 20.0]
+      linkage_generator.clutch: [one_way, locked]                     # choices
+    seeds: 3
+    trials: 200
+    population: 20                                  # NSGA-II population (default 20)
+    root_seed: 0
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from suspension_regen.config import SPECS, Config, Value
+from suspension_regen.errors import ConfigError
+from suspension_regen.studies.results import OK
+from suspension_regen.studies.spec import (
+    SEED_KEY,
+    base_and_fixed,
+    checked_key,
+    checked_value,
+    count_field,
+    read_document,
+    refuse,
+    road_seeds,
+    section_of,
+)
+
+OPTIMIZE_FIELDS = ("base", "set", "design", "seeds", "trials", "population", "root_seed")
+STUDY = "study.log"
+STUDY_NAME = "optimize"
+
+
+@dataclass(frozen=True)
+class Dimension:
+    """One design key: numeric bounds (``low``, ``high``) or a list of ``choices``."""
+
+    key: str
+    low: float | None = None
+    high: float | None = None
+    choices: tuple[Value, ...] = ()
+    whole: bool = False
+    """Whether the bounds are integers (an integer key)."""
+
+    def suggest(self, trial: Any) -> Value:
+        """This key's value for an Optuna trial."""
+        if self.choices:
+            chosen: Value = trial.suggest_categorical(self.key, list(self.choices))
+            return chosen
+        assert self.low is not None and self.high is not None
+        if self.whole:
+            return int(trial.suggest_int(self.key, int(self.low), int(self.high)))
+        return float(trial.suggest_float(self.key, self.low, self.high))
+
+
+@dataclass(frozen=True)
+class Problem:
+    """What is searched: objectives (names and directions, ``maximize`` or ``minimize``), the
+    design space, the drives of a design (``tasks``, each run by ``run`` on a worker) and its
+    scores from those tasks and their outcomes (``score``: objective values and a constraint
+    that is at most zero when the design is feasible, or ``None`` if the design failed)."""
+
+    names: tuple[str, ...]
+    directions: tuple[str, ...]
+    space: tuple[Dimension, ...]
+    tasks: Callable[[dict[str, Value]], list[Any]]
+    run: Callable[[Any], dict[str, Any]]
+    score: Callable[
+        [dict[str, Value], list[Any], list[dict[str, Any]]], tuple[list[float], float] | None
+    ]
+    constraint_name: str = "constraint"
+    describe: Callable[[dict[str, Value]], Mapping[str, Any]] = field(default=lambda design: {})
+
+
+@dataclass(frozen=True)
+class OptimizeSpec:
+    """A parsed, validated optimize spec."""
+
+    base_values: Mapping[str, Value]
+    fixed: Mapping[str, Value]
+    space: tuple[Dimension, ...]
+    seeds: int
+    trials: int
+    population: int
+    root_seed: int
+
+
+def _dimension(key: str, raw: Any, where: str) -> Dimension:
+    spec = SPECS[key]
+    if not isinstance(raw, list) or not raw:
+        raise refuse(where, "a design key takes [low, high] bounds or a list of choices")
+    numeric = spec.kind in (int, float) and spec.choices is None
+    if (
+        numeric
+        and len(raw) == 2
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw)
+    ):
+        low, high = (
+            checked_value(key, value, f"{where}[{index}]") for index, value in enumerate(raw)
+        )
+        assert isinstance(low, (int, float)) and isinstance(high, (int, float))
+        if not low < high:
+            raise refuse(where, f"the bounds must be increasing, not [{low}, {high}]")
+        return Dimension(key, float(low), float(high), whole=spec.kind is int)
+    if numeric:
+        raise refuse(where, f"a numeric key takes [low, high] bounds within {spec.allowed()}")
+    choices = tuple(
+        checked_value(key, value, f"{where}[{index}]") for index, value in enumerate(raw)
+    )
+    return Dimension(key, choices=choices)
+
+
+def parse_optimize_spec(document: Any, where: str, directory: Path) -> OptimizeSpec:
+    """An optimize spec from its parsed YAML.
+
+    Raises:
+        ConfigError: one line naming the field or key and what is allowed.
+    """
+    if not isinstance(document, Mapping):
+        raise refuse(
+            where, f"an optimize spec is a mapping with the fields {', '.join(OPTIMIZE_FIELDS)}"
+        )
+    unknown = [str(name) for name in document if name not in OPTIMIZE_FIELDS]
+    if unknown:
+        raise refuse(where, f"unknown field {unknown[0]!r}; allowed: {', '.join(OPTIMIZE_FIELDS)}")
+    base_values, fixed = base_and_fixed(document, where, directory)
+    space = tuple(
+        _dimension(checked_key(key, f"{where}: design"), raw, f"{where}: design.{key}")
+        for key, raw in section_of(document, "design", where).items()
+    )
+    if not space:
+        raise refuse(f"{where}: design", "name at least one design key with its bounds or choices")
+    twice = {dimension.key for dimension in space} & set(fixed)
+    if twice:
+        raise refuse(where, f"key {sorted(twice)[0]} is both set and designed; give it once")
+    return OptimizeSpec(
+        base_values=base_values,
+        fixed=fixed,
+        space=space,
+        seeds=count_field(document, "seeds", 1, 1, where),
+        trials=count_field(document, "trials", 50, 1, where),
+        population=count_field(document, "population", 20, 2, where),
+        root_seed=count_field(document, "root_seed", 0, 0, where),
+    )
+
+
+def load_optimize_spec(path: Path) -> OptimizeSpec:
+    """Read and validate an optimize spec file."""
+    return parse_optimize_spec(read_document(path), str(path), path.parent)
+
+
+def design_values(spec: OptimizeSpec, design: Mapping[str, Value]) -> dict[str, Value]:
+    """The full config of a design (its road seed left at the base's)."""
+    return {**spec.base_values, **spec.fixed, **design}
+
+
+def suspension_problem(spec: OptimizeSpec) -> Problem:
+    """Inhibition up, tyre load ratio down, net energy at least zero, over the spec's seeds."""
+    from suspension_regen.studies.sweep import run_task
+
+    seeds = road_seeds(spec.root_seed, spec.seeds)
+    passive: dict[int, dict[str, Any]] = {}
+
+    def tasks(design: dict[str, Value]) -> list[Any]:
+        values = design_values(spec, design)
+        drives = [{**values, SEED_KEY: seed} for seed in seeds]
+        return drives + [
+            {**values, SEED_KEY: seed, "active_controller.mode": "passive"}
+            for seed in seeds
+            if seed not in passive
+        ]
+
+    def score(
+        design: dict[str, Value], drives_run: list[Any], outcomes: list[dict[str, Any]]
+    ) -> tuple[list[float], float] | None:
+        drives = outcomes[: len(seeds)]
+        passive.update(
+            {
+                task[SEED_KEY]: outcome
+                for task, outcome in zip(
+                    drives_run[len(seeds) :], outcomes[len(seeds) :], strict=True
+                )
+                if outcome["status"] == OK
+            }
+        )
+        if any(outcome["status"] != OK for outcome in drives) or len(passive) < len(seeds):
+            return None
+        inhibition = [
+            1.0 - drive["rms_body_accel_mps2"] / passive[seed]["rms_body_accel_mps2"]
+            for seed, drive in zip(seeds, drives, strict=True)
+        ]
+        tire = [
+            drive["rms_dynamic_tire_load_n"] / passive[seed]["rms_dynamic_tire_load_n"]
+            for seed, drive in zip(seeds, drives, strict=True)
+        ]
+        net = [drive["net_energy_j"] for drive in drives]
+        return [100.0 * sum(inhibition) / len(seeds), sum(tire) / len(seeds)], -sum(net) / len(
+            seeds
+        )
+
+    return Problem(
+        names=("inhibition_pct", "tire_load_ratio"),
+        directions=("maximize", "minimize"),
+        space=spec.space,
+        tasks=tasks,
+        run=run_task,
+        score=score,
+        constraint_name="minus_net_energy_j",
+        describe=lambda design: Config(
+            values=design_values(spec, design), source="optimize"
+        ).to_params_file(),
+    )
+
+
+def _open_study(problem: Problem, path: Path, population: int, seed: int, resume: bool) -> Any:
+    import optuna
+    from optuna.storages import JournalStorage
+    from optuna.storages.journal import JournalFileBackend
+    from optuna.trial import TrialState
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    sampler = optuna.samplers.NSGAIISampler(population_size=population, seed=seed)
+    study = optuna.create_study(
+        storage=JournalStorage(JournalFileBackend(str(path))),
+        study_name=STUDY_NAME,
+        directions=[optuna.study.StudyDirection[d.upper()] for d in problem.directions],
+        sampler=sampler,
+        load_if_exists=resume,
+    )
+    for stale in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
+        study.tell(stale.number, state=TrialState.FAIL)  # in flight when the last run was killed
+    return study
+
+
+def search(
+    problem: Problem,
+    client: Any,
+    study_path: Path,
+    trials: int,
+    population: int = 20,
+    seed: int = 0,
+    resume: bool = False,
+    on_progress: Callable[[int, int, int], None] | None = None,
+) -> Any:
+    """Run the study to ``trials`` finished trials (counting those stored before, on resume),
+    as many designs in flight as the client has workers; returns the Optuna study."""
+    from distributed import wait
+    from optuna.trial import TrialState
+
+    from suspension_regen.studies.sweep import worker_count
+
+    study = _open_study(problem, study_path, population, seed, resume)
+    finished = len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE, TrialState.FAIL)))
+    parallel = worker_count(client)
+    in_flight: list[tuple[Any, dict[str, Value], list[Any], list[Any]]] = []
+    failed = 0
+    while finished < trials:
+        while len(in_flight) < parallel and finished + len(in_flight) < trials:
+            trial = study.ask()
+            design = {dimension.key: dimension.suggest(trial) for dimension in problem.space}
+            tasks = problem.tasks(design)
+            futures = [client.submit(problem.run, task, pure=False) for task in tasks]
+            in_flight.append((trial, design, tasks, futures))
+        wait(
+            [future for *_, futures in in_flight for future in futures],
+            return_when="FIRST_COMPLETED",
+        )
+        still: list[tuple[Any, dict[str, Value], list[Any], list[Any]]] = []
+        for trial, design, tasks, futures in in_flight:
+            if not all(future.done() for future in futures):
+                still.append((trial, design, tasks, futures))
+                continue
+            outcomes = []
+            for future in futures:
+                try:
+                    outcomes.append(future.result())
+                except Exception as error:  # noqa: BLE001 (a drive whose workers kept dying)
+                    outcomes.append(
+                        {"status": "failed", "error": f"{error.__class__.__name__}: {error}"}
+                    )
+            scored = problem.score(design, tasks, outcomes)
+            if scored is None:
+                study.tell(trial, state=TrialState.FAIL)
+                failed += 1
+            else:
+                values, constraint = scored
+                trial.set_constraint(problem.constraint_name, constraint)
+                study.tell(trial, values)
+            finished += 1
+            if on_progress is not None:
+                on_progress(finished, failed, trials)
+        in_flight = still
+    return study
+
+
+def constraint_of(trial: Any) -> float:
+    """A finished trial's constraint (at most zero: feasible)."""
+    return float(max(trial.constraints.values(), default=math.inf))
+
+
+def pareto_front(problem: Problem, study: Any) -> list[Any]:
+    """The feasible finished trials that no other feasible one dominates, best first objective
+    first."""
+    from optuna.trial import TrialState
+
+    signs = [1.0 if direction == "minimize" else -1.0 for direction in problem.directions]
+    feasible = [
+        trial
+        for trial in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+        if constraint_of(trial) <= 0.0
+    ]
+
+    def key(trial: Any) -> list[float]:
+        return [sign * value for sign, value in zip(signs, trial.values, strict=True)]
+
+    def dominates(a: list[float], b: list[float]) -> bool:
+        return all(x <= y for x, y in zip(a, b, strict=True)) and a != b
+
+    front = [t for t in feasible if not any(dominates(key(o), key(t)) for o in feasible)]
+    return sorted(front, key=key)
+
+
+def write_front(problem: Problem, study: Any, out: Path) -> list[Any]:
+    """``pareto.csv``, ``pareto.png`` and ``designs/NAME.yaml`` per front design, each written
+    whole; returns the front."""
+    import csv
+    import os
+
+    import yaml
+
+    from suspension_regen.plots import pareto_plot
+
+    front = pareto_front(problem, study)
+    keys = [dimension.key for dimension in problem.space]
+    designs = out / "designs"
+    designs.mkdir(exist_ok=True)
+    rows = []
+    for rank, trial in enumerate(front, start=1):
+        name = f"design_{rank:02d}"
+        rows.append(
+            [
+                name,
+                trial.number,
+                *(trial.params[key] for key in keys),
+                *trial.values,
+                constraint_of(trial),
+            ]
+        )
+        staging = designs / f".{name}.yaml.partial"
+        staging.write_text(yaml.safe_dump(problem.describe(dict(trial.params)), sort_keys=False))
+        os.replace(staging, designs / f"{name}.yaml")
+    staging = out / ".pareto.csv.partial"
+    with open(staging, "w", newline="") as handle:
+        writer = csv.writer(handle, lineterminator="\n")
+        writer.writerow(["design", "trial", *keys, *problem.names, problem.constraint_name])
+        writer.writerows(rows)
+    os.replace(staging, out / "pareto.csv")
+    pareto_plot(study, front, problem.names, problem.constraint_name, out / "pareto.png")
+    return front
+
+
+def run_optimize(
+    spec: OptimizeSpec,
+    out: Path,
+    trials: int | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    on_progress: Callable[[int, int, int], None] | None = None,
+    problem: Problem | None = None,
+) -> list[Any]:
+    """The whole command: the study on a cluster, then its front's files; returns the front."""
+    from suspension_regen.studies.sweep import open_client
+
+    study_path = out / STUDY
+    if resume and not study_path.is_file():
+        raise ConfigError(f"{out}: no {STUDY} to resume; run without --resume first")
+    if not resume and out.exists() and not (out.is_dir() and not any(out.iterdir())):
+        raise ConfigError(
+            f"{out} already exists; choose a new directory (or pass --resume to continue its study)"
+        )
+    out.mkdir(parents=True, exist_ok=True)
+    problem = problem or suspension_problem(spec)
+    client, cluster = open_client(workers, scheduler)
+    try:
+        study = search(
+            problem,
+            client,
+            study_path,
+            trials or spec.trials,
+            spec.population,
+            spec.root_seed,
+            resume,
+            on_progress,
+        )
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return write_front(problem, study, out)
+
+
+def front_table(problem: Problem, front: Sequence[Any]) -> list[str]:
+    """Printable lines of a front."""
+    keys = [dimension.key for dimension in problem.space]
+    lines = []
+    for rank, trial in enumerate(front, start=1):
+        design = ", ".join(
+            f"{key.split('.')[-1]}={trial.params[key]:.4g}"
+            if isinstance(trial.params[key], float)
+            else f"{key.split('.')[-1]}={trial.params[key]}"
+            for key in keys
+        )
+        scores = ", ".join(
+            f"{name} {value:.4g}" for name, value in zip(problem.names, trial.values, strict=True)
+        )
+        lines.append(f"design_{rank:02d}: {scores}; {design}")
+    return lines

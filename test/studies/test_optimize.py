@@ -1,0 +1,113 @@
+"""The design search: specs, and NSGA-II on a toy problem whose Pareto front is known."""
+
+import csv
+
+import pytest
+import yaml
+
+from suspension_regen.errors import ConfigError
+from suspension_regen.studies.optimize import (
+    Dimension,
+    Problem,
+    parse_optimize_spec,
+    run_optimize,
+    suspension_problem,
+)
+
+
+def toy_drive(x):
+    """f1 = x^2 and f2 = (x - 2)^2: the unconstrained front is 0 <= x <= 2."""
+    return {"status": "ok", "f1": x * x, "f2": (x - 2.0) ** 2}
+
+
+def toy_score(design, tasks, outcomes):
+    (outcome,) = outcomes
+    return [outcome["f1"], outcome["f2"]], design["x"] - 1.5  # feasible: x <= 1.5
+
+
+TOY = Problem(
+    names=("f1", "f2"),
+    directions=("minimize", "minimize"),
+    space=(Dimension("x", -1.0, 3.0),),
+    tasks=lambda design: [design["x"]],
+    run=toy_drive,
+    score=toy_score,
+    describe=lambda design: {"x": design["x"]},
+)
+
+
+@pytest.fixture(scope="module")
+def threaded_cluster():
+    from distributed import LocalCluster
+
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
+        yield cluster.scheduler_address
+
+
+def spec_for(tmp_path, **fields):
+    document = {"design": {"active_controller.skyhook_damping_n_s_per_m": [500.0, 5000.0]}}
+    return parse_optimize_spec({**document, **fields}, "spec.yaml", tmp_path)
+
+
+def test_nsga2_finds_the_constrained_front_of_a_toy_problem(threaded_cluster, tmp_path):
+    spec = spec_for(tmp_path, population=10)
+    front = run_optimize(spec, tmp_path / "out", 30, scheduler=threaded_cluster, problem=TOY)
+    front = run_optimize(
+        spec, tmp_path / "out", 80, scheduler=threaded_cluster, resume=True, problem=TOY
+    )
+    xs = [trial.params["x"] for trial in front]
+    assert len(front) >= 8
+    assert all(-0.05 <= x <= 1.5 for x in xs)
+    assert max(xs) - min(xs) >= 1.2
+    with open(tmp_path / "out" / "pareto.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert [float(row["x"]) for row in rows] == xs
+    assert all(float(row["constraint"]) <= 0.0 for row in rows)
+    designs = sorted((tmp_path / "out" / "designs").glob("*.yaml"))
+    assert len(designs) == len(front)
+    assert yaml.safe_load(designs[0].read_text()) == {"x": xs[0]}
+    assert (tmp_path / "out" / "pareto.png").stat().st_size > 1000
+    import optuna
+
+    stored = optuna.load_study(
+        study_name="optimize",
+        storage=optuna.storages.JournalStorage(
+            optuna.storages.journal.JournalFileBackend(str(tmp_path / "out" / "study.log"))
+        ),
+    )
+    assert len(stored.trials) == 80
+
+
+def test_a_front_design_is_a_params_file_simulate_accepts(threaded_cluster, tmp_path):
+    spec = spec_for(tmp_path, set={"sim.duration_s": 0.5}, seeds=1, population=2)
+    front = run_optimize(spec, tmp_path / "out", 4, scheduler=threaded_cluster)
+    assert front
+    from suspension_regen.config import resolve
+
+    config = resolve(tmp_path / "out" / "designs" / "design_01.yaml")
+    designed = front[0].params["active_controller.skyhook_damping_n_s_per_m"]
+    assert config["active_controller.skyhook_damping_n_s_per_m"] == designed
+    assert suspension_problem(spec).names == ("inhibition_pct", "tire_load_ratio")
+
+
+@pytest.mark.parametrize(
+    ("document", "names"),
+    [
+        ({"design": {}}, "at least one design key"),
+        (
+            {"design": {"active_controller.skyhook_damping_n_s_per_m": [5000.0, 500.0]}},
+            "increasing",
+        ),
+        ({"design": {"active_controller.skyhook_damping_n_s_per_m": [-5.0, 500.0]}}, "[0]"),
+        ({"design": {"linkage_generator.clutch": ["one_way", "magic"]}}, "one of"),
+        ({"design": {"no.such_key": [1.0, 2.0]}}, "unknown key"),
+        ({"design": {"road_profile.speed_kmh": [20.0, 80.0]}, "trials": 0}, "trials"),
+        ({"design": {"road_profile.speed_kmh": [20.0, 80.0]}, "generations": 3}, "unknown field"),
+    ],
+)
+def test_bad_optimize_specs_are_refused_in_one_line(document, names, tmp_path):
+    with pytest.raises(ConfigError) as refused:
+        parse_optimize_spec(document, "spec.yaml", tmp_path)
+    assert names in str(refused.value) and "\n" not in str(refused.value)

@@ -1,0 +1,174 @@
+"""Sweeps on Dask: threaded workers for the logic, worker processes for deaths and kills."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import yaml
+from conftest import FAULTS
+
+from suspension_regen.config import Config
+from suspension_regen.simulation import simulate
+from suspension_regen.studies.results import flat_metrics
+from suspension_regen.studies.spec import parse_spec
+from suspension_regen.studies.sweep import run_sweep
+
+SPEC = {
+    "set": {"sim.duration_s": 0.5, "linkage_generator.clutch": "one_way"},
+    "grid": {"active_controller.mode": ["regen", "active_skyhook"]},
+    "zip": {"road_profile.speed_kmh": [40.0, 60.0], "road_profile.grade": ["B", "C"]},
+    "seeds": 2,
+}
+
+
+@pytest.fixture(scope="module")
+def threaded_cluster():
+    from distributed import LocalCluster
+
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
+        yield cluster.scheduler_address
+
+
+def rows_of(path):
+    with open(path, newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def cli(*args, cwd, env=None, **options):
+    return subprocess.run(
+        [sys.executable, "-m", "suspension_regen.cli", *args],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+        stdin=subprocess.DEVNULL,
+        env={**os.environ, **(env or {})},
+        **options,
+    )
+
+
+def test_every_task_is_a_row_and_a_refused_config_is_a_failed_row(threaded_cluster, tmp_path):
+    spec = parse_spec(SPEC, "spec.yaml", tmp_path)
+    done, failed, skipped = run_sweep(spec, tmp_path / "out", scheduler=threaded_cluster)
+    rows = rows_of(tmp_path / "out" / "results.csv")
+    assert (done, failed, skipped) == (8, 4, 0) and len(rows) == 8
+    assert {row["task"] for row in rows} == {task.task_id for task in spec.tasks()}
+    refused = [row for row in rows if row["status"] == "failed"]
+    assert {row["active_controller.mode"] for row in refused} == {"active_skyhook"}
+    assert all("locked" in row["error"] and row["rms_body_accel_mps2"] == "" for row in refused)
+    summary = rows_of(tmp_path / "out" / "summary.csv")
+    assert len(summary) == 4
+    for point in summary:
+        if point["active_controller.mode"] == "regen":
+            assert (point["tasks"], point["failed"]) == ("2", "0")
+            low, mean, high = (
+                float(point[f"rms_body_accel_mps2.{part}"])
+                for part in ("ci95_low", "mean", "ci95_high")
+            )
+            assert low < mean < high
+        else:
+            assert (point["tasks"], point["failed"]) == ("2", "2")
+
+
+def test_a_row_is_exactly_a_direct_simulate_of_its_config(threaded_cluster, tmp_path):
+    spec = parse_spec({**SPEC, "set": {"sim.duration_s": 0.5}}, "spec.yaml", tmp_path)
+    run_sweep(spec, tmp_path / "out", scheduler=threaded_cluster)
+    rows = {row["task"]: row for row in rows_of(tmp_path / "out" / "results.csv")}
+    task = spec.tasks()[-1]
+    direct = flat_metrics(simulate(Config(values=dict(task.values)), keep_trace=False).metrics)
+    row = rows[task.task_id]
+    for name, value in direct.items():
+        assert row[name] == ("" if value is None else str(value)), name
+
+
+def test_a_sweep_resumes_where_it_was_killed_and_runs_each_task_once(tmp_path):
+    spec = {**SPEC, "set": {"sim.duration_s": 60.0}, "seeds": 6}
+    (tmp_path / "spec.yaml").write_text(yaml.safe_dump(spec))
+    process = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "suspension_regen.cli",
+            "sweep",
+            "spec.yaml",
+            "--out",
+            "out",
+            "--workers",
+            "2",
+        ],
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    results = tmp_path / "out" / "results.csv"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and (not results.exists() or len(rows_of(results)) < 3):
+        time.sleep(0.01)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait(timeout=30)
+    finished = rows_of(results)
+    assert 3 <= len(finished) < 24
+    done = cli("sweep", "spec.yaml", "--out", "out", "--workers", "2", "--resume", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    rows = rows_of(results)
+    assert len(rows) == 24 and len({row["task"] for row in rows}) == 24
+    assert rows[: len(finished)] == finished
+    assert f"{24 - len(finished)} tasks run" in done.stdout
+
+
+def test_a_worker_that_dies_mid_task_has_its_task_run_again(tmp_path):
+    (tmp_path / "spec.yaml").write_text(yaml.safe_dump({**SPEC, "set": {"sim.duration_s": 0.5}}))
+    done = cli(
+        "sweep",
+        "spec.yaml",
+        "--out",
+        "out",
+        "--workers",
+        "2",
+        cwd=tmp_path,
+        env={
+            "PYTHONPATH": os.pathsep.join([str(FAULTS), os.environ.get("PYTHONPATH", "")]),
+            "SUSPENSION_REGEN_TEST_FAULT": "sweep_worker",
+            "SUSPENSION_REGEN_TEST_FAULT_MARKER": str(tmp_path / "died"),
+        },
+    )
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "died").exists()
+    rows = rows_of(tmp_path / "out" / "results.csv")
+    assert len(rows) == 8 and len({row["task"] for row in rows}) == 8
+    assert all(row["status"] == "ok" for row in rows)
+
+
+@pytest.mark.parametrize(
+    "spec",
+    [
+        "grid: {road_profile.speeed_kmh: [40.0]}\n",
+        "grid: {road_profile.speed_kmh: [900.0]}\n",
+        "grid: {road_profile.speed_kmh: []}\n",
+        "grid: [unclosed\n",
+    ],
+)
+def test_a_bad_spec_exits_2_in_one_line_and_writes_nothing(spec, tmp_path):
+    (tmp_path / "spec.yaml").write_text(spec)
+    done = cli("sweep", "spec.yaml", "--out", "out", cwd=tmp_path)
+    assert done.returncode == 2
+    assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_an_out_directory_holding_something_else_is_refused(tmp_path):
+    (tmp_path / "spec.yaml").write_text(json.dumps({"grid": {"road_profile.speed_kmh": [40.0]}}))
+    (tmp_path / "out").mkdir()
+    (tmp_path / "out" / "mine.txt").write_text("keep")
+    done = cli("sweep", "spec.yaml", "--out", "out", cwd=tmp_path)
+    assert done.returncode == 2 and "--resume" in done.stderr
+    assert [p.name for p in (tmp_path / "out").iterdir()] == ["mine.txt"]
