@@ -18,6 +18,7 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+        (f"share/{PACKAGE}/config/studies", glob("config/studies/*.yaml")),
         (f"share/{PACKAGE}/launch", glob("launch/*.launch.py")),
     ],
     install_requires=["setuptools"],
@@ -30,6 +31,7 @@ setup(
             "linkage_generator = suspension_regen.nodes.linkage_generator:main",
             "rectifier_supercap = suspension_regen.nodes.rectifier_supercap:main",
             "active_controller = suspension_regen.nodes.active_controller:main",
+            "foxglove_bridge = suspension_regen.nodes.foxglove_bridge:main",
         ],
     },
 )

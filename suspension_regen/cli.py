@@ -7,6 +7,7 @@ and what is allowed; nothing is written).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import json
 import math
@@ -161,6 +162,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     recording.add_argument("--no-record", action="store_true", help="do not record the run")
     run.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+    run.add_argument(
+        "--foxglove",
+        type=_port,
+        nargs="?",
+        const=8765,
+        metavar="PORT",
+        help="serve the graph's topics to Foxglove on ws://127.0.0.1:PORT (default 8765; 0: any"
+        " free port) while it runs",
+    )
 
     evaluate = commands.add_parser(
         "evaluate",
@@ -296,6 +306,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     fit.add_argument("--json", action="store_true", help="print the fit as one JSON object")
 
+    commands.add_parser(
+        "foxglove",
+        help="relay the graph's topics to Foxglove over WebSocket (suspension-regen foxglove"
+        " --help)",
+        add_help=False,
+    )
     sweep = commands.add_parser(
         "sweep", help="run a sweep spec (grid, zipped lists, seeds) on Dask, one simulate a task"
     )
@@ -341,6 +357,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--resume", action="store_true", help="continue the study stored in DIR/study.log"
     )
     return parser
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a port number") from None
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"{text!r}: give a port from 0 to 65535")
+    return value
 
 
 def _count(text: str) -> int:
@@ -595,15 +621,20 @@ def _run(args: argparse.Namespace) -> int:
     if record is not None and record.exists():
         raise ConfigError(f"--record: {str(record)!r} already exists; choose a new bag path")
     try:
-        with Progress(config["sim.duration_s"], "run") as progress:
-            outcome = run_graph(
-                config,
-                namespace=args.namespace,
-                realtime=args.realtime,
-                single_process=args.single_process,
-                record=record,
-                progress=progress,
-            )
+        with contextlib.ExitStack() as beside:
+            if args.foxglove is not None:
+                from suspension_regen.nodes.foxglove_bridge import bridge_process
+
+                beside.enter_context(bridge_process(args.foxglove, args.namespace))
+            with Progress(config["sim.duration_s"], "run") as progress:
+                outcome = run_graph(
+                    config,
+                    namespace=args.namespace,
+                    realtime=args.realtime,
+                    single_process=args.single_process,
+                    record=record,
+                    progress=progress,
+                )
     except GraphFault as fault:
         print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
         return 1
@@ -837,6 +868,11 @@ def console_main() -> None:
 
 
 def _command(argv: Sequence[str] | None) -> int:
+    arguments = list(sys.argv[1:] if argv is None else argv)
+    if arguments[:1] == ["foxglove"]:
+        from suspension_regen.nodes.foxglove_bridge import main as bridge_main
+
+        return bridge_main(arguments[1:])
     args = build_parser().parse_args(argv)
     try:
         commands = {

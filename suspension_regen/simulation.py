@@ -151,9 +151,9 @@ def simulate(
 
     The blocks step in the compiled loop ``model.chain.run_steps``, ``BLOCK_STEPS`` steps at a
     time; the metrics are accumulated block by block, and each block of the trace is handed to
-    ``on_block`` (to stream it to a file; its arrays are reused for the next block); only with
-    ``keep_trace`` does the result hold the whole trace, so a run without it stays flat in memory
-    however long it is.
+    ``on_block`` (to stream it to a file); only with ``keep_trace`` does the result hold the whole
+    trace, so a run without it stays flat in memory however long it is. Without either, the
+    metrics read the loop's own table in place (no copy to allocate, page in and free).
     """
     road = build_road(config)
     first = road.step()
@@ -214,8 +214,9 @@ def simulate(
                 " state is no longer finite; the run diverged"
             )
         block_table = table[:ran, : len(columns)]
-        if keep_trace:
+        if keep_trace or on_block is not None:
             block_table = block_table.copy()
+        if keep_trace:
             kept.append(block_table)
         block_trace = {name: block_table[:, column] for column, name in enumerate(columns)}
         accumulator.add_trace(block_trace)

@@ -321,7 +321,7 @@ def constraint_of(trial: Any) -> float:
 
 def pareto_front(problem: Problem, study: Any) -> list[Any]:
     """The feasible finished trials that no other feasible one dominates, best first objective
-    first."""
+    first; of designs with equal scores (keys the design does not use), the first tried."""
     from optuna.trial import TrialState
 
     signs = [1.0 if direction == "minimize" else -1.0 for direction in problem.directions]
@@ -337,8 +337,11 @@ def pareto_front(problem: Problem, study: Any) -> list[Any]:
     def dominates(a: list[float], b: list[float]) -> bool:
         return all(x <= y for x, y in zip(a, b, strict=True)) and a != b
 
-    front = [t for t in feasible if not any(dominates(key(o), key(t)) for o in feasible)]
-    return sorted(front, key=key)
+    front: dict[tuple[float, ...], Any] = {}
+    for trial in sorted(feasible, key=lambda trial: trial.number):
+        if not any(dominates(key(other), key(trial)) for other in feasible):
+            front.setdefault(tuple(trial.values), trial)  # equal scores: the first design
+    return sorted(front.values(), key=key)
 
 
 def write_front(problem: Problem, study: Any, out: Path) -> list[Any]:

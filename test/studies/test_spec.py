@@ -113,3 +113,16 @@ def test_a_file_that_is_not_yaml_is_refused(tmp_path):
         load_spec(path)
     with pytest.raises(ConfigError, match="cannot read"):
         load_spec(tmp_path / "absent.yaml")
+
+
+def test_the_shipped_study_specs_are_valid():
+    from pathlib import Path
+
+    from suspension_regen.studies.optimize import load_optimize_spec
+
+    folder = Path(__file__).resolve().parents[2] / "config" / "studies"
+    specs = sorted(folder.glob("*.yaml"))
+    assert specs
+    for path in specs:
+        spec = load_optimize_spec(path) if path.name.startswith("optimize") else load_spec(path)
+        assert spec.seeds >= 1

@@ -172,3 +172,75 @@ def test_an_out_directory_holding_something_else_is_refused(tmp_path):
     done = cli("sweep", "spec.yaml", "--out", "out", cwd=tmp_path)
     assert done.returncode == 2 and "--resume" in done.stderr
     assert [p.name for p in (tmp_path / "out").iterdir()] == ["mine.txt"]
+
+
+@pytest.fixture
+def real_cluster(tmp_path):
+    """``dask scheduler`` and one ``dask worker`` on loopback, as separate processes."""
+    scheduler_file = tmp_path / "scheduler.json"
+    dask = os.path.join(os.path.dirname(sys.executable), "dask")
+    started = [
+        subprocess.Popen(
+            [
+                dask,
+                "scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                "0",
+                "--no-dashboard",
+                "--scheduler-file",
+                str(scheduler_file),
+            ],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
+    ]
+    try:
+        deadline = time.monotonic() + 60
+        while not scheduler_file.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        address = json.loads(scheduler_file.read_text())["address"]
+        started.append(
+            subprocess.Popen(
+                [
+                    dask,
+                    "worker",
+                    address,
+                    "--nworkers",
+                    "1",
+                    "--nthreads",
+                    "1",
+                    "--no-dashboard",
+                    "--host",
+                    "127.0.0.1",
+                ],
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                start_new_session=True,
+            )
+        )
+        yield address
+    finally:
+        for process in reversed(started):
+            os.killpg(process.pid, signal.SIGTERM)
+            process.wait(timeout=30)
+
+
+def test_a_running_cluster_is_used_by_address_or_by_dasks_setting(real_cluster, tmp_path):
+    (tmp_path / "spec.yaml").write_text(yaml.safe_dump({**SPEC, "set": {"sim.duration_s": 0.5}}))
+    by_flag = cli("sweep", "spec.yaml", "--out", "a", "--scheduler", real_cluster, cwd=tmp_path)
+    assert by_flag.returncode == 0, by_flag.stderr
+    by_setting = cli(
+        "sweep",
+        "spec.yaml",
+        "--out",
+        "b",
+        cwd=tmp_path,
+        env={"DASK_SCHEDULER_ADDRESS": real_cluster},
+    )
+    assert by_setting.returncode == 0, by_setting.stderr
+    first, second = (rows_of(tmp_path / name / "results.csv") for name in ("a", "b"))
+    assert len(first) == 8
+    assert sorted(first, key=lambda row: row["task"]) == sorted(second, key=lambda row: row["task"])

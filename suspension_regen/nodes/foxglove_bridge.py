@@ -1,0 +1,312 @@
+"""``suspension-regen foxglove``: the graph's topics, live, over Foxglove's WebSocket protocol.
+
+A ROS node that discovers the graph's topics (under ``--namespace``, with ``/clock`` and
+``/diagnostics``) and advertises each on a ``foxglove-sdk`` server as a channel with its
+``ros2msg`` schema (the message definition with its dependencies, as the bags carry it) and
+``cdr`` encoding. While a Foxglove client subscribes to a channel, the node subscribes to the
+topic raw and relays the serialized bytes unchanged, each at the message's own time (its
+header's stamp); a channel nobody watches costs nothing, not even a subscription. ``/clock``
+is the server's time, so Foxglove's timeline follows simulated time. ``--max-rate HZ`` relays
+at most that many messages a second of each topic's own time (for plots). The server listens
+on 127.0.0.1 unless ``--host`` says otherwise.
+
+The node's subscriptions are best effort with a deep queue: a slow bridge misses messages, it
+never holds up the graph's reliable writers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import queue
+import signal
+import struct
+import subprocess
+import sys
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from suspension_regen.nodes.launcher import apply_ros_environment, ros_environment
+
+BRIDGE_NODE = "foxglove_bridge"
+DEFAULT_PORT = 8765
+DISCOVERY_PERIOD_S = 0.5
+TIME_EVERY_NS = 10_000_000
+"""Simulated time between two of the server's time messages (100 per simulated second)."""
+STAMP = struct.Struct("<iI")
+"""``builtin_interfaces/Time`` right after the CDR header: every graph message starts with one
+(a ``std_msgs/Header``'s stamp, or ``rosgraph_msgs/Clock``'s clock)."""
+
+
+def message_class(type_name: str) -> Any:
+    """The Python class of a ROS message type ``package/msg/Name``."""
+    import importlib
+
+    package, _, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{package}.msg"), name)
+
+
+def stamp_ns(data: bytes) -> int | None:
+    """The time a serialized message starts with, in ns (``None`` if it is too short)."""
+    if len(data) < 12:
+        return None
+    seconds, nanoseconds = STAMP.unpack_from(data, 4)
+    return seconds * 1_000_000_000 + nanoseconds
+
+
+@dataclass
+class Relay:
+    """One advertised topic: its channel, the clients watching it, its subscription."""
+
+    topic: str
+    type_name: str
+    channel: Any
+    watchers: set[int] = field(default_factory=set)
+    subscription: Any = None
+    last_ns: int | None = None
+    relayed: int = 0
+    decimated: int = 0
+
+
+class Bridge:
+    """The relay between the ROS graph and the Foxglove server (see the module docstring)."""
+
+    def __init__(
+        self,
+        node: Any,
+        server_factory: Any,
+        namespace: str,
+        topics: Sequence[str] = (),
+        max_rate_hz: float | None = None,
+    ) -> None:
+        import foxglove
+
+        self.node = node
+        self.namespace = namespace.rstrip("/")
+        self.topics = set(topics)
+        self.min_gap_ns = None if not max_rate_hz else int(1e9 / max_rate_hz)
+        self.relays: dict[str, Relay] = {}
+        self.by_channel: dict[int, Relay] = {}
+        self.requests: queue.SimpleQueue[tuple[str, int, int]] = queue.SimpleQueue()
+        self.time_ns: int | None = None
+        self._foxglove = foxglove
+        self._clock_watch: Any = None
+        listener = _Listener(self.requests)
+        self.server = server_factory(listener)
+        node.create_timer(DISCOVERY_PERIOD_S, self.discover)
+        node.create_timer(0.02, self.serve_requests)
+
+    def wanted(self, topic: str) -> bool:
+        """Whether the bridge relays ``topic``."""
+        if self.topics:
+            return topic in self.topics
+        return topic in ("/clock", "/diagnostics") or topic.startswith(f"{self.namespace}/")
+
+    def discover(self) -> None:
+        """Advertise every wanted topic the graph has that is not advertised yet."""
+        from suspension_regen.recording.bag import full_definition
+
+        for topic, types in self.node.get_topic_names_and_types():
+            if topic in self.relays or not types or not self.wanted(topic):
+                continue
+            type_name = types[0]
+            try:
+                definition = full_definition(type_name)
+            except (OSError, ValueError):
+                continue
+            schema = self._foxglove.Schema(
+                name=type_name, encoding="ros2msg", data=definition.encode()
+            )
+            channel = self._foxglove.Channel(topic, schema=schema, message_encoding="cdr")
+            relay = Relay(topic, type_name, channel)
+            self.relays[topic] = relay
+            self.by_channel[channel.id()] = relay
+
+    def serve_requests(self) -> None:
+        """Subscribe to a topic when its first client subscribes, unsubscribe after its last."""
+        while True:
+            try:
+                action, client, channel_id = self.requests.get_nowait()
+            except queue.Empty:
+                break
+            relay = self.by_channel.get(channel_id)
+            if relay is None:
+                continue
+            if action == "subscribe":
+                relay.watchers.add(client)
+            else:
+                relay.watchers.discard(client)
+            self._follow(relay)
+        watching = any(relay.watchers for relay in self.relays.values())
+        if watching and self._clock_watch is None and "/clock" not in self._watched_topics():
+            self._clock_watch = self._subscribe("/clock", "rosgraph_msgs/msg/Clock", None)
+        elif not watching and self._clock_watch is not None:
+            self.node.destroy_subscription(self._clock_watch)
+            self._clock_watch = None
+
+    def _watched_topics(self) -> set[str]:
+        return {topic for topic, relay in self.relays.items() if relay.subscription is not None}
+
+    def _follow(self, relay: Relay) -> None:
+        if relay.watchers and relay.subscription is None:
+            relay.subscription = self._subscribe(relay.topic, relay.type_name, relay)
+        elif not relay.watchers and relay.subscription is not None:
+            self.node.destroy_subscription(relay.subscription)
+            relay.subscription = None
+
+    def _subscribe(self, topic: str, type_name: str, relay: Relay | None) -> Any:
+        from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+        qos = QoSProfile(
+            history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT
+        )
+        return self.node.create_subscription(
+            message_class(type_name),
+            topic,
+            lambda data: self.relay(relay, data, topic),
+            qos,
+            raw=True,
+        )
+
+    def relay(self, relay: Relay | None, data: bytes, topic: str) -> None:
+        """One message from the graph: the server's time if it is ``/clock``, and the bytes to
+        the channel's watchers at the message's time."""
+        at = stamp_ns(data)
+        if (
+            topic == "/clock"
+            and at is not None
+            and (self.time_ns is None or abs(at - self.time_ns) >= TIME_EVERY_NS)
+        ):
+            self.time_ns = at
+            self.server.broadcast_time(at)
+        if relay is None or not relay.channel.has_sinks():
+            return
+        at = at if at is not None else self.time_ns or 0
+        if (
+            self.min_gap_ns is not None
+            and relay.last_ns is not None
+            and 0 <= at - relay.last_ns < self.min_gap_ns
+        ):
+            relay.decimated += 1
+            return
+        relay.last_ns = at
+        relay.relayed += 1
+        relay.channel.log(data, log_time=at)
+
+
+class _Listener:
+    """The server's callbacks, handed to the ROS thread through a queue."""
+
+    def __init__(self, requests: queue.SimpleQueue[tuple[str, int, int]]) -> None:
+        self.requests = requests
+
+    def on_subscribe(self, client: Any, channel: Any) -> None:
+        self.requests.put(("subscribe", client.id, channel.id))
+
+    def on_unsubscribe(self, client: Any, channel: Any) -> None:
+        self.requests.put(("unsubscribe", client.id, channel.id))
+
+
+@contextlib.contextmanager
+def bridge_process(port: int, namespace: str) -> Iterator[subprocess.Popen[str]]:
+    """The bridge as a process of its own beside a graph (``run --foxglove``): started, its
+    address announced on stderr, and stopped (SIGINT, then SIGKILL) when the graph is done."""
+    process = subprocess.Popen(
+        [sys.executable, "-m", __name__, "--port", str(port), "--namespace", namespace],
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        text=True,
+        env=ros_environment(),
+        preexec_fn=_default_interrupt,  # noqa: PLW1509 (signal reset only)
+    )
+    try:
+        assert process.stdout is not None
+        print(process.stdout.readline().strip(), file=sys.stderr)
+        yield process
+    finally:
+        if process.poll() is None:
+            process.send_signal(signal.SIGINT)
+            try:
+                process.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+
+
+def _default_interrupt() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="suspension-regen foxglove",
+        description="Relay the graph's topics to Foxglove (WebSocket, foxglove.sdk.v1).",
+    )
+    parser.add_argument("--port", type=int, default=DEFAULT_PORT, help="0 picks a free port")
+    parser.add_argument("--host", default="127.0.0.1", help="address to listen on")
+    parser.add_argument("--namespace", default="/suspension", help="the graph's namespace")
+    parser.add_argument("--topics", nargs="+", default=[], metavar="TOPIC", help="only these")
+    parser.add_argument("--max-rate", type=float, metavar="HZ", help="relay at most HZ per topic")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the bridge until SIGINT or SIGTERM; prints the port it listens on."""
+    args = build_parser().parse_args(argv)
+    if not 0 <= args.port <= 65535:
+        print(
+            f"suspension-regen foxglove: error: --port {args.port}: give 0 to 65535",
+            file=sys.stderr,
+        )
+        return 2
+    if args.max_rate is not None and not args.max_rate > 0:
+        print(
+            "suspension-regen foxglove: error: --max-rate must be a positive rate in Hz",
+            file=sys.stderr,
+        )
+        return 2
+    apply_ros_environment()
+    import foxglove
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.experimental import EventsExecutor
+    from rclpy.task import Future
+
+    rclpy.init(args=None)
+    node = rclpy.create_node(BRIDGE_NODE, namespace=args.namespace)
+    servers: list[Any] = []
+
+    def start(listener: Any) -> Any:
+        server = foxglove.start_server(
+            name="suspension_regen",
+            host=args.host,
+            port=args.port,
+            capabilities=[foxglove.Capability.Time],
+            server_listener=listener,
+            supported_encodings=["cdr"],
+        )
+        servers.append(server)
+        return server
+
+    try:
+        bridge = Bridge(node, start, args.namespace, args.topics, args.max_rate)
+        print(f"foxglove: ws://{args.host}:{bridge.server.port}", flush=True)
+        executor = EventsExecutor()
+        executor.add_node(node)
+        never = Future()
+        while rclpy.ok():
+            executor.spin_until_future_complete(never, timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        for server in servers:
+            server.stop()
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

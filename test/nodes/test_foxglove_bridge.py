@@ -1,0 +1,143 @@
+"""The Foxglove bridge at the protocol level: a WebSocket client speaking ``foxglove.sdk.v1``
+against ``run --foxglove`` (the Foxglove app itself is not available here)."""
+
+import asyncio
+import json
+import os
+import struct
+import subprocess
+import sys
+import time
+
+import pytest
+import websockets
+from conftest import default_signal_dispositions
+
+from suspension_regen.recording.bag import full_definition
+
+pytestmark = pytest.mark.graph
+PROTOCOL = "foxglove.sdk.v1"
+MESSAGE_DATA, TIME = 1, 2
+
+
+def start_run(namespace, *args):
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "suspension_regen.cli",
+            "run",
+            "--no-record",
+            "--namespace",
+            namespace,
+            "--foxglove",
+            "0",
+            *args,
+        ],
+        preexec_fn=default_signal_dispositions,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def bridge_address(process):
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        line = process.stderr.readline()
+        if line.startswith("foxglove: ws://"):
+            return line.split(" ", 1)[1].strip()
+        if not line and process.poll() is not None:
+            break
+    raise AssertionError("the bridge never announced its address")
+
+
+def listening_hosts(port):
+    """Local addresses of the TCP sockets listening on ``port`` (from /proc/net/tcp)."""
+    hosts = []
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        if not os.path.exists(table):
+            continue
+        with open(table) as handle:
+            for line in list(handle)[1:]:
+                local, state = line.split()[1], line.split()[3]
+                address, local_port = local.split(":")
+                if state == "0A" and int(local_port, 16) == port:
+                    hosts.append(address)
+    return hosts
+
+
+async def session(address, topics, frames_wanted):
+    async with websockets.connect(address, subprotocols=[PROTOCOL]) as client:
+        info = json.loads(await client.recv())
+        channels = {}
+        deadline = time.monotonic() + 30
+        while not set(topics) <= set(channels) and time.monotonic() < deadline:
+            message = json.loads(await asyncio.wait_for(client.recv(), 30))
+            if message["op"] == "advertise":
+                channels.update({c["topic"]: c for c in message["channels"]})
+        await client.send(
+            json.dumps(
+                {
+                    "op": "subscribe",
+                    "subscriptions": [
+                        {"id": index, "channelId": channels[topic]["id"]}
+                        for index, topic in enumerate(topics)
+                    ],
+                }
+            )
+        )
+        frames = []
+        while len([f for f in frames if f[0] == MESSAGE_DATA]) < frames_wanted:
+            frame = await asyncio.wait_for(client.recv(), 30)
+            if isinstance(frame, bytes):
+                frames.append((frame[0], frame))
+        return info, channels, frames
+
+
+def test_the_bridge_relays_the_graphs_messages_unchanged_with_their_time(tmp_path):
+    from rclpy.serialization import deserialize_message
+    from sensor_msgs.msg import JointState
+
+    namespace = f"/fox_{os.getpid()}"
+    process = start_run(namespace, "--duration", "30", "--realtime", "--set", "sim.rate_hz=100.0")
+    try:
+        address = bridge_address(process)
+        port = int(address.rsplit(":", 1)[1])
+        assert listening_hosts(port) and set(listening_hosts(port)) == {"0100007F"}
+        state = f"{namespace}/quarter_car/state"
+        info, channels, frames = asyncio.run(session(address, [state, "/clock"], 40))
+    finally:
+        process.send_signal(2)
+        process.communicate(timeout=60)
+    assert info["op"] == "serverInfo" and "time" in info["capabilities"]
+    assert {f"{namespace}/linkage/force", f"{namespace}/storage/state", "/diagnostics"} <= set(
+        channels
+    )
+    for channel in channels.values():
+        assert channel["encoding"] == "cdr" and channel["schemaEncoding"] == "ros2msg"
+        assert channel["schema"] == full_definition(channel["schemaName"])
+    assert channels[state]["schemaName"] == "sensor_msgs/msg/JointState"
+    data = [frame for kind, frame in frames if kind == MESSAGE_DATA]
+    subscription_of = {0: JointState}
+    stamps = []
+    for frame in data:
+        subscription, log_time = struct.unpack_from("<IQ", frame, 1)
+        payload = frame[13:]
+        if subscription in subscription_of:
+            message = deserialize_message(payload, JointState)
+            stamp = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+            assert log_time == stamp
+            assert message.name and len(message.position) == len(message.name)
+            stamps.append(stamp)
+    assert stamps == sorted(stamps) and len(stamps) >= 10
+    times = [struct.unpack_from("<Q", frame, 1)[0] for kind, frame in frames if kind == TIME]
+    assert times and times == sorted(times)
+    assert process.returncode in (0, 130)
+    leftover = subprocess.run(
+        ["pgrep", "-f", "suspension_regen.nodes.foxglove_bridge"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert leftover.stdout == ""
