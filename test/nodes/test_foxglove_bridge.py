@@ -12,6 +12,7 @@ import time
 import pytest
 import websockets
 from conftest import default_signal_dispositions
+from websockets.typing import Subprotocol
 
 from suspension_regen.recording.bag import full_definition
 
@@ -68,9 +69,9 @@ def listening_hosts(port):
 
 
 async def session(address, topics, frames_wanted):
-    async with websockets.connect(address, subprotocols=[PROTOCOL]) as client:
+    async with websockets.connect(address, subprotocols=[Subprotocol(PROTOCOL)]) as client:
         info = json.loads(await client.recv())
-        channels = {}
+        channels: dict[str, dict] = {}
         deadline = time.monotonic() + 30
         while not set(topics) <= set(channels) and time.monotonic() < deadline:
             message = json.loads(await asyncio.wait_for(client.recv(), 30))
@@ -87,7 +88,7 @@ async def session(address, topics, frames_wanted):
                 }
             )
         )
-        frames = []
+        frames: list[tuple[int, bytes]] = []
         while len([f for f in frames if f[0] == MESSAGE_DATA]) < frames_wanted:
             frame = await asyncio.wait_for(client.recv(), 30)
             if isinstance(frame, bytes):
