@@ -18,6 +18,15 @@ RUN = (
     " from suspension_regen.cli import main; sys.exit(main(sys.argv[1:]))"
 )
 DRIVE = ["simulate", "--duration", "0.2", "--set", "active_controller.mode=regen", "--json"]
+HARVEST = (
+    "from suspension_regen.blocks import build_harvester, warm_up;"
+    " from suspension_regen.config import resolve;"
+    " config = resolve(None, ['active_controller.mode=regen'], 0.2);"
+    " warm_up(config, 'linkage_generator');"
+    " print(build_harvester(config).step(0.001, 0.2, 1.0, 40.0, 0.05))"
+)
+"""A harvester's first step in a fresh process: it compiles (or loads) the linkage-generator's
+kernels, the block with most of them but the plant, and prints the step."""
 
 pytestmark = pytest.mark.slow
 
@@ -67,7 +76,7 @@ def test_a_wheel_in_a_read_only_site_packages_runs_and_caches_under_home(tmp_pat
 
 def test_processes_starting_together_share_a_fresh_cache(tmp_path):
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
-    command = [sys.executable, "-m", "suspension_regen.cli", *DRIVE]
+    command = [sys.executable, "-c", HARVEST]
     started = [
         subprocess.Popen(
             command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
