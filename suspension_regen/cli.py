@@ -224,6 +224,14 @@ def build_parser() -> argparse.ArgumentParser:
             "wait before the first message and after the last, for subscribers to match (default 1)"
         ),
     )
+    replay.add_argument(
+        "--foxglove",
+        type=_port,
+        nargs="?",
+        const=8765,
+        metavar="PORT",
+        help="serve the replayed topics to Foxglove on ws://127.0.0.1:PORT (default 8765)",
+    )
 
     recover = commands.add_parser(
         "recover",
@@ -670,7 +678,12 @@ def _replay(args: argparse.Namespace) -> int:
     from suspension_regen.recording.replay import replay
 
     try:
-        sent = replay(args.bag, args.rate, args.topics, args.loop, args.delay)
+        with contextlib.ExitStack() as beside:
+            if args.foxglove is not None:
+                from suspension_regen.nodes.foxglove_bridge import bridge_process
+
+                beside.enter_context(bridge_process(args.foxglove, "/suspension", every=True))
+            sent = replay(args.bag, args.rate, args.topics, args.loop, args.delay)
     except KeyboardInterrupt:
         print("suspension-regen: replay interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -17,6 +17,7 @@ never holds up the graph's reliable writers.
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import contextlib
 import queue
 import signal
@@ -31,6 +32,7 @@ from suspension_regen.nodes.launcher import apply_ros_environment, ros_environme
 
 BRIDGE_NODE = "foxglove_bridge"
 DEFAULT_PORT = 8765
+PARAMETER_TIMEOUT_S = 2.0
 DISCOVERY_PERIOD_S = 0.5
 TIME_EVERY_NS = 10_000_000
 """Simulated time between two of the server's time messages (100 per simulated second)."""
@@ -79,12 +81,14 @@ class Bridge:
         namespace: str,
         topics: Sequence[str] = (),
         max_rate_hz: float | None = None,
+        every_topic: bool = False,
     ) -> None:
         import foxglove
 
         self.node = node
         self.namespace = namespace.rstrip("/")
         self.topics = set(topics)
+        self.every_topic = every_topic
         self.min_gap_ns = None if not max_rate_hz else int(1e9 / max_rate_hz)
         self.relays: dict[str, Relay] = {}
         self.by_channel: dict[int, Relay] = {}
@@ -92,15 +96,21 @@ class Bridge:
         self.time_ns: int | None = None
         self._foxglove = foxglove
         self._clock_watch: Any = None
-        listener = _Listener(self.requests)
+        self.parameters = Parameters(node, self.namespace)
+        servers: list[Any] = []
+        listener = _Listener(self.requests, self.parameters, servers)
         self.server = server_factory(listener)
+        servers.append(self.server)
         node.create_timer(DISCOVERY_PERIOD_S, self.discover)
         node.create_timer(0.02, self.serve_requests)
+        node.create_timer(0.005, self.parameters.serve)
 
     def wanted(self, topic: str) -> bool:
         """Whether the bridge relays ``topic``."""
         if self.topics:
             return topic in self.topics
+        if self.every_topic:
+            return not topic.startswith(("/rosout", "/parameter_events"))
         return topic in ("/clock", "/diagnostics") or topic.startswith(f"{self.namespace}/")
 
     def discover(self) -> None:
@@ -195,11 +205,179 @@ class Bridge:
         relay.channel.log(data, log_time=at)
 
 
+class Parameters:
+    """Foxglove's parameter panel over the graph's nodes' own parameter services.
+
+    A parameter is named ``NODE.KEY`` with the node's full name (``/suspension/road_profile.
+    speed_kmh``). The server asks on its own thread; the calls to the nodes' services run on the
+    ROS thread (``serve``), chained on their futures, and the asking thread waits for the
+    answer. A value a node refuses keeps its old value, and the node's reason goes to the
+    client as a status message.
+    """
+
+    def __init__(self, node: Any, namespace: str) -> None:
+        self.node = node
+        self.namespace = namespace
+        self.clients: dict[str, Any] = {}
+        self.jobs: queue.SimpleQueue[tuple[Any, concurrent.futures.Future[Any]]] = (
+            queue.SimpleQueue()
+        )
+        self.types: dict[str, type] = {}
+
+    def graph_nodes(self) -> list[str]:
+        """Full names of the graph's block nodes that are up."""
+        from suspension_regen.config import NODE_NAMES
+
+        return sorted(
+            f"{space.rstrip('/')}/{name}"
+            for name, space in self.node.get_node_names_and_namespaces()
+            if space == self.namespace and name in NODE_NAMES
+        )
+
+    def client(self, full_name: str) -> Any:
+        from rclpy.parameter_client import AsyncParameterClient
+
+        if full_name not in self.clients:
+            self.clients[full_name] = AsyncParameterClient(self.node, full_name)
+        return self.clients[full_name]
+
+    def call(self, job: Any, timeout_s: float = PARAMETER_TIMEOUT_S) -> Any:
+        """Run ``job(done)`` on the ROS thread and wait for what it hands ``done``; resent once
+        (a service's first response can be lost before it matches the client)."""
+        for _ in range(2):
+            answer: concurrent.futures.Future[Any] = concurrent.futures.Future()
+            self.jobs.put((job, answer))
+            try:
+                return answer.result(timeout=timeout_s)
+            except concurrent.futures.TimeoutError:
+                continue
+        raise TimeoutError("the graph's nodes did not answer")
+
+    def serve(self) -> None:
+        """Start the jobs the server's thread queued (on the ROS thread)."""
+        while True:
+            try:
+                job, answer = self.jobs.get_nowait()
+            except queue.Empty:
+                return
+            job(answer.set_result)
+
+    def get(self, names: Sequence[str]) -> list[tuple[str, Any]]:
+        """``(name, value)`` of the named parameters, or of every parameter of the graph."""
+        from rclpy.parameter import parameter_value_to_python
+
+        wanted = set(names)
+
+        def job(done: Any) -> None:
+            nodes = self.graph_nodes()
+            found: list[tuple[str, Any]] = []
+            pending = set(nodes)
+            if not nodes:
+                done(found)
+
+            def listed(full_name: str, future: Any) -> None:
+                result = future.result()
+                keys = [
+                    key
+                    for key in result.result.names
+                    if not wanted or f"{full_name}.{key}" in wanted
+                ]
+                got = self.client(full_name).get_parameters(keys)
+                got.add_done_callback(lambda values: received(full_name, keys, values))
+
+            def received(full_name: str, keys: list[str], future: Any) -> None:
+                for key, value in zip(keys, future.result().values, strict=True):
+                    python = parameter_value_to_python(value)
+                    self.types[f"{full_name}.{key}"] = type(python)
+                    found.append((f"{full_name}.{key}", python))
+                pending.discard(full_name)
+                if not pending:
+                    done(sorted(found))
+
+            for full_name in nodes:
+                future = self.client(full_name).list_parameters()
+                future.add_done_callback(lambda f, n=full_name: listed(n, f))
+
+        return list(self.call(job))
+
+    def set(self, values: Sequence[tuple[str, Any]]) -> list[str]:
+        """Set each ``(name, value)`` through its node; returns the reasons of the refusals."""
+        from rclpy.parameter import Parameter
+
+        by_node: dict[str, list[Any]] = {}
+        for name, given in values:
+            full_name, _, key = name.partition(".")
+            whole = self.types.get(name) is int and isinstance(given, float) and given.is_integer()
+            by_node.setdefault(full_name, []).append(
+                Parameter(key, value=int(given) if whole else given)
+            )
+
+        def job(done: Any) -> None:
+            reasons: list[str] = []
+            pending = set(by_node)
+            if not pending:
+                done(reasons)
+            for full_name, parameters in by_node.items():
+
+                def answered(future: Any, full_name: str = full_name) -> None:
+                    reasons.extend(
+                        f"{full_name}: {result.reason}"
+                        for result in future.result().results
+                        if not result.successful
+                    )
+                    pending.discard(full_name)
+                    if not pending:
+                        done(reasons)
+
+                self.client(full_name).set_parameters(parameters).add_done_callback(answered)
+
+        return list(self.call(job))
+
+
 class _Listener:
     """The server's callbacks, handed to the ROS thread through a queue."""
 
-    def __init__(self, requests: queue.SimpleQueue[tuple[str, int, int]]) -> None:
+    def __init__(
+        self,
+        requests: queue.SimpleQueue[tuple[str, int, int]],
+        parameters: Parameters | None = None,
+        server: Any = None,
+    ) -> None:
         self.requests = requests
+        self.parameters = parameters
+        self.server = server
+
+    def on_get_parameters(
+        self, client: Any, param_names: list[str], request_id: str | None = None
+    ) -> list[Any]:
+        from foxglove.websocket import Parameter
+
+        if self.parameters is None:
+            return []
+        try:
+            return [
+                Parameter(name, value=value) for name, value in self.parameters.get(param_names)
+            ]
+        except TimeoutError:
+            return []
+
+    def on_set_parameters(
+        self, client: Any, parameters: list[Any], request_id: str | None = None
+    ) -> list[Any]:
+        from foxglove.websocket import Parameter, StatusLevel
+
+        if self.parameters is None:
+            return []
+        changes = [(parameter.name, parameter.get_value()) for parameter in parameters]
+        try:
+            reasons = self.parameters.set(changes)
+            for reason in reasons:
+                if self.server is not None:
+                    self.server[0].publish_status(reason, StatusLevel.Error)
+            now = dict(self.parameters.get([name for name, _ in changes]))
+        except TimeoutError:
+            return []
+        return [Parameter(name, value=now[name]) for name, _ in changes if name in now]
 
     def on_subscribe(self, client: Any, channel: Any) -> None:
         self.requests.put(("subscribe", client.id, channel.id))
@@ -209,11 +387,23 @@ class _Listener:
 
 
 @contextlib.contextmanager
-def bridge_process(port: int, namespace: str) -> Iterator[subprocess.Popen[str]]:
-    """The bridge as a process of its own beside a graph (``run --foxglove``): started, its
-    address announced on stderr, and stopped (SIGINT, then SIGKILL) when the graph is done."""
+def bridge_process(
+    port: int, namespace: str, every: bool = False
+) -> Iterator[subprocess.Popen[str]]:
+    """The bridge as a process of its own beside a graph (``run --foxglove``) or a replay
+    (``every``: whatever topics appear): started, its address announced on stderr, and stopped
+    (SIGINT, then SIGKILL) when the graph is done."""
     process = subprocess.Popen(
-        [sys.executable, "-m", __name__, "--port", str(port), "--namespace", namespace],
+        [
+            sys.executable,
+            "-m",
+            __name__,
+            "--port",
+            str(port),
+            "--namespace",
+            namespace,
+            *(["--every-topic"] if every else []),
+        ],
         stdin=subprocess.DEVNULL,
         stdout=subprocess.PIPE,
         text=True,
@@ -248,6 +438,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--namespace", default="/suspension", help="the graph's namespace")
     parser.add_argument("--topics", nargs="+", default=[], metavar="TOPIC", help="only these")
     parser.add_argument("--max-rate", type=float, metavar="HZ", help="relay at most HZ per topic")
+    parser.add_argument(
+        "--every-topic", action="store_true", help="relay every topic there is (a replay's)"
+    )
     return parser
 
 
@@ -282,7 +475,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             name="suspension_regen",
             host=args.host,
             port=args.port,
-            capabilities=[foxglove.Capability.Time],
+            capabilities=[foxglove.Capability.Time, foxglove.Capability.Parameters],
             server_listener=listener,
             supported_encodings=["cdr"],
         )
@@ -290,7 +483,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return server
 
     try:
-        bridge = Bridge(node, start, args.namespace, args.topics, args.max_rate)
+        bridge = Bridge(node, start, args.namespace, args.topics, args.max_rate, args.every_topic)
         print(f"foxglove: ws://{args.host}:{bridge.server.port}", flush=True)
         executor = EventsExecutor()
         executor.add_node(node)
