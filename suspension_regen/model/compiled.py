@@ -70,6 +70,7 @@ Function = TypeVar("Function", bound=Callable[..., Any])
 
 
 def kernel(function: Function) -> Function:
-    """``function`` compiled by numba (nopython), cached on disk under the model's stamp; typed as
-    the function it compiles."""
+    """``function`` compiled by numba (nopython), cached on disk under the model's stamp, and
+    releasing the GIL while it runs (a threaded Dask worker's other threads, or a node's, go on
+    meanwhile); typed as the function it compiles."""
     return cast(Function, njit(cache=True, nogil=True)(function))
