@@ -322,27 +322,34 @@ def build_harvester(config: Config, strut_mass: float | None = None) -> Harveste
 
 
 @contextlib.contextmanager
-def compile_lock() -> Iterator[None]:
-    """One process at a time loads or compiles the energy chain's kernels.
+def compile_lock(*blocks: str) -> Iterator[None]:
+    """One process at a time loads or compiles the kernels of each of ``blocks`` (node names;
+    none: every block's, as ``simulate``'s loop links them all).
 
     numba's on-disk cache races when several processes write it at once (the node processes of
     graphs started together, a sweep's workers); the others wait here, then load what the first
-    wrote. The lock is a file in the temporary directory, which every user can write whatever
+    wrote. The blocks' kernels are disjoint, so the five nodes of a graph load theirs side by
+    side. The locks are files in the temporary directory, which every user can write whatever
     the install (numba itself falls back to a cache directory under the user's home when the
-    package's own directory is read-only).
+    package's own directory is read-only); several are always taken in the same order.
     """
     import fcntl
     import os
     import tempfile
     from pathlib import Path
 
-    path = Path(tempfile.gettempdir()) / f"suspension_regen-kernels-{os.getuid()}.lock"
-    with open(path, "a") as handle:
-        fcntl.flock(handle, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(handle, fcntl.LOCK_UN)
+    from suspension_regen.config import NODE_NAMES
+
+    names = sorted(blocks or NODE_NAMES)
+    with contextlib.ExitStack() as held:
+        for name in names:
+            path = (
+                Path(tempfile.gettempdir()) / f"suspension_regen-kernels-{name}-{os.getuid()}.lock"
+            )
+            handle = held.enter_context(open(path, "a"))
+            fcntl.flock(handle, fcntl.LOCK_EX)
+            held.callback(fcntl.flock, handle, fcntl.LOCK_UN)
+        yield
 
 
 def warm_up(config: Config, block: str) -> None:
@@ -353,7 +360,7 @@ def warm_up(config: Config, block: str) -> None:
     from suspension_regen.model.kinds import Drive
     from suspension_regen.model.quarter_car import QuarterCarState
 
-    with compile_lock():
+    with compile_lock(block):
         if block == "road_profile":
             SineRoad(0.0, 1.0, 1.0, period_s(config)).step()  # every road has the same step
         elif block == "quarter_car":
