@@ -33,6 +33,7 @@ from suspension_regen.nodes.launcher import apply_ros_environment, ros_environme
 BRIDGE_NODE = "foxglove_bridge"
 DEFAULT_PORT = 8765
 PARAMETER_TIMEOUT_S = 2.0
+REPORT_PERIOD_S = 1.0
 DISCOVERY_PERIOD_S = 0.5
 TIME_EVERY_NS = 10_000_000
 """Simulated time between two of the server's time messages (100 per simulated second)."""
@@ -101,9 +102,19 @@ class Bridge:
         listener = _Listener(self.requests, self.parameters, servers)
         self.server = server_factory(listener)
         servers.append(self.server)
+        self.errors = 0
+        self.last_error = ""
         node.create_timer(DISCOVERY_PERIOD_S, self.discover)
         node.create_timer(0.02, self.serve_requests)
         node.create_timer(0.005, self.parameters.serve)
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        from suspension_regen.nodes.interfaces import DIAGNOSTICS, DIAGNOSTICS_QOS
+
+        self._diagnostics = node.create_publisher(
+            DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS_QOS
+        )
+        node.create_timer(REPORT_PERIOD_S, self.report)
 
     def wanted(self, topic: str) -> bool:
         """Whether the bridge relays ``topic``."""
@@ -179,9 +190,43 @@ class Bridge:
             raw=True,
         )
 
+    def report(self) -> None:
+        """The bridge's status on ``/diagnostics``: per watched topic the messages relayed and
+        those left out by ``--max-rate``, and the errors met relaying (a warning)."""
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+        values = {"errors": str(self.errors)}
+        if self.last_error:
+            values["last_error"] = self.last_error
+        for topic, relay in sorted(self.relays.items()):
+            if relay.watchers or relay.relayed:
+                values[f"relayed {topic}"] = str(relay.relayed)
+                values[f"decimated {topic}"] = str(relay.decimated)
+        watched = sum(1 for relay in self.relays.values() if relay.watchers)
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.WARN if self.errors else DiagnosticStatus.OK,
+            name=self.node.get_fully_qualified_name(),
+            message=f"relaying {watched} of {len(self.relays)} topics",
+            hardware_id="suspension_regen",
+            values=[KeyValue(key=key, value=value) for key, value in values.items()],
+        )
+        array = DiagnosticArray(status=[status])
+        if self.time_ns is not None:
+            array.header.stamp.sec, array.header.stamp.nanosec = divmod(self.time_ns, 1_000_000_000)
+        self._diagnostics.publish(array)
+
     def relay(self, relay: Relay | None, data: bytes, topic: str) -> None:
-        """One message from the graph: the server's time if it is ``/clock``, and the bytes to
-        the channel's watchers at the message's time."""
+        """One message from the graph (see :meth:`_relay`); an error relaying it is counted and
+        reported, and never stops the bridge."""
+        try:
+            self._relay(relay, data, topic)
+        except Exception as error:  # noqa: BLE001 (one bad message must not end the relay)
+            self.errors += 1
+            self.last_error = f"{topic}: {error.__class__.__name__}: {error}"
+
+    def _relay(self, relay: Relay | None, data: bytes, topic: str) -> None:
+        """The server's time if it is ``/clock``, and the bytes to the channel's watchers at the
+        message's time."""
         at = stamp_ns(data)
         if (
             topic == "/clock"

@@ -107,7 +107,9 @@ def test_the_bridge_relays_the_graphs_messages_unchanged_with_their_time(tmp_pat
         port = int(address.rsplit(":", 1)[1])
         assert listening_hosts(port) and set(listening_hosts(port)) == {"0100007F"}
         state = f"{namespace}/quarter_car/state"
-        info, channels, frames = asyncio.run(session(address, [state, "/clock"], 40))
+        info, channels, frames = asyncio.run(
+            session(address, [state, "/clock", "/diagnostics"], 60)
+        )
     finally:
         process.send_signal(2)
         process.communicate(timeout=60)
@@ -132,6 +134,18 @@ def test_the_bridge_relays_the_graphs_messages_unchanged_with_their_time(tmp_pat
             assert message.name and len(message.position) == len(message.name)
             stamps.append(stamp)
     assert stamps == sorted(stamps) and len(stamps) >= 10
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    bridge_status = [
+        status
+        for frame in data
+        if struct.unpack_from("<I", frame, 1)[0] == 2
+        for status in deserialize_message(frame[13:], DiagnosticArray).status
+        if status.name == f"{namespace}/foxglove_bridge"
+    ]
+    assert bridge_status, "the bridge reports on /diagnostics"
+    values = {kv.key: kv.value for kv in bridge_status[-1].values}
+    assert values["errors"] == "0" and int(values[f"relayed {state}"]) > 0
     times = [struct.unpack_from("<Q", frame, 1)[0] for kind, frame in frames if kind == TIME]
     assert times and times == sorted(times)
     assert process.returncode in (0, 130)
