@@ -108,7 +108,7 @@ def test_the_bridge_relays_the_graphs_messages_unchanged_with_their_time(tmp_pat
         assert listening_hosts(port) and set(listening_hosts(port)) == {"0100007F"}
         state = f"{namespace}/quarter_car/state"
         info, channels, frames = asyncio.run(
-            session(address, [state, "/clock", "/diagnostics"], 60)
+            session(address, [state, "/clock", "/diagnostics"], 400)
         )
     finally:
         process.send_signal(2)
@@ -144,8 +144,9 @@ def test_the_bridge_relays_the_graphs_messages_unchanged_with_their_time(tmp_pat
         if status.name == f"{namespace}/foxglove_bridge"
     ]
     assert bridge_status, "the bridge reports on /diagnostics"
-    values = {kv.key: kv.value for kv in bridge_status[-1].values}
-    assert values["errors"] == "0" and int(values[f"relayed {state}"]) > 0
+    reports = [{kv.key: kv.value for kv in status.values} for status in bridge_status]
+    assert all(report["errors"] == "0" for report in reports)
+    assert max(int(report.get(f"relayed {state}", "0")) for report in reports) > 0
     times = [struct.unpack_from("<Q", frame, 1)[0] for kind, frame in frames if kind == TIME]
     assert times and times == sorted(times)
     assert process.returncode in (0, 130)
