@@ -179,11 +179,15 @@ async def parameter_session(address, namespace):
             found = await reply("parameterValues", request_id)
             return {p["name"]: p.get("value") for p in found["parameters"]}
 
-        gains = f"{namespace}/active_controller.skyhook_damping_n_s_per_m"
+        from suspension_regen.config import NODE_NAMES
+
+        nodes = {f"{namespace}/{name}" for name in NODE_NAMES}
         everything: dict = {}
         deadline = time.monotonic() + 60
-        while gains not in everything and time.monotonic() < deadline:  # every node is up
+        while time.monotonic() < deadline:  # until every node's services are discovered
             everything = await get([], f"all-{time.monotonic()}")
+            if {name.split(".", 1)[0] for name in everything} >= nodes:
+                break
             await asyncio.sleep(0.5)
         before = await get([speed], "one")
         await client.send(
