@@ -367,24 +367,23 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _port(text: str) -> int:
+def _whole(text: str, low: int, high: int, what: str) -> int:
+    """``text`` as an integer in ``[low, high]``; else an argument error naming what is allowed."""
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a port number") from None
-    if not 0 <= value <= 65535:
-        raise argparse.ArgumentTypeError(f"{text!r}: give a port from 0 to 65535")
+        raise argparse.ArgumentTypeError(f"{text!r} is not {what}") from None
+    if not low <= value <= high:
+        raise argparse.ArgumentTypeError(f"{text!r}: give {what} from {low} to {high}")
     return value
+
+
+def _port(text: str) -> int:
+    return _whole(text, 0, 65535, "a port number")
 
 
 def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if not 1 <= value <= 1_000_000:
-        raise argparse.ArgumentTypeError(f"{text!r}: give a whole number from 1 to 1000000")
-    return value
+    return _whole(text, 1, 1_000_000, "a whole number")
 
 
 def _frequencies(text: str) -> list[float]:
@@ -473,12 +472,9 @@ def _print_metrics(metrics: dict[str, Any], as_json: bool) -> None:
     if as_json:
         print(json.dumps(metrics))
         return
-    flat: dict[str, Any] = {}
-    for key, value in metrics.items():
-        if isinstance(value, dict):
-            flat.update({f"{key}.{inner}": item for inner, item in value.items()})
-        else:
-            flat[key] = value
+    from suspension_regen.metrics import flat_metrics
+
+    flat = flat_metrics(metrics)
     width = max(len(key) for key in flat)
     for key, value in flat.items():
         shown = (

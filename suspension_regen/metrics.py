@@ -347,3 +347,15 @@ def audit_metrics(audit: EnergyAudit) -> dict[str, Any]:
         "energy_balance_error": audit.relative_error,
         "energy_audit_j": {**audit.terms_j, "residual_j": audit.residual_j},
     }
+
+
+def flat_metrics(metrics: Mapping[str, Any]) -> dict[str, Any]:
+    """Metrics with nested tables (``energy_audit_j``) as ``outer.inner`` keys, as the CLI prints
+    them and a sweep's results name their columns."""
+    flat: dict[str, Any] = {}
+    for key, value in metrics.items():
+        if isinstance(value, Mapping):
+            flat.update({f"{key}.{inner}": item for inner, item in value.items()})
+        else:
+            flat[key] = value
+    return flat

@@ -55,9 +55,9 @@ def ros_node():
 FAULTS = Path(__file__).parent / "faults"
 
 
-def faulty_run(block, *arguments, cwd):
+def faulty_run(block, *arguments, cwd, env=None):
     """The CLI with one block's step returning NaN from step 40 on (``test/faults``, loaded at
-    start-up by every Python process the command starts)."""
+    start-up by every Python process the command starts); ``env`` adds to its environment."""
     return subprocess.run(
         [sys.executable, "-m", "suspension_regen.cli", *arguments],
         check=False,
@@ -70,5 +70,17 @@ def faulty_run(block, *arguments, cwd):
             **os.environ,
             "PYTHONPATH": os.pathsep.join([str(FAULTS), os.environ.get("PYTHONPATH", "")]),
             "SUSPENSION_REGEN_TEST_FAULT": block,
+            **(env or {}),
         },
     )
+
+
+@pytest.fixture(scope="module")
+def threaded_cluster():
+    """A Dask cluster of two single-threaded workers in this process; its scheduler's address."""
+    from distributed import LocalCluster
+
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
+        yield cluster.scheduler_address

@@ -1,6 +1,7 @@
 """The ``suspension-regen`` command as a user runs it."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -20,7 +21,8 @@ REQUIRED_METRICS = {
 }
 
 
-def cli(*args, cwd=None, timeout=300):
+def cli(*args, cwd=None, timeout=300, env=None):
+    """The command in a child process (``env`` adds to its environment)."""
     return subprocess.run(
         [sys.executable, "-m", "suspension_regen.cli", *args],
         check=False,
@@ -28,6 +30,7 @@ def cli(*args, cwd=None, timeout=300):
         text=True,
         cwd=cwd,
         timeout=timeout,
+        env=None if env is None else {**os.environ, **env},
     )
 
 

@@ -37,7 +37,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.arrays import FloatArray, Slot
 from suspension_regen.model.compiled import kernel
 from suspension_regen.model.matrix_exponential import expm
 from suspension_regen.model.matrix_exponential import product as _product
@@ -259,6 +259,14 @@ class QuarterCar:
         state: the state array (slots ``S_``).
     """
 
+    air_time_s = Slot(S_AIR_TIME)
+    """Time the wheel has spent in the air since the start (lift-off to touchdown, exact)."""
+    end_stop_time_s = Slot(S_END_STOP_TIME)
+    """Time the travel has spent beyond an end stop (exact)."""
+    end_stop_j = Slot(S_END_STOP_J)
+    """Energy the stops have taken from the suspension (the elastic energy they hold now and what
+    their damping dissipated)."""
+
     def __init__(
         self,
         params: QuarterCarParameters,
@@ -290,22 +298,6 @@ class QuarterCar:
     def zone(self) -> int:
         """``FREE``, ``EXTENSION_STOP`` or ``COMPRESSION_STOP``: where the travel is."""
         return int(self.state[S_ZONE])
-
-    @property
-    def air_time_s(self) -> float:
-        """Time the wheel has spent in the air since the start (lift-off to touchdown, exact)."""
-        return float(self.state[S_AIR_TIME])
-
-    @property
-    def end_stop_time_s(self) -> float:
-        """Time the travel has spent beyond an end stop (exact)."""
-        return float(self.state[S_END_STOP_TIME])
-
-    @property
-    def end_stop_j(self) -> float:
-        """Energy the stops have taken from the suspension (the elastic energy they hold now and
-        what their damping dissipated)."""
-        return float(self.state[S_END_STOP_J])
 
     def observe(self, road_height_m: float) -> QuarterCarState:
         """State at the start of this step, with this step's road height."""
@@ -481,6 +473,32 @@ def _tire_force_n(scalars: FloatArray, wheel_position_m: float, road_height_m: f
 
 
 @kernel
+def _free_row(
+    ad: FloatArray,
+    inputs: FloatArray,
+    row: int,
+    vb: float,
+    vw: float,
+    xb: float,
+    xw: float,
+    h0: float,
+    h1: float,
+    force: float,
+) -> float:
+    """One state of the free phase's exact step: row ``row`` of the propagator on the state, the
+    road's two heights and the held force (summed in that order)."""
+    return float(
+        ad[row, 0] * vb
+        + ad[row, 1] * vw
+        + ad[row, 2] * xb
+        + ad[row, 3] * xw
+        + inputs[row, 0] * h0
+        + inputs[row, 1] * h1
+        + inputs[row, 2] * force
+    )
+
+
+@kernel
 def plant_advance(
     s: FloatArray,
     arrays: PlantArrays,
@@ -506,44 +524,12 @@ def plant_advance(
     ):
         return _advance_in_phases(s, arrays, road_height_m, next_road_height_m, actuator_force_n)
     h0, h1, force = road_height_m, next_road_height_m, actuator_force_n
-    xb_next = (
-        ad[2, 0] * vb
-        + ad[2, 1] * vw
-        + ad[2, 2] * xb
-        + ad[2, 3] * xw
-        + inputs[2, 0] * h0
-        + inputs[2, 1] * h1
-        + inputs[2, 2] * force
-    )
-    xw_next = (
-        ad[3, 0] * vb
-        + ad[3, 1] * vw
-        + ad[3, 2] * xb
-        + ad[3, 3] * xw
-        + inputs[3, 0] * h0
-        + inputs[3, 1] * h1
-        + inputs[3, 2] * force
-    )
+    xb_next = _free_row(ad, inputs, 2, vb, vw, xb, xw, h0, h1, force)
+    xw_next = _free_row(ad, inputs, 3, vb, vw, xb, xw, h0, h1, force)
     if _tire_force_n(scalars, xw_next, h1) < clearance or not low < xb_next - xw_next < high:
         return _advance_in_phases(s, arrays, road_height_m, next_road_height_m, actuator_force_n)
-    s[S_BODY_VELOCITY] = (
-        ad[0, 0] * vb
-        + ad[0, 1] * vw
-        + ad[0, 2] * xb
-        + ad[0, 3] * xw
-        + inputs[0, 0] * h0
-        + inputs[0, 1] * h1
-        + inputs[0, 2] * force
-    )
-    s[S_WHEEL_VELOCITY] = (
-        ad[1, 0] * vb
-        + ad[1, 1] * vw
-        + ad[1, 2] * xb
-        + ad[1, 3] * xw
-        + inputs[1, 0] * h0
-        + inputs[1, 1] * h1
-        + inputs[1, 2] * force
-    )
+    s[S_BODY_VELOCITY] = _free_row(ad, inputs, 0, vb, vw, xb, xw, h0, h1, force)
+    s[S_WHEEL_VELOCITY] = _free_row(ad, inputs, 1, vb, vw, xb, xw, h0, h1, force)
     s[S_BODY_POSITION], s[S_WHEEL_POSITION] = xb_next, xw_next
     s[S_HELD_FORCE] = force
     return float(force * (xb_next - xw_next - (xb - xw)))

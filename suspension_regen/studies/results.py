@@ -28,17 +28,6 @@ RUN_FACTS = frozenset({"seed", "rate_hz", "steps", "duration_s"})
 """Metrics that restate the task's config; the summary leaves them out."""
 
 
-def flat_metrics(metrics: Mapping[str, Any]) -> dict[str, Any]:
-    """``simulate --json``'s metrics with nested tables as ``outer.inner`` columns."""
-    flat: dict[str, Any] = {}
-    for key, value in metrics.items():
-        if isinstance(value, Mapping):
-            flat.update({f"{key}.{inner}": item for inner, item in value.items()})
-        else:
-            flat[key] = value
-    return flat
-
-
 def header(swept_keys: Sequence[str], metric_names: Sequence[str]) -> list[str]:
     """The columns of ``results.csv``."""
     keys = [key for key in swept_keys if key != SEED_KEY]

@@ -16,12 +16,12 @@ from typing import Any
 
 from suspension_regen.config import Value
 from suspension_regen.errors import ConfigError
+from suspension_regen.metrics import flat_metrics
 from suspension_regen.studies.results import (
     FAILED,
     OK,
     RESULTS,
     ResultsFile,
-    flat_metrics,
     header,
     read_results,
     summarize,

@@ -36,16 +36,6 @@ TOY = Problem(
 )
 
 
-@pytest.fixture(scope="module")
-def threaded_cluster():
-    from distributed import LocalCluster
-
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
-    ) as cluster:
-        yield cluster.scheduler_address
-
-
 def spec_for(tmp_path, **fields):
     document = {"design": {"active_controller.skyhook_damping_n_s_per_m": [500.0, 5000.0]}}
     return parse_optimize_spec({**document, **fields}, "spec.yaml", tmp_path)

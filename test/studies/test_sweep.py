@@ -10,11 +10,12 @@ import time
 
 import pytest
 import yaml
-from conftest import FAULTS
+from conftest import faulty_run
+from test_cli import cli
 
 from suspension_regen.config import Config
+from suspension_regen.metrics import flat_metrics
 from suspension_regen.simulation import simulate
-from suspension_regen.studies.results import flat_metrics
 from suspension_regen.studies.spec import parse_spec
 from suspension_regen.studies.sweep import run_sweep
 
@@ -26,33 +27,9 @@ SPEC = {
 }
 
 
-@pytest.fixture(scope="module")
-def threaded_cluster():
-    from distributed import LocalCluster
-
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
-    ) as cluster:
-        yield cluster.scheduler_address
-
-
 def rows_of(path):
     with open(path, newline="") as handle:
         return list(csv.DictReader(handle))
-
-
-def cli(*args, cwd, env=None, **options):
-    return subprocess.run(
-        [sys.executable, "-m", "suspension_regen.cli", *args],
-        check=False,
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=300,
-        stdin=subprocess.DEVNULL,
-        env={**os.environ, **(env or {})},
-        **options,
-    )
 
 
 def test_every_task_is_a_row_and_a_refused_config_is_a_failed_row(threaded_cluster, tmp_path):
@@ -127,7 +104,8 @@ def test_a_sweep_resumes_where_it_was_killed_and_runs_each_task_once(tmp_path):
 
 def test_a_worker_that_dies_mid_task_has_its_task_run_again(tmp_path):
     (tmp_path / "spec.yaml").write_text(yaml.safe_dump({**SPEC, "set": {"sim.duration_s": 0.5}}))
-    done = cli(
+    done = faulty_run(
+        "sweep_worker",
         "sweep",
         "spec.yaml",
         "--out",
@@ -135,11 +113,7 @@ def test_a_worker_that_dies_mid_task_has_its_task_run_again(tmp_path):
         "--workers",
         "2",
         cwd=tmp_path,
-        env={
-            "PYTHONPATH": os.pathsep.join([str(FAULTS), os.environ.get("PYTHONPATH", "")]),
-            "SUSPENSION_REGEN_TEST_FAULT": "sweep_worker",
-            "SUSPENSION_REGEN_TEST_FAULT_MARKER": str(tmp_path / "died"),
-        },
+        env={"SUSPENSION_REGEN_TEST_FAULT_MARKER": str(tmp_path / "died")},
     )
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "died").exists()
