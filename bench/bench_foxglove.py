@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
+import statistics
 import subprocess
 import sys
 import threading
@@ -49,7 +50,9 @@ def stalled_client(address: str, stop: threading.Event) -> None:
     asyncio.run(session())
 
 
-def run(duration_s: float, rate_hz: float, realtime: bool, foxglove: bool) -> dict[str, float]:
+def run(
+    duration_s: float, rate_hz: float, realtime: bool, foxglove: bool, client: bool = True
+) -> dict[str, float]:
     command = [
         sys.executable,
         "-m",
@@ -66,18 +69,21 @@ def run(duration_s: float, rate_hz: float, realtime: bool, foxglove: bool) -> di
     command += ["--foxglove", "0"] if foxglove else []
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     stop = threading.Event()
-    client = None
+    reader = None
     if foxglove:
         assert process.stderr is not None
         line = process.stderr.readline()
         while not line.startswith("foxglove: "):
             line = process.stderr.readline()
-        client = threading.Thread(target=stalled_client, args=(line.split()[1], stop), daemon=True)
-        client.start()
+        if client:
+            reader = threading.Thread(
+                target=stalled_client, args=(line.split()[1], stop), daemon=True
+            )
+            reader.start()
     out, err = process.communicate(timeout=600)
     stop.set()
-    if client is not None:
-        client.join(timeout=5)
+    if reader is not None:
+        reader.join(timeout=5)
     if process.returncode != 0:
         raise SystemExit(f"run failed: {err.strip().splitlines()[-1] if err.strip() else '?'}")
     return json.loads(out)
@@ -87,25 +93,35 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0)
     parser.add_argument("--rate", type=float, default=200.0)
+    parser.add_argument("--repeats", type=int, default=3, help="lockstep runs of each kind")
     args = parser.parse_args()
-    print(f"{args.duration:g} s drives at {args.rate:g} Hz, one process per node")
-    for realtime in (False, True):
-        plain = run(args.duration, args.rate, realtime, False)
-        watched = run(args.duration, args.rate, realtime, True)
-        if realtime:
-            print(
-                f"  --realtime: late steps {plain['late_step_fraction']:.2%} without the bridge,"
-                f" {watched['late_step_fraction']:.2%} with it and a stalled client"
-                f" (worst lateness {plain['worst_lateness_ms']:.1f} /"
-                f" {watched['worst_lateness_ms']:.1f} ms)"
-            )
-        else:
-            ratio = watched["real_time_factor"] / plain["real_time_factor"]
-            print(
-                f"  lockstep: {plain['real_time_factor']:.2f} x real time without the bridge,"
-                f" {watched['real_time_factor']:.2f} x with it and a stalled client:"
-                f" {ratio:.2f} of it"
-            )
+    print(
+        f"{args.duration:g} s drives at {args.rate:g} Hz, one process per node; lockstep: median"
+        f" of {args.repeats} runs of each kind, interleaved"
+    )
+    factors: dict[str, list[float]] = {"plain": [], "served": [], "stalled": []}
+    for _ in range(args.repeats):
+        for kind, foxglove, client in (
+            ("plain", False, False),
+            ("served", True, False),
+            ("stalled", True, True),
+        ):
+            done = run(args.duration, args.rate, False, foxglove, client)
+            factors[kind].append(done["real_time_factor"])
+    plain, served, stalled = (statistics.median(factors[kind]) for kind in factors)
+    print(
+        f"  lockstep: {plain:.2f} x real time without the bridge, {served:.2f} x with it and no"
+        f" client ({served / plain:.2f} of it), {stalled:.2f} x with a stalled client"
+        f" ({stalled / plain:.2f} of it)"
+    )
+    plain_rt = run(args.duration, args.rate, True, False)
+    watched_rt = run(args.duration, args.rate, True, True)
+    print(
+        f"  --realtime: late steps {plain_rt['late_step_fraction']:.2%} without the bridge,"
+        f" {watched_rt['late_step_fraction']:.2%} with it and a stalled client"
+        f" (worst lateness {plain_rt['worst_lateness_ms']:.1f} /"
+        f" {watched_rt['worst_lateness_ms']:.1f} ms)"
+    )
     return 0
 
 

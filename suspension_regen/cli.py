@@ -625,20 +625,16 @@ def _run(args: argparse.Namespace) -> int:
     if record is not None and record.exists():
         raise ConfigError(f"--record: {str(record)!r} already exists; choose a new bag path")
     try:
-        with contextlib.ExitStack() as beside:
-            if args.foxglove is not None:
-                from suspension_regen.nodes.foxglove_bridge import bridge_process
-
-                beside.enter_context(bridge_process(args.foxglove, args.namespace))
-            with Progress(config["sim.duration_s"], "run") as progress:
-                outcome = run_graph(
-                    config,
-                    namespace=args.namespace,
-                    realtime=args.realtime,
-                    single_process=args.single_process,
-                    record=record,
-                    progress=progress,
-                )
+        with Progress(config["sim.duration_s"], "run") as progress:
+            outcome = run_graph(
+                config,
+                namespace=args.namespace,
+                realtime=args.realtime,
+                single_process=args.single_process,
+                record=record,
+                progress=progress,
+                foxglove_port=args.foxglove,
+            )
     except GraphFault as fault:
         print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
         return 1

@@ -19,12 +19,14 @@ from __future__ import annotations
 import argparse
 import concurrent.futures
 import contextlib
+import os
 import queue
 import signal
 import struct
 import subprocess
 import sys
-from collections.abc import Iterator, Sequence
+import threading
+from collections.abc import Collection, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -35,6 +37,10 @@ DEFAULT_PORT = 8765
 PARAMETER_TIMEOUT_S = 2.0
 REPORT_PERIOD_S = 1.0
 DISCOVERY_PERIOD_S = 0.5
+STOP_WAIT_S = 2.0
+SERVER_NICENESS = 19
+"""The server's own threads (encoding and sending to clients) run at the lowest CPU priority:
+on a machine the graph keeps busy, a watcher gets what the graph leaves."""
 TIME_EVERY_NS = 10_000_000
 """Simulated time between two of the server's time messages (100 per simulated second)."""
 STAMP = struct.Struct("<iI")
@@ -83,13 +89,19 @@ class Bridge:
         topics: Sequence[str] = (),
         max_rate_hz: float | None = None,
         every_topic: bool = False,
+        fed: Collection[str] = (),
     ) -> None:
+        """``fed``: full names of the topics another receiver in the process already takes and
+        hands over through :meth:`feed` (``run --foxglove``: the run monitor), which the bridge
+        then never subscribes to itself."""
         import foxglove
 
         self.node = node
         self.namespace = namespace.rstrip("/")
         self.topics = set(topics)
         self.every_topic = every_topic
+        self.fed = frozenset(fed)
+        self.watching = False
         self.min_gap_ns = None if not max_rate_hz else int(1e9 / max_rate_hz)
         self.relays: dict[str, Relay] = {}
         self.by_channel: dict[int, Relay] = {}
@@ -160,6 +172,9 @@ class Bridge:
                 relay.watchers.discard(client)
             self._follow(relay)
         watching = any(relay.watchers for relay in self.relays.values())
+        self.watching = watching
+        if watching and "/clock" in self.fed:
+            return
         if watching and self._clock_watch is None and "/clock" not in self._watched_topics():
             self._clock_watch = self._subscribe("/clock", "rosgraph_msgs/msg/Clock", None)
         elif not watching and self._clock_watch is not None:
@@ -170,6 +185,8 @@ class Bridge:
         return {topic for topic, relay in self.relays.items() if relay.subscription is not None}
 
     def _follow(self, relay: Relay) -> None:
+        if relay.topic in self.fed:
+            return
         if relay.watchers and relay.subscription is None:
             relay.subscription = self._subscribe(relay.topic, relay.type_name, relay)
         elif not relay.watchers and relay.subscription is not None:
@@ -214,6 +231,17 @@ class Bridge:
         if self.time_ns is not None:
             array.header.stamp.sec, array.header.stamp.nanosec = divmod(self.time_ns, 1_000_000_000)
         self._diagnostics.publish(array)
+
+    def feed(self, topic: str, data: bytes) -> None:
+        """One message of a topic in ``fed``, from the receiver that took it: relayed as if the
+        bridge had received it, and nothing is done while no client watches."""
+        if not self.watching:
+            return
+        relay = self.relays.get(topic)
+        if relay is not None and relay.watchers:
+            self.relay(relay, data, topic)
+        elif topic == "/clock":
+            self.relay(None, data, topic)
 
     def relay(self, relay: Relay | None, data: bytes, topic: str) -> None:
         """One message from the graph (see :meth:`_relay`); an error relaying it is counted and
@@ -431,6 +459,68 @@ class _Listener:
         self.requests.put(("unsubscribe", client.id, channel.id))
 
 
+def stop_servers(servers: Sequence[Any], wait_s: float = STOP_WAIT_S) -> None:
+    """Stop the servers, waiting at most ``wait_s`` for each: the SDK's ``stop`` waits for a
+    client that stopped reading (up to about 50 s here), and the graph's end must not."""
+    for server in servers:
+        stopping = threading.Thread(target=server.stop, name="foxglove-stop", daemon=True)
+        stopping.start()
+        stopping.join(wait_s)
+
+
+def server_factory(host: str, port: int, servers: list[Any]) -> Any:
+    """What starts the bridge's server (time and parameters, cdr) for a listener; each server
+    started is appended to ``servers``, which the caller stops."""
+    import foxglove
+
+    def start(listener: Any) -> Any:
+        before = _threads()
+        server = foxglove.start_server(
+            name="suspension_regen",
+            host=host,
+            port=port,
+            capabilities=[foxglove.Capability.Time, foxglove.Capability.Parameters],
+            server_listener=listener,
+            supported_encodings=["cdr"],
+        )
+        servers.append(server)
+        for thread_id in _threads() - before:
+            with contextlib.suppress(OSError):
+                os.setpriority(os.PRIO_PROCESS, thread_id, SERVER_NICENESS)
+        return server
+
+    return start
+
+
+def _threads() -> set[int]:
+    """Ids of this process's threads (Linux)."""
+    try:
+        return {int(name) for name in os.listdir("/proc/self/task")}
+    except OSError:
+        return set()
+
+
+@contextlib.contextmanager
+def embedded_bridge(
+    context: Any, port: int, namespace: str, fed: Collection[str], host: str = "127.0.0.1"
+) -> Iterator[tuple[Any, Bridge]]:
+    """The bridge as a node of the launcher's own process (``run --foxglove``), fed the step
+    topics by the run monitor, which receives them anyway: the graph's writers get no extra
+    reader and the relay no second copy of each message. Yields the node (to spin) and the
+    bridge; its address goes to stderr."""
+    import rclpy
+
+    node = rclpy.create_node(BRIDGE_NODE, namespace=namespace, context=context)
+    servers: list[Any] = []
+    try:
+        bridge = Bridge(node, server_factory(host, port, servers), namespace, fed=fed)
+        print(f"foxglove: ws://{host}:{bridge.server.port}", file=sys.stderr, flush=True)
+        yield node, bridge
+    finally:
+        stop_servers(servers)
+        node.destroy_node()
+
+
 @contextlib.contextmanager
 def bridge_process(
     port: int, namespace: str, every: bool = False
@@ -505,7 +595,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 2
     apply_ros_environment()
-    import foxglove
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
@@ -515,20 +604,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     node = rclpy.create_node(BRIDGE_NODE, namespace=args.namespace)
     servers: list[Any] = []
 
-    def start(listener: Any) -> Any:
-        server = foxglove.start_server(
-            name="suspension_regen",
-            host=args.host,
-            port=args.port,
-            capabilities=[foxglove.Capability.Time, foxglove.Capability.Parameters],
-            server_listener=listener,
-            supported_encodings=["cdr"],
-        )
-        servers.append(server)
-        return server
-
     try:
-        bridge = Bridge(node, start, args.namespace, args.topics, args.max_rate, args.every_topic)
+        bridge = Bridge(
+            node,
+            server_factory(args.host, args.port, servers),
+            args.namespace,
+            args.topics,
+            args.max_rate,
+            args.every_topic,
+        )
         print(f"foxglove: ws://{args.host}:{bridge.server.port}", flush=True)
         executor = EventsExecutor()
         executor.add_node(node)
@@ -538,8 +622,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        for server in servers:
-            server.stop()
+        stop_servers(servers)
         node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()

@@ -17,6 +17,7 @@ same on ``/diagnostics``), or a node that is not ready after ``STARTUP_S``.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import gc
 import math
@@ -26,7 +27,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -158,6 +159,9 @@ class RunMonitor:
         }
         self.handlers = handlers
         self._handlers_by_name = {topic.name: handler for topic, handler in handlers.items()}
+        self.tap: Callable[[str, bytes], None] | None = None
+        """Handed every step message the monitor takes, with its topic's full name (the Foxglove
+        bridge of ``run --foxglove``)."""
         self.watched = tuple(handlers) if recorder is None else ifc.STEP_TOPICS
         self.started = False
         self.startup_s = math.nan
@@ -200,6 +204,8 @@ class RunMonitor:
             self.feed(name, data)
             if self.recorder is not None:
                 self.recorder.write(full, data, cdr.stamp_ns(data))
+            if self.tap is not None:
+                self.tap(full, data)
 
         return receive
 
@@ -653,9 +659,11 @@ def run_graph(
     single_process: bool = False,
     record: Path | None = None,
     progress: Progress | None = None,
+    foxglove_port: int | None = None,
 ) -> GraphRun:
     """Run the graph on ``config`` to the end and return its metrics; with ``record``, write the
-    run's bag there; ``progress`` follows the steps done (and, in real time, the late ones).
+    run's bag there; ``progress`` follows the steps done (and, in real time, the late ones);
+    with ``foxglove_port``, serve the graph's topics to Foxglove there while it runs.
 
     Raises:
         GraphFault: a node died, stalled or never became ready (the message names it).
@@ -668,7 +676,14 @@ def run_graph(
             params_file = Path(scratch) / "params.yaml"
             params_file.write_text(yaml.safe_dump(config.to_params_file(), sort_keys=False))
             return _run_graph(
-                config, params_file, namespace, realtime, single_process, record, progress
+                config,
+                params_file,
+                namespace,
+                realtime,
+                single_process,
+                record,
+                progress,
+                foxglove_port,
             )
 
 
@@ -680,6 +695,7 @@ def _run_graph(
     single_process: bool,
     record: Path | None,
     progress: Progress | None,
+    foxglove_port: int | None = None,
 ) -> GraphRun:
     """:func:`run_graph` once its signal handlers and params file are in place: whatever happens
     from here on, every node is stopped and the bag closed before it returns or raises.
@@ -707,6 +723,7 @@ def _run_graph(
     nodes: list[Any] = []
     interrupted = faulted = False
     tick = Future()
+    beside = contextlib.ExitStack()
     try:
         rclpy.init(args=arguments, context=context, signal_handler_options=SignalHandlerOptions.NO)
         recorder = BagWriter(record, run_info(config, namespace)) if record is not None else None
@@ -717,6 +734,15 @@ def _run_graph(
 
         local_bus = LocalBus() if single_process else None
         monitor = RunMonitor(monitor_node, config, namespace, recorder, local_bus=local_bus)
+        if foxglove_port is not None:
+            from suspension_regen.nodes.foxglove_bridge import embedded_bridge
+
+            fed = [monitor.absolute(topic.name) for topic in monitor.watched]
+            bridge_node, bridge = beside.enter_context(
+                embedded_bridge(context, foxglove_port, namespace, fed)
+            )
+            executor.add_node(bridge_node)
+            monitor.tap = bridge.feed
         if local_bus is not None:
             local_bus.attach(monitor_node)
             nodes.extend(  # one by one: each made before an interrupt is destroyed
@@ -779,6 +805,7 @@ def _run_graph(
             recorder.close()
         if executor is not None:
             executor.shutdown()
+        beside.close()
         for node in nodes:
             node.destroy_node()
         if context.ok():

@@ -68,12 +68,14 @@ def listening_hosts(port):
     return hosts
 
 
-async def session(address, topics, frames_wanted):
+async def session(address, topics, frames_wanted, advertised=()):
+    """Wait until ``topics`` and ``advertised`` are advertised (the bridge discovers the graph's
+    topics one by one), subscribe to ``topics`` and read ``frames_wanted`` message frames."""
     async with websockets.connect(address, subprotocols=[Subprotocol(PROTOCOL)]) as client:
         info = json.loads(await client.recv())
         channels: dict[str, dict] = {}
         deadline = time.monotonic() + 30
-        while not set(topics) <= set(channels) and time.monotonic() < deadline:
+        while not {*topics, *advertised} <= set(channels) and time.monotonic() < deadline:
             message = json.loads(await asyncio.wait_for(client.recv(), 30))
             if message["op"] == "advertise":
                 channels.update({c["topic"]: c for c in message["channels"]})
@@ -108,7 +110,12 @@ def test_the_bridge_relays_the_graphs_messages_unchanged_with_their_time(tmp_pat
         assert listening_hosts(port) and set(listening_hosts(port)) == {"0100007F"}
         state = f"{namespace}/quarter_car/state"
         info, channels, frames = asyncio.run(
-            session(address, [state, "/clock", "/diagnostics"], 400)
+            session(
+                address,
+                [state, "/clock", "/diagnostics"],
+                400,
+                advertised=[f"{namespace}/linkage/force", f"{namespace}/storage/state"],
+            )
         )
     finally:
         process.send_signal(2)
@@ -226,3 +233,48 @@ def test_the_parameter_panel_lists_and_sets_the_nodes_parameters():
     assert after == {speed: 60.0}
     assert status["level"] == 2 and "speed_kmh" in status["message"]
     assert refused == {speed: 60.0}
+
+
+def test_a_replay_is_relayed_with_the_bags_own_bytes(tmp_path):
+    from suspension_regen.recording.replay import load_messages
+
+    recorded = subprocess.run(
+        [
+            *[sys.executable, "-m", "suspension_regen.cli", "run", "--single-process"],
+            *["--duration", "2", "--set", "sim.rate_hz=100.0", "--record", "bag"],
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert recorded.returncode == 0, recorded.stderr
+    state = "/suspension/quarter_car/state"
+    _, messages = load_messages(tmp_path / "bag", [state])
+    in_bag = {data: log_time for _, log_time, data in messages}
+    process = subprocess.Popen(
+        [
+            *[sys.executable, "-m", "suspension_regen.cli", "replay", str(tmp_path / "bag")],
+            *["--loop", "--foxglove", "0"],
+        ],
+        preexec_fn=default_signal_dispositions,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        address = bridge_address(process)
+        _, channels, frames = asyncio.run(session(address, [state], 50))
+    finally:
+        process.send_signal(2)
+        process.communicate(timeout=60)
+    assert channels[state]["schema"] == full_definition("sensor_msgs/msg/JointState")
+    relayed = [frame for kind, frame in frames if kind == MESSAGE_DATA]
+    assert len(relayed) >= 50
+    for frame in relayed:
+        log_time = struct.unpack_from("<Q", frame, 5)[0]
+        assert frame[13:] in in_bag
+        stamp_s, stamp_ns = struct.unpack_from("<iI", frame, 13 + 4)
+        assert log_time == stamp_s * 1_000_000_000 + stamp_ns
+    assert process.returncode in (0, 130)
