@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import concurrent.futures
 import contextlib
+import logging
 import os
 import queue
 import signal
@@ -215,13 +216,17 @@ class Bridge:
         values = {"errors": str(self.errors)}
         if self.last_error:
             values["last_error"] = self.last_error
+        for client, times in sorted(OUTBOX_WATCH.full.items()):
+            values[f"outbox full {client}"] = f"{times} times: its oldest messages dropped"
         for topic, relay in sorted(self.relays.items()):
             if relay.watchers or relay.relayed:
                 values[f"relayed {topic}"] = str(relay.relayed)
                 values[f"decimated {topic}"] = str(relay.decimated)
         watched = sum(1 for relay in self.relays.values() if relay.watchers)
         status = DiagnosticStatus(
-            level=DiagnosticStatus.WARN if self.errors else DiagnosticStatus.OK,
+            level=DiagnosticStatus.WARN
+            if self.errors or OUTBOX_WATCH.full
+            else DiagnosticStatus.OK,
             name=self.node.get_fully_qualified_name(),
             message=f"relaying {watched} of {len(self.relays)} topics",
             hardware_id="suspension_regen",
@@ -468,10 +473,46 @@ def stop_servers(servers: Sequence[Any], wait_s: float = STOP_WAIT_S) -> None:
         stopping.join(wait_s)
 
 
+class OutboxWatch(logging.Handler):
+    """Counts the SDK's reports that a client's outbox is full, per client: from then on the
+    server drops that client's oldest messages (the SDK reports the event, not each message it
+    drops)."""
+
+    LOGGER = "foxglove.websocket.connected_client"
+
+    def __init__(self) -> None:
+        super().__init__(logging.INFO)
+        self.full: dict[str, int] = {}
+
+    def emit(self, record: logging.LogRecord) -> None:
+        text = record.getMessage()
+        if text.startswith("outbox for client ") and text.endswith(" full"):
+            client = text.removeprefix("outbox for client ").removesuffix(" full")
+            self.full[client] = self.full.get(client, 0) + 1
+
+
+OUTBOX_WATCH = OutboxWatch()
+
+
+def _watch_outboxes() -> None:
+    """Route the SDK's log to :data:`OUTBOX_WATCH` only (before the first server starts; the
+    SDK takes its log level once per process)."""
+    import foxglove
+
+    logger = logging.getLogger("foxglove")
+    if OUTBOX_WATCH not in logger.handlers:
+        logger.addHandler(OUTBOX_WATCH)
+        logger.propagate = False
+        logger.setLevel(logging.INFO)
+        foxglove.set_log_level("INFO")
+
+
 def server_factory(host: str, port: int, servers: list[Any]) -> Any:
     """What starts the bridge's server (time and parameters, cdr) for a listener; each server
     started is appended to ``servers``, which the caller stops."""
     import foxglove
+
+    _watch_outboxes()
 
     def start(listener: Any) -> Any:
         before = _threads()
