@@ -79,7 +79,13 @@ ROUGH_CASES = [
     ("E", 20.0, "regen", "dual"),
     ("E", 20.0, "semi_skyhook", "locked"),
     ("E", 50.0, "semi_groundhook", "one_way"),
+    ("E", 80.0, "semi_skyhook", "locked"),
+    ("E", 80.0, "semi_groundhook", "dual"),
+    ("C", 20.0, "active_skyhook", "locked"),
+    ("C", 20.0, "semi_skyhook", "one_way"),
 ]
+"""A spread of rough-road cases, with the ones whose audit failed (up to 1.5 %) before the rotor
+inertia's share of the exchange was made energy-consistent."""
 
 
 @pytest.mark.parametrize(("grade", "speed_kmh", "mode", "clutch"), ROUGH_CASES)
@@ -101,6 +107,80 @@ def test_the_audit_closes_on_rough_roads(grade, speed_kmh, mode, clutch):
         assert metrics["wheel_lift_off_fraction"] > 0.01
         assert audit.terms_j["end_stop_j"] > 0.1 * audit.mechanical_input_j
     assert audit.relative_error < 0.01, (audit.residual_j, audit.terms_j)
+
+
+def stepped_audit(overrides, duration_s, misbooked_copper_share=0.0):
+    """The blocks stepped one call at a time (as the nodes step them) and their audit; with
+    ``misbooked_copper_share``, the machine books that share of the energy it delivers as extra
+    copper loss it never had (a ledger error the audit must show)."""
+    from suspension_regen.blocks import (
+        build_controller,
+        build_harvester,
+        build_plant,
+        build_road,
+        build_storage,
+        step_count,
+    )
+    from suspension_regen.model.energy import audit
+    from suspension_regen.model.generator import COPPER
+
+    config = resolve(None, overrides, duration_s)
+    road = build_road(config)
+    sample = road.step()
+    plant = build_plant(config, sample.height_m)
+    controller, harvester, storage = (
+        build_controller(config),
+        build_harvester(config),
+        build_storage(config),
+    )
+    taken_j = misbooked_j = 0.0
+    for _ in range(step_count(config)):
+        upcoming = road.step()
+        state = plant.observe(sample.height_m)
+        command = controller.step(state, storage.capacitor_voltage_v)
+        harvest = harvester.step(
+            state.suspension_travel_m,
+            state.body_velocity_mps - state.wheel_velocity_mps,
+            state.body_accel_mps2 - state.wheel_accel_mps2,
+            *storage.thevenin(),
+            command.force_n,
+            command.drive,
+        )
+        misbooked_j += misbooked_copper_share * abs(harvest.dc_energy_j)
+        harvester.ledger.electrical.values[COPPER] += misbooked_copper_share * abs(
+            harvest.dc_energy_j
+        )
+        storage.step(harvest.dc_charge_c, harvest.dc_square_a2s)
+        taken_j -= plant.advance(sample.height_m, upcoming.height_m, harvest.force_n)
+        sample = upcoming
+    return misbooked_j, audit(
+        taken_j,
+        harvester.ledger,
+        storage.ledger,
+        step_count(config),
+        storage.capacitor_voltage_v,
+        stops_j=plant.end_stop_j,
+    )
+
+
+def test_the_inertias_repayment_leaves_every_other_ledger_to_the_audit():
+    """The rotor inertia's energy defect is paid back through the linkage's force
+    (``harvester._repay_inertial_defect``); that reads only the inertia's own terms, so energy
+    a machine books but never lost shows whole in the audit's residual, here on the roughest
+    case, where the repayment does the most."""
+    case = [
+        "road_profile.grade=E",
+        "road_profile.speed_kmh=80",
+        "active_controller.mode=regen",
+        "linkage_generator.clutch=locked",
+    ]
+    _, honest = stepped_audit(case, 5.0)
+    assert honest.relative_error < 0.01
+    misbooked_j, misbooked = stepped_audit(case, 5.0, misbooked_copper_share=0.5)
+    assert misbooked_j > 5.0
+    assert misbooked.residual_j == pytest.approx(
+        honest.residual_j - misbooked_j, abs=0.05 * misbooked_j
+    )
 
 
 def test_audit_terms_are_each_blocks_own():

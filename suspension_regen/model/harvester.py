@@ -25,7 +25,9 @@ and returns the force the linkage puts on the suspension over the step:
 
 The speed over the step is taken from the start of the step; the plant's true
 motion differs by second-order terms, which the run's energy audit shows as its
-residual.
+residual. The rotor inertia's share of that difference, the one that grows where the
+plant's acceleration jumps inside a step, is carried and paid back through the force
+(``_repay_inertial_defect``).
 """
 
 from __future__ import annotations
@@ -173,10 +175,16 @@ PARAMETER_SLOTS = 23
     L_ENGAGED_STEPS,
     L_END_STOP_STEPS,
     L_PEAK_DC,
-) = range(28)
-"""Slots of the block's state array: the rotor, the clutch, what the last step paid for, and the
-ledger (``L_``)."""
-STATE_SLOTS = 28
+    S_INERTIAL_DEFECT,
+    S_LAST_INERTIAL_FORCE,
+    S_LAST_TRAVEL,
+    S_GEAR_INERTIAL,
+    S_FREE_KINETIC,
+    S_STEADY_SHARE,
+) = range(34)
+"""Slots of the block's state array: the rotor, the clutch, what the last step paid for, the
+ledger (``L_``), and the rotor inertia's energy defect (``repay_inertial_defect``)."""
+STATE_SLOTS = 34
 OUTPUT_SLOTS = len(HarvesterStep._fields) + 2
 """Slots of a step's output array: ``HarvesterStep``'s fields, the three phase currents apart."""
 LOCKED_CODE, ONE_WAY_CODE, DUAL_CODE = 0.0, 1.0, 2.0
@@ -414,6 +422,8 @@ def harvester_step(
     before_square, before_energy = tally[DC_SQUARE], tally[DC_ENERGY]
     tally[DC_PEAK] = 0.0
     booked_before = _booked_j(s, tally)
+    inertial_before = s[L_ROTOR_KINETIC] + s[L_END_STOP] + s[L_CLUTCH]
+    s[S_GEAR_INERTIAL], s[S_FREE_KINETIC] = 0.0, 0.0
     angle, end_stop = _disc_angle(p, suspension_travel_m)
     if end_stop and p[P_CLUTCH] != LOCKED_CODE:
         _settle_paid_speed(s, p, angle)
@@ -458,6 +468,17 @@ def harvester_step(
             source_ohm,
         )
     s[L_ROTOR_KINETIC] += 0.5 * inertia * s[S_ROTOR_SPEED] ** 2 - start_kinetic
+    correction = 0.0
+    if rigid:
+        correction = _repay_inertial_defect(
+            s,
+            p,
+            suspension_travel_m,
+            travel_rate_mps,
+            travel_accel_mps2,
+            s[L_ROTOR_KINETIC] + s[L_END_STOP] + s[L_CLUTCH] - inertial_before,
+            engaged and not end_stop,
+        )
     booked = _booked_j(s, tally) - booked_before
     s[L_MECHANICAL] += booked
     emf = tally[EMF] - before_emf
@@ -465,7 +486,7 @@ def harvester_step(
     s[L_ENGAGED_STEPS] += 1.0 if engaged else 0.0
     s[L_END_STOP_STEPS] += 1.0 if end_stop else 0.0
     s[L_PEAK_DC] = max(s[L_PEAK_DC], tally[DC_PEAK])
-    out[0] = -(disc_torque * angle_per_travel)
+    out[0] = -(disc_torque * angle_per_travel) + correction
     out[1] = angle
     out[2] = disc_speed
     out[3] = disc_torque
@@ -562,7 +583,9 @@ def _run_rigid(
     else:
         if was_engaged:
             s[S_ROTOR_SPEED] = s[S_PAID_SPEED]
+        coasting_from = s[S_ROTOR_SPEED]
         _run_free(s, p, currents, tally, gp, source_v, source_ohm)
+        s[S_FREE_KINETIC] = 0.5 * inertia * (s[S_ROTOR_SPEED] ** 2 - coasting_from**2)
         disc_torque = 0.0
         s[S_INERTIAL_FORCE] = 0.0
     if not (engaged and was_engaged):
@@ -571,6 +594,56 @@ def _run_rigid(
     if engaged:
         s[S_INERTIAL_FORCE] = -s[S_INERTIAL_DISC_TORQUE] * sense * rotor_per_travel / ratio
     return disc_torque, engaged
+
+
+REPAY_SHARE = 0.25
+"""The repaying force's bound, as a share of the step's inertial reaction to the predicted
+acceleration: the whole reaction closes the audit as well, but its force spikes change the ride
+(up to 29 % RMS body acceleration on grade C at 60 km/h); a quarter changes it by at most 2 %."""
+
+
+@kernel
+def _repay_inertial_defect(
+    s: FloatArray,
+    p: FloatArray,
+    travel_m: float,
+    rate_mps: float,
+    accel_mps2: float,
+    inertial_booked_j: float,
+    coupled: bool,
+) -> float:
+    """The rotor inertia's share of the exchange, made energy-consistent; returns the force
+    added to the step's (positive extends the suspension, as the plant's).
+
+    The rotor's reaction is a force held over the step, for the acceleration predicted at its
+    start, so the work it really does on the plant (the force times the travel the plant
+    really made, known a step later) differs from the kinetic energy the rotor gains, the
+    clutch loses and the gear loses on it. Summed over a run the difference is small, except
+    where the plant's acceleration jumps inside a step (end stops, lift-off, a force command
+    that switches), where it is the energy audit's whole residual. The difference is carried
+    (``S_INERTIAL_DEFECT``) and paid back while the rotor stays coupled, by a force over the
+    next step that does that work at the travel rate, limited to ``REPAY_SHARE`` of the step's
+    own inertial reaction (to the predicted acceleration, not to an engaging clutch's impact),
+    and only in a step whose rate keeps its sign (so that the work has the sign
+    it is meant to have): a nearly energy-preserving coupling element (Benedikt, Watzenig,
+    Hofer, 2013). It touches only the inertia's energy; the machine, bridge, bus and friction keep
+    their own balance, which the audit checks.
+    """
+    work = -s[S_LAST_INERTIAL_FORCE] * (travel_m - s[S_LAST_TRAVEL])
+    defect = s[S_INERTIAL_DEFECT] + work - (inertial_booked_j + s[S_GEAR_INERTIAL])
+    defect += s[S_FREE_KINETIC]
+    inertial_force = s[S_INERTIAL_FORCE] if coupled else 0.0
+    correction = 0.0
+    travel = rate_mps * p[P_PERIOD]
+    if coupled and abs(rate_mps) > abs(accel_mps2) * p[P_PERIOD]:
+        limit = REPAY_SHARE * abs(inertial_force * s[S_STEADY_SHARE])
+        correction = min(max(defect / travel, -limit), limit)
+    s[S_INERTIAL_DEFECT] = defect
+    s[S_LAST_INERTIAL_FORCE] = inertial_force + correction
+    s[S_LAST_TRAVEL] = travel_m
+    if coupled:
+        s[S_INERTIAL_FORCE] = inertial_force + correction
+    return correction
 
 
 @kernel
@@ -794,6 +867,7 @@ def _run_engaged(
         s[L_CLUTCH] += strut_loss - 0.5 * inertia * (common * common - start * start) - gear_loss
         impact_torque = inertia * (common - start) / dt
     inertial_torque = impact_torque + inertia * rotor_accel
+    s[S_STEADY_SHARE] = inertia * rotor_accel / inertial_torque if inertial_torque != 0.0 else 0.0
     spin, end = common + 0.5 * rotor_accel * dt, common + rotor_accel * dt
     if p[P_CLUTCH] != LOCKED_CODE:
         spin, end = max(spin, 0.0), max(end, 0.0)
@@ -806,7 +880,9 @@ def _run_engaged(
     direction = spin if spin != 0.0 else drive
     s[S_PAID_SPEED] = end
     s[S_RESISTING] = electrical_torque + friction_torque
+    gear_before = s[L_GEAR]
     s[S_INERTIAL_DISC_TORQUE] = _through_gear(s, p, inertial_torque, direction)
+    s[S_GEAR_INERTIAL] = s[L_GEAR] - gear_before
     return float(
         s[S_INERTIAL_DISC_TORQUE] + _through_gear(s, p, electrical_torque + friction_torque, spin)
     )

@@ -307,9 +307,7 @@ async def stalled_and_watching(address, namespace):
                 found = [c["id"] for c in message["channels"] if c["topic"] == "/diagnostics"]
                 diagnostics = found[0] if found else None
         await watcher.send(
-            json.dumps(
-                {"op": "subscribe", "subscriptions": [{"id": 0, "channelId": diagnostics}]}
-            )
+            json.dumps({"op": "subscribe", "subscriptions": [{"id": 0, "channelId": diagnostics}]})
         )
         while time.monotonic() < deadline:
             frame = await asyncio.wait_for(watcher.recv(), 60)
