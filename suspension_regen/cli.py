@@ -30,6 +30,8 @@ from suspension_regen.progress import Progress
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 EXIT_FAILED = 1
+VEHICLE_DEFAULT = Path("<the shipped config/vehicle.yaml>")
+"""What `simulate --vehicle` with no file stands for."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -124,6 +126,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     simulate.add_argument(
         "--json", action="store_true", help="print the metrics as one JSON object"
+    )
+    simulate.add_argument(
+        "--vehicle",
+        type=Path,
+        nargs="?",
+        const=VEHICLE_DEFAULT,
+        metavar="FILE",
+        help="a whole car: four corners on one two-track road (FILE: a vehicle file; default"
+        " the shipped config/vehicle.yaml)",
     )
 
     run = commands.add_parser(
@@ -492,6 +503,8 @@ def write_run_files(directory: Path, metrics: dict[str, Any], params_file: dict[
 def _simulate(args: argparse.Namespace) -> int:
     from suspension_regen.simulation import simulate, trace_columns
 
+    if args.vehicle is not None:
+        return _simulate_vehicle(args)
     config = resolve(args.config, args.overrides, args.duration)
     if args.out is None:
         with Progress(config["sim.duration_s"], "simulate") as progress:
@@ -511,6 +524,21 @@ def _simulate(args: argparse.Namespace) -> int:
                     result = simulate(config, progress, keep_trace=False, on_block=write_block)
             write_run_files(staging, result.metrics, config.to_params_file())
     _print_metrics(result.metrics, args.json)
+    return 0
+
+
+def _simulate_vehicle(args: argparse.Namespace) -> int:
+    from suspension_regen.vehicle import load_vehicle, simulate_vehicle
+
+    if args.out is not None or args.config is not None:
+        raise ConfigError(
+            "--vehicle: the vehicle file names the corners' config; --out and --config are for"
+            " one corner"
+        )
+    vehicle = load_vehicle(
+        None if args.vehicle == VEHICLE_DEFAULT else args.vehicle, args.overrides, args.duration
+    )
+    _print_metrics(simulate_vehicle(vehicle).metrics, args.json)
     return 0
 
 

@@ -6,7 +6,7 @@ status 2, and ``GraphFault`` and ``DivergenceError`` into one line and exit stat
 
 from __future__ import annotations
 
-__all__ = ["BagError", "ConfigError", "DivergenceError", "GraphFault"]
+__all__ = ["BagError", "ConfigError", "DivergenceError", "GraphCollision", "GraphFault"]
 
 
 class ConfigError(ValueError):
@@ -23,3 +23,8 @@ class DivergenceError(ArithmeticError):
 
 class GraphFault(RuntimeError):
     """The graph could not finish; the message names the node."""
+
+
+class GraphCollision(GraphFault):
+    """Another graph in the same ROS domain collides with this one (a second clock, or the same
+    namespace); the message names it and the remedy."""

@@ -37,7 +37,7 @@ import yaml
 
 from suspension_regen.blocks import step_count
 from suspension_regen.config import NODE_NAMES, Config
-from suspension_regen.errors import GraphFault
+from suspension_regen.errors import GraphCollision, GraphFault
 from suspension_regen.interrupts import SIGNALLED, interruptible
 from suspension_regen.metrics import MetricsAccumulator
 from suspension_regen.model.energy import (
@@ -67,6 +67,14 @@ STARTUP_S = 120.0
 """How long the nodes may take to become ready: on a fresh install each compiles its block's
 kernels first, one process at a time (about 45 s in all on a 2-core machine), then loads them
 in well under a second."""
+COLLISION_CHECK_S = 0.5
+"""How often the run looks for another graph in its ROS domain that collides with it."""
+NEWCOMER_GRACE_S = 2.0
+"""How long a running graph lets nodes of its own names under its namespace stay before it calls
+it a collision: a graph started beside it finds it and stops within that."""
+UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
+"""The node name ROS gives an endpoint discovered before its node (this run's own road among
+them, for a moment): looked at again at the next check."""
 STOP_GRACE_S = 1.2
 """How long a stopping node may take before it is killed (a run ends within 2 s of Ctrl-C)."""
 NOTICE_S = 1.5
@@ -164,6 +172,10 @@ class RunMonitor:
         bridge of ``run --foxglove``)."""
         self.watched = tuple(handlers) if recorder is None else ifc.STEP_TOPICS
         self.started = False
+        self._twice_since: float | None = None
+        self.seen_collision: str | None = None
+        """The last collision seen, even one given its grace: what a fault of the run meanwhile
+        is put down to."""
         self.startup_s = math.nan
         self._start_future: Any = None
         self.subscriptions: list[Any] = []
@@ -347,6 +359,56 @@ class RunMonitor:
                 level, status.message, {kv.key: kv.value for kv in status.values}
             )
 
+    def collision(self) -> str | None:
+        """What of another graph in this ROS domain collides with this run, if anything.
+
+        - Nodes of the same names under this run's namespace. A run that has not started
+          stepping stops at once; a running one gives them ``NEWCOMER_GRACE_S`` to go (a
+          graph started beside it stops itself before it steps), unless its own messages
+          show the mix already.
+        - A second ``/clock``: two clocks cannot drive one timeline. Before this run starts
+          stepping, any other publisher of ``/clock`` is one; once it runs, only one whose
+          messages reached it (its steps then have gaps). A graph started beside a running
+          one finds the running one's clock before it starts, and stops itself without
+          publishing one, so the running one goes on undisturbed.
+        """
+        if self.node is None:
+            return None
+        domain = os.environ.get("ROS_DOMAIN_ID", "0")
+        names = [
+            name
+            for name, space in self.node.get_node_names_and_namespaces()
+            if space.rstrip("/") == self.namespace and name in (*NODE_NAMES, "run_monitor")
+        ]
+        twice = sorted({name for name in names if names.count(name) > 1})
+        if not twice:
+            self._twice_since = None
+        else:
+            self.seen_collision = (
+                f"another graph runs under namespace {self.namespace} in ROS domain {domain}"
+                f" (two of {', '.join(twice)}): give this run another --namespace or"
+                f" ROS_DOMAIN_ID"
+            )
+            if not self.started or self.gaps:
+                return self.seen_collision
+            now = time.monotonic()
+            self._twice_since = now if self._twice_since is None else self._twice_since
+            if now - self._twice_since >= NEWCOMER_GRACE_S:
+                return self.seen_collision
+        if self.started and not self.gaps:
+            return None
+        own = f"{self.namespace}/road_profile"
+        for info in self.node.get_publishers_info_by_topic(ifc.CLOCK.name):
+            if info.node_name == UNKNOWN_NODE:
+                continue
+            publisher = f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+            if publisher != own:
+                return (
+                    f"another graph publishes /clock in ROS domain {domain} ({publisher}); two"
+                    f" clocks cannot share a domain: run this one with another ROS_DOMAIN_ID"
+                )
+        return None
+
     # State of the run -----------------------------------------------------------------------
 
     def expected(self, topic: ifc.Topic) -> int:
@@ -502,6 +564,9 @@ class RunMonitor:
     def metrics(self) -> dict[str, Any]:
         """The same metrics as ``simulate`` computes, from what the graph published."""
         if self.gaps:
+            collision = self.collision()
+            if collision is not None:
+                raise GraphCollision(collision)
             raise GraphFault(f"messages were lost on the way to the run monitor: {self.gaps[0]}")
         self._flush_all()
         plant = self.reports.get("quarter_car")
@@ -724,6 +789,7 @@ def _run_graph(
     interrupted = faulted = False
     tick = Future()
     beside = contextlib.ExitStack()
+    monitor: RunMonitor | None = None
     try:
         rclpy.init(args=arguments, context=context, signal_handler_options=SignalHandlerOptions.NO)
         recorder = BagWriter(record, run_info(config, namespace)) if record is not None else None
@@ -756,11 +822,17 @@ def _run_graph(
         gc.freeze()  # what start-up built stays: full collections no longer pause the steps
         began = time.monotonic()
         started_at = 0.0
+        checked_at = began
         while not monitor.complete():
             if SIGNALLED.is_set():
                 raise KeyboardInterrupt
             executor.spin_until_future_complete(tick, timeout_sec=0.05)
             children.check()
+            if time.monotonic() - checked_at >= COLLISION_CHECK_S:
+                checked_at = time.monotonic()
+                collision = monitor.collision()
+                if collision is not None:
+                    raise GraphCollision(collision)
             for node in nodes:
                 failure = getattr(node, "failure", None)
                 if failure is not None:
@@ -792,8 +864,13 @@ def _run_graph(
             wall_s=wall_s,
             facts=monitor.run_facts(wall_s, realtime),
         )
+    except GraphCollision:
+        faulted = True
+        raise
     except GraphFault as fault:
         faulted = True
+        if monitor is not None and monitor.seen_collision is not None:
+            raise GraphCollision(monitor.seen_collision) from None
         raise GraphFault(f"{fault}{_what_the_nodes_say(executor, monitor, tick)}") from None
     except (ExternalShutdownException, KeyboardInterrupt):
         interrupted = True
@@ -862,8 +939,10 @@ def remove_stale_shared_memory(directory: Path = SHARED_MEMORY) -> list[str]:
     return removed
 
 
-def _what_the_nodes_say(executor: Any, monitor: RunMonitor, tick: Any) -> str:
+def _what_the_nodes_say(executor: Any, monitor: RunMonitor | None, tick: Any) -> str:
     """Give the surviving nodes' watchdogs a moment to report, and quote what they said."""
+    if monitor is None:
+        return ""
     deadline = time.monotonic() + NOTICE_S
     while time.monotonic() < deadline and not monitor.diagnosed():
         executor.spin_until_future_complete(tick, timeout_sec=0.05)

@@ -121,30 +121,90 @@ def test_passive_graph_equals_offline():
     )
 
 
-def test_two_namespaced_corners_at_once():
-    corners = {"/corner_fl": 1, "/corner_rr": 2}
-    processes = {
-        namespace: subprocess.Popen(
-            run_command(
-                "--json",
-                "--duration",
-                "1.5",
-                "--namespace",
-                namespace,
-                "--set",
-                f"road_profile.seed={seed}",
-            ),
+def start_corners(corners, *args, domains=None):
+    """One ``run`` per namespace in ``corners`` (namespace: seed), started together; ``domains``
+    gives each its own ROS domain."""
+    processes = {}
+    for index, (namespace, seed) in enumerate(corners.items()):
+        environment = dict(os.environ)
+        if domains is not None:
+            environment["ROS_DOMAIN_ID"] = str(domains[index])
+        processes[namespace] = subprocess.Popen(
+            run_command(*args, "--namespace", namespace, "--set", f"road_profile.seed={seed}"),
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,
+            env=environment,
         )
-        for namespace, seed in corners.items()
-    }
+    return processes
+
+
+def test_two_corners_in_two_domains_run_at_once():
+    corners = {"/corner_fl": 1, "/corner_rr": 2}
+    own = int(os.environ["ROS_DOMAIN_ID"])
+    processes = start_corners(corners, "--json", "--duration", "1.5", domains=[own, own + 101])
     for namespace, process in processes.items():
         out, err = process.communicate(timeout=TIMEOUT_S)
         assert process.returncode == 0, err
         offline = simulate(resolve(None, [f"road_profile.seed={corners[namespace]}"], 1.5)).metrics
         assert_metrics_equal(json.loads(out), offline)
+
+
+SLOW_DRIVE = ("--duration", "12", "--realtime", "--set", "sim.rate_hz=100.0")
+"""A drive that takes 12 s, at a rate two graphs can keep in real time together."""
+
+
+def test_a_graph_started_beside_a_running_one_with_its_own_clock_stops_and_says_why(ros_node):
+    """Two clocks cannot share a ROS domain: a graph started beside a running one finds the
+    running one's ``/clock`` before it starts, stops within seconds with one line naming the
+    remedy, and publishes none, so the running one finishes undisturbed."""
+    node, executor = ros_node
+    first = start_corners({"/corner_fl": 1}, *SLOW_DRIVE)["/corner_fl"]
+    try:
+        wait_for_running(executor, node, "/corner_fl")
+        started = time.monotonic()
+        second = start_corners({"/corner_rr": 2}, *SLOW_DRIVE)["/corner_rr"]
+        _, err = second.communicate(timeout=TIMEOUT_S)
+        assert time.monotonic() - started < 20.0
+        assert second.returncode == 1, err
+        line = err.strip().splitlines()[-1]
+        assert "another graph publishes /clock in ROS domain" in line
+        assert "/corner_fl/road_profile" in line and "ROS_DOMAIN_ID" in line
+        _, err = first.communicate(timeout=TIMEOUT_S)
+        assert first.returncode == 0, err
+    finally:
+        if first.poll() is None:
+            first.kill()
+            first.wait()
+
+
+def test_a_graph_started_under_a_running_ones_namespace_stops_and_says_why(ros_node):
+    """A second graph under the same namespace would mix its topics with the first one's: it
+    finds the first before it steps and stops within seconds with one line naming the remedy.
+    The first finishes, or, if the second's start-up already disturbed it, stops with the same
+    line (never with a stall or a loss that hides the cause)."""
+    node, executor = ros_node
+    first = start_corners({"/corner": 1}, *SLOW_DRIVE)["/corner"]
+    second = None
+    said = "another graph runs under namespace /corner in ROS domain"
+    try:
+        wait_for_running(executor, node, "/corner")
+        started = time.monotonic()
+        second = start_corners({"/corner": 1}, *SLOW_DRIVE)["/corner"]
+        _, err = second.communicate(timeout=TIMEOUT_S)
+        assert time.monotonic() - started < 20.0
+        assert second.returncode == 1, err
+        line = err.strip().splitlines()[-1]
+        assert said in line and "--namespace" in line and "ROS_DOMAIN_ID" in line
+        _, err = first.communicate(timeout=TIMEOUT_S)
+        assert first.returncode == 0 or (
+            first.returncode == 1 and said in err.strip().splitlines()[-1]
+        ), err
+    finally:
+        for process in (first, second):
+            if process is not None and process.poll() is None:
+                process.kill()
+                process.wait()
 
 
 def spin_until(executor, condition, timeout_s):
