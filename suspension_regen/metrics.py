@@ -16,6 +16,7 @@ import numpy as np
 from suspension_regen.blocks import quarter_car_parameters, road_segments, step_count
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
+from suspension_regen.model.comfort import WeightedRms
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.kinds import RANDOM_PROFILES, ControllerMode, RoadProfile
 from suspension_regen.model.theory import damper_power_ceiling_w
@@ -162,6 +163,7 @@ class MetricsAccumulator:
         self.last_distance_m = math.nan
         self.last_speed_mps = math.nan
         self.body_accel, self.wheel_accel = Moments(), Moments()
+        self.weighted_body_accel = WeightedRms("W_k", self.rate_hz)
         self.travel, self.tire_deflection, self.tire_load = Moments(), Moments(), Moments()
         self.lift_off_steps = 0
         self.damper_power = Moments()
@@ -200,6 +202,7 @@ class MetricsAccumulator:
     ) -> None:
         """The plant's outputs at consecutive steps."""
         self.body_accel.add_array(body_accel_mps2)
+        self.weighted_body_accel.add_array(body_accel_mps2)
         self.wheel_accel.add_array(wheel_accel_mps2)
         self.travel.add_array(travel_m)
         self.tire_deflection.add_array(tire_deflection_m)
@@ -307,6 +310,7 @@ class MetricsAccumulator:
             "distance_m": self.last_distance_m + self.last_speed_mps / self.rate_hz,
             "speed_kmh": self.speed.mean * 3.6,
             "rms_body_accel_mps2": self.body_accel.rms,
+            "rms_weighted_body_accel_mps2": self.weighted_body_accel.rms,
             "rms_wheel_accel_mps2": self.wheel_accel.rms,
             "rms_suspension_travel_m": self.travel.rms,
             "max_abs_suspension_travel_m": max(self.travel.largest, -self.travel.smallest),

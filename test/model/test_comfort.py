@@ -1,0 +1,70 @@
+"""ISO 2631-1 frequency weighting: the analogue W_k against the standard's table, its digital form
+at a run's rate, and the weighted RMS of a stream."""
+
+import math
+
+import numpy as np
+import pytest
+
+from suspension_regen.model.comfort import WeightedRms, analog_gain, digital_gain
+
+W_K_TABLE = {
+    0.5: 0.418,
+    0.63: 0.459,
+    0.8: 0.477,
+    1.0: 0.482,
+    1.25: 0.484,
+    1.6: 0.494,
+    2.0: 0.531,
+    2.5: 0.631,
+    3.15: 0.804,
+    4.0: 0.967,
+    5.0: 1.039,
+    6.3: 1.054,
+    8.0: 1.036,
+    10.0: 0.988,
+    12.5: 0.902,
+    16.0: 0.768,
+    20.0: 0.636,
+    25.0: 0.513,
+    31.5: 0.405,
+    40.0: 0.314,
+    50.0: 0.246,
+    63.0: 0.186,
+    80.0: 0.132,
+}
+"""ISO 2631-1 (1997) Table 3, W_k, at the one-third-octave centre frequencies (factor, not per
+mille)."""
+
+
+def test_w_k_has_the_standards_tabulated_gains():
+    frequency = np.array(list(W_K_TABLE))
+    assert analog_gain("W_k", frequency) == pytest.approx(list(W_K_TABLE.values()), rel=0.005)
+
+
+def test_the_digital_w_k_at_1_khz_follows_the_analogue_one():
+    frequency = np.array([f for f in W_K_TABLE if f <= 63.0])
+    assert digital_gain("W_k", 1000.0, frequency) == pytest.approx(
+        analog_gain("W_k", frequency), rel=0.02
+    )
+
+
+def test_w_e_is_a_rotational_weighting_that_falls_above_a_hertz():
+    gain = analog_gain("W_e", np.array([0.05, 0.5, 1.0, 2.0, 8.0, 16.0]))
+    assert gain[0] < 0.1 and 0.8 < gain[1] < 1.0 and gain[2] > gain[3]
+    assert gain[4] == pytest.approx(2.0 * gain[5], rel=0.05)
+
+
+def test_a_sine_is_weighted_by_its_gain_and_a_stream_equals_the_record():
+    rate_hz, frequency_hz = 1000.0, 5.0
+    time_s = np.arange(int(20 * rate_hz)) / rate_hz
+    sine = np.sin(2 * math.pi * frequency_hz * time_s)
+    whole = WeightedRms("W_k", rate_hz)
+    whole.add_array(sine)
+    streamed = WeightedRms("W_k", rate_hz)
+    for block in np.array_split(sine, 37):
+        streamed.add_array(block)
+    assert streamed.rms == pytest.approx(whole.rms, rel=1e-12)
+    expected = W_K_TABLE[frequency_hz] / math.sqrt(2.0)
+    assert whole.rms == pytest.approx(expected, rel=0.02)
+    assert math.isnan(WeightedRms("W_k", rate_hz).rms)
