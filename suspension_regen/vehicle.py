@@ -52,6 +52,7 @@ CORNER_METRICS = (
     "net_energy_j",
     "mean_harvested_power_w",
     "rms_body_accel_mps2",
+    "rms_weighted_body_accel_mps2",
     "rms_dynamic_tire_load_n",
     "energy_balance_error",
 )
