@@ -244,3 +244,53 @@ def simulate(
         metrics=accumulator.metrics(audit, plant.air_time_s, plant.end_stop_time_s),
         audit=audit,
     )
+
+
+class SteppedBlocks(NamedTuple):
+    """The blocks after :func:`step_blocks`, and the work the suspension did on the linkage."""
+
+    linkage_input_j: float
+    plant: Any
+    harvester: Any
+    storage: Any
+
+
+def step_blocks(
+    config: Config, on_harvest: Callable[[Any, Any], None] | None = None
+) -> SteppedBlocks:
+    """The blocks of ``config`` stepped one call at a time from Python, as the graph's nodes step
+    them (each block's wrapper around its compiled step), in the exchange order of
+    ``model.chain.run_steps``: the baseline the benchmarks time the compiled loop against, and
+    the path a test can reach into between blocks (``on_harvest(harvester, step)`` after each
+    linkage-generator step)."""
+    road = build_road(config)
+    sample = road.step()
+    plant = build_plant(config, sample.height_m)
+    chain = config["active_controller.mode"] != ControllerMode.PASSIVE
+    controller, harvester, storage = (
+        build_controller(config),
+        build_harvester(config),
+        build_storage(config),
+    )
+    linkage_input_j = 0.0
+    for _ in range(step_count(config)):
+        upcoming = road.step()
+        state = plant.observe(sample.height_m)
+        force = 0.0
+        if chain:
+            command = controller.step(state, storage.capacitor_voltage_v)
+            harvest = harvester.step(
+                state.suspension_travel_m,
+                state.body_velocity_mps - state.wheel_velocity_mps,
+                state.body_accel_mps2 - state.wheel_accel_mps2,
+                *storage.thevenin(),
+                command.force_n,
+                command.drive,
+            )
+            if on_harvest is not None:
+                on_harvest(harvester, harvest)
+            storage.step(harvest.dc_charge_c, harvest.dc_square_a2s)
+            force = harvest.force_n
+        linkage_input_j -= plant.advance(sample.height_m, upcoming.height_m, force)
+        sample = upcoming
+    return SteppedBlocks(linkage_input_j, plant, harvester, storage)

@@ -113,53 +113,27 @@ def stepped_audit(overrides, duration_s, misbooked_copper_share=0.0):
     """The blocks stepped one call at a time (as the nodes step them) and their audit; with
     ``misbooked_copper_share``, the machine books that share of the energy it delivers as extra
     copper loss it never had (a ledger error the audit must show)."""
-    from suspension_regen.blocks import (
-        build_controller,
-        build_harvester,
-        build_plant,
-        build_road,
-        build_storage,
-        step_count,
-    )
+    from suspension_regen.blocks import step_count
     from suspension_regen.model.energy import audit
     from suspension_regen.model.generator import COPPER
+    from suspension_regen.simulation import step_blocks
 
     config = resolve(None, overrides, duration_s)
-    road = build_road(config)
-    sample = road.step()
-    plant = build_plant(config, sample.height_m)
-    controller, harvester, storage = (
-        build_controller(config),
-        build_harvester(config),
-        build_storage(config),
-    )
-    taken_j = misbooked_j = 0.0
-    for _ in range(step_count(config)):
-        upcoming = road.step()
-        state = plant.observe(sample.height_m)
-        command = controller.step(state, storage.capacitor_voltage_v)
-        harvest = harvester.step(
-            state.suspension_travel_m,
-            state.body_velocity_mps - state.wheel_velocity_mps,
-            state.body_accel_mps2 - state.wheel_accel_mps2,
-            *storage.thevenin(),
-            command.force_n,
-            command.drive,
-        )
-        misbooked_j += misbooked_copper_share * abs(harvest.dc_energy_j)
-        harvester.ledger.electrical.values[COPPER] += misbooked_copper_share * abs(
-            harvest.dc_energy_j
-        )
-        storage.step(harvest.dc_charge_c, harvest.dc_square_a2s)
-        taken_j -= plant.advance(sample.height_m, upcoming.height_m, harvest.force_n)
-        sample = upcoming
-    return misbooked_j, audit(
-        taken_j,
-        harvester.ledger,
-        storage.ledger,
+    misbooked = []
+
+    def misbook(harvester, harvest):
+        extra = misbooked_copper_share * abs(harvest.dc_energy_j)
+        harvester.ledger.electrical.values[COPPER] += extra
+        misbooked.append(extra)
+
+    done = step_blocks(config, misbook)
+    return sum(misbooked), audit(
+        done.linkage_input_j,
+        done.harvester.ledger,
+        done.storage.ledger,
         step_count(config),
-        storage.capacitor_voltage_v,
-        stops_j=plant.end_stop_j,
+        done.storage.capacitor_voltage_v,
+        stops_j=done.plant.end_stop_j,
     )
 
 

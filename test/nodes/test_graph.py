@@ -150,32 +150,49 @@ def test_two_corners_in_two_domains_run_at_once():
         assert_metrics_equal(json.loads(out), offline)
 
 
-SLOW_DRIVE = ("--duration", "12", "--realtime", "--set", "sim.rate_hz=100.0")
-"""A drive that takes 12 s, at a rate two graphs can keep in real time together."""
+SLOW_DRIVE = ("--duration", "8", "--realtime", "--set", "sim.rate_hz=100.0")
+"""A drive that takes 8 s, at a rate two graphs can keep in real time together."""
+
+
+def started_beside(ros_node, first_namespace, second_namespace):
+    """A first graph, and once it runs a second one beside it in the same domain; returns the
+    first (still running or done), the second's exit status and its last line on stderr, and
+    how long the second took to stop."""
+    node, executor = ros_node
+    first = start_corners({first_namespace: 1}, *SLOW_DRIVE)[first_namespace]
+    try:
+        wait_for_running(executor, node, first_namespace)
+        started = time.monotonic()
+        second = start_corners({second_namespace: 2}, *SLOW_DRIVE)[second_namespace]
+        _, err = second.communicate(timeout=TIMEOUT_S)
+    except BaseException:
+        first.kill()
+        first.wait()
+        raise
+    return first, second.returncode, err.strip().splitlines()[-1], time.monotonic() - started
+
+
+def finished(process):
+    """Exit status and stderr of a process, killed if it outlives the test's patience."""
+    try:
+        _, err = process.communicate(timeout=TIMEOUT_S)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    return process.returncode, err
 
 
 def test_a_graph_started_beside_a_running_one_with_its_own_clock_stops_and_says_why(ros_node):
     """Two clocks cannot share a ROS domain: a graph started beside a running one finds the
     running one's ``/clock`` before it starts, stops within seconds with one line naming the
     remedy, and publishes none, so the running one finishes undisturbed."""
-    node, executor = ros_node
-    first = start_corners({"/corner_fl": 1}, *SLOW_DRIVE)["/corner_fl"]
-    try:
-        wait_for_running(executor, node, "/corner_fl")
-        started = time.monotonic()
-        second = start_corners({"/corner_rr": 2}, *SLOW_DRIVE)["/corner_rr"]
-        _, err = second.communicate(timeout=TIMEOUT_S)
-        assert time.monotonic() - started < 20.0
-        assert second.returncode == 1, err
-        line = err.strip().splitlines()[-1]
-        assert "another graph publishes /clock in ROS domain" in line
-        assert "/corner_fl/road_profile" in line and "ROS_DOMAIN_ID" in line
-        _, err = first.communicate(timeout=TIMEOUT_S)
-        assert first.returncode == 0, err
-    finally:
-        if first.poll() is None:
-            first.kill()
-            first.wait()
+    first, status, line, took_s = started_beside(ros_node, "/corner_fl", "/corner_rr")
+    first_status, first_err = finished(first)
+    assert status == 1 and took_s < 20.0, line
+    assert "another graph publishes /clock in ROS domain" in line
+    assert "/corner_fl/road_profile" in line and "ROS_DOMAIN_ID" in line
+    assert first_status == 0, first_err
 
 
 def test_a_graph_started_under_a_running_ones_namespace_stops_and_says_why(ros_node):
@@ -183,28 +200,14 @@ def test_a_graph_started_under_a_running_ones_namespace_stops_and_says_why(ros_n
     finds the first before it steps and stops within seconds with one line naming the remedy.
     The first finishes, or, if the second's start-up already disturbed it, stops with the same
     line (never with a stall or a loss that hides the cause)."""
-    node, executor = ros_node
-    first = start_corners({"/corner": 1}, *SLOW_DRIVE)["/corner"]
-    second = None
     said = "another graph runs under namespace /corner in ROS domain"
-    try:
-        wait_for_running(executor, node, "/corner")
-        started = time.monotonic()
-        second = start_corners({"/corner": 1}, *SLOW_DRIVE)["/corner"]
-        _, err = second.communicate(timeout=TIMEOUT_S)
-        assert time.monotonic() - started < 20.0
-        assert second.returncode == 1, err
-        line = err.strip().splitlines()[-1]
-        assert said in line and "--namespace" in line and "ROS_DOMAIN_ID" in line
-        _, err = first.communicate(timeout=TIMEOUT_S)
-        assert first.returncode == 0 or (
-            first.returncode == 1 and said in err.strip().splitlines()[-1]
-        ), err
-    finally:
-        for process in (first, second):
-            if process is not None and process.poll() is None:
-                process.kill()
-                process.wait()
+    first, status, line, took_s = started_beside(ros_node, "/corner", "/corner")
+    first_status, first_err = finished(first)
+    assert status == 1 and took_s < 20.0, line
+    assert said in line and "--namespace" in line and "ROS_DOMAIN_ID" in line
+    assert first_status == 0 or (
+        first_status == 1 and said in first_err.strip().splitlines()[-1]
+    ), first_err
 
 
 def spin_until(executor, condition, timeout_s):
