@@ -9,8 +9,8 @@ acceleration-velocity transition (``f3``, ``f4``, ``Q4``) and, for ``W_k``, an u
     H_t = (1 + s / w3) / (1 + s / (w4 Q4) + s^2 / w4^2)
     H_s = (1 + s / (w5 Q5) + s^2 / w5^2) / (1 + s / (w6 Q6) + s^2 / w6^2) * (w5 / w6)^2
 
-``W_k`` weights vertical acceleration at the seat; ``W_e`` rotational (pitch and roll)
-acceleration. A run's signal is weighted by the filter's bilinear transform at the run's rate
+``W_k`` weights vertical acceleration at the seat, ``W_d`` horizontal, ``W_e`` rotational
+(pitch and roll) acceleration. A run's signal is weighted by the filter's bilinear transform at the run's rate
 (at 1 kHz within 2 % of the analogue filter up to 63 Hz, 3.5 % at 80 Hz), in blocks that
 carry the filter's state, so a stream gives the same result as the whole record.
 """
@@ -46,9 +46,11 @@ class Weighting:
 
 WEIGHTINGS = {
     "W_k": Weighting(0.4, 100.0, 1.0 / math.sqrt(2.0), 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91),
+    "W_d": Weighting(0.4, 100.0, 1.0 / math.sqrt(2.0), 2.0, 2.0, 0.63),
     "W_e": Weighting(0.4, 100.0, 1.0 / math.sqrt(2.0), 1.0, 1.0, 0.63),
 }
-"""ISO 2631-1 (1997) Table A.2: vertical at the seat (``W_k``), rotational (``W_e``)."""
+"""ISO 2631-1 (1997) Table A.2: vertical at the seat (``W_k``), horizontal at the seat
+(``W_d``), rotational (``W_e``: ``W_d``'s acceleration-velocity transition an octave lower)."""
 
 
 def analog_filter(name: str) -> tuple[FloatArray, FloatArray]:

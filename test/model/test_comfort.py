@@ -37,6 +37,33 @@ W_K_TABLE = {
 mille)."""
 
 
+W_D_TABLE = {
+    0.5: 0.853,
+    0.63: 0.944,
+    0.8: 0.992,
+    1.0: 1.011,
+    1.25: 1.008,
+    1.6: 0.968,
+    2.0: 0.890,
+    2.5: 0.776,
+    3.15: 0.642,
+    4.0: 0.512,
+    5.0: 0.409,
+    6.3: 0.323,
+    8.0: 0.253,
+    12.5: 0.161,
+    16.0: 0.125,
+    20.0: 0.100,
+}
+"""ISO 2631-1 (1997) Table 3, W_d, 0.5 to 20 Hz (10 Hz left out: the value at hand for it is
+not certain)."""
+
+
+def test_w_d_has_the_standards_tabulated_gains():
+    frequency = np.array(list(W_D_TABLE))
+    assert analog_gain("W_d", frequency) == pytest.approx(list(W_D_TABLE.values()), rel=0.005)
+
+
 def test_w_k_has_the_standards_tabulated_gains():
     frequency = np.array(list(W_K_TABLE))
     assert analog_gain("W_k", frequency) == pytest.approx(list(W_K_TABLE.values()), rel=0.005)
@@ -49,10 +76,13 @@ def test_the_digital_w_k_at_1_khz_follows_the_analogue_one():
     )
 
 
-def test_w_e_is_a_rotational_weighting_that_falls_above_a_hertz():
-    gain = analog_gain("W_e", np.array([0.05, 0.5, 1.0, 2.0, 8.0, 16.0]))
-    assert gain[0] < 0.1 and 0.8 < gain[1] < 1.0 and gain[2] > gain[3]
-    assert gain[4] == pytest.approx(2.0 * gain[5], rel=0.05)
+def test_w_e_is_w_ds_transition_an_octave_lower():
+    """W_e has W_d's acceleration-velocity transition at half its frequency (the standard's
+    Table A.2; its own table is not at hand): apart from the shared band limit, W_e at f is W_d
+    at 2 f."""
+    frequency = np.array([1.6, 2.5, 4.0, 6.3, 10.0])
+    ratio = analog_gain("W_e", frequency) / analog_gain("W_d", 2.0 * frequency)
+    assert ratio == pytest.approx(np.ones(len(frequency)), rel=0.005)
 
 
 def test_a_sine_is_weighted_by_its_gain_and_a_stream_equals_the_record():
