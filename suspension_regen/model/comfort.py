@@ -10,9 +10,10 @@ acceleration-velocity transition (``f3``, ``f4``, ``Q4``) and, for ``W_k``, an u
     H_s = (1 + s / (w5 Q5) + s^2 / w5^2) / (1 + s / (w6 Q6) + s^2 / w6^2) * (w5 / w6)^2
 
 ``W_k`` weights vertical acceleration at the seat, ``W_d`` horizontal, ``W_e`` rotational
-(pitch and roll) acceleration. A run's signal is weighted by the filter's bilinear transform at the run's rate
-(at 1 kHz within 2 % of the analogue filter up to 63 Hz, 3.5 % at 80 Hz), in blocks that
-carry the filter's state, so a stream gives the same result as the whole record.
+(pitch and roll) acceleration. A run's signal is weighted by the filter's bilinear transform
+at the run's rate (at 1 kHz within 2 % of the analogue filter up to 63 Hz, 3.5 % at 80 Hz),
+in blocks that carry the filter's state, so a stream gives the same result as the whole
+record.
 """
 
 from __future__ import annotations
