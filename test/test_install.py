@@ -14,10 +14,14 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 RUN = (
-    "import sys, suspension_regen; print(suspension_regen.__file__, file=sys.stderr);"
-    " from suspension_regen.cli import main; sys.exit(main(sys.argv[1:]))"
+    "import json, sys, suspension_regen; print(suspension_regen.__file__, file=sys.stderr);"
+    " from suspension_regen.blocks import build_road, warm_up;"
+    " from suspension_regen.config import resolve;"
+    " config = resolve(None, ['road_profile.grade=C'], 0.2); warm_up(config, 'road_profile');"
+    " print(json.dumps({'height_m': build_road(config).step().height_m}))"
 )
-DRIVE = ["simulate", "--duration", "0.2", "--set", "active_controller.mode=regen", "--json"]
+"""The installed package's road compiled (its kernel is the quickest to compile) and stepped,
+in a fresh process: enough to show where numba puts the cache of a read-only install."""
 HARVEST = (
     "from suspension_regen.blocks import build_harvester, warm_up;"
     " from suspension_regen.config import resolve;"
@@ -54,7 +58,7 @@ def test_a_wheel_in_a_read_only_site_packages_runs_and_caches_under_home(tmp_pat
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     env.update(HOME=str(home), PYTHONPATH=str(site))
     env.pop("XDG_CACHE_HOME", None)
-    command = [sys.executable, "-c", RUN, *DRIVE]
+    command = [sys.executable, "-c", RUN]
     if os.geteuid() == 0:  # root writes through permissions: mount the install read-only
         if shutil.which("unshare") is None:
             pytest.skip("needs unshare to mount the install read-only as root")
@@ -69,7 +73,7 @@ def test_a_wheel_in_a_read_only_site_packages_runs_and_caches_under_home(tmp_pat
         subprocess.run(["chmod", "-R", "u+w", str(site)], check=True)
     assert done.returncode == 0, done.stderr
     assert done.stderr.startswith(str(site)), done.stderr
-    assert json.loads(done.stdout)["energy_balance_error"] < 0.01
+    assert abs(json.loads(done.stdout)["height_m"]) < 1.0
     assert cache_files(site) == []
     assert cache_files(home / ".cache" / "numba")
 
