@@ -14,7 +14,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
-__all__ = ["SIGNALLED", "interruptible"]
+__all__ = ["SIGNALLED", "interruptible", "noted_only"]
 
 SIGNALLED = threading.Event()
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -31,6 +31,23 @@ def interruptible() -> Iterator[None]:
     the handlers before it are restored after.
     """
     previous = {number: signal.signal(number, _interrupt) for number in SIGNALS}
+    try:
+        yield
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+
+
+def _note(_signal: int, _frame: Any) -> None:
+    SIGNALLED.set()
+
+
+@contextmanager
+def noted_only() -> Iterator[None]:
+    """SIGINT and SIGTERM only set ``SIGNALLED`` inside the block, for a loop that checks it
+    between slices of an executor's spin: an exception raised inside a callback the executor's
+    C++ side runs cannot travel through it and ends the process (``std::terminate``)."""
+    previous = {number: signal.signal(number, _note) for number in SIGNALS}
     try:
         yield
     finally:

@@ -38,7 +38,7 @@ import yaml
 from suspension_regen.blocks import step_count
 from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphCollision, GraphFault
-from suspension_regen.interrupts import SIGNALLED, interruptible
+from suspension_regen.interrupts import SIGNALLED, interruptible, noted_only
 from suspension_regen.metrics import MetricsAccumulator
 from suspension_regen.model.energy import (
     STORAGE_TERMS,
@@ -823,39 +823,40 @@ def _run_graph(
         began = time.monotonic()
         started_at = 0.0
         checked_at = began
-        while not monitor.complete():
-            if SIGNALLED.is_set():
-                raise KeyboardInterrupt
-            executor.spin_until_future_complete(tick, timeout_sec=0.05)
-            children.check()
-            if time.monotonic() - checked_at >= COLLISION_CHECK_S:
-                checked_at = time.monotonic()
-                collision = monitor.collision()
-                if collision is not None:
-                    raise GraphCollision(collision)
-            for node in nodes:
-                failure = getattr(node, "failure", None)
-                if failure is not None:
-                    raise failure
-            if recorder is not None:
-                recorder.flush_if_due()
-            if progress is not None:
-                progress.update(*monitor.progress(realtime))
-            now = time.monotonic()
-            if not monitor.started:
-                if not monitor.not_ready():
-                    monitor.start()
-                    started_at = now
-                elif now - began > STARTUP_S:
+        with noted_only():
+            while not monitor.complete():
+                if SIGNALLED.is_set():
+                    raise KeyboardInterrupt
+                executor.spin_until_future_complete(tick, timeout_sec=0.05)
+                children.check()
+                if time.monotonic() - checked_at >= COLLISION_CHECK_S:
+                    checked_at = time.monotonic()
+                    collision = monitor.collision()
+                    if collision is not None:
+                        raise GraphCollision(collision)
+                for node in nodes:
+                    failure = getattr(node, "failure", None)
+                    if failure is not None:
+                        raise failure
+                if recorder is not None:
+                    recorder.flush_if_due()
+                if progress is not None:
+                    progress.update(*monitor.progress(realtime))
+                now = time.monotonic()
+                if not monitor.started:
+                    if not monitor.not_ready():
+                        monitor.start()
+                        started_at = now
+                    elif now - began > STARTUP_S:
+                        raise GraphFault(
+                            f"not ready after {STARTUP_S:g} s: {', '.join(monitor.not_ready())}"
+                        )
+                elif now - monitor.progress_at > STALL_S:
+                    culprit = monitor.stalled_node()
                     raise GraphFault(
-                        f"not ready after {STARTUP_S:g} s: {', '.join(monitor.not_ready())}"
+                        f"node {culprit} stopped publishing: no progress for"
+                        f" {now - monitor.progress_at:.1f} s"
                     )
-            elif now - monitor.progress_at > STALL_S:
-                culprit = monitor.stalled_node()
-                raise GraphFault(
-                    f"node {culprit} stopped publishing: no progress for"
-                    f" {now - monitor.progress_at:.1f} s"
-                )
         wall_s = time.monotonic() - started_at
         outcome = GraphRun(
             config=config,
