@@ -11,7 +11,7 @@ from __future__ import annotations
 import signal
 import threading
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import AbstractContextManager, contextmanager
 from typing import Any
 
 __all__ = ["SIGNALLED", "interruptible", "noted_only"]
@@ -26,30 +26,29 @@ def _interrupt(_signal: int, _frame: Any) -> None:
 
 
 @contextmanager
-def interruptible() -> Iterator[None]:
-    """SIGINT and SIGTERM raise ``KeyboardInterrupt`` (and set ``SIGNALLED``) inside the block;
-    the handlers before it are restored after.
-    """
-    previous = {number: signal.signal(number, _interrupt) for number in SIGNALS}
+def _handled_by(handler: Any) -> Iterator[None]:
+    """``handler`` for SIGINT and SIGTERM inside the block; the handlers before it after."""
+    previous = {number: signal.signal(number, handler) for number in SIGNALS}
     try:
         yield
     finally:
-        for number, handler in previous.items():
-            signal.signal(number, handler)
+        for number, before in previous.items():
+            signal.signal(number, before)
+
+
+def interruptible() -> AbstractContextManager[None]:
+    """SIGINT and SIGTERM raise ``KeyboardInterrupt`` (and set ``SIGNALLED``) inside the block;
+    the handlers before it are restored after.
+    """
+    return _handled_by(_interrupt)
 
 
 def _note(_signal: int, _frame: Any) -> None:
     SIGNALLED.set()
 
 
-@contextmanager
-def noted_only() -> Iterator[None]:
+def noted_only() -> AbstractContextManager[None]:
     """SIGINT and SIGTERM only set ``SIGNALLED`` inside the block, for a loop that checks it
     between slices of an executor's spin: an exception raised inside a callback the executor's
     C++ side runs cannot travel through it and ends the process (``std::terminate``)."""
-    previous = {number: signal.signal(number, _note) for number in SIGNALS}
-    try:
-        yield
-    finally:
-        for number, handler in previous.items():
-            signal.signal(number, handler)
+    return _handled_by(_note)
