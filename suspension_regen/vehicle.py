@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from suspension_regen.blocks import period_s, step_count
+from suspension_regen.blocks import KMH_TO_MPS, period_s, step_count
 from suspension_regen.config import Config, default_config_path, resolve
 from suspension_regen.errors import ConfigError
 from suspension_regen.metrics import flat_metrics
@@ -40,7 +40,6 @@ from suspension_regen.model.road import RecordedRoad
 from suspension_regen.model.two_track import CORNERS, corner_heights_m, two_track_road
 from suspension_regen.simulation import RunResult, simulate
 
-KMH_TO_MPS = 1.0 / 3.6
 WHEELBASE_RANGE_M = (1.5, 5.0)
 TRACK_WIDTH_RANGE_M = (1.0, 2.5)
 ROAD_SPACING_M = 0.01
