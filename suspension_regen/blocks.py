@@ -14,10 +14,18 @@ import math
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any, TypeVar
 
+import numpy as np
+
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
 from suspension_regen.model.controller import Controller, ControllerSettings
-from suspension_regen.model.kinds import RANDOM_PROFILES, ControllerMode, RoadProfile, TorsionModel
+from suspension_regen.model.kinds import (
+    CORNERS,
+    RANDOM_PROFILES,
+    ControllerMode,
+    RoadProfile,
+    TorsionModel,
+)
 from suspension_regen.model.linkage import (
     LinkageGeometry,
     LinkageInstallation,
@@ -92,6 +100,8 @@ def build_road(config: Config) -> Road:
     speed_mps = config["road_profile.speed_kmh"] * KMH_TO_MPS
     if profile == RoadProfile.RECORDED:
         return recorded_road(config)
+    if profile == RoadProfile.ISO8608 and config["road_profile.wheel"]:
+        return wheel_road(config)
     if profile in RANDOM_PROFILES:
         return RandomRoad(
             road_segments(config),
@@ -123,6 +133,36 @@ def build_road(config: Config) -> Road:
         speed_mps,
         dt,
     )
+
+
+TWO_TRACK_SPACING_M = 0.01
+"""Grid spacing of the two-track road: finer than the distance a step covers up to 36 km/h at
+1 kHz, so the linear interpolation between grid points adds no visible smoothing."""
+
+
+def wheel_road(config: Config) -> RecordedRoad:
+    """The road under ``road_profile.wheel`` of a car on a two-track ``iso8608`` road: one
+    sample per exchange step and the step ahead. Every wheel's node builds the whole road from
+    the same keys and seed, and reads its own track at its own distance (``model.two_track``).
+    """
+    from suspension_regen.model.two_track import corner_heights_m, two_track_road
+
+    speed_mps = config["road_profile.speed_kmh"] * KMH_TO_MPS
+    dt = period_s(config)
+    wheelbase_m = config["road_profile.wheelbase_m"]
+    distance_m = speed_mps * dt * np.arange(step_count(config) + 2)
+    road = two_track_road(
+        iso8608.grade(config["road_profile.grade"]).nominal_m3,
+        config["road_profile.cutoff_spatial_frequency_per_m"],
+        config["road_profile.track_width_m"],
+        max(float(distance_m[-1]), TWO_TRACK_SPACING_M) + TWO_TRACK_SPACING_M,
+        config["road_profile.seed"],
+        spacing_m=TWO_TRACK_SPACING_M,
+        behind_m=wheelbase_m + TWO_TRACK_SPACING_M,
+    )
+    wheel = CORNERS.index(config["road_profile.wheel"])
+    heights = corner_heights_m(road, distance_m, wheelbase_m)[wheel]
+    return RecordedRoad(distance_m.tolist(), heights.tolist(), dt)
 
 
 def recorded_road(config: Config) -> RecordedRoad:

@@ -182,6 +182,15 @@ def build_parser() -> argparse.ArgumentParser:
         help="serve the graph's topics to Foxglove on ws://127.0.0.1:PORT (default 8765; 0: any"
         " free port) while it runs",
     )
+    run.add_argument(
+        "--vehicle",
+        type=Path,
+        nargs="?",
+        const=VEHICLE_DEFAULT,
+        metavar="FILE",
+        help="a whole car: four corners under /front_left ... /rear_right on one two-track road,"
+        " one /clock, one bag (FILE: a vehicle file; default the shipped config/vehicle.yaml)",
+    )
 
     evaluate = commands.add_parser(
         "evaluate",
@@ -631,10 +640,24 @@ def _identify(args: argparse.Namespace) -> int:
     return 0
 
 
+def _new_bag_path(args: argparse.Namespace) -> Path | None:
+    """Where the run records (``--record``, else a dated bag under ``bags/``), refused if taken."""
+    record = (
+        None
+        if args.no_record
+        else (args.record or Path("bags") / time.strftime("run-%Y%m%d-%H%M%S"))
+    )
+    if record is not None and record.exists():
+        raise ConfigError(f"--record: {str(record)!r} already exists; choose a new bag path")
+    return record
+
+
 def _run(args: argparse.Namespace) -> int:
     from suspension_regen.errors import GraphFault
     from suspension_regen.nodes.launcher import run_graph
 
+    if args.vehicle is not None:
+        return _run_vehicle(args)
     road = (
         ["road_profile.profile=recorded", f"road_profile.recorded_bag={args.road_from.resolve()}"]
         if args.road_from is not None
@@ -645,13 +668,7 @@ def _run(args: argparse.Namespace) -> int:
         from suspension_regen.blocks import build_road
 
         build_road(config)
-    record = (
-        None
-        if args.no_record
-        else (args.record or Path("bags") / time.strftime("run-%Y%m%d-%H%M%S"))
-    )
-    if record is not None and record.exists():
-        raise ConfigError(f"--record: {str(record)!r} already exists; choose a new bag path")
+    record = _new_bag_path(args)
     try:
         with Progress(config["sim.duration_s"], "run") as progress:
             outcome = run_graph(
@@ -670,6 +687,54 @@ def _run(args: argparse.Namespace) -> int:
         print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
         return EXIT_INTERRUPTED
     _print_metrics({**outcome.metrics, **outcome.facts}, args.json)
+    if record is not None:
+        print(f"recorded {record}", file=sys.stderr)
+    return 0
+
+
+def _run_vehicle(args: argparse.Namespace) -> int:
+    from suspension_regen.errors import GraphFault
+    from suspension_regen.nodes.launcher import run_vehicle_graph
+    from suspension_regen.vehicle import load_vehicle, vehicle_metrics
+
+    given = [
+        option
+        for option, value in (
+            ("--config", args.config),
+            ("--road-from", args.road_from),
+            ("--foxglove", args.foxglove),
+            ("--namespace", None if args.namespace == "/suspension" else args.namespace),
+        )
+        if value is not None
+    ]
+    if given:
+        raise ConfigError(
+            f"--vehicle: {given[0]} is for one corner; a vehicle's corners take their config from"
+            " the vehicle file and run under /front_left ... /rear_right"
+        )
+    vehicle = load_vehicle(
+        None if args.vehicle == VEHICLE_DEFAULT else args.vehicle, args.overrides, args.duration
+    )
+    record = _new_bag_path(args)
+    duration_s = next(iter(vehicle.corners.values()))["sim.duration_s"]
+    try:
+        with Progress(duration_s, "run") as progress:
+            runs = run_vehicle_graph(
+                vehicle.corners,
+                realtime=args.realtime,
+                single_process=args.single_process,
+                record=record,
+                progress=progress,
+            )
+    except GraphFault as fault:
+        print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    facts = next(iter(runs.values())).facts
+    metrics = vehicle_metrics({name: run.metrics for name, run in runs.items()})
+    _print_metrics({**metrics, **facts}, args.json)
     if record is not None:
         print(f"recorded {record}", file=sys.stderr)
     return 0
@@ -890,9 +955,14 @@ def console_main() -> None:
 
     An interrupted command leaves at once with 130: the interpreter would otherwise report a
     Ctrl-C that landed while an extension module was loading as its own death by SIGINT, even
-    though the command caught it and stopped cleanly.
+    though the command caught it and stopped cleanly. A reader that closes the output early
+    (``| head``) ends the command quietly.
     """
-    status = main()
+    try:
+        status = main()
+    except BrokenPipeError:  # the reader (``| head``) has what it wanted
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        os._exit(0)
     if status == EXIT_INTERRUPTED:
         sys.stdout.flush()
         sys.stderr.flush()

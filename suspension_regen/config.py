@@ -32,10 +32,13 @@ import yaml
 from suspension_regen.errors import ConfigError
 from suspension_regen.model.iso8608 import GRADES
 from suspension_regen.model.kinds import (
+    CORNERS,
     ENERGY_AWARE_LAWS,
     INVERTER_MODES,
     MODES,
     MOTORING_MODES,
+    TRACK_WIDTH_RANGE_M,
+    WHEELBASE_RANGE_M,
     Clutch,
     ControlLaw,
     ControllerMode,
@@ -173,6 +176,31 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         " grows as 1 / n_c, so it stays above 1/1000 m (waves up to a kilometre long).",
         0.001,
         0.05,
+    ),
+    ParameterSpec(
+        "road_profile.wheel",
+        "",
+        "",
+        "The wheel of a car whose track an `iso8608` road is (a two-track road: left and right"
+        " tracks with the isotropic coherence, the rear wheels a wheelbase behind); empty: the"
+        " single corner's own road. `run --vehicle` and `simulate --vehicle` set it.",
+        choices=("", *CORNERS),
+    ),
+    ParameterSpec(
+        "road_profile.wheelbase_m",
+        2.7,
+        "m",
+        "Distance from the front wheels to the rear ones on a two-track road.",
+        WHEELBASE_RANGE_M[0],
+        WHEELBASE_RANGE_M[1],
+    ),
+    ParameterSpec(
+        "road_profile.track_width_m",
+        1.5,
+        "m",
+        "Distance between the left and right tracks of a two-track road.",
+        TRACK_WIDTH_RANGE_M[0],
+        TRACK_WIDTH_RANGE_M[1],
     ),
     ParameterSpec(
         "road_profile.sine_frequency_hz",

@@ -51,7 +51,7 @@ from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
 from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.model.quarter_car import QuarterCarState
-from suspension_regen.model.road import Road, RoadSample
+from suspension_regen.model.road import RoadSample
 from suspension_regen.progress import Progress
 
 
@@ -145,7 +145,6 @@ def simulate(
     progress: Progress | None = None,
     keep_trace: bool = True,
     on_block: Callable[[TraceBlock], None] | None = None,
-    road: Road | None = None,
 ) -> RunResult:
     """Run the blocks for ``sim.duration_s`` and compute the metrics (``progress`` counts the
     simulated time as it goes).
@@ -155,9 +154,8 @@ def simulate(
     ``on_block`` (to stream it to a file); only with ``keep_trace`` does the result hold the whole
     trace, so a run without it stays flat in memory however long it is. Without either, the
     metrics read the loop's own table in place (no copy to allocate, page in and free).
-    ``road`` replaces the road the config names (a vehicle's corner, on its wheel's track).
     """
-    road = build_road(config) if road is None else road
+    road = build_road(config)
     first = road.step()
     sample = np.array(first)
     plant = build_plant(config, first.height_m)

@@ -17,8 +17,9 @@ The road is the corner config's ISO 8608 road (grade, speed, seed, cut-off) laid
 road (``model.two_track``): the left wheels on the left track, the right ones on the right, the
 rear ones a wheelbase behind the front ones; the road's keys are the vehicle's, not a corner's.
 Each corner is today's quarter car with its energy chain, stepped by ``simulate`` on the heights
-under its wheel (a recorded road of exactly those heights). The body that ties the corners
-together (heave, pitch and roll) is not modelled yet: the corners ride independently.
+under its wheel (``road_profile.wheel``, set here, with the vehicle's wheelbase and track). The
+body that ties the corners together (heave, pitch and roll) is not modelled yet: the corners
+ride independently.
 """
 
 from __future__ import annotations
@@ -28,23 +29,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import yaml
 
-from suspension_regen.blocks import KMH_TO_MPS, period_s, step_count
 from suspension_regen.config import Config, default_config_path, resolve
 from suspension_regen.errors import ConfigError
 from suspension_regen.metrics import flat_metrics
-from suspension_regen.model import iso8608
-from suspension_regen.model.road import RecordedRoad
-from suspension_regen.model.two_track import CORNERS, corner_heights_m, two_track_road
+from suspension_regen.model.kinds import CORNERS, TRACK_WIDTH_RANGE_M, WHEELBASE_RANGE_M
 from suspension_regen.simulation import RunResult, simulate
 
-WHEELBASE_RANGE_M = (1.5, 5.0)
-TRACK_WIDTH_RANGE_M = (1.0, 2.5)
-ROAD_SPACING_M = 0.01
-"""Grid spacing of the two-track road: finer than the distance a step covers up to 36 km/h at
-1 kHz, so the linear interpolation between grid points adds no visible smoothing."""
 CORNER_METRICS = (
     "harvested_energy_j",
     "actuation_energy_j",
@@ -52,6 +44,7 @@ CORNER_METRICS = (
     "mean_harvested_power_w",
     "rms_body_accel_mps2",
     "rms_weighted_body_accel_mps2",
+    "rms_suspension_travel_m",
     "rms_dynamic_tire_load_n",
     "energy_balance_error",
 )
@@ -149,8 +142,13 @@ def load_vehicle(
                 " the corner config or with --set for every corner"
             )
         corner_overrides = [f"{key}={_yaml_value(value)}" for key, value in own.items()]
+        wheel = [
+            f"road_profile.wheel={name}",
+            f"road_profile.wheelbase_m={wheelbase!r}",
+            f"road_profile.track_width_m={track!r}",
+        ]
         try:
-            resolved[name] = resolve(base, [*overrides, *corner_overrides], duration_s)
+            resolved[name] = resolve(base, [*overrides, *corner_overrides, *wheel], duration_s)
         except ConfigError as error:
             raise ConfigError(f"vehicle.corners.{name}: {error}") from None
     road = resolved[CORNERS[0]]
@@ -189,40 +187,19 @@ class VehicleResult:
     metrics: dict[str, Any]
 
 
-def corner_roads(vehicle: Vehicle) -> dict[str, RecordedRoad]:
-    """The road under each wheel, one sample per exchange step (and the step ahead)."""
-    config = vehicle.corners[CORNERS[0]]
-    speed_mps = config["road_profile.speed_kmh"] * KMH_TO_MPS
-    dt = period_s(config)
-    samples = step_count(config) + 2
-    distance_m = speed_mps * dt * np.arange(samples)
-    road = two_track_road(
-        iso8608.grade(config["road_profile.grade"]).nominal_m3,
-        config["road_profile.cutoff_spatial_frequency_per_m"],
-        vehicle.track_width_m,
-        max(float(distance_m[-1]), ROAD_SPACING_M) + ROAD_SPACING_M,
-        config["road_profile.seed"],
-        spacing_m=ROAD_SPACING_M,
-        behind_m=vehicle.wheelbase_m + ROAD_SPACING_M,
-    )
-    heights = corner_heights_m(road, distance_m, vehicle.wheelbase_m)
-    return {
-        name: RecordedRoad(distance_m.tolist(), heights[index].tolist(), dt)
-        for index, name in enumerate(CORNERS)
-    }
-
-
 def simulate_vehicle(vehicle: Vehicle) -> VehicleResult:
-    """Every corner on its wheel's road, and the vehicle's metrics: per corner
-    (``CORNER_METRICS``, as ``front_left.harvested_energy_j``) and in total (``TOTALS``)."""
-    roads = corner_roads(vehicle)
-    runs = {
-        name: simulate(vehicle.corners[name], keep_trace=False, road=roads[name])
-        for name in CORNERS
-    }
+    """Every corner on its wheel's road, and the vehicle's metrics (:func:`vehicle_metrics`)."""
+    runs = {name: simulate(vehicle.corners[name], keep_trace=False) for name in CORNERS}
+    return VehicleResult(runs, vehicle_metrics({name: run.metrics for name, run in runs.items()}))
+
+
+def vehicle_metrics(corner_metrics: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """A vehicle's metrics from its corners' (``simulate``'s, a graph's or a bag's): per corner
+    (``CORNER_METRICS``, as ``front_left.harvested_energy_j``) and in total (``TOTALS``, as
+    ``vehicle.harvested_energy_j``)."""
     metrics: dict[str, Any] = {}
-    for name, run in runs.items():
-        flat = flat_metrics(run.metrics)
+    for name in CORNERS:
+        flat = flat_metrics(corner_metrics[name])
         for key in CORNER_METRICS:
             if key in flat:
                 metrics[f"{name}.{key}"] = flat[key]
@@ -230,4 +207,4 @@ def simulate_vehicle(vehicle: Vehicle) -> VehicleResult:
         values = [metrics.get(f"{name}.{key}") for name in CORNERS]
         if all(isinstance(value, float) and math.isfinite(value) for value in values):
             metrics[f"vehicle.{key}"] = float(sum(values))  # type: ignore[arg-type]
-    return VehicleResult(runs, metrics)
+    return metrics

@@ -8,8 +8,9 @@ import pytest
 from test_cli import cli
 
 from suspension_regen.errors import ConfigError
-from suspension_regen.model.two_track import CORNERS
-from suspension_regen.vehicle import corner_roads, load_vehicle, simulate_vehicle
+from suspension_regen.model.kinds import CORNERS
+from suspension_regen.blocks import build_road
+from suspension_regen.vehicle import load_vehicle, simulate_vehicle
 
 ROAD = ["road_profile.speed_kmh=36.0", "road_profile.grade=C"]
 """10 m/s at 1 kHz: a centimetre a step, so the wheelbase is a whole number of steps."""
@@ -30,7 +31,7 @@ def vehicle_file(tmp_path, corners=None, **geometry):
 
 def test_the_rear_wheels_drive_the_front_wheels_road_a_wheelbase_later(tmp_path):
     vehicle = load_vehicle(vehicle_file(tmp_path), ROAD, 3.0)
-    roads = corner_roads(vehicle)
+    roads = {name: build_road(config) for name, config in vehicle.corners.items()}
     heights = {name: road.kernel_arrays[4][1] for name, road in roads.items()}
     behind = round(vehicle.wheelbase_m / 0.01)
     assert np.allclose(heights["rear_left"][behind:], heights["front_left"][:-behind], atol=1e-12)

@@ -148,3 +148,11 @@ INVERTER_MODES: frozenset[ControllerMode] = MOTORING_MODES | {
 UNCONTROLLED_MODES: frozenset[ControllerMode] = frozenset(
     {ControllerMode.PASSIVE, ControllerMode.REGEN}
 )
+
+
+CORNERS = ("front_left", "front_right", "rear_left", "rear_right")
+"""A car's corners: the order the two-track road gives their heights in, and the namespaces a
+vehicle's corners run under."""
+WHEELBASE_RANGE_M = (1.5, 5.0)
+TRACK_WIDTH_RANGE_M = (1.0, 2.5)
+"""The car geometries a vehicle may have (a small city car to a long truck)."""

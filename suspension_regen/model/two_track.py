@@ -139,14 +139,10 @@ def two_track_road(
     return TwoTrackRoad(-behind_m, spacing_m, heights)
 
 
-CORNERS = ("front_left", "front_right", "rear_left", "rear_right")
-"""A car's corners, in the order ``corner_heights_m`` gives them."""
-
-
 def corner_heights_m(
     road: TwoTrackRoad, front_axle_distance_m: npt.ArrayLike, wheelbase_m: float
 ) -> FloatArray:
-    """Heights under the four wheels (``CORNERS`` order) when the front axle has travelled
+    """Heights under the four wheels (``kinds.CORNERS`` order) when the front axle has travelled
     ``front_axle_distance_m``: the left wheels on the left track, the rear ones a wheelbase
     behind the front ones."""
     front = np.asarray(front_axle_distance_m, dtype=float)

@@ -130,9 +130,13 @@ class RunMonitor:
         recorder: Any = None,
         keep_trace: bool = False,
         local_bus: Any = None,
+        clock_from: str | None = None,
     ) -> None:
         """``keep_trace``: also keep every step's signals (memory grows with the run), for
-        plots; the metrics never need them.
+        plots; the metrics never need them. ``clock_from``: the full name of the road that
+        publishes this run's ``/clock`` when it is another corner's (a vehicle's): this monitor
+        then neither takes nor records ``/clock``. ``/diagnostics`` reaches the monitors of a run
+        through :func:`listen_to_diagnostics`.
         """
         self.node = node
         self.recorder = recorder
@@ -170,7 +174,14 @@ class RunMonitor:
         self.tap: Callable[[str, bytes], None] | None = None
         """Handed every step message the monitor takes, with its topic's full name (the Foxglove
         bridge of ``run --foxglove``)."""
-        self.watched = tuple(handlers) if recorder is None else ifc.STEP_TOPICS
+        self.clock_from = clock_from or f"{self.namespace}/road_profile"
+        self.watched = (
+            tuple(handlers)
+            if recorder is None
+            else tuple(
+                topic for topic in ifc.STEP_TOPICS if topic != ifc.CLOCK or clock_from is None
+            )
+        )
         self.started = False
         self._twice_since: float | None = None
         self.seen_collision: str | None = None
@@ -189,20 +200,18 @@ class RunMonitor:
         else:
             self.subscriptions = [
                 node.create_subscription(
-                    topic.type, topic.name, self._receiver(topic), ifc.STEP_QOS, raw=True
+                    topic.type,
+                    self.absolute(topic.name),
+                    self._receiver(topic),
+                    ifc.STEP_QOS,
+                    raw=True,
                 )
                 for topic in self.watched
             ]
-        node.create_subscription(
-            ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, self._diagnostics, ifc.DIAGNOSTICS_QOS
-        )
-        self.start_client = node.create_client(Trigger, "road_profile/start")
+        self.start_client = node.create_client(Trigger, f"{self.namespace}/road_profile/start")
         if recorder is not None:
-            for topic in ifc.STEP_TOPICS:
+            for topic in self.watched:
                 recorder.add_topic(self.absolute(topic.name), topic.type)
-            recorder.add_topic(
-                ifc.DIAGNOSTICS.name, ifc.DIAGNOSTICS.type, transient_local=False, depth=100
-            )
 
     def absolute(self, name: str) -> str:
         """A topic's full name in this run's namespace."""
@@ -340,14 +349,6 @@ class RunMonitor:
         if self.keep_trace:
             self._put(step, {"bus_voltage_v": voltage_v, "bus_current_a": current_a})
 
-    def _diagnostics(self, message: Any) -> None:
-        if self.recorder is not None:
-            from rclpy.serialization import serialize_message
-
-            data = serialize_message(message)
-            self.recorder.write(ifc.DIAGNOSTICS.name, data, cdr.stamp_ns(data))
-        self.feed_diagnostics(message)
-
     def feed_diagnostics(self, message: Any) -> None:
         """Take one ``/diagnostics`` array: the latest status of each of this run's nodes."""
         for status in message.status:
@@ -397,12 +398,11 @@ class RunMonitor:
                 return self.seen_collision
         if self.started and not self.gaps:
             return None
-        own = f"{self.namespace}/road_profile"
         for info in self.node.get_publishers_info_by_topic(ifc.CLOCK.name):
             if info.node_name == UNKNOWN_NODE:
                 continue
             publisher = f"{info.node_namespace.rstrip('/')}/{info.node_name}"
-            if publisher != own:
+            if publisher != self.clock_from:
                 return (
                     f"another graph publishes /clock in ROS domain {domain} ({publisher}); two"
                     f" clocks cannot share a domain: run this one with another ROS_DOMAIN_ID"
@@ -591,6 +591,28 @@ metrics; the last four only for ``--realtime``.
 """
 
 
+def listen_to_diagnostics(node: Any, monitors: list[RunMonitor], recorder: Any) -> None:
+    """One ``/diagnostics`` subscription for every monitor of the run, recorded once: each
+    monitor keeps the statuses of its own namespace's nodes."""
+    if recorder is not None:
+        recorder.add_topic(
+            ifc.DIAGNOSTICS.name, ifc.DIAGNOSTICS.type, transient_local=False, depth=100
+        )
+
+    def receive(message: Any) -> None:
+        if recorder is not None:
+            from rclpy.serialization import serialize_message
+
+            data = serialize_message(message)
+            recorder.write(ifc.DIAGNOSTICS.name, data, cdr.stamp_ns(data))
+        for monitor in monitors:
+            monitor.feed_diagnostics(message)
+
+    node.create_subscription(
+        ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, receive, ifc.DIAGNOSTICS_QOS
+    )
+
+
 def process_age_s() -> float:
     """Seconds since this process was started (by the kernel's count, from the command on)."""
     with open("/proc/self/stat") as stat:
@@ -624,21 +646,48 @@ def _prepare_child() -> None:
     libc.prctl(1, signal.SIGTERM)
 
 
-def node_command(node: str, params_file: Path, namespace: str, realtime: bool) -> list[str]:
+def node_arguments(
+    node: str, params_file: Path, namespace: str, realtime: bool, clock: bool = True
+) -> list[str]:
+    """The ROS arguments of one block node of a corner: its params file and namespace (and the
+    road's start, pace and clock), on its command line or, in one process, as its own."""
+    arguments = ["--ros-args", "--params-file", str(params_file), "-r", f"__ns:={namespace}"]
+    if node == "road_profile":
+        arguments += [
+            "-p",
+            "autostart:=false",
+            "-p",
+            f"realtime:={'true' if realtime else 'false'}",
+        ]
+        if not clock:
+            arguments += ["-p", "publish_clock:=false"]
+    return arguments
+
+
+def node_command(
+    node: str, params_file: Path, namespace: str, realtime: bool, clock: bool = True
+) -> list[str]:
     """The command line that starts one block node under ``namespace``."""
-    command = [
+    return [
         sys.executable,
         "-m",
         f"suspension_regen.nodes.{node}",
-        "--ros-args",
-        "--params-file",
-        str(params_file),
-        "-r",
-        f"__ns:={namespace}",
+        *node_arguments(node, params_file, namespace, realtime, clock),
     ]
-    if node == "road_profile":
-        command += ["-p", "autostart:=false", "-p", f"realtime:={'true' if realtime else 'false'}"]
-    return command
+
+
+@dataclass(frozen=True)
+class Corner:
+    """One quarter car's graph of five nodes in a run: its namespace and config. ``clock``: its
+    road publishes ``/clock`` (one corner of a vehicle does, for every corner)."""
+
+    namespace: str
+    config: Config
+    clock: bool = True
+
+
+VEHICLE_MONITOR_NAMESPACE = "/vehicle"
+"""Where the run monitor of a vehicle runs (each corner's nodes run under the corner's name)."""
 
 
 class _Children:
@@ -647,12 +696,14 @@ class _Children:
     def __init__(self) -> None:
         self.processes: dict[str, subprocess.Popen[bytes]] = {}
 
-    def start(self, params_file: Path, namespace: str, realtime: bool) -> None:
-        """Start one process per node, each registered as soon as it exists."""
+    def start(self, params_file: Path, corner: Corner, realtime: bool, full_names: bool) -> None:
+        """Start one process per node of ``corner``, each registered as soon as it exists (under
+        its full name when the run has several corners)."""
         environment = ros_environment()
         for node in NODE_NAMES:
-            self.processes[node] = subprocess.Popen(
-                node_command(node, params_file, namespace, realtime),
+            name = f"{corner.namespace}/{node}" if full_names else node
+            self.processes[name] = subprocess.Popen(
+                node_command(node, params_file, corner.namespace, realtime, corner.clock),
                 env=environment,
                 stdin=subprocess.DEVNULL,
                 stdout=subprocess.DEVNULL,
@@ -717,6 +768,33 @@ def run_info(config: Config, namespace: str) -> dict[str, str]:
     }
 
 
+def vehicle_run_info(corners: list[Corner]) -> dict[str, str]:
+    """A vehicle recording's run info: the first corner's, as for one corner (so that tools that
+    read one corner find it), and under ``vehicle`` every corner's namespace and config."""
+    info = run_info(corners[0].config, corners[0].namespace)
+    info["vehicle"] = _plain_yaml(
+        {
+            corner.namespace.strip("/"): {
+                "namespace": corner.namespace,
+                "config": corner.config.to_params_file(),
+            }
+            for corner in corners
+        }
+    )
+    return info
+
+
+class _NoAliases(yaml.SafeDumper):
+    """YAML without anchors: rcl's params-file parser refuses aliases (corners share values)."""
+
+    def ignore_aliases(self, data: Any) -> bool:
+        return True
+
+
+def _plain_yaml(document: dict[str, Any]) -> str:
+    return yaml.dump(document, Dumper=_NoAliases, sort_keys=False)
+
+
 def run_graph(
     config: Config,
     namespace: str = ifc.DEFAULT_NAMESPACE,
@@ -735,15 +813,57 @@ def run_graph(
         ConfigError: a node refused its parameters (single process).
         KeyboardInterrupt: on Ctrl-C or SIGTERM, after every node has been stopped.
     """
+    corner = Corner(namespace, config)
+    (outcome,) = run_corners(
+        [corner], namespace, realtime, single_process, record, progress, foxglove_port
+    )
+    return outcome
+
+
+def run_vehicle_graph(
+    corners: dict[str, Config],
+    realtime: bool = False,
+    single_process: bool = False,
+    record: Path | None = None,
+    progress: Progress | None = None,
+) -> dict[str, GraphRun]:
+    """A vehicle's corners as one graph (``run --vehicle``): each corner's five nodes under
+    ``/CORNER``, the first corner's road the one ``/clock``, one monitor and one bag for them
+    all. Returns each corner's run; raises as :func:`run_graph`."""
+    names = list(corners)
+    runs = run_corners(
+        [Corner(f"/{name}", corners[name], clock=name == names[0]) for name in names],
+        VEHICLE_MONITOR_NAMESPACE,
+        realtime,
+        single_process,
+        record,
+        progress,
+    )
+    return dict(zip(names, runs, strict=True))
+
+
+def run_corners(
+    corners: list[Corner],
+    monitor_namespace: str,
+    realtime: bool,
+    single_process: bool,
+    record: Path | None,
+    progress: Progress | None,
+    foxglove_port: int | None = None,
+) -> list[GraphRun]:
+    """Run the graphs of ``corners`` together to the end (the one of :func:`run_graph` and
+    :func:`run_vehicle_graph`), the run monitor under ``monitor_namespace``."""
     with interruptible():
         apply_ros_environment()
         with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
-            params_file = Path(scratch) / "params.yaml"
-            params_file.write_text(yaml.safe_dump(config.to_params_file(), sort_keys=False))
-            return _run_graph(
-                config,
-                params_file,
-                namespace,
+            params_files = []
+            for index, corner in enumerate(corners):
+                params_files.append(Path(scratch) / f"params_{index}.yaml")
+                params_files[-1].write_text(_plain_yaml(corner.config.to_params_file()))
+            return _run_corners(
+                corners,
+                params_files,
+                monitor_namespace,
                 realtime,
                 single_process,
                 record,
@@ -752,18 +872,18 @@ def run_graph(
             )
 
 
-def _run_graph(
-    config: Config,
-    params_file: Path,
-    namespace: str,
+def _run_corners(
+    corners: list[Corner],
+    params_files: list[Path],
+    monitor_namespace: str,
     realtime: bool,
     single_process: bool,
     record: Path | None,
     progress: Progress | None,
     foxglove_port: int | None = None,
-) -> GraphRun:
-    """:func:`run_graph` once its signal handlers and params file are in place: whatever happens
-    from here on, every node is stopped and the bag closed before it returns or raises.
+) -> list[GraphRun]:
+    """:func:`run_corners` once its signal handlers and params file are in place: whatever
+    happens from here on, every node is stopped and the bag closed before it returns or raises.
     """
     import rclpy
     from rclpy.executors import ExternalShutdownException
@@ -771,16 +891,9 @@ def _run_graph(
     from rclpy.signals import SignalHandlerOptions
     from rclpy.task import Future
 
-    arguments = ["suspension-regen", "--ros-args", "-r", f"__ns:={namespace}"]
-    if single_process:
-        arguments += [
-            "--params-file",
-            str(params_file),
-            "-p",
-            "autostart:=false",
-            "-p",
-            f"realtime:={'true' if realtime else 'false'}",
-        ]
+    from suspension_regen.nodes.block_node import LocalBus
+
+    clock_from = next(f"{corner.namespace}/road_profile" for corner in corners if corner.clock)
     context = rclpy.Context()
     children = _Children()
     recorder: BagWriter | None = None
@@ -789,34 +902,65 @@ def _run_graph(
     interrupted = faulted = False
     tick = Future()
     beside = contextlib.ExitStack()
-    monitor: RunMonitor | None = None
+    monitors: list[RunMonitor] = []
     try:
-        rclpy.init(args=arguments, context=context, signal_handler_options=SignalHandlerOptions.NO)
-        recorder = BagWriter(record, run_info(config, namespace)) if record is not None else None
+        rclpy.init(
+            args=["suspension-regen"],
+            context=context,
+            signal_handler_options=SignalHandlerOptions.NO,
+        )
+        if record is not None:
+            info = (
+                run_info(corners[0].config, corners[0].namespace)
+                if len(corners) == 1
+                else vehicle_run_info(corners)
+            )
+            recorder = BagWriter(record, info)
         executor = EventsExecutor(context=context)
-        monitor_node = rclpy.create_node("run_monitor", context=context)
+        monitor_node = rclpy.create_node(
+            "run_monitor", namespace=monitor_namespace, context=context
+        )
         nodes.append(monitor_node)
-        from suspension_regen.nodes.block_node import LocalBus
-
-        local_bus = LocalBus() if single_process else None
-        monitor = RunMonitor(monitor_node, config, namespace, recorder, local_bus=local_bus)
+        buses = [LocalBus() if single_process else None for _ in corners]
+        for corner, bus in zip(corners, buses, strict=True):
+            monitors.append(
+                RunMonitor(
+                    monitor_node,
+                    corner.config,
+                    corner.namespace,
+                    recorder,
+                    local_bus=bus,
+                    clock_from=None if corner.clock else clock_from,
+                )
+            )
+        listen_to_diagnostics(monitor_node, monitors, recorder)
         if foxglove_port is not None:
             from suspension_regen.nodes.foxglove_bridge import embedded_bridge
 
+            (monitor,) = monitors
             fed = [monitor.absolute(topic.name) for topic in monitor.watched]
             bridge_node, bridge = beside.enter_context(
-                embedded_bridge(context, foxglove_port, namespace, fed)
+                embedded_bridge(context, foxglove_port, monitor.namespace, fed)
             )
             executor.add_node(bridge_node)
             monitor.tap = bridge.feed
-        if local_bus is not None:
-            local_bus.attach(monitor_node)
-            nodes.extend(  # one by one: each made before an interrupt is destroyed
-                node_class(shared_values=config.values, local_bus=local_bus, context=context)
-                for node_class in block_node_classes()
-            )
-        else:
-            children.start(params_file, namespace, realtime)
+        for corner, bus, params_file in zip(corners, buses, params_files, strict=True):
+            if bus is not None:
+                made = len(nodes)
+                nodes.extend(  # one by one: each made before an interrupt is destroyed
+                    node_class(
+                        shared_values=corner.config.values,
+                        local_bus=bus,
+                        context=context,
+                        cli_args=node_arguments(
+                            node_class.block, params_file, corner.namespace, realtime, corner.clock
+                        ),
+                    )
+                    for node_class in block_node_classes()
+                )
+                bus.attach(nodes[made])  # its resume timers on the corner's own clock
+            else:
+                children.start(params_file, corner, realtime, len(corners) > 1)
         for node in nodes:
             executor.add_node(node)
         gc.freeze()  # what start-up built stays: full collections no longer pause the steps
@@ -824,16 +968,17 @@ def _run_graph(
         started_at = 0.0
         checked_at = began
         with noted_only():
-            while not monitor.complete():
+            while not all(monitor.complete() for monitor in monitors):
                 if SIGNALLED.is_set():
                     raise KeyboardInterrupt
                 executor.spin_until_future_complete(tick, timeout_sec=0.05)
                 children.check()
                 if time.monotonic() - checked_at >= COLLISION_CHECK_S:
                     checked_at = time.monotonic()
-                    collision = monitor.collision()
-                    if collision is not None:
-                        raise GraphCollision(collision)
+                    for monitor in monitors:
+                        collision = monitor.collision()
+                        if collision is not None:
+                            raise GraphCollision(collision)
                 for node in nodes:
                     failure = getattr(node, "failure", None)
                     if failure is not None:
@@ -841,38 +986,51 @@ def _run_graph(
                 if recorder is not None:
                     recorder.flush_if_due()
                 if progress is not None:
-                    progress.update(*monitor.progress(realtime))
+                    done = min(monitor.progress(realtime)[0] for monitor in monitors)
+                    progress.update(done, monitors[0].progress(realtime)[1])
                 now = time.monotonic()
-                if not monitor.started:
-                    if not monitor.not_ready():
-                        monitor.start()
+                if not monitors[0].started:
+                    waiting = [
+                        waits if len(monitors) == 1 else f"{monitor.namespace}: {waits}"
+                        for monitor in monitors
+                        for waits in monitor.not_ready()
+                    ]
+                    if not waiting:
+                        for monitor in monitors:
+                            monitor.start()
                         started_at = now
                     elif now - began > STARTUP_S:
-                        raise GraphFault(
-                            f"not ready after {STARTUP_S:g} s: {', '.join(monitor.not_ready())}"
-                        )
-                elif now - monitor.progress_at > STALL_S:
-                    culprit = monitor.stalled_node()
-                    raise GraphFault(
-                        f"node {culprit} stopped publishing: no progress for"
-                        f" {now - monitor.progress_at:.1f} s"
-                    )
+                        raise GraphFault(f"not ready after {STARTUP_S:g} s: {', '.join(waiting)}")
+                else:
+                    for monitor in monitors:
+                        if now - monitor.progress_at > STALL_S and not monitor.complete():
+                            culprit = monitor.stalled_node()
+                            where = culprit if len(monitors) == 1 else monitor.absolute(culprit)
+                            raise GraphFault(
+                                f"node {where} stopped publishing: no progress for"
+                                f" {now - monitor.progress_at:.1f} s"
+                            )
         wall_s = time.monotonic() - started_at
-        outcome = GraphRun(
-            config=config,
-            metrics=monitor.metrics(),
-            trace=monitor.trace(),
-            wall_s=wall_s,
-            facts=monitor.run_facts(wall_s, realtime),
-        )
+        outcomes = [
+            GraphRun(
+                config=corner.config,
+                metrics=monitor.metrics(),
+                trace=monitor.trace(),
+                wall_s=wall_s,
+                facts=monitor.run_facts(wall_s, realtime),
+            )
+            for corner, monitor in zip(corners, monitors, strict=True)
+        ]
     except GraphCollision:
         faulted = True
         raise
     except GraphFault as fault:
         faulted = True
-        if monitor is not None and monitor.seen_collision is not None:
-            raise GraphCollision(monitor.seen_collision) from None
-        raise GraphFault(f"{fault}{_what_the_nodes_say(executor, monitor, tick)}") from None
+        seen = next((m.seen_collision for m in monitors if m.seen_collision is not None), None)
+        if seen is not None:
+            raise GraphCollision(seen) from None
+        said = _what_the_nodes_say(executor, monitors, tick)
+        raise GraphFault(f"{fault}{said}") from None
     except (ExternalShutdownException, KeyboardInterrupt):
         interrupted = True
     finally:
@@ -893,8 +1051,9 @@ def _run_graph(
     if interrupted or SIGNALLED.is_set():
         SIGNALLED.clear()
         raise KeyboardInterrupt
-    outcome.facts["wall_s"] = process_age_s()
-    return outcome
+    for outcome in outcomes:
+        outcome.facts["wall_s"] = process_age_s()
+    return outcomes
 
 
 def remove_stale_shared_memory(directory: Path = SHARED_MEMORY) -> list[str]:
@@ -940,15 +1099,18 @@ def remove_stale_shared_memory(directory: Path = SHARED_MEMORY) -> list[str]:
     return removed
 
 
-def _what_the_nodes_say(executor: Any, monitor: RunMonitor | None, tick: Any) -> str:
+def _what_the_nodes_say(executor: Any, monitors: list[RunMonitor], tick: Any) -> str:
     """Give the surviving nodes' watchdogs a moment to report, and quote what they said."""
-    if monitor is None:
+    if not monitors:
         return ""
+
+    def said() -> str:
+        return "; ".join(text for monitor in monitors if (text := monitor.diagnosed()))
+
     deadline = time.monotonic() + NOTICE_S
-    while time.monotonic() < deadline and not monitor.diagnosed():
+    while time.monotonic() < deadline and not said():
         executor.spin_until_future_complete(tick, timeout_sec=0.05)
-    said = monitor.diagnosed()
-    return f"; /diagnostics: {said}" if said else ""
+    return f"; /diagnostics: {said()}" if said() else ""
 
 
 def block_node_classes() -> list[type]:
@@ -969,4 +1131,4 @@ def block_node_classes() -> list[type]:
     return [classes[name] for name in NODE_NAMES]
 
 
-__all__ = ["GraphRun", "RunMonitor", "run_graph"]
+__all__ = ["GraphRun", "RunMonitor", "run_graph", "run_vehicle_graph"]

@@ -1,6 +1,7 @@
 """``road_profile`` node: the road under the tyre, and the graph's clock.
 
-Publishes ``road/profile`` and ``/clock`` for every instant ``t_0 .. t_N``. Step ``k``
+Publishes ``road/profile`` and ``/clock`` for every instant ``t_0 .. t_N`` (a vehicle's
+corners other than ``front_left`` leave the clock to it: ``publish_clock: false``). Step ``k``
 waits for the bus as it stood at ``t_k - lead_steps`` (``storage/bus``): the road,
 which needs nothing from the car, may run that many steps ahead of the rest of the
 graph and no further (``lead_steps: 0`` is a strict lockstep). The first step waits for
@@ -103,6 +104,15 @@ class RoadProfileNode(BlockNode):
                 read_only=True,
             ),
         )
+        self.declare_parameter(
+            "publish_clock",
+            True,
+            ParameterDescriptor(
+                description="Publish /clock (a vehicle's other corners leave it to front_left)",
+                read_only=True,
+            ),
+        )
+        self.publishes_clock = bool(self.get_parameter("publish_clock").value)
         self.started = bool(self.get_parameter("autostart").value)
         self.realtime = bool(self.get_parameter("realtime").value)
         self.lead_steps = (
@@ -115,7 +125,8 @@ class RoadProfileNode(BlockNode):
         self._pacer: Any = None
         self.road: Any = None
         self.publisher(ROAD_PROFILE)
-        self.publisher(CLOCK)
+        if self.publishes_clock:
+            self.publisher(CLOCK)
         self.create_service(Trigger, "~/start", self._on_start)
 
     def _on_start(self, _request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
@@ -129,6 +140,11 @@ class RoadProfileNode(BlockNode):
 
     def check_live(self, changes: dict[str, Value], tentative: dict[str, Value]) -> None:
         profile = tentative["road_profile.profile"]
+        if tentative["road_profile.wheel"]:
+            raise ConfigError(
+                f"{', '.join(changes)}: a vehicle's two-track road is laid before the run; it"
+                " takes no live grade or speed changes"
+            )
         if profile != RoadProfile.ISO8608:
             raise ConfigError(
                 f"{', '.join(changes)}: live grade and speed changes apply to an iso8608 road; this"
@@ -183,7 +199,8 @@ class RoadProfileNode(BlockNode):
         require_finite(*sample)
         time_ns = self.time_ns(step)
         self.send(ROAD_PROFILE, road_profile(time_ns, sample.distance_m, sample.height_m))
-        self.send(CLOCK, clock(time_ns))
+        if self.publishes_clock:
+            self.send(CLOCK, clock(time_ns))
 
     def health_values(self) -> dict[str, str]:
         return {

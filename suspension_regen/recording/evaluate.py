@@ -55,12 +55,7 @@ def _config_of(run_info: dict[str, str] | None, config_path: Path | None, where:
             f"{where}: the bag carries no run config (metadata record {METADATA_RECORD!r}); pass"
             " --config FILE"
         )
-    values = {spec.key: spec.default for spec in SCHEMA}
-    values.update(
-        parse_params_document(yaml.safe_load(run_info["config"]), f"{where} (recorded config)")
-    )
-    check_consistency(values)
-    return Config(values=values, source=f"{where} (recorded config)")
+    return _recorded_config(yaml.safe_load(run_info["config"]), where)
 
 
 def corrupt(path: Path, error: Exception) -> BagError:
@@ -95,13 +90,39 @@ def evaluate_bag(
         raise corrupt(path, error) from None
 
 
+def _recorded_config(document: Any, where: Path) -> Config:
+    values = {spec.key: spec.default for spec in SCHEMA}
+    values.update(parse_params_document(document, f"{where} (recorded config)"))
+    check_consistency(values)
+    return Config(values=values, source=f"{where} (recorded config)")
+
+
+def _corners_of(
+    run_info: dict[str, str] | None, config_path: Path | None, topics: set[str], where: Path
+) -> dict[str, tuple[str, Config]]:
+    """The recorded corners, ``{name: (namespace, config)}``: one for a corner's bag (named by its
+    namespace), four for a vehicle's."""
+    if run_info is not None and "vehicle" in run_info:
+        if config_path is not None:
+            raise ConfigError(
+                "--config: a vehicle's bag carries each corner's own config; evaluate it without"
+            )
+        corners = yaml.safe_load(run_info["vehicle"])
+        return {
+            name: (corner["namespace"], _recorded_config(corner["config"], where))
+            for name, corner in corners.items()
+        }
+    config = _config_of(run_info, config_path, where)
+    namespace = (run_info or {}).get("namespace") or _namespace_of(topics, where)
+    return {namespace: (namespace, config)}
+
+
 def _evaluate_bag(
     path: Path, config_path: Path | None, keep_trace: bool
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     from mcap.reader import make_reader
     from rclpy.serialization import deserialize_message
 
-    from suspension_regen.errors import GraphFault
     from suspension_regen.nodes.launcher import RunMonitor
 
     file = mcap_file(path)
@@ -115,31 +136,57 @@ def _evaluate_bag(
             ),
             None,
         )
-        config = _config_of(run_info, config_path, path)
         summary = reader.get_summary()
         topics = (
             {channel.topic for channel in summary.channels.values()}
             if summary is not None
             else set()
         )
-        namespace = (run_info or {}).get("namespace") or _namespace_of(topics, path)
-        monitor = RunMonitor(None, config, namespace, keep_trace=keep_trace)
-        needed = {monitor.absolute(topic.name) for topic in monitor.watched}
-        missing = sorted(needed - topics)
+        corners = _corners_of(run_info, config_path, topics, path)
+        vehicle = len(corners) > 1
+        if vehicle and keep_trace:
+            raise ConfigError(
+                "--plots: plots are drawn of one corner's bag; a vehicle's bag gives its metrics"
+            )
+        monitors = {
+            name: RunMonitor(None, config, namespace, keep_trace=keep_trace)
+            for name, (namespace, config) in corners.items()
+        }
+        routes = {
+            monitor.absolute(topic.name): (monitor, topic.name)
+            for monitor in monitors.values()
+            for topic in monitor.watched
+        }
+        missing = sorted(set(routes) - topics)
         if missing:
             raise BagError(f"{path}: the bag lacks topics the metrics need: {', '.join(missing)}")
-        needed |= {ifc.DIAGNOSTICS.name} & topics
-        by_name = {monitor.absolute(topic.name): topic.name for topic in monitor.watched}
-        with Progress(config["sim.duration_s"], "evaluate") as progress:
+        needed = set(routes) | ({ifc.DIAGNOSTICS.name} & topics)
+        duration_s = max(config["sim.duration_s"] for _, config in corners.values())
+        with Progress(duration_s, "evaluate") as progress:
             for _, channel, message in reader.iter_messages(topics=sorted(needed)):
                 if channel.topic == ifc.DIAGNOSTICS.name:
                     diagnostics = deserialize_message(message.data, ifc.DIAGNOSTICS.type)
-                    monitor.feed_diagnostics(diagnostics)
+                    for monitor in monitors.values():
+                        monitor.feed_diagnostics(diagnostics)
                 else:
-                    monitor.feed(by_name[channel.topic], message.data)
+                    monitor, name = routes[channel.topic]
+                    monitor.feed(name, message.data)
                     progress.update(message.log_time * 1e-9)
+    results = {name: _corner_metrics(path, monitor) for name, monitor in monitors.items()}
+    if vehicle:
+        from suspension_regen.vehicle import vehicle_metrics
+
+        return vehicle_metrics(results), {}
+    (monitor,) = monitors.values()
+    return next(iter(results.values())), monitor.trace()
+
+
+def _corner_metrics(path: Path, monitor: Any) -> dict[str, Any]:
+    """One corner's metrics from what its monitor took of the bag."""
+    from suspension_regen.errors import GraphFault
+
     short = [
-        topic.name
+        monitor.absolute(topic.name)
         for topic in monitor.watched
         if monitor.counts[topic.name] < monitor.expected(topic)
     ]
@@ -149,15 +196,18 @@ def _evaluate_bag(
             " run's bag)"
         )
     try:
-        metrics = monitor.metrics()
+        metrics: dict[str, Any] = monitor.metrics()
     except (GraphFault, KeyError) as error:
         raise BagError(f"{path}: the recording is incomplete: {error}") from None
-    if config["active_controller.mode"] != ControllerMode.PASSIVE and not monitor.has_ledgers():
+    if (
+        monitor.config["active_controller.mode"] != ControllerMode.PASSIVE
+        and not monitor.has_ledgers()
+    ):
         metrics["energy_audit"] = (
             "unavailable: the bag lacks the nodes' final /diagnostics reports (their energy"
             " ledgers)"
         )
-    return metrics, monitor.trace()
+    return metrics
 
 
 def config_of_bag(path: Path, config_path: Path | None = None) -> Config:
@@ -192,15 +242,17 @@ ENERGY_KEYS = ("harvested_energy_j", "actuation_energy_j", "net_energy_j")
 
 def compare(metrics: dict[str, Any], baseline: dict[str, Any]) -> dict[str, Any]:
     """Inhibition ratios ``1 - run / baseline`` (percent) of the RMS responses, and energy deltas
-    ``run - baseline``.
+    ``run - baseline``; a vehicle's per corner and in total (``front_left.rms_body_accel_mps2``).
     """
     ratios = {
-        key: 100.0 * (1.0 - metrics[key] / baseline[key]) for key in COMPARED if baseline.get(key)
+        key: 100.0 * (1.0 - metrics[key] / baseline[key])
+        for key in metrics
+        if key.rsplit(".", 1)[-1] in COMPARED and baseline.get(key)
     }
     deltas = {
         key: metrics.get(key, 0.0) - baseline.get(key, 0.0)
-        for key in ENERGY_KEYS
-        if key in metrics or key in baseline
+        for key in {**baseline, **metrics}
+        if key.rsplit(".", 1)[-1] in ENERGY_KEYS
     }
     return {"inhibition_ratio_pct": ratios, "energy_delta_j": deltas}
 
