@@ -29,13 +29,43 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
+from suspension_regen.blocks import (
+    build_controller,
+    build_harvester,
+    build_road,
+    build_storage,
+    compile_lock,
+    end_stops,
+    period_s,
+    quarter_car_parameters,
+    step_count,
+)
 from suspension_regen.config import Config, default_config_path, resolve
-from suspension_regen.errors import ConfigError
-from suspension_regen.metrics import flat_metrics
-from suspension_regen.model.kinds import CORNERS, TRACK_WIDTH_RANGE_M, WHEELBASE_RANGE_M
-from suspension_regen.simulation import RunResult, simulate
+from suspension_regen.errors import ConfigError, DivergenceError
+from suspension_regen.metrics import MetricsAccumulator, flat_metrics
+from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.chain import MECHANICAL_INPUT_J, corner_chain_step
+from suspension_regen.model.comfort import WeightedRms
+from suspension_regen.model.energy import audit as energy_audit
+from suspension_regen.model.full_car import BodyParameters, FullCar
+from suspension_regen.model.harvester import OUTPUT_SLOTS
+from suspension_regen.model.kinds import (
+    CORNERS,
+    TRACK_WIDTH_RANGE_M,
+    WHEELBASE_RANGE_M,
+    ControllerMode,
+)
+from suspension_regen.simulation import (
+    BLOCK_STEPS,
+    ENERGY_COLUMNS,
+    PLANT_COLUMNS,
+    RunResult,
+    simulate,
+    trace_columns,
+)
 
 CORNER_METRICS = (
     "harvested_energy_j",
@@ -60,6 +90,9 @@ class Vehicle:
     wheelbase_m: float
     track_width_m: float
     corners: dict[str, Config]
+    body: BodyParameters | None = None
+    """The rigid body that ties the corners together; ``None``: the corners ride independently,
+    each on a quarter car's body."""
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):
@@ -84,12 +117,68 @@ def default_vehicle_path() -> Path:
     return default_config_path("vehicle.yaml")
 
 
-def _number(section: dict[str, Any], key: str, allowed: tuple[float, float]) -> float:
-    value = section.get(key)
+def _number(
+    section: dict[str, Any],
+    key: str,
+    allowed: tuple[float, float],
+    unit: str = "m",
+    where: str = "vehicle",
+    default: float | None = None,
+) -> float:
+    value = section.get(key, default)
     low, high = allowed
     if isinstance(value, bool) or not isinstance(value, int | float) or not low <= value <= high:
-        raise ConfigError(f"vehicle.{key}: {value!r}; give a number from {low:g} to {high:g} m")
+        raise ConfigError(
+            f"{where}.{key}: {value!r}; give a number from {low:g} to {high:g} {unit}"
+        )
     return float(value)
+
+
+BODY_KEYS = {
+    "mass_kg": ((200.0, 5000.0), "kg"),
+    "pitch_inertia_kg_m2": ((50.0, 20000.0), "kg m^2"),
+    "roll_inertia_kg_m2": ((20.0, 10000.0), "kg m^2"),
+    "cg_behind_front_axle_m": (None, "m"),
+    "seat_ahead_of_cg_m": (None, "m"),
+    "seat_left_of_cg_m": (None, "m"),
+}
+"""A vehicle file's ``body:`` keys, their ranges (``None``: set by the car's geometry) and units."""
+
+
+def _body(section: Any, wheelbase_m: float, track_width_m: float) -> BodyParameters:
+    if not isinstance(section, dict):
+        raise ConfigError(f"vehicle.body: give a mapping of {', '.join(BODY_KEYS)}")
+    unknown = sorted(set(section) - set(BODY_KEYS))
+    if unknown:
+        raise ConfigError(
+            f"vehicle.body.{unknown[0]}: unknown key; allowed: {', '.join(BODY_KEYS)}"
+        )
+    ranges = {
+        "cg_behind_front_axle_m": (0.1 * wheelbase_m, 0.9 * wheelbase_m),
+        "seat_ahead_of_cg_m": (-wheelbase_m, wheelbase_m),
+        "seat_left_of_cg_m": (-0.5 * track_width_m, 0.5 * track_width_m),
+    }
+    values = {
+        key: _number(
+            section,
+            key,
+            allowed if allowed is not None else ranges[key],
+            unit,
+            "vehicle.body",
+            0.0 if key.startswith("seat_") else None,
+        )
+        for key, (allowed, unit) in BODY_KEYS.items()
+    }
+    return BodyParameters(
+        values["mass_kg"],
+        values["pitch_inertia_kg_m2"],
+        values["roll_inertia_kg_m2"],
+        wheelbase_m,
+        values["cg_behind_front_axle_m"],
+        track_width_m,
+        values["seat_ahead_of_cg_m"],
+        values["seat_left_of_cg_m"],
+    )
 
 
 def load_vehicle(
@@ -114,14 +203,15 @@ def load_vehicle(
             f"vehicle file {str(where)!r}: give one mapping `vehicle:` with corner_config,"
             " wheelbase_m, track_width_m and corners"
         )
-    unknown = set(section) - {"corner_config", "wheelbase_m", "track_width_m", "corners"}
+    unknown = set(section) - {"corner_config", "wheelbase_m", "track_width_m", "corners", "body"}
     if unknown:
         raise ConfigError(
             f"vehicle.{sorted(unknown)[0]}: unknown key; allowed: corner_config, wheelbase_m,"
-            " track_width_m, corners"
+            " track_width_m, corners, body"
         )
     wheelbase = _number(section, "wheelbase_m", WHEELBASE_RANGE_M)
     track = _number(section, "track_width_m", TRACK_WIDTH_RANGE_M)
+    body = _body(section["body"], wheelbase, track) if "body" in section else None
     corners = section.get("corners")
     if not isinstance(corners, dict) or set(corners) != set(CORNERS):
         named = sorted(corners) if isinstance(corners, dict) else corners
@@ -141,7 +231,16 @@ def load_vehicle(
                 f"vehicle.corners.{name}.{road_keys[0]}: the road is the vehicle's; set it in"
                 " the corner config or with --set for every corner"
             )
+        if body is not None and "quarter_car.body_mass_kg" in own:
+            raise ConfigError(
+                f"vehicle.corners.{name}.quarter_car.body_mass_kg: with a body, each corner"
+                " carries its share of vehicle.body.mass_kg; move the centre of mass"
+                " (cg_behind_front_axle_m) instead"
+            )
         corner_overrides = [f"{key}={_yaml_value(value)}" for key, value in own.items()]
+        if body is not None:
+            share = float(body.static_share_kg[CORNERS.index(name)])
+            corner_overrides.append(f"quarter_car.body_mass_kg={share!r}")
         wheel = [
             f"road_profile.wheel={name}",
             f"road_profile.wheelbase_m={wheelbase!r}",
@@ -157,7 +256,7 @@ def load_vehicle(
             f"road_profile.profile: {road['road_profile.profile']!r}; a vehicle drives an"
             " iso8608 road (its two tracks)"
         )
-    return Vehicle(wheelbase, track, resolved)
+    return Vehicle(wheelbase, track, resolved, body)
 
 
 def _yaml_value(value: Any) -> str:
@@ -188,15 +287,177 @@ class VehicleResult:
 
 
 def simulate_vehicle(vehicle: Vehicle) -> VehicleResult:
-    """Every corner on its wheel's road, and the vehicle's metrics (:func:`vehicle_metrics`)."""
+    """Every corner on its wheel's road, and the vehicle's metrics (:func:`vehicle_metrics`):
+    each corner a quarter car of its own, or, with a body, the full car (:func:`simulate_full_car`).
+    """
+    if vehicle.body is not None:
+        return simulate_full_car(vehicle)
     runs = {name: simulate(vehicle.corners[name], keep_trace=False) for name in CORNERS}
     return VehicleResult(runs, vehicle_metrics({name: run.metrics for name, run in runs.items()}))
+
+
+BODY_METRICS = (
+    "rms_heave_accel_mps2",
+    "rms_pitch_accel_radps2",
+    "rms_roll_accel_radps2",
+    "rms_seat_accel_mps2",
+    "rms_weighted_seat_accel_mps2",
+    "rms_weighted_pitch_accel_radps2",
+    "rms_weighted_roll_accel_radps2",
+)
+"""What a full car adds to a vehicle's metrics (as ``vehicle.rms_heave_accel_mps2``): the body's
+RMS heave, pitch and roll accelerations, the vertical acceleration at the driver's seat plain and
+ISO 2631-1 ``W_k``-weighted, and the pitch and roll accelerations ``W_e``-weighted."""
+
+
+class _BodyRide:
+    """The body's accelerations accumulated step by step into ``BODY_METRICS``."""
+
+    def __init__(self, body: BodyParameters, rate_hz: float) -> None:
+        self.seat = np.array([1.0, body.seat_ahead_of_cg_m, body.seat_left_of_cg_m])
+        self.squares = np.zeros(4)
+        self.steps = 0
+        self.weighted = (
+            WeightedRms("W_k", rate_hz),
+            WeightedRms("W_e", rate_hz),
+            WeightedRms("W_e", rate_hz),
+        )
+
+    def add(self, accelerations: FloatArray) -> None:
+        """A block of steps' ``[z'', theta'', phi'']`` (rows)."""
+        seat = accelerations @ self.seat
+        self.squares[:3] += np.sum(accelerations * accelerations, axis=0)
+        self.squares[3] += float(seat @ seat)
+        self.steps += accelerations.shape[0]
+        for filtered, values in zip(
+            self.weighted, (seat, accelerations[:, 1], accelerations[:, 2]), strict=True
+        ):
+            filtered.add_array(np.ascontiguousarray(values))
+
+    def metrics(self) -> dict[str, float]:
+        plain = np.sqrt(self.squares / max(self.steps, 1))
+        values = [*plain.tolist(), *(filtered.rms for filtered in self.weighted)]
+        return {
+            f"vehicle.{key}": float(value) for key, value in zip(BODY_METRICS, values, strict=True)
+        }
+
+
+def simulate_full_car(vehicle: Vehicle) -> VehicleResult:
+    """The full car (``model.full_car``) with each corner's energy chain, in the graph's exchange
+    order (``simulation``): the roads' samples now and one step ahead, the plant's corners
+    observed, each corner's chain (``model.chain.corner_chain_step``, the quarter car's own
+    composition) turning its corner's state into its force, the plant advanced under the four
+    forces. Returns each corner's metrics, as ``simulate`` computes them from the corner's signals
+    and ledgers, the vehicle's totals, and the body's ride (``BODY_METRICS``)."""
+    assert vehicle.body is not None
+    configs = [vehicle.corners[name] for name in CORNERS]
+    first = configs[0]
+    dt = period_s(first)
+    steps = step_count(first)
+    with_chain = [config["active_controller.mode"] != ControllerMode.PASSIVE for config in configs]
+    roads = [build_road(config) for config in configs]
+    samples = [np.array(road.step()) for road in roads]
+    plant = FullCar(
+        vehicle.body,
+        [quarter_car_parameters(config) for config in configs],
+        [end_stops(config) for config in configs],
+        dt,
+        np.array([sample[2] for sample in samples]),
+    )
+    chains = [
+        (build_controller(config), build_harvester(config), build_storage(config))
+        for config in configs
+    ]
+    accumulators = [MetricsAccumulator(config) for config in configs]
+    ride = _BodyRide(vehicle.body, float(first["sim.rate_hz"]))
+    width = len(PLANT_COLUMNS) + len(ENERGY_COLUMNS)
+    tables = [np.zeros((BLOCK_STEPS, width)) for _ in CORNERS]
+    body_accel = np.zeros((BLOCK_STEPS, 3))
+    records = [np.zeros(4) for _ in CORNERS]
+    harvest = np.zeros(OUTPUT_SLOTS)
+    bus = np.zeros(8)
+    forces = np.zeros(len(CORNERS))
+    done = 0
+    with compile_lock():
+        while done < steps:
+            count = min(BLOCK_STEPS, steps - done)
+            for index in range(count):
+                upcoming = [np.array(road.step()) for road in roads]
+                heights = np.array([sample[2] for sample in samples])
+                states = plant.observe(heights)
+                body_accel[index] = plant.body_accel
+                for corner, (controller, harvester, storage) in enumerate(chains):
+                    row = tables[corner][index]
+                    forces[corner] = (
+                        corner_chain_step(
+                            controller.state,
+                            controller.kernel_params,
+                            harvester.state,
+                            harvester.kernel_params,
+                            harvester.generator.current_state,
+                            harvester.ledger.electrical.values,
+                            harvester.generator.kernel_params,
+                            storage.state,
+                            storage.kernel_params,
+                            states[corner],
+                            harvest,
+                            bus,
+                            row[len(PLANT_COLUMNS) :],
+                            dt,
+                            records[corner],
+                        )
+                        if with_chain[corner]
+                        else 0.0
+                    )
+                works = plant.advance(heights, np.array([sample[2] for sample in upcoming]), forces)
+                for corner in range(len(CORNERS)):
+                    row = tables[corner][index]
+                    row[:4] = samples[corner]
+                    row[4:13] = states[corner]
+                    row[13], row[14] = forces[corner], works[corner]
+                    records[corner][MECHANICAL_INPUT_J] -= works[corner]
+                    if not math.isfinite(float(np.sum(row))):
+                        raise DivergenceError(
+                            f"step {done + index}: the {CORNERS[corner]} corner's state is no"
+                            " longer finite; the run diverged"
+                        )
+                samples = upcoming
+            for corner, config in enumerate(configs):
+                columns = trace_columns(config)
+                block = tables[corner][:count]
+                accumulators[corner].add_trace(
+                    {name: block[:, column] for column, name in enumerate(columns)}
+                )
+            ride.add(body_accel[:count])
+            done += count
+    corner_metrics: dict[str, dict[str, Any]] = {}
+    for corner, name in enumerate(CORNERS):
+        _, harvester, storage = chains[corner]
+        audit = (
+            energy_audit(
+                float(records[corner][MECHANICAL_INPUT_J]),
+                harvester.ledger,
+                storage.ledger,
+                steps,
+                storage.capacitor_voltage_v,
+                float(plant.end_stop_j[corner]),
+            )
+            if with_chain[corner]
+            else None
+        )
+        corner_metrics[name] = accumulators[corner].metrics(
+            audit, float(plant.air_time_s[corner]), float(plant.end_stop_time_s[corner])
+        )
+    metrics = vehicle_metrics(corner_metrics)
+    metrics.update(ride.metrics())
+    return VehicleResult({}, metrics)
 
 
 def vehicle_metrics(corner_metrics: dict[str, dict[str, Any]]) -> dict[str, Any]:
     """A vehicle's metrics from its corners' (``simulate``'s, a graph's or a bag's): per corner
     (``CORNER_METRICS``, as ``front_left.harvested_energy_j``) and in total (``TOTALS``, as
-    ``vehicle.harvested_energy_j``)."""
+    ``vehicle.harvested_energy_j``), and the whole vehicle's energy audit: the corners' residuals
+    over the energy their linkages and stops took (``vehicle.energy_balance_error``)."""
     metrics: dict[str, Any] = {}
     for name in CORNERS:
         flat = flat_metrics(corner_metrics[name])
@@ -207,4 +468,9 @@ def vehicle_metrics(corner_metrics: dict[str, dict[str, Any]]) -> dict[str, Any]
         values = [metrics.get(f"{name}.{key}") for name in CORNERS]
         if all(isinstance(value, float) and math.isfinite(value) for value in values):
             metrics[f"vehicle.{key}"] = float(sum(values))  # type: ignore[arg-type]
+    flats = [flat_metrics(corner_metrics[name]) for name in CORNERS]
+    if all("energy_audit_j.residual_j" in flat for flat in flats):
+        residual = sum(abs(flat["energy_audit_j.residual_j"]) for flat in flats)
+        moved = sum(abs(flat["mechanical_energy_j"]) for flat in flats)
+        metrics["vehicle.energy_balance_error"] = residual / moved if moved > 0.0 else 0.0
     return metrics

@@ -1,16 +1,20 @@
 """A whole car offline (``simulate --vehicle``): the corners' roads, the totals, bad vehicle
 files."""
 
+import dataclasses
 import json
 
 import numpy as np
 import pytest
 from test_cli import cli
 
-from suspension_regen.errors import ConfigError
-from suspension_regen.model.kinds import CORNERS
 from suspension_regen.blocks import build_road
-from suspension_regen.vehicle import load_vehicle, simulate_vehicle
+from suspension_regen.config import default_config_path, with_values
+from suspension_regen.errors import ConfigError
+from suspension_regen.metrics import flat_metrics
+from suspension_regen.model.kinds import CORNERS
+from suspension_regen.simulation import simulate
+from suspension_regen.vehicle import BODY_METRICS, CORNER_METRICS, load_vehicle, simulate_vehicle
 
 ROAD = ["road_profile.speed_kmh=36.0", "road_profile.grade=C"]
 """10 m/s at 1 kHz: a centimetre a step, so the wheelbase is a whole number of steps."""
@@ -117,3 +121,93 @@ def test_a_bad_vehicle_file_is_one_line_and_exit_2(tmp_path, corners, geometry, 
     done = cli("simulate", "--vehicle", str(path), "--duration", "1")
     assert done.returncode == 2
     assert done.stderr.count("\n") == 1 and says in done.stderr, done.stderr
+
+
+BODY = (
+    "  body:\n    mass_kg: 1200.0\n    pitch_inertia_kg_m2: 2100.0\n    roll_inertia_kg_m2: 500.0\n"
+    "    cg_behind_front_axle_m: 1.26\n"
+)
+
+
+def full_car_file(tmp_path, body=BODY, corners=None):
+    path = vehicle_file(tmp_path, corners)
+    text = path.read_text().replace("  corners:\n", body + "  corners:\n")
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("body", "corners", "says"),
+    [
+        (BODY + "    wings: 2\n", None, "vehicle.body.wings: unknown key; allowed: mass_kg"),
+        (
+            BODY.replace("1200.0", "90000.0"),
+            None,
+            "vehicle.body.mass_kg: 90000.0; give a number from 200 to 5000 kg",
+        ),
+        (
+            BODY.replace("1.26", "2.6"),
+            None,
+            "vehicle.body.cg_behind_front_axle_m: 2.6; give a number from 0.27 to 2.43 m",
+        ),
+        (
+            BODY,
+            "\n".join(
+                f"    {c}: {{quarter_car.body_mass_kg: 300}}"
+                if c == "rear_left"
+                else f"    {c}: {{}}"
+                for c in CORNERS
+            ),
+            "carries its share of vehicle.body.mass_kg",
+        ),
+    ],
+    ids=["unknown body key", "mass", "centre of mass", "corner body mass"],
+)
+def test_a_bad_body_is_one_line_and_exit_2(tmp_path, body, corners, says):
+    path = full_car_file(tmp_path, body, corners)
+    done = cli("simulate", "--vehicle", str(path), "--duration", "1")
+    assert done.returncode == 2
+    assert done.stderr.count("\n") == 1 and says in done.stderr, done.stderr
+
+
+def test_the_full_car_in_the_decoupled_limit_rides_and_harvests_as_four_quarter_cars(tmp_path):
+    """Centre of mass midway, ``I_theta = M a b``, ``I_phi = M t^2 / 4`` and the same road under
+    the left and right wheels: every corner, its energy chain included, equals ``simulate`` of
+    the quarter car with a quarter of the body on that road (metrics and audit). The plants agree
+    to 1e-9 a step (``test_full_car``); the chains' own decisions (the clutch, the controller's
+    switching), taken on states that differ by rounding, leave a few parts in a million here."""
+    mass = 4 * 320.0
+    body = (
+        f"  body:\n    mass_kg: {mass}\n    pitch_inertia_kg_m2: {mass * 1.35 * 1.35}\n"
+        f"    roll_inertia_kg_m2: {mass * 1.5**2 / 4}\n    cg_behind_front_axle_m: 1.35\n"
+    )
+    vehicle = load_vehicle(full_car_file(tmp_path, body), ROAD, 3.0)
+    same_track = {"front_right": "front_left", "rear_right": "rear_left"}
+    corners = {
+        name: with_values(config, {"road_profile.wheel": same_track.get(name, name)})
+        for name, config in vehicle.corners.items()
+    }
+    metrics = simulate_vehicle(dataclasses.replace(vehicle, corners=corners)).metrics
+    for name in CORNERS:
+        quarter = flat_metrics(simulate(corners[name], keep_trace=False).metrics)
+        for key in CORNER_METRICS:
+            assert metrics[f"{name}.{key}"] == pytest.approx(quarter[key], rel=1e-4), (name, key)
+    pitch = metrics["vehicle.rms_pitch_accel_radps2"]
+    assert pitch > 0.01
+    assert metrics["vehicle.rms_roll_accel_radps2"] < 1e-3 * pitch
+
+
+def test_the_shipped_full_car_rides_in_heave_pitch_and_roll_and_its_audit_closes():
+    """Grade C at 60 km/h, end stops included: the whole vehicle's audit within 1 %, each
+    corner's too; the body's comfort metrics from its own accelerations."""
+    vehicle = load_vehicle(
+        default_config_path("full_car.yaml"),
+        ["road_profile.grade=C", "road_profile.speed_kmh=60"],
+        3.0,
+    )
+    metrics = simulate_vehicle(vehicle).metrics
+    assert metrics["vehicle.energy_balance_error"] < 0.01
+    assert all(metrics[f"{name}.energy_balance_error"] < 0.01 for name in CORNERS)
+    for key in BODY_METRICS:
+        assert 0.0 < metrics[f"vehicle.{key}"] < 10.0, key
+    assert metrics["vehicle.rms_weighted_seat_accel_mps2"] < metrics["vehicle.rms_seat_accel_mps2"]

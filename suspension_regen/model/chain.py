@@ -42,6 +42,61 @@ linkage (the energy audit's input), and whether a step's state was no longer fin
 
 
 @kernel
+def corner_chain_step(
+    controller_s: FloatArray,
+    controller_k: FloatArray,
+    harvester_s: FloatArray,
+    harvester_p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    generator_p: FloatArray,
+    storage_s: FloatArray,
+    storage_q: FloatArray,
+    state: FloatArray,
+    harvest: FloatArray,
+    bus: FloatArray,
+    energy: FloatArray,
+    period: float,
+    record: FloatArray,
+) -> float:
+    """One corner's energy chain in one step, from the plant's observed ``state``: the
+    controller's command, the linkage-generator's response, the bus taking its charge; writes the
+    step's energy columns into ``energy`` and returns the linkage's force on the plant. The one
+    composition of a corner's chain, for a quarter car's loop and a vehicle's."""
+    record[AT_BLOCK] = CONTROLLER_BLOCK
+    command, drive = controller_step(
+        controller_s, controller_k, state[0], state[1], state[6], state[7], storage_s[0]
+    )
+    record[AT_BLOCK] = LINKAGE_BLOCK
+    source_v, source_ohm = thevenin(storage_s, storage_q)
+    harvester_step(
+        harvester_s,
+        harvester_p,
+        currents,
+        tally,
+        generator_p,
+        state[6],
+        state[0] - state[1],
+        state[4] - state[5],
+        source_v,
+        source_ohm,
+        command,
+        drive,
+        harvest,
+    )
+    record[AT_BLOCK] = STORAGE_BLOCK
+    storage_step(storage_s, storage_q, harvest[9], harvest[10], bus)
+    energy[0], energy[1] = command, drive
+    energy[2:11] = harvest[:9]
+    energy[11], energy[12], energy[13] = harvest[14], harvest[15], harvest[16]
+    energy[14] = harvest[11]
+    energy[15] = harvest[12] / period
+    energy[16] = harvest[13] / period
+    energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
+    return float(harvest[0])
+
+
+@kernel
 def run_steps(
     steps: int,
     sample: FloatArray,
@@ -80,38 +135,23 @@ def run_steps(
         row = table[index]
         force = 0.0
         if with_chain:
-            record[AT_BLOCK] = CONTROLLER_BLOCK
-            command, drive = controller_step(
-                controller_s, controller_k, state[0], state[1], state[6], state[7], storage_s[0]
-            )
-            record[AT_BLOCK] = LINKAGE_BLOCK
-            source_v, source_ohm = thevenin(storage_s, storage_q)
-            harvester_step(
+            force = corner_chain_step(
+                controller_s,
+                controller_k,
                 harvester_s,
                 harvester_p,
                 currents,
                 tally,
                 generator_p,
-                state[6],
-                state[0] - state[1],
-                state[4] - state[5],
-                source_v,
-                source_ohm,
-                command,
-                drive,
+                storage_s,
+                storage_q,
+                state,
                 harvest,
+                bus,
+                row[PLANT_WIDTH:],
+                period,
+                record,
             )
-            record[AT_BLOCK] = STORAGE_BLOCK
-            storage_step(storage_s, storage_q, harvest[9], harvest[10], bus)
-            force = harvest[0]
-            energy = row[PLANT_WIDTH:]
-            energy[0], energy[1] = command, drive
-            energy[2:11] = harvest[:9]
-            energy[11], energy[12], energy[13] = harvest[14], harvest[15], harvest[16]
-            energy[14] = harvest[11]
-            energy[15] = harvest[12] / period
-            energy[16] = harvest[13] / period
-            energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
         record[AT_BLOCK] = PLANT_BLOCK
         work = plant_advance(plant_s, plant_a, sample[2], upcoming[2], force)
         row[:4] = sample

@@ -86,8 +86,12 @@ def test_a_vehicle_in_one_process_equals_the_offline_vehicle(offline):
 def test_a_vehicle_run_refuses_one_corners_options_before_it_starts(option, says):
     done = cli("run", "--vehicle", "--no-record", *option)
     assert done.returncode == 2
-    assert done.stderr.strip().splitlines()[-1].endswith(
-        "a vehicle's corners take their config from the vehicle file and run under /front_left"
-        " ... /rear_right"
+    assert (
+        done.stderr.strip()
+        .splitlines()[-1]
+        .endswith(
+            "a vehicle's corners take their config from the vehicle file and run under /front_left"
+            " ... /rear_right"
+        )
     )
     assert says in done.stderr
