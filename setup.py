@@ -32,6 +32,7 @@ setup(
             "linkage_generator = suspension_regen.nodes.linkage_generator:main",
             "rectifier_supercap = suspension_regen.nodes.rectifier_supercap:main",
             "active_controller = suspension_regen.nodes.active_controller:main",
+            "full_car = suspension_regen.nodes.full_car:main",
             "foxglove_bridge = suspension_regen.nodes.foxglove_bridge:main",
         ],
     },

@@ -415,7 +415,7 @@ def warm_up(config: Config, block: str) -> None:
             build_harvester(config).step(0.0, 0.05, 0.0, 40.0, 0.05, 0.0, Drive.OFF)
         elif block == "rectifier_supercap":
             build_storage(config).step(0.0, 0.0)
-        else:
+        elif block != "full_car":  # plain numpy: nothing to compile
             raise ValueError(f"no block {block!r}")
 
 

@@ -719,8 +719,9 @@ def _run_vehicle(args: argparse.Namespace) -> int:
     duration_s = next(iter(vehicle.corners.values()))["sim.duration_s"]
     try:
         with Progress(duration_s, "run") as progress:
-            runs = run_vehicle_graph(
+            run = run_vehicle_graph(
                 vehicle.corners,
+                vehicle.body,
                 realtime=args.realtime,
                 single_process=args.single_process,
                 record=record,
@@ -732,9 +733,9 @@ def _run_vehicle(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
         return EXIT_INTERRUPTED
-    facts = next(iter(runs.values())).facts
-    metrics = vehicle_metrics({name: run.metrics for name, run in runs.items()})
-    _print_metrics({**metrics, **facts}, args.json)
+    facts = next(iter(run.corners.values())).facts
+    metrics = vehicle_metrics({name: corner.metrics for name, corner in run.corners.items()})
+    _print_metrics({**metrics, **run.body_metrics, **facts}, args.json)
     if record is not None:
         print(f"recorded {record}", file=sys.stderr)
     return 0

@@ -310,7 +310,7 @@ RMS heave, pitch and roll accelerations, the vertical acceleration at the driver
 ISO 2631-1 ``W_k``-weighted, and the pitch and roll accelerations ``W_e``-weighted."""
 
 
-class _BodyRide:
+class BodyRide:
     """The body's accelerations accumulated step by step into ``BODY_METRICS``."""
 
     def __init__(self, body: BodyParameters, rate_hz: float) -> None:
@@ -369,7 +369,7 @@ def simulate_full_car(vehicle: Vehicle) -> VehicleResult:
         for config in configs
     ]
     accumulators = [MetricsAccumulator(config) for config in configs]
-    ride = _BodyRide(vehicle.body, float(first["sim.rate_hz"]))
+    ride = BodyRide(vehicle.body, float(first["sim.rate_hz"]))
     width = len(PLANT_COLUMNS) + len(ENERGY_COLUMNS)
     tables = [np.zeros((BLOCK_STEPS, width)) for _ in CORNERS]
     body_accel = np.zeros((BLOCK_STEPS, 3))

@@ -49,7 +49,7 @@ from typing import NamedTuple
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PointStamped, Vector3Stamped, WrenchStamped
+from geometry_msgs.msg import AccelStamped, PointStamped, Vector3Stamped, WrenchStamped
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import BatteryState, Imu, JointState
@@ -132,6 +132,9 @@ STORAGE_BUS = Topic(
 )
 STORAGE_STATE = Topic("storage/state", BatteryState, "rectifier_supercap")
 DIAGNOSTICS = Topic("/diagnostics", DiagnosticArray, "")
+BODY_ACCEL = Topic("/vehicle/body/accel", AccelStamped, "full_car")
+"""A full car's body accelerations at its centre of mass (REP 103 axes: x forward, y left, z up):
+heave along z, roll about x (left side up), pitch about y (nose down)."""
 
 STEP_TOPICS: tuple[Topic, ...] = (
     ROAD_PROFILE,
@@ -172,6 +175,7 @@ FRAMES = {
     ENERGY_POWER.name: "bus",
     STORAGE_BUS.name: "bus",
     STORAGE_STATE.name: "bus",
+    BODY_ACCEL.name: "body",
 }
 """The header frame of each step topic (``controller/drive_mode`` carries the drive there)."""
 _NO_VALUES = (0.0,) * 12
@@ -211,6 +215,8 @@ _IMU = cdr.Template(
 )
 _COMMAND = _wrench_template(FORCE_COMMAND)
 _LINKAGE_FORCE = _wrench_template(LINKAGE_FORCE)
+_BODY_ACCEL = _wrench_template(BODY_ACCEL)
+"""``geometry_msgs/AccelStamped`` has ``WrenchStamped``'s layout: a header and two vectors."""
 _VECTORS = {topic.name: _vector_template(topic) for topic in (DC_OUTPUT, ENERGY_POWER, STORAGE_BUS)}
 _DRIVES = {drive: cdr.Template(cdr.header(0, drive)) for drive in Drive}
 _BATTERY = cdr.Template(
@@ -320,6 +326,18 @@ def force_command(time_ns: int, force_n: float) -> bytes:
 def linkage_force(time_ns: int, force_n: float) -> bytes:
     """``linkage/force``: the linkage's force on the suspension along z."""
     return _LINKAGE_FORCE.render(time_ns, (0.0, 0.0, force_n, 0.0, 0.0, 0.0))
+
+
+def body_accel(time_ns: int, heave_mps2: float, pitch_radps2: float, roll_radps2: float) -> bytes:
+    """``/vehicle/body/accel``: heave, and pitch (nose up) and roll (left side up) accelerations,
+    on REP 103 axes (pitch about y is nose down)."""
+    return _BODY_ACCEL.render(time_ns, (0.0, 0.0, heave_mps2, roll_radps2, -pitch_radps2, 0.0))
+
+
+def body_accel_of(data: bytes) -> tuple[float, float, float]:
+    """``(heave, pitch nose up, roll left side up)`` of a ``/vehicle/body/accel`` message."""
+    values = cdr.read_wrench(data)[2]
+    return values[2], -values[4], values[3]
 
 
 def force_of(data: bytes) -> float:

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import dataclasses
 import gc
 import math
 import os
@@ -30,7 +31,7 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
@@ -53,6 +54,9 @@ from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.progress import Progress
 from suspension_regen.recording.bag import BagWriter
 from suspension_regen.simulation import ENERGY_COLUMNS
+
+if TYPE_CHECKING:
+    from suspension_regen.nodes.block_node import BlockNode
 
 PUBLISHED_ENERGY_COLUMNS = frozenset(
     {"commanded_force_n", "drive_mode", "linkage_force_n", "bus_power_w", "bus_voltage_v"}
@@ -108,6 +112,11 @@ def apply_ros_environment() -> None:
         os.environ.setdefault(key, value)
 
 
+VEHICLE_MONITOR_NAMESPACE = "/vehicle"
+"""Where a vehicle's run monitor and ``full_car`` node run (each corner's nodes run under the
+corner's name)."""
+
+
 @dataclass
 class NodeReport:
     """The latest ``/diagnostics`` status of one node."""
@@ -131,12 +140,15 @@ class RunMonitor:
         keep_trace: bool = False,
         local_bus: Any = None,
         clock_from: str | None = None,
+        plant_node: str | None = None,
     ) -> None:
         """``keep_trace``: also keep every step's signals (memory grows with the run), for
         plots; the metrics never need them. ``clock_from``: the full name of the road that
         publishes this run's ``/clock`` when it is another corner's (a vehicle's): this monitor
         then neither takes nor records ``/clock``. ``/diagnostics`` reaches the monitors of a run
-        through :func:`listen_to_diagnostics`.
+        through :func:`listen_to_diagnostics`. ``plant_node``: the full name of the node that steps
+        this corner's plant when it is not the corner's own ``quarter_car`` (a vehicle's
+        ``full_car``, whose reports carry each corner's ledger under the corner's name).
         """
         self.node = node
         self.recorder = recorder
@@ -175,6 +187,7 @@ class RunMonitor:
         """Handed every step message the monitor takes, with its topic's full name (the Foxglove
         bridge of ``run --foxglove``)."""
         self.clock_from = clock_from or f"{self.namespace}/road_profile"
+        self.plant_node = plant_node
         self.watched = (
             tuple(handlers)
             if recorder is None
@@ -351,11 +364,20 @@ class RunMonitor:
 
     def feed_diagnostics(self, message: Any) -> None:
         """Take one ``/diagnostics`` array: the latest status of each of this run's nodes."""
+        own = self.namespace.strip("/") + "."
         for status in message.status:
+            level = status.level[0] if isinstance(status.level, bytes) else int(status.level)
+            if status.name == self.plant_node:
+                values = {
+                    kv.key.removeprefix(own): kv.value
+                    for kv in status.values
+                    if kv.key.startswith(own) or "." not in kv.key
+                }
+                self.reports["quarter_car"] = NodeReport(level, status.message, values)
+                continue
             if status.name.rsplit("/", 1)[0] != self.namespace:
                 continue
             node = status.name.rsplit("/", 1)[-1]
-            level = status.level[0] if isinstance(status.level, bytes) else int(status.level)
             self.reports[node] = NodeReport(
                 level, status.message, {kv.key: kv.value for kv in status.values}
             )
@@ -591,6 +613,50 @@ metrics; the last four only for ``--realtime``.
 """
 
 
+PLANT_LESS_NODES = tuple(name for name in NODE_NAMES if name != "quarter_car")
+"""A full car's corner's nodes: its plant is the vehicle's ``full_car`` node."""
+
+
+class BodyWatch:
+    """Takes (and records) a full car's ``/vehicle/body/accel`` into its ride metrics."""
+
+    def __init__(self, node: Any, body: Any, config: Config, recorder: Any) -> None:
+        from suspension_regen.vehicle import BodyRide
+
+        self.ride = BodyRide(body, float(config["sim.rate_hz"]))
+        self.steps = step_count(config)
+        self.count = 0
+        self.rate_hz = float(config["sim.rate_hz"])
+        self.gaps: list[str] = []
+        self._pending: list[tuple[float, float, float]] = []
+        self.recorder = recorder
+        if recorder is not None:
+            recorder.add_topic(ifc.BODY_ACCEL.name, ifc.BODY_ACCEL.type)
+        if node is not None:
+            node.create_subscription(
+                ifc.BODY_ACCEL.type, ifc.BODY_ACCEL.name, self.receive, ifc.STEP_QOS, raw=True
+            )
+
+    def receive(self, data: bytes) -> None:
+        step = ifc.step_of_bytes(data, self.rate_hz)
+        if step != self.count:
+            self.gaps.append(f"{ifc.BODY_ACCEL.name}: step {step} after {self.count - 1}")
+        self.count += 1
+        if self.recorder is not None:
+            self.recorder.write(ifc.BODY_ACCEL.name, data, cdr.stamp_ns(data))
+        self._pending.append(ifc.body_accel_of(data))
+        if len(self._pending) >= PENDING_STEPS:
+            self.flush()
+
+    def flush(self) -> None:
+        if self._pending:
+            self.ride.add(np.array(self._pending))
+            self._pending.clear()
+
+    def complete(self) -> bool:
+        return self.count >= self.steps
+
+
 def listen_to_diagnostics(node: Any, monitors: list[RunMonitor], recorder: Any) -> None:
     """One ``/diagnostics`` subscription for every monitor of the run, recorded once: each
     monitor keeps the statuses of its own namespace's nodes."""
@@ -676,6 +742,19 @@ def node_command(
     ]
 
 
+def full_car_arguments(params_file: Path, vehicle_file: Path) -> list[str]:
+    """The ROS arguments of a vehicle's ``full_car`` node."""
+    return [
+        "--ros-args",
+        "--params-file",
+        str(params_file),
+        "-r",
+        f"__ns:={VEHICLE_MONITOR_NAMESPACE}",
+        "-p",
+        f"vehicle_file:={vehicle_file}",
+    ]
+
+
 @dataclass(frozen=True)
 class Corner:
     """One quarter car's graph of five nodes in a run: its namespace and config. ``clock``: its
@@ -686,21 +765,24 @@ class Corner:
     clock: bool = True
 
 
-VEHICLE_MONITOR_NAMESPACE = "/vehicle"
-"""Where the run monitor of a vehicle runs (each corner's nodes run under the corner's name)."""
-
-
 class _Children:
     """The node processes of a multi-process run (none until :meth:`start`)."""
 
     def __init__(self) -> None:
         self.processes: dict[str, subprocess.Popen[bytes]] = {}
 
-    def start(self, params_file: Path, corner: Corner, realtime: bool, full_names: bool) -> None:
-        """Start one process per node of ``corner``, each registered as soon as it exists (under
-        its full name when the run has several corners)."""
+    def start(
+        self,
+        params_file: Path,
+        corner: Corner,
+        realtime: bool,
+        full_names: bool,
+        nodes: tuple[str, ...] = NODE_NAMES,
+    ) -> None:
+        """Start one process per node of ``corner`` (of ``nodes``), each registered as soon as it
+        exists (under its full name when the run has several corners)."""
         environment = ros_environment()
-        for node in NODE_NAMES:
+        for node in nodes:
             name = f"{corner.namespace}/{node}" if full_names else node
             self.processes[name] = subprocess.Popen(
                 node_command(node, params_file, corner.namespace, realtime, corner.clock),
@@ -710,6 +792,22 @@ class _Children:
                 stderr=subprocess.PIPE,
                 preexec_fn=_prepare_child,  # noqa: PLW1509 - no locks taken
             )
+
+    def start_full_car(self, params_file: Path, vehicle_file: Path) -> None:
+        """Start a vehicle's ``full_car`` node, the plant of its four corners."""
+        self.processes[f"{VEHICLE_MONITOR_NAMESPACE}/full_car"] = subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "suspension_regen.nodes.full_car",
+                *full_car_arguments(params_file, vehicle_file),
+            ],
+            env=ros_environment(),
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            preexec_fn=_prepare_child,  # noqa: PLW1509 - no locks taken
+        )
 
     def check(self) -> None:
         for node, process in self.processes.items():
@@ -768,10 +866,13 @@ def run_info(config: Config, namespace: str) -> dict[str, str]:
     }
 
 
-def vehicle_run_info(corners: list[Corner]) -> dict[str, str]:
+def vehicle_run_info(corners: list[Corner], body: Any = None) -> dict[str, str]:
     """A vehicle recording's run info: the first corner's, as for one corner (so that tools that
-    read one corner find it), and under ``vehicle`` every corner's namespace and config."""
+    read one corner find it), under ``vehicle`` every corner's namespace and config, and under
+    ``body`` the full car's body (when it has one)."""
     info = run_info(corners[0].config, corners[0].namespace)
+    if body is not None:
+        info["body"] = _plain_yaml(dataclasses.asdict(body))
     info["vehicle"] = _plain_yaml(
         {
             corner.namespace.strip("/"): {
@@ -820,17 +921,29 @@ def run_graph(
     return outcome
 
 
+@dataclass(frozen=True)
+class VehicleRun:
+    """A vehicle graph's run: each corner's, and its body's ride (``vehicle.BODY_METRICS``, with a
+    body)."""
+
+    corners: dict[str, GraphRun]
+    body_metrics: dict[str, float]
+
+
 def run_vehicle_graph(
     corners: dict[str, Config],
+    body: Any = None,
     realtime: bool = False,
     single_process: bool = False,
     record: Path | None = None,
     progress: Progress | None = None,
-) -> dict[str, GraphRun]:
-    """A vehicle's corners as one graph (``run --vehicle``): each corner's five nodes under
+) -> VehicleRun:
+    """A vehicle's corners as one graph (``run --vehicle``): each corner's nodes under
     ``/CORNER``, the first corner's road the one ``/clock``, one monitor and one bag for them
-    all. Returns each corner's run; raises as :func:`run_graph`."""
+    all. With a ``body`` (``model.full_car.BodyParameters``) one ``full_car`` node under
+    ``/vehicle`` is every corner's plant. Raises as :func:`run_graph`."""
     names = list(corners)
+    ride: list[Any] = []
     runs = run_corners(
         [Corner(f"/{name}", corners[name], clock=name == names[0]) for name in names],
         VEHICLE_MONITOR_NAMESPACE,
@@ -838,8 +951,10 @@ def run_vehicle_graph(
         single_process,
         record,
         progress,
+        body=body,
+        ride=ride,
     )
-    return dict(zip(names, runs, strict=True))
+    return VehicleRun(dict(zip(names, runs, strict=True)), ride[0].metrics() if ride else {})
 
 
 def run_corners(
@@ -850,9 +965,12 @@ def run_corners(
     record: Path | None,
     progress: Progress | None,
     foxglove_port: int | None = None,
+    body: Any = None,
+    ride: list[Any] | None = None,
 ) -> list[GraphRun]:
     """Run the graphs of ``corners`` together to the end (the one of :func:`run_graph` and
-    :func:`run_vehicle_graph`), the run monitor under ``monitor_namespace``."""
+    :func:`run_vehicle_graph`), the run monitor under ``monitor_namespace``; with a ``body``, the
+    full car's ride goes into ``ride``."""
     with interruptible():
         apply_ros_environment()
         with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
@@ -860,6 +978,16 @@ def run_corners(
             for index, corner in enumerate(corners):
                 params_files.append(Path(scratch) / f"params_{index}.yaml")
                 params_files[-1].write_text(_plain_yaml(corner.config.to_params_file()))
+            vehicle_file = None
+            if body is not None:
+                from suspension_regen.nodes.full_car import write_vehicle_file
+
+                vehicle_file = Path(scratch) / "vehicle.yaml"
+                write_vehicle_file(
+                    vehicle_file,
+                    body,
+                    {c.namespace.strip("/"): c.config.to_params_file() for c in corners},
+                )
             return _run_corners(
                 corners,
                 params_files,
@@ -869,6 +997,9 @@ def run_corners(
                 record,
                 progress,
                 foxglove_port,
+                body,
+                vehicle_file,
+                ride if ride is not None else [],
             )
 
 
@@ -880,7 +1011,10 @@ def _run_corners(
     single_process: bool,
     record: Path | None,
     progress: Progress | None,
-    foxglove_port: int | None = None,
+    foxglove_port: int | None,
+    body: Any,
+    vehicle_file: Path | None,
+    ride: list[Any],
 ) -> list[GraphRun]:
     """:func:`run_corners` once its signal handlers and params file are in place: whatever
     happens from here on, every node is stopped and the bag closed before it returns or raises.
@@ -913,7 +1047,7 @@ def _run_corners(
             info = (
                 run_info(corners[0].config, corners[0].namespace)
                 if len(corners) == 1
-                else vehicle_run_info(corners)
+                else vehicle_run_info(corners, body)
             )
             recorder = BagWriter(record, info)
         executor = EventsExecutor(context=context)
@@ -931,9 +1065,15 @@ def _run_corners(
                     recorder,
                     local_bus=bus,
                     clock_from=None if corner.clock else clock_from,
+                    plant_node=None if body is None else f"{monitor_namespace}/full_car",
                 )
             )
         listen_to_diagnostics(monitor_node, monitors, recorder)
+        body_watch = None
+        if body is not None:
+            body_watch = BodyWatch(monitor_node, body, corners[0].config, recorder)
+            ride.append(body_watch.ride)
+        node_names = NODE_NAMES if body is None else PLANT_LESS_NODES
         if foxglove_port is not None:
             from suspension_regen.nodes.foxglove_bridge import embedded_bridge
 
@@ -957,10 +1097,28 @@ def _run_corners(
                         ),
                     )
                     for node_class in block_node_classes()
+                    if node_class.block in node_names
                 )
                 bus.attach(nodes[made])  # its resume timers on the corner's own clock
             else:
-                children.start(params_file, corner, realtime, len(corners) > 1)
+                children.start(params_file, corner, realtime, len(corners) > 1, node_names)
+        if vehicle_file is not None:
+            if single_process:
+                from suspension_regen.nodes.full_car import FullCarNode, RoutedBus
+
+                routed = RoutedBus(
+                    {corner.namespace: bus for corner, bus in zip(corners, buses, strict=True)}
+                )
+                nodes.append(
+                    FullCarNode(
+                        shared_values=corners[0].config.values,
+                        local_bus=routed,
+                        context=context,
+                        cli_args=full_car_arguments(params_files[0], vehicle_file),
+                    )
+                )
+            else:
+                children.start_full_car(params_files[0], vehicle_file)
         for node in nodes:
             executor.add_node(node)
         gc.freeze()  # what start-up built stays: full collections no longer pause the steps
@@ -968,7 +1126,9 @@ def _run_corners(
         started_at = 0.0
         checked_at = began
         with noted_only():
-            while not all(monitor.complete() for monitor in monitors):
+            while not all(monitor.complete() for monitor in monitors) or (
+                body_watch is not None and not body_watch.complete()
+            ):
                 if SIGNALLED.is_set():
                     raise KeyboardInterrupt
                 executor.spin_until_future_complete(tick, timeout_sec=0.05)
@@ -1011,6 +1171,12 @@ def _run_corners(
                                 f" {now - monitor.progress_at:.1f} s"
                             )
         wall_s = time.monotonic() - started_at
+        if body_watch is not None:
+            if body_watch.gaps:
+                raise GraphFault(
+                    f"messages were lost on the way to the run monitor: {body_watch.gaps[0]}"
+                )
+            body_watch.flush()
         outcomes = [
             GraphRun(
                 config=corner.config,
@@ -1113,7 +1279,7 @@ def _what_the_nodes_say(executor: Any, monitors: list[RunMonitor], tick: Any) ->
     return f"; /diagnostics: {said()}" if said() else ""
 
 
-def block_node_classes() -> list[type]:
+def block_node_classes() -> list[type[BlockNode]]:
     """The five block node classes, in the schema's node order."""
     from suspension_regen.nodes.active_controller import ActiveControllerNode
     from suspension_regen.nodes.linkage_generator import LinkageGeneratorNode
@@ -1131,4 +1297,4 @@ def block_node_classes() -> list[type]:
     return [classes[name] for name in NODE_NAMES]
 
 
-__all__ = ["GraphRun", "RunMonitor", "run_graph", "run_vehicle_graph"]
+__all__ = ["GraphRun", "RunMonitor", "VehicleRun", "run_graph", "run_vehicle_graph"]

@@ -117,13 +117,23 @@ def _corners_of(
     return {namespace: (namespace, config)}
 
 
+def _body_watch(run_info: dict[str, str] | None, config: Config) -> Any:
+    """What takes a full car's body accelerations from its bag (``None`` without a body)."""
+    if run_info is None or "body" not in run_info:
+        return None
+    from suspension_regen.model.full_car import BodyParameters
+    from suspension_regen.nodes.launcher import BodyWatch
+
+    return BodyWatch(None, BodyParameters(**yaml.safe_load(run_info["body"])), config, None)
+
+
 def _evaluate_bag(
     path: Path, config_path: Path | None, keep_trace: bool
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     from mcap.reader import make_reader
     from rclpy.serialization import deserialize_message
 
-    from suspension_regen.nodes.launcher import RunMonitor
+    from suspension_regen.nodes.launcher import VEHICLE_MONITOR_NAMESPACE, RunMonitor
 
     file = mcap_file(path)
     with open(file, "rb") as handle:
@@ -148,8 +158,13 @@ def _evaluate_bag(
             raise ConfigError(
                 "--plots: plots are drawn of one corner's bag; a vehicle's bag gives its metrics"
             )
+        plant_node = (
+            f"{VEHICLE_MONITOR_NAMESPACE}/full_car"
+            if run_info is not None and "body" in run_info
+            else None
+        )
         monitors = {
-            name: RunMonitor(None, config, namespace, keep_trace=keep_trace)
+            name: RunMonitor(None, config, namespace, keep_trace=keep_trace, plant_node=plant_node)
             for name, (namespace, config) in corners.items()
         }
         routes = {
@@ -157,10 +172,12 @@ def _evaluate_bag(
             for monitor in monitors.values()
             for topic in monitor.watched
         }
-        missing = sorted(set(routes) - topics)
+        body = _body_watch(run_info, next(iter(corners.values()))[1])
+        wanted = set(routes) | ({ifc.BODY_ACCEL.name} if body is not None else set())
+        missing = sorted(wanted - topics)
         if missing:
             raise BagError(f"{path}: the bag lacks topics the metrics need: {', '.join(missing)}")
-        needed = set(routes) | ({ifc.DIAGNOSTICS.name} & topics)
+        needed = wanted | ({ifc.DIAGNOSTICS.name} & topics)
         duration_s = max(config["sim.duration_s"] for _, config in corners.values())
         with Progress(duration_s, "evaluate") as progress:
             for _, channel, message in reader.iter_messages(topics=sorted(needed)):
@@ -168,6 +185,8 @@ def _evaluate_bag(
                     diagnostics = deserialize_message(message.data, ifc.DIAGNOSTICS.type)
                     for monitor in monitors.values():
                         monitor.feed_diagnostics(diagnostics)
+                elif body is not None and channel.topic == ifc.BODY_ACCEL.name:
+                    body.receive(message.data)
                 else:
                     monitor, name = routes[channel.topic]
                     monitor.feed(name, message.data)
@@ -176,7 +195,15 @@ def _evaluate_bag(
     if vehicle:
         from suspension_regen.vehicle import vehicle_metrics
 
-        return vehicle_metrics(results), {}
+        metrics = vehicle_metrics(results)
+        if body is not None:
+            if not body.complete() or body.gaps:
+                raise BagError(
+                    f"{path}: the recording stops short on {ifc.BODY_ACCEL.name} (a run cut off)"
+                )
+            body.flush()
+            metrics.update(body.ride.metrics())
+        return metrics, {}
     (monitor,) = monitors.values()
     return next(iter(results.values())), monitor.trace()
 

@@ -11,6 +11,7 @@ from mcap.reader import make_reader
 from test_cli import cli
 from test_graph import TIMEOUT_S, assert_metrics_equal
 
+from suspension_regen.config import default_config_path
 from suspension_regen.model.kinds import CORNERS
 from suspension_regen.vehicle import load_vehicle, simulate_vehicle
 
@@ -19,9 +20,20 @@ pytestmark = pytest.mark.graph
 DURATION_S = 1.0
 
 
-def vehicle_run(*args):
+def vehicle_run(*args, vehicle=None):
+    """``run --vehicle [FILE] --json ARGS``'s printed metrics."""
+    chosen = [] if vehicle is None else [str(vehicle)]
     done = subprocess.run(
-        [sys.executable, "-m", "suspension_regen.cli", "run", "--vehicle", "--json", *args],
+        [
+            sys.executable,
+            "-m",
+            "suspension_regen.cli",
+            "run",
+            "--vehicle",
+            *chosen,
+            "--json",
+            *args,
+        ],
         check=False,
         capture_output=True,
         text=True,
@@ -36,32 +48,46 @@ def offline():
     return simulate_vehicle(load_vehicle(None, [], DURATION_S)).metrics
 
 
+FULL_CAR = default_config_path("full_car.yaml")
+
+
+@pytest.fixture(scope="module")
+def offline_full_car():
+    return simulate_vehicle(load_vehicle(FULL_CAR, [], DURATION_S)).metrics
+
+
 def message_counts(bag):
     (file,) = glob.glob(f"{bag}/*.mcap")
     with open(file, "rb") as handle:
         summary = make_reader(handle).get_summary()
+    assert summary is not None and summary.statistics is not None
     return {
         summary.channels[channel].topic: count
         for channel, count in summary.statistics.channel_message_counts.items()
     }
 
 
-def test_a_vehicle_graph_equals_the_offline_vehicle_with_one_clock_in_one_bag(tmp_path, offline):
-    """One process per node (twenty), one monitor and recorder: the corners' own overrides (a
-    lighter rear body), the front left road's clock only, and a bag that evaluates to the run."""
+def test_a_full_car_graph_equals_the_offline_full_car_with_one_clock_in_one_bag(
+    tmp_path, offline_full_car
+):
+    """One process per node (sixteen corner nodes and the full car's), one monitor and recorder:
+    the body's ride and every corner's energy chain equal ``simulate --vehicle`` of the same file,
+    the front left road's clock is the only one, and the bag evaluates to the run."""
     bag = tmp_path / "vehicle"
-    graph = vehicle_run("--duration", str(DURATION_S), "--record", str(bag))
-    assert_metrics_equal(graph, offline)
-    assert graph["rear_left.rms_body_accel_mps2"] != graph["front_left.rms_body_accel_mps2"]
+    graph = vehicle_run("--duration", str(DURATION_S), "--record", str(bag), vehicle=FULL_CAR)
+    assert_metrics_equal(graph, offline_full_car)
+    assert graph["vehicle.rms_pitch_accel_radps2"] > 0.0
     counts = message_counts(bag)
     steps = round(DURATION_S * 1000)
     assert counts["/clock"] == steps + 1
+    assert counts["/vehicle/body/accel"] == steps
     for corner in CORNERS:
         assert counts[f"/{corner}/road/profile"] == steps + 1
+        assert counts[f"/{corner}/quarter_car/state"] == steps
         assert counts[f"/{corner}/storage/state"] == steps
     evaluated = cli("evaluate", str(bag), "--json")
     assert evaluated.returncode == 0, evaluated.stderr
-    assert_metrics_equal(json.loads(evaluated.stdout), offline, rel=1e-12)
+    assert_metrics_equal(json.loads(evaluated.stdout), offline_full_car, rel=1e-12)
     compared = cli("evaluate", str(bag), "--baseline", str(bag), "--json")
     assert compared.returncode == 0, compared.stderr
     ratios = json.loads(compared.stdout)["inhibition_ratio_pct"]
@@ -69,9 +95,16 @@ def test_a_vehicle_graph_equals_the_offline_vehicle_with_one_clock_in_one_bag(tm
     assert all(ratio == 0.0 for ratio in ratios.values())
 
 
-def test_a_vehicle_in_one_process_equals_the_offline_vehicle(offline):
+def test_a_vehicle_in_one_process_equals_the_offline_vehicle(offline, offline_full_car):
+    """Independent corners (the shipped vehicle), then the full car, each in one process."""
     assert_metrics_equal(
         vehicle_run("--single-process", "--duration", str(DURATION_S), "--no-record"), offline
+    )
+    assert_metrics_equal(
+        vehicle_run(
+            "--single-process", "--duration", str(DURATION_S), "--no-record", vehicle=FULL_CAR
+        ),
+        offline_full_car,
     )
 
 

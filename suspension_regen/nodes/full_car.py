@@ -1,0 +1,210 @@
+"""``full_car`` node: a vehicle's body and its four corners' plants (``model.full_car``).
+
+In a vehicle run with a body it takes the place of the corners' ``quarter_car`` nodes: step ``k``
+takes every corner's road at ``t_k`` and linkage force over step ``k - 1``, advances the full car
+from ``t_k-1`` to ``t_k`` under the four forces, and reports each corner's state at ``t_k`` on
+that corner's ``quarter_car/state`` and ``quarter_car/body_imu``, as a corner's own plant would,
+and the body's accelerations on ``/vehicle/body/accel``. So each corner's controller and energy
+chain run unchanged. Its final report carries each corner's plant ledger under the corner's
+name (``front_left.end_stop_j``).
+
+The body and the corners' plant keys come from the vehicle description the launcher writes
+(``vehicle_file``): the body's parameters and each corner's resolved config.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from rcl_interfaces.msg import ParameterDescriptor
+
+from suspension_regen.blocks import end_stops, quarter_car_parameters
+from suspension_regen.config import SCHEMA, Config, check_consistency, parse_params_document
+from suspension_regen.model.full_car import BodyParameters, FullCar
+from suspension_regen.model.kinds import CORNERS
+from suspension_regen.model.quarter_car import QuarterCarState
+from suspension_regen.nodes.block_node import (
+    TOPICS_BY_NAME,
+    BlockNode,
+    Input,
+    require_finite,
+    run_node,
+)
+from suspension_regen.nodes.interfaces import (
+    BODY_ACCEL,
+    BODY_IMU,
+    LINKAGE_FORCE,
+    PLANT_STATE,
+    ROAD_PROFILE,
+    Topic,
+    body_accel,
+    body_imu,
+    force_of,
+    plant_state,
+    road_profile_of,
+)
+
+NODE_NAME = "full_car"
+
+
+def corner_topic(corner: str, topic: Topic) -> Topic:
+    """``topic`` under a vehicle corner's namespace (its full name)."""
+    return dataclasses.replace(topic, name=f"/{corner}/{topic.name}")
+
+
+def write_vehicle_file(
+    path: Path, body: BodyParameters, corners: dict[str, dict[str, Any]]
+) -> None:
+    """The description a ``full_car`` node reads: the body and each corner's params mapping."""
+    document = {"body": dataclasses.asdict(body), "corners": corners}
+    path.write_text(yaml.safe_dump(document, sort_keys=False))
+
+
+def read_vehicle_file(path: Path) -> tuple[BodyParameters, list[Config]]:
+    """The body and the corners' configs (``kinds.CORNERS`` order) of a vehicle description."""
+    document = yaml.safe_load(path.read_text())
+    configs = []
+    for name in CORNERS:
+        values = {spec.key: spec.default for spec in SCHEMA}
+        values.update(parse_params_document(document["corners"][name], f"{path} ({name})"))
+        check_consistency(values)
+        configs.append(Config(values=values, source=f"{path} ({name})"))
+    return BodyParameters(**document["body"]), configs
+
+
+class RoutedBus:
+    """The corners' in-process buses seen as one: a full name ``/CORNER/TOPIC`` goes to that
+    corner's bus as ``TOPIC`` (a single-process vehicle's full car reads and writes four)."""
+
+    def __init__(self, buses: dict[str, Any]) -> None:
+        self.buses = buses
+
+    def _route(self, topic_name: str) -> tuple[Any, str]:
+        corner, name = topic_name.lstrip("/").split("/", 1)
+        return self.buses[f"/{corner}"], name
+
+    def subscribe(self, topic_name: str, reader: Any) -> None:
+        bus, name = self._route(topic_name)
+        bus.subscribe(name, reader)
+
+    def publish(self, topic_name: str, data: bytes) -> None:
+        if topic_name.startswith("/vehicle/"):
+            return
+        bus, name = self._route(topic_name)
+        bus.publish(name, data)
+
+    def drain(self) -> None:
+        for bus in self.buses.values():
+            bus.drain()
+
+
+class FullCarNode(BlockNode):
+    """The full car's plant for the four corners of a vehicle."""
+
+    block = NODE_NAME
+    inputs = (
+        *(Input(corner_topic(corner, ROAD_PROFILE)) for corner in CORNERS),
+        *(Input(corner_topic(corner, LINKAGE_FORCE), lag=1, first_step=1) for corner in CORNERS),
+    )
+    steps_past_the_run = 1
+
+    def __init__(self, **node_options: Any) -> None:
+        super().__init__(**node_options)
+        self.declare_parameter(
+            "vehicle_file",
+            "",
+            ParameterDescriptor(
+                description="The vehicle description the launcher wrote (body, corners)",
+                read_only=True,
+            ),
+        )
+        self.roads = [corner_topic(corner, ROAD_PROFILE).name for corner in CORNERS]
+        self.forces = [corner_topic(corner, LINKAGE_FORCE).name for corner in CORNERS]
+        self.states = [corner_topic(corner, PLANT_STATE) for corner in CORNERS]
+        self.imus = [corner_topic(corner, BODY_IMU) for corner in CORNERS]
+        for topic in (*self.states, *self.imus, BODY_ACCEL):
+            self.publisher(topic)
+        self.plant: FullCar | None = None
+        self.mechanical_input_j = np.zeros(len(CORNERS))
+        self._heights_m = np.zeros(len(CORNERS))
+        self._forces_n = np.zeros(len(CORNERS))
+
+    def configure(self, config: Config) -> None:
+        self.body, self.corner_configs = read_vehicle_file(
+            Path(str(self.get_parameter("vehicle_file").value))
+        )
+        self.params = [quarter_car_parameters(corner) for corner in self.corner_configs]
+
+    def is_ready(self) -> bool:
+        if self.config is None:
+            return False
+        if self.local_bus is not None:
+            return True
+        for topic_name, publisher in self._step_publishers.items():
+            relative = topic_name.split("/", 2)[-1]
+            readers = TOPICS_BY_NAME[relative].readers if relative in TOPICS_BY_NAME else ()
+            if publisher.get_subscription_count() < len(readers):
+                return False
+        return all(self.count_publishers(item.topic.name) > 0 for item in self.inputs)
+
+    def on_step(self, step: int, messages: dict[str, Any]) -> None:
+        heights = np.array([road_profile_of(messages[name])[1] for name in self.roads])
+        if self.plant is None:
+            self.plant = FullCar(
+                self.body,
+                self.params,
+                [end_stops(config) for config in self.corner_configs],
+                self.period_s,
+                heights,
+            )
+        else:
+            self._forces_n = np.array([force_of(messages[name]) for name in self.forces])
+            self.mechanical_input_j -= self.plant.advance(self._heights_m, heights, self._forces_n)
+        road_rates = (heights - self._heights_m) / self.period_s if step > 0 else heights * 0.0
+        self._heights_m = heights
+        if step >= self.run_steps:
+            return
+        observed = self.plant.observe(heights)
+        require_finite(*observed.ravel().tolist(), *self.plant.body_accel.tolist())
+        time_ns = self.time_ns(step)
+        for corner, params in enumerate(self.params):
+            state = QuarterCarState(*observed[corner].tolist())
+            self.send(
+                self.states[corner],
+                plant_state(
+                    time_ns,
+                    state,
+                    float(road_rates[corner]),
+                    params.body_mass_kg,
+                    params.wheel_mass_kg,
+                    float(self._forces_n[corner]),
+                ),
+            )
+            self.send(self.imus[corner], body_imu(time_ns, state.body_accel_mps2))
+        self.send(BODY_ACCEL, body_accel(time_ns, *self.plant.body_accel.tolist()))
+
+    def ledger_values(self) -> dict[str, str]:
+        values: dict[str, str] = {}
+        plant = self.plant
+        for index, corner in enumerate(CORNERS):
+            ledger = {
+                "mechanical_input_j": self.mechanical_input_j[index],
+                "air_time_s": 0.0 if plant is None else plant.air_time_s[index],
+                "end_stop_time_s": 0.0 if plant is None else plant.end_stop_time_s[index],
+                "end_stop_j": 0.0 if plant is None else plant.end_stop_j[index],
+            }
+            values.update({f"{corner}.{key}": repr(float(value)) for key, value in ledger.items()})
+        return values
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console entry point ``full_car``."""
+    return run_node(FullCarNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
