@@ -33,6 +33,7 @@ setup(
             "rectifier_supercap = suspension_regen.nodes.rectifier_supercap:main",
             "active_controller = suspension_regen.nodes.active_controller:main",
             "full_car = suspension_regen.nodes.full_car:main",
+            "shared_bus = suspension_regen.nodes.shared_bus:main",
             "foxglove_bridge = suspension_regen.nodes.foxglove_bridge:main",
         ],
     },

@@ -726,6 +726,7 @@ def _run_vehicle(args: argparse.Namespace) -> int:
                 single_process=args.single_process,
                 record=record,
                 progress=progress,
+                shared_bus=vehicle.shared_bus,
             )
     except GraphFault as fault:
         print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
@@ -735,7 +736,7 @@ def _run_vehicle(args: argparse.Namespace) -> int:
         return EXIT_INTERRUPTED
     facts = next(iter(run.corners.values())).facts
     metrics = vehicle_metrics({name: corner.metrics for name, corner in run.corners.items()})
-    _print_metrics({**metrics, **run.body_metrics, **facts}, args.json)
+    _print_metrics({**metrics, **run.vehicle_metrics, **facts}, args.json)
     if record is not None:
         print(f"recorded {record}", file=sys.stderr)
     return 0

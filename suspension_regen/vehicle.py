@@ -47,9 +47,14 @@ from suspension_regen.config import Config, default_config_path, resolve
 from suspension_regen.errors import ConfigError, DivergenceError
 from suspension_regen.metrics import MetricsAccumulator, flat_metrics
 from suspension_regen.model.arrays import FloatArray
-from suspension_regen.model.chain import MECHANICAL_INPUT_J, corner_chain_step
+from suspension_regen.model.chain import (
+    MECHANICAL_INPUT_J,
+    corner_chain_step,
+    corner_linkage_step,
+)
 from suspension_regen.model.comfort import WeightedRms
 from suspension_regen.model.energy import audit as energy_audit
+from suspension_regen.model.energy import harvester_terms, shared_bus_audit, storage_terms
 from suspension_regen.model.full_car import BodyParameters, FullCar
 from suspension_regen.model.harvester import OUTPUT_SLOTS
 from suspension_regen.model.kinds import (
@@ -58,6 +63,7 @@ from suspension_regen.model.kinds import (
     WHEELBASE_RANGE_M,
     ControllerMode,
 )
+from suspension_regen.model.storage import storage_step
 from suspension_regen.simulation import (
     BLOCK_STEPS,
     ENERGY_COLUMNS,
@@ -93,6 +99,9 @@ class Vehicle:
     body: BodyParameters | None = None
     """The rigid body that ties the corners together; ``None``: the corners ride independently,
     each on a quarter car's body."""
+    shared_bus: bool = False
+    """One storage bus (the car's supercapacitor, the corner config's ``rectifier_supercap``)
+    for every corner, instead of one each."""
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):
@@ -134,6 +143,8 @@ def _number(
     return float(value)
 
 
+STORAGE_BUSES = ("per_corner", "shared")
+"""A vehicle file's ``storage_bus``: one bus per corner (the default) or one for the car."""
 BODY_KEYS = {
     "mass_kg": ((200.0, 5000.0), "kg"),
     "pitch_inertia_kg_m2": ((50.0, 20000.0), "kg m^2"),
@@ -203,15 +214,26 @@ def load_vehicle(
             f"vehicle file {str(where)!r}: give one mapping `vehicle:` with corner_config,"
             " wheelbase_m, track_width_m and corners"
         )
-    unknown = set(section) - {"corner_config", "wheelbase_m", "track_width_m", "corners", "body"}
+    allowed = ("corner_config", "wheelbase_m", "track_width_m", "corners", "body", "storage_bus")
+    unknown = set(section) - set(allowed)
     if unknown:
         raise ConfigError(
-            f"vehicle.{sorted(unknown)[0]}: unknown key; allowed: corner_config, wheelbase_m,"
-            " track_width_m, corners, body"
+            f"vehicle.{sorted(unknown)[0]}: unknown key; allowed: {', '.join(allowed)}"
         )
     wheelbase = _number(section, "wheelbase_m", WHEELBASE_RANGE_M)
     track = _number(section, "track_width_m", TRACK_WIDTH_RANGE_M)
     body = _body(section["body"], wheelbase, track) if "body" in section else None
+    storage_bus = section.get("storage_bus", STORAGE_BUSES[0])
+    if storage_bus not in STORAGE_BUSES:
+        raise ConfigError(
+            f"vehicle.storage_bus: {storage_bus!r}; allowed: {', '.join(STORAGE_BUSES)}"
+        )
+    shared_bus = storage_bus == "shared"
+    if shared_bus and body is None:
+        raise ConfigError(
+            "vehicle.storage_bus: 'shared' ties the corners together through the bus; give the"
+            " vehicle a body (vehicle.body) or one bus per corner"
+        )
     corners = section.get("corners")
     if not isinstance(corners, dict) or set(corners) != set(CORNERS):
         named = sorted(corners) if isinstance(corners, dict) else corners
@@ -230,6 +252,12 @@ def load_vehicle(
             raise ConfigError(
                 f"vehicle.corners.{name}.{road_keys[0]}: the road is the vehicle's; set it in"
                 " the corner config or with --set for every corner"
+            )
+        bus_keys = sorted(key for key in own if str(key).startswith("rectifier_supercap."))
+        if shared_bus and bus_keys:
+            raise ConfigError(
+                f"vehicle.corners.{name}.{bus_keys[0]}: the shared bus is the corner config's;"
+                " set it there or with --set"
             )
         if body is not None and "quarter_car.body_mass_kg" in own:
             raise ConfigError(
@@ -256,7 +284,7 @@ def load_vehicle(
             f"road_profile.profile: {road['road_profile.profile']!r}; a vehicle drives an"
             " iso8608 road (its two tracks)"
         )
-    return Vehicle(wheelbase, track, resolved, body)
+    return Vehicle(wheelbase, track, resolved, body, shared_bus)
 
 
 def _yaml_value(value: Any) -> str:
@@ -364,8 +392,13 @@ def simulate_full_car(vehicle: Vehicle) -> VehicleResult:
         dt,
         np.array([sample[2] for sample in samples]),
     )
+    shared = build_storage(first) if vehicle.shared_bus else None
     chains = [
-        (build_controller(config), build_harvester(config), build_storage(config))
+        (
+            build_controller(config),
+            build_harvester(config),
+            build_storage(config) if shared is None else shared,
+        )
         for config in configs
     ]
     accumulators = [MetricsAccumulator(config) for config in configs]
@@ -386,29 +419,39 @@ def simulate_full_car(vehicle: Vehicle) -> VehicleResult:
                 heights = np.array([sample[2] for sample in samples])
                 states = plant.observe(heights)
                 body_accel[index] = plant.body_accel
+                charge_c = square_a2s = 0.0
                 for corner, (controller, harvester, storage) in enumerate(chains):
-                    row = tables[corner][index]
-                    forces[corner] = (
-                        corner_chain_step(
-                            controller.state,
-                            controller.kernel_params,
-                            harvester.state,
-                            harvester.kernel_params,
-                            harvester.generator.current_state,
-                            harvester.ledger.electrical.values,
-                            harvester.generator.kernel_params,
-                            storage.state,
-                            storage.kernel_params,
-                            states[corner],
-                            harvest,
-                            bus,
-                            row[len(PLANT_COLUMNS) :],
-                            dt,
-                            records[corner],
-                        )
-                        if with_chain[corner]
-                        else 0.0
+                    energy = tables[corner][index][len(PLANT_COLUMNS) :]
+                    forces[corner] = 0.0
+                    if not with_chain[corner]:
+                        continue
+                    blocks = (
+                        controller.state,
+                        controller.kernel_params,
+                        harvester.state,
+                        harvester.kernel_params,
+                        harvester.generator.current_state,
+                        harvester.ledger.electrical.values,
+                        harvester.generator.kernel_params,
+                        storage.state,
+                        storage.kernel_params,
+                        states[corner],
+                        harvest,
                     )
+                    if shared is None:
+                        forces[corner] = corner_chain_step(
+                            *blocks, bus, energy, dt, records[corner]
+                        )
+                    else:
+                        forces[corner] = corner_linkage_step(*blocks, energy, dt, records[corner])
+                        charge_c += harvest[9]
+                        square_a2s += harvest[10]
+                if shared is not None:
+                    storage_step(shared.state, shared.kernel_params, charge_c, square_a2s, bus)
+                    for corner in range(len(CORNERS)):
+                        if with_chain[corner]:
+                            energy = tables[corner][index][len(PLANT_COLUMNS) :]
+                            energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
                 works = plant.advance(heights, np.array([sample[2] for sample in upcoming]), forces)
                 for corner in range(len(CORNERS)):
                     row = tables[corner][index]
@@ -434,7 +477,9 @@ def simulate_full_car(vehicle: Vehicle) -> VehicleResult:
     for corner, name in enumerate(CORNERS):
         _, harvester, storage = chains[corner]
         audit = (
-            energy_audit(
+            None
+            if shared is not None
+            else energy_audit(
                 float(records[corner][MECHANICAL_INPUT_J]),
                 harvester.ledger,
                 storage.ledger,
@@ -449,6 +494,20 @@ def simulate_full_car(vehicle: Vehicle) -> VehicleResult:
             audit, float(plant.air_time_s[corner]), float(plant.end_stop_time_s[corner])
         )
     metrics = vehicle_metrics(corner_metrics)
+    if shared is not None:
+        ledgers = [chains[corner][1].ledger for corner in range(len(CORNERS))]
+        vehicle_audit = shared_bus_audit(
+            [float(record[MECHANICAL_INPUT_J]) for record in records],
+            [harvester_terms(ledger) for ledger in ledgers],
+            [float(value) for value in plant.end_stop_j],
+            storage_terms(shared.ledger),
+            steps,
+            sum(ledger.engaged_steps for ledger in ledgers),
+            sum(ledger.end_stop_steps for ledger in ledgers),
+            max(ledger.peak_dc_current_a for ledger in ledgers),
+            shared.capacitor_voltage_v,
+        )
+        metrics["vehicle.energy_balance_error"] = vehicle_audit.relative_error
     metrics.update(ride.metrics())
     return VehicleResult({}, metrics)
 

@@ -3,6 +3,7 @@ files."""
 
 import dataclasses
 import json
+import re
 
 import numpy as np
 import pytest
@@ -211,3 +212,62 @@ def test_the_shipped_full_car_rides_in_heave_pitch_and_roll_and_its_audit_closes
     for key in BODY_METRICS:
         assert 0.0 < metrics[f"vehicle.{key}"] < 10.0, key
     assert metrics["vehicle.rms_weighted_seat_accel_mps2"] < metrics["vehicle.rms_seat_accel_mps2"]
+
+
+def shared_bus_file(tmp_path):
+    """The shipped full car on one shared bus."""
+    text = default_config_path("full_car.yaml").read_text()
+    text = text.replace("  corners:\n", "  storage_bus: shared\n  corners:\n")
+    text = text.replace("corner_config: default.yaml", f"corner_config: {default_config_path()}")
+    path = tmp_path / "shared.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_one_shared_bus_takes_every_corners_charge_and_the_vehicles_audit_closes(tmp_path):
+    """One supercapacitor for the car: the whole vehicle's audit (every corner's linkage and the
+    bus once) within 1 % on a rough road; no corner has an audit of its own; the bus charges from
+    four corners, so it ends higher than a corner's own bus."""
+    road = ["road_profile.grade=C", "road_profile.speed_kmh=60"]
+    shared = simulate_vehicle(load_vehicle(shared_bus_file(tmp_path), road, 3.0)).metrics
+    separate = simulate_vehicle(
+        load_vehicle(default_config_path("full_car.yaml"), road, 3.0)
+    ).metrics
+    assert shared["vehicle.energy_balance_error"] < 0.01
+    assert not any(f"{name}.energy_balance_error" in shared for name in CORNERS)
+    assert shared["vehicle.harvested_energy_j"] > 0.0
+    assert shared["vehicle.harvested_energy_j"] != pytest.approx(
+        separate["vehicle.harvested_energy_j"], rel=1e-6
+    )
+
+
+@pytest.mark.parametrize(
+    ("edit", "says"),
+    [
+        (
+            lambda text: re.sub(r"  body:\n(    .*\n)+", "  storage_bus: shared\n", text),
+            "vehicle.storage_bus: 'shared' ties the corners together through the bus; give the"
+            " vehicle a body",
+        ),
+        (
+            lambda text: text.replace("  corners:\n", "  storage_bus: pooled\n  corners:\n"),
+            "vehicle.storage_bus: 'pooled'; allowed: per_corner, shared",
+        ),
+        (
+            lambda text: text.replace(
+                "  corners:\n", "  storage_bus: shared\n  corners:\n"
+            ).replace("rear_left: {}", "rear_left: {rectifier_supercap.capacitance_f: 5.0}"),
+            "vehicle.corners.rear_left.rectifier_supercap.capacitance_f: the shared bus is the"
+            " corner config's",
+        ),
+    ],
+    ids=["shared without a body", "unknown bus", "a corner's own bus key"],
+)
+def test_a_bad_storage_bus_is_one_line_and_exit_2(tmp_path, edit, says):
+    text = default_config_path("full_car.yaml").read_text()
+    text = text.replace("corner_config: default.yaml", f"corner_config: {default_config_path()}")
+    path = tmp_path / "bad.yaml"
+    path.write_text(edit(text))
+    done = cli("simulate", "--vehicle", str(path), "--duration", "1")
+    assert done.returncode == 2
+    assert done.stderr.count("\n") == 1 and says in done.stderr, done.stderr

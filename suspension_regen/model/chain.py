@@ -42,7 +42,7 @@ linkage (the energy audit's input), and whether a step's state was no longer fin
 
 
 @kernel
-def corner_chain_step(
+def corner_linkage_step(
     controller_s: FloatArray,
     controller_k: FloatArray,
     harvester_s: FloatArray,
@@ -54,15 +54,14 @@ def corner_chain_step(
     storage_q: FloatArray,
     state: FloatArray,
     harvest: FloatArray,
-    bus: FloatArray,
     energy: FloatArray,
     period: float,
     record: FloatArray,
 ) -> float:
-    """One corner's energy chain in one step, from the plant's observed ``state``: the
-    controller's command, the linkage-generator's response, the bus taking its charge; writes the
-    step's energy columns into ``energy`` and returns the linkage's force on the plant. The one
-    composition of a corner's chain, for a quarter car's loop and a vehicle's."""
+    """One corner's controller and linkage-generator in one step, from the plant's observed
+    ``state`` and the bus as it stood after the previous step: the linkage's output in
+    ``harvest``, the step's energy columns but the bus's into ``energy``; returns the linkage's
+    force on the plant."""
     record[AT_BLOCK] = CONTROLLER_BLOCK
     command, drive = controller_step(
         controller_s, controller_k, state[0], state[1], state[6], state[7], storage_s[0]
@@ -84,16 +83,57 @@ def corner_chain_step(
         drive,
         harvest,
     )
-    record[AT_BLOCK] = STORAGE_BLOCK
-    storage_step(storage_s, storage_q, harvest[9], harvest[10], bus)
     energy[0], energy[1] = command, drive
     energy[2:11] = harvest[:9]
     energy[11], energy[12], energy[13] = harvest[14], harvest[15], harvest[16]
     energy[14] = harvest[11]
     energy[15] = harvest[12] / period
     energy[16] = harvest[13] / period
-    energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
     return float(harvest[0])
+
+
+@kernel
+def corner_chain_step(
+    controller_s: FloatArray,
+    controller_k: FloatArray,
+    harvester_s: FloatArray,
+    harvester_p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    generator_p: FloatArray,
+    storage_s: FloatArray,
+    storage_q: FloatArray,
+    state: FloatArray,
+    harvest: FloatArray,
+    bus: FloatArray,
+    energy: FloatArray,
+    period: float,
+    record: FloatArray,
+) -> float:
+    """One corner's energy chain in one step (:func:`corner_linkage_step`, then the bus taking
+    the linkage's charge); writes the step's energy columns into ``energy`` and returns the
+    linkage's force on the plant. The one composition of a corner's chain, for a quarter car's
+    loop and a vehicle's."""
+    force = corner_linkage_step(
+        controller_s,
+        controller_k,
+        harvester_s,
+        harvester_p,
+        currents,
+        tally,
+        generator_p,
+        storage_s,
+        storage_q,
+        state,
+        harvest,
+        energy,
+        period,
+        record,
+    )
+    record[AT_BLOCK] = STORAGE_BLOCK
+    storage_step(storage_s, storage_q, harvest[9], harvest[10], bus)
+    energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
+    return force
 
 
 @kernel

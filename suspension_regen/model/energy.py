@@ -102,6 +102,38 @@ def with_stops(
     return mechanical_input_j + stops_j, {**terms_j, "end_stop_j": terms_j["end_stop_j"] + stops_j}
 
 
+def shared_bus_audit(
+    corner_inputs_j: list[float],
+    corner_terms_j: list[dict[str, float]],
+    corner_stops_j: list[float],
+    storage_terms_j: dict[str, float],
+    steps: int,
+    engaged_steps: int,
+    end_stop_steps: int,
+    peak_dc_current_a: float,
+    final_capacitor_voltage_v: float,
+) -> EnergyAudit:
+    """A vehicle's audit on one shared bus: what every corner's linkage and bump stops took from
+    the plant against every corner's linkage terms and the bus's terms once (a corner alone has
+    no audit there: the bus is every corner's)."""
+    terms: dict[str, float] = {}
+    for corner in corner_terms_j:
+        for key, value in corner.items():
+            terms[key] = terms.get(key, 0.0) + value
+    total_input, terms = with_stops(
+        sum(corner_inputs_j), {**terms, **storage_terms_j}, sum(corner_stops_j)
+    )
+    return EnergyAudit(
+        total_input,
+        terms,
+        steps=steps,
+        engaged_steps=engaged_steps,
+        end_stop_steps=end_stop_steps,
+        peak_dc_current_a=peak_dc_current_a,
+        final_capacitor_voltage_v=final_capacitor_voltage_v,
+    )
+
+
 def audit(
     mechanical_input_j: float,
     harvester: HarvesterLedger,

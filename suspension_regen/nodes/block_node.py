@@ -421,7 +421,7 @@ class BlockNode(Node):
         if self.local_bus is not None:
             return True
         for topic_name, publisher in self._step_publishers.items():
-            if publisher.get_subscription_count() < len(TOPICS_BY_NAME[topic_name].readers):
+            if publisher.get_subscription_count() < len(_readers(topic_name)):
                 return False
         return all(self.count_publishers(item.topic.name) > 0 for item in self.inputs)
 
@@ -595,6 +595,13 @@ class BlockNode(Node):
             if needed is not None and needed not in self._buffers[item.topic.name]:
                 return item.topic
         return None
+
+
+def _readers(topic_name: str) -> tuple[str, ...]:
+    """The graph's readers of a step topic, by its name or its full name under a vehicle's
+    corner (``/front_left/quarter_car/state``)."""
+    topic = TOPICS_BY_NAME.get(topic_name) or TOPICS_BY_NAME.get(topic_name.split("/", 2)[-1])
+    return () if topic is None else topic.readers
 
 
 def _params_file_values(arguments: list[str]) -> dict[str, Value]:

@@ -27,13 +27,7 @@ from suspension_regen.config import SCHEMA, Config, check_consistency, parse_par
 from suspension_regen.model.full_car import BodyParameters, FullCar
 from suspension_regen.model.kinds import CORNERS
 from suspension_regen.model.quarter_car import QuarterCarState
-from suspension_regen.nodes.block_node import (
-    TOPICS_BY_NAME,
-    BlockNode,
-    Input,
-    require_finite,
-    run_node,
-)
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     BODY_ACCEL,
     BODY_IMU,
@@ -138,18 +132,6 @@ class FullCarNode(BlockNode):
             Path(str(self.get_parameter("vehicle_file").value))
         )
         self.params = [quarter_car_parameters(corner) for corner in self.corner_configs]
-
-    def is_ready(self) -> bool:
-        if self.config is None:
-            return False
-        if self.local_bus is not None:
-            return True
-        for topic_name, publisher in self._step_publishers.items():
-            relative = topic_name.split("/", 2)[-1]
-            readers = TOPICS_BY_NAME[relative].readers if relative in TOPICS_BY_NAME else ()
-            if publisher.get_subscription_count() < len(readers):
-                return False
-        return all(self.count_publishers(item.topic.name) > 0 for item in self.inputs)
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         heights = np.array([road_profile_of(messages[name])[1] for name in self.roads])

@@ -45,6 +45,7 @@ from suspension_regen.model.energy import (
     STORAGE_TERMS,
     EnergyAudit,
     harvester_term_names,
+    shared_bus_audit,
     with_stops,
 )
 from suspension_regen.model.kinds import ControllerMode, Drive
@@ -140,15 +141,16 @@ class RunMonitor:
         keep_trace: bool = False,
         local_bus: Any = None,
         clock_from: str | None = None,
-        plant_node: str | None = None,
+        stand_ins: Mapping[str, str] | None = None,
     ) -> None:
         """``keep_trace``: also keep every step's signals (memory grows with the run), for
         plots; the metrics never need them. ``clock_from``: the full name of the road that
         publishes this run's ``/clock`` when it is another corner's (a vehicle's): this monitor
         then neither takes nor records ``/clock``. ``/diagnostics`` reaches the monitors of a run
-        through :func:`listen_to_diagnostics`. ``plant_node``: the full name of the node that steps
-        this corner's plant when it is not the corner's own ``quarter_car`` (a vehicle's
-        ``full_car``, whose reports carry each corner's ledger under the corner's name).
+        through :func:`listen_to_diagnostics`. ``stand_ins``: for a node of the corner's own
+        names, the full name of the vehicle's node that does its part instead (``quarter_car``:
+        ``/vehicle/full_car``, whose reports carry each corner's ledger under the corner's name;
+        ``rectifier_supercap``: the shared bus, which leaves the audit to the whole vehicle).
         """
         self.node = node
         self.recorder = recorder
@@ -187,7 +189,8 @@ class RunMonitor:
         """Handed every step message the monitor takes, with its topic's full name (the Foxglove
         bridge of ``run --foxglove``)."""
         self.clock_from = clock_from or f"{self.namespace}/road_profile"
-        self.plant_node = plant_node
+        self.stand_ins = {full: own for own, full in (stand_ins or {}).items()}
+        self.shared_storage = "rectifier_supercap" in (stand_ins or {})
         self.watched = (
             tuple(handlers)
             if recorder is None
@@ -367,13 +370,14 @@ class RunMonitor:
         own = self.namespace.strip("/") + "."
         for status in message.status:
             level = status.level[0] if isinstance(status.level, bytes) else int(status.level)
-            if status.name == self.plant_node:
+            stands_for = self.stand_ins.get(status.name)
+            if stands_for is not None:
                 values = {
                     kv.key.removeprefix(own): kv.value
                     for kv in status.values
                     if kv.key.startswith(own) or "." not in kv.key
                 }
-                self.reports["quarter_car"] = NodeReport(level, status.message, values)
+                self.reports[stands_for] = NodeReport(level, status.message, values)
                 continue
             if status.name.rsplit("/", 1)[0] != self.namespace:
                 continue
@@ -534,6 +538,7 @@ class RunMonitor:
         if (
             self.config["active_controller.mode"] == ControllerMode.PASSIVE
             or not self.has_ledgers()
+            or self.shared_storage
         ):
             return None
         linkage = self.reports["linkage_generator"].values
@@ -613,10 +618,6 @@ metrics; the last four only for ``--realtime``.
 """
 
 
-PLANT_LESS_NODES = tuple(name for name in NODE_NAMES if name != "quarter_car")
-"""A full car's corner's nodes: its plant is the vehicle's ``full_car`` node."""
-
-
 class BodyWatch:
     """Takes (and records) a full car's ``/vehicle/body/accel`` into its ride metrics."""
 
@@ -655,6 +656,31 @@ class BodyWatch:
 
     def complete(self) -> bool:
         return self.count >= self.steps
+
+
+def shared_bus_metrics(monitors: list[RunMonitor]) -> dict[str, float]:
+    """A shared bus's whole-vehicle audit from the corners' final reports (``{}`` until every
+    corner's nodes have reported their ledgers)."""
+    if not all(monitor.has_ledgers() for monitor in monitors):
+        return {}
+    chains = [m for m in monitors if m.config["active_controller.mode"] != ControllerMode.PASSIVE]
+    if not chains:
+        return {}
+    linkages = [monitor.reports["linkage_generator"].values for monitor in chains]
+    plants = [monitor.reports["quarter_car"].values for monitor in chains]
+    storage = chains[0].reports["rectifier_supercap"].values
+    audit = shared_bus_audit(
+        [float(plant["mechanical_input_j"]) for plant in plants],
+        [{key: float(linkage[key]) for key in harvester_term_names()} for linkage in linkages],
+        [float(plant["end_stop_j"]) for plant in plants],
+        {key: float(storage[key]) for key in STORAGE_TERMS},
+        chains[0].steps,
+        sum(int(linkage["engaged_steps"]) for linkage in linkages),
+        sum(int(linkage["end_stop_steps"]) for linkage in linkages),
+        max(float(linkage["peak_dc_current_a"]) for linkage in linkages),
+        float(storage["final_capacitor_voltage_v"]),
+    )
+    return {"vehicle.energy_balance_error": audit.relative_error}
 
 
 def listen_to_diagnostics(node: Any, monitors: list[RunMonitor], recorder: Any) -> None:
@@ -742,17 +768,16 @@ def node_command(
     ]
 
 
-def full_car_arguments(params_file: Path, vehicle_file: Path) -> list[str]:
-    """The ROS arguments of a vehicle's ``full_car`` node."""
-    return [
+def vehicle_node_arguments(params_file: Path, vehicle_file: Path | None = None) -> list[str]:
+    """The ROS arguments of a node of the whole vehicle (the full car's: with its description)."""
+    arguments = [
         "--ros-args",
         "--params-file",
         str(params_file),
         "-r",
         f"__ns:={VEHICLE_MONITOR_NAMESPACE}",
-        "-p",
-        f"vehicle_file:={vehicle_file}",
     ]
+    return arguments + ([] if vehicle_file is None else ["-p", f"vehicle_file:={vehicle_file}"])
 
 
 @dataclass(frozen=True)
@@ -793,14 +818,17 @@ class _Children:
                 preexec_fn=_prepare_child,  # noqa: PLW1509 - no locks taken
             )
 
-    def start_full_car(self, params_file: Path, vehicle_file: Path) -> None:
-        """Start a vehicle's ``full_car`` node, the plant of its four corners."""
-        self.processes[f"{VEHICLE_MONITOR_NAMESPACE}/full_car"] = subprocess.Popen(
+    def start_vehicle_node(
+        self, module: str, params_file: Path, vehicle_file: Path | None = None
+    ) -> None:
+        """Start a node of the whole vehicle under ``/vehicle`` (``full_car``: the plant of its
+        four corners; ``shared_bus``: their one bus)."""
+        self.processes[f"{VEHICLE_MONITOR_NAMESPACE}/{module}"] = subprocess.Popen(
             [
                 sys.executable,
                 "-m",
-                "suspension_regen.nodes.full_car",
-                *full_car_arguments(params_file, vehicle_file),
+                f"suspension_regen.nodes.{module}",
+                *vehicle_node_arguments(params_file, vehicle_file),
             ],
             env=ros_environment(),
             stdin=subprocess.DEVNULL,
@@ -866,13 +894,17 @@ def run_info(config: Config, namespace: str) -> dict[str, str]:
     }
 
 
-def vehicle_run_info(corners: list[Corner], body: Any = None) -> dict[str, str]:
+def vehicle_run_info(
+    corners: list[Corner], body: Any = None, shared_bus: bool = False
+) -> dict[str, str]:
     """A vehicle recording's run info: the first corner's, as for one corner (so that tools that
     read one corner find it), under ``vehicle`` every corner's namespace and config, and under
-    ``body`` the full car's body (when it has one)."""
+    ``body`` the full car's body (when it has one), ``storage_bus: shared`` for one bus."""
     info = run_info(corners[0].config, corners[0].namespace)
     if body is not None:
         info["body"] = _plain_yaml(dataclasses.asdict(body))
+    if shared_bus:
+        info["storage_bus"] = "shared"
     info["vehicle"] = _plain_yaml(
         {
             corner.namespace.strip("/"): {
@@ -927,7 +959,8 @@ class VehicleRun:
     body)."""
 
     corners: dict[str, GraphRun]
-    body_metrics: dict[str, float]
+    vehicle_metrics: dict[str, float]
+    """The body's ride, and a shared bus's whole-vehicle audit."""
 
 
 def run_vehicle_graph(
@@ -937,13 +970,16 @@ def run_vehicle_graph(
     single_process: bool = False,
     record: Path | None = None,
     progress: Progress | None = None,
+    shared_bus: bool = False,
 ) -> VehicleRun:
     """A vehicle's corners as one graph (``run --vehicle``): each corner's nodes under
     ``/CORNER``, the first corner's road the one ``/clock``, one monitor and one bag for them
     all. With a ``body`` (``model.full_car.BodyParameters``) one ``full_car`` node under
-    ``/vehicle`` is every corner's plant. Raises as :func:`run_graph`."""
+    ``/vehicle`` is every corner's plant, and with ``shared_bus`` one ``rectifier_supercap``
+    there is every corner's bus (the audit then the whole vehicle's). Raises as
+    :func:`run_graph`."""
     names = list(corners)
-    ride: list[Any] = []
+    vehicle_metrics: dict[str, float] = {}
     runs = run_corners(
         [Corner(f"/{name}", corners[name], clock=name == names[0]) for name in names],
         VEHICLE_MONITOR_NAMESPACE,
@@ -952,9 +988,10 @@ def run_vehicle_graph(
         record,
         progress,
         body=body,
-        ride=ride,
+        vehicle_metrics=vehicle_metrics,
+        shared_bus=shared_bus,
     )
-    return VehicleRun(dict(zip(names, runs, strict=True)), ride[0].metrics() if ride else {})
+    return VehicleRun(dict(zip(names, runs, strict=True)), vehicle_metrics)
 
 
 def run_corners(
@@ -966,11 +1003,12 @@ def run_corners(
     progress: Progress | None,
     foxglove_port: int | None = None,
     body: Any = None,
-    ride: list[Any] | None = None,
+    vehicle_metrics: dict[str, float] | None = None,
+    shared_bus: bool = False,
 ) -> list[GraphRun]:
     """Run the graphs of ``corners`` together to the end (the one of :func:`run_graph` and
-    :func:`run_vehicle_graph`), the run monitor under ``monitor_namespace``; with a ``body``, the
-    full car's ride goes into ``ride``."""
+    :func:`run_vehicle_graph`), the run monitor under ``monitor_namespace``; what only the whole
+    vehicle has (a body's ride, a shared bus's audit) goes into ``vehicle_metrics``."""
     with interruptible():
         apply_ros_environment()
         with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
@@ -999,7 +1037,8 @@ def run_corners(
                 foxglove_port,
                 body,
                 vehicle_file,
-                ride if ride is not None else [],
+                vehicle_metrics if vehicle_metrics is not None else {},
+                shared_bus,
             )
 
 
@@ -1014,7 +1053,8 @@ def _run_corners(
     foxglove_port: int | None,
     body: Any,
     vehicle_file: Path | None,
-    ride: list[Any],
+    vehicle_metrics: dict[str, float],
+    shared_bus: bool,
 ) -> list[GraphRun]:
     """:func:`run_corners` once its signal handlers and params file are in place: whatever
     happens from here on, every node is stopped and the bag closed before it returns or raises.
@@ -1037,6 +1077,12 @@ def _run_corners(
     tick = Future()
     beside = contextlib.ExitStack()
     monitors: list[RunMonitor] = []
+    stand_ins = {}
+    if body is not None:
+        stand_ins["quarter_car"] = f"{monitor_namespace}/full_car"
+    if shared_bus:
+        stand_ins["rectifier_supercap"] = f"{monitor_namespace}/rectifier_supercap"
+    node_names = tuple(name for name in NODE_NAMES if name not in stand_ins)
     try:
         rclpy.init(
             args=["suspension-regen"],
@@ -1047,7 +1093,7 @@ def _run_corners(
             info = (
                 run_info(corners[0].config, corners[0].namespace)
                 if len(corners) == 1
-                else vehicle_run_info(corners, body)
+                else vehicle_run_info(corners, body, shared_bus)
             )
             recorder = BagWriter(record, info)
         executor = EventsExecutor(context=context)
@@ -1065,15 +1111,13 @@ def _run_corners(
                     recorder,
                     local_bus=bus,
                     clock_from=None if corner.clock else clock_from,
-                    plant_node=None if body is None else f"{monitor_namespace}/full_car",
+                    stand_ins=stand_ins,
                 )
             )
         listen_to_diagnostics(monitor_node, monitors, recorder)
         body_watch = None
         if body is not None:
             body_watch = BodyWatch(monitor_node, body, corners[0].config, recorder)
-            ride.append(body_watch.ride)
-        node_names = NODE_NAMES if body is None else PLANT_LESS_NODES
         if foxglove_port is not None:
             from suspension_regen.nodes.foxglove_bridge import embedded_bridge
 
@@ -1102,23 +1146,39 @@ def _run_corners(
                 bus.attach(nodes[made])  # its resume timers on the corner's own clock
             else:
                 children.start(params_file, corner, realtime, len(corners) > 1, node_names)
+        from suspension_regen.nodes.full_car import RoutedBus
+
+        routed = RoutedBus(
+            {corner.namespace: bus for corner, bus in zip(corners, buses, strict=True)}
+        )
         if vehicle_file is not None:
             if single_process:
-                from suspension_regen.nodes.full_car import FullCarNode, RoutedBus
+                from suspension_regen.nodes.full_car import FullCarNode
 
-                routed = RoutedBus(
-                    {corner.namespace: bus for corner, bus in zip(corners, buses, strict=True)}
-                )
                 nodes.append(
                     FullCarNode(
                         shared_values=corners[0].config.values,
                         local_bus=routed,
                         context=context,
-                        cli_args=full_car_arguments(params_files[0], vehicle_file),
+                        cli_args=vehicle_node_arguments(params_files[0], vehicle_file),
                     )
                 )
             else:
-                children.start_full_car(params_files[0], vehicle_file)
+                children.start_vehicle_node("full_car", params_files[0], vehicle_file)
+        if shared_bus:
+            if single_process:
+                from suspension_regen.nodes.shared_bus import SharedBusNode
+
+                nodes.append(
+                    SharedBusNode(
+                        shared_values=corners[0].config.values,
+                        local_bus=routed,
+                        context=context,
+                        cli_args=vehicle_node_arguments(params_files[0]),
+                    )
+                )
+            else:
+                children.start_vehicle_node("shared_bus", params_files[0])
         for node in nodes:
             executor.add_node(node)
         gc.freeze()  # what start-up built stays: full collections no longer pause the steps
@@ -1177,6 +1237,9 @@ def _run_corners(
                     f"messages were lost on the way to the run monitor: {body_watch.gaps[0]}"
                 )
             body_watch.flush()
+            vehicle_metrics.update(body_watch.ride.metrics())
+        if shared_bus:
+            vehicle_metrics.update(shared_bus_metrics(monitors))
         outcomes = [
             GraphRun(
                 config=corner.config,

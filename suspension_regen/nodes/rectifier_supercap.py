@@ -25,6 +25,7 @@ from suspension_regen.nodes.interfaces import (
     STORAGE_STATE,
     StorageBus,
     StorageState,
+    Topic,
     dc_output_of,
     storage_bus,
     storage_state,
@@ -38,12 +39,15 @@ class RectifierSupercapNode(BlockNode):
 
     block = "rectifier_supercap"
     live_keys = frozenset({"rectifier_supercap.load_resistance_ohm"})
-    inputs = (Input(DC_OUTPUT),)
+    inputs: tuple[Input, ...] = (Input(DC_OUTPUT),)
+    bus_topics: tuple[Topic, ...] = (STORAGE_BUS,)
+    state_topics: tuple[Topic, ...] = (STORAGE_STATE,)
+    """Where the bus and its state go (a vehicle's shared bus: to every corner)."""
 
     def __init__(self, **node_options: Any) -> None:
         super().__init__(**node_options)
-        self.publisher(STORAGE_BUS)
-        self.publisher(STORAGE_STATE)
+        for topic in (*self.bus_topics, *self.state_topics):
+            self.publisher(topic)
         self.storage: Storage
         self._shunting = False
 
@@ -60,11 +64,17 @@ class RectifierSupercapNode(BlockNode):
     def _publish_bus(self, step: int) -> None:
         source_v, source_ohm = self.storage.thevenin()
         bus = StorageBus(source_v, source_ohm, self.storage.capacitor_voltage_v)
-        self.send(STORAGE_BUS, storage_bus(self.time_ns(step), bus))
+        data = storage_bus(self.time_ns(step), bus)
+        for topic in self.bus_topics:
+            self.send(topic, data)
+
+    def delivered(self, messages: dict[str, Any]) -> tuple[float, float]:
+        """The charge and ``int I^2 dt`` the bridge delivered in the step."""
+        dc = dc_output_of(messages[DC_OUTPUT.name])
+        return dc.dc_charge_c, dc.dc_square_a2s
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
-        dc = dc_output_of(messages[DC_OUTPUT.name])
-        bus = self.storage.step(dc.dc_charge_c, dc.dc_square_a2s)
+        bus = self.storage.step(*self.delivered(messages))
         require_finite(*bus)
         p = self.storage.params
         state = StorageState(
@@ -87,7 +97,9 @@ class RectifierSupercapNode(BlockNode):
             ),
             capacitor_voltage_v=bus.capacitor_voltage_v,
         )
-        self.send(STORAGE_STATE, storage_state(self.time_ns(step), state))
+        data = storage_state(self.time_ns(step), state)
+        for topic in self.state_topics:
+            self.send(topic, data)
         if bus.shunt_j > 0.0 and not self._shunting:
             self.warn(
                 f"supercapacitor at its rated {p.rated_voltage_v:g} V: harvested energy is shunted"

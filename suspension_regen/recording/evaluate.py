@@ -133,7 +133,11 @@ def _evaluate_bag(
     from mcap.reader import make_reader
     from rclpy.serialization import deserialize_message
 
-    from suspension_regen.nodes.launcher import VEHICLE_MONITOR_NAMESPACE, RunMonitor
+    from suspension_regen.nodes.launcher import (
+        VEHICLE_MONITOR_NAMESPACE,
+        RunMonitor,
+        shared_bus_metrics,
+    )
 
     file = mcap_file(path)
     with open(file, "rb") as handle:
@@ -158,13 +162,15 @@ def _evaluate_bag(
             raise ConfigError(
                 "--plots: plots are drawn of one corner's bag; a vehicle's bag gives its metrics"
             )
-        plant_node = (
-            f"{VEHICLE_MONITOR_NAMESPACE}/full_car"
-            if run_info is not None and "body" in run_info
-            else None
-        )
+        info = run_info or {}
+        stand_ins = {}
+        if "body" in info:
+            stand_ins["quarter_car"] = f"{VEHICLE_MONITOR_NAMESPACE}/full_car"
+        shared_bus = info.get("storage_bus") == "shared"
+        if shared_bus:
+            stand_ins["rectifier_supercap"] = f"{VEHICLE_MONITOR_NAMESPACE}/rectifier_supercap"
         monitors = {
-            name: RunMonitor(None, config, namespace, keep_trace=keep_trace, plant_node=plant_node)
+            name: RunMonitor(None, config, namespace, keep_trace=keep_trace, stand_ins=stand_ins)
             for name, (namespace, config) in corners.items()
         }
         routes = {
@@ -203,6 +209,8 @@ def _evaluate_bag(
                 )
             body.flush()
             metrics.update(body.ride.metrics())
+        if shared_bus:
+            metrics.update(shared_bus_metrics(list(monitors.values())))
         return metrics, {}
     (monitor,) = monitors.values()
     return next(iter(results.values())), monitor.trace()

@@ -128,3 +128,21 @@ def test_a_vehicle_run_refuses_one_corners_options_before_it_starts(option, says
         )
     )
     assert says in done.stderr
+
+
+def test_a_full_car_on_one_shared_bus_equals_the_offline_one_and_its_bag(tmp_path):
+    """One ``rectifier_supercap`` under ``/vehicle`` for the four corners (in one process): the
+    run, its whole-vehicle audit and its bag equal ``simulate --vehicle``."""
+    from test_vehicle import shared_bus_file
+
+    vehicle = shared_bus_file(tmp_path)
+    offline = simulate_vehicle(load_vehicle(vehicle, [], DURATION_S)).metrics
+    bag = tmp_path / "shared"
+    graph = vehicle_run(
+        "--single-process", "--duration", str(DURATION_S), "--record", str(bag), vehicle=vehicle
+    )
+    assert_metrics_equal(graph, offline)
+    assert graph["vehicle.energy_balance_error"] < 0.01
+    evaluated = cli("evaluate", str(bag), "--json")
+    assert evaluated.returncode == 0, evaluated.stderr
+    assert_metrics_equal(json.loads(evaluated.stdout), offline, rel=1e-12)
