@@ -733,6 +733,16 @@ SCHEMA: tuple[ParameterSpec, ...] = (
 )
 
 SPECS: dict[str, ParameterSpec] = {spec.key: spec for spec in SCHEMA}
+LIVE_KEYS = frozenset(
+    {
+        "road_profile.grade",
+        "road_profile.speed_kmh",
+        "rectifier_supercap.load_resistance_ohm",
+        *(spec.key for spec in SCHEMA if spec.key.startswith("active_controller.")),
+    }
+)
+"""Keys a running node takes on a live parameter change (the rest are read once, at the start):
+the road's grade and speed, the bus's load, and every key of the controller."""
 
 HARVEST_ONLY_CAR: tuple[str, ...] = (
     "active_controller.mode=regen",

@@ -10,6 +10,7 @@ import pytest
 from test_cli import cli
 
 from suspension_regen.blocks import build_road
+from suspension_regen.cli import main
 from suspension_regen.config import default_config_path, with_values
 from suspension_regen.errors import ConfigError
 from suspension_regen.metrics import flat_metrics
@@ -19,6 +20,14 @@ from suspension_regen.vehicle import BODY_METRICS, CORNER_METRICS, load_vehicle,
 
 ROAD = ["road_profile.speed_kmh=36.0", "road_profile.grade=C"]
 """10 m/s at 1 kHz: a centimetre a step, so the wheelbase is a whole number of steps."""
+
+
+def assert_refused(capsys, says, *arguments):
+    """The command, in this process (as ``test_cli``'s subprocess check of the same path shows,
+    the exit status is the process's), refuses with exit 2 and one line that says ``says``."""
+    assert main(list(arguments)) == 2
+    stderr = capsys.readouterr().err
+    assert stderr.count("\n") == 1 and says in stderr, stderr
 
 
 def vehicle_file(tmp_path, corners=None, **geometry):
@@ -114,14 +123,12 @@ def test_simulate_vehicle_prints_the_shipped_cars_metrics():
         "road key",
     ],
 )
-def test_a_bad_vehicle_file_is_one_line_and_exit_2(tmp_path, corners, geometry, says):
+def test_a_bad_vehicle_file_is_one_line_and_exit_2(tmp_path, capsys, corners, geometry, says):
     path = vehicle_file(tmp_path, corners, **geometry)
     with pytest.raises(ConfigError, match=None) as raised:
         load_vehicle(path, [], 1.0)
     assert says in str(raised.value)
-    done = cli("simulate", "--vehicle", str(path), "--duration", "1")
-    assert done.returncode == 2
-    assert done.stderr.count("\n") == 1 and says in done.stderr, done.stderr
+    assert_refused(capsys, says, "simulate", "--vehicle", str(path), "--duration", "1")
 
 
 BODY = (
@@ -164,11 +171,9 @@ def full_car_file(tmp_path, body=BODY, corners=None):
     ],
     ids=["unknown body key", "mass", "centre of mass", "corner body mass"],
 )
-def test_a_bad_body_is_one_line_and_exit_2(tmp_path, body, corners, says):
+def test_a_bad_body_is_one_line_and_exit_2(tmp_path, capsys, body, corners, says):
     path = full_car_file(tmp_path, body, corners)
-    done = cli("simulate", "--vehicle", str(path), "--duration", "1")
-    assert done.returncode == 2
-    assert done.stderr.count("\n") == 1 and says in done.stderr, done.stderr
+    assert_refused(capsys, says, "simulate", "--vehicle", str(path), "--duration", "1")
 
 
 def test_the_full_car_in_the_decoupled_limit_rides_and_harvests_as_four_quarter_cars(tmp_path):
@@ -263,11 +268,9 @@ def test_one_shared_bus_takes_every_corners_charge_and_the_vehicles_audit_closes
     ],
     ids=["shared without a body", "unknown bus", "a corner's own bus key"],
 )
-def test_a_bad_storage_bus_is_one_line_and_exit_2(tmp_path, edit, says):
+def test_a_bad_storage_bus_is_one_line_and_exit_2(tmp_path, capsys, edit, says):
     text = default_config_path("full_car.yaml").read_text()
     text = text.replace("corner_config: default.yaml", f"corner_config: {default_config_path()}")
     path = tmp_path / "bad.yaml"
     path.write_text(edit(text))
-    done = cli("simulate", "--vehicle", str(path), "--duration", "1")
-    assert done.returncode == 2
-    assert done.stderr.count("\n") == 1 and says in done.stderr, done.stderr
+    assert_refused(capsys, says, "simulate", "--vehicle", str(path), "--duration", "1")

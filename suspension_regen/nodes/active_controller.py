@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Any, ClassVar
 
 from suspension_regen.blocks import build_controller
-from suspension_regen.config import SCHEMA, Config, Value
+from suspension_regen.config import LIVE_KEYS, SCHEMA, Config, Value
 from suspension_regen.errors import ConfigError
 from suspension_regen.model.controller import Controller
 from suspension_regen.model.kinds import ControllerMode
@@ -35,7 +35,7 @@ class ActiveControllerNode(BlockNode):
     """The controller block."""
 
     block = "active_controller"
-    live_keys = frozenset(spec.key for spec in SCHEMA if spec.key.startswith("active_controller."))
+    live_keys = frozenset(key for key in LIVE_KEYS if key.startswith("active_controller."))
     remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {"quarter_car": QUARTER_CAR_KEYS}
     inputs = (Input(PLANT_STATE), Input(STORAGE_BUS))
 

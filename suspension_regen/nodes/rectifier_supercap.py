@@ -15,7 +15,7 @@ from typing import Any
 from sensor_msgs.msg import BatteryState
 
 from suspension_regen.blocks import build_storage
-from suspension_regen.config import Config, Value
+from suspension_regen.config import LIVE_KEYS, Config, Value
 from suspension_regen.model.energy import storage_terms
 from suspension_regen.model.storage import Storage
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
@@ -38,7 +38,7 @@ class RectifierSupercapNode(BlockNode):
     """The storage block."""
 
     block = "rectifier_supercap"
-    live_keys = frozenset({"rectifier_supercap.load_resistance_ohm"})
+    live_keys = frozenset(key for key in LIVE_KEYS if key.startswith("rectifier_supercap."))
     inputs: tuple[Input, ...] = (Input(DC_OUTPUT),)
     bus_topics: tuple[Topic, ...] = (STORAGE_BUS,)
     state_topics: tuple[Topic, ...] = (STORAGE_STATE,)

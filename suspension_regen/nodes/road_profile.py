@@ -22,7 +22,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from std_srvs.srv import Trigger
 
 from suspension_regen.blocks import KMH_TO_MPS, build_road
-from suspension_regen.config import Config, Value
+from suspension_regen.config import LIVE_KEYS, Config, Value
 from suspension_regen.errors import ConfigError
 from suspension_regen.model import iso8608
 from suspension_regen.model.kinds import RoadProfile
@@ -77,7 +77,7 @@ class RoadProfileNode(BlockNode):
     """The road block and the clock."""
 
     block = "road_profile"
-    live_keys = frozenset({"road_profile.grade", "road_profile.speed_kmh"})
+    live_keys = frozenset(key for key in LIVE_KEYS if key.startswith("road_profile."))
     inputs = (Input(STORAGE_BUS),)
     steps_past_the_run = 1
 

@@ -4,7 +4,8 @@ has this directory on its path (Python imports ``sitecustomize`` at start-up).
 
 The fault is in the block's compiled step itself, so that the nodes (which call it through the
 block's wrapper) and ``simulate`` (whose compiled loop calls it directly) both meet it. The loop
-is compiled again in such a process, without the cache, so that it links the faulty step."""
+and the corner's chain step it calls are compiled again in such a process, without the cache, so
+that they link the faulty step."""
 
 import os
 
@@ -40,7 +41,8 @@ if BLOCK == "rectifier_supercap":
 
     from suspension_regen.model import chain
 
-    vars(chain)["run_steps"] = njit(vars(chain)["run_steps"].py_func)
+    for name in ("corner_chain_step", "run_steps"):  # callee first: the loop links the new one
+        vars(chain)[name] = njit(vars(chain)[name].py_func)
 
 if BLOCK == "sweep_worker":
     from pathlib import Path

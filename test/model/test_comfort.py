@@ -85,6 +85,18 @@ def test_w_e_is_w_ds_transition_an_octave_lower():
     assert ratio == pytest.approx(np.ones(len(frequency)), rel=0.005)
 
 
+REFERENCE_GAINS = {"W_d": 0.1261, "W_e": 0.06287}
+"""ISO 8041's value of each weighting at its reference frequency, 100 rad/s (15.915 Hz), as an
+instrument maker quotes them (zetlab.com, frequency weighting functions): the one tabulated value
+of W_e at hand."""
+
+
+@pytest.mark.parametrize("name", list(REFERENCE_GAINS))
+def test_the_rotational_w_e_has_the_standards_gain_at_its_reference_frequency(name):
+    frequency_hz = 100.0 / (2.0 * math.pi)
+    assert float(analog_gain(name, frequency_hz)) == pytest.approx(REFERENCE_GAINS[name], rel=0.001)
+
+
 def test_a_sine_is_weighted_by_its_gain_and_a_stream_equals_the_record():
     rate_hz, frequency_hz = 1000.0, 5.0
     time_s = np.arange(int(20 * rate_hz)) / rate_hz

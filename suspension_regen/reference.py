@@ -1,0 +1,97 @@
+"""The manual's generated reference pages: every configuration key from the schema
+(``config.SCHEMA``) and every topic from the graph's topic definitions (``nodes.interfaces``).
+
+The manual's build writes them (``docs/conf.py``), so they cannot drift from the code: a key or a
+topic exists in the reference exactly when the CLI accepts it or the graph carries it.
+"""
+
+from __future__ import annotations
+
+import yaml
+
+from suspension_regen.config import GLOBAL_SECTION, LIVE_KEYS, SCHEMA
+
+
+def _default(value: object) -> str:
+    return yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()
+
+
+def configuration_reference() -> str:
+    """The configuration reference (Markdown): per owning node, every key with its type, unit,
+    allowed values or range, default, whether it can change while a run goes on, and meaning."""
+    lines = [
+        "# Configuration reference",
+        "",
+        "Generated from the schema in `suspension_regen/config.py` when the manual is built:",
+        "every key `--set` and a params file accept, and nothing else. A key `NODE.name` is",
+        "parameter `name` of node `NODE` (in a params file under `/**/NODE: ros__parameters:`);",
+        "`sim.*` keys every node shares (under `/**:`). *Live* keys can be set on the running",
+        "node (`ros2 param set`, or Foxglove's parameter panel); the others are read once, at the",
+        "start.",
+        "",
+    ]
+    nodes: dict[str, list[str]] = {}
+    for spec in SCHEMA:
+        kind = {float: "float", int: "integer", str: "string", bool: "boolean"}[spec.kind]
+        row = (
+            f"| `{spec.key}` | {kind}{' list' if spec.is_list else ''} | {spec.unit or '-'} |"
+            f" {spec.allowed()} | `{_default(spec.default)}` |"
+            f" {'yes' if spec.key in LIVE_KEYS else 'no'} | {spec.description} |"
+        )
+        owner = "every node (`/**`)" if spec.node == GLOBAL_SECTION else f"`{spec.node}`"
+        nodes.setdefault(owner, []).append(row)
+    for owner, rows in nodes.items():
+        lines += [
+            f"## {owner}",
+            "",
+            "| key | type | unit | allowed | default | live | meaning |",
+            "|---|---|---|---|---|---|---|",
+            *rows,
+            "",
+        ]
+    return "\n".join(lines)
+
+
+def topic_reference() -> str:
+    """The topic table (Markdown): every topic of a corner's graph and of a vehicle, with its
+    message type, publisher, readers in the graph, QoS and messages per run."""
+    from suspension_regen.nodes import interfaces as ifc
+
+    def qos(profile: object) -> str:
+        history = profile.history.name.lower()
+        depth = profile.depth
+        reliability = profile.reliability.name.lower()
+        durability = profile.durability.name.lower()
+        return f"{reliability}, {durability}, {history} {depth}"
+
+    lines = [
+        "# Topics",
+        "",
+        "Generated from the topic definitions in `suspension_regen/nodes/interfaces.py` when the",
+        "manual is built. Names without a leading `/` are relative to the graph's namespace",
+        "(`/suspension` by default; `/front_left` ... `/rear_right` in a vehicle). A run of N",
+        "steps carries N messages per step topic, N + 1 per instant topic (`t_0 .. t_N`).",
+        "",
+        "| topic | type | publisher | read in the graph by | QoS | messages |",
+        "|---|---|---|---|---|---|",
+    ]
+    for topic in (*ifc.STEP_TOPICS, ifc.BODY_ACCEL):
+        kind = f"{topic.type.__module__.split('.')[0]}/{topic.type.__name__}"
+        readers = ", ".join(f"`{reader}`" for reader in topic.readers) or "-"
+        count = "N + 1" if topic.per_instant else "N"
+        lines.append(
+            f"| `{topic.name}` | `{kind}` | `{topic.publisher}` | {readers} |"
+            f" {qos(ifc.STEP_QOS)} | {count} |"
+        )
+    from suspension_regen.nodes.block_node import HEARTBEAT_S
+
+    diagnostics = ifc.DIAGNOSTICS
+    lines.append(
+        f"| `{diagnostics.name}` | `diagnostic_msgs/DiagnosticArray` | every node | the run"
+        f" monitor | {qos(ifc.DIAGNOSTICS_QOS)} | per node: every 0.2 s until it runs, on"
+        f" every change and fault, every {HEARTBEAT_S:g} s meanwhile |"
+    )
+    return "\n".join(lines) + "\n"
+
+
+__all__ = ["configuration_reference", "topic_reference"]
