@@ -13,6 +13,7 @@ from test_graph import TIMEOUT_S, assert_metrics_equal
 
 from suspension_regen.config import default_config_path
 from suspension_regen.model.kinds import CORNERS
+from suspension_regen.recording.evaluate import compare, evaluate_bag
 from suspension_regen.vehicle import load_vehicle, simulate_vehicle
 
 pytestmark = pytest.mark.graph
@@ -85,12 +86,9 @@ def test_a_full_car_graph_equals_the_offline_full_car_with_one_clock_in_one_bag(
         assert counts[f"/{corner}/road/profile"] == steps + 1
         assert counts[f"/{corner}/quarter_car/state"] == steps
         assert counts[f"/{corner}/storage/state"] == steps
-    evaluated = cli("evaluate", str(bag), "--json")
-    assert evaluated.returncode == 0, evaluated.stderr
-    assert_metrics_equal(json.loads(evaluated.stdout), offline_full_car, rel=1e-12)
-    compared = cli("evaluate", str(bag), "--baseline", str(bag), "--json")
-    assert compared.returncode == 0, compared.stderr
-    ratios = json.loads(compared.stdout)["inhibition_ratio_pct"]
+    evaluated, _ = evaluate_bag(bag)
+    assert_metrics_equal(evaluated, offline_full_car, rel=1e-12)
+    ratios = compare(evaluated, evaluated)["inhibition_ratio_pct"]
     assert {f"{corner}.rms_body_accel_mps2" for corner in CORNERS} <= set(ratios)
     assert all(ratio == 0.0 for ratio in ratios.values())
 
@@ -143,6 +141,4 @@ def test_a_full_car_on_one_shared_bus_equals_the_offline_one_and_its_bag(tmp_pat
     )
     assert_metrics_equal(graph, offline)
     assert graph["vehicle.energy_balance_error"] < 0.01
-    evaluated = cli("evaluate", str(bag), "--json")
-    assert evaluated.returncode == 0, evaluated.stderr
-    assert_metrics_equal(json.loads(evaluated.stdout), offline, rel=1e-12)
+    assert_metrics_equal(evaluate_bag(bag)[0], offline, rel=1e-12)
