@@ -83,11 +83,13 @@ class LocalBus:
     and give the same bytes to their co-located readers through this bus instead of DDS
     subscriptions. Deliveries are queued and handed out in order from one loop, so a node is
     never re-entered while it steps; after ``SLICE_S`` of wall time the loop yields to the
-    executor (a one-shot timer resumes it: the events executor takes no guard conditions), so
+    executor (a periodic timer resumes it: the events executor takes no guard conditions), so
     timers, services and signals are served.
     """
 
     SLICE_S = 0.02
+    RESUME_S = 5e-4
+    """How soon the executor resumes deliveries a time slice left queued."""
 
     def __init__(self) -> None:
         self._readers: dict[str, list[Callable[[bytes], None]]] = {}
@@ -97,14 +99,15 @@ class LocalBus:
         self._resume: Any = None
 
     def attach(self, node: Any) -> None:
-        """Let ``node``'s executor resume the deliveries a time slice left queued."""
+        """Let ``node``'s executor resume the deliveries a time slice left queued: one periodic
+        timer for the run. (A one-shot timer per resume, created and destroyed by the thousand,
+        piles up in the events executor, which then stalls: seen in a vehicle's runs.)"""
         self._node = node
+        self._resume = node.create_timer(self.RESUME_S, self._resumed)
 
     def _resumed(self) -> None:
-        if self._resume is not None:
-            self._node.destroy_timer(self._resume)
-            self._resume = None
-        self.drain()
+        if self._queue:
+            self.drain()
 
     def subscribe(self, topic_name: str, reader: Callable[[bytes], None]) -> None:
         self._readers.setdefault(topic_name, []).append(reader)
@@ -133,8 +136,6 @@ class LocalBus:
                     break
         finally:
             self._draining = False
-        if queue and self._node is not None and self._resume is None:
-            self._resume = self._node.create_timer(1e-4, self._resumed)
 
 
 @dataclass(frozen=True)
