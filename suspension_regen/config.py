@@ -1342,20 +1342,3 @@ def resolve(
         values["sim.duration_s"] = check_value(SPECS["sim.duration_s"], float(duration_s))
     check_consistency(values)
     return Config(values=values, source=str(source), overrides=tuple(overrides))
-
-
-def parameter_table_markdown() -> str:
-    """The README's table of every key: unit, default, allowed values, meaning."""
-    lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
-    for spec in SCHEMA:
-        default = (
-            yaml.safe_dump(spec.default, default_flow_style=True)
-            .strip()
-            .removesuffix("...")
-            .strip()
-        )
-        lines.append(
-            f"| `{spec.key}` | {spec.unit or '-'} | `{default}` | {spec.allowed()} |"
-            f" {spec.description} |"
-        )
-    return "\n".join(lines)

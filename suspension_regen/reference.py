@@ -1,11 +1,16 @@
 """The manual's generated reference pages: every configuration key from the schema
 (``config.SCHEMA``) and every topic from the graph's topic definitions (``nodes.interfaces``).
 
-The manual's build writes them (``docs/conf.py``), so they cannot drift from the code: a key or a
-topic exists in the reference exactly when the CLI accepts it or the graph carries it.
+They are committed under ``docs/`` (so they read on any Git host), the manual's build writes them
+again (``docs/conf.py``), and a test fails when the committed pages differ from what the code
+generates: a key or a topic is in the reference exactly when the CLI accepts it or the graph
+carries it. ``python -m suspension_regen.reference docs`` rewrites them.
 """
 
 from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -57,7 +62,7 @@ def topic_reference() -> str:
     message type, publisher, readers in the graph, QoS and messages per run."""
     from suspension_regen.nodes import interfaces as ifc
 
-    def qos(profile: object) -> str:
+    def qos(profile: Any) -> str:
         history = profile.history.name.lower()
         depth = profile.depth
         reliability = profile.reliability.name.lower()
@@ -72,26 +77,47 @@ def topic_reference() -> str:
         "(`/suspension` by default; `/front_left` ... `/rear_right` in a vehicle). A run of N",
         "steps carries N messages per step topic, N + 1 per instant topic (`t_0 .. t_N`).",
         "",
-        "| topic | type | publisher | read in the graph by | QoS | messages |",
-        "|---|---|---|---|---|---|",
+        "| topic | type | fields | publisher | read in the graph by | QoS | messages |",
+        "|---|---|---|---|---|---|---|",
     ]
     for topic in (*ifc.STEP_TOPICS, ifc.BODY_ACCEL):
         kind = f"{topic.type.__module__.split('.')[0]}/{topic.type.__name__}"
         readers = ", ".join(f"`{reader}`" for reader in topic.readers) or "-"
         count = "N + 1" if topic.per_instant else "N"
         lines.append(
-            f"| `{topic.name}` | `{kind}` | `{topic.publisher}` | {readers} |"
+            f"| `{topic.name}` | `{kind}` | {topic.fields} | `{topic.publisher}` | {readers} |"
             f" {qos(ifc.STEP_QOS)} | {count} |"
         )
     from suspension_regen.nodes.block_node import HEARTBEAT_S
 
     diagnostics = ifc.DIAGNOSTICS
     lines.append(
-        f"| `{diagnostics.name}` | `diagnostic_msgs/DiagnosticArray` | every node | the run"
-        f" monitor | {qos(ifc.DIAGNOSTICS_QOS)} | per node: every 0.2 s until it runs, on"
-        f" every change and fault, every {HEARTBEAT_S:g} s meanwhile |"
+        f"| `{diagnostics.name}` | `diagnostic_msgs/DiagnosticArray` | {diagnostics.fields}"
+        f" | every node | the run monitor | {qos(ifc.DIAGNOSTICS_QOS)} | per node: every 0.2 s"
+        f" until it runs, on every change and fault, every {HEARTBEAT_S:g} s meanwhile |"
     )
     return "\n".join(lines) + "\n"
 
 
-__all__ = ["configuration_reference", "topic_reference"]
+PAGES = {"configuration.md": configuration_reference, "topics.md": topic_reference}
+"""The manual's generated pages (under ``docs/``) and what writes each."""
+
+
+def write_pages(directory: Path) -> list[Path]:
+    """Write the generated pages into ``directory`` (the manual's ``docs/``); returns them."""
+    written = []
+    for name, render in PAGES.items():
+        target = directory / name
+        target.write_text(render())
+        written.append(target)
+    return written
+
+
+if __name__ == "__main__":  # python -m suspension_regen.reference docs
+    import sys
+
+    for page in write_pages(Path(sys.argv[1] if len(sys.argv) > 1 else "docs")):
+        print(page)
+
+
+__all__ = ["PAGES", "configuration_reference", "topic_reference", "write_pages"]

@@ -9,13 +9,8 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from suspension_regen import __version__
-from suspension_regen.config import parameter_table_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def test_readme_lists_every_key_as_the_schema_defines_it():
-    assert parameter_table_markdown() in (ROOT / "README.md").read_text()
 
 
 def test_ci_runs_the_readmes_test_command():

@@ -105,34 +105,108 @@ class Topic:
     readers: tuple[str, ...] = ()
     per_instant: bool = False
     """One message per instant t_0 .. t_N (N + 1) instead of one per step."""
+    fields: str = ""
+    """What its fields carry, with units (the manual's topic table)."""
 
 
 ROAD_PROFILE = Topic(
-    "road/profile", PointStamped, "road_profile", ("quarter_car",), per_instant=True
+    "road/profile",
+    PointStamped,
+    "road_profile",
+    ("quarter_car",),
+    per_instant=True,
+    fields="`point.x` distance travelled (m), `point.z` road height under the wheel (m)",
 )
-CLOCK = Topic("/clock", Clock, "road_profile", (), per_instant=True)
+CLOCK = Topic(
+    "/clock", Clock, "road_profile", (), per_instant=True, fields="`clock`: simulated time (s)"
+)
 PLANT_STATE = Topic(
-    "quarter_car/state", JointState, "quarter_car", ("active_controller", "linkage_generator")
+    "quarter_car/state",
+    JointState,
+    "quarter_car",
+    ("active_controller", "linkage_generator"),
+    fields="joints `body`, `wheel`, `suspension`, `tire`: position (x_b, x_w, x_b - x_w,"
+    " x_w - x_g; m), velocity (m/s), effort (m_b x_b'', m_w x_w'', the actuator force over the"
+    " previous step, the dynamic tyre load; N)",
 )
-BODY_IMU = Topic("quarter_car/body_imu", Imu, "quarter_car")
+BODY_IMU = Topic(
+    "quarter_car/body_imu",
+    Imu,
+    "quarter_car",
+    fields="`linear_acceleration.z`: the body's specific force x_b'' + g (m/s^2, REP 145); no"
+    " orientation (`orientation_covariance[0] = -1`)",
+)
 FORCE_COMMAND = Topic(
-    "controller/force_command", WrenchStamped, "active_controller", ("linkage_generator",)
+    "controller/force_command",
+    WrenchStamped,
+    "active_controller",
+    ("linkage_generator",),
+    fields="`wrench.force.z`: the commanded force, pushing the body up (N)",
 )
-DRIVE_MODE = Topic("controller/drive_mode", Header, "active_controller", ("linkage_generator",))
-LINKAGE_STATE = Topic("linkage/state", JointState, "linkage_generator")
-LINKAGE_FORCE = Topic("linkage/force", WrenchStamped, "linkage_generator", ("quarter_car",))
-DC_OUTPUT = Topic("linkage/dc_output", Vector3Stamped, "linkage_generator", ("rectifier_supercap",))
-ENERGY_POWER = Topic("energy/power", Vector3Stamped, "linkage_generator")
+DRIVE_MODE = Topic(
+    "controller/drive_mode",
+    Header,
+    "active_controller",
+    ("linkage_generator",),
+    fields="`frame_id`: the drive, `off`, `regenerate` or `motor`",
+)
+LINKAGE_STATE = Topic(
+    "linkage/state",
+    JointState,
+    "linkage_generator",
+    fields="joints `disc`, `rotor`: angle (rad), speed (rad/s), effort (disc torque,"
+    " electromagnetic torque; N m)",
+)
+LINKAGE_FORCE = Topic(
+    "linkage/force",
+    WrenchStamped,
+    "linkage_generator",
+    ("quarter_car",),
+    fields="`wrench.force.z`: the linkage's force on the suspension over the step (N)",
+)
+DC_OUTPUT = Topic(
+    "linkage/dc_output",
+    Vector3Stamped,
+    "linkage_generator",
+    ("rectifier_supercap",),
+    fields="x charge (C), y int I^2 dt (A^2 s), z DC energy of the step (J)",
+)
+ENERGY_POWER = Topic(
+    "energy/power",
+    Vector3Stamped,
+    "linkage_generator",
+    fields="x harvested, y spent on motoring, z net (x - y) power of the step (W)",
+)
 STORAGE_BUS = Topic(
     "storage/bus",
     Vector3Stamped,
     "rectifier_supercap",
     ("road_profile", "active_controller", "linkage_generator"),
     per_instant=True,
+    fields="at t_k: x Thevenin voltage (V), y Thevenin resistance (ohm), z capacitor voltage (V)",
 )
-STORAGE_STATE = Topic("storage/state", BatteryState, "rectifier_supercap")
-DIAGNOSTICS = Topic("/diagnostics", DiagnosticArray, "")
-BODY_ACCEL = Topic("/vehicle/body/accel", AccelStamped, "full_car")
+STORAGE_STATE = Topic(
+    "storage/state",
+    BatteryState,
+    "rectifier_supercap",
+    fields="`voltage`, `current` (step means; V, A), `charge`, `capacity` (Ah), `percentage`"
+    " (U_c / U_rated), `power_supply_status`, `power_supply_health` (overvoltage while"
+    " shunting), `cell_voltage`",
+)
+DIAGNOSTICS = Topic(
+    "/diagnostics",
+    DiagnosticArray,
+    "",
+    fields="one status per node, named by its full name: phase, step, warnings; ERROR naming"
+    " what stalled; when it finishes, its energy ledger",
+)
+BODY_ACCEL = Topic(
+    "/vehicle/body/accel",
+    AccelStamped,
+    "full_car",
+    fields="a full car's body at its centre of mass: `accel.linear.z` heave (m/s^2),"
+    " `accel.angular.x` roll, left side up, `accel.angular.y` pitch, nose down (rad/s^2)",
+)
 """A full car's body accelerations at its centre of mass (REP 103 axes: x forward, y left, z up):
 heave along z, roll about x (left side up), pitch about y (nose down)."""
 
