@@ -16,7 +16,7 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any, NoReturn, TypeVar
 
 import yaml
 
@@ -652,8 +652,26 @@ def _new_bag_path(args: argparse.Namespace) -> Path | None:
     return record
 
 
-def _run(args: argparse.Namespace) -> int:
+Outcome = TypeVar("Outcome")
+
+
+def _reported(duration_s: float, start: Callable[[Progress], Outcome]) -> Outcome | int:
+    """A graph run under a progress bar: its outcome, or the exit status of a fault (one line
+    naming it) or an interrupt."""
     from suspension_regen.errors import GraphFault
+
+    try:
+        with Progress(duration_s, "run") as progress:
+            return start(progress)
+    except GraphFault as fault:
+        print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _run(args: argparse.Namespace) -> int:
     from suspension_regen.nodes.launcher import run_graph
 
     if args.vehicle is not None:
@@ -669,23 +687,20 @@ def _run(args: argparse.Namespace) -> int:
 
         build_road(config)
     record = _new_bag_path(args)
-    try:
-        with Progress(config["sim.duration_s"], "run") as progress:
-            outcome = run_graph(
-                config,
-                namespace=args.namespace,
-                realtime=args.realtime,
-                single_process=args.single_process,
-                record=record,
-                progress=progress,
-                foxglove_port=args.foxglove,
-            )
-    except GraphFault as fault:
-        print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    outcome = _reported(
+        config["sim.duration_s"],
+        lambda progress: run_graph(
+            config,
+            namespace=args.namespace,
+            realtime=args.realtime,
+            single_process=args.single_process,
+            record=record,
+            progress=progress,
+            foxglove_port=args.foxglove,
+        ),
+    )
+    if isinstance(outcome, int):
+        return outcome
     _print_metrics({**outcome.metrics, **outcome.facts}, args.json)
     if record is not None:
         print(f"recorded {record}", file=sys.stderr)
@@ -693,7 +708,6 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _run_vehicle(args: argparse.Namespace) -> int:
-    from suspension_regen.errors import GraphFault
     from suspension_regen.nodes.launcher import run_vehicle_graph
     from suspension_regen.vehicle import load_vehicle, vehicle_metrics
 
@@ -716,24 +730,20 @@ def _run_vehicle(args: argparse.Namespace) -> int:
         None if args.vehicle == VEHICLE_DEFAULT else args.vehicle, args.overrides, args.duration
     )
     record = _new_bag_path(args)
-    duration_s = next(iter(vehicle.corners.values()))["sim.duration_s"]
-    try:
-        with Progress(duration_s, "run") as progress:
-            run = run_vehicle_graph(
-                vehicle.corners,
-                vehicle.body,
-                realtime=args.realtime,
-                single_process=args.single_process,
-                record=record,
-                progress=progress,
-                shared_bus=vehicle.shared_bus,
-            )
-    except GraphFault as fault:
-        print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    run = _reported(
+        next(iter(vehicle.corners.values()))["sim.duration_s"],
+        lambda progress: run_vehicle_graph(
+            vehicle.corners,
+            vehicle.body,
+            realtime=args.realtime,
+            single_process=args.single_process,
+            record=record,
+            progress=progress,
+            shared_bus=vehicle.shared_bus,
+        ),
+    )
+    if isinstance(run, int):
+        return run
     facts = next(iter(run.corners.values())).facts
     metrics = vehicle_metrics({name: corner.metrics for name, corner in run.corners.items()})
     _print_metrics({**metrics, **run.vehicle_metrics, **facts}, args.json)

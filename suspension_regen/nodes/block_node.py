@@ -26,7 +26,7 @@ from collections import deque
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, ClassVar, cast
+from typing import Any, ClassVar, Protocol, cast
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -73,6 +73,17 @@ TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
 HEARTBEAT_S = 1.0
 REMOTE_RETRY_S = 1.0
 WATCHDOG_PERIOD_S = 0.1
+
+
+class Bus(Protocol):
+    """What a node composed in the launcher's process reads and writes its step topics through
+    (a ``LocalBus``, or a vehicle's buses seen as one)."""
+
+    def subscribe(self, topic_name: str, reader: Callable[[bytes], None]) -> None: ...
+
+    def publish(self, topic_name: str, data: bytes) -> None: ...
+
+    def drain(self) -> None: ...
 
 
 class LocalBus:
@@ -213,7 +224,7 @@ class BlockNode(Node):
     def __init__(
         self,
         shared_values: Mapping[str, Value] | None = None,
-        local_bus: LocalBus | None = None,
+        local_bus: Bus | None = None,
         **node_options: Any,
     ) -> None:
         """``shared_values``: the keys of the params file every node of the graph was given (the

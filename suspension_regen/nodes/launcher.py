@@ -1146,39 +1146,29 @@ def _run_corners(
                 bus.attach(nodes[made])  # its resume timers on the corner's own clock
             else:
                 children.start(params_file, corner, realtime, len(corners) > 1, node_names)
-        from suspension_regen.nodes.full_car import RoutedBus
+        from suspension_regen.nodes.full_car import FullCarNode, RoutedBus
+        from suspension_regen.nodes.shared_bus import SharedBusNode
 
         routed = RoutedBus(
             {corner.namespace: bus for corner, bus in zip(corners, buses, strict=True)}
         )
+        vehicle_nodes: list[tuple[type[BlockNode], str, Path | None]] = []
         if vehicle_file is not None:
-            if single_process:
-                from suspension_regen.nodes.full_car import FullCarNode
-
-                nodes.append(
-                    FullCarNode(
-                        shared_values=corners[0].config.values,
-                        local_bus=routed,
-                        context=context,
-                        cli_args=vehicle_node_arguments(params_files[0], vehicle_file),
-                    )
-                )
-            else:
-                children.start_vehicle_node("full_car", params_files[0], vehicle_file)
+            vehicle_nodes.append((FullCarNode, "full_car", vehicle_file))
         if shared_bus:
+            vehicle_nodes.append((SharedBusNode, "shared_bus", None))
+        for node_class, module, description in vehicle_nodes:
             if single_process:
-                from suspension_regen.nodes.shared_bus import SharedBusNode
-
                 nodes.append(
-                    SharedBusNode(
+                    node_class(
                         shared_values=corners[0].config.values,
                         local_bus=routed,
                         context=context,
-                        cli_args=vehicle_node_arguments(params_files[0]),
+                        cli_args=vehicle_node_arguments(params_files[0], description),
                     )
                 )
             else:
-                children.start_vehicle_node("shared_bus", params_files[0])
+                children.start_vehicle_node(module, params_files[0], description)
         for node in nodes:
             executor.add_node(node)
         gc.freeze()  # what start-up built stays: full collections no longer pause the steps
