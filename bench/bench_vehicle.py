@@ -13,12 +13,10 @@ mode: 0.25 would mean a vehicle costs exactly four corners.
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import subprocess
 import sys
-import tempfile
 import time
+
+from bench_graph import run_command
 
 from suspension_regen.config import default_config_path
 from suspension_regen.vehicle import load_vehicle, simulate_vehicle
@@ -27,29 +25,8 @@ VEHICLES = {"vehicle (independent corners)": None, "full car": "full_car.yaml"}
 
 
 def graph_factor(duration_s: float, *extra: str) -> float:
-    """The lockstep real-time factor ``run`` prints for this drive."""
-    with tempfile.TemporaryDirectory() as scratch:
-        done = subprocess.run(
-            [
-                sys.executable,
-                "-m",
-                "suspension_regen.cli",
-                "run",
-                "--json",
-                "--no-record",
-                "--duration",
-                f"{duration_s}",
-                *extra,
-            ],
-            capture_output=True,
-            text=True,
-            cwd=scratch,
-            check=False,
-            env={**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"},
-        )
-    if done.returncode != 0:
-        raise SystemExit(f"run {' '.join(extra)} failed: {done.stderr.strip()}")
-    return float(json.loads(done.stdout)["real_time_factor"])
+    """The lockstep real-time factor ``run`` prints for this drive (``bench_graph``'s run)."""
+    return float(run_command(duration_s, "--no-record", *extra)[0]["real_time_factor"])
 
 
 def main(argv: list[str] | None = None) -> int:

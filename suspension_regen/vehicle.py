@@ -518,8 +518,8 @@ def vehicle_metrics(corner_metrics: dict[str, dict[str, Any]]) -> dict[str, Any]
     ``vehicle.harvested_energy_j``), and the whole vehicle's energy audit: the corners' residuals
     over the energy their linkages and stops took (``vehicle.energy_balance_error``)."""
     metrics: dict[str, Any] = {}
-    for name in CORNERS:
-        flat = flat_metrics(corner_metrics[name])
+    flats = [flat_metrics(corner_metrics[name]) for name in CORNERS]
+    for name, flat in zip(CORNERS, flats, strict=True):
         for key in CORNER_METRICS:
             if key in flat:
                 metrics[f"{name}.{key}"] = flat[key]
@@ -527,7 +527,6 @@ def vehicle_metrics(corner_metrics: dict[str, dict[str, Any]]) -> dict[str, Any]
         values = [metrics.get(f"{name}.{key}") for name in CORNERS]
         if all(isinstance(value, float) and math.isfinite(value) for value in values):
             metrics[f"vehicle.{key}"] = float(sum(values))  # type: ignore[arg-type]
-    flats = [flat_metrics(corner_metrics[name]) for name in CORNERS]
     if all("energy_audit_j.residual_j" in flat for flat in flats):
         residual = sum(abs(flat["energy_audit_j.residual_j"]) for flat in flats)
         moved = sum(abs(flat["mechanical_energy_j"]) for flat in flats)

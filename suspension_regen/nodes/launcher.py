@@ -683,6 +683,18 @@ def shared_bus_metrics(monitors: list[RunMonitor]) -> dict[str, float]:
     return {"vehicle.energy_balance_error": audit.relative_error}
 
 
+def vehicle_stand_ins(body: bool, shared_bus: bool) -> dict[str, str]:
+    """The corners' nodes that a vehicle's own nodes under ``/vehicle`` replace, with the full
+    name of each replacement: a body's ``full_car`` for the plants, a shared bus's one
+    ``rectifier_supercap`` for the buses (``RunMonitor``'s ``stand_ins``)."""
+    stand_ins = {}
+    if body:
+        stand_ins["quarter_car"] = f"{VEHICLE_MONITOR_NAMESPACE}/full_car"
+    if shared_bus:
+        stand_ins["rectifier_supercap"] = f"{VEHICLE_MONITOR_NAMESPACE}/rectifier_supercap"
+    return stand_ins
+
+
 def listen_to_diagnostics(node: Any, monitors: list[RunMonitor], recorder: Any) -> None:
     """One ``/diagnostics`` subscription for every monitor of the run, recorded once: each
     monitor keeps the statuses of its own namespace's nodes."""
@@ -1077,11 +1089,7 @@ def _run_corners(
     tick = Future()
     beside = contextlib.ExitStack()
     monitors: list[RunMonitor] = []
-    stand_ins = {}
-    if body is not None:
-        stand_ins["quarter_car"] = f"{monitor_namespace}/full_car"
-    if shared_bus:
-        stand_ins["rectifier_supercap"] = f"{monitor_namespace}/rectifier_supercap"
+    stand_ins = vehicle_stand_ins(body is not None, shared_bus)
     node_names = tuple(name for name in NODE_NAMES if name not in stand_ins)
     try:
         rclpy.init(
@@ -1149,9 +1157,6 @@ def _run_corners(
         from suspension_regen.nodes.full_car import FullCarNode, RoutedBus
         from suspension_regen.nodes.shared_bus import SharedBusNode
 
-        routed = RoutedBus(
-            {corner.namespace: bus for corner, bus in zip(corners, buses, strict=True)}
-        )
         vehicle_nodes: list[tuple[type[BlockNode], str, Path | None]] = []
         if vehicle_file is not None:
             vehicle_nodes.append((FullCarNode, "full_car", vehicle_file))
@@ -1159,6 +1164,9 @@ def _run_corners(
             vehicle_nodes.append((SharedBusNode, "shared_bus", None))
         for node_class, module, description in vehicle_nodes:
             if single_process:
+                routed = RoutedBus(
+                    {corner.namespace: bus for corner, bus in zip(corners, buses, strict=True)}
+                )
                 nodes.append(
                     node_class(
                         shared_values=corners[0].config.values,

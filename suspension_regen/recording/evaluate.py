@@ -134,9 +134,9 @@ def _evaluate_bag(
     from rclpy.serialization import deserialize_message
 
     from suspension_regen.nodes.launcher import (
-        VEHICLE_MONITOR_NAMESPACE,
         RunMonitor,
         shared_bus_metrics,
+        vehicle_stand_ins,
     )
 
     file = mcap_file(path)
@@ -163,12 +163,8 @@ def _evaluate_bag(
                 "--plots: plots are drawn of one corner's bag; a vehicle's bag gives its metrics"
             )
         info = run_info or {}
-        stand_ins = {}
-        if "body" in info:
-            stand_ins["quarter_car"] = f"{VEHICLE_MONITOR_NAMESPACE}/full_car"
         shared_bus = info.get("storage_bus") == "shared"
-        if shared_bus:
-            stand_ins["rectifier_supercap"] = f"{VEHICLE_MONITOR_NAMESPACE}/rectifier_supercap"
+        stand_ins = vehicle_stand_ins("body" in info, shared_bus)
         monitors = {
             name: RunMonitor(None, config, namespace, keep_trace=keep_trace, stand_ins=stand_ins)
             for name, (namespace, config) in corners.items()
