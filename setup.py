@@ -26,7 +26,7 @@ setup(
     zip_safe=False,
     entry_points={
         "console_scripts": [
-            "suspension-regen = suspension_regen.cli:console_main",
+            "suspension-regen = suspension_regen.console:console_main",
             "road_profile = suspension_regen.nodes.road_profile:main",
             "quarter_car = suspension_regen.nodes.quarter_car:main",
             "linkage_generator = suspension_regen.nodes.linkage_generator:main",

@@ -24,11 +24,10 @@ from suspension_regen import __version__
 from suspension_regen.config import default_config_path, resolve
 from suspension_regen.errors import BagError, ConfigError, DivergenceError
 from suspension_regen.files import new_directory, new_file
-from suspension_regen.interrupts import SIGNALLED, interruptible
+from suspension_regen.interrupts import EXIT_INTERRUPTED, SIGNALLED, interruptible
 from suspension_regen.progress import Progress
 
 EXIT_BAD_INPUT = 2
-EXIT_INTERRUPTED = 130
 EXIT_FAILED = 1
 VEHICLE_DEFAULT = Path("<the shipped config/vehicle.yaml>")
 """What `simulate --vehicle` with no file stands for."""

@@ -14,7 +14,17 @@ from collections.abc import Iterator
 from contextlib import AbstractContextManager, contextmanager
 from typing import Any
 
-__all__ = ["SIGNALLED", "interruptible", "noted_only"]
+__all__ = [
+    "EXIT_INTERRUPTED",
+    "SIGNALLED",
+    "interrupt_signals",
+    "interruptible",
+    "note_signals",
+    "noted_only",
+]
+
+EXIT_INTERRUPTED = 130
+"""The exit status of a command that a signal interrupted (the shell's 128 + SIGINT)."""
 
 SIGNALLED = threading.Event()
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -52,3 +62,18 @@ def noted_only() -> AbstractContextManager[None]:
     between slices of an executor's spin: an exception raised inside a callback the executor's
     C++ side runs cannot travel through it and ends the process (``std::terminate``)."""
     return _handled_by(_note)
+
+
+def note_signals() -> None:
+    """From here on SIGINT and SIGTERM only set ``SIGNALLED``: for shutting down, which nothing
+    may cut short, while a signal that lands meanwhile still ends the command as interrupted
+    (an enclosing :func:`interruptible` block restores its handlers when it ends)."""
+    for number in SIGNALS:
+        signal.signal(number, _note)
+
+
+def interrupt_signals() -> None:
+    """From here on SIGINT and SIGTERM raise ``KeyboardInterrupt`` (and set ``SIGNALLED``), as
+    inside :func:`interruptible`: for a console script, before its slow imports."""
+    for number in SIGNALS:
+        signal.signal(number, _interrupt)

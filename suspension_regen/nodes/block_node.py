@@ -42,7 +42,6 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
-from rclpy.task import Future
 
 from suspension_regen.blocks import step_count, warm_up
 from suspension_regen.config import (
@@ -67,6 +66,7 @@ from suspension_regen.nodes.interfaces import (
     step_of_bytes,
     time_ns_of,
 )
+from suspension_regen.nodes.spinning import SliceSpinner
 
 TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
 
@@ -631,8 +631,8 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     """``main()`` of a block node: start, spin until shut down (Ctrl-C, SIGTERM), clean up. Returns
     the exit status.
 
-    The events executor spins in slices of 0.1 s: its ``spin()`` busy-waits and does not
-    see the shutdown a signal triggers.
+    The events executor spins in slices (:class:`SliceSpinner`): its ``spin()`` busy-waits and
+    does not see the shutdown a signal triggers.
     """
     arguments = args if args is not None else sys.argv
     rclpy.init(args=arguments)
@@ -642,9 +642,9 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
         executor = EventsExecutor()
         executor.add_node(node)
         gc.freeze()  # what start-up built stays: full collections no longer pause the steps
-        never = Future()
+        spinner = SliceSpinner(executor, node)
         while rclpy.ok():
-            executor.spin_until_future_complete(never, timeout_sec=0.1)
+            spinner.spin_slice()
     except ConfigError as error:
         print(f"{node_class.block}: error: {error}", file=sys.stderr)
         return 2

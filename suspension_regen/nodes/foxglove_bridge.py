@@ -639,7 +639,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
-    from rclpy.task import Future
+
+    from suspension_regen.nodes.spinning import SliceSpinner
 
     rclpy.init(args=None)
     node = rclpy.create_node(BRIDGE_NODE, namespace=args.namespace)
@@ -657,9 +658,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"foxglove: ws://{args.host}:{bridge.server.port}", flush=True)
         executor = EventsExecutor()
         executor.add_node(node)
-        never = Future()
+        spinner = SliceSpinner(executor, node)
         while rclpy.ok():
-            executor.spin_until_future_complete(never, timeout_sec=0.1)
+            spinner.spin_slice()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

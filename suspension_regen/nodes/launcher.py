@@ -39,7 +39,7 @@ import yaml
 from suspension_regen.blocks import step_count
 from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphCollision, GraphFault
-from suspension_regen.interrupts import SIGNALLED, interruptible, noted_only
+from suspension_regen.interrupts import SIGNALLED, interruptible, note_signals, noted_only
 from suspension_regen.metrics import MetricsAccumulator
 from suspension_regen.model.energy import (
     STORAGE_TERMS,
@@ -1075,9 +1075,9 @@ def _run_corners(
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
     from rclpy.signals import SignalHandlerOptions
-    from rclpy.task import Future
 
     from suspension_regen.nodes.block_node import LocalBus
+    from suspension_regen.nodes.spinning import SliceSpinner
 
     clock_from = next(f"{corner.namespace}/road_profile" for corner in corners if corner.clock)
     context = rclpy.Context()
@@ -1086,7 +1086,7 @@ def _run_corners(
     executor: Any = None
     nodes: list[Any] = []
     interrupted = faulted = False
-    tick = Future()
+    spinner: SliceSpinner | None = None
     beside = contextlib.ExitStack()
     monitors: list[RunMonitor] = []
     stand_ins = vehicle_stand_ins(body is not None, shared_bus)
@@ -1179,6 +1179,7 @@ def _run_corners(
                 children.start_vehicle_node(module, params_files[0], description)
         for node in nodes:
             executor.add_node(node)
+        spinner = SliceSpinner(executor, monitor_node)
         gc.freeze()  # what start-up built stays: full collections no longer pause the steps
         began = time.monotonic()
         started_at = 0.0
@@ -1189,7 +1190,7 @@ def _run_corners(
             ):
                 if SIGNALLED.is_set():
                     raise KeyboardInterrupt
-                executor.spin_until_future_complete(tick, timeout_sec=0.05)
+                spinner.spin_slice()
                 children.check()
                 if time.monotonic() - checked_at >= COLLISION_CHECK_S:
                     checked_at = time.monotonic()
@@ -1256,13 +1257,12 @@ def _run_corners(
         seen = next((m.seen_collision for m in monitors if m.seen_collision is not None), None)
         if seen is not None:
             raise GraphCollision(seen) from None
-        said = _what_the_nodes_say(executor, monitors, tick)
+        said = _what_the_nodes_say(spinner, monitors)
         raise GraphFault(f"{fault}{said}") from None
     except (ExternalShutdownException, KeyboardInterrupt):
         interrupted = True
     finally:
-        for number in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(number, signal.SIG_IGN)
+        note_signals()  # a signal while stopping is kept for after: the run ends as interrupted
         killed = children.stop()
         if recorder is not None:
             recorder.close()
@@ -1326,9 +1326,9 @@ def remove_stale_shared_memory(directory: Path = SHARED_MEMORY) -> list[str]:
     return removed
 
 
-def _what_the_nodes_say(executor: Any, monitors: list[RunMonitor], tick: Any) -> str:
+def _what_the_nodes_say(spinner: Any, monitors: list[RunMonitor]) -> str:
     """Give the surviving nodes' watchdogs a moment to report, and quote what they said."""
-    if not monitors:
+    if not monitors or spinner is None:
         return ""
 
     def said() -> str:
@@ -1336,7 +1336,7 @@ def _what_the_nodes_say(executor: Any, monitors: list[RunMonitor], tick: Any) ->
 
     deadline = time.monotonic() + NOTICE_S
     while time.monotonic() < deadline and not said():
-        executor.spin_until_future_complete(tick, timeout_sec=0.05)
+        spinner.spin_slice()
     return f"; /diagnostics: {said()}" if said() else ""
 
 
