@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import signal
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager, contextmanager
 from typing import Any
 
@@ -57,11 +57,19 @@ def _note(_signal: int, _frame: Any) -> None:
     SIGNALLED.set()
 
 
-def noted_only() -> AbstractContextManager[None]:
+def noted_only(wake: Callable[[], None] | None = None) -> AbstractContextManager[None]:
     """SIGINT and SIGTERM only set ``SIGNALLED`` inside the block, for a loop that checks it
     between slices of an executor's spin: an exception raised inside a callback the executor's
-    C++ side runs cannot travel through it and ends the process (``std::terminate``)."""
-    return _handled_by(_note)
+    C++ side runs cannot travel through it and ends the process (``std::terminate``). ``wake``,
+    if given, is called as well, to end the slice under way at once."""
+    if wake is None:
+        return _handled_by(_note)
+
+    def note_and_wake(_signal: int, _frame: Any) -> None:
+        SIGNALLED.set()
+        wake()
+
+    return _handled_by(note_and_wake)
 
 
 def note_signals() -> None:

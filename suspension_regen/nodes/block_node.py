@@ -20,6 +20,7 @@ from __future__ import annotations
 import gc
 import itertools
 import math
+import os
 import sys
 import time
 from collections import deque
@@ -42,6 +43,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.utilities import get_default_context
 
 from suspension_regen.blocks import step_count, warm_up
 from suspension_regen.config import (
@@ -628,15 +630,19 @@ def _params_file_values(arguments: list[str]) -> dict[str, Value]:
 
 
 def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
-    """``main()`` of a block node: start, spin until shut down (Ctrl-C, SIGTERM), clean up. Returns
-    the exit status.
+    """``main()`` of a block node: start, spin until shut down (Ctrl-C, SIGTERM), clean up, and end
+    the process with its exit status.
 
     The events executor spins in slices (:class:`SliceSpinner`): its ``spin()`` busy-waits and
-    does not see the shutdown a signal triggers.
+    does not see the shutdown a signal triggers. Once the node and its DDS participant are
+    destroyed (their shared memory released), the process leaves at once: the interpreter's
+    and Fast DDS's own teardown took over a second per process when a vehicle's twenty nodes
+    stopped together on two cores, past the launcher's grace.
     """
     arguments = args if args is not None else sys.argv
     rclpy.init(args=arguments)
     node: BlockNode | None = None
+    status = 0
     try:
         node = node_class(shared_values=_params_file_values(arguments))
         executor = EventsExecutor()
@@ -647,10 +653,10 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
             spinner.spin_slice()
     except ConfigError as error:
         print(f"{node_class.block}: error: {error}", file=sys.stderr)
-        return 2
+        status = 2
     except DivergenceError as error:
         print(f"{node_class.block}: error: {error}", file=sys.stderr)
-        return 1
+        status = 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
@@ -658,4 +664,7 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
-    return 0
+        get_default_context().destroy()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)

@@ -1184,7 +1184,7 @@ def _run_corners(
         began = time.monotonic()
         started_at = 0.0
         checked_at = began
-        with noted_only():
+        with noted_only(wake=spinner.end_slice):
             while not all(monitor.complete() for monitor in monitors) or (
                 body_watch is not None and not body_watch.complete()
             ):

@@ -28,10 +28,12 @@ class SliceSpinner:
         self._slice_s = slice_s
         self._future = Future()
         self._timer = node.create_timer(
-            slice_s, self._end_slice, clock=Clock(clock_type=ClockType.STEADY_TIME)
+            slice_s, self.end_slice, clock=Clock(clock_type=ClockType.STEADY_TIME)
         )
 
-    def _end_slice(self) -> None:
+    def end_slice(self) -> None:
+        """End the slice under way as soon as the callback running now returns (a signal's
+        handler calls it)."""
         if not self._future.done():
             self._future.set_result(None)
 

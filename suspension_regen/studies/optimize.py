@@ -394,7 +394,7 @@ def run_optimize(
     problem: Problem | None = None,
 ) -> list[Any]:
     """The whole command: the study on a cluster, then its front's files; returns the front."""
-    from suspension_regen.studies.sweep import open_client
+    from suspension_regen.studies.sweep import connected
 
     study_path = out / STUDY
     if resume and not study_path.is_file():
@@ -405,8 +405,7 @@ def run_optimize(
         )
     out.mkdir(parents=True, exist_ok=True)
     problem = problem or suspension_problem(spec)
-    client, cluster = open_client(workers, scheduler)
-    try:
+    with connected(workers, scheduler) as client:
         study = search(
             problem,
             client,
@@ -417,10 +416,6 @@ def run_optimize(
             resume,
             on_progress,
         )
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
     return write_front(problem, study, out)
 
 

@@ -9,8 +9,11 @@ diverges) is a row with its error; a worker that dies has its task run again by 
 
 from __future__ import annotations
 
+import contextlib
 import os
-from collections.abc import Callable, Mapping
+import signal
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -119,6 +122,28 @@ def open_client(workers: int | None, scheduler: str | None) -> tuple[Any, Any]:
     return Client(cluster), cluster
 
 
+@contextmanager
+def connected(workers: int | None, scheduler: str | None) -> Iterator[Any]:
+    """:func:`open_client` for the block, closed after it. Interrupted (Ctrl-C, SIGTERM), a
+    local cluster's worker processes are killed first: closing it gracefully waits for the drives
+    they are running, seconds past the 2 s in which an interrupted command must end."""
+    client, cluster = open_client(workers, scheduler)
+    try:
+        yield client
+    except KeyboardInterrupt:
+        if cluster is not None:
+            for nanny in cluster.workers.values():
+                pid = getattr(nanny, "pid", None)
+                if pid is not None:
+                    with contextlib.suppress(ProcessLookupError):
+                        os.kill(pid, signal.SIGKILL)
+        raise
+    finally:
+        client.close(timeout=2)
+        if cluster is not None:
+            cluster.close(timeout=2)
+
+
 def worker_count(client: Any) -> int:
     """Workers the client's cluster has now."""
     return max(1, len(client.scheduler_info(n_workers=-1).get("workers", {})))
@@ -170,8 +195,7 @@ def run_sweep(
         if pending:
             from distributed import as_completed
 
-            client, cluster = open_client(workers, scheduler)
-            try:
+            with connected(workers, scheduler) as client:
                 groups = batches(pending, worker_count(client))
                 submitted = client.map(
                     run_tasks,
@@ -195,10 +219,6 @@ def run_sweep(
                         failed += outcome["status"] == FAILED
                         if on_progress is not None:
                             on_progress(done, failed, len(pending))
-            finally:
-                client.close()
-                if cluster is not None:
-                    cluster.close()
     finally:
         results.close()
     found, rows = read_results(out / RESULTS)

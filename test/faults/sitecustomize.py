@@ -66,3 +66,21 @@ if BLOCK == "sweep_worker":
         return working_task(values)
 
     sweep.run_task = dying_task
+
+if BLOCK == "slow_shutdown":
+    import time
+    from pathlib import Path
+
+    from suspension_regen.recording import bag
+
+    MARKER = Path(os.environ["SUSPENSION_REGEN_TEST_FAULT_MARKER"])
+    working_close = bag.BagWriter.close
+
+    def slow_close(self):
+        """The run's shutdown holds for 0.5 s as it closes the bag, after marking that it began, so
+        that a test can signal it in the middle of stopping."""
+        MARKER.touch()
+        time.sleep(0.5)
+        working_close(self)
+
+    setattr(bag.BagWriter, "close", slow_close)  # noqa: B010 (mypy: no method assignment)
