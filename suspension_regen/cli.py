@@ -648,6 +648,10 @@ def _new_bag_path(args: argparse.Namespace) -> Path | None:
     )
     if record is not None and record.exists():
         raise ConfigError(f"--record: {str(record)!r} already exists; choose a new bag path")
+    if record is not None:
+        from suspension_regen.recording.bag import check_bag_path
+
+        check_bag_path(record)
     return record
 
 

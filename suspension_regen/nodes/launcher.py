@@ -10,9 +10,10 @@ and computes the metrics from what the topics carried, as ``simulate`` does from
 trace.
 
 Faults end the run with a message naming the node: a node process that exits, a
-graph that makes no progress for ``STALL_S`` wall seconds (the first topic of the
-step still missing names the node that owes it; the nodes' own watchdogs say the
-same on ``/diagnostics``), or a node that is not ready after ``STARTUP_S``.
+graph that has stalled (``nodes.liveness``: a node's process stopped, or no progress
+for long while the machine ran the nodes; the first topic of the step still missing names
+the node that owes it, and the nodes' own watchdogs say the same on ``/diagnostics``), or
+a node that is not ready after ``STARTUP_S``. A slow machine is not a stall.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ import yaml
 
 from suspension_regen.blocks import step_count
 from suspension_regen.config import NODE_NAMES, Config
-from suspension_regen.errors import GraphCollision, GraphFault
+from suspension_regen.errors import GraphCollision, GraphFault, RecordingFailed
 from suspension_regen.interrupts import SIGNALLED, interruptible, note_signals, noted_only
 from suspension_regen.metrics import MetricsAccumulator
 from suspension_regen.model.energy import (
@@ -67,7 +68,6 @@ PUBLISHED_ENERGY_COLUMNS = frozenset(
 """The energy chain's trace columns that its topics carry (the rest only ``simulate`` records)."""
 PENDING_STEPS = 1024
 """Steps of values the monitor queues before it hands them to the metrics as arrays."""
-STALL_S = 1.0
 STARTUP_S = 120.0
 """How long the nodes may take to become ready: on a fresh install each compiles its block's
 kernels first, one process at a time (about 45 s in all on a 2-core machine), then loads them
@@ -1077,6 +1077,7 @@ def _run_corners(
     from rclpy.signals import SignalHandlerOptions
 
     from suspension_regen.nodes.block_node import LocalBus
+    from suspension_regen.nodes.liveness import StallWatch
     from suspension_regen.nodes.spinning import SliceSpinner
 
     clock_from = next(f"{corner.namespace}/road_profile" for corner in corners if corner.clock)
@@ -1180,6 +1181,7 @@ def _run_corners(
         for node in nodes:
             executor.add_node(node)
         spinner = SliceSpinner(executor, monitor_node)
+        watch = StallWatch(children.processes)
         gc.freeze()  # what start-up built stays: full collections no longer pause the steps
         began = time.monotonic()
         started_at = 0.0
@@ -1204,6 +1206,8 @@ def _run_corners(
                         raise failure
                 if recorder is not None:
                     recorder.flush_if_due()
+                    if recorder.failure is not None:
+                        raise recorder.failure
                 if progress is not None:
                     done = min(monitor.progress(realtime)[0] for monitor in monitors)
                     progress.update(done, monitors[0].progress(realtime)[1])
@@ -1221,13 +1225,20 @@ def _run_corners(
                     elif now - began > STARTUP_S:
                         raise GraphFault(f"not ready after {STARTUP_S:g} s: {', '.join(waiting)}")
                 else:
-                    for monitor in monitors:
-                        if now - monitor.progress_at > STALL_S and not monitor.complete():
+                    for key, monitor in enumerate(monitors):
+                        stall = (
+                            None
+                            if monitor.complete()
+                            else watch.stalled(key, monitor.progress_at, now)
+                        )
+                        if stall is not None:
+                            waited_s, stopped = stall
                             culprit = monitor.stalled_node()
-                            where = culprit if len(monitors) == 1 else monitor.absolute(culprit)
+                            where = stopped or (
+                                culprit if len(monitors) == 1 else monitor.absolute(culprit)
+                            )
                             raise GraphFault(
-                                f"node {where} stopped publishing: no progress for"
-                                f" {now - monitor.progress_at:.1f} s"
+                                f"node {where} stopped publishing: no progress for {waited_s:.1f} s"
                             )
         wall_s = time.monotonic() - started_at
         if body_watch is not None:
@@ -1249,7 +1260,7 @@ def _run_corners(
             )
             for corner, monitor in zip(corners, monitors, strict=True)
         ]
-    except GraphCollision:
+    except (GraphCollision, RecordingFailed):
         faulted = True
         raise
     except GraphFault as fault:
@@ -1278,6 +1289,8 @@ def _run_corners(
     if interrupted or SIGNALLED.is_set():
         SIGNALLED.clear()
         raise KeyboardInterrupt
+    if recorder is not None and recorder.failure is not None:  # in closing the bag
+        raise recorder.failure
     for outcome in outcomes:
         outcome.facts["wall_s"] = process_age_s()
     return outcomes

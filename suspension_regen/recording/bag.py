@@ -14,6 +14,7 @@ and into ``custom_data``, so every recording can be re-run.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import time
@@ -24,7 +25,7 @@ from typing import IO, Any
 import yaml
 
 from suspension_regen import __version__
-from suspension_regen.errors import BagError
+from suspension_regen.errors import BagError, RecordingFailed
 from suspension_regen.recording.mcap_writer import McapWriter
 
 ROSBAG2_VERSION = 9
@@ -200,6 +201,26 @@ class _Channel:
     count: int = 0
 
 
+def check_bag_path(directory: Path) -> None:
+    """Refuse a new bag path that cannot be recorded to, before a run starts.
+
+    Raises:
+        BagError: the path exists, or the nearest existing folder above it is not a folder this
+            process may write in (a file in the way, a read-only disk, no permission).
+    """
+    if directory.exists():
+        raise BagError(f"{directory}: already exists; choose a new bag path")
+    above = directory.absolute().parent
+    while not above.exists():
+        above = above.parent
+    if not above.is_dir() or not os.access(above, os.W_OK | os.X_OK):
+        why = "is not a folder" if not above.is_dir() else "cannot be written"
+        raise BagError(
+            f"{directory}: cannot record there ({above} {why});"
+            " choose a bag path in a writable directory"
+        )
+
+
 @dataclass
 class BagWriter:
     """Writes one bag directory; :meth:`close` finishes the MCAP file and writes
@@ -213,12 +234,23 @@ class BagWriter:
     _channels: dict[str, _Channel] = field(default_factory=dict)
     _schemas: dict[str, int] = field(default_factory=dict)
 
+    failure: RecordingFailed | None = None
+    """Why the bag could not be written any more (after which nothing more is written)."""
+
     def __post_init__(self) -> None:
         if self.directory.exists():
             raise BagError(f"{self.directory}: already exists; choose a new bag path")
-        self.directory.mkdir(parents=True)
         self.file_name = f"{self.directory.name}_0.mcap"
-        self._stream = open(self.directory / self.file_name, "wb")  # noqa: SIM115 - closed by close()
+        try:
+            self.directory.mkdir(parents=True)
+            self._stream = open(self.directory / self.file_name, "wb")  # noqa: SIM115 - close()
+        except OSError as error:
+            with contextlib.suppress(OSError):
+                self.directory.rmdir()
+            raise BagError(
+                f"{self.directory}: cannot record there ({error.strerror or error});"
+                " choose a bag path in a writable directory"
+            ) from None
         self._flushed_at = time.monotonic()
         self._written = 0
         self._writer = McapWriter(self._stream, chunk_bytes=CHUNK_BYTES)
@@ -261,13 +293,31 @@ class BagWriter:
         self._channels[topic] = _Channel(topic, schema_name, qos, channel_id)
 
     def write(self, topic: str, data: bytes, time_ns: int) -> None:
-        """Append one serialized message, logged at ``time_ns``."""
+        """Append one serialized message, logged at ``time_ns``; once the bag has failed
+        (:attr:`failure`), nothing."""
+        if self.failure is not None:
+            return
         channel = self._channels[topic]
-        self._open_writer().add_message(channel.channel_id, channel.count, time_ns, data)
+        try:
+            self._open_writer().add_message(channel.channel_id, channel.count, time_ns, data)
+        except OSError as error:
+            self._failed(error)
+            return
         channel.count += 1
         self._written += 1
         if self._written % FLUSH_CHECK_EVERY == 0:
             self.flush_if_due()
+
+    def _failed(self, error: OSError) -> None:
+        """Stop writing: the file keeps every chunk written before, which ``recover`` reads."""
+        self.failure = RecordingFailed(
+            f"recording to {self.directory} failed: {error.strerror or error};"
+            f" 'suspension-regen recover {self.directory}' makes a bag of what was written"
+        )
+        if self._stream is not None:
+            with contextlib.suppress(OSError):
+                self._stream.close()
+        self._writer = None
 
     def _open_writer(self) -> McapWriter:
         if self._writer is None:
@@ -280,7 +330,10 @@ class BagWriter:
         """
         now = time.monotonic()
         if self._writer is not None and now - self._flushed_at > FLUSH_S:
-            self._writer.flush()
+            try:
+                self._writer.flush()
+            except OSError as error:
+                self._failed(error)
             self._flushed_at = now
 
     @property
@@ -294,6 +347,13 @@ class BagWriter:
         """
         if self._writer is None or self._stream is None:
             return
+        try:
+            self._finish()
+        except OSError as error:
+            self._failed(error)
+
+    def _finish(self) -> None:
+        assert self._writer is not None and self._stream is not None
         first_ns, last_ns = self._writer.time_range_ns
         information = bag_information(
             self.file_name, self._channels.values(), first_ns, last_ns, self.run_info

@@ -1,0 +1,82 @@
+"""Telling a dead or stopped node from a slow machine, while a run waits for its next message.
+
+A wall-clock rule alone ("no message for a second") names a node that did nothing wrong when
+the machine is busy with other work: a vehicle's twenty processes and two CPU-bound programs
+beside them share two cores, and a second without a message is then ordinary. The evidence
+used instead:
+
+- **One process per node.** A node whose process has died is caught by the launcher as it
+  exits. One that was stopped (SIGSTOP, a debugger) is in the kernel's state ``T``: named once
+  the run has made no progress for :data:`STALL_S`. A node that is alive and runnable is slow,
+  not dead, until the run has made no progress for :data:`STUCK_S`.
+- **One process.** Every node runs in the launcher's own process, so whenever the launcher's loop
+  runs, the nodes could have run too: only the time the loop itself was scheduled counts
+  toward :data:`STALL_S` (an interval between two turns of the loop counts as one slice at
+  most, however long the machine kept the process waiting).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["STALL_S", "STUCK_S", "StallWatch", "process_state"]
+
+STALL_S = 1.0
+"""No progress for this long, with a node's process stopped (or the one process's loop running
+all along), is a stall."""
+STUCK_S = 15.0
+"""No progress for this long is a stall whatever the processes' states (a hung node)."""
+TURN_S = 0.1
+"""The most one turn of the launcher's loop counts toward a single-process stall."""
+
+
+def process_state(pid: int) -> str | None:
+    """The kernel's one-letter state of process ``pid`` (``R``, ``S``, ``T`` ...), ``None`` if it
+    is gone."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0]
+    except (FileNotFoundError, ProcessLookupError, IndexError):
+        return None
+
+
+@dataclass
+class _Quiet:
+    progress_at: float
+    checked_at: float
+    scheduled_s: float = 0.0
+
+
+class StallWatch:
+    """Judges, at each turn of the launcher's loop, whether a run without progress has stalled.
+
+    ``processes`` maps each node process's name (as a fault names it) to its ``Popen``; empty
+    for a single-process run.
+    """
+
+    def __init__(self, processes: Mapping[str, Any]) -> None:
+        self._processes = processes
+        self._quiet: dict[int, _Quiet] = {}
+
+    def stalled(self, key: int, progress_at: float, now: float) -> tuple[float, str | None] | None:
+        """``None`` while the run with ``key`` (last progress at ``progress_at``) is not stalled;
+        otherwise how long it has made no progress and the stopped process's name, if one is.
+        """
+        quiet = self._quiet.get(key)
+        if quiet is None or quiet.progress_at != progress_at:
+            quiet = self._quiet[key] = _Quiet(progress_at, max(progress_at, now))
+        quiet.scheduled_s += min(now - quiet.checked_at, TURN_S)
+        quiet.checked_at = now
+        waited_s = now - progress_at
+        if waited_s >= STUCK_S:
+            return waited_s, None
+        if not self._processes:
+            return (waited_s, None) if quiet.scheduled_s >= STALL_S else None
+        if waited_s < STALL_S:
+            return None
+        for name, process in self._processes.items():
+            if process_state(process.pid) in ("T", "t"):
+                return waited_s, name
+        return None
