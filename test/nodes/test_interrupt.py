@@ -91,7 +91,7 @@ def assert_complete_bag(bag, steps_expected):
         summary = make_reader(handle).get_summary()
     assert summary is not None
     if steps_expected:
-        assert summary.statistics.message_count > 1000
+        assert summary.statistics is not None and summary.statistics.message_count > 1000
 
 
 def bag_bytes(bag):
