@@ -9,9 +9,12 @@ stepping, the real-time lateness keys) and from ``simulate`` of the same drive h
    ``simulate`` (targets at 1 kHz: 1.5 x multi-process, 5 x single-process), and the per-step
    wall budget that explains a miss;
 3. ``--realtime`` at 1 kHz: late steps (target: at most 0.1 % over a 60 s multi-process drive);
-4. peak RSS of a 10-minute lockstep run against a 1-minute run (target: within 30 MB), recorded.
+4. peak RSS of a 10-minute lockstep run against a 1-minute run (target: within 30 MB), recorded;
+5. start-up, command to first step, idle and beside two CPU-bound processes this script starts
+   (target: loaded at most twice idle), with ``--foxglove`` at 100 Hz real time as well.
 
     .venv/bin/python bench/bench_graph.py [--duration S] [--repeat N] [--memory-minutes M]
+        [--only speed,realtime,memory,startup]
 """
 
 from __future__ import annotations
@@ -31,6 +34,9 @@ STARTUP_TARGETS_S = {"multi": 3.0, "single": 2.0}
 SPEED_TARGETS = {("multi", 1000.0): 1.5, ("single", 1000.0): 5.0}
 LATE_TARGET = 0.001
 MEMORY_TARGET_MB = 30.0
+LOADED_STARTUP_TARGET = 2.0
+SECTIONS = ("speed", "realtime", "memory", "startup")
+HOG = "import time\nend = time.monotonic() + 900\nwhile time.monotonic() < end:\n    pass\n"
 
 
 def run_command(duration_s: float, *extra: str) -> tuple[dict[str, float], float]:
@@ -80,7 +86,20 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=2, help="runs per figure, best kept")
     parser.add_argument("--realtime-duration", type=float, default=60.0, help="real-time drive")
     parser.add_argument("--memory-minutes", type=float, default=10.0, help="long drive (min)")
+    parser.add_argument("--only", default=",".join(SECTIONS), help="sections to run")
     args = parser.parse_args()
+    sections = set(args.only.split(","))
+    if "speed" in sections:
+        speed(args)
+    if "realtime" in sections:
+        realtime(args)
+    if "memory" in sections:
+        memory(args)
+    if "startup" in sections:
+        startup_under_load(args)
+
+
+def speed(args: argparse.Namespace) -> None:
 
     print(f"lockstep drives of {args.duration:g} s on the default config, best of {args.repeat}")
     for rate in (500.0, 1000.0):
@@ -112,6 +131,8 @@ def main() -> None:
                 line += f"  speed {verdict(factor, target, True)}"
             print(line)
 
+
+def realtime(args: argparse.Namespace) -> None:
     print(f"--realtime, 1 kHz, {args.realtime_duration:g} s")
     for mode in ("single", "multi"):
         facts, _ = run_command(
@@ -125,6 +146,8 @@ def main() -> None:
             f" p99 latency {facts['step_latency_p99_ms']:.2f} ms"
         )
 
+
+def memory(args: argparse.Namespace) -> None:
     print("peak RSS of a recorded single-process lockstep run (everything in one process)")
     _, short_mb = run_command(60.0, "--single-process", "--record", "short")
     long_s = 60.0 * args.memory_minutes
@@ -134,6 +157,38 @@ def main() -> None:
         f" {long_mb - short_mb:+.0f} MB ({verdict(long_mb - short_mb, MEMORY_TARGET_MB, False)});"
         f" {long['real_time_factor']:.2f} x real time"
     )
+
+
+def startup_under_load(args: argparse.Namespace) -> None:
+    """Item 5: the start-up figure idle, then beside two CPU-bound processes (best of --repeat)."""
+    cases = {
+        "multi-process, lockstep": ["--no-record"],
+        "single-process, lockstep": ["--no-record", "--single-process"],
+        "--foxglove, 100 Hz real time": [
+            "--no-record",
+            "--realtime",
+            "--foxglove",
+            "0",
+            "--set",
+            "sim.rate_hz=100.0",
+        ],
+    }
+    print("start-up (command to first step), idle and beside two CPU-bound processes")
+    for name, flags in cases.items():
+        idle = min(run_command(1.0, *flags)[0]["startup_s"] for _ in range(max(1, args.repeat)))
+        hogs = [subprocess.Popen([sys.executable, "-c", HOG]) for _ in range(2)]
+        try:
+            loaded = min(
+                run_command(1.0, *flags)[0]["startup_s"] for _ in range(max(1, args.repeat))
+            )
+        finally:
+            for hog in hogs:
+                hog.kill()
+                hog.wait()
+        print(
+            f"  {name}: idle {idle:.2f} s, loaded {loaded:.2f} s: {loaded / idle:.2f} x idle"
+            f" ({verdict(loaded / idle, LOADED_STARTUP_TARGET, False)})"
+        )
 
 
 if __name__ == "__main__":
