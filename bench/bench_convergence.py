@@ -5,7 +5,7 @@ prints every checked metric at each rate and its deviation at the default rate f
 8 times the rate (the validation suite's 2 % rule). A result that changes with ``sim.rate_hz`` is
 a numerical artefact, not physics.
 
-    .venv/bin/python bench/bench_convergence.py [--factors 1,2,4,8,16] [--cases NAME,...]
+    .venv/bin/python bench/bench_convergence.py [--factors 1,2,4,8,16] [--cases "NAME;..."]
 """
 
 from __future__ import annotations
@@ -76,12 +76,12 @@ def deviation(value: float, reference: float) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--factors", default="1,2,4,8,16", help="multiples of the default rate")
-    parser.add_argument("--cases", default=",".join(CASES), help="cases to run, by name")
+    parser.add_argument("--cases", default=";".join(CASES), help="cases to run, by name (;)")
     args = parser.parse_args()
     factors = [float(f) for f in args.factors.split(",")]
     base_rate = float(resolve(None, [], 1.0)["sim.rate_hz"])
     worst: list[tuple[float, str, str]] = []
-    for name in args.cases.split(","):
+    for name in args.cases.split(";"):
         overrides, duration_s = CASES[name]
         began = time.perf_counter()
         rows = {}

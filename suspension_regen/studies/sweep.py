@@ -128,20 +128,27 @@ def connected(workers: int | None, scheduler: str | None) -> Iterator[Any]:
     local cluster's worker processes are killed first: closing it gracefully waits for the drives
     they are running, seconds past the 2 s in which an interrupted command must end."""
     client, cluster = open_client(workers, scheduler)
+    interrupted = False
     try:
         yield client
     except KeyboardInterrupt:
+        interrupted = True
         if cluster is not None:
             for nanny in cluster.workers.values():
                 pid = getattr(nanny, "pid", None)
                 if pid is not None:
                     with contextlib.suppress(ProcessLookupError):
                         os.kill(pid, signal.SIGKILL)
+        with contextlib.suppress(Exception):
+            client.close(timeout=1)
+            if cluster is not None:
+                cluster.close(timeout=1)
         raise
     finally:
-        client.close(timeout=2)
-        if cluster is not None:
-            cluster.close(timeout=2)
+        if not interrupted:
+            client.close()
+            if cluster is not None:
+                cluster.close()
 
 
 def worker_count(client: Any) -> int:
