@@ -34,21 +34,33 @@ TOLERANCE = 0.02
 SWEEP = ["road_profile.profile=sweep", "road_profile.sweep_start_frequency_hz=0.5"]
 SWEEP += ["road_profile.sweep_end_frequency_hz=20.0"]
 CASES: dict[str, tuple[list[str], float]] = {
-    "sweep 10 mm, regen": ([*SWEEP, "road_profile.sine_amplitude_m=0.01"], 20.0),
+    "sweep 10 mm, regen": (
+        [*SWEEP, "road_profile.sine_amplitude_m=0.01", "active_controller.mode=regen"],
+        20.0,
+    ),
+    "sweep 10 mm, energy-aware": ([*SWEEP, "road_profile.sine_amplitude_m=0.01"], 20.0),
+    "sweep 10 mm, active skyhook": (
+        [*SWEEP, "road_profile.sine_amplitude_m=0.01", "active_controller.mode=active_skyhook"],
+        20.0,
+    ),
     "sweep 10 mm, passive": (
         [*SWEEP, "road_profile.sine_amplitude_m=0.01", "active_controller.mode=passive"],
         20.0,
     ),
-    "sweep 3 mm, regen": ([*SWEEP, "road_profile.sine_amplitude_m=0.003"], 20.0),
-    "sweep 2 mm, one-way clutch": (
-        [*SWEEP, "road_profile.sine_amplitude_m=0.002", "linkage_generator.clutch=one_way"],
+    "sweep 3 mm, regen": (
+        [*SWEEP, "road_profile.sine_amplitude_m=0.003", "active_controller.mode=regen"],
         20.0,
     ),
-    "bump 80 mm at 40 km/h, default": (
+    "sweep 2 mm, one-way clutch": (
+        [*SWEEP, "road_profile.sine_amplitude_m=0.002", "linkage_generator.clutch=one_way"]
+        + ["active_controller.mode=semi_skyhook"],
+        20.0,
+    ),
+    "bump 80 mm at 40 km/h, energy-aware": (
         ["road_profile.profile=bump", "road_profile.event_height_m=0.08"],
         10.0,
     ),
-    "grade C 60 km/h, default": (
+    "grade C 60 km/h, energy-aware": (
         ["road_profile.grade=C", "road_profile.speed_kmh=60.0", "road_profile.seed=42"],
         60.0,
     ),

@@ -634,14 +634,15 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     the process with its exit status.
 
     The events executor spins in slices (:class:`SliceSpinner`): its ``spin()`` busy-waits and
-    does not see the shutdown a signal triggers. Once the node and its DDS participant are
-    destroyed (their shared memory released), the process leaves at once: the interpreter's
-    and Fast DDS's own teardown took over a second per process when a vehicle's twenty nodes
-    stopped together on two cores, past the launcher's grace.
+    does not see the shutdown a signal triggers. Once the executor, the node and its DDS
+    participant are destroyed (their shared memory released), the process leaves at once: the
+    interpreter's and Fast DDS's own teardown took over a second per process when a vehicle's
+    twenty nodes stopped together on two cores, past the launcher's grace.
     """
     arguments = args if args is not None else sys.argv
     rclpy.init(args=arguments)
     node: BlockNode | None = None
+    executor: EventsExecutor | None = None
     status = 0
     try:
         node = node_class(shared_values=_params_file_values(arguments))
@@ -660,6 +661,8 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        if executor is not None:
+            executor.shutdown()  # it holds the context, which then could not release its DDS
         if node is not None:
             node.destroy_node()
         if rclpy.ok():

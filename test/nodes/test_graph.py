@@ -343,6 +343,14 @@ def node_pid(launcher_pid, node):
     raise AssertionError(f"no {node} child")
 
 
+def test_a_finished_run_leaves_no_shared_memory_behind():
+    """Every node process destroys its DDS participant before it leaves (it ends with
+    ``os._exit`` once that is done), so Fast DDS's shared-memory files go with it."""
+    before = shm_files()
+    graph_metrics("--duration", "1", "--no-record")
+    assert shm_files() <= before
+
+
 @pytest.mark.parametrize(
     ("node", "how"), [("quarter_car", signal.SIGKILL), ("linkage_generator", signal.SIGSTOP)]
 )
