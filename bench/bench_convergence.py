@@ -107,7 +107,7 @@ def main() -> None:
             values = [rows[factor].get(metric) for factor in factors]
             if values[0] is None:
                 continue
-            cells = "".join(f"{float(v):12.5g}" for v in values)
+            cells = "".join(f"{float(v or 0.0):12.5g}" for v in values)
             if 1.0 in rows and 8.0 in rows:
                 off = deviation(float(rows[1.0][metric]), float(rows[8.0][metric]))
                 small = abs(float(rows[8.0][metric])) < 1e-6

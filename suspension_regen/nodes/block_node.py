@@ -642,7 +642,7 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     arguments = args if args is not None else sys.argv
     rclpy.init(args=arguments)
     node: BlockNode | None = None
-    executor: EventsExecutor | None = None
+    executor: Any = None
     status = 0
     try:
         node = node_class(shared_values=_params_file_values(arguments))

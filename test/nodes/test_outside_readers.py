@@ -8,6 +8,7 @@ import json
 import subprocess
 import sys
 import time
+from typing import Any
 
 import pytest
 from test_graph import TIMEOUT_S, assert_metrics_equal, run_command, spin_until
@@ -86,7 +87,7 @@ def test_a_late_joining_reader_gets_the_history_the_qos_promises(ros_node):
         )
         assert spin_until(executor, lambda: len(clock) > 300, 120), "the drive did not step"
         power_type = next(t.type for t in STEP_TOPICS if t.name == "energy/power")
-        late: list[object] = []
+        late: list[Any] = []
         node.create_subscription(power_type, "/suspension/energy/power", late.append, STEP_QOS)
         joined_at = len(clock)
         assert spin_until(executor, lambda: len(late) >= joined_at, 30)
