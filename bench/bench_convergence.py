@@ -52,8 +52,12 @@ CASES: dict[str, tuple[list[str], float]] = {
         20.0,
     ),
     "sweep 2 mm, one-way clutch": (
-        [*SWEEP, "road_profile.sine_amplitude_m=0.002", "linkage_generator.clutch=one_way"]
-        + ["active_controller.mode=semi_skyhook"],
+        [
+            *SWEEP,
+            "road_profile.sine_amplitude_m=0.002",
+            "linkage_generator.clutch=one_way",
+            "active_controller.mode=semi_skyhook",
+        ],
         20.0,
     ),
     "bump 80 mm at 40 km/h, energy-aware": (
@@ -65,8 +69,12 @@ CASES: dict[str, tuple[list[str], float]] = {
         60.0,
     ),
     "grade C 60 km/h, active skyhook": (
-        ["road_profile.grade=C", "road_profile.speed_kmh=60.0", "road_profile.seed=42"]
-        + ["active_controller.mode=active_skyhook"],
+        [
+            "road_profile.grade=C",
+            "road_profile.speed_kmh=60.0",
+            "road_profile.seed=42",
+            "active_controller.mode=active_skyhook",
+        ],
         60.0,
     ),
     "grade D 40 km/h, regen": (
