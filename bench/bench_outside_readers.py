@@ -2,7 +2,8 @@
 
 Another stack subscribes to the graph's energy and state topics: ten subscribers on each (reliable,
 keep_last 10, typed messages as a user's node takes them), in one process of their own; nine
-spin, one never does. Each pair of runs (without, then with the readers) gives the ratio of their
+spin, one never does (``--spinning 0``: none spins, which leaves the publishers' own cost of
+the extra readers). Each pair of runs (without, then with the readers) gives the ratio of their
 real-time factors; the median over the pairs is the figure (target: the readers slow the run by
 at most 10 %). Every run's physics metrics must equal the run without readers', and none may fault.
 
@@ -26,6 +27,7 @@ READERS = 10
 READERS_SCRIPT = """
 import sys, time
 import rclpy
+from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy
 from suspension_regen.nodes.interfaces import STEP_TOPICS
@@ -44,13 +46,13 @@ for index in range(int(sys.argv[2])):
         node.create_subscription(types[name], f"/suspension/{name}", count, qos)
     nodes.append(node)
 executor = EventsExecutor()
-for node in nodes[1:]:  # the first never spins
+for node in nodes[len(nodes) - int(sys.argv[3]):]:  # the others never spin
     executor.add_node(node)
 print("ready", flush=True)
 try:
     while rclpy.ok():
         executor.spin_once(timeout_sec=0.05)
-except KeyboardInterrupt:
+except (KeyboardInterrupt, ExternalShutdownException):
     pass
 """
 
@@ -89,6 +91,9 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=10.0, help="lockstep drive (s)")
     parser.add_argument("--pairs", type=int, default=3, help="runs without and with readers")
     parser.add_argument("--single-process", action="store_true", help="the one-process graph")
+    parser.add_argument(
+        "--spinning", type=int, default=READERS - 1, help="readers that spin (the rest never do)"
+    )
     args = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     mode = ["--single-process"] if args.single_process else []
@@ -97,7 +102,14 @@ def main() -> None:
     for _ in range(max(1, args.pairs)):
         without = run(args.duration, mode)
         readers = subprocess.Popen(
-            [sys.executable, "-c", READERS_SCRIPT, ",".join(TOPICS), str(READERS)],
+            [
+                sys.executable,
+                "-c",
+                READERS_SCRIPT,
+                ",".join(TOPICS),
+                str(READERS),
+                str(args.spinning),
+            ],
             stdout=subprocess.PIPE,
             text=True,
         )
@@ -118,7 +130,7 @@ def main() -> None:
     slowdown = 1.0 - ratio
     print(
         f"{'one process' if mode else 'one process per node'}, {args.duration:g} s lockstep,"
-        f" {READERS} readers on each of {', '.join(TOPICS)} (one never spins)"
+        f" {READERS} readers on each of {', '.join(TOPICS)} ({args.spinning} spin)"
     )
     print(
         f"  real-time factor alone {statistics.median(alone):.2f} x, beside the readers"
