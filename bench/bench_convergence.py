@@ -6,6 +6,7 @@ prints every checked metric at each rate and its deviation at the default rate f
 a numerical artefact, not physics.
 
     .venv/bin/python bench/bench_convergence.py [--factors 1,2,4,8,16] [--cases "NAME;..."]
+        [--set KEY=VALUE ...]   (every case with these keys too, e.g. a torque limiter)
 """
 
 from __future__ import annotations
@@ -97,6 +98,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--factors", default="1,2,4,8,16", help="multiples of the default rate")
     parser.add_argument("--cases", default=";".join(CASES), help="cases to run, by name (;)")
+    parser.add_argument("--set", action="append", default=[], help="KEY=VALUE for every case")
     args = parser.parse_args()
     factors = [float(f) for f in args.factors.split(",")]
     base_rate = float(resolve(None, [], 1.0)["sim.rate_hz"])
@@ -106,7 +108,8 @@ def main() -> None:
         began = time.perf_counter()
         rows = {}
         for factor in factors:
-            config = resolve(None, [*overrides, f"sim.rate_hz={base_rate * factor}"], duration_s)
+            chosen = [*overrides, *args.set, f"sim.rate_hz={base_rate * factor}"]
+            config = resolve(None, chosen, duration_s)
             rows[factor] = simulate(config).metrics
         print(f"\n{name} ({duration_s:g} s; {time.perf_counter() - began:.0f} s to run)")
         header = "".join(f"{f'{f:g}x':>12}" for f in factors)

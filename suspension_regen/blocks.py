@@ -349,6 +349,7 @@ def build_harvester(config: Config, strut_mass: float | None = None) -> Harveste
         DrivetrainParameters,
         "linkage_generator.",
         torsional_stiffness_n_m_per_rad=torsional_stiffness_n_m_per_rad(config),
+        slip_torque_n_m=config["linkage_generator.slip_torque_n_m"] or math.inf,
     )
     mass = strut_mass_kg(config) if strut_mass is None else strut_mass
     return Harvester(

@@ -472,6 +472,16 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         "linkage_generator.rotor_inertia_kg_m2", 1.0e-5, "kg m^2", "Rotor inertia, J.", 0.0, 1.0
     ),
     ParameterSpec(
+        "linkage_generator.slip_torque_n_m",
+        0.0,
+        "N m",
+        "Torque limiter between gear and rotor (rotor side): the most torque that brings the"
+        " rotor to the gear's speed when a clutch engages or the disc stops at an end stop; it"
+        " slips beyond. 0: none (a rigid coupling, a plastic impact within one step).",
+        0.0,
+        1000.0,
+    ),
+    ParameterSpec(
         "linkage_generator.bearing_friction_n_m",
         0.002,
         "N m",

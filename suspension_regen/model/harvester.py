@@ -92,6 +92,10 @@ class DrivetrainParameters:
     """Linkage torsional stiffness at the disc (the paper's thin-walled cylinder); ``inf`` is
     rigid.
     """
+    slip_torque_n_m: float = math.inf
+    """The torque limiter between the gear and the rotor: the most torque (rotor side) that
+    brings the rotor to the gear's speed when the clutch engages; beyond it the limiter slips
+    (``inf``: a rigid coupling, a plastic impact within one step)."""
 
 
 class HarvesterStep(NamedTuple):
@@ -143,9 +147,10 @@ class HarvesterStep(NamedTuple):
     P_OPERATING_HEIGHT,
     P_TRAVEL_LOW,
     P_TRAVEL_HIGH,
-) = range(23)
+    P_SLIP_TORQUE,
+) = range(24)
 """Slots of the block's parameter array (``Harvester.kernel_params``)."""
-PARAMETER_SLOTS = 23
+PARAMETER_SLOTS = 24
 (
     S_ROTOR_SPEED,
     S_ROTOR_ANGLE,
@@ -181,10 +186,11 @@ PARAMETER_SLOTS = 23
     S_GEAR_INERTIAL,
     S_FREE_KINETIC,
     S_STEADY_SHARE,
-) = range(34)
+    S_SLIPPING,
+) = range(35)
 """Slots of the block's state array: the rotor, the clutch, what the last step paid for, the
 ledger (``L_``), and the rotor inertia's energy defect (``repay_inertial_defect``)."""
-STATE_SLOTS = 34
+STATE_SLOTS = 35
 OUTPUT_SLOTS = len(HarvesterStep._fields) + 2
 """Slots of a step's output array: ``HarvesterStep``'s fields, the three phase currents apart."""
 LOCKED_CODE, ONE_WAY_CODE, DUAL_CODE = 0.0, 1.0, 2.0
@@ -365,6 +371,7 @@ def kernel_parameters(
         P_OPERATING_HEIGHT: geometry.height_m(installation.operating_angle_rad),
         P_TRAVEL_LOW: low,
         P_TRAVEL_HIGH: high,
+        P_SLIP_TORQUE: drivetrain.slip_torque_n_m,
     }
     array = np.zeros(PARAMETER_SLOTS)
     for slot, value in values.items():
@@ -433,7 +440,7 @@ def harvester_step(
     rotor_per_travel = ratio * angle_per_travel
     start_kinetic = 0.5 * inertia * s[S_ROTOR_SPEED] ** 2
     rigid = math.isinf(p[P_TORSION])
-    if end_stop and p[P_CLUTCH] == LOCKED_CODE and rigid:
+    if end_stop and p[P_CLUTCH] == LOCKED_CODE and rigid and math.isinf(p[P_SLIP_TORQUE]):
         s[L_END_STOP] += start_kinetic
         s[S_ROTOR_SPEED] = 0.0
         s[S_ENGAGED] = 0.0
@@ -571,7 +578,7 @@ def _run_rigid(
             drive,
             rotor_per_travel,
             rotor_accel,
-            not was_engaged,
+            not was_engaged or s[S_SLIPPING] != 0.0 or end_stop,
             source_v,
             source_ohm,
         )
@@ -854,18 +861,35 @@ def _run_engaged(
     start = s[S_ROTOR_SPEED]
     common = drive
     impact_torque = 0.0
+    slipping = False
     if engaging:
         reflected = p[P_STRUT_MASS] / rotor_per_travel**2 if rotor_per_travel != 0.0 else math.inf
         seen = inertia / eta
         if math.isinf(reflected):
             common = drive
-            strut_loss = seen * (drive - start) * drive
         else:
             common = (reflected * drive + seen * start) / (reflected + seen)
-            strut_loss = 0.5 * reflected * (drive * drive - common * common)
-        gear_loss = (1.0 / eta - 1.0) * inertia * (common - start) * common
-        s[L_CLUTCH] += strut_loss - 0.5 * inertia * (common * common - start * start) - gear_loss
-        impact_torque = inertia * (common - start) / dt
+        net_torque = math.copysign(p[P_SLIP_TORQUE], drive - start) - s[S_RESISTING]
+        reached = start + net_torque * dt / inertia if inertia > 0.0 else drive
+        if (reached - drive) * (start - drive) > 0.0:  # the limiter slips through the step
+            slipping = True
+            common = reached
+            impact_torque = net_torque
+            slip_work = impact_torque * drive * dt
+            s[L_CLUTCH] += slip_work - 0.5 * inertia * (common * common - start * start)
+        else:
+            if math.isinf(reflected):
+                strut_loss = seen * (drive - start) * drive
+            else:
+                strut_loss = 0.5 * reflected * (drive * drive - common * common)
+            gear_loss = (1.0 / eta - 1.0) * inertia * (common - start) * common
+            s[L_CLUTCH] += (
+                strut_loss - 0.5 * inertia * (common * common - start * start) - gear_loss
+            )
+            impact_torque = inertia * (common - start) / dt
+    s[S_SLIPPING] = 1.0 if slipping else 0.0
+    if slipping:
+        rotor_accel = 0.0
     inertial_torque = impact_torque + inertia * rotor_accel
     s[S_STEADY_SHARE] = inertia * rotor_accel / inertial_torque if inertial_torque != 0.0 else 0.0
     spin, end = common + 0.5 * rotor_accel * dt, common + rotor_accel * dt
@@ -877,7 +901,9 @@ def _run_engaged(
     electrical_torque = _machine_torque(s, p, currents, tally, gp, spin, source_v, source_ohm)
     friction_torque = bearing_torque_n_m(p[P_VISCOUS], p[P_COULOMB], spin)
     s[L_FRICTION] += friction_torque * spin * dt
-    direction = spin if spin != 0.0 else drive
+    if slipping:  # the machine's and bearings' torque crosses the slipping limiter too
+        s[L_CLUTCH] += (electrical_torque + friction_torque) * (drive - spin) * dt
+    direction = drive if slipping or spin == 0.0 else spin
     s[S_PAID_SPEED] = end
     s[S_RESISTING] = electrical_torque + friction_torque
     gear_before = s[L_GEAR]
