@@ -10,12 +10,11 @@ largest process of the graph's: the launcher, which records, and the largest nod
 from __future__ import annotations
 
 import argparse
-import json
 import os
-import subprocess
-import sys
 import tempfile
 from pathlib import Path
+
+from timing import console_json
 
 LATE_TARGET = 0.001
 MEMORY_TARGET_MB = 30.0
@@ -24,44 +23,15 @@ MEMORY_TARGET_MB = 30.0
 def drive(minutes: float, bag: Path, mode: list[str]) -> tuple[dict[str, float], float]:
     """The run's printed metrics and the peak RSS (MB) of its largest process."""
     peak = bag.parent / f"{bag.name}.peak"
-    done = subprocess.run(
-        [
-            "/usr/bin/time",
-            "-f",
-            "%M",
-            "-o",
-            str(peak),
-            sys.executable,
-            "-m",
-            "suspension_regen.console",
-            "run",
-            "--json",
-            "--realtime",
-            "--record",
-            str(bag),
-            "--duration",
-            f"{60.0 * minutes}",
-            *mode,
-        ],
-        capture_output=True,
-        text=True,
-        check=False,
+    arguments = ["run", "--json", "--realtime", "--record", str(bag), "--duration"]
+    metrics = console_json(
+        [*arguments, f"{60.0 * minutes}", *mode], ("/usr/bin/time", "-f", "%M", "-o", str(peak))
     )
-    if done.returncode != 0:
-        raise SystemExit(f"run failed: {done.stderr.strip()}")
-    metrics: dict[str, float] = json.loads(done.stdout)
     return metrics, float(peak.read_text().split()[-1]) / 1024.0
 
 
 def evaluated(bag: Path) -> dict[str, float]:
-    done = subprocess.run(
-        [sys.executable, "-m", "suspension_regen.console", "evaluate", str(bag), "--json"],
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    result: dict[str, float] = json.loads(done.stdout)
-    return result
+    return console_json(["evaluate", str(bag), "--json"])
 
 
 def main() -> None:

@@ -13,12 +13,13 @@ at most 10 %). Every run's physics metrics must equal the run without readers', 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import statistics
 import subprocess
 import sys
 import time
+
+from timing import console_json
 
 SLOWDOWN_TARGET = 0.10
 TOPICS = ("energy/power", "storage/state", "storage/bus", "quarter_car/state", "linkage/state")
@@ -58,26 +59,8 @@ except (KeyboardInterrupt, ExternalShutdownException):
 
 
 def run(duration_s: float, mode: list[str]) -> dict[str, float]:
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "suspension_regen.console",
-            "run",
-            "--json",
-            "--no-record",
-            "--duration",
-            f"{duration_s}",
-            *mode,
-        ],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    if done.returncode != 0:
-        raise SystemExit(f"run failed (a fault with outside readers?): {done.stderr.strip()}")
-    result: dict[str, float] = json.loads(done.stdout)
-    return result
+    """A lockstep run's printed metrics (a fault ends the benchmark)."""
+    return console_json(["run", "--json", "--no-record", "--duration", f"{duration_s}", *mode])
 
 
 def physics(metrics: dict[str, float]) -> dict[str, float]:

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import json
+import subprocess
+import sys
 import time
 from collections.abc import Callable
 from typing import Any, TypeVar
@@ -52,3 +55,18 @@ def step_blocks(config: Any) -> float:
 
     done = stepped(config)
     return float(done.linkage_input_j + done.plant.end_stop_j)
+
+
+def console_json(arguments: list[str], before: tuple[str, ...] = ()) -> dict[str, Any]:
+    """What ``suspension-regen ARGUMENTS`` (with ``--json``) prints, started as a user starts it
+    (``before``: a wrapper such as ``/usr/bin/time``); a failed command ends the benchmark."""
+    done = subprocess.run(
+        [*before, sys.executable, "-m", "suspension_regen.console", *arguments],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    if done.returncode != 0:
+        raise SystemExit(f"{arguments[0]} failed: {done.stderr.strip()}")
+    result: dict[str, Any] = json.loads(done.stdout)
+    return result
