@@ -12,7 +12,9 @@ and returns the force the linkage puts on the suspension over the step:
   full-wave mechanical motion rectifier) drives it on both strokes;
 - engaged, rotor and strut couple plastically at the start of the step (a common
   speed; the strut is a velocity source on the bench, its effective mass in the
-  car), and the rotor runs at that speed through the step;
+  car), and the rotor runs at that speed through the step; with a torque limiter
+  (``slip_torque_n_m``) a jump of speed larger than its torque allows in one step slips
+  instead, over as many steps as it takes, also against a disc held at an end stop;
 - the generator is integrated in sub-steps at that speed; its work, the friction
   and the rotor's change of speed are the torque the disc must supply, through the
   gear's efficiency, and by virtual work the force on the suspension;
@@ -94,8 +96,9 @@ class DrivetrainParameters:
     """
     slip_torque_n_m: float = math.inf
     """The torque limiter between the gear and the rotor: the most torque (rotor side) that
-    brings the rotor to the gear's speed when the clutch engages; beyond it the limiter slips
-    (``inf``: a rigid coupling, a plastic impact within one step)."""
+    brings the rotor to the gear's speed when the clutch engages, or slows it against a disc
+    held at an end stop; beyond it the limiter slips (``inf``: a rigid coupling, a plastic
+    impact within one step)."""
 
 
 class HarvesterStep(NamedTuple):

@@ -238,8 +238,7 @@ class BagWriter:
     """Why the bag could not be written any more (after which nothing more is written)."""
 
     def __post_init__(self) -> None:
-        if self.directory.exists():
-            raise BagError(f"{self.directory}: already exists; choose a new bag path")
+        check_bag_path(self.directory)
         self.file_name = f"{self.directory.name}_0.mcap"
         try:
             self.directory.mkdir(parents=True)
