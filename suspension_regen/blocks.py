@@ -33,6 +33,7 @@ from suspension_regen.model.linkage import (
 )
 from suspension_regen.model.quarter_car import EndStops, QuarterCar, QuarterCarParameters
 from suspension_regen.model.road import (
+    GRID_SPACING_M,
     EventRoad,
     RandomRoad,
     RecordedRoad,
@@ -108,6 +109,7 @@ def build_road(config: Config) -> Road:
             config["road_profile.cutoff_spatial_frequency_per_m"],
             config["road_profile.seed"],
             dt,
+            config["road_profile.contact_length_m"],
         )
     if profile == RoadProfile.SINE:
         return SineRoad(
@@ -135,11 +137,6 @@ def build_road(config: Config) -> Road:
     )
 
 
-TWO_TRACK_SPACING_M = 0.01
-"""Grid spacing of the two-track road: finer than the distance a step covers up to 36 km/h at
-1 kHz, so the linear interpolation between grid points adds no visible smoothing."""
-
-
 def wheel_road(config: Config) -> RecordedRoad:
     """The road under ``road_profile.wheel`` of a car on a two-track ``iso8608`` road: one
     sample per exchange step and the step ahead. Every wheel's node builds the whole road from
@@ -155,10 +152,11 @@ def wheel_road(config: Config) -> RecordedRoad:
         iso8608.grade(config["road_profile.grade"]).nominal_m3,
         config["road_profile.cutoff_spatial_frequency_per_m"],
         config["road_profile.track_width_m"],
-        max(float(distance_m[-1]), TWO_TRACK_SPACING_M) + TWO_TRACK_SPACING_M,
+        max(float(distance_m[-1]), GRID_SPACING_M) + GRID_SPACING_M,
         config["road_profile.seed"],
-        spacing_m=TWO_TRACK_SPACING_M,
-        behind_m=wheelbase_m + TWO_TRACK_SPACING_M,
+        spacing_m=GRID_SPACING_M,
+        behind_m=wheelbase_m + GRID_SPACING_M,
+        contact_length_m=config["road_profile.contact_length_m"],
     )
     wheel = CORNERS.index(config["road_profile.wheel"])
     heights = corner_heights_m(road, distance_m, wheelbase_m)[wheel]
@@ -434,7 +432,7 @@ def controller_settings(config: Config) -> ControllerSettings:
 
 def build_controller(config: Config) -> Controller:
     """The controller, its LQR designed on the plant this config builds."""
-    return Controller(controller_settings(config), quarter_car_parameters(config))
+    return Controller(controller_settings(config), quarter_car_parameters(config), period_s(config))
 
 
 def build_storage(config: Config) -> Storage:

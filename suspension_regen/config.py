@@ -125,7 +125,7 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         "Hz",
         "Fixed exchange rate: every block steps and every topic publishes once per period.",
         50.0,
-        20000.0,
+        64000.0,
     ),
     ParameterSpec(
         "sim.duration_s", 60.0, "s", "Simulated time of a run.", 0.0, 1.0e6, minimum_exclusive=True
@@ -176,6 +176,15 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         " grows as 1 / n_c, so it stays above 1/1000 m (waves up to a kilometre long).",
         0.001,
         0.05,
+    ),
+    ParameterSpec(
+        "road_profile.contact_length_m",
+        0.15,
+        "m",
+        "Length of the tyre's contact patch, over which it averages a random road (its upper"
+        " band limit: waves shorter than this barely reach the wheel); 0: a point follower.",
+        0.0,
+        1.0,
     ),
     ParameterSpec(
         "road_profile.wheel",
@@ -473,11 +482,13 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "linkage_generator.slip_torque_n_m",
-        0.0,
+        4.0,
         "N m",
         "Torque limiter between gear and rotor (rotor side): the most torque that brings the"
         " rotor to the gear's speed when a clutch engages or the disc stops at an end stop; it"
-        " slips beyond. 0: none (a rigid coupling, a plastic impact within one step).",
+        " slips beyond (the default is about twice the inverter's peak machine torque). 0: none,"
+        " a rigid coupling, whose plastic impact within one step makes results depend on"
+        " sim.rate_hz.",
         0.0,
         1000.0,
     ),
@@ -593,6 +604,15 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         " feel the rotor's reflected mass.",
         0.0,
         1.0,
+    ),
+    ParameterSpec(
+        "linkage_generator.inverter_current_loop_rate_hz",
+        16000.0,
+        "Hz",
+        "Rate of the inverter's digital current loop (one voltage per period, its own clock):"
+        " a whole number of periods per exchange step, at least one.",
+        100.0,
+        1000000.0,
     ),
     ParameterSpec(
         "rectifier_supercap.capacitance_f",
@@ -739,6 +759,16 @@ SCHEMA: tuple[ParameterSpec, ...] = (
         "`energy_aware` stops spending and harvests when the supercapacitor falls to this voltage.",
         0.0,
         1000.0,
+    ),
+    ParameterSpec(
+        "active_controller.sample_rate_hz",
+        0.0,
+        "Hz",
+        "Rate at which a digital controller samples the plant and holds its command (its own"
+        " clock: a whole number of exchange steps per sample, at least one); 0: every exchange"
+        " step, the law as it would act in continuous time, which the results converge to.",
+        0.0,
+        64000.0,
     ),
 )
 

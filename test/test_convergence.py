@@ -1,8 +1,10 @@
 """Results that change with the step size are numerical artefacts (issue 29): where the linkage
 works its end stops with a locked clutch, a rigid coupling re-engages the rotor the stop halted
 as a plastic impact inside one step, a force of ``J dw / dt`` that grows without bound as the step
-shrinks; a torque limiter between gear and rotor (``linkage_generator.slip_torque_n_m``) lets it
-spin up over a time of its own, and the drive then converges.
+shrinks; the torque limiter between gear and rotor (``linkage_generator.slip_torque_n_m``, on by
+default) lets it spin up over a time of its own, and the drive then converges. The inverter's
+current loop and the controller each run at a rate of their own, so the inverter drives converge
+too.
 
 The drive: a 10 mm sweep road (0.5-20 Hz, 20 s) in diode-bridge harvesting, the linkage on its
 end stops about 6 % of the time. Each run takes about a second, compiled.
@@ -32,8 +34,9 @@ CHECKED = (
     "linkage_end_stop_fraction",
     "wheel_lift_off_fraction",
 )
-LIMITER = "linkage_generator.slip_torque_n_m=4.0"
-"""About twice the inverter's peak machine torque (1.5 K_e I_max = 2.1 N m)."""
+RIGID = "linkage_generator.slip_torque_n_m=0"
+"""No limiter: the rigid coupling (the default limiter is about twice the inverter's peak machine
+torque, 1.5 K_e I_max = 2.1 N m)."""
 
 
 def drive(rate_hz, *overrides):
@@ -43,7 +46,7 @@ def drive(rate_hz, *overrides):
 def test_a_rigid_coupling_at_the_end_stops_delivers_an_impulse_within_one_step():
     """Without the limiter the linkage's RMS force grows about as the square root of the rate,
     the signature of an impulse spread over the step it happens in: this is the artefact."""
-    slow, fast = drive(1000.0), drive(8000.0)
+    slow, fast = drive(1000.0, RIGID), drive(8000.0, RIGID)
     assert fast["rms_linkage_force_n"] > 1.5 * slow["rms_linkage_force_n"]
     assert fast["rms_body_accel_mps2"] > 1.3 * slow["rms_body_accel_mps2"]
 
@@ -51,7 +54,7 @@ def test_a_rigid_coupling_at_the_end_stops_delivers_an_impulse_within_one_step()
 def test_with_a_torque_limiter_every_metric_converges_within_2_percent():
     """The limiter's drive at 2 kHz against 8 times the rate: each checked metric within 2 %,
     and the energy audit closed at both."""
-    coarse, fine = drive(2000.0, LIMITER), drive(16000.0, LIMITER)
+    coarse, fine = drive(2000.0), drive(16000.0)
     assert coarse["linkage_end_stop_fraction"] > 0.03  # the case works the end stops
     for metric in CHECKED:
         assert coarse[metric] == pytest.approx(fine[metric], rel=0.02), metric
@@ -61,6 +64,37 @@ def test_with_a_torque_limiter_every_metric_converges_within_2_percent():
 def test_a_limiter_that_never_slips_changes_nothing():
     """A drive that never reaches an end stop gives the rigid coupling's results exactly."""
     calm = ["road_profile.sine_amplitude_m=0.001"]
-    rigid, limited = drive(1000.0, *calm), drive(1000.0, *calm, LIMITER)
+    rigid, limited = drive(1000.0, *calm, RIGID), drive(1000.0, *calm)
     assert rigid["linkage_end_stop_fraction"] == 0.0
     assert limited == rigid
+
+
+@pytest.mark.parametrize(
+    ("mode", "metrics"),
+    [
+        ("active_skyhook", ("harvested_energy_j", "actuation_energy_j", "rms_body_accel_mps2")),
+        ("energy_aware", ("harvested_energy_j",)),
+    ],
+)
+def test_an_inverter_drive_converges_where_no_end_stop_is_reached(mode, metrics):
+    """A 1 mm sweep never reaches an end stop. With the current loop at its own rate the
+    energies of the inverter modes at 2 kHz are within 2 % of 16 kHz's; with a dead-beat loop
+    once per exchange step they were not (energy-aware: 38.1 J against 35.2 J). The default
+    energy-aware law (LQR) still converges only to first order in its other figures (at 2 kHz
+    it draws 4.8 % less, 1.25 J against 1.31 J, and its RMS body acceleration is 2.6 % higher):
+    left out here and reported in issue 29."""
+    calm = ["road_profile.sine_amplitude_m=0.001", f"active_controller.mode={mode}"]
+    coarse, fine = drive(2000.0, *calm), drive(16000.0, *calm)
+    assert fine["linkage_end_stop_fraction"] == 0.0
+    assert fine["actuation_energy_j"] > 0.5
+    for metric in metrics:
+        assert coarse[metric] == pytest.approx(fine[metric], rel=0.02), metric
+
+
+def test_a_current_loop_once_per_exchange_step_does_not_converge():
+    """The control that the test above passes is the one it checks: a current loop slowed to
+    the exchange's rate puts the harvested energy at 2 kHz more than 2 % off 16 kHz's."""
+    calm = ["road_profile.sine_amplitude_m=0.001", "active_controller.mode=energy_aware"]
+    tied = ["linkage_generator.inverter_current_loop_rate_hz=100"]
+    coarse, fine = drive(2000.0, *calm, *tied), drive(16000.0, *calm, *tied)
+    assert abs(coarse["harvested_energy_j"] / fine["harvested_energy_j"] - 1.0) > 0.02

@@ -104,7 +104,7 @@ def test_the_audit_closes_on_rough_roads(grade, speed_kmh, mode, clutch):
     assert audit is not None
     if grade != "C":
         assert metrics["linkage_end_stop_fraction"] > 0.05
-        assert metrics["wheel_lift_off_fraction"] > 0.01
+        assert metrics["wheel_lift_off_fraction"] > 0.005
         assert audit.terms_j["end_stop_j"] > 0.1 * audit.mechanical_input_j
     assert audit.relative_error < 0.01, (audit.residual_j, audit.terms_j)
 

@@ -47,11 +47,13 @@ def run(car=None, **keys):
     [(COMPACT, "C", 72.0), (HEAVY, "E", 36.0), (HEAVY, "B", 100.0)],
 )
 def test_passive_damper_power_matches_zuo_zhang(car, letter, speed_kmh):
-    """Mean damper power is pi^2 k_t Gq(n0) n0^2 v whatever the car (within 10 %)."""
+    """Mean damper power is pi^2 k_t Gq(n0) n0^2 v whatever the car (within 10 %), on the road the
+    theory assumes: a point follower (the contact length's averaging takes power off the top)."""
     result = run(
         car,
         road_profile__grade=letter,
         road_profile__speed_kmh=speed_kmh,
+        road_profile__contact_length_m=0.0,
         sim__rate_hz=500.0,
         sim__duration_s=400.0,
         road_profile__seed=21,
@@ -72,6 +74,7 @@ def test_stationary_rms_matches_lyapunov(car, letter, speed_kmh, rate_hz):
         car,
         road_profile__grade=letter,
         road_profile__speed_kmh=speed_kmh,
+        road_profile__contact_length_m=0.0,
         sim__rate_hz=rate_hz,
         sim__duration_s=600.0,
         road_profile__seed=3,

@@ -75,6 +75,9 @@ class ControllerSettings:
     energy_aware_law: str = ControlLaw.SKYHOOK
     spend_above_voltage_v: float = 20.0
     harvest_below_voltage_v: float = 12.0
+    sample_rate_hz: float = 0.0
+    """Rate at which a digital controller samples the plant and holds its command, its own clock:
+    a whole number of exchange steps per sample, at least one; 0: every exchange step."""
 
 
 @dataclass(frozen=True)
@@ -154,9 +157,13 @@ OFF_CODE, REGENERATE_CODE, MOTOR_CODE = Drive.OFF.code, Drive.REGENERATE.code, D
     K_FORCE_LIMIT,
     K_SPEND_ABOVE,
     K_HARVEST_BELOW,
+    K_HOLD_STEPS,
     K_GAINS,
-) = range(9)
+) = range(10)
 """Slots of the controller's parameter array; the four LQR gains from ``K_GAINS`` on."""
+C_DECISION, C_HELD_STEPS, C_FORCE, C_DRIVE = range(4)
+"""Slots of the controller's state: the energy-aware decision, the exchange steps the command has
+been held, and the command held."""
 UNDECIDED, HARVESTING, SPENDING = -1.0, 0.0, 1.0
 """The energy-aware mode's state: not yet decided, harvesting, spending."""
 
@@ -165,7 +172,12 @@ class Controller:
     """The controller of one mode; :meth:`step` once per exchange step, the compiled
     :func:`controller_step` on its arrays."""
 
-    def __init__(self, settings: ControllerSettings, plant: QuarterCarParameters) -> None:
+    def __init__(
+        self,
+        settings: ControllerSettings,
+        plant: QuarterCarParameters,
+        exchange_period_s: float | None = None,
+    ) -> None:
         if settings.mode not in MODES:
             raise ValueError(
                 f"unknown controller mode {settings.mode!r}; allowed: {', '.join(MODES)}"
@@ -188,10 +200,13 @@ class Controller:
         params[K_FORCE_LIMIT] = settings.force_limit_n
         params[K_SPEND_ABOVE] = settings.spend_above_voltage_v
         params[K_HARVEST_BELOW] = settings.harvest_below_voltage_v
+        params[K_HOLD_STEPS] = (
+            1 if exchange_period_s is None else hold_steps(settings, exchange_period_s)
+        )
         if law == ControlLaw.LQR:
             params[K_GAINS:] = lqr_gains(plant, settings).gains
         self.kernel_params = params
-        self.state = np.array([UNDECIDED])
+        self.state = np.array([UNDECIDED, 0.0, 0.0, OFF_CODE])
 
     def law_force_n(self, plant: QuarterCarState) -> float:
         """The control law's force, before the mode's limits."""
@@ -255,8 +270,37 @@ def controller_step(
     tire_deflection_m: float,
     capacitor_voltage_v: float,
 ) -> tuple[float, float]:
-    """The command for this step, as a force and a drive code (compiled; ``s`` holds the
-    energy-aware mode's state)."""
+    """The command for this step, as a force and a drive code (compiled; slots ``C_`` of ``s``).
+
+    The controller samples once per ``K_HOLD_STEPS`` exchange steps and holds its command in
+    between, so its law runs at its own rate whatever ``sim.rate_hz``."""
+    if s[C_HELD_STEPS] > 0.0:
+        s[C_HELD_STEPS] -= 1.0
+        return s[C_FORCE], s[C_DRIVE]
+    s[C_HELD_STEPS] = k[K_HOLD_STEPS] - 1.0
+    force, drive = _sample(
+        s,
+        k,
+        body_velocity_mps,
+        wheel_velocity_mps,
+        suspension_travel_m,
+        tire_deflection_m,
+        capacitor_voltage_v,
+    )
+    s[C_FORCE], s[C_DRIVE] = force, drive
+    return force, drive
+
+
+@kernel
+def _sample(
+    s: FloatArray,
+    k: FloatArray,
+    body_velocity_mps: float,
+    wheel_velocity_mps: float,
+    suspension_travel_m: float,
+    tire_deflection_m: float,
+    capacitor_voltage_v: float,
+) -> tuple[float, float]:
     mode = k[K_MODE]
     if mode in UNCONTROLLED_CODES:
         return 0.0, OFF_CODE
@@ -266,16 +310,25 @@ def controller_step(
     if mode in (ACTIVE_SKYHOOK_CODE, ACTIVE_LQR_CODE):
         return force, MOTOR_CODE
     if mode == ENERGY_AWARE_CODE:
-        if s[0] == UNDECIDED:
-            s[0] = SPENDING if capacitor_voltage_v >= k[K_SPEND_ABOVE] else HARVESTING
-        elif s[0] == SPENDING and capacitor_voltage_v <= k[K_HARVEST_BELOW]:
-            s[0] = HARVESTING
-        elif s[0] == HARVESTING and capacitor_voltage_v >= k[K_SPEND_ABOVE]:
-            s[0] = SPENDING
-        if s[0] == SPENDING:
+        if s[C_DECISION] == UNDECIDED:
+            s[C_DECISION] = SPENDING if capacitor_voltage_v >= k[K_SPEND_ABOVE] else HARVESTING
+        elif s[C_DECISION] == SPENDING and capacitor_voltage_v <= k[K_HARVEST_BELOW]:
+            s[C_DECISION] = HARVESTING
+        elif s[C_DECISION] == HARVESTING and capacitor_voltage_v >= k[K_SPEND_ABOVE]:
+            s[C_DECISION] = SPENDING
+        if s[C_DECISION] == SPENDING:
             return force, MOTOR_CODE
     relative = body_velocity_mps - wheel_velocity_mps
     return (force if force * relative < 0.0 else 0.0), REGENERATE_CODE
+
+
+def hold_steps(settings: ControllerSettings, exchange_period_s: float) -> int:
+    """Exchange steps per controller sample: its rate rounded to a whole number of steps per
+    sample, at least one (an exchange slower than the controller samples every step); every
+    step for a rate of 0."""
+    if settings.sample_rate_hz <= 0.0:
+        return 1
+    return max(1, round(1.0 / (settings.sample_rate_hz * exchange_period_s)))
 
 
 def law_of(settings: ControllerSettings) -> ControlLaw | None:

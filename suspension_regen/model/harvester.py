@@ -151,9 +151,10 @@ class HarvesterStep(NamedTuple):
     P_TRAVEL_LOW,
     P_TRAVEL_HIGH,
     P_SLIP_TORQUE,
-) = range(24)
+    P_LOOP_COUNT,
+) = range(25)
 """Slots of the block's parameter array (``Harvester.kernel_params``)."""
-PARAMETER_SLOTS = 24
+PARAMETER_SLOTS = 25
 (
     S_ROTOR_SPEED,
     S_ROTOR_ANGLE,
@@ -375,6 +376,7 @@ def kernel_parameters(
         P_TRAVEL_LOW: low,
         P_TRAVEL_HIGH: high,
         P_SLIP_TORQUE: drivetrain.slip_torque_n_m,
+        P_LOOP_COUNT: 1.0 if inverter is None else inverter.loop_periods(period_s),
     }
     array = np.zeros(PARAMETER_SLOTS)
     for slot, value in values.items():
@@ -901,7 +903,10 @@ def _run_engaged(
     s[S_ROTOR_SPEED] = common
     if s[S_DRIVE] != OFF_CODE and p[P_INVERTER] != 0.0:
         s[S_TORQUE_TARGET] -= p[P_INERTIA_COMPENSATION] * inertia * rotor_accel
-    electrical_torque = _machine_torque(s, p, currents, tally, gp, spin, source_v, source_ohm)
+    slope = rotor_accel if spin == common + 0.5 * rotor_accel * dt else 0.0  # unless clamped
+    electrical_torque = _machine_torque(
+        s, p, currents, tally, gp, spin, slope, source_v, source_ohm
+    )
     friction_torque = bearing_torque_n_m(p[P_VISCOUS], p[P_COULOMB], spin)
     s[L_FRICTION] += friction_torque * spin * dt
     if slipping:  # the machine's and bearings' torque crosses the slipping limiter too
@@ -944,18 +949,18 @@ def _machine_torque(
     tally: FloatArray,
     gp: FloatArray,
     speed: float,
+    slope: float,
     source_v: float,
     source_ohm: float,
 ) -> float:
-    """Run the machine through the step at ``speed``; returns its mean torque against the
-    rotation.
+    """Run the machine through the step at ``speed`` at mid-step, changing at ``slope`` (the
+    inverter's current loop follows it; the diode bridge sees the mean); returns its mean torque
+    against the rotation.
     """
     if s[S_DRIVE] != OFF_CODE and p[P_INVERTER] != 0.0 and source_v >= p[P_MIN_BUS]:
-        torque, driven = _drive_inverter(s, p, currents, tally, gp, speed, source_v, source_ohm)
-        if driven:
-            return torque
+        return _drive_inverter(s, p, currents, tally, gp, speed, slope, source_v, source_ohm)
     emf_before = tally[EMF]
-    _spin(s, p, currents, tally, gp, speed, source_v, source_ohm)
+    _spin(s, p, currents, tally, gp, speed, source_v, source_ohm, p[P_PERIOD])
     emf = tally[EMF] - emf_before
     return emf / (speed * p[P_PERIOD]) if speed != 0.0 else 0.0
 
@@ -967,56 +972,46 @@ def _drive_inverter(
     currents: FloatArray,
     tally: FloatArray,
     gp: FloatArray,
-    speed: float,
+    mid_speed: float,
+    slope: float,
     source_v: float,
     source_ohm: float,
-) -> tuple[float, bool]:
-    """One step of the current-controlled inverter toward the torque target; books it and
-    returns the torque, and whether the gates were on.
+) -> float:
+    """The current-controlled inverter over the step toward the torque target, one control
+    period at a time, each at the rotor's speed in its middle; books it and returns the mean
+    torque.
 
-    ``regenerate`` tries the target, then half of it, then no torque, and keeps the
-    first that delivers energy to the bus; if none does the gates stay off for the step.
+    The current loop runs at its own rate (``P_LOOP_COUNT`` periods per exchange step), so the
+    drive does not change with ``sim.rate_hz``. In each period ``regenerate`` tries the target,
+    then half of it, then no torque, and keeps the first that delivers energy to the bus; if none
+    does the gates stay off for that period and the bridge's diodes conduct.
     """
-    dt = p[P_PERIOD]
+    count = int(p[P_LOOP_COUNT])
+    h = p[P_PERIOD] / count
     emf_constant, resistance_ohm, inductance_h, pole_pairs = gp[0], gp[1], gp[2], gp[6]
-    start = phasor_from_phases(
-        (currents[0], currents[1], currents[2]), pole_pairs * s[S_ROTOR_ANGLE]
-    )
-    emf = emf_constant * speed
-    reactance = pole_pairs * speed * inductance_h
     limit = voltage_limit_v(source_v)
-    target = current_target(
-        s[S_TORQUE_TARGET],
-        emf_constant,
-        emf,
-        reactance,
-        resistance_ohm + p[P_SWITCH_OHM],
-        limit,
-        p[P_CURRENT_LIMIT],
-    )
     motoring = s[S_DRIVE] == MOTOR_CODE
-    result = drive_step(
-        start,
-        target,
-        emf,
-        reactance,
-        resistance_ohm,
-        inductance_h,
-        p[P_SWITCH_OHM],
-        emf_constant,
-        limit,
-        dt,
-    )
     tries = 1 if motoring else 3
-    for attempt in range(1, tries + 1):
-        if motoring or result.dc_energy_j >= 0.0:
-            break
-        if attempt == tries:
-            return 0.0, False
-        candidate = 0.5 * target if attempt == 1 else 0j
+    torque_sum = 0.0
+    for period in range(count):
+        speed = mid_speed + slope * ((period + 0.5) * h - 0.5 * p[P_PERIOD])
+        emf = emf_constant * speed
+        reactance = pole_pairs * speed * inductance_h
+        target = current_target(
+            s[S_TORQUE_TARGET],
+            emf_constant,
+            emf,
+            reactance,
+            resistance_ohm + p[P_SWITCH_OHM],
+            limit,
+            p[P_CURRENT_LIMIT],
+        )
+        start = phasor_from_phases(
+            (currents[0], currents[1], currents[2]), pole_pairs * s[S_ROTOR_ANGLE]
+        )
         result = drive_step(
             start,
-            candidate,
+            target,
             emf,
             reactance,
             resistance_ohm,
@@ -1024,21 +1019,48 @@ def _drive_inverter(
             p[P_SWITCH_OHM],
             emf_constant,
             limit,
-            dt,
+            h,
         )
-    current = bus_current_a(result.dc_energy_j, source_v, source_ohm, dt)
-    tally[EMF] += result.emf_j
-    tally[COPPER] += result.copper_j
-    tally[SWITCH] += result.switch_j
-    tally[MAGNETIC] += result.magnetic_change_j
-    tally[DC_ENERGY] += result.dc_energy_j
-    tally[DC_CHARGE] += current * dt
-    tally[DC_SQUARE] += current * current * dt
-    tally[DC_PEAK] = max(tally[DC_PEAK], abs(current))
-    s[S_ROTOR_ANGLE] = (s[S_ROTOR_ANGLE] + speed * dt) % (2.0 * math.pi)
-    a, b, c = phases_from_phasor(result.end_current_a, pole_pairs * s[S_ROTOR_ANGLE])
-    currents[0], currents[1], currents[2] = a, b, c
-    return result.resisting_torque_n_m, True
+        driven = True
+        for attempt in range(1, tries + 1):
+            if motoring or result.dc_energy_j >= 0.0:
+                break
+            if attempt == tries:
+                driven = False
+                break
+            candidate = 0.5 * target if attempt == 1 else 0j
+            result = drive_step(
+                start,
+                candidate,
+                emf,
+                reactance,
+                resistance_ohm,
+                inductance_h,
+                p[P_SWITCH_OHM],
+                emf_constant,
+                limit,
+                h,
+            )
+        if not driven:
+            emf_before = tally[EMF]
+            _spin(s, p, currents, tally, gp, speed, source_v, source_ohm, h)
+            if speed != 0.0:
+                torque_sum += (tally[EMF] - emf_before) / speed
+            continue
+        current = bus_current_a(result.dc_energy_j, source_v, source_ohm, h)
+        tally[EMF] += result.emf_j
+        tally[COPPER] += result.copper_j
+        tally[SWITCH] += result.switch_j
+        tally[MAGNETIC] += result.magnetic_change_j
+        tally[DC_ENERGY] += result.dc_energy_j
+        tally[DC_CHARGE] += current * h
+        tally[DC_SQUARE] += current * current * h
+        tally[DC_PEAK] = max(tally[DC_PEAK], abs(current))
+        s[S_ROTOR_ANGLE] = (s[S_ROTOR_ANGLE] + speed * h) % (2.0 * math.pi)
+        a, b, c = phases_from_phasor(result.end_current_a, pole_pairs * s[S_ROTOR_ANGLE])
+        currents[0], currents[1], currents[2] = a, b, c
+        torque_sum += result.resisting_torque_n_m * h
+    return float(torque_sum / p[P_PERIOD])
 
 
 @kernel
@@ -1051,8 +1073,9 @@ def _spin(
     speed: float,
     source_v: float,
     source_ohm: float,
+    dt: float,
 ) -> None:
-    dt = p[P_PERIOD]
+    """The bridge's diodes conducting for ``dt`` at a constant rotor speed."""
     if is_idle(currents, gp, speed, source_v):
         angle = s[S_ROTOR_ANGLE] + speed * dt
     else:
@@ -1078,7 +1101,7 @@ def _run_free(
     speed = s[S_ROTOR_SPEED]
     if inertia == 0.0 or speed == 0.0:
         s[S_ROTOR_SPEED] = 0.0
-        _spin(s, p, currents, tally, gp, 0.0, source_v, source_ohm)
+        _spin(s, p, currents, tally, gp, 0.0, source_v, source_ohm, p[P_PERIOD])
         return
     idle = is_idle(currents, gp, speed, source_v)
     count = 1 if idle else substeps_for(gp, speed, p[P_PERIOD])

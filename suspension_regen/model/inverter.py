@@ -3,7 +3,9 @@
 The diode bridge can only take current out of the machine. An active (four-quadrant)
 drive needs switches: a two-level inverter whose antiparallel diodes form the same
 six-diode bridge when its gates are off. With the gates on, a digital current
-controller sets the phase voltages once per exchange step.
+controller sets the phase voltages once per period of its own clock
+(``current_loop_rate_hz``), several times per exchange step; its rate, not the
+exchange's, decides how the current follows the command.
 
 The machine is written as one complex phasor per quantity in the rotor frame
 (generator convention, currents out of the machine, ``i_k = Im(I exp(j phi_k))`` with
@@ -17,10 +19,10 @@ controller uses when the EMF exceeds what the bus can oppose. The inverter's
 switches add their on-resistance ``R_on`` in series with every phase. The voltage is
 limited to ``|V| <= U_bus / sqrt(3)`` (space-vector modulation, linear range).
 
-Per step the controller chooses the one constant voltage that would bring the
-current to its target at the end of the step (dead-beat), clipped to that limit; the
+Per period the controller chooses the one constant voltage that would bring the
+current to its target at the end of the period (dead-beat), clipped to that limit; the
 current then follows exactly (a first-order complex exponential), and every energy of
-the step is integrated in closed form:
+the period is integrated in closed form:
 
     EMF work = copper + switch conduction + magnetic change + DC energy to the bus.
 """
@@ -53,6 +55,15 @@ class InverterParameters:
     """Share of the rotor's own inertial torque the drive supplies, so the suspension does not feel
     it.
     """
+    current_loop_rate_hz: float = 16000.0
+    """Rate of the digital current loop: one voltage per period, the inverter's own clock, not the
+    exchange's."""
+
+    def loop_periods(self, step_s: float) -> int:
+        """Current-loop periods in one exchange step of ``step_s``: the loop's rate rounded to a
+        whole number of periods per step, and at least one (an exchange faster than the loop
+        updates the voltage every step)."""
+        return max(1, round(step_s * self.current_loop_rate_hz))
 
 
 class InverterStep(NamedTuple):

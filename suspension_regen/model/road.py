@@ -1,15 +1,20 @@
 """Road excitation: ISO 8608 random roads (fixed or variable), sine, sweep and events.
 
 Every road is stepped at the exchange period: ``step()`` returns the sample at the
-current time and advances one period. Random roads are filtered white noise in the
-spatial domain (paper Eq. 10 with ``f0 = n_c v``),
+current time and advances one period. Random roads are functions of distance, not of
+time: filtered white noise in the spatial domain (paper Eq. 10 with ``f0 = n_c v``),
 
     dx_g/ds = -2 pi n_c x_g + 2 pi n0 sqrt(Gq(n0)) w(s),
 
-discretised exactly (an Ornstein-Uhlenbeck step over the distance travelled in one
-period) with ``w`` of one-sided unit PSD, so the profile's one-sided PSD is
-``Gq(n0) n0^2 / (n^2 + n_c^2)``: ISO 8608 above the cut-off (see MODEL.md section 2,
-the convention trap).
+laid on a fixed grid of ``GRID_SPACING_M`` (an exact Ornstein-Uhlenbeck step from one
+grid point to the next, one seeded draw per point) with ``w`` of one-sided unit PSD, so
+the profile's one-sided PSD is ``Gq(n0) n0^2 / (n^2 + n_c^2)``: ISO 8608 above the
+cut-off (see MODEL.md section 2, the convention trap). The tyre then averages the
+profile over its contact length ``L`` (a rigid tread band, the simplest enveloping
+model), which multiplies that PSD by ``sinc^2(n L)`` and is the road's physical upper
+band limit. A step reads the averaged profile at its own distance, linearly
+interpolated between grid points: the same seed gives the same road at any
+``sim.rate_hz`` and any speed.
 """
 
 from __future__ import annotations
@@ -24,7 +29,10 @@ from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.compiled import kernel
 from suspension_regen.model.iso8608 import REFERENCE_SPATIAL_FREQUENCY_PER_M
 
-_NOISE_CHUNK = 8192
+GRID_SPACING_M = 0.01
+"""Spacing of a random road's grid: a fifteenth of a passenger car's contact length, and finer
+than the distance a step covers up to 36 km/h at 1 kHz."""
+_GRID_CHUNK = 8192
 
 
 class RoadSample(NamedTuple):
@@ -46,6 +54,19 @@ class RoadSegment:
     roughness_m3: float
     length_m: float
     speed_mps: float
+
+
+def contact_points(contact_length_m: float) -> int:
+    """Grid points a contact length averages: the odd count nearest ``L / GRID_SPACING_M``, at
+    least one (a point follower)."""
+    half = round(0.5 * (contact_length_m / GRID_SPACING_M - 1.0))
+    return 2 * max(half, 0) + 1
+
+
+def contact_gain(spatial_frequency_per_m: np.ndarray, contact_length_m: float) -> np.ndarray:
+    """Amplitude gain of the contact-length average at spatial frequency ``n``:
+    ``sin(pi n L) / (pi n L)``."""
+    return np.asarray(np.sinc(np.asarray(spatial_frequency_per_m) * contact_length_m))
 
 
 @kernel
@@ -75,13 +96,11 @@ amplitude and (start) frequency, an event's height in ``R_AMPLITUDE``."""
 (
     RS_STEP,
     RS_DISTANCE,
-    RS_HEIGHT,
     RS_SEGMENT,
-    RS_NOISE_INDEX,
-    RS_DECAY,
-    RS_INNOVATION,
-) = range(7)
-"""Slots of a road's state array."""
+    RS_GRID_START,
+) = range(4)
+"""Slots of a road's state array; ``RS_GRID_START`` is the grid index of a random road's first
+laid point."""
 RoadArrays = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
 
 
@@ -92,8 +111,8 @@ class Road:
     Attributes:
         state: the state array (slots ``RS_``).
         kernel_arrays: scalars (slots ``R_``), random segments (roughness, length, speed per row),
-            where each segment ends, the noise drawn ahead, and a recording's distances and
-            heights.
+            where each segment ends, the averaged profile laid ahead (one height per grid point
+            from ``RS_GRID_START``), and a recording's distances and heights.
     """
 
     def __init__(
@@ -115,7 +134,7 @@ class Road:
             np.zeros(0),
             np.zeros((2, 0)) if recorded is None else recorded,
         )
-        self.state = np.zeros(7)
+        self.state = np.zeros(4)
         self._out = np.zeros(len(RoadSample._fields))
 
     def reserve(self, steps: int) -> None:
@@ -129,7 +148,8 @@ class Road:
 
 
 class RandomRoad(Road):
-    """ISO 8608 random road made of one or more segments, seeded and reproducible."""
+    """ISO 8608 random road made of one or more segments, seeded and reproducible, laid over
+    distance ahead of the tyre as the steps need it (see the module docstring)."""
 
     def __init__(
         self,
@@ -137,6 +157,7 @@ class RandomRoad(Road):
         cutoff_spatial_frequency_per_m: float,
         seed: int,
         period_s: float,
+        contact_length_m: float = 0.0,
     ) -> None:
         if not segments:
             raise ValueError("a random road needs at least one segment")
@@ -151,35 +172,75 @@ class RandomRoad(Road):
             ),
         )
         self._rng = np.random.default_rng(seed)
-        _configure_segment(self.state, self.kernel_arrays)
+        self._half = contact_points(contact_length_m) // 2
+        first = -self._half
+        self._first_raw = first
+        self._noise = self._rng.standard_normal(_GRID_CHUNK)
+        self._raw = np.zeros(0)
+        self._lay(first)
         self.reserve(1)
-        first = segments[0]
-        self.state[RS_HEIGHT] = (
-            math.sqrt(
-                stationary_height_variance_m2(first.roughness_m3, cutoff_spatial_frequency_per_m)
-            )
-            * self._take_noise()
-        )
 
-    def _take_noise(self) -> float:
-        index = int(self.state[RS_NOISE_INDEX])
-        self.state[RS_NOISE_INDEX] = index + 1
-        return float(self.kernel_arrays[3][index])
+    def _segment_at(self, indices: np.ndarray) -> np.ndarray:
+        ends = self.kernel_arrays[2]
+        distance = np.maximum(indices, 0) * GRID_SPACING_M
+        return np.asarray(np.searchsorted(ends, distance, side="right"), dtype=np.int64)
+
+    def _lay(self, until: int) -> None:
+        """Lay the raw profile up to grid index ``until`` (from the last laid point, or from the
+        first with its stationary draw), and the averaged profile as far as it reaches."""
+        scalars, segments, ends, _, recorded = self.kernel_arrays
+        laid = self._first_raw + self._raw.size
+        if until < laid:
+            return
+        indices = np.arange(laid, until + 1)
+        while self._noise.size < indices[-1] - self._first_raw + 1:
+            self._noise = np.concatenate([self._noise, self._rng.standard_normal(_GRID_CHUNK)])
+        draws = self._noise[indices - self._first_raw]
+        roughness = segments[self._segment_at(indices), 0]
+        cutoff = scalars[R_CUTOFF]
+        decay = math.exp(-2.0 * math.pi * cutoff * GRID_SPACING_M)
+        variance = stationary_height_variance_m2(1.0, cutoff) * roughness
+        innovation = np.sqrt(variance * (1.0 - decay * decay))
+        if self._raw.size == 0:
+            innovation[0] = math.sqrt(variance[0])
+            previous = 0.0
+        else:
+            previous = float(self._raw[-1])
+        raw = _ornstein_uhlenbeck(previous, decay, innovation, draws)
+        self._raw = np.concatenate([self._raw, raw])
+        width = 2 * self._half + 1
+        sums = np.concatenate([[0.0], np.cumsum(self._raw)])
+        averaged = (sums[width:] - sums[:-width]) / width
+        start = self._first_raw + self._half
+        offset = int(self.state[RS_GRID_START]) if self.kernel_arrays[3].size else start
+        self.kernel_arrays = (scalars, segments, ends, averaged[offset - start :], recorded)
+        self.state[RS_GRID_START] = offset
 
     def reserve(self, steps: int) -> None:
-        """Draw noise ahead, ``_NOISE_CHUNK`` values at a time, until ``steps`` more steps have
-        theirs (the draws are the same whatever the blocks the steps come in)."""
-        scalars, segments, ends, noise, recorded = self.kernel_arrays
-        index = int(self.state[RS_NOISE_INDEX])
-        left = noise.size - index
-        if left >= steps:
-            return
-        chunks = [noise[index:]]
-        while left < steps:
-            chunks.append(self._rng.standard_normal(_NOISE_CHUNK))
-            left += _NOISE_CHUNK
-        self.kernel_arrays = (scalars, segments, ends, np.concatenate(chunks), recorded)
-        self.state[RS_NOISE_INDEX] = 0.0
+        """Lay the road ahead until ``steps`` more steps (and the step ahead) have theirs, and let
+        go of what the tyre has passed (the draws are the same whatever the blocks the steps
+        come in)."""
+        scalars, segments = self.kernel_arrays[0], self.kernel_arrays[1]
+        ahead_m = (steps + 2) * scalars[R_PERIOD] * float(np.max(segments[:, 2]))
+        distance = self.state[RS_DISTANCE]
+        needed = math.ceil((distance + ahead_m) / GRID_SPACING_M) + 1 + self._half
+        if needed > self._first_raw + self._raw.size - 1:
+            self._lay(needed + _GRID_CHUNK)
+        passed = math.floor(distance / GRID_SPACING_M) - 1
+        drop = passed - int(self.state[RS_GRID_START])
+        if drop > 4 * _GRID_CHUNK:
+            self._release(passed)
+
+    def _release(self, index: int) -> None:
+        """Forget the raw and averaged profile before grid index ``index``."""
+        scalars, segments, ends, averaged, recorded = self.kernel_arrays
+        start = int(self.state[RS_GRID_START])
+        keep_raw = index - self._half - self._first_raw
+        self._raw = self._raw[keep_raw:]
+        self._noise = self._noise[keep_raw:]
+        self._first_raw += keep_raw
+        self.kernel_arrays = (scalars, segments, ends, averaged[index - start :], recorded)
+        self.state[RS_GRID_START] = index
 
     @property
     def segment(self) -> RoadSegment:
@@ -190,11 +251,36 @@ class RandomRoad(Road):
     def retune(self, roughness_m3: float, speed_mps: float) -> None:
         """Change the roughness and speed of the segment under the tyre from the next step on.
 
-        The height carries on from where it is, so the profile stays continuous.
+        The road already under the tyre stays, so the profile stays continuous; the road ahead
+        is laid anew with the new roughness from the same draws.
         """
         row = self.kernel_arrays[1][int(self.state[RS_SEGMENT])]
         row[0], row[2] = roughness_m3, speed_mps
-        _configure_segment(self.state, self.kernel_arrays)
+        keep = math.floor(self.state[RS_DISTANCE] / GRID_SPACING_M) + 1 + self._half
+        self._raw = self._raw[: keep - self._first_raw + 1]
+        scalars, segments, ends, averaged, recorded = self.kernel_arrays
+        self.kernel_arrays = (
+            scalars,
+            segments,
+            ends,
+            averaged[: keep - self._half - int(self.state[RS_GRID_START]) + 1],
+            recorded,
+        )
+        self.reserve(1)
+
+
+@kernel
+def _ornstein_uhlenbeck(
+    previous: float, decay: float, innovation: FloatArray, draws: FloatArray
+) -> FloatArray:
+    """The exact Ornstein-Uhlenbeck recursion ``x_j = decay x_(j-1) + innovation_j w_j`` from
+    ``previous``."""
+    out = np.empty(draws.size)
+    x = previous
+    for j in range(draws.size):
+        x = decay * x + innovation[j] * draws[j]
+        out[j] = x
+    return out
 
 
 class SineRoad(Road):
@@ -291,18 +377,6 @@ class EventRoad(Road):
 
 
 @kernel
-def _configure_segment(s: FloatArray, arrays: RoadArrays) -> None:
-    """The exact Ornstein-Uhlenbeck step of the segment under the tyre."""
-    scalars, segments = arrays[0], arrays[1]
-    roughness, speed = segments[int(s[RS_SEGMENT]), 0], segments[int(s[RS_SEGMENT]), 2]
-    travel_m = speed * scalars[R_PERIOD]
-    decay = math.exp(-2.0 * math.pi * scalars[R_CUTOFF] * travel_m)
-    variance = stationary_height_variance_m2(roughness, scalars[R_CUTOFF])
-    s[RS_DECAY] = decay
-    s[RS_INNOVATION] = math.sqrt(variance * (1.0 - decay * decay))
-
-
-@kernel
 def _event_height_m(scalars: FloatArray, distance_m: float) -> float:
     along = distance_m - scalars[R_EVENT_POSITION]
     length = scalars[R_EVENT_LENGTH]
@@ -319,18 +393,21 @@ def road_step(s: FloatArray, arrays: RoadArrays, out: FloatArray) -> None:
     kind, period = scalars[R_KIND], scalars[R_PERIOD]
     index = int(s[RS_STEP])
     if kind == RANDOM:
-        segments, ends, noise = arrays[1], arrays[2], arrays[3]
+        segments, ends, averaged = arrays[1], arrays[2], arrays[3]
         segment = int(s[RS_SEGMENT])
         speed = segments[segment, 2]
-        out[0], out[1], out[2], out[3] = index * period, s[RS_DISTANCE], s[RS_HEIGHT], speed
+        distance = s[RS_DISTANCE]
+        place = distance / GRID_SPACING_M - s[RS_GRID_START]
+        below = math.floor(place)
+        if below < 0 or below + 1 >= averaged.size:
+            raise ValueError("the random road was not laid this far ahead")
+        fraction = place - below
+        height = averaged[below] + fraction * (averaged[below + 1] - averaged[below])
+        out[0], out[1], out[2], out[3] = index * period, distance, height, speed
         s[RS_STEP] = index + 1
-        s[RS_DISTANCE] += speed * period
-        noise_index = int(s[RS_NOISE_INDEX])
-        s[RS_HEIGHT] = s[RS_DECAY] * s[RS_HEIGHT] + s[RS_INNOVATION] * noise[noise_index]
-        s[RS_NOISE_INDEX] = noise_index + 1
+        s[RS_DISTANCE] = distance + speed * period
         if s[RS_DISTANCE] >= ends[segment]:
             s[RS_SEGMENT] = segment + 1
-            _configure_segment(s, arrays)
         return
     if kind == RECORDED:
         recorded = arrays[4]

@@ -36,6 +36,7 @@ from scipy.special import k1
 
 from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.iso8608 import REFERENCE_SPATIAL_FREQUENCY_PER_M
+from suspension_regen.model.road import contact_gain
 
 LEFT, RIGHT = 0, 1
 """Tracks of a two-track road."""
@@ -105,9 +106,12 @@ def two_track_road(
     seed: int,
     spacing_m: float = 0.01,
     behind_m: float = 0.0,
+    contact_length_m: float = 0.0,
 ) -> TwoTrackRoad:
     """Synthesise a two-track road ``length_m`` long ahead of the start and ``behind_m`` behind it
-    (see the module docstring); the same ``seed`` gives the same road.
+    (see the module docstring), as the tyres feel it: averaged over ``contact_length_m``
+    (``model.road.contact_gain``, as the single-corner road); the same ``seed`` gives the same
+    road.
 
     Raises:
         ValueError: a length, spacing or track width that is not positive.
@@ -123,7 +127,7 @@ def two_track_road(
     n = np.fft.rfftfreq(size, d=spacing_m)
     density = track_psd_m3(n, roughness_m3, cutoff_per_m)
     density[0] = 0.0
-    amplitude = np.sqrt(density * size / (2.0 * spacing_m))
+    amplitude = np.sqrt(density * size / (2.0 * spacing_m)) * contact_gain(n, contact_length_m)
     generator = np.random.default_rng(seed)
     shape = (len(n),)
 

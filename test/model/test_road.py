@@ -4,14 +4,18 @@ import math
 
 import numpy as np
 import pytest
+from scipy.signal import welch
 
 from suspension_regen.model import iso8608
 from suspension_regen.model.road import (
+    GRID_SPACING_M,
     EventRoad,
     RandomRoad,
     RoadSegment,
     SineRoad,
     SweepRoad,
+    contact_gain,
+    contact_points,
     stationary_height_variance_m2,
 )
 
@@ -121,3 +125,64 @@ def test_event_road_is_a_raised_cosine_at_its_position(height):
     assert np.all(heights[(distance < 10.0) | (distance > 10.5)] == 0.0)
     assert heights[np.argmin(np.abs(distance - 10.25))] == pytest.approx(height, rel=1e-3)
     assert np.all(np.sign(heights[heights != 0.0]) == np.sign(height))
+
+
+def _road_over_distance(period_s, speed_mps, steps, contact_length_m=0.15, seed=42):
+    road = RandomRoad(
+        [RoadSegment(iso8608.grade("C").nominal_m3, math.inf, speed_mps)],
+        CUTOFF,
+        seed=seed,
+        period_s=period_s,
+        contact_length_m=contact_length_m,
+    )
+    _, samples = drive(road, steps)
+    return np.array([s.distance_m for s in samples]), np.array([s.height_m for s in samples])
+
+
+def test_a_random_road_is_a_function_of_distance_whatever_the_rate_and_speed():
+    """The same seed gives the same road at 1 kHz and 8 kHz, and at 60 and 36 km/h: the heights
+    at the same distances agree to rounding (issue 29: the road used to be filtered in time)."""
+    coarse_m, coarse = _road_over_distance(0.001, 16.7, 20_000)
+    fine_m, fine = _road_over_distance(0.000125, 16.7, 160_000)
+    slow_m, slow = _road_over_distance(0.001, 10.0, 33_000)
+    scale = np.std(coarse)
+    assert scale > 0.005
+    assert np.max(np.abs(np.interp(coarse_m, fine_m, fine) - coarse)) < 1e-9 * scale
+    reach = coarse_m < slow_m[-1]
+    assert np.max(np.abs(np.interp(coarse_m[reach], slow_m, slow) - coarse[reach])) < 1e-9 * scale
+
+
+def test_the_contact_length_averages_the_road_as_a_rigid_tread_band():
+    """From the same draws, the PSD of the averaged road over the point follower's is
+    ``sinc^2(n L)`` (the tyre's enveloping, the road's upper band limit), within 10 % where it is
+    above a tenth."""
+    spacing = 0.02
+    _, point = _road_over_distance(0.001, 20.0, 400_000, contact_length_m=0.0)
+    _, averaged = _road_over_distance(0.001, 20.0, 400_000, contact_length_m=0.15)
+    n, point_psd = welch(point, fs=1.0 / spacing, nperseg=4096)
+    _, averaged_psd = welch(averaged, fs=1.0 / spacing, nperseg=4096)
+    band = (n > 0.3) & (contact_gain(n, 0.15) ** 2 > 0.1)
+    assert np.count_nonzero(band) > 50
+    ratio = averaged_psd[band] / point_psd[band]
+    assert ratio == pytest.approx(contact_gain(n[band], 0.15) ** 2, rel=0.1)
+    assert contact_points(0.15) * GRID_SPACING_M == pytest.approx(0.15)
+
+
+def test_a_retuned_road_carries_on_from_where_it_is():
+    """A live change of grade keeps the road already under the tyre and lays the one ahead
+    anew: the heights before the change are those of the untouched road, the profile stays
+    continuous, and the road ahead is rougher."""
+    steps = 20_000
+    untouched = RandomRoad(
+        [RoadSegment(iso8608.grade("B").nominal_m3, math.inf, 20.0)], CUTOFF, 3, 0.001, 0.15
+    )
+    heights_before = drive(untouched, steps)[0]
+    road = RandomRoad(
+        [RoadSegment(iso8608.grade("B").nominal_m3, math.inf, 20.0)], CUTOFF, 3, 0.001, 0.15
+    )
+    first = drive(road, steps // 2)[0]
+    road.retune(iso8608.grade("E").nominal_m3, 20.0)
+    second = drive(road, steps // 2)[0]
+    assert np.array_equal(first, heights_before[: steps // 2])
+    assert abs(second[0] - first[-1]) < 0.002
+    assert np.std(np.diff(second)) > 4.0 * np.std(np.diff(first))
