@@ -1134,6 +1134,7 @@ def _sampled_loop_stable(values: Mapping[str, Any]) -> None:
     from suspension_regen.model.controller import (
         ControllerSettings,
         feedback_gains,
+        hold_steps,
         law_of,
         sampled_loop_radius,
     )
@@ -1169,11 +1170,15 @@ def _sampled_loop_stable(values: Mapping[str, Any]) -> None:
         ) from None
     if law is None or gains is None:
         return
-    rate = float(values["sim.rate_hz"])
+    exchange_rate = float(values["sim.rate_hz"])
+    rate_key = (
+        "active_controller.sample_rate_hz" if settings.sample_rate_hz > 0.0 else "sim.rate_hz"
+    )
+    rate = exchange_rate / hold_steps(settings, 1.0 / exchange_rate)
     radius = sampled_loop_radius(plant, gains, 1.0 / rate)
     if radius <= 1.0:
         return
-    top = SPECS["sim.rate_hz"].maximum or rate
+    top = SPECS[rate_key].maximum or rate
     needed_rate_hz: int | None = None
     if sampled_loop_radius(plant, gains, 1.0 / top) <= 1.0:
         low, high = rate, top
@@ -1202,12 +1207,12 @@ def _sampled_loop_stable(values: Mapping[str, Any]) -> None:
                 scale_low = middle
         lower = f"{gain_key} <= {scale_low * values[gain_key]:.4g}"
     remedy = (
-        f"it needs sim.rate_hz >= {needed_rate_hz}, or {lower} at this rate"
+        f"it needs {rate_key} >= {needed_rate_hz}, or {lower} at this rate"
         if needed_rate_hz is not None
         else f"no rate up to {top:g} Hz is enough; it needs {lower}"
     )
     raise ConfigError(
-        f"sim.rate_hz: at {rate:g} Hz the {law} law of active_controller.mode"
+        f"{rate_key}: at {rate:g} Hz the {law} law of active_controller.mode"
         f" {values['active_controller.mode']} makes the sampled control loop unstable (spectral"
         f" radius {radius:.3g} on this quarter car); {remedy}"
     )

@@ -211,3 +211,18 @@ def test_every_key_refuses_bad_values_by_name(spec):
         with pytest.raises(ConfigError, match=re.escape(spec.key)) as caught:
             check_value(spec, value)
         assert says in str(caught.value)
+
+
+def test_a_digital_controller_is_checked_for_stability_at_its_own_sample_rate():
+    """A skyhook gain the 1 kHz exchange closes stably becomes unstable when the controller holds
+    its command for 10 ms: the check names the controller's rate, not the exchange's."""
+    stiff = [
+        "active_controller.mode=active_skyhook",
+        "active_controller.skyhook_damping_n_s_per_m=100000",
+    ]
+    resolve(None, [*stiff, "sim.rate_hz=1000"], 1.0)
+    with pytest.raises(
+        ConfigError, match=r"^active_controller\.sample_rate_hz: at 100 Hz"
+    ) as caught:
+        resolve(None, [*stiff, "sim.rate_hz=1000", "active_controller.sample_rate_hz=100"], 1.0)
+    assert "it needs active_controller.sample_rate_hz >= " in str(caught.value)

@@ -898,12 +898,14 @@ def _run_engaged(
     inertial_torque = impact_torque + inertia * rotor_accel
     s[S_STEADY_SHARE] = inertia * rotor_accel / inertial_torque if inertial_torque != 0.0 else 0.0
     spin, end = common + 0.5 * rotor_accel * dt, common + rotor_accel * dt
+    slope = rotor_accel
     if p[P_CLUTCH] != LOCKED_CODE:
+        if spin < 0.0:  # a clutch that is not locked holds the rotor from turning back
+            slope = 0.0
         spin, end = max(spin, 0.0), max(end, 0.0)
     s[S_ROTOR_SPEED] = common
     if s[S_DRIVE] != OFF_CODE and p[P_INVERTER] != 0.0:
         s[S_TORQUE_TARGET] -= p[P_INERTIA_COMPENSATION] * inertia * rotor_accel
-    slope = rotor_accel if spin == common + 0.5 * rotor_accel * dt else 0.0  # unless clamped
     electrical_torque = _machine_torque(
         s, p, currents, tally, gp, spin, slope, source_v, source_ohm
     )
@@ -1009,26 +1011,9 @@ def _drive_inverter(
         start = phasor_from_phases(
             (currents[0], currents[1], currents[2]), pole_pairs * s[S_ROTOR_ANGLE]
         )
-        result = drive_step(
-            start,
-            target,
-            emf,
-            reactance,
-            resistance_ohm,
-            inductance_h,
-            p[P_SWITCH_OHM],
-            emf_constant,
-            limit,
-            h,
-        )
-        driven = True
-        for attempt in range(1, tries + 1):
-            if motoring or result.dc_energy_j >= 0.0:
-                break
-            if attempt == tries:
-                driven = False
-                break
-            candidate = 0.5 * target if attempt == 1 else 0j
+        driven = False
+        for attempt in range(tries):
+            candidate = target if attempt == 0 else (0.5 * target if attempt == 1 else 0j)
             result = drive_step(
                 start,
                 candidate,
@@ -1041,6 +1026,9 @@ def _drive_inverter(
                 limit,
                 h,
             )
+            if motoring or result.dc_energy_j >= 0.0:
+                driven = True
+                break
         if not driven:
             emf_before = tally[EMF]
             _spin(s, p, currents, tally, gp, speed, source_v, source_ohm, h)

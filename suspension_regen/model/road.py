@@ -172,6 +172,7 @@ class RandomRoad(Road):
             ),
         )
         self._rng = np.random.default_rng(seed)
+        self._top_speed_mps = max(s.speed_mps for s in segments)
         self._half = contact_points(contact_length_m) // 2
         first = -self._half
         self._first_raw = first
@@ -220,8 +221,7 @@ class RandomRoad(Road):
         """Lay the road ahead until ``steps`` more steps (and the step ahead) have theirs, and let
         go of what the tyre has passed (the draws are the same whatever the blocks the steps
         come in)."""
-        scalars, segments = self.kernel_arrays[0], self.kernel_arrays[1]
-        ahead_m = (steps + 2) * scalars[R_PERIOD] * float(np.max(segments[:, 2]))
+        ahead_m = (steps + 2) * self.kernel_arrays[0][R_PERIOD] * self._top_speed_mps
         distance = self.state[RS_DISTANCE]
         needed = math.ceil((distance + ahead_m) / GRID_SPACING_M) + 1 + self._half
         if needed > self._first_raw + self._raw.size - 1:
@@ -256,6 +256,7 @@ class RandomRoad(Road):
         """
         row = self.kernel_arrays[1][int(self.state[RS_SEGMENT])]
         row[0], row[2] = roughness_m3, speed_mps
+        self._top_speed_mps = max(self._top_speed_mps, speed_mps)
         keep = math.floor(self.state[RS_DISTANCE] / GRID_SPACING_M) + 1 + self._half
         self._raw = self._raw[: keep - self._first_raw + 1]
         scalars, segments, ends, averaged, recorded = self.kernel_arrays

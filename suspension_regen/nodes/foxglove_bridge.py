@@ -31,7 +31,7 @@ from collections.abc import Collection, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from suspension_regen.nodes.launcher import apply_ros_environment, ros_environment
+from suspension_regen.nodes.environment import apply_ros_environment, ros_environment
 
 BRIDGE_NODE = "foxglove_bridge"
 DEFAULT_PORT = 8765

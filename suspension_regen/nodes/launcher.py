@@ -53,6 +53,7 @@ from suspension_regen.model.kinds import ControllerMode, Drive
 from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import cdr
 from suspension_regen.nodes import interfaces as ifc
+from suspension_regen.nodes.environment import apply_ros_environment, ros_environment
 from suspension_regen.progress import Progress
 from suspension_regen.recording.bag import BagWriter
 from suspension_regen.simulation import ENERGY_COLUMNS
@@ -85,32 +86,7 @@ STOP_GRACE_S = 1.2
 NOTICE_S = 1.5
 """How long a fault waits for the other nodes' own reports before stopping them."""
 EXIT_FAULT = 1
-FASTDDS_PROFILE = Path(__file__).resolve().parent.parent / "data" / "fastdds_profile.xml"
-"""Fast DDS participant defaults that let the graph's processes discover each other at once."""
-ROS_ENVIRONMENT_DEFAULTS = {
-    "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST",
-    "FASTRTPS_DEFAULT_PROFILES_FILE": str(FASTDDS_PROFILE),
-}
-"""Discovery stays on loopback (Fast DDS then talks over UDP on 127.0.0.1 and shared memory), and
-announces itself often enough that no process waits for the others; a user's own choices win.
-"""
 SHARED_MEMORY = Path("/dev/shm")
-
-
-def ros_environment(base: dict[str, str] | None = None) -> dict[str, str]:
-    """The environment every process of the graph runs with: loopback discovery unless the user
-    chose otherwise.
-    """
-    environment = dict(os.environ if base is None else base)
-    for key, value in ROS_ENVIRONMENT_DEFAULTS.items():
-        environment.setdefault(key, value)
-    return environment
-
-
-def apply_ros_environment() -> None:
-    """Set the graph's environment defaults in this process (before rclpy starts)."""
-    for key, value in ROS_ENVIRONMENT_DEFAULTS.items():
-        os.environ.setdefault(key, value)
 
 
 VEHICLE_MONITOR_NAMESPACE = "/vehicle"

@@ -153,7 +153,7 @@ def replay(
     from rclpy.executors import ExternalShutdownException
     from rosgraph_msgs.msg import Clock
 
-    from suspension_regen.nodes.launcher import apply_ros_environment
+    from suspension_regen.nodes.environment import apply_ros_environment
 
     types, messages = load_messages(path, topics)
     apply_ros_environment()
