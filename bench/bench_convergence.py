@@ -7,6 +7,7 @@ a numerical artefact, not physics.
 
     .venv/bin/python bench/bench_convergence.py [--factors 1,2,4,8,16] [--cases "NAME;..."]
         [--set KEY=VALUE ...]   (every case with these keys too, e.g. a torque limiter)
+        [--base-rate-hz HZ]     (the 1x rate, to judge another default; the config's otherwise)
 """
 
 from __future__ import annotations
@@ -99,9 +100,12 @@ def main() -> None:
     parser.add_argument("--factors", default="1,2,4,8,16", help="multiples of the default rate")
     parser.add_argument("--cases", default=";".join(CASES), help="cases to run, by name (;)")
     parser.add_argument("--set", action="append", default=[], help="KEY=VALUE for every case")
+    parser.add_argument(
+        "--base-rate-hz", type=float, default=None, help="the 1x rate (default: the config's)"
+    )
     args = parser.parse_args()
     factors = [float(f) for f in args.factors.split(",")]
-    base_rate = float(resolve(None, [], 1.0)["sim.rate_hz"])
+    base_rate = args.base_rate_hz or float(resolve(None, [], 1.0)["sim.rate_hz"])
     worst: list[tuple[float, str, str]] = []
     for name in args.cases.split(";"):
         overrides, duration_s = CASES[name]

@@ -98,3 +98,23 @@ def test_a_current_loop_once_per_exchange_step_does_not_converge():
     tied = ["linkage_generator.inverter_current_loop_rate_hz=100"]
     coarse, fine = drive(2000.0, *calm, *tied), drive(16000.0, *calm, *tied)
     assert abs(coarse["harvested_energy_j"] / fine["harvested_energy_j"] - 1.0) > 0.02
+
+
+def test_a_one_way_clutch_under_a_regenerating_drive_converges():
+    """A 2 mm sweep through a one-way clutch, semi-active skyhook. The current loop now brakes a
+    rotor that overruns the clutch (it knows nothing of the clutch) and regenerates the largest
+    share of its target that feeds the bus; before, the rotor kept spinning as a flywheel at
+    1 kHz that the clutch rarely caught, and the harvest was 76.1 J at 1 kHz against 83.0 J at
+    8 kHz."""
+    one_way = [
+        "road_profile.sine_amplitude_m=0.002",
+        "linkage_generator.clutch=one_way",
+        "active_controller.mode=semi_skyhook",
+    ]
+    coarse, fine = drive(1000.0, *one_way), drive(8000.0, *one_way)
+    assert fine["linkage_end_stop_fraction"] > 0.001
+    for metric in ("harvested_energy_j", "rms_body_accel_mps2", "rms_suspension_travel_m"):
+        assert coarse[metric] == pytest.approx(fine[metric], rel=0.02), metric
+    assert coarse["clutch_engaged_fraction"] == pytest.approx(
+        fine["clutch_engaged_fraction"], rel=0.02
+    )

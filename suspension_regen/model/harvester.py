@@ -68,6 +68,7 @@ from suspension_regen.model.inverter import (
     drive_step,
     phases_from_phasor,
     phasor_from_phases,
+    regenerating_step,
     voltage_limit_v,
 )
 from suspension_regen.model.kinds import DRIVES, Clutch, Drive, Stroke
@@ -596,6 +597,9 @@ def _run_rigid(
         if was_engaged:
             s[S_ROTOR_SPEED] = s[S_PAID_SPEED]
         coasting_from = s[S_ROTOR_SPEED]
+        s[S_TORQUE_TARGET] = _rotor_torque_for(
+            s, p, s[S_FORCE_COMMAND], sense * rotor_per_travel, coasting_from
+        )
         _run_free(s, p, currents, tally, gp, source_v, source_ohm)
         s[S_FREE_KINETIC] = 0.5 * inertia * (s[S_ROTOR_SPEED] ** 2 - coasting_from**2)
         disc_torque = 0.0
@@ -984,57 +988,58 @@ def _drive_inverter(
     torque.
 
     The current loop runs at its own rate (``P_LOOP_COUNT`` periods per exchange step), so the
-    drive does not change with ``sim.rate_hz``. In each period ``regenerate`` tries the target,
-    then half of it, then no torque, and keeps the first that delivers energy to the bus; if none
-    does the gates stay off for that period and the bridge's diodes conduct.
+    drive does not change with ``sim.rate_hz``.
     """
     count = int(p[P_LOOP_COUNT])
     h = p[P_PERIOD] / count
-    emf_constant, resistance_ohm, inductance_h, pole_pairs = gp[0], gp[1], gp[2], gp[6]
-    limit = voltage_limit_v(source_v)
-    motoring = s[S_DRIVE] == MOTOR_CODE
-    tries = 1 if motoring else 3
     torque_sum = 0.0
     for period in range(count):
         speed = mid_speed + slope * ((period + 0.5) * h - 0.5 * p[P_PERIOD])
-        emf = emf_constant * speed
-        reactance = pole_pairs * speed * inductance_h
-        target = current_target(
-            s[S_TORQUE_TARGET],
-            emf_constant,
-            emf,
-            reactance,
-            resistance_ohm + p[P_SWITCH_OHM],
-            limit,
-            p[P_CURRENT_LIMIT],
-        )
-        start = phasor_from_phases(
-            (currents[0], currents[1], currents[2]), pole_pairs * s[S_ROTOR_ANGLE]
-        )
-        driven = False
-        for attempt in range(tries):
-            candidate = target if attempt == 0 else (0.5 * target if attempt == 1 else 0j)
-            result = drive_step(
-                start,
-                candidate,
-                emf,
-                reactance,
-                resistance_ohm,
-                inductance_h,
-                p[P_SWITCH_OHM],
-                emf_constant,
-                limit,
-                h,
-            )
-            if motoring or result.dc_energy_j >= 0.0:
-                driven = True
-                break
-        if not driven:
-            emf_before = tally[EMF]
-            _spin(s, p, currents, tally, gp, speed, source_v, source_ohm, h)
-            if speed != 0.0:
-                torque_sum += (tally[EMF] - emf_before) / speed
-            continue
+        torque_sum += _inverter_period(s, p, currents, tally, gp, speed, h, source_v, source_ohm)
+    return float(torque_sum / count)
+
+
+@kernel
+def _inverter_period(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    speed: float,
+    h: float,
+    source_v: float,
+    source_ohm: float,
+) -> float:
+    """One period ``h`` of the current loop at ``speed`` toward the torque target; books it and
+    returns the machine's mean torque against the rotation.
+
+    ``regenerate`` makes the largest share of the target that still delivers energy to the bus
+    (``model.inverter.regenerating_step``); where not even no torque does, the gates stay off for
+    the period and the bridge's diodes conduct.
+    """
+    emf_constant, resistance_ohm, inductance_h, pole_pairs = gp[0], gp[1], gp[2], gp[6]
+    limit = voltage_limit_v(source_v)
+    emf = emf_constant * speed
+    reactance = pole_pairs * speed * inductance_h
+    target = current_target(
+        s[S_TORQUE_TARGET],
+        emf_constant,
+        emf,
+        reactance,
+        resistance_ohm + p[P_SWITCH_OHM],
+        limit,
+        p[P_CURRENT_LIMIT],
+    )
+    start = phasor_from_phases(
+        (currents[0], currents[1], currents[2]), pole_pairs * s[S_ROTOR_ANGLE]
+    )
+    args = (emf, reactance, resistance_ohm, inductance_h, p[P_SWITCH_OHM], emf_constant, limit, h)
+    if s[S_DRIVE] == MOTOR_CODE:
+        result, driven = drive_step(start, target, *args), True
+    else:
+        result, driven = regenerating_step(start, target, *args)
+    if driven:
         current = bus_current_a(result.dc_energy_j, source_v, source_ohm, h)
         tally[EMF] += result.emf_j
         tally[COPPER] += result.copper_j
@@ -1047,8 +1052,10 @@ def _drive_inverter(
         s[S_ROTOR_ANGLE] = (s[S_ROTOR_ANGLE] + speed * h) % (2.0 * math.pi)
         a, b, c = phases_from_phasor(result.end_current_a, pole_pairs * s[S_ROTOR_ANGLE])
         currents[0], currents[1], currents[2] = a, b, c
-        torque_sum += result.resisting_torque_n_m * h
-    return float(torque_sum / p[P_PERIOD])
+        return float(result.resisting_torque_n_m)
+    emf_before = tally[EMF]
+    _spin(s, p, currents, tally, gp, speed, source_v, source_ohm, h)
+    return float((tally[EMF] - emf_before) / (speed * h)) if speed != 0.0 else 0.0
 
 
 @kernel
@@ -1091,6 +1098,9 @@ def _run_free(
         s[S_ROTOR_SPEED] = 0.0
         _spin(s, p, currents, tally, gp, 0.0, source_v, source_ohm, p[P_PERIOD])
         return
+    if s[S_DRIVE] != OFF_CODE and p[P_INVERTER] != 0.0 and source_v >= p[P_MIN_BUS]:
+        _coast_driven(s, p, currents, tally, gp, source_v, source_ohm)
+        return
     idle = is_idle(currents, gp, speed, source_v)
     count = 1 if idle else substeps_for(gp, speed, p[P_PERIOD])
     angle, speed, friction = coast(
@@ -1111,6 +1121,49 @@ def _run_free(
     s[L_FRICTION] += friction
     s[S_ROTOR_SPEED] = speed
     s[S_ROTOR_ANGLE] = angle % (2.0 * math.pi)
+
+
+@kernel
+def _coast_driven(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    source_v: float,
+    source_ohm: float,
+) -> None:
+    """A freewheeling rotor the inverter still drives, one current-loop period at a time.
+
+    The current loop knows nothing of the clutch: it makes the torque the command asks for, so
+    a rotor that overruns a one-way or dual clutch is braked by it (and by its bearings) until
+    the strut catches it again, instead of spinning on as a flywheel the command cannot reach.
+    Each period runs at the speed predicted for its middle from the last period's torque.
+    """
+    inertia, count = p[P_INERTIA], int(p[P_LOOP_COUNT])
+    h = p[P_PERIOD] / count
+    speed, torque = s[S_ROTOR_SPEED], 0.0
+    for period in range(count):
+        mid_speed = max(0.0, speed - 0.5 * h * torque / inertia)
+        emf_before = tally[EMF]
+        electrical = (
+            _inverter_period(s, p, currents, tally, gp, mid_speed, h, source_v, source_ohm)
+            if mid_speed > 0.0
+            else 0.0
+        )
+        friction = bearing_torque_n_m(p[P_VISCOUS], p[P_COULOMB], mid_speed)
+        torque = electrical + friction
+        ending = speed - h * torque / inertia
+        if ending <= 0.0:
+            s[L_FRICTION] += 0.5 * inertia * speed * speed - (tally[EMF] - emf_before)
+            s[S_ROTOR_SPEED], s[S_RESISTING] = 0.0, 0.0
+            rest = (count - period - 1) * h
+            if rest > 0.0:
+                _spin(s, p, currents, tally, gp, 0.0, source_v, source_ohm, rest)
+            return
+        s[L_FRICTION] += friction * mid_speed * h
+        speed = ending
+    s[S_ROTOR_SPEED], s[S_RESISTING] = speed, torque
 
 
 @kernel

@@ -213,6 +213,81 @@ def drive_step(
 
 
 @kernel
+def regenerating_step(
+    start_current_a: complex,
+    target_current_a: complex,
+    emf_v: float,
+    reactance_ohm: float,
+    resistance_ohm: float,
+    inductance_h: float,
+    switch_resistance_ohm: float,
+    emf_constant_v_s_per_rad: float,
+    voltage_limit_v: float,
+    duration_s: float,
+) -> tuple[InverterStep, bool]:
+    """The step toward the largest share (0 to 1) of the target current that still delivers
+    energy to the bus, for a drive that may only regenerate; ``False`` where not even driving
+    the current to zero does. Pure, books nothing.
+
+    Without the voltage limit the current is linear in the share, so the bus energy of the period
+    is a quadratic in it: the unlimited steps at no, half and the whole target give that
+    quadratic, its largest root in the range is the share, and a step at the share, limited,
+    confirms it (halving the share toward zero where the clipped voltage makes it draw). The
+    share is continuous in the state, so the drive gives the same torque whatever the exchange's
+    step (a choice among a few fixed fractions would flip between them).
+    """
+    args = (
+        emf_v,
+        reactance_ohm,
+        resistance_ohm,
+        inductance_h,
+        switch_resistance_ohm,
+        emf_constant_v_s_per_rad,
+        voltage_limit_v,
+        duration_s,
+    )
+    whole = drive_step(start_current_a, target_current_a, *args)
+    if whole.dc_energy_j >= 0.0:
+        return whole, True
+    none = drive_step(start_current_a, 0j, *args)
+    if none.dc_energy_j < 0.0:
+        return none, False
+    free = (
+        emf_v,
+        reactance_ohm,
+        resistance_ohm,
+        inductance_h,
+        switch_resistance_ohm,
+        emf_constant_v_s_per_rad,
+        math.inf,
+        duration_s,
+    )
+    at_none = drive_step(start_current_a, 0j, *free).dc_energy_j
+    at_half = drive_step(start_current_a, 0.5 * target_current_a, *free).dc_energy_j
+    at_whole = drive_step(start_current_a, target_current_a, *free).dc_energy_j
+    quadratic = 2.0 * (at_whole - 2.0 * at_half + at_none)
+    linear = at_whole - at_none - quadratic
+    share = 0.0
+    if quadratic == 0.0:
+        share = -at_none / linear if linear != 0.0 else 0.0
+    else:
+        root = math.sqrt(max(linear * linear - 4.0 * quadratic * at_none, 0.0))
+        for sign in (1.0, -1.0):
+            candidate = (-linear + sign * root) / (2.0 * quadratic)
+            if 0.0 <= candidate <= 1.0:
+                share = max(share, candidate)
+    share *= 1.0 - 1e-9
+    for _ in range(8):
+        if share <= 0.0:
+            break
+        step = drive_step(start_current_a, share * target_current_a, *args)
+        if step.dc_energy_j >= 0.0:
+            return step, True
+        share *= 0.5
+    return none, True
+
+
+@kernel
 def voltage_limit_v(bus_voltage_v: float) -> float:
     """Largest phase voltage amplitude the inverter makes from a bus voltage."""
     return max(bus_voltage_v, 0.0) * SVPWM_PHASE_PEAK_PER_BUS_VOLT

@@ -12,6 +12,7 @@ from suspension_regen.model.inverter import (
     drive_step,
     phases_from_phasor,
     phasor_from_phases,
+    regenerating_step,
     voltage_limit_v,
 )
 
@@ -134,3 +135,39 @@ def test_park_transform_round_trips_and_keeps_the_magnetic_energy():
     phases = phases_from_phasor(1.0 + 0j, 0.3)
     emfs = [math.sin(0.3 - 2.0 * math.pi * k / 3.0) for k in range(3)]
     assert sum(e * i for e, i in zip(emfs, phases, strict=True)) == pytest.approx(1.5)
+
+
+def regenerating(start, torque_n_m, speed, bus):
+    emf, reactance = K_E * speed, POLES * speed * L
+    limit = voltage_limit_v(bus)
+    target = current_target(torque_n_m, K_E, emf, reactance, R + R_ON, limit, 20.0)
+    args = (emf, reactance, R, L, R_ON, K_E, limit, 1.0 / 16000.0)
+    return regenerating_step(start, target, *args), drive_step(start, target, *args), target
+
+
+def test_a_regenerating_drive_builds_its_current_from_the_machines_own_emf():
+    """From no current, the dead-beat step to a braking target below the bus would draw energy
+    (the voltage clipped, the inductance charged from the bus); the regenerating step makes the
+    largest share of it that does not, more than nothing, so the machine brakes and the current
+    grows period by period instead of staying at zero."""
+    (step, driven), dead_beat, target = regenerating(0j, 0.0348, 49.0, 46.0)
+    assert dead_beat.dc_energy_j < 0.0
+    assert driven
+    assert step.dc_energy_j >= 0.0
+    assert 0.0 < step.end_current_a.real < target.real
+    assert step.resisting_torque_n_m > 0.0
+
+
+def test_the_regenerating_share_is_continuous_in_the_target():
+    """Nearby targets give nearby torques (a choice among fixed fractions of the target jumped
+    by a factor of two between them, and a drive's results with the exchange's step)."""
+    torques = [
+        regenerating(0.01j, t, 49.0, 46.0)[0][0].resisting_torque_n_m for t in (0.03, 0.0301)
+    ]
+    assert torques[1] == pytest.approx(torques[0], rel=0.01)
+
+
+def test_a_regenerating_drive_takes_the_whole_target_where_that_feeds_the_bus():
+    (step, driven), dead_beat, _ = regenerating(0.3 + 0j, 0.12, 150.0, 40.0)
+    assert dead_beat.dc_energy_j > 0.0
+    assert driven and step == dead_beat
