@@ -13,86 +13,17 @@ a numerical artefact, not physics.
 from __future__ import annotations
 
 import argparse
-import math
 import time
 
 from suspension_regen.config import resolve
-from suspension_regen.simulation import simulate
-
-METRICS = (
-    "rms_body_accel_mps2",
-    "rms_weighted_body_accel_mps2",
-    "rms_wheel_accel_mps2",
-    "rms_dynamic_tire_load_n",
-    "rms_linkage_force_n",
-    "rms_suspension_travel_m",
-    "harvested_energy_j",
-    "actuation_energy_j",
-    "net_energy_j",
-    "linkage_end_stop_fraction",
-    "wheel_lift_off_fraction",
+from suspension_regen.convergence import (
+    CASES,
+    METRICS,
+    TOLERANCE,
+    case_metrics,
+    checked,
+    deviation,
 )
-TOLERANCE = 0.02
-SWEEP = ["road_profile.profile=sweep", "road_profile.sweep_start_frequency_hz=0.5"]
-SWEEP += ["road_profile.sweep_end_frequency_hz=20.0"]
-CASES: dict[str, tuple[list[str], float]] = {
-    "sweep 10 mm, regen": (
-        [*SWEEP, "road_profile.sine_amplitude_m=0.01", "active_controller.mode=regen"],
-        20.0,
-    ),
-    "sweep 10 mm, energy-aware": ([*SWEEP, "road_profile.sine_amplitude_m=0.01"], 20.0),
-    "sweep 10 mm, active skyhook": (
-        [*SWEEP, "road_profile.sine_amplitude_m=0.01", "active_controller.mode=active_skyhook"],
-        20.0,
-    ),
-    "sweep 10 mm, passive": (
-        [*SWEEP, "road_profile.sine_amplitude_m=0.01", "active_controller.mode=passive"],
-        20.0,
-    ),
-    "sweep 3 mm, regen": (
-        [*SWEEP, "road_profile.sine_amplitude_m=0.003", "active_controller.mode=regen"],
-        20.0,
-    ),
-    "sweep 2 mm, one-way clutch": (
-        [
-            *SWEEP,
-            "road_profile.sine_amplitude_m=0.002",
-            "linkage_generator.clutch=one_way",
-            "active_controller.mode=semi_skyhook",
-        ],
-        20.0,
-    ),
-    "bump 80 mm at 40 km/h, energy-aware": (
-        ["road_profile.profile=bump", "road_profile.event_height_m=0.08"],
-        10.0,
-    ),
-    "grade C 60 km/h, energy-aware": (
-        ["road_profile.grade=C", "road_profile.speed_kmh=60.0", "road_profile.seed=42"],
-        60.0,
-    ),
-    "grade C 60 km/h, active skyhook": (
-        [
-            "road_profile.grade=C",
-            "road_profile.speed_kmh=60.0",
-            "road_profile.seed=42",
-            "active_controller.mode=active_skyhook",
-        ],
-        60.0,
-    ),
-    "grade D 40 km/h, regen": (
-        ["road_profile.grade=D", "road_profile.speed_kmh=40.0", "active_controller.mode=regen"],
-        30.0,
-    ),
-    "grade D 40 km/h, passive": (
-        ["road_profile.grade=D", "road_profile.speed_kmh=40.0", "active_controller.mode=passive"],
-        30.0,
-    ),
-}
-
-
-def deviation(value: float, reference: float) -> float:
-    scale = max(abs(reference), 1e-9)
-    return abs(value - reference) / scale if math.isfinite(value) else math.inf
 
 
 def main() -> None:
@@ -108,13 +39,9 @@ def main() -> None:
     base_rate = args.base_rate_hz or float(resolve(None, [], 1.0)["sim.rate_hz"])
     worst: list[tuple[float, str, str]] = []
     for name in args.cases.split(";"):
-        overrides, duration_s = CASES[name]
+        _, duration_s = CASES[name]
         began = time.perf_counter()
-        rows = {}
-        for factor in factors:
-            chosen = [*overrides, *args.set, f"sim.rate_hz={base_rate * factor}"]
-            config = resolve(None, chosen, duration_s)
-            rows[factor] = simulate(config).metrics
+        rows = {factor: case_metrics(name, base_rate * factor, *args.set) for factor in factors}
         print(f"\n{name} ({duration_s:g} s; {time.perf_counter() - began:.0f} s to run)")
         header = "".join(f"{f'{f:g}x':>12}" for f in factors)
         print(f"  {'metric':34}{header}  1x vs 8x")
@@ -123,14 +50,13 @@ def main() -> None:
             if values[0] is None:
                 continue
             cells = "".join(f"{float(v or 0.0):12.5g}" for v in values)
+            verdict = ""
             if 1.0 in rows and 8.0 in rows:
-                off = deviation(float(rows[1.0][metric]), float(rows[8.0][metric]))
-                small = abs(float(rows[8.0][metric])) < 1e-6
-                verdict = "-" if small else f"{100 * off:6.2f} %{'' if off <= TOLERANCE else ' !'}"
-                if not small:
+                verdict = "-"
+                if checked(rows[8.0], metric):
+                    off = deviation(float(rows[1.0][metric]), float(rows[8.0][metric]))
+                    verdict = f"{100 * off:6.2f} %{'' if off <= TOLERANCE else ' !'}"
                     worst.append((off, name, metric))
-            else:
-                verdict = ""
             print(f"  {metric:34}{cells}  {verdict}")
     if worst:
         off, name, metric = max(worst)

@@ -762,11 +762,12 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "active_controller.sample_rate_hz",
-        0.0,
+        1000.0,
         "Hz",
-        "Rate at which a digital controller samples the plant and holds its command (its own"
-        " clock: a whole number of exchange steps per sample, at least one); 0: every exchange"
-        " step, the law as it would act in continuous time, which the results converge to.",
+        "Rate at which the digital controller samples the plant and holds its command, its own"
+        " clock (a whole number of exchange steps per sample, at least one), so its results do"
+        " not change with sim.rate_hz; 0: every exchange step, a controller as fast as the"
+        " exchange.",
         0.0,
         64000.0,
     ),

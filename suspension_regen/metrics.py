@@ -278,6 +278,12 @@ class MetricsAccumulator:
         """Metrics of the run so far, keyed with their units; the energy chain's too when it ran
         (the audit's when its ledgers are given).
 
+        With the audit, the RMS linkage force is the exact one, within each step too (a step that
+        reaches or leaves an end stop holds two forces), and the harvested and actuation energies
+        are the bus energies each current-loop period delivered and drew: the drive's own clock,
+        not the exchange's, splits a power that changes sign inside a step. Without it (a
+        recording whose nodes did not report) they are the published steps' figures.
+
         ``air_time_s``, ``end_stop_time_s``: the plant's exact time with the wheel in the air and
         the travel beyond an end stop; without them the fractions are those of the steps that
         began so.
@@ -335,6 +341,16 @@ class MetricsAccumulator:
             metrics.update(self.energy_flow_metrics())
         if audit is not None:
             metrics.update(audit_metrics(audit))
+            duration_s = self.steps / self.rate_hz
+            if math.isfinite(audit.linkage_force_square_n2_s):
+                metrics["rms_linkage_force_n"] = math.sqrt(
+                    audit.linkage_force_square_n2_s / duration_s
+                )
+            if math.isfinite(audit.bus_delivered_j) and math.isfinite(audit.bus_drawn_j):
+                metrics["harvested_energy_j"] = audit.bus_delivered_j
+                metrics["actuation_energy_j"] = audit.bus_drawn_j
+                metrics["net_energy_j"] = audit.bus_delivered_j - audit.bus_drawn_j
+                metrics["mean_harvested_power_w"] = audit.bus_delivered_j / duration_s
             if end_stop_time_s is not None:
                 metrics["linkage_end_stop_fraction"] = end_stop_time_s / (self.steps / self.rate_hz)
         return metrics

@@ -280,3 +280,23 @@ def test_compliant_linkage_audit_closes_on_the_road():
     assert result.audit is not None
     assert result.audit.relative_error < 0.01
     assert result.audit.terms_j["clutch_j"] == 0.0
+
+
+def test_harvest_and_actuation_are_split_at_the_current_loops_own_clock():
+    """The drive's bus energy changes sign inside an exchange step (the inertia compensation
+    motors, the brake feeds): the harvested and actuation energies are each current-loop period's
+    delivered and drawn energies, so both are at least the published steps' rectified sums, and
+    their difference is still the steps' net."""
+    overrides = [
+        "road_profile.profile=sweep",
+        "road_profile.sine_amplitude_m=0.004",
+        "active_controller.mode=active_skyhook",
+    ]
+    result = simulate(resolve(None, overrides, 5.0))
+    metrics, power = result.metrics, result.trace["bus_power_w"]
+    rate_hz = metrics["rate_hz"]
+    step_harvest = float(np.sum(np.maximum(power, 0.0))) / rate_hz
+    step_actuation = float(np.sum(np.maximum(-power, 0.0))) / rate_hz
+    assert metrics["actuation_energy_j"] > step_actuation > 0.0
+    assert metrics["harvested_energy_j"] > step_harvest
+    assert metrics["net_energy_j"] == pytest.approx(step_harvest - step_actuation, rel=1e-9)

@@ -197,7 +197,14 @@ def test_the_full_car_in_the_decoupled_limit_rides_and_harvests_as_four_quarter_
     for name in CORNERS:
         quarter = flat_metrics(simulate(corners[name], keep_trace=False).metrics)
         for key in CORNER_METRICS:
-            assert metrics[f"{name}.{key}"] == pytest.approx(quarter[key], rel=1e-4), (name, key)
+            # the audit's residual is a small difference of large terms: its share of the input
+            # agrees to a few parts in a million of the input, not of itself
+            expected = (
+                pytest.approx(quarter[key], abs=1e-5)
+                if key == "energy_balance_error"
+                else pytest.approx(quarter[key], rel=1e-4)
+            )
+            assert metrics[f"{name}.{key}"] == expected, (name, key)
     pitch = metrics["vehicle.rms_pitch_accel_radps2"]
     assert pitch > 0.01
     assert metrics["vehicle.rms_roll_accel_radps2"] < 1e-3 * pitch

@@ -75,7 +75,7 @@ class ControllerSettings:
     energy_aware_law: str = ControlLaw.SKYHOOK
     spend_above_voltage_v: float = 20.0
     harvest_below_voltage_v: float = 12.0
-    sample_rate_hz: float = 0.0
+    sample_rate_hz: float = 1000.0
     """Rate at which a digital controller samples the plant and holds its command, its own clock:
     a whole number of exchange steps per sample, at least one; 0: every exchange step."""
 

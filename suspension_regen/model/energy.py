@@ -17,6 +17,7 @@ stored change against a small net input), the sum of every term's magnitude.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cache
 from typing import TYPE_CHECKING
@@ -38,6 +39,13 @@ class EnergyAudit:
     end_stop_steps: int = 0
     peak_dc_current_a: float = 0.0
     final_capacitor_voltage_v: float = 0.0
+    linkage_force_square_n2_s: float = math.nan
+    """The linkage force squared, integrated over the run within each step (its exact RMS); NaN
+    where the ledgers do not give it."""
+    bus_delivered_j: float = math.nan
+    """What the linkage-generator delivered to the bus and drew from it, each current-loop period
+    on its own; NaN where the ledgers do not give them."""
+    bus_drawn_j: float = math.nan
 
     @property
     def accounted_j(self) -> float:
@@ -158,6 +166,9 @@ def audit(
         end_stop_steps=harvester.end_stop_steps,
         peak_dc_current_a=harvester.peak_dc_current_a,
         final_capacitor_voltage_v=final_capacitor_voltage_v,
+        linkage_force_square_n2_s=harvester.force_square_n2_s,
+        bus_delivered_j=harvester.electrical.dc_energy_j + harvester.electrical.dc_drawn_j,
+        bus_drawn_j=harvester.electrical.dc_drawn_j,
     )
 
 

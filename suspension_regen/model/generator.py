@@ -86,10 +86,21 @@ _TALLY_FIELDS = (
     "dc_energy_j",
     "dc_peak_a",
     "switch_j",
+    "dc_drawn_j",
 )
-EMF, COPPER, MAGNETIC, DIODE, COMMUTATION, DC_CHARGE, DC_SQUARE, DC_ENERGY, DC_PEAK, SWITCH = range(
-    len(_TALLY_FIELDS)
-)
+(
+    EMF,
+    COPPER,
+    MAGNETIC,
+    DIODE,
+    COMMUTATION,
+    DC_CHARGE,
+    DC_SQUARE,
+    DC_ENERGY,
+    DC_PEAK,
+    SWITCH,
+    DC_DRAWN,
+) = range(len(_TALLY_FIELDS))
 
 
 class ElectricalTally:
@@ -109,6 +120,10 @@ class ElectricalTally:
     dc_energy_j = Slot(DC_ENERGY, "values")
     dc_peak_a = Slot(DC_PEAK, "values")
     switch_j = Slot(SWITCH, "values")
+    dc_drawn_j = Slot(DC_DRAWN, "values")
+    """What the inverter drew from the bus, each period of its current loop counted on its own
+    (``dc_energy_j`` is the net): the drive's own clock, not the exchange's, decides how power
+    that changes sign inside a step is split into harvest and actuation."""
 
     def __init__(self) -> None:
         self.values: FloatArray = np.zeros(len(_TALLY_FIELDS))

@@ -46,6 +46,7 @@ from suspension_regen.model.generator import (
     COMMUTATION,
     COPPER,
     DC_CHARGE,
+    DC_DRAWN,
     DC_ENERGY,
     DC_PEAK,
     DC_SQUARE,
@@ -192,10 +193,13 @@ PARAMETER_SLOTS = 25
     S_FREE_KINETIC,
     S_STEADY_SHARE,
     S_SLIPPING,
-) = range(35)
+    L_FORCE_SQUARE,
+    S_COMPENSATION,
+    S_TARGET_SLOPE,
+) = range(38)
 """Slots of the block's state array: the rotor, the clutch, what the last step paid for, the
 ledger (``L_``), and the rotor inertia's energy defect (``repay_inertial_defect``)."""
-STATE_SLOTS = 35
+STATE_SLOTS = 38
 OUTPUT_SLOTS = len(HarvesterStep._fields) + 2
 """Slots of a step's output array: ``HarvesterStep``'s fields, the three phase currents apart."""
 LOCKED_CODE, ONE_WAY_CODE, DUAL_CODE = 0.0, 1.0, 2.0
@@ -221,6 +225,9 @@ class HarvesterLedger:
     rotor_kinetic_change_j = Slot(L_ROTOR_KINETIC)
     torsion_change_j = Slot(L_TORSION)
     peak_dc_current_a = Slot(L_PEAK_DC)
+    force_square_n2_s = Slot(L_FORCE_SQUARE)
+    """The integral of the linkage's force squared over time, within each step too (a step that
+    reaches or leaves an end stop holds two forces), for its exact RMS."""
 
     def __init__(
         self, state: FloatArray | None = None, electrical: ElectricalTally | None = None
@@ -430,7 +437,7 @@ def harvester_step(
     if drive != OFF_CODE and (p[P_INVERTER] == 0.0 or not math.isinf(p[P_TORSION])):
         raise ValueError("an inverter drive needs inverter parameters and a rigid linkage")
     s[S_DRIVE], s[S_FORCE_COMMAND] = drive, force_command_n
-    dt, ratio, inertia = p[P_PERIOD], p[P_RATIO], p[P_INERTIA]
+    dt, loops = p[P_PERIOD], p[P_LOOP_COUNT]
     before_emf, before_charge = tally[EMF], tally[DC_CHARGE]
     before_square, before_energy = tally[DC_SQUARE], tally[DC_ENERGY]
     tally[DC_PEAK] = 0.0
@@ -438,6 +445,139 @@ def harvester_step(
     inertial_before = s[L_ROTOR_KINETIC] + s[L_END_STOP] + s[L_CLUTCH]
     s[S_GEAR_INERTIAL], s[S_FREE_KINETIC] = 0.0, 0.0
     angle, end_stop = _disc_angle(p, suspension_travel_m)
+    crossing, stop_angle = _end_stop_crossing(
+        p, suspension_travel_m, travel_rate_mps, travel_accel_mps2, dt
+    )
+    rigid = math.isinf(p[P_TORSION])
+    # the linkage reaches or leaves an end stop inside the step: two parts (a locked clutch;
+    # a rotor that may overrun the held disc keeps the whole step, whose booking closes)
+    split = crossing < dt and p[P_CLUTCH] == LOCKED_CODE
+    if split:
+        p[P_PERIOD], p[P_LOOP_COUNT] = crossing, max(1.0, float(round(loops * crossing / dt)))
+    force, disc_speed, disc_torque, engaged = _run_part(
+        s,
+        p,
+        currents,
+        tally,
+        gp,
+        angle,
+        end_stop,
+        travel_rate_mps,
+        travel_accel_mps2,
+        source_v,
+        source_ohm,
+    )
+    if split:
+        first_force, first_inertial = force, s[S_INERTIAL_FORCE]
+        rest = dt - crossing
+        p[P_PERIOD], p[P_LOOP_COUNT] = rest, max(1.0, float(round(loops * rest / dt)))
+        later_force, _, later_torque, _ = _run_part(
+            s,
+            p,
+            currents,
+            tally,
+            gp,
+            stop_angle,
+            not end_stop,
+            travel_rate_mps + travel_accel_mps2 * crossing,
+            travel_accel_mps2,
+            source_v,
+            source_ohm,
+        )
+        p[P_PERIOD], p[P_LOOP_COUNT] = dt, loops
+        # the plant holds one force over the step: each part's force is weighted by the travel
+        # it is predicted to act over, so that force does the work the parts booked
+        travel = travel_rate_mps * dt + 0.5 * travel_accel_mps2 * dt * dt
+        before = travel_rate_mps * crossing + 0.5 * travel_accel_mps2 * crossing * crossing
+        early = before / travel if abs(travel) > 1e-12 else crossing / dt
+        force = first_force * early + later_force * (1.0 - early)
+        s[L_FORCE_SQUARE] += first_force**2 * crossing + later_force**2 * rest
+        disc_torque = (disc_torque * crossing + later_torque * rest) / dt
+        s[S_INERTIAL_FORCE] = first_inertial * early + s[S_INERTIAL_FORCE] * (1.0 - early)
+    correction = 0.0
+    if rigid:
+        coupled = engaged and not end_stop and not split
+        correction = _repay_inertial_defect(
+            s,
+            p,
+            suspension_travel_m,
+            travel_rate_mps,
+            travel_accel_mps2,
+            s[L_ROTOR_KINETIC] + s[L_END_STOP] + s[L_CLUTCH] - inertial_before,
+            s[S_INERTIAL_FORCE] if coupled or split else 0.0,
+            coupled,
+        )
+    if not split:
+        s[L_FORCE_SQUARE] += (force + correction) ** 2 * dt
+    booked = _booked_j(s, tally) - booked_before
+    s[L_MECHANICAL] += booked
+    emf = tally[EMF] - before_emf
+    rotor = s[S_ROTOR_SPEED]
+    s[L_ENGAGED_STEPS] += 1.0 if engaged else 0.0
+    s[L_END_STOP_STEPS] += 1.0 if end_stop else 0.0
+    s[L_PEAK_DC] = max(s[L_PEAK_DC], tally[DC_PEAK])
+    out[0] = force + correction
+    out[1] = angle
+    out[2] = disc_speed
+    out[3] = disc_torque
+    out[4] = s[S_ROTOR_ANGLE]
+    out[5] = rotor
+    out[6] = emf / (rotor * dt) if rotor != 0.0 else 0.0
+    out[7] = 1.0 if engaged else 0.0
+    out[8] = 1.0 if end_stop else 0.0
+    out[9] = tally[DC_CHARGE] - before_charge
+    out[10] = tally[DC_SQUARE] - before_square
+    out[11] = tally[DC_PEAK]
+    out[12] = tally[DC_ENERGY] - before_energy
+    out[13] = booked
+    out[14], out[15], out[16] = currents[0], currents[1], currents[2]
+
+
+@kernel
+def _end_stop_crossing(
+    p: FloatArray, travel_m: float, rate_mps: float, accel_mps2: float, dt: float
+) -> tuple[float, float]:
+    """When inside the step the travel, extrapolated from its start (``x + v t + a t^2 / 2``),
+    first crosses an end of the linkage's range, into a stop or out of one, and the disc angle
+    of that stop; ``dt`` where it does not. Crossings within a millionth of the step of either
+    end are left to the step's end."""
+    earliest, stop_angle = dt, 0.0
+    margin = 1e-6 * dt
+    for bound, angle in ((p[P_TRAVEL_LOW], p[P_MAX_ANGLE]), (p[P_TRAVEL_HIGH], p[P_MIN_ANGLE])):
+        gap = travel_m - bound
+        discriminant = rate_mps * rate_mps - 2.0 * accel_mps2 * gap
+        if discriminant < 0.0:
+            continue
+        root = math.sqrt(discriminant)
+        for sign in (-1.0, 1.0):
+            if accel_mps2 != 0.0:
+                time = (-rate_mps + sign * root) / accel_mps2
+            else:
+                time = -gap / rate_mps if rate_mps != 0.0 else dt
+            if margin < time < earliest - margin:
+                earliest, stop_angle = time, angle
+    return earliest, stop_angle
+
+
+@kernel
+def _run_part(
+    s: FloatArray,
+    p: FloatArray,
+    currents: FloatArray,
+    tally: FloatArray,
+    gp: FloatArray,
+    angle: float,
+    end_stop: bool,
+    travel_rate_mps: float,
+    travel_accel_mps2: float,
+    source_v: float,
+    source_ohm: float,
+) -> tuple[float, float, float, bool]:
+    """The drive line over ``p[P_PERIOD]`` (a whole step, or the part of one before or after an
+    end stop is reached or left) from a disc angle and whether an end stop holds it; returns the
+    force on the suspension (the inertia's repayment apart), the disc's speed and mean torque,
+    and whether the clutch was engaged."""
+    ratio, inertia = p[P_RATIO], p[P_INERTIA]
     if end_stop and p[P_CLUTCH] != LOCKED_CODE:
         _settle_paid_speed(s, p, angle)
     s[S_HAS_PAID] = 0.0
@@ -481,39 +621,7 @@ def harvester_step(
             source_ohm,
         )
     s[L_ROTOR_KINETIC] += 0.5 * inertia * s[S_ROTOR_SPEED] ** 2 - start_kinetic
-    correction = 0.0
-    if rigid:
-        correction = _repay_inertial_defect(
-            s,
-            p,
-            suspension_travel_m,
-            travel_rate_mps,
-            travel_accel_mps2,
-            s[L_ROTOR_KINETIC] + s[L_END_STOP] + s[L_CLUTCH] - inertial_before,
-            engaged and not end_stop,
-        )
-    booked = _booked_j(s, tally) - booked_before
-    s[L_MECHANICAL] += booked
-    emf = tally[EMF] - before_emf
-    rotor = s[S_ROTOR_SPEED]
-    s[L_ENGAGED_STEPS] += 1.0 if engaged else 0.0
-    s[L_END_STOP_STEPS] += 1.0 if end_stop else 0.0
-    s[L_PEAK_DC] = max(s[L_PEAK_DC], tally[DC_PEAK])
-    out[0] = -(disc_torque * angle_per_travel) + correction
-    out[1] = angle
-    out[2] = disc_speed
-    out[3] = disc_torque
-    out[4] = s[S_ROTOR_ANGLE]
-    out[5] = rotor
-    out[6] = emf / (rotor * dt) if rotor != 0.0 else 0.0
-    out[7] = 1.0 if engaged else 0.0
-    out[8] = 1.0 if end_stop else 0.0
-    out[9] = tally[DC_CHARGE] - before_charge
-    out[10] = tally[DC_SQUARE] - before_square
-    out[11] = tally[DC_PEAK]
-    out[12] = tally[DC_ENERGY] - before_energy
-    out[13] = booked
-    out[14], out[15], out[16] = currents[0], currents[1], currents[2]
+    return -(disc_torque * angle_per_travel), disc_speed, disc_torque, engaged
 
 
 @kernel
@@ -601,7 +709,7 @@ def _run_rigid(
             s, p, s[S_FORCE_COMMAND], sense * rotor_per_travel, coasting_from
         )
         _run_free(s, p, currents, tally, gp, source_v, source_ohm)
-        s[S_FREE_KINETIC] = 0.5 * inertia * (s[S_ROTOR_SPEED] ** 2 - coasting_from**2)
+        s[S_FREE_KINETIC] += 0.5 * inertia * (s[S_ROTOR_SPEED] ** 2 - coasting_from**2)
         disc_torque = 0.0
         s[S_INERTIAL_FORCE] = 0.0
     if not (engaged and was_engaged):
@@ -626,6 +734,7 @@ def _repay_inertial_defect(
     rate_mps: float,
     accel_mps2: float,
     inertial_booked_j: float,
+    held_force_n: float,
     coupled: bool,
 ) -> float:
     """The rotor inertia's share of the exchange, made energy-consistent; returns the force
@@ -648,7 +757,7 @@ def _repay_inertial_defect(
     work = -s[S_LAST_INERTIAL_FORCE] * (travel_m - s[S_LAST_TRAVEL])
     defect = s[S_INERTIAL_DEFECT] + work - (inertial_booked_j + s[S_GEAR_INERTIAL])
     defect += s[S_FREE_KINETIC]
-    inertial_force = s[S_INERTIAL_FORCE] if coupled else 0.0
+    inertial_force = held_force_n
     correction = 0.0
     travel = rate_mps * p[P_PERIOD]
     if coupled and abs(rate_mps) > abs(accel_mps2) * p[P_PERIOD]:
@@ -908,8 +1017,13 @@ def _run_engaged(
             slope = 0.0
         spin, end = max(spin, 0.0), max(end, 0.0)
     s[S_ROTOR_SPEED] = common
+    s[S_TARGET_SLOPE] = 0.0
     if s[S_DRIVE] != OFF_CODE and p[P_INVERTER] != 0.0:
-        s[S_TORQUE_TARGET] -= p[P_INERTIA_COMPENSATION] * inertia * rotor_accel
+        compensation = p[P_INERTIA_COMPENSATION] * inertia * rotor_accel
+        if not (engaging or slipping):  # the drive's estimate moves through the step
+            s[S_TARGET_SLOPE] = -(compensation - s[S_COMPENSATION]) / dt
+        s[S_TORQUE_TARGET] -= compensation
+        s[S_COMPENSATION] = compensation
     electrical_torque = _machine_torque(
         s, p, currents, tally, gp, spin, slope, source_v, source_ohm
     )
@@ -922,7 +1036,7 @@ def _run_engaged(
     s[S_RESISTING] = electrical_torque + friction_torque
     gear_before = s[L_GEAR]
     s[S_INERTIAL_DISC_TORQUE] = _through_gear(s, p, inertial_torque, direction)
-    s[S_GEAR_INERTIAL] = s[L_GEAR] - gear_before
+    s[S_GEAR_INERTIAL] += s[L_GEAR] - gear_before
     return float(
         s[S_INERTIAL_DISC_TORQUE] + _through_gear(s, p, electrical_torque + friction_torque, spin)
     )
@@ -994,8 +1108,20 @@ def _drive_inverter(
     h = p[P_PERIOD] / count
     torque_sum = 0.0
     for period in range(count):
-        speed = mid_speed + slope * ((period + 0.5) * h - 0.5 * p[P_PERIOD])
-        torque_sum += _inverter_period(s, p, currents, tally, gp, speed, h, source_v, source_ohm)
+        offset = (period + 0.5) * h - 0.5 * p[P_PERIOD]
+        target = s[S_TORQUE_TARGET] + s[S_TARGET_SLOPE] * offset
+        torque_sum += _inverter_period(
+            s,
+            p,
+            currents,
+            tally,
+            gp,
+            mid_speed + slope * offset,
+            target,
+            h,
+            source_v,
+            source_ohm,
+        )
     return float(torque_sum / count)
 
 
@@ -1007,11 +1133,12 @@ def _inverter_period(
     tally: FloatArray,
     gp: FloatArray,
     speed: float,
+    torque_target: float,
     h: float,
     source_v: float,
     source_ohm: float,
 ) -> float:
-    """One period ``h`` of the current loop at ``speed`` toward the torque target; books it and
+    """One period ``h`` of the current loop at ``speed`` toward ``torque_target``; books it and
     returns the machine's mean torque against the rotation.
 
     ``regenerate`` makes the largest share of the target that still delivers energy to the bus
@@ -1023,7 +1150,7 @@ def _inverter_period(
     emf = emf_constant * speed
     reactance = pole_pairs * speed * inductance_h
     target = current_target(
-        s[S_TORQUE_TARGET],
+        torque_target,
         emf_constant,
         emf,
         reactance,
@@ -1046,6 +1173,7 @@ def _inverter_period(
         tally[SWITCH] += result.switch_j
         tally[MAGNETIC] += result.magnetic_change_j
         tally[DC_ENERGY] += result.dc_energy_j
+        tally[DC_DRAWN] += max(-result.dc_energy_j, 0.0)
         tally[DC_CHARGE] += current * h
         tally[DC_SQUARE] += current * current * h
         tally[DC_PEAK] = max(tally[DC_PEAK], abs(current))
@@ -1147,7 +1275,9 @@ def _coast_driven(
         mid_speed = max(0.0, speed - 0.5 * h * torque / inertia)
         emf_before = tally[EMF]
         electrical = (
-            _inverter_period(s, p, currents, tally, gp, mid_speed, h, source_v, source_ohm)
+            _inverter_period(
+                s, p, currents, tally, gp, mid_speed, s[S_TORQUE_TARGET], h, source_v, source_ohm
+            )
             if mid_speed > 0.0
             else 0.0
         )

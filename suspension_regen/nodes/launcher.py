@@ -533,6 +533,10 @@ class RunMonitor:
             end_stop_steps=int(linkage["end_stop_steps"]),
             peak_dc_current_a=float(linkage["peak_dc_current_a"]),
             final_capacitor_voltage_v=float(storage["final_capacitor_voltage_v"]),
+            linkage_force_square_n2_s=float(linkage.get("force_square_n2_s", "nan")),
+            bus_delivered_j=float(linkage.get("dc_energy_j", "nan"))
+            + float(linkage.get("dc_drawn_j", "nan")),
+            bus_drawn_j=float(linkage.get("dc_drawn_j", "nan")),
         )
 
     def progress(self, realtime: bool) -> tuple[float, int | None]:

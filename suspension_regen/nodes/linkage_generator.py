@@ -115,6 +115,9 @@ class LinkageGeneratorNode(BlockNode):
             engaged_steps=str(ledger.engaged_steps),
             end_stop_steps=str(ledger.end_stop_steps),
             peak_dc_current_a=repr(ledger.peak_dc_current_a),
+            force_square_n2_s=repr(ledger.force_square_n2_s),
+            dc_energy_j=repr(ledger.electrical.dc_energy_j),
+            dc_drawn_j=repr(ledger.electrical.dc_drawn_j),
         )
         return values
 

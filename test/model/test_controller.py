@@ -157,10 +157,10 @@ def test_bad_settings_are_refused():
 
 
 def test_a_digital_controller_holds_its_command_between_samples():
-    """At 1 kHz on a 4 kHz exchange the command changes every fourth step only, and is the law's
-    at the sampled state; at a rate of 0 it follows every step."""
-    held = ControllerSettings("active_skyhook", sample_rate_hz=1000.0)
-    every = ControllerSettings("active_skyhook")
+    """At its default 1 kHz on a 4 kHz exchange the command changes every fourth step only, and is
+    the law's at the sampled state; at a rate of 0 it follows every step."""
+    held = ControllerSettings("active_skyhook")
+    every = ControllerSettings("active_skyhook", sample_rate_hz=0.0)
     sampled, continuous = Controller(held, PLANT, 1.0 / 4000.0), Controller(every, PLANT, 0.00025)
     states = random_states(12)
     forces = [sampled.step(s, 40.0).force_n for s in states]

@@ -111,6 +111,33 @@ def test_end_stop_holds_the_disc_and_the_linkage_carries_no_force():
     assert all(s.disc_speed_rad_s == 0.0 for _, s in steps)
 
 
+def test_a_step_that_reaches_an_end_stop_makes_its_force_only_until_the_stop():
+    """A stroke at constant speed that reaches the extension stop 30 % into a step: the linkage's
+    force over that step is the moving force weighted by the share of the travel before the stop
+    (the plant holds one force over the step, and it must do the work the moving part booked),
+    not the whole step's, and the force's exact square integral holds only that part."""
+    installation = build_harvester(resolve(None, ["active_controller.mode=regen"])).installation
+    high = installation.travel_range_m[1]
+    dt, rate = 1.0 / RATE_HZ, 0.05
+    start = high - 0.3 * rate * dt - 50 * rate * dt
+    harvester, steps = drive(
+        "locked",
+        lambda t: (start + rate * t, rate, 0.0),
+        seconds=51 * dt,
+        slip_torque_n_m=4.0,
+    )
+    forces = [s.force_n for _, s in steps]
+    moving, crossing = float(np.mean(forces[-6:-1])), forces[-1]
+    assert not steps[-1][1].end_stop
+    assert moving < 0.0
+    assert crossing == pytest.approx(0.3 * moving, rel=0.1)  # the bridge's ripple apart
+    stepped = sum(f * f for f in forces) * dt
+    part = crossing / 0.3  # the force while moving, 30 % of the step
+    assert harvester.ledger.force_square_n2_s == pytest.approx(
+        stepped + (part**2 * 0.3 - crossing**2) * dt, rel=1e-6
+    )
+
+
 @pytest.mark.parametrize("clutch", ["one_way", "dual"])
 def test_compliant_linkage_twists_by_torque_over_stiffness_and_conserves(clutch):
     """The paper's thin-walled-cylinder model: twist is T / k; the bench's energy still closes."""
