@@ -1172,10 +1172,10 @@ def _sampled_loop_stable(values: Mapping[str, Any]) -> None:
     if law is None or gains is None:
         return
     exchange_rate = float(values["sim.rate_hz"])
-    rate_key = (
-        "active_controller.sample_rate_hz" if settings.sample_rate_hz > 0.0 else "sim.rate_hz"
-    )
-    rate = exchange_rate / hold_steps(settings, 1.0 / exchange_rate)
+    held = hold_steps(settings, 1.0 / exchange_rate)
+    # the controller's own clock where it is slower than the exchange, else the exchange's
+    rate_key = "active_controller.sample_rate_hz" if held > 1 else "sim.rate_hz"
+    rate = exchange_rate / held
     radius = sampled_loop_radius(plant, gains, 1.0 / rate)
     if radius <= 1.0:
         return

@@ -226,3 +226,15 @@ def test_a_digital_controller_is_checked_for_stability_at_its_own_sample_rate():
     ) as caught:
         resolve(None, [*stiff, "sim.rate_hz=1000", "active_controller.sample_rate_hz=100"], 1.0)
     assert "it needs active_controller.sample_rate_hz >= " in str(caught.value)
+
+
+def test_a_controller_faster_than_the_exchange_is_checked_at_the_exchanges_rate():
+    """The default 1 kHz controller on a 100 Hz exchange samples every step: the loop's rate is
+    the exchange's, and the check names ``sim.rate_hz``."""
+    stiff = [
+        "active_controller.mode=active_skyhook",
+        "active_controller.skyhook_damping_n_s_per_m=100000",
+    ]
+    with pytest.raises(ConfigError, match=r"^sim\.rate_hz: at 100 Hz") as caught:
+        resolve(None, [*stiff, "sim.rate_hz=100"], 1.0)
+    assert "it needs sim.rate_hz >= " in str(caught.value)

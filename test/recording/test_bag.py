@@ -468,8 +468,25 @@ def test_a_bag_from_another_recorder_evaluates_with_its_config(
             "energy_balance_error",
             "energy_audit_j",
         }
-        assert metrics == {key: value for key, value in printed.items() if key not in ledger_only}
-        assert metrics["harvested_energy_j"] > 0.0 and "net_energy_j" in metrics
+        # the ledgers refine these: without them they are the published steps' figures
+        refined = {
+            "harvested_energy_j",
+            "actuation_energy_j",
+            "net_energy_j",
+            "mean_harvested_power_w",
+            "rms_linkage_force_n",
+        }
+        kept = ledger_only | refined
+        assert metrics.keys() == printed.keys() - ledger_only
+        assert {k: v for k, v in metrics.items() if k not in kept} == {
+            k: v for k, v in printed.items() if k not in kept
+        }
+        assert metrics["net_energy_j"] == pytest.approx(printed["net_energy_j"], rel=1e-9)
+        assert 0.0 < metrics["harvested_energy_j"] <= printed["harvested_energy_j"]
+        assert metrics["actuation_energy_j"] <= printed["actuation_energy_j"]
+        assert metrics["rms_linkage_force_n"] == pytest.approx(
+            printed["rms_linkage_force_n"], rel=0.05
+        )
     without_config = cli("evaluate", str(tmp_path / "live"))
     assert without_config.returncode == 2 and "pass --config FILE" in without_config.stderr
 
