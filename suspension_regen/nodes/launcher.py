@@ -849,14 +849,25 @@ class _Children:
                     f"node {node} (pid {process.pid}) {how}" + (f": {error}" if error else "")
                 )
 
-    def stop(self) -> bool:
-        """Ask every node to stop (SIGINT), kill those still there after ``STOP_GRACE_S``; returns
-        whether any had to be killed (they leave shared memory behind).
+    def stop(self, meanwhile: Callable[[], None] | None = None) -> bool:
+        """Ask every node to stop (SIGINT), run ``meanwhile`` (the launcher's own closing, while
+        the nodes tear down their DDS participants on the other cores), kill the nodes still there
+        ``STOP_GRACE_S`` after the signal; returns whether any had to be killed (they leave shared
+        memory behind).
         """
         for process in self.processes.values():
             if process.poll() is None:
                 process.send_signal(signal.SIGINT)
         deadline = time.monotonic() + STOP_GRACE_S
+        try:
+            if meanwhile is not None:
+                meanwhile()
+        finally:
+            killed = self._reap(deadline)
+        return killed
+
+    def _reap(self, deadline: float) -> bool:
+        """Wait for every node until ``deadline``, kill those still there; whether any was."""
         killed = False
         for process in self.processes.values():
             try:
@@ -1254,9 +1265,7 @@ def _run_corners(
         interrupted = True
     finally:
         note_signals()  # a signal while stopping is kept for after: the run ends as interrupted
-        killed = children.stop()
-        if recorder is not None:
-            recorder.close()
+        killed = children.stop(recorder.close if recorder is not None else None)
         if executor is not None:
             executor.shutdown()
         beside.close()
