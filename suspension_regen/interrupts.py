@@ -3,12 +3,14 @@
 A background job of a shell starts with SIGINT ignored, and Python then installs no handler of
 its own; these handlers are installed explicitly. The exception a handler raises is lost when
 the signal lands in code that swallows exceptions (a fork's at-fork hooks, a finaliser), so it
-also sets ``SIGNALLED``, which long loops check.
+also sets ``SIGNALLED``, which long loops check; Python's report of that lost exception ("Exception
+ignored in ...", with a traceback) is not printed, since the command still ends as interrupted.
 """
 
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager, contextmanager
@@ -35,6 +37,22 @@ def _interrupt(_signal: int, _frame: Any) -> None:
     raise KeyboardInterrupt
 
 
+_REPORT_UNRAISABLE = sys.unraisablehook
+
+
+def _unraisable(report: Any) -> None:
+    """Drop the report of a ``KeyboardInterrupt`` lost where exceptions cannot travel (the
+    signal is noted in ``SIGNALLED`` and ends the command); report everything else."""
+    if isinstance(report.exc_value, KeyboardInterrupt) and SIGNALLED.is_set():
+        return
+    _REPORT_UNRAISABLE(report)
+
+
+def _install_unraisable_hook() -> None:
+    if sys.unraisablehook is not _unraisable:
+        sys.unraisablehook = _unraisable
+
+
 @contextmanager
 def _handled_by(handler: Any) -> Iterator[None]:
     """``handler`` for SIGINT and SIGTERM inside the block; the handlers before it after."""
@@ -50,6 +68,7 @@ def interruptible() -> AbstractContextManager[None]:
     """SIGINT and SIGTERM raise ``KeyboardInterrupt`` (and set ``SIGNALLED``) inside the block;
     the handlers before it are restored after.
     """
+    _install_unraisable_hook()
     return _handled_by(_interrupt)
 
 
@@ -83,5 +102,6 @@ def note_signals() -> None:
 def interrupt_signals() -> None:
     """From here on SIGINT and SIGTERM raise ``KeyboardInterrupt`` (and set ``SIGNALLED``), as
     inside :func:`interruptible`: for a console script, before its slow imports."""
+    _install_unraisable_hook()
     for number in SIGNALS:
         signal.signal(number, _interrupt)
