@@ -27,7 +27,7 @@ def configuration_reference() -> str:
     lines = [
         "# Configuration reference",
         "",
-        "Generated from the schema in `suspension_regen/config.py` when the manual is built:",
+        "Generated from the schema (`suspension_regen/config/sections/`) as the manual is built:",
         "every key `--set` and a params file accept, and nothing else. A key `NODE.name` is",
         "parameter `name` of node `NODE` (in a params file under `/**/NODE: ros__parameters:`);",
         "`sim.*` keys every node shares (under `/**:`). *Live* keys can be set on the running",

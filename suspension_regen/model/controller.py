@@ -33,8 +33,10 @@ designed on the plant model (:func:`lqr_gains`). Every force is held to
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -364,3 +366,39 @@ def sampled_loop_radius(plant: QuarterCarParameters, gains: np.ndarray, period_s
     a, b = design_matrices(plant)
     ad, bd = zero_order_hold(a, b, period_s)
     return float(np.max(np.abs(np.linalg.eigvals(ad - bd @ gains[np.newaxis, :]))))
+
+
+def lowest_stable_rate_hz(
+    plant: QuarterCarParameters, gains: np.ndarray, rate_hz: float, top_hz: float
+) -> int | None:
+    """The lowest sampling rate (to 1 %, rounded up to a whole hertz) between ``rate_hz``, at
+    which the sampled loop is unstable, and ``top_hz`` that makes it stable; ``None`` where even
+    ``top_hz`` does not."""
+    if sampled_loop_radius(plant, gains, 1.0 / top_hz) > 1.0:
+        return None
+    low, high = rate_hz, top_hz
+    while high - low > 0.01 * low:
+        middle = 0.5 * (low + high)
+        if sampled_loop_radius(plant, gains, 1.0 / middle) > 1.0:
+            low = middle
+        else:
+            high = middle
+    return math.ceil(high)
+
+
+def largest_stable_gain(
+    settings: ControllerSettings, plant: QuarterCarParameters, gain_field: str, rate_hz: float
+) -> float:
+    """The largest value of the law's gain ``gain_field`` (a field of ``settings``, the others
+    held) whose loop sampled at ``rate_hz`` is stable, by bisection on its share of today's."""
+    full = float(getattr(settings, gain_field))
+    scale_low, scale_high = 0.0, 1.0
+    for _ in range(40):
+        middle = 0.5 * (scale_low + scale_high)
+        changed: dict[str, Any] = {gain_field: middle * full}
+        scaled = feedback_gains(dataclasses.replace(settings, **changed), plant)
+        if scaled is not None and sampled_loop_radius(plant, scaled, 1.0 / rate_hz) > 1.0:
+            scale_high = middle
+        else:
+            scale_low = middle
+    return scale_low * full
