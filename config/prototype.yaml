@@ -38,6 +38,8 @@
 /**/rectifier_supercap:
   ros__parameters:
     capacitance_f: 0.0
+    rated_voltage_v: 32.0
+    initial_voltage_v: 12.0
     load_resistance_ohm: 50.0
 
 /**/active_controller:

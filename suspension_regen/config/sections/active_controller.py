@@ -13,7 +13,7 @@ from suspension_regen.model.kinds import (
 SECTION: tuple[ParameterSpec, ...] = (
     ParameterSpec(
         "active_controller.mode",
-        ControllerMode.PASSIVE.value,
+        ControllerMode.ENERGY_AWARE.value,
         "",
         "`passive`: conventional damper; `regen`: diode-bridge harvesting; `semi_skyhook`,"
         " `semi_groundhook`: load modulation, never draws energy; `active_skyhook`, `active_lqr`:"
@@ -63,7 +63,7 @@ SECTION: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "active_controller.lqr_tire_weight_per_s4",
-        10000.0,
+        1000.0,
         "1/s^4",
         "LQR weight of tyre deflection squared.",
         0.0,
@@ -71,7 +71,7 @@ SECTION: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "active_controller.lqr_force_weight_per_kg2",
-        1.0e-6,
+        3e-07,
         "1/kg^2",
         "LQR weight of actuator force squared.",
         1.0e-12,
@@ -87,14 +87,14 @@ SECTION: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "active_controller.energy_aware_law",
-        ControlLaw.SKYHOOK.value,
+        ControlLaw.LQR.value,
         "",
         "Law the `energy_aware` mode runs.",
         choices=ENERGY_AWARE_LAWS,
     ),
     ParameterSpec(
         "active_controller.spend_above_voltage_v",
-        20.0,
+        42.0,
         "V",
         "`energy_aware` starts spending stored energy when the supercapacitor reaches this"
         " voltage.",
@@ -103,7 +103,7 @@ SECTION: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "active_controller.harvest_below_voltage_v",
-        12.0,
+        36.0,
         "V",
         "`energy_aware` stops spending and harvests when the supercapacitor falls to this voltage.",
         0.0,

@@ -79,7 +79,7 @@ SECTION: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "linkage_generator.stroke_ratio",
-        0.5,
+        0.3,
         "",
         "Linkage platform travel per unit of suspension travel (installation lever).",
         0.01,
@@ -139,7 +139,7 @@ SECTION: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "linkage_generator.clutch",
-        Clutch.ONE_WAY.value,
+        Clutch.LOCKED.value,
         "",
         "Disc-to-rotor coupling: `one_way` bearing (the paper's), `locked` (both ways), `dual`"
         " (full-wave motion rectifier).",
@@ -186,7 +186,7 @@ SECTION: tuple[ParameterSpec, ...] = (
     ParameterSpec("linkage_generator.pole_pairs", 4, "", "Pole pairs p of the PM machine.", 1, 64),
     ParameterSpec(
         "linkage_generator.emf_constant_v_s_per_rad",
-        0.1,
+        0.2781,
         "V s/rad",
         "Phase peak EMF per rotor rad/s, K_e.",
         0.0001,
@@ -202,7 +202,7 @@ SECTION: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "linkage_generator.phase_inductance_h",
-        0.01,
+        0.1082,
         "H",
         "Effective phase inductance L - M.",
         0.0,

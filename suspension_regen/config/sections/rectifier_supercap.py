@@ -31,7 +31,7 @@ SECTION: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "rectifier_supercap.rated_voltage_v",
-        32.0,
+        48.0,
         "V",
         "Rated voltage the capacitor never exceeds; charge beyond it is shunted.",
         1.0,
@@ -39,7 +39,7 @@ SECTION: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "rectifier_supercap.initial_voltage_v",
-        12.0,
+        46.0,
         "V",
         "Capacitor voltage at the start of a run.",
         0.0,
@@ -47,7 +47,7 @@ SECTION: tuple[ParameterSpec, ...] = (
     ),
     ParameterSpec(
         "rectifier_supercap.load_resistance_ohm",
-        100.0,
+        1000.0,
         "ohm",
         "Resistive load across the bus (the consumers; 50 ohm on the paper's bench).",
         0.01,
