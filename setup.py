@@ -5,6 +5,24 @@ from glob import glob
 from setuptools import find_packages, setup
 
 PACKAGE = "suspension_regen"
+RUNTIME_REQUIREMENTS = [
+    "ros-jazzy-rclpy[fastrtps]>=7.1",
+    "ros-jazzy-common-interfaces>=5.3",
+    "numpy>=2.0",
+    "scipy>=1.13",
+    "PyYAML>=6.0",
+    "tqdm>=4.60",
+    "matplotlib>=3.8",
+    "mcap>=1.1",
+    "mcap-ros2-support>=0.5",
+    "numba>=0.60",
+    "dask>=2024.1",
+    "distributed>=2024.1",
+    "optuna>=3.5",
+    "foxglove-sdk>=0.30,<0.31",
+]
+"""What the package imports when it runs (``requirements.txt`` pins the versions a set-up of
+this repository uses, with the test and lint tools; a ROS install's colcon build reads neither)."""
 
 setup(
     name=PACKAGE,
@@ -22,7 +40,7 @@ setup(
         (f"share/{PACKAGE}/launch", glob("launch/*.launch.py")),
         (f"share/{PACKAGE}/foxglove", glob("foxglove/*.json")),
     ],
-    install_requires=["setuptools"],
+    install_requires=RUNTIME_REQUIREMENTS,
     zip_safe=False,
     entry_points={
         "console_scripts": [
