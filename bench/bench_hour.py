@@ -40,7 +40,7 @@ def main() -> None:
     parser.add_argument("--single-process", action="store_true", help="the one-process graph")
     args = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    from suspension_regen.nodes.launcher import RUN_FACTS
+    from suspension_regen.graph.monitor import RUN_FACTS
 
     mode = ["--single-process"] if args.single_process else []
     with tempfile.TemporaryDirectory() as scratch:

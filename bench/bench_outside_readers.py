@@ -64,7 +64,7 @@ def run(duration_s: float, mode: list[str]) -> dict[str, float]:
 
 
 def physics(metrics: dict[str, float]) -> dict[str, float]:
-    from suspension_regen.nodes.launcher import RUN_FACTS
+    from suspension_regen.graph.monitor import RUN_FACTS
 
     return {key: value for key, value in metrics.items() if key not in RUN_FACTS}
 

@@ -22,7 +22,7 @@ from pathlib import Path
 from mcap.reader import make_reader
 
 from suspension_regen.config import resolve
-from suspension_regen.nodes.launcher import run_graph
+from suspension_regen.graph.run import run_graph
 from suspension_regen.recording.bag import BagWriter, full_definition, type_hash
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))

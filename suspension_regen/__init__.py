@@ -1,9 +1,10 @@
 """Energy-regenerating vehicle suspension simulated as a ROS 2 node graph.
 
-Subpackages: ``model`` (the physics, no ROS), ``nodes`` (the rclpy nodes and the
-launcher), ``recording`` (bags: write, evaluate, replay, recover). Modules beside them
-compose the blocks (``blocks``, ``simulation``), configure runs (``config``), compute
-metrics (``metrics``) and form the command line (``cli``). Errors are in ``errors``.
+Layers, bottom up (``docs/development.md``): ``model`` (the physics, no ROS); ``config`` (the
+schema, params files, rules); ``recording`` (the bag format); ``blocks``, ``metrics`` and the
+offline runners (``simulation``, ``vehicle``, ``ride``); ``nodes`` (the rclpy nodes); ``graph``
+(launching and supervising a run); ``tools`` (evaluate, replay, recover) and ``studies``; ``cli``.
+Errors are in ``errors``.
 """
 
 __version__ = "0.1.0"
@@ -14,16 +15,25 @@ __all__ = [
     "blocks",
     "cli",
     "config",
+    "console",
+    "convergence",
     "data",
     "errors",
     "files",
+    "graph",
     "identify",
     "interrupts",
     "metrics",
     "model",
     "nodes",
     "plots",
+    "progress",
     "recording",
+    "reference",
     "ride",
     "simulation",
+    "studies",
+    "tools",
+    "trace_columns",
+    "vehicle",
 ]

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import io
 import itertools
 import math
 from collections.abc import Iterator
@@ -167,41 +166,14 @@ def recorded_road(config: Config) -> RecordedRoad:
     """The road of ``road_profile.recorded_bag``, checked to fit this run's rate and length."""
     from pathlib import Path
 
-    from mcap.reader import make_reader
-    from mcap_ros2.decoder import DecoderFactory
-
     from suspension_regen.errors import BagError, ConfigError
-    from suspension_regen.recording.bag import bag_file
+    from suspension_regen.recording.road import read_recorded_road
 
     where = Path(config["road_profile.recorded_bag"])
     try:
-        file = bag_file(where)
+        distances, heights, stamps = read_recorded_road(where)
     except BagError as error:
         raise ConfigError(f"road_profile.recorded_bag: {error}") from None
-    distances: list[float] = []
-    heights: list[float] = []
-    stamps: list[int] = []
-    try:
-        # the schema parser prints its complaint about a damaged schema; the error below says it
-        with open(file, "rb") as handle, contextlib.redirect_stderr(io.StringIO()):
-            reader = make_reader(handle, decoder_factories=[DecoderFactory()])
-            summary = reader.get_summary()
-            topics = (
-                [c.topic for c in summary.channels.values() if c.topic.endswith("/road/profile")]
-                if summary is not None
-                else []
-            )
-            for _, _, message, decoded in reader.iter_decoded_messages(
-                topics=topics[:1], log_time_order=True
-            ):
-                distances.append(decoded.point.x)
-                heights.append(decoded.point.z)
-                stamps.append(message.log_time)
-    except Exception as error:  # noqa: BLE001 - any reader failure means the bag is unusable
-        raise ConfigError(
-            f"road_profile.recorded_bag: {str(where)!r} cannot be read ({error.__class__.__name__}:"
-            f" {error})"
-        ) from None
     needed = step_count(config) + 1
     if not all(map(math.isfinite, distances + heights)):
         raise ConfigError(

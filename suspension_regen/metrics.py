@@ -16,8 +16,10 @@ import numpy as np
 from suspension_regen.blocks import quarter_car_parameters, road_segments, step_count
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
+from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.comfort import WeightedRms
 from suspension_regen.model.energy import EnergyAudit
+from suspension_regen.model.full_car import BodyParameters
 from suspension_regen.model.kinds import RANDOM_PROFILES, ControllerMode, RoadProfile
 from suspension_regen.model.theory import damper_power_ceiling_w
 
@@ -379,3 +381,49 @@ def flat_metrics(metrics: Mapping[str, Any]) -> dict[str, Any]:
         else:
             flat[key] = value
     return flat
+
+
+BODY_METRICS = (
+    "rms_heave_accel_mps2",
+    "rms_pitch_accel_radps2",
+    "rms_roll_accel_radps2",
+    "rms_seat_accel_mps2",
+    "rms_weighted_seat_accel_mps2",
+    "rms_weighted_pitch_accel_radps2",
+    "rms_weighted_roll_accel_radps2",
+)
+"""What a full car adds to a vehicle's metrics (as ``vehicle.rms_heave_accel_mps2``): the body's
+RMS heave, pitch and roll accelerations, the vertical acceleration at the driver's seat plain and
+ISO 2631-1 ``W_k``-weighted, and the pitch and roll accelerations ``W_e``-weighted."""
+
+
+class BodyRide:
+    """The body's accelerations accumulated step by step into ``BODY_METRICS``."""
+
+    def __init__(self, body: BodyParameters, rate_hz: float) -> None:
+        self.seat = np.array([1.0, body.seat_ahead_of_cg_m, body.seat_left_of_cg_m])
+        self.squares = np.zeros(4)
+        self.steps = 0
+        self.weighted = (
+            WeightedRms("W_k", rate_hz),
+            WeightedRms("W_e", rate_hz),
+            WeightedRms("W_e", rate_hz),
+        )
+
+    def add(self, accelerations: FloatArray) -> None:
+        """A block of steps' ``[z'', theta'', phi'']`` (rows)."""
+        seat = accelerations @ self.seat
+        self.squares[:3] += np.sum(accelerations * accelerations, axis=0)
+        self.squares[3] += float(seat @ seat)
+        self.steps += accelerations.shape[0]
+        for filtered, values in zip(
+            self.weighted, (seat, accelerations[:, 1], accelerations[:, 2]), strict=True
+        ):
+            filtered.add_array(np.ascontiguousarray(values))
+
+    def metrics(self) -> dict[str, float]:
+        plain = np.sqrt(self.squares / max(self.steps, 1))
+        values = [*plain.tolist(), *(filtered.rms for filtered in self.weighted)]
+        return {
+            f"vehicle.{key}": float(value) for key, value in zip(BODY_METRICS, values, strict=True)
+        }

@@ -50,46 +50,12 @@ from suspension_regen.model.chain import (
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
 from suspension_regen.model.kinds import ControllerMode
-from suspension_regen.model.quarter_car import QuarterCarState
-from suspension_regen.model.road import RoadSample
 from suspension_regen.progress import Progress
-
-
-class Actuation(NamedTuple):
-    """The actuator's part of a step: the force held over it and the work it did on the plant."""
-
-    actuator_force_n: float
-    actuator_work_j: float
-
-
-class EnergyRow(NamedTuple):
-    """The energy chain's signals in one step of a run's trace."""
-
-    commanded_force_n: float
-    drive_mode: float
-    """The drive's code (``model.harvester.Drive.code``)."""
-    linkage_force_n: float
-    disc_angle_rad: float
-    disc_speed_rad_s: float
-    disc_torque_n_m: float
-    rotor_angle_rad: float
-    rotor_speed_rad_s: float
-    electromagnetic_torque_n_m: float
-    clutch_engaged: float
-    linkage_end_stop: float
-    phase_current_a_a: float
-    phase_current_b_a: float
-    phase_current_c_a: float
-    dc_peak_current_a: float
-    bus_power_w: float
-    mechanical_power_w: float
-    capacitor_voltage_v: float
-    bus_voltage_v: float
-    bus_current_a: float
-
-
-PLANT_COLUMNS: tuple[str, ...] = RoadSample._fields + QuarterCarState._fields + Actuation._fields
-ENERGY_COLUMNS: tuple[str, ...] = EnergyRow._fields
+from suspension_regen.trace_columns import (
+    ENERGY_COLUMNS,
+    PLANT_COLUMNS,
+    trace_columns,
+)
 
 
 @dataclass(frozen=True)
@@ -102,15 +68,6 @@ class RunResult:
     trace: dict[str, np.ndarray]
     metrics: dict[str, Any]
     audit: EnergyAudit | None
-
-
-def trace_columns(config: Config) -> tuple[str, ...]:
-    """Signals a run of this config records: the plant's, and the energy chain's unless passive."""
-    return (
-        PLANT_COLUMNS
-        if config["active_controller.mode"] == ControllerMode.PASSIVE
-        else PLANT_COLUMNS + ENERGY_COLUMNS
-    )
 
 
 BLOCK_STEPS = 4096

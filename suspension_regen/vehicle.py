@@ -45,14 +45,12 @@ from suspension_regen.blocks import (
 )
 from suspension_regen.config import Config, default_config_path, resolve
 from suspension_regen.errors import ConfigError, DivergenceError
-from suspension_regen.metrics import MetricsAccumulator, flat_metrics
-from suspension_regen.model.arrays import FloatArray
+from suspension_regen.metrics import BodyRide, MetricsAccumulator, flat_metrics
 from suspension_regen.model.chain import (
     MECHANICAL_INPUT_J,
     corner_chain_step,
     corner_linkage_step,
 )
-from suspension_regen.model.comfort import WeightedRms
 from suspension_regen.model.energy import audit as energy_audit
 from suspension_regen.model.energy import harvester_terms, shared_bus_audit, storage_terms
 from suspension_regen.model.full_car import BodyParameters, FullCar
@@ -64,14 +62,8 @@ from suspension_regen.model.kinds import (
     ControllerMode,
 )
 from suspension_regen.model.storage import storage_step
-from suspension_regen.simulation import (
-    BLOCK_STEPS,
-    ENERGY_COLUMNS,
-    PLANT_COLUMNS,
-    RunResult,
-    simulate,
-    trace_columns,
-)
+from suspension_regen.simulation import BLOCK_STEPS, RunResult, simulate
+from suspension_regen.trace_columns import ENERGY_COLUMNS, PLANT_COLUMNS, trace_columns
 
 CORNER_METRICS = (
     "harvested_energy_j",
@@ -322,52 +314,6 @@ def simulate_vehicle(vehicle: Vehicle) -> VehicleResult:
         return simulate_full_car(vehicle)
     runs = {name: simulate(vehicle.corners[name], keep_trace=False) for name in CORNERS}
     return VehicleResult(runs, vehicle_metrics({name: run.metrics for name, run in runs.items()}))
-
-
-BODY_METRICS = (
-    "rms_heave_accel_mps2",
-    "rms_pitch_accel_radps2",
-    "rms_roll_accel_radps2",
-    "rms_seat_accel_mps2",
-    "rms_weighted_seat_accel_mps2",
-    "rms_weighted_pitch_accel_radps2",
-    "rms_weighted_roll_accel_radps2",
-)
-"""What a full car adds to a vehicle's metrics (as ``vehicle.rms_heave_accel_mps2``): the body's
-RMS heave, pitch and roll accelerations, the vertical acceleration at the driver's seat plain and
-ISO 2631-1 ``W_k``-weighted, and the pitch and roll accelerations ``W_e``-weighted."""
-
-
-class BodyRide:
-    """The body's accelerations accumulated step by step into ``BODY_METRICS``."""
-
-    def __init__(self, body: BodyParameters, rate_hz: float) -> None:
-        self.seat = np.array([1.0, body.seat_ahead_of_cg_m, body.seat_left_of_cg_m])
-        self.squares = np.zeros(4)
-        self.steps = 0
-        self.weighted = (
-            WeightedRms("W_k", rate_hz),
-            WeightedRms("W_e", rate_hz),
-            WeightedRms("W_e", rate_hz),
-        )
-
-    def add(self, accelerations: FloatArray) -> None:
-        """A block of steps' ``[z'', theta'', phi'']`` (rows)."""
-        seat = accelerations @ self.seat
-        self.squares[:3] += np.sum(accelerations * accelerations, axis=0)
-        self.squares[3] += float(seat @ seat)
-        self.steps += accelerations.shape[0]
-        for filtered, values in zip(
-            self.weighted, (seat, accelerations[:, 1], accelerations[:, 2]), strict=True
-        ):
-            filtered.add_array(np.ascontiguousarray(values))
-
-    def metrics(self) -> dict[str, float]:
-        plain = np.sqrt(self.squares / max(self.steps, 1))
-        values = [*plain.tolist(), *(filtered.rms for filtered in self.weighted)]
-        return {
-            f"vehicle.{key}": float(value) for key, value in zip(BODY_METRICS, values, strict=True)
-        }
 
 
 def simulate_full_car(vehicle: Vehicle) -> VehicleResult:

@@ -1,5 +1,6 @@
 """Package layout, README and CI stay in step with the code."""
 
+import ast
 import os
 import re
 import shutil
@@ -47,6 +48,126 @@ def test_model_never_imports_ros():
         assert not re.search(
             r"^\s*(import|from)\s+(rclpy|rosidl|\w+_msgs)\b", path.read_text(), flags=re.MULTILINE
         ), path
+
+
+LAYERS = (
+    ("model",),
+    ("__init__", "errors", "interrupts", "progress", "files"),
+    ("config",),
+    ("recording",),
+    ("blocks", "trace_columns"),
+    ("metrics", "bench_rig"),
+    ("simulation", "identify", "plots"),
+    ("vehicle", "ride", "convergence"),
+    ("nodes",),
+    ("graph",),
+    ("tools", "studies", "reference"),
+    ("cli",),
+    ("console",),
+)
+"""The package's layers from the bottom up (a module or subpackage of ``suspension_regen`` each):
+the physics; what everything shares; configuration; the bag format; the blocks and the offline
+runners with their metrics; the nodes; the graph that launches them; the tools over recordings
+and the studies; the command line."""
+
+
+def _part_of(module):
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else "__init__"
+
+
+def _imports(path):
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module == "suspension_regen":
+            yield from ("__init__" if a.name == "__version__" else a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith(
+            "suspension_regen."
+        ):
+            yield _part_of(node.module)
+        elif isinstance(node, ast.Import):
+            yield from (
+                _part_of(a.name) for a in node.names if a.name.startswith("suspension_regen.")
+            )
+
+
+def test_every_import_points_down_the_layers():
+    """A module imports only from its own layer or those below it (imports inside functions
+    included): no arrow runs back up, so no circle can form across layers."""
+    layer = {part: height for height, parts in enumerate(LAYERS) for part in parts}
+    package = ROOT / "suspension_regen"
+    found = {
+        p.stem if p.parent == package else p.relative_to(package).parts[0]
+        for p in package.rglob("*.py")
+    }
+    assert found - {"data"} <= set(layer), f"modules without a layer: {found - set(layer)}"
+    upward = [
+        f"{path.relative_to(ROOT)} imports {imported}"
+        for path in package.rglob("*.py")
+        for imported in _imports(path)
+        if layer[imported]
+        > layer[path.stem if path.parent == package else path.relative_to(package).parts[0]]
+    ]
+    assert upward == []
+
+
+def test_each_packages_all_names_every_module_it_holds():
+    """A package whose ``__init__`` only names its modules (imports nothing) names all of them."""
+    for package in (ROOT / "suspension_regen").rglob("__init__.py"):
+        tree = ast.parse(package.read_text())
+        if any(isinstance(node, ast.Import | ast.ImportFrom) for node in tree.body):
+            continue
+        namespace: dict = {}
+        exec(compile(tree, str(package), "exec"), namespace)
+        held = {
+            p.stem if p.suffix == ".py" else p.name
+            for p in package.parent.iterdir()
+            if (p.suffix == ".py" and p.stem != "__init__") or (p / "__init__.py").is_file()
+        }
+        if "__all__" in namespace:
+            assert held <= set(namespace["__all__"]), (package, held - set(namespace["__all__"]))
+
+
+def _requirement_name(text):
+    return re.split(r"[\[<>=!~; ]", text, maxsplit=1)[0].lower().replace("_", "-")
+
+
+def test_the_package_requires_every_distribution_it_imports():
+    """``pip install .`` into a fresh venv brings everything the package imports: each third-party
+    module it imports comes from a distribution ``setup.py`` requires, directly or through one."""
+    import importlib.metadata as metadata
+
+    setup_tree = ast.parse((ROOT / "setup.py").read_text())
+    declared = next(
+        ast.literal_eval(node.value)
+        for node in setup_tree.body
+        if isinstance(node, ast.Assign) and ast.unparse(node.targets[0]) == "RUNTIME_REQUIREMENTS"
+    )
+    reached, pending = set(), [_requirement_name(text) for text in declared]
+    while pending:
+        name = pending.pop()
+        if name in reached:
+            continue
+        reached.add(name)
+        try:
+            requires = metadata.requires(name) or []
+        except metadata.PackageNotFoundError:  # a requirement of another platform's (colorama)
+            continue
+        pending += [_requirement_name(r) for r in requires if "extra ==" not in r]
+    imported = set()
+    for path in (ROOT / "suspension_regen").rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                imported |= {alias.name.split(".")[0] for alias in node.names}
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                imported.add(node.module.split(".")[0])
+    providers = metadata.packages_distributions()
+    third_party = {name for name in imported if name in providers and name != "suspension_regen"}
+    missing = {
+        name: providers[name]
+        for name in third_party
+        if not any(_requirement_name(d) in reached for d in providers[name])
+    }
+    assert missing == {}
 
 
 def test_colcon_build_installs_where_ros2_run_looks(tmp_path):

@@ -13,10 +13,10 @@ from suspension_regen.blocks import build_road
 from suspension_regen.cli import main
 from suspension_regen.config import default_config_path, with_values
 from suspension_regen.errors import ConfigError
-from suspension_regen.metrics import flat_metrics
+from suspension_regen.metrics import BODY_METRICS, flat_metrics
 from suspension_regen.model.kinds import CORNERS
 from suspension_regen.simulation import simulate
-from suspension_regen.vehicle import BODY_METRICS, CORNER_METRICS, load_vehicle, simulate_vehicle
+from suspension_regen.vehicle import CORNER_METRICS, load_vehicle, simulate_vehicle
 
 ROAD = ["road_profile.speed_kmh=36.0", "road_profile.grade=C"]
 """10 m/s at 1 kHz: a centimetre a step, so the wheelbase is a whole number of steps."""

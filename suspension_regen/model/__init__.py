@@ -6,16 +6,24 @@ road``), so a node process loads only the blocks it runs.
 """
 
 __all__ = [
+    "arrays",
+    "chain",
+    "comfort",
+    "compiled",
     "controller",
     "energy",
+    "full_car",
     "generator",
     "harvester",
     "inverter",
     "iso8608",
+    "kinds",
     "linkage",
+    "matrix_exponential",
     "quarter_car",
     "rectifier",
     "road",
     "storage",
     "theory",
+    "two_track",
 ]

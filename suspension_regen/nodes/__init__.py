@@ -1,15 +1,24 @@
-"""Thin rclpy nodes, one per model block, and the launcher that runs them as a graph.
+"""Thin rclpy nodes, one per model block (``BlockNode`` and its five subclasses, their table in
+``registry``), the vehicle's nodes, the Foxglove bridge, and what they share: the message
+interfaces, the CDR encoding, the ROS environment and executor spinning.
 
-Modules are imported on use: each node's process loads only its own.
+Modules are imported on use: each node's process loads only its own. The graph that launches and
+supervises them is ``suspension_regen.graph``.
 """
 
 __all__ = [
     "active_controller",
     "block_node",
+    "cdr",
+    "environment",
+    "foxglove_bridge",
+    "full_car",
     "interfaces",
-    "launcher",
     "linkage_generator",
     "quarter_car",
     "rectifier_supercap",
+    "registry",
     "road_profile",
+    "shared_bus",
+    "spinning",
 ]

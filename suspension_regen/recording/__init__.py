@@ -1,6 +1,5 @@
-"""Recordings of runs: the rosbag2 (MCAP) writer, and evaluate, replay and recover for bags.
-
-Modules are imported on use; only ``replay`` starts rclpy.
+"""The bag format, a low layer: the rosbag2 (MCAP) record writer (``mcap_writer``) and the bag a
+run writes and the tools read (``bag``: writer, reader, run-info, the recorded road).
 """
 
-__all__ = ["bag", "evaluate", "mcap_writer", "recover", "replay"]
+__all__ = ["bag", "mcap_writer", "road"]

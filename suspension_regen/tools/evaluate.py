@@ -2,7 +2,7 @@
 and ``run``.
 
 The bag's messages go through the same collector as the live run's monitor
-(:class:`~suspension_regen.nodes.launcher.RunMonitor`), so a run's own bag evaluates to
+(:class:`~suspension_regen.graph.monitor.RunMonitor`), so a run's own bag evaluates to
 exactly the metrics the run printed. The config comes from the bag's
 ``suspension_regen`` metadata record, or from ``--config`` for a bag recorded by other
 tools (``ros2 bag record`` of a live graph); the energy audit from the nodes' final
@@ -121,8 +121,8 @@ def _body_watch(run_info: dict[str, str] | None, config: Config) -> Any:
     """What takes a full car's body accelerations from its bag (``None`` without a body)."""
     if run_info is None or "body" not in run_info:
         return None
+    from suspension_regen.graph.vehicle_audit import BodyWatch
     from suspension_regen.model.full_car import BodyParameters
-    from suspension_regen.nodes.launcher import BodyWatch
 
     return BodyWatch(None, BodyParameters(**yaml.safe_load(run_info["body"])), config, None)
 
@@ -133,11 +133,8 @@ def _evaluate_bag(
     from mcap.reader import make_reader
     from rclpy.serialization import deserialize_message
 
-    from suspension_regen.nodes.launcher import (
-        RunMonitor,
-        shared_bus_metrics,
-        vehicle_stand_ins,
-    )
+    from suspension_regen.graph.monitor import RunMonitor
+    from suspension_regen.graph.vehicle_audit import shared_bus_metrics, vehicle_stand_ins
 
     file = mcap_file(path)
     with open(file, "rb") as handle:

@@ -18,7 +18,7 @@ from typing import Any
 
 from suspension_regen.errors import BagError
 from suspension_regen.nodes.interfaces import CLOCK, STEP_QOS
-from suspension_regen.recording.evaluate import corrupt, mcap_file
+from suspension_regen.tools.evaluate import corrupt, mcap_file
 
 MAX_GAP_NS = 60 * 10**9
 """Longest pause between two messages a replay accepts: the graph publishes every step, so a

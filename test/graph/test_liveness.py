@@ -1,4 +1,4 @@
-"""The stall rule tells a stopped or hung node from a slow machine (``nodes.liveness``), judged on
+"""The stall rule tells a stopped or hung node from a slow machine (``graph.liveness``), judged on
 real processes: a busy one, a sleeping one and a stopped one."""
 
 import os
@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from suspension_regen.nodes.liveness import STALL_S, STUCK_S, StallWatch, process_state
+from suspension_regen.graph.liveness import STALL_S, STUCK_S, StallWatch, process_state
 
 
 @pytest.fixture

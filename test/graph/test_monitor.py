@@ -3,9 +3,9 @@
 import tracemalloc
 
 from suspension_regen.config import resolve
+from suspension_regen.graph.monitor import RunMonitor
 from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import interfaces as ifc
-from suspension_regen.nodes.launcher import RunMonitor
 
 
 def fed_monitor(steps):

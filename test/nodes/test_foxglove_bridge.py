@@ -236,7 +236,7 @@ def test_the_parameter_panel_lists_and_sets_the_nodes_parameters():
 
 
 def test_a_replay_is_relayed_with_the_bags_own_bytes(tmp_path):
-    from suspension_regen.recording.replay import load_messages
+    from suspension_regen.tools.replay import load_messages
 
     recorded = subprocess.run(
         [

@@ -24,7 +24,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import BatteryState
 
 from suspension_regen.config import resolve
-from suspension_regen.nodes.launcher import RUN_FACTS
+from suspension_regen.graph.monitor import RUN_FACTS
 from suspension_regen.simulation import simulate
 
 pytestmark = pytest.mark.graph
@@ -415,7 +415,7 @@ def test_a_node_stopped_halfway_through_its_publications_is_the_one_named(stoppe
     """Real time (the road waits for this step's bus): a node stopped between two of its
     publications lets the others tie.
     """
-    from suspension_regen.nodes.launcher import RunMonitor
+    from suspension_regen.graph.monitor import RunMonitor
 
     monitor = RunMonitor(None, resolve(None, duration_s=2.0), "/suspension")
     monitor.counts.update(zip(HALF_STEP_TOPICS, published, strict=True))

@@ -13,7 +13,7 @@ from test_graph import TIMEOUT_S, assert_metrics_equal
 
 from suspension_regen.config import default_config_path
 from suspension_regen.model.kinds import CORNERS
-from suspension_regen.recording.evaluate import compare, evaluate_bag
+from suspension_regen.tools.evaluate import compare, evaluate_bag
 from suspension_regen.vehicle import load_vehicle, simulate_vehicle
 
 pytestmark = pytest.mark.graph

@@ -20,8 +20,8 @@ from rosbags.typesys import get_types_from_msg
 from test_cli import cli
 
 from suspension_regen.config import resolve
+from suspension_regen.graph.monitor import RUN_FACTS
 from suspension_regen.nodes.interfaces import STEP_TOPICS
-from suspension_regen.nodes.launcher import RUN_FACTS
 from suspension_regen.recording.bag import METADATA_RECORD, BagWriter, full_definition, type_hash
 
 pytestmark = pytest.mark.graph
@@ -495,7 +495,7 @@ def test_replay_offers_each_topic_its_recorded_qos():
     from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 
     from suspension_regen.recording.bag import qos_yaml
-    from suspension_regen.recording.replay import recorded_qos
+    from suspension_regen.tools.replay import recorded_qos
 
     step = recorded_qos(qos_yaml(reliable=True, transient_local=True, depth=1000))
     assert (step.reliability, step.durability, step.depth) == (

@@ -24,7 +24,7 @@ from test_cli import cli
 
 from suspension_regen import cli as command_line
 from suspension_regen.errors import BagError
-from suspension_regen.recording.replay import load_messages
+from suspension_regen.tools.replay import load_messages
 
 pytestmark = pytest.mark.graph
 
@@ -101,7 +101,7 @@ def check(workdir, data, metadata, replay_too=False):
         (bag / "metadata.yaml").write_text(metadata)
     before = digest(workdir)
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr("suspension_regen.nodes.launcher.run_graph", graph_not_started)
+        patch.setattr("suspension_regen.graph.run.run_graph", graph_not_started)
         for name, arguments in (
             ("evaluate", ["evaluate", str(bag), "--json"]),
             ("recover", ["recover", str(bag), "-o", str(workdir / "out")]),

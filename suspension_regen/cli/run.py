@@ -1,0 +1,197 @@
+"""``run``: the node graph, one corner or a whole car, recorded, and its metrics."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
+
+from suspension_regen.cli.arguments import (
+    VEHICLE_DEFAULT,
+    add_config_arguments,
+    fresh_bag,
+    namespace,
+    port,
+    print_metrics,
+)
+from suspension_regen.config import resolve
+from suspension_regen.errors import ConfigError
+from suspension_regen.interrupts import EXIT_INTERRUPTED
+from suspension_regen.progress import Progress
+
+
+def add_parsers(commands: Any) -> None:
+    """The ``run`` command."""
+    run = commands.add_parser(
+        "run", help="run the node graph (one process per node) and print its metrics"
+    )
+    add_config_arguments(run, "default.yaml")
+    run.add_argument(
+        "--realtime",
+        action="store_true",
+        help="pace the graph to the wall clock (default: lockstep, as fast as it goes)",
+    )
+    run.add_argument(
+        "--namespace",
+        type=namespace,
+        default="/suspension",
+        metavar="NS",
+        help="namespace of the graph's nodes and topics (default /suspension)",
+    )
+    run.add_argument(
+        "--single-process",
+        action="store_true",
+        help="compose the five nodes in one executor in this process",
+    )
+    run.add_argument(
+        "--road-from",
+        type=Path,
+        metavar="BAG",
+        help="drive the road of a recording (same rate; sets road_profile.profile=recorded)",
+    )
+    recording = run.add_mutually_exclusive_group()
+    recording.add_argument(
+        "--record",
+        type=fresh_bag,
+        metavar="PATH",
+        help="bag directory to record the run in (default: bags/run-<date>-<time>)",
+    )
+    recording.add_argument("--no-record", action="store_true", help="do not record the run")
+    run.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+    run.add_argument(
+        "--foxglove",
+        type=port,
+        nargs="?",
+        const=8765,
+        metavar="PORT",
+        help="serve the graph's topics to Foxglove on ws://127.0.0.1:PORT (default 8765; 0: any"
+        " free port) while it runs",
+    )
+    run.add_argument(
+        "--vehicle",
+        type=Path,
+        nargs="?",
+        const=VEHICLE_DEFAULT,
+        metavar="FILE",
+        help="a whole car: four corners under /front_left ... /rear_right on one two-track road,"
+        " one /clock, one bag (FILE: a vehicle file; default the shipped config/vehicle.yaml)",
+    )
+
+
+def _new_bag_path(args: argparse.Namespace) -> Path | None:
+    """Where the run records (``--record``, else a dated bag under ``bags/``), refused if taken."""
+    record = (
+        None
+        if args.no_record
+        else (args.record or Path("bags") / time.strftime("run-%Y%m%d-%H%M%S"))
+    )
+    if record is not None and record.exists():
+        raise ConfigError(f"--record: {str(record)!r} already exists; choose a new bag path")
+    if record is not None:
+        from suspension_regen.recording.bag import check_bag_path
+
+        check_bag_path(record)
+    return record
+
+
+Outcome = TypeVar("Outcome")
+
+
+def _reported(duration_s: float, start: Callable[[Progress], Outcome]) -> Outcome | int:
+    """A graph run under a progress bar: its outcome, or the exit status of a fault (one line
+    naming it) or an interrupt."""
+    from suspension_regen.errors import GraphFault
+
+    try:
+        with Progress(duration_s, "run") as progress:
+            return start(progress)
+    except GraphFault as fault:
+        print(f"suspension-regen: run failed: {fault}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("suspension-regen: run interrupted; every node stopped", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def run_command(args: argparse.Namespace) -> int:
+    from suspension_regen.graph.run import run_graph
+
+    if args.vehicle is not None:
+        return _run_vehicle(args)
+    road = (
+        ["road_profile.profile=recorded", f"road_profile.recorded_bag={args.road_from.resolve()}"]
+        if args.road_from is not None
+        else []
+    )
+    config = resolve(args.config, [*args.overrides, *road], args.duration)
+    if args.road_from is not None:
+        from suspension_regen.blocks import build_road
+
+        build_road(config)
+    record = _new_bag_path(args)
+    outcome = _reported(
+        config["sim.duration_s"],
+        lambda progress: run_graph(
+            config,
+            namespace=args.namespace,
+            realtime=args.realtime,
+            single_process=args.single_process,
+            record=record,
+            progress=progress,
+            foxglove_port=args.foxglove,
+        ),
+    )
+    if isinstance(outcome, int):
+        return outcome
+    print_metrics({**outcome.metrics, **outcome.facts}, args.json)
+    if record is not None:
+        print(f"recorded {record}", file=sys.stderr)
+    return 0
+
+
+def _run_vehicle(args: argparse.Namespace) -> int:
+    from suspension_regen.graph.run import run_vehicle_graph
+    from suspension_regen.vehicle import load_vehicle, vehicle_metrics
+
+    given = [
+        option
+        for option, value in (
+            ("--config", args.config),
+            ("--road-from", args.road_from),
+            ("--foxglove", args.foxglove),
+            ("--namespace", None if args.namespace == "/suspension" else args.namespace),
+        )
+        if value is not None
+    ]
+    if given:
+        raise ConfigError(
+            f"--vehicle: {given[0]} is for one corner; a vehicle's corners take their config from"
+            " the vehicle file and run under /front_left ... /rear_right"
+        )
+    vehicle = load_vehicle(
+        None if args.vehicle == VEHICLE_DEFAULT else args.vehicle, args.overrides, args.duration
+    )
+    record = _new_bag_path(args)
+    run = _reported(
+        next(iter(vehicle.corners.values()))["sim.duration_s"],
+        lambda progress: run_vehicle_graph(
+            vehicle.corners,
+            vehicle.body,
+            realtime=args.realtime,
+            single_process=args.single_process,
+            record=record,
+            progress=progress,
+            shared_bus=vehicle.shared_bus,
+        ),
+    )
+    if isinstance(run, int):
+        return run
+    facts = next(iter(run.corners.values())).facts
+    metrics = vehicle_metrics({name: corner.metrics for name, corner in run.corners.items()})
+    print_metrics({**metrics, **run.vehicle_metrics, **facts}, args.json)
+    if record is not None:
+        print(f"recorded {record}", file=sys.stderr)
+    return 0

@@ -1,0 +1,13 @@
+"""Launching and supervising a run of the graph: the node processes, the run monitor, the
+vehicle's whole-car audit, the stall rule, the run-info record, Fast DDS's shared-memory clean-up,
+and ``run_graph`` / ``run_vehicle_graph`` over them (``run``)."""
+
+__all__ = [
+    "liveness",
+    "monitor",
+    "processes",
+    "run",
+    "run_info",
+    "shared_memory",
+    "vehicle_audit",
+]

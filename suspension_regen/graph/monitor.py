@@ -1,0 +1,602 @@
+"""The run monitor: a node of the launcher's that subscribes to every step topic and
+``/diagnostics`` of one corner, tells when its nodes are ready and done, finds another graph
+colliding with it, and computes the run's metrics from what the topics carried, as ``simulate``
+does from its trace.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from suspension_regen.blocks import step_count
+from suspension_regen.config import NODE_NAMES, Config
+from suspension_regen.errors import GraphCollision, GraphFault
+from suspension_regen.graph.processes import process_age_s
+from suspension_regen.metrics import MetricsAccumulator
+from suspension_regen.model.energy import (
+    STORAGE_TERMS,
+    EnergyAudit,
+    harvester_term_names,
+    with_stops,
+)
+from suspension_regen.model.kinds import ControllerMode, Drive
+from suspension_regen.model.quarter_car import QuarterCarState
+from suspension_regen.nodes import cdr
+from suspension_regen.nodes import interfaces as ifc
+from suspension_regen.trace_columns import ENERGY_COLUMNS
+
+PUBLISHED_ENERGY_COLUMNS = frozenset(
+    {"commanded_force_n", "drive_mode", "linkage_force_n", "bus_power_w", "bus_voltage_v"}
+    | {"bus_current_a"}
+    | set(ifc.LinkageState._fields)
+)
+"""The energy chain's trace columns that its topics carry (the rest only ``simulate`` records)."""
+
+
+PENDING_STEPS = 1024
+"""Steps of values the monitor queues before it hands them to the metrics as arrays."""
+
+
+COLLISION_CHECK_S = 0.5
+"""How often the run looks for another graph in its ROS domain that collides with it."""
+
+
+NEWCOMER_GRACE_S = 2.0
+"""How long a running graph lets nodes of its own names under its namespace stay before it calls
+it a collision: a graph started beside it finds it and stops within that."""
+
+
+UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
+"""The node name ROS gives an endpoint discovered before its node (this run's own road among
+them, for a moment): looked at again at the next check."""
+
+
+NOTICE_S = 1.5
+"""How long a fault waits for the other nodes' own reports before stopping them."""
+
+
+@dataclass
+class NodeReport:
+    """The latest ``/diagnostics`` status of one node."""
+
+    level: int
+    message: str
+    values: dict[str, str]
+
+
+class RunMonitor:
+    """Subscribes to the graph's topics and diagnostics, and starts the road; a plain rclpy node
+    inside.
+    """
+
+    def __init__(
+        self,
+        node: Any,
+        config: Config,
+        namespace: str,
+        recorder: Any = None,
+        keep_trace: bool = False,
+        local_bus: Any = None,
+        clock_from: str | None = None,
+        stand_ins: Mapping[str, str] | None = None,
+    ) -> None:
+        """``keep_trace``: also keep every step's signals (memory grows with the run), for
+        plots; the metrics never need them. ``clock_from``: the full name of the road that
+        publishes this run's ``/clock`` when it is another corner's (a vehicle's): this monitor
+        then neither takes nor records ``/clock``. ``/diagnostics`` reaches the monitors of a run
+        through :func:`listen_to_diagnostics`. ``stand_ins``: for a node of the corner's own
+        names, the full name of the vehicle's node that does its part instead (``quarter_car``:
+        ``/vehicle/full_car``, whose reports carry each corner's ledger under the corner's name;
+        ``rectifier_supercap``: the shared bus, which leaves the audit to the whole vehicle).
+        """
+        self.node = node
+        self.recorder = recorder
+        self.config = config
+        self.namespace = namespace.rstrip("/")
+        self.rate_hz = config["sim.rate_hz"]
+        self.steps = step_count(config)
+        self.columns: dict[str, np.ndarray] = {}
+        self.keep_trace = keep_trace
+        self.accumulator = MetricsAccumulator(config)
+        self.energy_chain = config["active_controller.mode"] != ControllerMode.PASSIVE
+        self._pending: dict[str, list[Any]] = {
+            name: [] for name in ("road", "plant", "power", "voltage", "command", "force")
+        }
+        self._road_previous: tuple[float, float] | None = None
+        self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
+        self.counts = {topic.name: 0 for topic in ifc.STEP_TOPICS}
+        self.last_step = {topic.name: -1 for topic in ifc.STEP_TOPICS}
+        self.gaps: list[str] = []
+        self.reports: dict[str, NodeReport] = {}
+        self.progress_at = time.monotonic()
+        handlers = {
+            ifc.ROAD_PROFILE: self._road,
+            ifc.PLANT_STATE: self._plant,
+            ifc.FORCE_COMMAND: self._command,
+            ifc.DRIVE_MODE: self._drive,
+            ifc.LINKAGE_STATE: self._linkage,
+            ifc.LINKAGE_FORCE: self._force,
+            ifc.ENERGY_POWER: self._power,
+            ifc.STORAGE_BUS: self._bus,
+            ifc.STORAGE_STATE: self._storage,
+        }
+        self.handlers = handlers
+        self._handlers_by_name = {topic.name: handler for topic, handler in handlers.items()}
+        self.tap: Callable[[str, bytes], None] | None = None
+        """Handed every step message the monitor takes, with its topic's full name (the Foxglove
+        bridge of ``run --foxglove``)."""
+        self.clock_from = clock_from or f"{self.namespace}/road_profile"
+        self.stand_ins = {full: own for own, full in (stand_ins or {}).items()}
+        self.shared_storage = "rectifier_supercap" in (stand_ins or {})
+        self.watched = (
+            tuple(handlers)
+            if recorder is None
+            else tuple(
+                topic for topic in ifc.STEP_TOPICS if topic != ifc.CLOCK or clock_from is None
+            )
+        )
+        self.started = False
+        self._twice_since: float | None = None
+        self.seen_collision: str | None = None
+        """The last collision seen, even one given its grace: what a fault of the run meanwhile
+        is put down to."""
+        self.startup_s = math.nan
+        self._start_future: Any = None
+        self.subscriptions: list[Any] = []
+        if node is None:
+            return
+        from std_srvs.srv import Trigger
+
+        if local_bus is not None:
+            for topic in self.watched:
+                local_bus.subscribe(topic.name, self._receiver(topic))
+        else:
+            self.subscriptions = [
+                node.create_subscription(
+                    topic.type,
+                    self.absolute(topic.name),
+                    self._receiver(topic),
+                    ifc.STEP_QOS,
+                    raw=True,
+                )
+                for topic in self.watched
+            ]
+        self.start_client = node.create_client(Trigger, f"{self.namespace}/road_profile/start")
+        if recorder is not None:
+            for topic in self.watched:
+                recorder.add_topic(self.absolute(topic.name), topic.type)
+
+    def absolute(self, name: str) -> str:
+        """A topic's full name in this run's namespace."""
+        return name if name.startswith("/") else f"{self.namespace}/{name}"
+
+    def _receiver(self, topic: ifc.Topic) -> Any:
+        name = topic.name
+        full = self.absolute(name)
+
+        def receive(data: bytes) -> None:
+            self.feed(name, data)
+            if self.recorder is not None:
+                self.recorder.write(full, data, cdr.stamp_ns(data))
+            if self.tap is not None:
+                self.tap(full, data)
+
+        return receive
+
+    def feed(self, name: str, data: bytes) -> None:
+        """Take one serialized step message: its values go into the metrics as they come."""
+        step = ifc.step_of_bytes(data, self.rate_hz)
+        if step != self.last_step[name] + 1:
+            self.gaps.append(f"{name}: step {step} after {self.last_step[name]}")
+        self.last_step[name] = step
+        self.counts[name] += 1
+        self.progress_at = time.monotonic()
+        handler = self._handlers_by_name.get(name)
+        if handler is not None:
+            handler(step, data)
+
+    def _queue(self, name: str, values: Any) -> None:
+        pending = self._pending[name]
+        pending.append(values)
+        if len(pending) >= PENDING_STEPS:
+            self._flush(name)
+
+    def _flush(self, name: str) -> None:
+        """Hand the values queued under ``name`` to the metrics as arrays."""
+        pending = self._pending[name]
+        if not pending:
+            return
+        columns = [np.array(column, dtype=float) for column in zip(*pending, strict=True)]
+        pending.clear()
+        acc = self.accumulator
+        if name == "road":
+            acc.add_road_arrays(*columns)
+        elif name == "plant":
+            acc.add_plant(*columns)
+        elif name == "power":
+            acc.add_energy(bus_power_w=columns[0])
+        elif name == "voltage":
+            acc.add_energy(bus_voltage_v=columns[0])
+        elif name == "command":
+            acc.add_energy(commanded_force_n=columns[0])
+        else:
+            acc.add_energy(linkage_force_n=columns[0])
+
+    def _flush_all(self) -> None:
+        """Flush what is still queued (the metrics are complete once every message is in)."""
+        for name in self._pending:
+            self._flush(name)
+
+    def _column(self, name: str, per_instant: bool = False) -> np.ndarray:
+        """The values under trace name ``name`` (NaN where no message gave one)."""
+        column = self.columns.get(name)
+        if column is None:
+            column = self.columns[name] = np.full(self.steps + per_instant, np.nan)
+        return column
+
+    def _put(self, step: int, values: Mapping[str, float], per_instant: bool = False) -> None:
+        """Store one message's values under their trace names."""
+        for name, value in values.items():
+            self._column(name, per_instant)[step] = value
+
+    def _road(self, step: int, data: bytes) -> None:
+        distance_m, height_m = ifc.road_profile_of(data)
+        previous = self._road_previous
+        if previous is not None and step <= self.steps:
+            speed_mps = (distance_m - previous[0]) * self.rate_hz
+            self._queue("road", (previous[0], previous[1], speed_mps))
+        self._road_previous = (distance_m, height_m)
+        if self.keep_trace:
+            self._put(step, {"distance_m": distance_m, "height_m": height_m}, True)
+
+    def _plant(self, step: int, data: bytes) -> None:
+        state = ifc.plant_state_of(data, *self.masses)
+        self._queue(
+            "plant",
+            (
+                state.body_accel_mps2,
+                state.wheel_accel_mps2,
+                state.suspension_travel_m,
+                state.tire_deflection_m,
+                state.dynamic_tire_load_n,
+                state.body_velocity_mps - state.wheel_velocity_mps,
+            ),
+        )
+        if self.keep_trace:
+            self._put(step, state._asdict())
+
+    def _energy_signal(self, step: int, queued: str, column: str, value: float) -> None:
+        """One of the energy chain's signals: into the metrics (and the trace, if kept)."""
+        if self.energy_chain:
+            self._queue(queued, (value,))
+        if self.keep_trace:
+            self._put(step, {column: value})
+
+    def _command(self, step: int, data: bytes) -> None:
+        self._energy_signal(step, "command", "commanded_force_n", ifc.force_of(data))
+
+    def _drive(self, step: int, data: bytes) -> None:
+        if self.keep_trace:
+            self._put(step, {"drive_mode": Drive(ifc.drive_of(data)).code})
+
+    def _linkage(self, step: int, data: bytes) -> None:
+        if self.keep_trace:
+            self._put(step, ifc.linkage_state_of(data)._asdict())
+
+    def _force(self, step: int, data: bytes) -> None:
+        self._energy_signal(step, "force", "linkage_force_n", ifc.force_of(data))
+
+    def _power(self, step: int, data: bytes) -> None:
+        power_w = ifc.energy_power_of(data).bus_power_w
+        self._energy_signal(step, "power", "bus_power_w", power_w)
+
+    def _bus(self, step: int, data: bytes) -> None:
+        if self.keep_trace:
+            bus = ifc.storage_bus_of(data)
+            self._put(step, {"capacitor_voltage_v": bus.capacitor_voltage_v}, True)
+
+    def _storage(self, step: int, data: bytes) -> None:
+        voltage_v, current_a = ifc.storage_state_of(data)
+        if self.energy_chain:
+            self._queue("voltage", (voltage_v,))
+        if self.keep_trace:
+            self._put(step, {"bus_voltage_v": voltage_v, "bus_current_a": current_a})
+
+    def feed_diagnostics(self, message: Any) -> None:
+        """Take one ``/diagnostics`` array: the latest status of each of this run's nodes."""
+        own = self.namespace.strip("/") + "."
+        for status in message.status:
+            level = status.level[0] if isinstance(status.level, bytes) else int(status.level)
+            stands_for = self.stand_ins.get(status.name)
+            if stands_for is not None:
+                values = {
+                    kv.key.removeprefix(own): kv.value
+                    for kv in status.values
+                    if kv.key.startswith(own) or "." not in kv.key
+                }
+                self.reports[stands_for] = NodeReport(level, status.message, values)
+                continue
+            if status.name.rsplit("/", 1)[0] != self.namespace:
+                continue
+            node = status.name.rsplit("/", 1)[-1]
+            self.reports[node] = NodeReport(
+                level, status.message, {kv.key: kv.value for kv in status.values}
+            )
+
+    def collision(self) -> str | None:
+        """What of another graph in this ROS domain collides with this run, if anything.
+
+        - Nodes of the same names under this run's namespace. A run that has not started
+          stepping stops at once; a running one gives them ``NEWCOMER_GRACE_S`` to go (a
+          graph started beside it stops itself before it steps), unless its own messages
+          show the mix already.
+        - A second ``/clock``: two clocks cannot drive one timeline. Before this run starts
+          stepping, any other publisher of ``/clock`` is one; once it runs, only one whose
+          messages reached it (its steps then have gaps). A graph started beside a running
+          one finds the running one's clock before it starts, and stops itself without
+          publishing one, so the running one goes on undisturbed.
+        """
+        if self.node is None:
+            return None
+        domain = os.environ.get("ROS_DOMAIN_ID", "0")
+        names = [
+            name
+            for name, space in self.node.get_node_names_and_namespaces()
+            if space.rstrip("/") == self.namespace and name in (*NODE_NAMES, "run_monitor")
+        ]
+        twice = sorted({name for name in names if names.count(name) > 1})
+        if not twice:
+            self._twice_since = None
+        else:
+            self.seen_collision = (
+                f"another graph runs under namespace {self.namespace} in ROS domain {domain}"
+                f" (two of {', '.join(twice)}): give this run another --namespace or"
+                f" ROS_DOMAIN_ID"
+            )
+            if not self.started or self.gaps:
+                return self.seen_collision
+            now = time.monotonic()
+            self._twice_since = now if self._twice_since is None else self._twice_since
+            if now - self._twice_since >= NEWCOMER_GRACE_S:
+                return self.seen_collision
+        if self.started and not self.gaps:
+            return None
+        for info in self.node.get_publishers_info_by_topic(ifc.CLOCK.name):
+            if info.node_name == UNKNOWN_NODE:
+                continue
+            publisher = f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+            if publisher != self.clock_from:
+                return (
+                    f"another graph publishes /clock in ROS domain {domain} ({publisher}); two"
+                    f" clocks cannot share a domain: run this one with another ROS_DOMAIN_ID"
+                )
+        return None
+
+    # State of the run -----------------------------------------------------------------------
+
+    def expected(self, topic: ifc.Topic) -> int:
+        """Messages a complete run carries on ``topic``."""
+        return self.steps + 1 if topic.per_instant else self.steps
+
+    def not_ready(self) -> list[str]:
+        """Nodes (and the monitor's own subscriptions) not ready to start."""
+        waiting = [
+            name
+            for name in NODE_NAMES
+            if self._phase(name)
+            not in (ifc.NodePhase.READY, ifc.NodePhase.RUNNING, ifc.NodePhase.FINISHED)
+        ]
+        if any(subscription.get_publisher_count() == 0 for subscription in self.subscriptions):
+            waiting.append("run monitor (topics not matched)")
+        if not self.start_client.service_is_ready():
+            waiting.append("road_profile (~/start not offered)")
+        return waiting
+
+    def start(self) -> None:
+        """Ask the road to take its first step."""
+        from std_srvs.srv import Trigger
+
+        self.startup_s = process_age_s()
+        self.started = True
+        self.progress_at = time.monotonic()
+        self._start_future = self.start_client.call_async(Trigger.Request())
+
+    def complete(self) -> bool:
+        """Every topic has all its messages and every node reported its ledger."""
+        if any(self.counts[topic.name] < self.expected(topic) for topic in self.watched):
+            return False
+        return self.has_ledgers()
+
+    def _phase(self, name: str) -> str | None:
+        """The phase node ``name`` last reported, if it reported."""
+        report = self.reports.get(name)
+        return None if report is None else report.values.get("phase")
+
+    def stalled_node(self) -> str:
+        """The node that owes the first missing message of the earliest unfinished step."""
+        step = min(
+            (
+                self.counts[topic.name]
+                for topic in ifc.CHAIN
+                if self.counts[topic.name] < self.expected(topic)
+            ),
+            default=self.steps,
+        )
+        for topic in ifc.CHAIN:
+            if self.counts[topic.name] <= step and self.counts[topic.name] < self.expected(topic):
+                return topic.publisher
+        for name in NODE_NAMES:
+            if self._phase(name) != ifc.NodePhase.FINISHED:
+                return name
+        return "unknown"
+
+    def diagnosed(self) -> str:
+        """What the nodes' own diagnostics said about a stall, if anything."""
+        said = [
+            f"{name}: {report.message}"
+            for name, report in self.reports.items()
+            if report.level >= 2
+        ]
+        return "; ".join(said)
+
+    # Results --------------------------------------------------------------------------------
+
+    def trace(self) -> dict[str, np.ndarray]:
+        """The run's signals in ``simulate``'s column names, one row per step (with
+        ``keep_trace``; empty otherwise).
+        """
+        if not self.keep_trace:
+            return {}
+        n, column = self.steps, self._column
+        period = 1.0 / self.rate_hz
+        distance = column("distance_m", per_instant=True)
+        trace = {
+            "time_s": np.arange(n) * period,
+            "distance_m": distance[:n],
+            "height_m": column("height_m", per_instant=True)[:n],
+            "speed_mps": np.diff(distance) / period,
+            **{name: column(name) for name in QuarterCarState._fields},
+            "actuator_force_n": column("linkage_force_n"),
+        }
+        if self.config["active_controller.mode"] != ControllerMode.PASSIVE:
+            published = (name for name in ENERGY_COLUMNS if name in PUBLISHED_ENERGY_COLUMNS)
+            trace.update({name: column(name) for name in published})
+            trace["capacitor_voltage_v"] = column("capacitor_voltage_v", per_instant=True)[1:]
+        return trace
+
+    def has_ledgers(self) -> bool:
+        """Whether every node's final report (with its energy ledger) has come."""
+        return all(self._phase(name) == ifc.NodePhase.FINISHED for name in NODE_NAMES)
+
+    def audit(self) -> EnergyAudit | None:
+        """The energy audit from the nodes' final ledgers (none in passive, or without the
+        ledgers).
+        """
+        if (
+            self.config["active_controller.mode"] == ControllerMode.PASSIVE
+            or not self.has_ledgers()
+            or self.shared_storage
+        ):
+            return None
+        linkage = self.reports["linkage_generator"].values
+        storage = self.reports["rectifier_supercap"].values
+        plant = self.reports["quarter_car"].values
+        terms = {key: float(linkage[key]) for key in harvester_term_names()}
+        terms.update({key: float(storage[key]) for key in STORAGE_TERMS})
+        mechanical_input_j, terms = with_stops(
+            float(plant["mechanical_input_j"]), terms, float(plant["end_stop_j"])
+        )
+        return EnergyAudit(
+            mechanical_input_j,
+            terms,
+            steps=self.steps,
+            engaged_steps=int(linkage["engaged_steps"]),
+            end_stop_steps=int(linkage["end_stop_steps"]),
+            peak_dc_current_a=float(linkage["peak_dc_current_a"]),
+            final_capacitor_voltage_v=float(storage["final_capacitor_voltage_v"]),
+            linkage_force_square_n2_s=float(linkage.get("force_square_n2_s", "nan")),
+            bus_delivered_j=float(linkage.get("dc_energy_j", "nan"))
+            + float(linkage.get("dc_drawn_j", "nan")),
+            bus_drawn_j=float(linkage.get("dc_drawn_j", "nan")),
+        )
+
+    def progress(self, realtime: bool) -> tuple[float, int | None]:
+        """Simulated seconds every node has stepped through, and the late steps the road last
+        reported (``None`` in lockstep).
+        """
+        done = self.counts[ifc.CHAIN[-1].name] / self.rate_hz
+        road = self.reports.get("road_profile")
+        late = int(road.values.get("late_steps", "0")) if road is not None else 0
+        return done, late if realtime else None
+
+    def run_facts(self, stepping_s: float, realtime: bool) -> dict[str, Any]:
+        """How the run went: real-time factor and start-up; for ``realtime`` the road's count of
+        late steps, its worst lateness and the 99th percentile of its steps' latency.
+        """
+        facts: dict[str, Any] = {
+            "wall_s": math.nan,
+            "real_time_factor": self.steps / self.rate_hz / stepping_s,
+            "startup_s": self.startup_s,
+        }
+        if realtime:
+            road = self.reports["road_profile"].values
+            late = int(road["late_steps"])
+            facts.update(
+                late_steps=late,
+                late_step_fraction=late / self.steps,
+                worst_lateness_ms=float(road["worst_lateness_ms"]),
+                step_latency_p99_ms=float(road["step_latency_p99_ms"]),
+            )
+        return facts
+
+    def metrics(self) -> dict[str, Any]:
+        """The same metrics as ``simulate`` computes, from what the graph published."""
+        if self.gaps:
+            collision = self.collision()
+            if collision is not None:
+                raise GraphCollision(collision)
+            raise GraphFault(f"messages were lost on the way to the run monitor: {self.gaps[0]}")
+        self._flush_all()
+        plant = self.reports.get("quarter_car")
+        times = [
+            float(plant.values[key]) if plant is not None and key in plant.values else None
+            for key in ("air_time_s", "end_stop_time_s")
+        ]
+        return self.accumulator.metrics(self.audit(), *times)
+
+
+RUN_FACTS = (
+    "wall_s",
+    "real_time_factor",
+    "startup_s",
+    "late_steps",
+    "late_step_fraction",
+    "worst_lateness_ms",
+    "step_latency_p99_ms",
+)
+"""Keys of a graph run's own facts (how it ran, not what it simulated), printed beside its
+metrics; the last four only for ``--realtime``.
+"""
+
+
+def listen_to_diagnostics(node: Any, monitors: list[RunMonitor], recorder: Any) -> None:
+    """One ``/diagnostics`` subscription for every monitor of the run, recorded once: each
+    monitor keeps the statuses of its own namespace's nodes."""
+    if recorder is not None:
+        recorder.add_topic(
+            ifc.DIAGNOSTICS.name, ifc.DIAGNOSTICS.type, transient_local=False, depth=100
+        )
+
+    def receive(message: Any) -> None:
+        if recorder is not None:
+            from rclpy.serialization import serialize_message
+
+            data = serialize_message(message)
+            recorder.write(ifc.DIAGNOSTICS.name, data, cdr.stamp_ns(data))
+        for monitor in monitors:
+            monitor.feed_diagnostics(message)
+
+    node.create_subscription(
+        ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, receive, ifc.DIAGNOSTICS_QOS
+    )
+
+
+def what_the_nodes_say(spinner: Any, monitors: list[RunMonitor]) -> str:
+    """Give the surviving nodes' watchdogs a moment to report, and quote what they said."""
+    if not monitors or spinner is None:
+        return ""
+
+    def said() -> str:
+        return "; ".join(text for monitor in monitors if (text := monitor.diagnosed()))
+
+    deadline = time.monotonic() + NOTICE_S
+    while time.monotonic() < deadline and not said():
+        spinner.spin_slice()
+    return f"; /diagnostics: {said()}" if said() else ""

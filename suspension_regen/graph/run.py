@@ -1,0 +1,433 @@
+"""``suspension-regen run``: the five block nodes as a graph, watched to the end, with the run's
+metrics.
+
+Each node runs as its own process (or, ``single_process``, all in one executor in
+this process) with the resolved config as its params file. A monitor node here
+subscribes to every step topic and ``/diagnostics``; once every node reports ready it
+calls the road's ``~/start``, and when every topic has its messages and every node has
+reported its ledger it stops the nodes (SIGINT, then SIGKILL after a grace period)
+and computes the metrics from what the topics carried, as ``simulate`` does from its
+trace.
+
+Faults end the run with a message naming the node: a node process that exits, a
+graph that has stalled (``graph.liveness``: a node's process stopped, or no progress
+for long while the machine ran the nodes; the first topic of the step still missing names
+the node that owes it, and the nodes' own watchdogs say the same on ``/diagnostics``), or
+a node that is not ready after ``STARTUP_S``. A slow machine is not a stall.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import gc
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from suspension_regen.config import NODE_NAMES, Config
+from suspension_regen.errors import GraphCollision, GraphFault, RecordingFailed
+from suspension_regen.graph.monitor import (
+    COLLISION_CHECK_S,
+    RunMonitor,
+    listen_to_diagnostics,
+    what_the_nodes_say,
+)
+from suspension_regen.graph.processes import (
+    VEHICLE_MONITOR_NAMESPACE,
+    ChildProcesses,
+    Corner,
+    node_arguments,
+    process_age_s,
+    vehicle_node_arguments,
+)
+from suspension_regen.graph.run_info import plain_yaml, run_info, vehicle_run_info
+from suspension_regen.graph.shared_memory import remove_stale_shared_memory
+from suspension_regen.graph.vehicle_audit import BodyWatch, shared_bus_metrics, vehicle_stand_ins
+from suspension_regen.interrupts import SIGNALLED, interruptible, note_signals, noted_only
+from suspension_regen.nodes import interfaces as ifc
+from suspension_regen.nodes.environment import apply_ros_environment
+from suspension_regen.nodes.registry import block_node_classes
+from suspension_regen.progress import Progress
+from suspension_regen.recording.bag import BagWriter
+
+if TYPE_CHECKING:
+    from suspension_regen.nodes.block_node import BlockNode
+
+
+STARTUP_S = 120.0
+"""How long the nodes may take to become ready: on a fresh install each compiles its block's
+kernels first, one process at a time (about 45 s in all on a 2-core machine), then loads them
+in well under a second."""
+
+
+@dataclass(frozen=True)
+class GraphRun:
+    """What a graph run leaves: the metrics, the signals, the config, and how it ran.
+
+    ``wall_s`` is the stepping alone (first step to last); ``facts`` holds the run facts
+    (``RUN_FACTS``), ``wall_s`` there being the whole run from the command on.
+    """
+
+    config: Config
+    metrics: dict[str, Any]
+    trace: dict[str, np.ndarray]
+    wall_s: float
+    facts: dict[str, Any] = field(default_factory=dict)
+
+
+def run_graph(
+    config: Config,
+    namespace: str = ifc.DEFAULT_NAMESPACE,
+    realtime: bool = False,
+    single_process: bool = False,
+    record: Path | None = None,
+    progress: Progress | None = None,
+    foxglove_port: int | None = None,
+) -> GraphRun:
+    """Run the graph on ``config`` to the end and return its metrics; with ``record``, write the
+    run's bag there; ``progress`` follows the steps done (and, in real time, the late ones);
+    with ``foxglove_port``, serve the graph's topics to Foxglove there while it runs.
+
+    Raises:
+        GraphFault: a node died, stalled or never became ready (the message names it).
+        ConfigError: a node refused its parameters (single process).
+        KeyboardInterrupt: on Ctrl-C or SIGTERM, after every node has been stopped.
+    """
+    corner = Corner(namespace, config)
+    (outcome,) = run_corners(
+        [corner], namespace, realtime, single_process, record, progress, foxglove_port
+    )
+    return outcome
+
+
+@dataclass(frozen=True)
+class VehicleRun:
+    """A vehicle graph's run: each corner's, and its body's ride (``vehicle.BODY_METRICS``, with a
+    body)."""
+
+    corners: dict[str, GraphRun]
+    vehicle_metrics: dict[str, float]
+    """The body's ride, and a shared bus's whole-vehicle audit."""
+
+
+def run_vehicle_graph(
+    corners: dict[str, Config],
+    body: Any = None,
+    realtime: bool = False,
+    single_process: bool = False,
+    record: Path | None = None,
+    progress: Progress | None = None,
+    shared_bus: bool = False,
+) -> VehicleRun:
+    """A vehicle's corners as one graph (``run --vehicle``): each corner's nodes under
+    ``/CORNER``, the first corner's road the one ``/clock``, one monitor and one bag for them
+    all. With a ``body`` (``model.full_car.BodyParameters``) one ``full_car`` node under
+    ``/vehicle`` is every corner's plant, and with ``shared_bus`` one ``rectifier_supercap``
+    there is every corner's bus (the audit then the whole vehicle's). Raises as
+    :func:`run_graph`."""
+    names = list(corners)
+    vehicle_metrics: dict[str, float] = {}
+    runs = run_corners(
+        [Corner(f"/{name}", corners[name], clock=name == names[0]) for name in names],
+        VEHICLE_MONITOR_NAMESPACE,
+        realtime,
+        single_process,
+        record,
+        progress,
+        body=body,
+        vehicle_metrics=vehicle_metrics,
+        shared_bus=shared_bus,
+    )
+    return VehicleRun(dict(zip(names, runs, strict=True)), vehicle_metrics)
+
+
+def run_corners(
+    corners: list[Corner],
+    monitor_namespace: str,
+    realtime: bool,
+    single_process: bool,
+    record: Path | None,
+    progress: Progress | None,
+    foxglove_port: int | None = None,
+    body: Any = None,
+    vehicle_metrics: dict[str, float] | None = None,
+    shared_bus: bool = False,
+) -> list[GraphRun]:
+    """Run the graphs of ``corners`` together to the end (the one of :func:`run_graph` and
+    :func:`run_vehicle_graph`), the run monitor under ``monitor_namespace``; what only the whole
+    vehicle has (a body's ride, a shared bus's audit) goes into ``vehicle_metrics``."""
+    with interruptible():
+        apply_ros_environment()
+        with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
+            params_files = []
+            for index, corner in enumerate(corners):
+                params_files.append(Path(scratch) / f"params_{index}.yaml")
+                params_files[-1].write_text(plain_yaml(corner.config.to_params_file()))
+            vehicle_file = None
+            if body is not None:
+                from suspension_regen.nodes.full_car import write_vehicle_file
+
+                vehicle_file = Path(scratch) / "vehicle.yaml"
+                write_vehicle_file(
+                    vehicle_file,
+                    body,
+                    {c.namespace.strip("/"): c.config.to_params_file() for c in corners},
+                )
+            return _run_corners(
+                corners,
+                params_files,
+                monitor_namespace,
+                realtime,
+                single_process,
+                record,
+                progress,
+                foxglove_port,
+                body,
+                vehicle_file,
+                vehicle_metrics if vehicle_metrics is not None else {},
+                shared_bus,
+            )
+
+
+def _run_corners(
+    corners: list[Corner],
+    params_files: list[Path],
+    monitor_namespace: str,
+    realtime: bool,
+    single_process: bool,
+    record: Path | None,
+    progress: Progress | None,
+    foxglove_port: int | None,
+    body: Any,
+    vehicle_file: Path | None,
+    vehicle_metrics: dict[str, float],
+    shared_bus: bool,
+) -> list[GraphRun]:
+    """:func:`run_corners` once its signal handlers and params file are in place: whatever
+    happens from here on, every node is stopped and the bag closed before it returns or raises.
+    """
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.experimental import EventsExecutor
+    from rclpy.signals import SignalHandlerOptions
+
+    from suspension_regen.graph.liveness import StallWatch
+    from suspension_regen.nodes.block_node import LocalBus
+    from suspension_regen.nodes.spinning import SliceSpinner
+
+    clock_from = next(f"{corner.namespace}/road_profile" for corner in corners if corner.clock)
+    context = rclpy.Context()
+    children = ChildProcesses()
+    recorder: BagWriter | None = None
+    executor: Any = None
+    nodes: list[Any] = []
+    interrupted = faulted = False
+    spinner: SliceSpinner | None = None
+    beside = contextlib.ExitStack()
+    monitors: list[RunMonitor] = []
+    stand_ins = vehicle_stand_ins(body is not None, shared_bus)
+    node_names = tuple(name for name in NODE_NAMES if name not in stand_ins)
+    try:
+        rclpy.init(
+            args=["suspension-regen"],
+            context=context,
+            signal_handler_options=SignalHandlerOptions.NO,
+        )
+        if record is not None:
+            info = (
+                run_info(corners[0].config, corners[0].namespace)
+                if len(corners) == 1
+                else vehicle_run_info(corners, body, shared_bus)
+            )
+            recorder = BagWriter(record, info)
+        executor = EventsExecutor(context=context)
+        monitor_node = rclpy.create_node(
+            "run_monitor", namespace=monitor_namespace, context=context
+        )
+        nodes.append(monitor_node)
+        buses = [LocalBus() if single_process else None for _ in corners]
+        for corner, bus in zip(corners, buses, strict=True):
+            monitors.append(
+                RunMonitor(
+                    monitor_node,
+                    corner.config,
+                    corner.namespace,
+                    recorder,
+                    local_bus=bus,
+                    clock_from=None if corner.clock else clock_from,
+                    stand_ins=stand_ins,
+                )
+            )
+        listen_to_diagnostics(monitor_node, monitors, recorder)
+        body_watch = None
+        if body is not None:
+            body_watch = BodyWatch(monitor_node, body, corners[0].config, recorder)
+        if foxglove_port is not None:
+            from suspension_regen.nodes.foxglove_bridge import embedded_bridge
+
+            (monitor,) = monitors
+            fed = [monitor.absolute(topic.name) for topic in monitor.watched]
+            bridge_node, bridge = beside.enter_context(
+                embedded_bridge(context, foxglove_port, monitor.namespace, fed)
+            )
+            executor.add_node(bridge_node)
+            monitor.tap = bridge.feed
+        for corner, bus, params_file in zip(corners, buses, params_files, strict=True):
+            if bus is not None:
+                made = len(nodes)
+                nodes.extend(  # one by one: each made before an interrupt is destroyed
+                    node_class(
+                        shared_values=corner.config.values,
+                        local_bus=bus,
+                        context=context,
+                        cli_args=node_arguments(
+                            node_class.block, params_file, corner.namespace, realtime, corner.clock
+                        ),
+                    )
+                    for node_class in block_node_classes()
+                    if node_class.block in node_names
+                )
+                bus.attach(nodes[made])  # its resume timers on the corner's own clock
+            else:
+                children.start(params_file, corner, realtime, len(corners) > 1, node_names)
+        from suspension_regen.nodes.full_car import FullCarNode, RoutedBus
+        from suspension_regen.nodes.shared_bus import SharedBusNode
+
+        vehicle_nodes: list[tuple[type[BlockNode], str, Path | None]] = []
+        if vehicle_file is not None:
+            vehicle_nodes.append((FullCarNode, "full_car", vehicle_file))
+        if shared_bus:
+            vehicle_nodes.append((SharedBusNode, "shared_bus", None))
+        for node_class, module, description in vehicle_nodes:
+            if single_process:
+                routed = RoutedBus(
+                    {corner.namespace: bus for corner, bus in zip(corners, buses, strict=True)}
+                )
+                nodes.append(
+                    node_class(
+                        shared_values=corners[0].config.values,
+                        local_bus=routed,
+                        context=context,
+                        cli_args=vehicle_node_arguments(params_files[0], description),
+                    )
+                )
+            else:
+                children.start_vehicle_node(module, params_files[0], description)
+        for node in nodes:
+            executor.add_node(node)
+        spinner = SliceSpinner(executor, monitor_node)
+        watch = StallWatch(children.processes)
+        gc.freeze()  # what start-up built stays: full collections no longer pause the steps
+        began = time.monotonic()
+        started_at = 0.0
+        checked_at = began
+        with noted_only(wake=spinner.end_slice):
+            while not all(monitor.complete() for monitor in monitors) or (
+                body_watch is not None and not body_watch.complete()
+            ):
+                if SIGNALLED.is_set():
+                    raise KeyboardInterrupt
+                spinner.spin_slice()
+                children.check()
+                if time.monotonic() - checked_at >= COLLISION_CHECK_S:
+                    checked_at = time.monotonic()
+                    for monitor in monitors:
+                        collision = monitor.collision()
+                        if collision is not None:
+                            raise GraphCollision(collision)
+                for node in nodes:
+                    failure = getattr(node, "failure", None)
+                    if failure is not None:
+                        raise failure
+                if recorder is not None:
+                    recorder.flush_if_due()
+                    if recorder.failure is not None:
+                        raise recorder.failure
+                if progress is not None:
+                    done = min(monitor.progress(realtime)[0] for monitor in monitors)
+                    progress.update(done, monitors[0].progress(realtime)[1])
+                now = time.monotonic()
+                if not monitors[0].started:
+                    waiting = [
+                        waits if len(monitors) == 1 else f"{monitor.namespace}: {waits}"
+                        for monitor in monitors
+                        for waits in monitor.not_ready()
+                    ]
+                    if not waiting:
+                        for monitor in monitors:
+                            monitor.start()
+                        started_at = now
+                    elif now - began > STARTUP_S:
+                        raise GraphFault(f"not ready after {STARTUP_S:g} s: {', '.join(waiting)}")
+                else:
+                    for key, monitor in enumerate(monitors):
+                        stall = (
+                            None
+                            if monitor.complete()
+                            else watch.stalled(key, monitor.progress_at, now)
+                        )
+                        if stall is not None:
+                            waited_s, stopped = stall
+                            culprit = monitor.stalled_node()
+                            where = stopped or (
+                                culprit if len(monitors) == 1 else monitor.absolute(culprit)
+                            )
+                            raise GraphFault(
+                                f"node {where} stopped publishing: no progress for {waited_s:.1f} s"
+                            )
+        wall_s = time.monotonic() - started_at
+        if body_watch is not None:
+            if body_watch.gaps:
+                raise GraphFault(
+                    f"messages were lost on the way to the run monitor: {body_watch.gaps[0]}"
+                )
+            body_watch.flush()
+            vehicle_metrics.update(body_watch.ride.metrics())
+        if shared_bus:
+            vehicle_metrics.update(shared_bus_metrics(monitors))
+        outcomes = [
+            GraphRun(
+                config=corner.config,
+                metrics=monitor.metrics(),
+                trace=monitor.trace(),
+                wall_s=wall_s,
+                facts=monitor.run_facts(wall_s, realtime),
+            )
+            for corner, monitor in zip(corners, monitors, strict=True)
+        ]
+    except (GraphCollision, RecordingFailed):
+        faulted = True
+        raise
+    except GraphFault as fault:
+        faulted = True
+        seen = next((m.seen_collision for m in monitors if m.seen_collision is not None), None)
+        if seen is not None:
+            raise GraphCollision(seen) from None
+        said = what_the_nodes_say(spinner, monitors)
+        raise GraphFault(f"{fault}{said}") from None
+    except (ExternalShutdownException, KeyboardInterrupt):
+        interrupted = True
+    finally:
+        note_signals()  # a signal while stopping is kept for after: the run ends as interrupted
+        killed = children.stop(recorder.close if recorder is not None else None)
+        if executor is not None:
+            executor.shutdown()
+        beside.close()
+        for node in nodes:
+            node.destroy_node()
+        if context.ok():
+            rclpy.shutdown(context=context)
+        if faulted or killed:
+            remove_stale_shared_memory()
+    if interrupted or SIGNALLED.is_set():
+        SIGNALLED.clear()
+        raise KeyboardInterrupt
+    if recorder is not None and recorder.failure is not None:  # in closing the bag
+        raise recorder.failure
+    for outcome in outcomes:
+        outcome.facts["wall_s"] = process_age_s()
+    return outcomes
