@@ -21,7 +21,6 @@ from suspension_regen.model.controller import Controller, ControllerSettings
 from suspension_regen.model.kinds import (
     CORNERS,
     RANDOM_PROFILES,
-    ControllerMode,
     RoadProfile,
     TorsionModel,
 )
@@ -214,7 +213,7 @@ def quarter_car_parameters(config: Config) -> QuarterCarParameters:
     """
     damping_key = (
         "quarter_car.damping_n_s_per_m"
-        if config["active_controller.mode"] == ControllerMode.PASSIVE
+        if not config.has_energy_chain
         else "quarter_car.parasitic_damping_n_s_per_m"
     )
     return _from_keys(
@@ -256,7 +255,7 @@ def end_stops(config: Config) -> EndStops | None:
     """The bump stops beyond the linkage's end stops, which the plant integrates; none on the
     passive car, which has no linkage.
     """
-    if config["active_controller.mode"] == ControllerMode.PASSIVE:
+    if not config.has_energy_chain:
         return None
     compression, extension = linkage_installation(config).travel_range_m
     return EndStops(

@@ -20,7 +20,7 @@ from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.comfort import WeightedRms
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.full_car import BodyParameters
-from suspension_regen.model.kinds import RANDOM_PROFILES, ControllerMode, RoadProfile
+from suspension_regen.model.kinds import RANDOM_PROFILES, RoadProfile
 from suspension_regen.model.theory import damper_power_ceiling_w
 
 
@@ -244,7 +244,7 @@ class MetricsAccumulator:
             trace["dynamic_tire_load_n"],
             trace["body_velocity_mps"] - trace["wheel_velocity_mps"],
         )
-        if self.config["active_controller.mode"] != ControllerMode.PASSIVE:
+        if self.config.has_energy_chain:
             self.add_energy(
                 trace["bus_power_w"],
                 trace["bus_voltage_v"],
@@ -339,7 +339,7 @@ class MetricsAccumulator:
                 else None
             ),
         }
-        if config["active_controller.mode"] != ControllerMode.PASSIVE:
+        if config.has_energy_chain:
             metrics.update(self.energy_flow_metrics())
         if audit is not None:
             metrics.update(audit_metrics(audit))

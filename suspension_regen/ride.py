@@ -89,7 +89,7 @@ def compare_at(
     config: Config, speed_kmh: float, grade: str = TABLE3_GRADE, progress: Progress | None = None
 ) -> RideRow:
     """Run passive and the energy-fed ``config`` on the same road at one speed."""
-    if config["active_controller.mode"] == ControllerMode.PASSIVE:
+    if not config.has_energy_chain:
         raise ConfigError(
             "active_controller.mode: 'passive' has nothing to compare; the ride comparison needs an"
             " energy-fed mode"

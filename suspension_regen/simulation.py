@@ -49,7 +49,6 @@ from suspension_regen.model.chain import (
 )
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
-from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.progress import Progress
 from suspension_regen.trace_columns import (
     ENERGY_COLUMNS,
@@ -116,7 +115,7 @@ def simulate(
     first = road.step()
     sample = np.array(first)
     plant = build_plant(config, first.height_m)
-    with_chain = config["active_controller.mode"] != ControllerMode.PASSIVE
+    with_chain = config.has_energy_chain
     controller = build_controller(config)
     harvester = build_harvester(config)
     storage = build_storage(config)
@@ -221,7 +220,7 @@ def step_blocks(
     road = build_road(config)
     sample = road.step()
     plant = build_plant(config, sample.height_m)
-    chain = config["active_controller.mode"] != ControllerMode.PASSIVE
+    chain = config.has_energy_chain
     controller, harvester, storage = (
         build_controller(config),
         build_harvester(config),

@@ -7,7 +7,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from suspension_regen.config import Config
-from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.model.road import RoadSample
 
@@ -51,8 +50,4 @@ ENERGY_COLUMNS: tuple[str, ...] = EnergyRow._fields
 
 def trace_columns(config: Config) -> tuple[str, ...]:
     """Signals a run of this config records: the plant's, and the energy chain's unless passive."""
-    return (
-        PLANT_COLUMNS
-        if config["active_controller.mode"] == ControllerMode.PASSIVE
-        else PLANT_COLUMNS + ENERGY_COLUMNS
-    )
+    return PLANT_COLUMNS if not config.has_energy_chain else PLANT_COLUMNS + ENERGY_COLUMNS

@@ -59,7 +59,6 @@ from suspension_regen.model.kinds import (
     CORNERS,
     TRACK_WIDTH_RANGE_M,
     WHEELBASE_RANGE_M,
-    ControllerMode,
 )
 from suspension_regen.model.storage import storage_step
 from suspension_regen.simulation import BLOCK_STEPS, RunResult, simulate
@@ -328,7 +327,7 @@ def simulate_full_car(vehicle: Vehicle) -> VehicleResult:
     first = configs[0]
     dt = period_s(first)
     steps = step_count(first)
-    with_chain = [config["active_controller.mode"] != ControllerMode.PASSIVE for config in configs]
+    with_chain = [config.has_energy_chain for config in configs]
     roads = [build_road(config) for config in configs]
     samples = [np.array(road.step()) for road in roads]
     plant = FullCar(

@@ -18,6 +18,7 @@ from suspension_regen.config.params_file import (
 )
 from suspension_regen.config.rules import check_consistency
 from suspension_regen.config.schema import SCHEMA, SPECS
+from suspension_regen.model.kinds import ControllerMode
 
 HARVEST_ONLY_CAR: tuple[str, ...] = (
     "active_controller.mode=regen",
@@ -42,6 +43,12 @@ class Config:
 
     def __getitem__(self, key: str) -> Any:
         return self.values[key]
+
+    @property
+    def has_energy_chain(self) -> bool:
+        """Whether the linkage, generator and bus replace the damper (every mode but
+        ``passive``)."""
+        return bool(self.values["active_controller.mode"] != ControllerMode.PASSIVE)
 
     def to_params_file(self) -> dict[str, Any]:
         """The config as a ROS 2 params-file mapping, nested per node; ``/**/NODE`` sections match

@@ -26,10 +26,11 @@ from suspension_regen.model.energy import (
     harvester_term_names,
     with_stops,
 )
-from suspension_regen.model.kinds import ControllerMode, Drive
+from suspension_regen.model.kinds import Drive
 from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import cdr
 from suspension_regen.nodes import interfaces as ifc
+from suspension_regen.nodes.ledgers import decoded, figure
 from suspension_regen.trace_columns import ENERGY_COLUMNS
 
 PUBLISHED_ENERGY_COLUMNS = frozenset(
@@ -62,6 +63,17 @@ NOTICE_S = 1.5
 """How long a fault waits for the other nodes' own reports before stopping them."""
 
 
+_HAND_ON: dict[str, Callable[[MetricsAccumulator, list[np.ndarray]], None]] = {
+    "road": lambda metrics, columns: metrics.add_road_arrays(*columns),
+    "plant": lambda metrics, columns: metrics.add_plant(*columns),
+    "power": lambda metrics, columns: metrics.add_energy(bus_power_w=columns[0]),
+    "voltage": lambda metrics, columns: metrics.add_energy(bus_voltage_v=columns[0]),
+    "command": lambda metrics, columns: metrics.add_energy(commanded_force_n=columns[0]),
+    "force": lambda metrics, columns: metrics.add_energy(linkage_force_n=columns[0]),
+}
+"""How the values queued under each name reach the metrics."""
+
+
 @dataclass
 class NodeReport:
     """The latest ``/diagnostics`` status of one node."""
@@ -69,6 +81,11 @@ class NodeReport:
     level: int
     message: str
     values: dict[str, str]
+
+    @property
+    def numbers(self) -> dict[str, float]:
+        """Its numeric values (a finished node's ledger, the road's pace), decoded."""
+        return decoded(self.values)
 
 
 class RunMonitor:
@@ -105,10 +122,8 @@ class RunMonitor:
         self.columns: dict[str, np.ndarray] = {}
         self.keep_trace = keep_trace
         self.accumulator = MetricsAccumulator(config)
-        self.energy_chain = config["active_controller.mode"] != ControllerMode.PASSIVE
-        self._pending: dict[str, list[Any]] = {
-            name: [] for name in ("road", "plant", "power", "voltage", "command", "force")
-        }
+        self.energy_chain = config.has_energy_chain
+        self._pending: dict[str, list[Any]] = {name: [] for name in _HAND_ON}
         self._road_previous: tuple[float, float] | None = None
         self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
         self.counts = {topic.name: 0 for topic in ifc.STEP_TOPICS}
@@ -215,19 +230,7 @@ class RunMonitor:
             return
         columns = [np.array(column, dtype=float) for column in zip(*pending, strict=True)]
         pending.clear()
-        acc = self.accumulator
-        if name == "road":
-            acc.add_road_arrays(*columns)
-        elif name == "plant":
-            acc.add_plant(*columns)
-        elif name == "power":
-            acc.add_energy(bus_power_w=columns[0])
-        elif name == "voltage":
-            acc.add_energy(bus_voltage_v=columns[0])
-        elif name == "command":
-            acc.add_energy(commanded_force_n=columns[0])
-        else:
-            acc.add_energy(linkage_force_n=columns[0])
+        _HAND_ON[name](self.accumulator, columns)
 
     def _flush_all(self) -> None:
         """Flush what is still queued (the metrics are complete once every message is in)."""
@@ -465,7 +468,7 @@ class RunMonitor:
             **{name: column(name) for name in QuarterCarState._fields},
             "actuator_force_n": column("linkage_force_n"),
         }
-        if self.config["active_controller.mode"] != ControllerMode.PASSIVE:
+        if self.config.has_energy_chain:
             published = (name for name in ENERGY_COLUMNS if name in PUBLISHED_ENERGY_COLUMNS)
             trace.update({name: column(name) for name in published})
             trace["capacitor_voltage_v"] = column("capacitor_voltage_v", per_instant=True)[1:]
@@ -479,19 +482,15 @@ class RunMonitor:
         """The energy audit from the nodes' final ledgers (none in passive, or without the
         ledgers).
         """
-        if (
-            self.config["active_controller.mode"] == ControllerMode.PASSIVE
-            or not self.has_ledgers()
-            or self.shared_storage
-        ):
+        if not self.config.has_energy_chain or not self.has_ledgers() or self.shared_storage:
             return None
-        linkage = self.reports["linkage_generator"].values
-        storage = self.reports["rectifier_supercap"].values
-        plant = self.reports["quarter_car"].values
-        terms = {key: float(linkage[key]) for key in harvester_term_names()}
-        terms.update({key: float(storage[key]) for key in STORAGE_TERMS})
+        linkage = self.reports["linkage_generator"].numbers
+        storage = self.reports["rectifier_supercap"].numbers
+        plant = self.reports["quarter_car"].numbers
+        terms = {key: linkage[key] for key in harvester_term_names()}
+        terms.update({key: storage[key] for key in STORAGE_TERMS})
         mechanical_input_j, terms = with_stops(
-            float(plant["mechanical_input_j"]), terms, float(plant["end_stop_j"])
+            plant["mechanical_input_j"], terms, plant["end_stop_j"]
         )
         return EnergyAudit(
             mechanical_input_j,
@@ -499,12 +498,11 @@ class RunMonitor:
             steps=self.steps,
             engaged_steps=int(linkage["engaged_steps"]),
             end_stop_steps=int(linkage["end_stop_steps"]),
-            peak_dc_current_a=float(linkage["peak_dc_current_a"]),
-            final_capacitor_voltage_v=float(storage["final_capacitor_voltage_v"]),
-            linkage_force_square_n2_s=float(linkage.get("force_square_n2_s", "nan")),
-            bus_delivered_j=float(linkage.get("dc_energy_j", "nan"))
-            + float(linkage.get("dc_drawn_j", "nan")),
-            bus_drawn_j=float(linkage.get("dc_drawn_j", "nan")),
+            peak_dc_current_a=linkage["peak_dc_current_a"],
+            final_capacitor_voltage_v=storage["final_capacitor_voltage_v"],
+            linkage_force_square_n2_s=figure(linkage, "force_square_n2_s"),
+            bus_delivered_j=figure(linkage, "dc_energy_j") + figure(linkage, "dc_drawn_j"),
+            bus_drawn_j=figure(linkage, "dc_drawn_j"),
         )
 
     def progress(self, realtime: bool) -> tuple[float, int | None]:
@@ -513,7 +511,7 @@ class RunMonitor:
         """
         done = self.counts[ifc.CHAIN[-1].name] / self.rate_hz
         road = self.reports.get("road_profile")
-        late = int(road.values.get("late_steps", "0")) if road is not None else 0
+        late = int(road.numbers.get("late_steps", 0)) if road is not None else 0
         return done, late if realtime else None
 
     def run_facts(self, stepping_s: float, realtime: bool) -> dict[str, Any]:
@@ -526,13 +524,13 @@ class RunMonitor:
             "startup_s": self.startup_s,
         }
         if realtime:
-            road = self.reports["road_profile"].values
+            road = self.reports["road_profile"].numbers
             late = int(road["late_steps"])
             facts.update(
                 late_steps=late,
                 late_step_fraction=late / self.steps,
-                worst_lateness_ms=float(road["worst_lateness_ms"]),
-                step_latency_p99_ms=float(road["step_latency_p99_ms"]),
+                worst_lateness_ms=road["worst_lateness_ms"],
+                step_latency_p99_ms=road["step_latency_p99_ms"],
             )
         return facts
 
@@ -546,7 +544,7 @@ class RunMonitor:
         self._flush_all()
         plant = self.reports.get("quarter_car")
         times = [
-            float(plant.values[key]) if plant is not None and key in plant.values else None
+            plant.numbers[key] if plant is not None and key in plant.numbers else None
             for key in ("air_time_s", "end_stop_time_s")
         ]
         return self.accumulator.metrics(self.audit(), *times)

@@ -17,7 +17,6 @@ from suspension_regen.model.energy import (
     harvester_term_names,
     shared_bus_audit,
 )
-from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.nodes import cdr
 from suspension_regen.nodes import interfaces as ifc
 
@@ -67,22 +66,22 @@ def shared_bus_metrics(monitors: list[RunMonitor]) -> dict[str, float]:
     corner's nodes have reported their ledgers)."""
     if not all(monitor.has_ledgers() for monitor in monitors):
         return {}
-    chains = [m for m in monitors if m.config["active_controller.mode"] != ControllerMode.PASSIVE]
+    chains = [m for m in monitors if m.config.has_energy_chain]
     if not chains:
         return {}
-    linkages = [monitor.reports["linkage_generator"].values for monitor in chains]
-    plants = [monitor.reports["quarter_car"].values for monitor in chains]
-    storage = chains[0].reports["rectifier_supercap"].values
+    linkages = [monitor.reports["linkage_generator"].numbers for monitor in chains]
+    plants = [monitor.reports["quarter_car"].numbers for monitor in chains]
+    storage = chains[0].reports["rectifier_supercap"].numbers
     audit = shared_bus_audit(
-        [float(plant["mechanical_input_j"]) for plant in plants],
-        [{key: float(linkage[key]) for key in harvester_term_names()} for linkage in linkages],
-        [float(plant["end_stop_j"]) for plant in plants],
-        {key: float(storage[key]) for key in STORAGE_TERMS},
+        [plant["mechanical_input_j"] for plant in plants],
+        [{key: linkage[key] for key in harvester_term_names()} for linkage in linkages],
+        [plant["end_stop_j"] for plant in plants],
+        {key: storage[key] for key in STORAGE_TERMS},
         chains[0].steps,
         sum(int(linkage["engaged_steps"]) for linkage in linkages),
         sum(int(linkage["end_stop_steps"]) for linkage in linkages),
-        max(float(linkage["peak_dc_current_a"]) for linkage in linkages),
-        float(storage["final_capacitor_voltage_v"]),
+        max(linkage["peak_dc_current_a"] for linkage in linkages),
+        storage["final_capacitor_voltage_v"],
     )
     return {"vehicle.energy_balance_error": audit.relative_error}
 

@@ -68,6 +68,7 @@ from suspension_regen.nodes.interfaces import (
     step_of_bytes,
     time_ns_of,
 )
+from suspension_regen.nodes.ledgers import encoded
 from suspension_regen.nodes.spinning import SliceSpinner
 
 TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
@@ -519,7 +520,7 @@ class BlockNode(Node):
                 self._stalled_on = None
                 self.report(DiagnosticStatus.OK, "running again")
         self.phase = NodePhase.FINISHED
-        self.report(DiagnosticStatus.OK, "finished", self.ledger_values())
+        self.report(DiagnosticStatus.OK, "finished", encoded(self.ledger_values()))
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         """Take one step with its inputs (by topic name) and publish its outputs."""
@@ -531,10 +532,9 @@ class BlockNode(Node):
 
     # Health -----------------------------------------------------------------------------------
 
-    def ledger_values(self) -> dict[str, str]:
-        """Energy and counters this block books over a run, reported when it finishes (floats as
-        exact reprs).
-        """
+    def ledger_values(self) -> dict[str, float | int]:
+        """Energy and counters this block books over a run, reported when it finishes (its keys
+        in ``nodes.ledgers``, encoded there)."""
         return {}
 
     def health_values(self) -> dict[str, str]:
@@ -581,7 +581,7 @@ class BlockNode(Node):
             return
         if self.phase == NodePhase.FINISHED:
             if now - self._last_report > HEARTBEAT_S:
-                self.report(DiagnosticStatus.OK, "finished", self.ledger_values())
+                self.report(DiagnosticStatus.OK, "finished", encoded(self.ledger_values()))
             return
         waited = now - self._last_progress
         if waited > self.stall_timeout_s:

@@ -169,8 +169,8 @@ class FullCarNode(BlockNode):
             self.send(self.imus[corner], body_imu(time_ns, state.body_accel_mps2))
         self.send(BODY_ACCEL, body_accel(time_ns, *self.plant.body_accel.tolist()))
 
-    def ledger_values(self) -> dict[str, str]:
-        values: dict[str, str] = {}
+    def ledger_values(self) -> dict[str, float | int]:
+        values: dict[str, float | int] = {}
         plant = self.plant
         for index, corner in enumerate(CORNERS):
             ledger = {
@@ -179,7 +179,7 @@ class FullCarNode(BlockNode):
                 "end_stop_time_s": 0.0 if plant is None else plant.end_stop_time_s[index],
                 "end_stop_j": 0.0 if plant is None else plant.end_stop_j[index],
             }
-            values.update({f"{corner}.{key}": repr(float(value)) for key, value in ledger.items()})
+            values.update({f"{corner}.{key}": float(value) for key, value in ledger.items()})
         return values
 
 

@@ -15,7 +15,7 @@ from suspension_regen.blocks import build_harvester
 from suspension_regen.config import Config
 from suspension_regen.model.energy import harvester_terms
 from suspension_regen.model.harvester import Harvester
-from suspension_regen.model.kinds import ControllerMode, Drive, TorsionModel
+from suspension_regen.model.kinds import Drive, TorsionModel
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     DC_OUTPUT,
@@ -59,7 +59,7 @@ class LinkageGeneratorNode(BlockNode):
     def configure(self, config: Config) -> None:
         self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
         self.harvester = None
-        if config["active_controller.mode"] != ControllerMode.PASSIVE:
+        if config.has_energy_chain:
             self.harvester = build_harvester(config)
         self._compliant = config["linkage_generator.torsion_model"] != TorsionModel.RIGID
 
@@ -106,18 +106,18 @@ class LinkageGeneratorNode(BlockNode):
             ENERGY_POWER, energy_power(time_ns, EnergyPower(max(net, 0.0), max(-net, 0.0), net))
         )
 
-    def ledger_values(self) -> dict[str, str]:
+    def ledger_values(self) -> dict[str, float | int]:
         if self.harvester is None:
             return {}
         ledger = self.harvester.ledger
-        values = {key: repr(value) for key, value in harvester_terms(ledger).items()}
+        values: dict[str, float | int] = dict(harvester_terms(ledger))
         values.update(
-            engaged_steps=str(ledger.engaged_steps),
-            end_stop_steps=str(ledger.end_stop_steps),
-            peak_dc_current_a=repr(ledger.peak_dc_current_a),
-            force_square_n2_s=repr(ledger.force_square_n2_s),
-            dc_energy_j=repr(ledger.electrical.dc_energy_j),
-            dc_drawn_j=repr(ledger.electrical.dc_drawn_j),
+            engaged_steps=ledger.engaged_steps,
+            end_stop_steps=ledger.end_stop_steps,
+            peak_dc_current_a=ledger.peak_dc_current_a,
+            force_square_n2_s=ledger.force_square_n2_s,
+            dc_energy_j=ledger.electrical.dc_energy_j,
+            dc_drawn_j=ledger.electrical.dc_drawn_j,
         )
         return values
 

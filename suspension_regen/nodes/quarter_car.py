@@ -72,13 +72,13 @@ class QuarterCarNode(BlockNode):
         )
         self.send(BODY_IMU, body_imu(time_ns, state.body_accel_mps2))
 
-    def ledger_values(self) -> dict[str, str]:
+    def ledger_values(self) -> dict[str, float | int]:
         plant = self.plant
         return {
-            "mechanical_input_j": repr(self.mechanical_input_j),
-            "air_time_s": repr(0.0 if plant is None else plant.air_time_s),
-            "end_stop_time_s": repr(0.0 if plant is None else plant.end_stop_time_s),
-            "end_stop_j": repr(0.0 if plant is None else plant.end_stop_j),
+            "mechanical_input_j": self.mechanical_input_j,
+            "air_time_s": 0.0 if plant is None else plant.air_time_s,
+            "end_stop_time_s": 0.0 if plant is None else plant.end_stop_time_s,
+            "end_stop_j": 0.0 if plant is None else plant.end_stop_j,
         }
 
 

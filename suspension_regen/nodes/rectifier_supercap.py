@@ -107,9 +107,9 @@ class RectifierSupercapNode(BlockNode):
         self._shunting = bus.shunt_j > 0.0
         self._publish_bus(step + 1)
 
-    def ledger_values(self) -> dict[str, str]:
-        values = {key: repr(value) for key, value in storage_terms(self.storage.ledger).items()}
-        values["final_capacitor_voltage_v"] = repr(self.storage.capacitor_voltage_v)
+    def ledger_values(self) -> dict[str, float | int]:
+        values: dict[str, float | int] = dict(storage_terms(self.storage.ledger))
+        values["final_capacitor_voltage_v"] = self.storage.capacitor_voltage_v
         return values
 
     def health_values(self) -> dict[str, str]:

@@ -18,7 +18,6 @@ import yaml
 
 from suspension_regen.config import SCHEMA, Config, check_consistency, parse_params_document
 from suspension_regen.errors import BagError, ConfigError
-from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.progress import Progress
 from suspension_regen.recording.bag import METADATA_RECORD, bag_file
@@ -227,10 +226,7 @@ def _corner_metrics(path: Path, monitor: Any) -> dict[str, Any]:
         metrics: dict[str, Any] = monitor.metrics()
     except (GraphFault, KeyError) as error:
         raise BagError(f"{path}: the recording is incomplete: {error}") from None
-    if (
-        monitor.config["active_controller.mode"] != ControllerMode.PASSIVE
-        and not monitor.has_ledgers()
-    ):
+    if monitor.config.has_energy_chain and not monitor.has_ledgers():
         metrics["energy_audit"] = (
             "unavailable: the bag lacks the nodes' final /diagnostics reports (their energy"
             " ledgers)"
