@@ -193,6 +193,184 @@ def run_corners(
             )
 
 
+def _recorder(
+    record: Path | None, corners: list[Corner], body: Any, shared_bus: bool
+) -> BagWriter | None:
+    """The bag the run records in (``None`` without one), its run-info record written."""
+    if record is None:
+        return None
+    info = (
+        run_info(corners[0].config, corners[0].namespace)
+        if len(corners) == 1
+        else vehicle_run_info(corners, body, shared_bus)
+    )
+    return BagWriter(record, info)
+
+
+def _start_block_nodes(
+    nodes: list[Any],
+    children: ChildProcesses,
+    corners: list[Corner],
+    buses: list[Any],
+    params_files: list[Path],
+    realtime: bool,
+    context: Any,
+    node_names: tuple[str, ...],
+) -> None:
+    """Each corner's block nodes: composed here on its local bus (appended to ``nodes`` one by
+    one, so that each made before an interrupt is destroyed), or started as processes."""
+    for corner, bus, params_file in zip(corners, buses, params_files, strict=True):
+        if bus is not None:
+            made = len(nodes)
+            nodes.extend(
+                node_class(
+                    shared_values=corner.config.values,
+                    local_bus=bus,
+                    context=context,
+                    cli_args=node_arguments(
+                        node_class.block, params_file, corner.namespace, realtime, corner.clock
+                    ),
+                )
+                for node_class in block_node_classes()
+                if node_class.block in node_names
+            )
+            bus.attach(nodes[made])  # its resume timers on the corner's own clock
+        else:
+            children.start(params_file, corner, realtime, len(corners) > 1, node_names)
+
+
+def _start_vehicle_nodes(
+    nodes: list[Any],
+    children: ChildProcesses,
+    corners: list[Corner],
+    buses: list[Any],
+    params_files: list[Path],
+    context: Any,
+    vehicle_file: Path | None,
+    shared_bus: bool,
+) -> None:
+    """The whole vehicle's nodes under ``/vehicle``: the full car (with a body) and the shared
+    bus, composed on the corners' routed buses or started as processes."""
+    from suspension_regen.nodes.full_car import FullCarNode, RoutedBus
+    from suspension_regen.nodes.shared_bus import SharedBusNode
+
+    vehicle_nodes: list[tuple[type[BlockNode], str, Path | None]] = []
+    if vehicle_file is not None:
+        vehicle_nodes.append((FullCarNode, "full_car", vehicle_file))
+    if shared_bus:
+        vehicle_nodes.append((SharedBusNode, "shared_bus", None))
+    for node_class, module, description in vehicle_nodes:
+        if buses[0] is not None:
+            routed = RoutedBus(
+                {corner.namespace: bus for corner, bus in zip(corners, buses, strict=True)}
+            )
+            nodes.append(
+                node_class(
+                    shared_values=corners[0].config.values,
+                    local_bus=routed,
+                    context=context,
+                    cli_args=vehicle_node_arguments(params_files[0], description),
+                )
+            )
+        else:
+            children.start_vehicle_node(module, params_files[0], description)
+
+
+def _raise_on_faults(
+    monitors: list[RunMonitor],
+    nodes: list[Any],
+    recorder: BagWriter | None,
+    checking_collisions: bool,
+) -> None:
+    """A colliding graph (when ``checking_collisions``), a composed node's failure, or the
+    recorder's, raised."""
+    if checking_collisions:
+        for monitor in monitors:
+            collision = monitor.collision()
+            if collision is not None:
+                raise GraphCollision(collision)
+    for node in nodes:
+        failure = getattr(node, "failure", None)
+        if failure is not None:
+            raise failure
+    if recorder is not None:
+        recorder.flush_if_due()
+        if recorder.failure is not None:
+            raise recorder.failure
+
+
+def _start_when_ready(monitors: list[RunMonitor], began: float, now: float) -> bool:
+    """Start every corner's road once every node is ready; whether it started. A node not ready
+    after ``STARTUP_S`` is a fault naming it."""
+    waiting = [
+        waits if len(monitors) == 1 else f"{monitor.namespace}: {waits}"
+        for monitor in monitors
+        for waits in monitor.not_ready()
+    ]
+    if not waiting:
+        for monitor in monitors:
+            monitor.start()
+        return True
+    if now - began > STARTUP_S:
+        raise GraphFault(f"not ready after {STARTUP_S:g} s: {', '.join(waiting)}")
+    return False
+
+
+def _raise_on_stall(monitors: list[RunMonitor], watch: Any, now: float) -> None:
+    """A corner without progress for longer than the stall rule allows, as a fault naming the
+    node that owes the next step (or the process that stopped)."""
+    for key, monitor in enumerate(monitors):
+        stall = None if monitor.complete() else watch.stalled(key, monitor.progress_at, now)
+        if stall is not None:
+            waited_s, stopped = stall
+            culprit = monitor.stalled_node()
+            where = stopped or (culprit if len(monitors) == 1 else monitor.absolute(culprit))
+            raise GraphFault(f"node {where} stopped publishing: no progress for {waited_s:.1f} s")
+
+
+def _step_to_the_end(
+    monitors: list[RunMonitor],
+    body_watch: Any,
+    spinner: Any,
+    children: ChildProcesses,
+    nodes: list[Any],
+    recorder: BagWriter | None,
+    progress: Progress | None,
+    realtime: bool,
+) -> float:
+    """Spin the run until every topic has its messages, watching for faults, starting the roads
+    once every node is ready; returns when stepping began (``time.monotonic``)."""
+    from suspension_regen.graph.liveness import StallWatch
+
+    watch = StallWatch(children.processes)
+    gc.freeze()  # what start-up built stays: full collections no longer pause the steps
+    began = time.monotonic()
+    started_at = 0.0
+    checked_at = began
+    with noted_only(wake=spinner.end_slice):
+        while not all(monitor.complete() for monitor in monitors) or (
+            body_watch is not None and not body_watch.complete()
+        ):
+            if SIGNALLED.is_set():
+                raise KeyboardInterrupt
+            spinner.spin_slice()
+            children.check()
+            checking = time.monotonic() - checked_at >= COLLISION_CHECK_S
+            if checking:
+                checked_at = time.monotonic()
+            _raise_on_faults(monitors, nodes, recorder, checking)
+            if progress is not None:
+                done = min(monitor.progress(realtime)[0] for monitor in monitors)
+                progress.update(done, monitors[0].progress(realtime)[1])
+            now = time.monotonic()
+            if not monitors[0].started:
+                if _start_when_ready(monitors, began, now):
+                    started_at = now
+            else:
+                _raise_on_stall(monitors, watch, now)
+    return started_at
+
+
 def _run_corners(
     corners: list[Corner],
     params_files: list[Path],
@@ -215,9 +393,8 @@ def _run_corners(
     from rclpy.experimental import EventsExecutor
     from rclpy.signals import SignalHandlerOptions
 
-    from suspension_regen.graph.liveness import StallWatch
-    from suspension_regen.nodes.block_node import LocalBus
     from suspension_regen.nodes.spinning import SliceSpinner
+    from suspension_regen.nodes.transport import LocalBus
 
     clock_from = next(f"{corner.namespace}/road_profile" for corner in corners if corner.clock)
     context = rclpy.Context()
@@ -237,13 +414,7 @@ def _run_corners(
             context=context,
             signal_handler_options=SignalHandlerOptions.NO,
         )
-        if record is not None:
-            info = (
-                run_info(corners[0].config, corners[0].namespace)
-                if len(corners) == 1
-                else vehicle_run_info(corners, body, shared_bus)
-            )
-            recorder = BagWriter(record, info)
+        recorder = _recorder(record, corners, body, shared_bus)
         executor = EventsExecutor(context=context)
         monitor_node = rclpy.create_node(
             "run_monitor", namespace=monitor_namespace, context=context
@@ -276,109 +447,18 @@ def _run_corners(
             )
             executor.add_node(bridge_node)
             monitor.tap = bridge.feed
-        for corner, bus, params_file in zip(corners, buses, params_files, strict=True):
-            if bus is not None:
-                made = len(nodes)
-                nodes.extend(  # one by one: each made before an interrupt is destroyed
-                    node_class(
-                        shared_values=corner.config.values,
-                        local_bus=bus,
-                        context=context,
-                        cli_args=node_arguments(
-                            node_class.block, params_file, corner.namespace, realtime, corner.clock
-                        ),
-                    )
-                    for node_class in block_node_classes()
-                    if node_class.block in node_names
-                )
-                bus.attach(nodes[made])  # its resume timers on the corner's own clock
-            else:
-                children.start(params_file, corner, realtime, len(corners) > 1, node_names)
-        from suspension_regen.nodes.full_car import FullCarNode, RoutedBus
-        from suspension_regen.nodes.shared_bus import SharedBusNode
-
-        vehicle_nodes: list[tuple[type[BlockNode], str, Path | None]] = []
-        if vehicle_file is not None:
-            vehicle_nodes.append((FullCarNode, "full_car", vehicle_file))
-        if shared_bus:
-            vehicle_nodes.append((SharedBusNode, "shared_bus", None))
-        for node_class, module, description in vehicle_nodes:
-            if single_process:
-                routed = RoutedBus(
-                    {corner.namespace: bus for corner, bus in zip(corners, buses, strict=True)}
-                )
-                nodes.append(
-                    node_class(
-                        shared_values=corners[0].config.values,
-                        local_bus=routed,
-                        context=context,
-                        cli_args=vehicle_node_arguments(params_files[0], description),
-                    )
-                )
-            else:
-                children.start_vehicle_node(module, params_files[0], description)
+        _start_block_nodes(
+            nodes, children, corners, buses, params_files, realtime, context, node_names
+        )
+        _start_vehicle_nodes(
+            nodes, children, corners, buses, params_files, context, vehicle_file, shared_bus
+        )
         for node in nodes:
             executor.add_node(node)
         spinner = SliceSpinner(executor, monitor_node)
-        watch = StallWatch(children.processes)
-        gc.freeze()  # what start-up built stays: full collections no longer pause the steps
-        began = time.monotonic()
-        started_at = 0.0
-        checked_at = began
-        with noted_only(wake=spinner.end_slice):
-            while not all(monitor.complete() for monitor in monitors) or (
-                body_watch is not None and not body_watch.complete()
-            ):
-                if SIGNALLED.is_set():
-                    raise KeyboardInterrupt
-                spinner.spin_slice()
-                children.check()
-                if time.monotonic() - checked_at >= COLLISION_CHECK_S:
-                    checked_at = time.monotonic()
-                    for monitor in monitors:
-                        collision = monitor.collision()
-                        if collision is not None:
-                            raise GraphCollision(collision)
-                for node in nodes:
-                    failure = getattr(node, "failure", None)
-                    if failure is not None:
-                        raise failure
-                if recorder is not None:
-                    recorder.flush_if_due()
-                    if recorder.failure is not None:
-                        raise recorder.failure
-                if progress is not None:
-                    done = min(monitor.progress(realtime)[0] for monitor in monitors)
-                    progress.update(done, monitors[0].progress(realtime)[1])
-                now = time.monotonic()
-                if not monitors[0].started:
-                    waiting = [
-                        waits if len(monitors) == 1 else f"{monitor.namespace}: {waits}"
-                        for monitor in monitors
-                        for waits in monitor.not_ready()
-                    ]
-                    if not waiting:
-                        for monitor in monitors:
-                            monitor.start()
-                        started_at = now
-                    elif now - began > STARTUP_S:
-                        raise GraphFault(f"not ready after {STARTUP_S:g} s: {', '.join(waiting)}")
-                else:
-                    for key, monitor in enumerate(monitors):
-                        stall = (
-                            None
-                            if monitor.complete()
-                            else watch.stalled(key, monitor.progress_at, now)
-                        )
-                        if stall is not None:
-                            waited_s, stopped = stall
-                            culprit = monitor.stalled_node()
-                            where = stopped or (
-                                culprit if len(monitors) == 1 else monitor.absolute(culprit)
-                            )
-                            raise GraphFault(
-                                f"node {where} stopped publishing: no progress for {waited_s:.1f} s"
-                            )
+        started_at = _step_to_the_end(
+            monitors, body_watch, spinner, children, nodes, recorder, progress, realtime
+        )
         wall_s = time.monotonic() - started_at
         if body_watch is not None:
             if body_watch.gaps:

@@ -18,24 +18,18 @@ naming the topic and the node that owes it.
 from __future__ import annotations
 
 import gc
-import itertools
 import math
 import os
 import sys
 import time
-from collections import deque
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any, ClassVar, Protocol, cast
+from typing import Any, ClassVar, cast
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import (
-    FloatingPointRange,
-    IntegerRange,
     ParameterDescriptor,
-    ParameterType,
     SetParametersResult,
 )
 from rclpy.executors import ExternalShutdownException
@@ -54,7 +48,6 @@ from suspension_regen.config import (
     Value,
     check_consistency,
     check_value,
-    load_params_file,
 )
 from suspension_regen.errors import ConfigError, DivergenceError
 from suspension_regen.nodes.interfaces import (
@@ -69,87 +62,15 @@ from suspension_regen.nodes.interfaces import (
     time_ns_of,
 )
 from suspension_regen.nodes.ledgers import encoded
+from suspension_regen.nodes.node_parameters import descriptor, params_file_values, python_value
 from suspension_regen.nodes.spinning import SliceSpinner
+from suspension_regen.nodes.transport import Bus
 
 TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
 
 HEARTBEAT_S = 1.0
 REMOTE_RETRY_S = 1.0
 WATCHDOG_PERIOD_S = 0.1
-
-
-class Bus(Protocol):
-    """What a node composed in the launcher's process reads and writes its step topics through
-    (a ``LocalBus``, or a vehicle's buses seen as one)."""
-
-    def subscribe(self, topic_name: str, reader: Callable[[bytes], None]) -> None: ...
-
-    def publish(self, topic_name: str, data: bytes) -> None: ...
-
-    def drain(self) -> None: ...
-
-
-class LocalBus:
-    """Hands each step message to the readers in this process directly (a single-process graph).
-
-    rclpy has no intra-process path: a delivery through DDS costs 7-22 us here, most of a
-    step. Nodes composed in one process publish on DDS as always (for every outside reader)
-    and give the same bytes to their co-located readers through this bus instead of DDS
-    subscriptions. Deliveries are queued and handed out in order from one loop, so a node is
-    never re-entered while it steps; after ``SLICE_S`` of wall time the loop yields to the
-    executor (a periodic timer resumes it: the events executor takes no guard conditions), so
-    timers, services and signals are served.
-    """
-
-    SLICE_S = 0.02
-    RESUME_S = 5e-4
-    """How soon the executor resumes deliveries a time slice left queued."""
-
-    def __init__(self) -> None:
-        self._readers: dict[str, list[Callable[[bytes], None]]] = {}
-        self._queue: deque[tuple[Callable[[bytes], None], bytes]] = deque()
-        self._draining = False
-        self._node: Any = None
-        self._resume: Any = None
-
-    def attach(self, node: Any) -> None:
-        """Let ``node``'s executor resume the deliveries a time slice left queued: one periodic
-        timer for the run. (A one-shot timer per resume, created and destroyed by the thousand,
-        piles up in the events executor, which then stalls: seen in a vehicle's runs.)"""
-        self._node = node
-        self._resume = node.create_timer(self.RESUME_S, self._resumed)
-
-    def _resumed(self) -> None:
-        if self._queue:
-            self.drain()
-
-    def subscribe(self, topic_name: str, reader: Callable[[bytes], None]) -> None:
-        self._readers.setdefault(topic_name, []).append(reader)
-
-    def publish(self, topic_name: str, data: bytes) -> None:
-        """Queue ``data`` for every reader of the topic (:meth:`drain` hands it over)."""
-        for reader in self._readers.get(topic_name, ()):
-            self._queue.append((reader, data))
-
-    def drain(self) -> None:
-        """Deliver what is queued, for one time slice at most; a node calls it when it is done
-        stepping (and a reader's own call, from inside the loop, returns at once).
-        """
-        if self._draining:
-            return
-        self._draining = True
-        deadline = time.monotonic() + self.SLICE_S
-        queue = self._queue
-        delivered = 0
-        try:
-            while queue:
-                reader, data = queue.popleft()
-                reader(data)
-                delivered += 1
-                if delivered % 64 == 0 and time.monotonic() > deadline:
-                    break
-        finally:
-            self._draining = False
 
 
 @dataclass(frozen=True)
@@ -161,43 +82,6 @@ class Input:
     topic: Topic
     lag: int = 0
     first_step: int = 0
-
-
-def _python_value(value: Any) -> Any:
-    if isinstance(value, (list, tuple)) or type(value).__name__ == "array":
-        return [float(item) if isinstance(item, float) else item for item in value]
-    return value
-
-
-def _descriptor(spec_key: str, name: str, read_only: bool) -> ParameterDescriptor:
-    spec = SPECS[spec_key]
-    kinds = {
-        bool: ParameterType.PARAMETER_BOOL,
-        int: ParameterType.PARAMETER_INTEGER,
-        float: ParameterType.PARAMETER_DOUBLE,
-        str: ParameterType.PARAMETER_STRING,
-    }
-    arrays = {
-        float: ParameterType.PARAMETER_DOUBLE_ARRAY,
-        str: ParameterType.PARAMETER_STRING_ARRAY,
-        int: ParameterType.PARAMETER_INTEGER_ARRAY,
-    }
-    descriptor = ParameterDescriptor(
-        name=name,
-        type=arrays[spec.kind] if spec.is_list else kinds[spec.kind],
-        description=f"{spec.description}" + (f" [{spec.unit}]" if spec.unit else ""),
-        additional_constraints=spec.allowed(),
-        read_only=read_only,
-    )
-    low, high = spec.minimum, spec.maximum
-    if low is not None and high is not None and not spec.is_list:
-        if spec.kind is float:
-            descriptor.floating_point_range = [
-                FloatingPointRange(from_value=float(low), to_value=float(high))
-            ]
-        elif spec.kind is int:
-            descriptor.integer_range = [IntegerRange(from_value=int(low), to_value=int(high))]
-    return descriptor
 
 
 def require_finite(*values: float) -> None:
@@ -298,10 +182,10 @@ class BlockNode(Node):
             raw = self.declare_parameter(
                 name, spec.default, ParameterDescriptor(dynamic_typing=True)
             ).value
-            value = check_value(spec, _python_value(raw))
+            value = check_value(spec, python_value(raw))
             self.undeclare_parameter(name)
             self.declare_parameter(
-                name, value, _descriptor(key, name, key not in self.live_keys), ignore_override=True
+                name, value, descriptor(key, name, key not in self.live_keys), ignore_override=True
             )
             values[key] = value
         check_consistency(
@@ -328,7 +212,7 @@ class BlockNode(Node):
                 key = names.get(parameter.name)
                 if key is None:
                     continue
-                changes[key] = check_value(SPECS[key], _python_value(parameter.value))
+                changes[key] = check_value(SPECS[key], python_value(parameter.value))
             if changes:
                 tentative = {**self._config_values(), **self._pending_live, **changes}
                 check_consistency(tentative, available=self._known_keys())
@@ -406,7 +290,7 @@ class BlockNode(Node):
             return
         values: dict[str, Value] = {}
         for key, message in zip(keys, response.values, strict=True):
-            values[key] = check_value(SPECS[key], _python_value(parameter_value_to_python(message)))
+            values[key] = check_value(SPECS[key], python_value(parameter_value_to_python(message)))
         self._remote[node] = values
 
     def _try_configure(self) -> None:
@@ -618,17 +502,6 @@ def _readers(topic_name: str) -> tuple[str, ...]:
     return () if topic is None else topic.readers
 
 
-def _params_file_values(arguments: list[str]) -> dict[str, Value]:
-    """Every key the ``--params-file`` arguments of a node's ROS arguments set (the graph's shared
-    file, when the launcher started the node).
-    """
-    values: dict[str, Value] = {}
-    for flag, path in itertools.pairwise(arguments):
-        if flag == "--params-file":
-            values.update(load_params_file(Path(path)))
-    return values
-
-
 def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     """``main()`` of a block node: start, spin until shut down (Ctrl-C, SIGTERM), clean up, and end
     the process with its exit status.
@@ -645,7 +518,7 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     executor: Any = None
     status = 0
     try:
-        node = node_class(shared_values=_params_file_values(arguments))
+        node = node_class(shared_values=params_file_values(arguments))
         executor = EventsExecutor()
         executor.add_node(node)
         gc.freeze()  # what start-up built stays: full collections no longer pause the steps

@@ -17,31 +17,24 @@ never holds up the graph's reliable writers.
 from __future__ import annotations
 
 import argparse
-import concurrent.futures
 import contextlib
-import logging
-import os
 import queue
 import signal
 import struct
 import subprocess
 import sys
-import threading
 from collections.abc import Collection, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from suspension_regen.nodes.environment import apply_ros_environment, ros_environment
+from suspension_regen.nodes.foxglove_parameters import Listener, Parameters
+from suspension_regen.nodes.foxglove_server import OUTBOX_WATCH, server_factory, stop_servers
 
 BRIDGE_NODE = "foxglove_bridge"
 DEFAULT_PORT = 8765
-PARAMETER_TIMEOUT_S = 2.0
 REPORT_PERIOD_S = 1.0
 DISCOVERY_PERIOD_S = 0.5
-STOP_WAIT_S = 2.0
-SERVER_NICENESS = 19
-"""The server's own threads (encoding and sending to clients) run at the lowest CPU priority:
-on a machine the graph keeps busy, a watcher gets what the graph leaves."""
 TIME_EVERY_NS = 10_000_000
 """Simulated time between two of the server's time messages (100 per simulated second)."""
 STAMP = struct.Struct("<iI")
@@ -112,7 +105,7 @@ class Bridge:
         self._clock_watch: Any = None
         self.parameters = Parameters(node, self.namespace)
         servers: list[Any] = []
-        listener = _Listener(self.requests, self.parameters, servers)
+        listener = Listener(self.requests, self.parameters, servers)
         self.server = server_factory(listener)
         servers.append(self.server)
         self.errors = 0
@@ -281,264 +274,6 @@ class Bridge:
         relay.last_ns = at
         relay.relayed += 1
         relay.channel.log(data, log_time=at)
-
-
-class Parameters:
-    """Foxglove's parameter panel over the graph's nodes' own parameter services.
-
-    A parameter is named ``NODE.KEY`` with the node's full name (``/suspension/road_profile.
-    speed_kmh``). The server asks on its own thread; the calls to the nodes' services run on the
-    ROS thread (``serve``), chained on their futures, and the asking thread waits for the
-    answer. A value a node refuses keeps its old value, and the node's reason goes to the
-    client as a status message.
-    """
-
-    def __init__(self, node: Any, namespace: str) -> None:
-        self.node = node
-        self.namespace = namespace
-        self.clients: dict[str, Any] = {}
-        self.jobs: queue.SimpleQueue[tuple[Any, concurrent.futures.Future[Any]]] = (
-            queue.SimpleQueue()
-        )
-        self.types: dict[str, type] = {}
-
-    def graph_nodes(self) -> list[str]:
-        """Full names of the graph's block nodes that are up."""
-        from suspension_regen.config import NODE_NAMES
-
-        return sorted(
-            f"{space.rstrip('/')}/{name}"
-            for name, space in self.node.get_node_names_and_namespaces()
-            if space == self.namespace and name in NODE_NAMES
-        )
-
-    def client(self, full_name: str) -> Any:
-        from rclpy.parameter_client import AsyncParameterClient
-
-        if full_name not in self.clients:
-            self.clients[full_name] = AsyncParameterClient(self.node, full_name)
-        return self.clients[full_name]
-
-    def call(self, job: Any, timeout_s: float = PARAMETER_TIMEOUT_S) -> Any:
-        """Run ``job(done)`` on the ROS thread and wait for what it hands ``done``; resent once
-        (a service's first response can be lost before it matches the client)."""
-        for _ in range(2):
-            answer: concurrent.futures.Future[Any] = concurrent.futures.Future()
-            self.jobs.put((job, answer))
-            try:
-                return answer.result(timeout=timeout_s)
-            except concurrent.futures.TimeoutError:
-                continue
-        raise TimeoutError("the graph's nodes did not answer")
-
-    def serve(self) -> None:
-        """Start the jobs the server's thread queued (on the ROS thread)."""
-        while True:
-            try:
-                job, answer = self.jobs.get_nowait()
-            except queue.Empty:
-                return
-            job(answer.set_result)
-
-    def get(self, names: Sequence[str]) -> list[tuple[str, Any]]:
-        """``(name, value)`` of the named parameters, or of every parameter of the graph."""
-        from rclpy.parameter import parameter_value_to_python
-
-        wanted = set(names)
-
-        def job(done: Any) -> None:
-            nodes = self.graph_nodes()
-            found: list[tuple[str, Any]] = []
-            pending = set(nodes)
-            if not nodes:
-                done(found)
-
-            def listed(full_name: str, future: Any) -> None:
-                result = future.result()
-                keys = [
-                    key
-                    for key in result.result.names
-                    if not wanted or f"{full_name}.{key}" in wanted
-                ]
-                got = self.client(full_name).get_parameters(keys)
-                got.add_done_callback(lambda values: received(full_name, keys, values))
-
-            def received(full_name: str, keys: list[str], future: Any) -> None:
-                for key, value in zip(keys, future.result().values, strict=True):
-                    python = parameter_value_to_python(value)
-                    self.types[f"{full_name}.{key}"] = type(python)
-                    found.append((f"{full_name}.{key}", python))
-                pending.discard(full_name)
-                if not pending:
-                    done(sorted(found))
-
-            for full_name in nodes:
-                future = self.client(full_name).list_parameters()
-                future.add_done_callback(lambda f, n=full_name: listed(n, f))
-
-        return list(self.call(job))
-
-    def set(self, values: Sequence[tuple[str, Any]]) -> list[str]:
-        """Set each ``(name, value)`` through its node; returns the reasons of the refusals."""
-        from rclpy.parameter import Parameter
-
-        by_node: dict[str, list[Any]] = {}
-        for name, given in values:
-            full_name, _, key = name.partition(".")
-            whole = self.types.get(name) is int and isinstance(given, float) and given.is_integer()
-            by_node.setdefault(full_name, []).append(
-                Parameter(key, value=int(given) if whole else given)
-            )
-
-        def job(done: Any) -> None:
-            reasons: list[str] = []
-            pending = set(by_node)
-            if not pending:
-                done(reasons)
-            for full_name, parameters in by_node.items():
-
-                def answered(future: Any, full_name: str = full_name) -> None:
-                    reasons.extend(
-                        f"{full_name}: {result.reason}"
-                        for result in future.result().results
-                        if not result.successful
-                    )
-                    pending.discard(full_name)
-                    if not pending:
-                        done(reasons)
-
-                self.client(full_name).set_parameters(parameters).add_done_callback(answered)
-
-        return list(self.call(job))
-
-
-class _Listener:
-    """The server's callbacks, handed to the ROS thread through a queue."""
-
-    def __init__(
-        self,
-        requests: queue.SimpleQueue[tuple[str, int, int]],
-        parameters: Parameters | None = None,
-        server: Any = None,
-    ) -> None:
-        self.requests = requests
-        self.parameters = parameters
-        self.server = server
-
-    def on_get_parameters(
-        self, client: Any, param_names: list[str], request_id: str | None = None
-    ) -> list[Any]:
-        from foxglove.websocket import Parameter
-
-        if self.parameters is None:
-            return []
-        try:
-            return [
-                Parameter(name, value=value) for name, value in self.parameters.get(param_names)
-            ]
-        except TimeoutError:
-            return []
-
-    def on_set_parameters(
-        self, client: Any, parameters: list[Any], request_id: str | None = None
-    ) -> list[Any]:
-        from foxglove.websocket import Parameter, StatusLevel
-
-        if self.parameters is None:
-            return []
-        changes = [(parameter.name, parameter.get_value()) for parameter in parameters]
-        try:
-            reasons = self.parameters.set(changes)
-            for reason in reasons:
-                if self.server is not None:
-                    self.server[0].publish_status(reason, StatusLevel.Error)
-            now = dict(self.parameters.get([name for name, _ in changes]))
-        except TimeoutError:
-            return []
-        return [Parameter(name, value=now[name]) for name, _ in changes if name in now]
-
-    def on_subscribe(self, client: Any, channel: Any) -> None:
-        self.requests.put(("subscribe", client.id, channel.id))
-
-    def on_unsubscribe(self, client: Any, channel: Any) -> None:
-        self.requests.put(("unsubscribe", client.id, channel.id))
-
-
-def stop_servers(servers: Sequence[Any], wait_s: float = STOP_WAIT_S) -> None:
-    """Stop the servers, waiting at most ``wait_s`` for each: the SDK's ``stop`` waits for a
-    client that stopped reading (up to about 50 s here), and the graph's end must not."""
-    for server in servers:
-        stopping = threading.Thread(target=server.stop, name="foxglove-stop", daemon=True)
-        stopping.start()
-        stopping.join(wait_s)
-
-
-class OutboxWatch(logging.Handler):
-    """Counts the SDK's reports that a client's outbox is full, per client: from then on the
-    server drops that client's oldest messages (the SDK reports the event, not each message it
-    drops)."""
-
-    LOGGER = "foxglove.websocket.connected_client"
-
-    def __init__(self) -> None:
-        super().__init__(logging.INFO)
-        self.full: dict[str, int] = {}
-
-    def emit(self, record: logging.LogRecord) -> None:
-        text = record.getMessage()
-        if text.startswith("outbox for client ") and text.endswith(" full"):
-            client = text.removeprefix("outbox for client ").removesuffix(" full")
-            self.full[client] = self.full.get(client, 0) + 1
-
-
-OUTBOX_WATCH = OutboxWatch()
-
-
-def _watch_outboxes() -> None:
-    """Route the SDK's log to :data:`OUTBOX_WATCH` only (before the first server starts; the
-    SDK takes its log level once per process)."""
-    import foxglove
-
-    logger = logging.getLogger("foxglove")
-    if OUTBOX_WATCH not in logger.handlers:
-        logger.addHandler(OUTBOX_WATCH)
-        logger.propagate = False
-        logger.setLevel(logging.INFO)
-        foxglove.set_log_level("INFO")
-
-
-def server_factory(host: str, port: int, servers: list[Any]) -> Any:
-    """What starts the bridge's server (time and parameters, cdr) for a listener; each server
-    started is appended to ``servers``, which the caller stops."""
-    import foxglove
-
-    _watch_outboxes()
-
-    def start(listener: Any) -> Any:
-        before = _threads()
-        server = foxglove.start_server(
-            name="suspension_regen",
-            host=host,
-            port=port,
-            capabilities=[foxglove.Capability.Time, foxglove.Capability.Parameters],
-            server_listener=listener,
-            supported_encodings=["cdr"],
-        )
-        servers.append(server)
-        for thread_id in _threads() - before:
-            with contextlib.suppress(OSError):
-                os.setpriority(os.PRIO_PROCESS, thread_id, SERVER_NICENESS)
-        return server
-
-    return start
-
-
-def _threads() -> set[int]:
-    """Ids of this process's threads (Linux)."""
-    try:
-        return {int(name) for name in os.listdir("/proc/self/task")}
-    except OSError:
-        return set()
 
 
 @contextlib.contextmanager

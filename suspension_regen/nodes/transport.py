@@ -1,0 +1,83 @@
+"""How nodes composed in one process hand each other their step messages: the ``Bus`` they read
+and write through, and the ``LocalBus`` that delivers in order without DDS."""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from collections.abc import Callable
+from typing import Any, Protocol
+
+
+class Bus(Protocol):
+    """What a node composed in the launcher's process reads and writes its step topics through
+    (a ``LocalBus``, or a vehicle's buses seen as one)."""
+
+    def subscribe(self, topic_name: str, reader: Callable[[bytes], None]) -> None: ...
+
+    def publish(self, topic_name: str, data: bytes) -> None: ...
+
+    def drain(self) -> None: ...
+
+
+class LocalBus:
+    """Hands each step message to the readers in this process directly (a single-process graph).
+
+    rclpy has no intra-process path: a delivery through DDS costs 7-22 us here, most of a
+    step. Nodes composed in one process publish on DDS as always (for every outside reader)
+    and give the same bytes to their co-located readers through this bus instead of DDS
+    subscriptions. Deliveries are queued and handed out in order from one loop, so a node is
+    never re-entered while it steps; after ``SLICE_S`` of wall time the loop yields to the
+    executor (a periodic timer resumes it: the events executor takes no guard conditions), so
+    timers, services and signals are served.
+    """
+
+    SLICE_S = 0.02
+    RESUME_S = 5e-4
+    """How soon the executor resumes deliveries a time slice left queued."""
+
+    def __init__(self) -> None:
+        self._readers: dict[str, list[Callable[[bytes], None]]] = {}
+        self._queue: deque[tuple[Callable[[bytes], None], bytes]] = deque()
+        self._draining = False
+        self._node: Any = None
+        self._resume: Any = None
+
+    def attach(self, node: Any) -> None:
+        """Let ``node``'s executor resume the deliveries a time slice left queued: one periodic
+        timer for the run. (A one-shot timer per resume, created and destroyed by the thousand,
+        piles up in the events executor, which then stalls: seen in a vehicle's runs.)"""
+        self._node = node
+        self._resume = node.create_timer(self.RESUME_S, self._resumed)
+
+    def _resumed(self) -> None:
+        if self._queue:
+            self.drain()
+
+    def subscribe(self, topic_name: str, reader: Callable[[bytes], None]) -> None:
+        self._readers.setdefault(topic_name, []).append(reader)
+
+    def publish(self, topic_name: str, data: bytes) -> None:
+        """Queue ``data`` for every reader of the topic (:meth:`drain` hands it over)."""
+        for reader in self._readers.get(topic_name, ()):
+            self._queue.append((reader, data))
+
+    def drain(self) -> None:
+        """Deliver what is queued, for one time slice at most; a node calls it when it is done
+        stepping (and a reader's own call, from inside the loop, returns at once).
+        """
+        if self._draining:
+            return
+        self._draining = True
+        deadline = time.monotonic() + self.SLICE_S
+        queue = self._queue
+        delivered = 0
+        try:
+            while queue:
+                reader, data = queue.popleft()
+                reader(data)
+                delivered += 1
+                if delivered % 64 == 0 and time.monotonic() > deadline:
+                    break
+        finally:
+            self._draining = False
