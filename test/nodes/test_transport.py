@@ -1,0 +1,64 @@
+"""The local bus of a one-process graph: every reader gets every message in the order published,
+a reader that publishes is never re-entered, and a long queue yields after a time slice."""
+
+import time
+
+from suspension_regen.nodes.transport import LocalBus
+
+
+def test_every_reader_gets_every_message_in_order():
+    bus = LocalBus()
+    first: list[bytes] = []
+    second: list[bytes] = []
+    bus.subscribe("a", first.append)
+    bus.subscribe("a", second.append)
+    bus.subscribe("b", second.append)
+    for data in (b"1", b"2"):
+        bus.publish("a", data)
+    bus.publish("b", b"3")
+    bus.publish("nobody", b"4")
+    bus.drain()
+    assert first == [b"1", b"2"]
+    assert second == [b"1", b"2", b"3"]
+
+
+def test_a_reader_that_publishes_is_not_re_entered_and_order_is_kept():
+    bus = LocalBus()
+    seen: list[tuple[str, bytes]] = []
+    depth = [0]
+
+    def relay(data):
+        depth[0] += 1
+        assert depth[0] == 1, "re-entered"
+        seen.append(("relay", data))
+        if data == b"x":
+            bus.publish("out", b"y")
+            bus.drain()  # from inside the loop: returns at once
+        depth[0] -= 1
+
+    bus.subscribe("in", relay)
+    bus.subscribe("out", lambda data: seen.append(("out", data)))
+    bus.publish("in", b"x")
+    bus.publish("in", b"z")
+    bus.drain()
+    assert seen == [("relay", b"x"), ("relay", b"z"), ("out", b"y")]
+
+
+def test_a_long_queue_yields_after_its_time_slice():
+    bus = LocalBus()
+    delivered: list[bytes] = []
+
+    def slow(data):
+        time.sleep(0.001)
+        delivered.append(data)
+
+    bus.subscribe("t", slow)
+    for index in range(1000):
+        bus.publish("t", index.to_bytes(2, "little"))
+    started = time.monotonic()
+    bus.drain()
+    assert time.monotonic() - started < 0.5
+    assert 0 < len(delivered) < 1000
+    while len(delivered) < 1000:
+        bus.drain()
+    assert [int.from_bytes(d, "little") for d in delivered] == list(range(1000))
