@@ -343,19 +343,27 @@ class MetricsAccumulator:
             metrics.update(self.energy_flow_metrics())
         if audit is not None:
             metrics.update(audit_metrics(audit))
-            duration_s = self.steps / self.rate_hz
-            if math.isfinite(audit.linkage_force_square_n2_s):
-                metrics["rms_linkage_force_n"] = math.sqrt(
-                    audit.linkage_force_square_n2_s / duration_s
-                )
-            if math.isfinite(audit.bus_delivered_j) and math.isfinite(audit.bus_drawn_j):
-                metrics["harvested_energy_j"] = audit.bus_delivered_j
-                metrics["actuation_energy_j"] = audit.bus_drawn_j
-                metrics["net_energy_j"] = audit.bus_delivered_j - audit.bus_drawn_j
-                metrics["mean_harvested_power_w"] = audit.bus_delivered_j / duration_s
-            if end_stop_time_s is not None:
-                metrics["linkage_end_stop_fraction"] = end_stop_time_s / (self.steps / self.rate_hz)
+            metrics.update(_exact_figures(audit, self.steps / self.rate_hz, end_stop_time_s))
         return metrics
+
+
+def _exact_figures(
+    audit: EnergyAudit, duration_s: float, end_stop_time_s: float | None
+) -> dict[str, float]:
+    """The figures the ledgers give exactly where the steps' own only approximate them: the RMS
+    linkage force within each step, the bus energies of each current-loop period, the time at
+    the end stops (each where the ledgers hold it)."""
+    figures: dict[str, float] = {}
+    if math.isfinite(audit.linkage_force_square_n2_s):
+        figures["rms_linkage_force_n"] = math.sqrt(audit.linkage_force_square_n2_s / duration_s)
+    if math.isfinite(audit.bus_delivered_j) and math.isfinite(audit.bus_drawn_j):
+        figures["harvested_energy_j"] = audit.bus_delivered_j
+        figures["actuation_energy_j"] = audit.bus_drawn_j
+        figures["net_energy_j"] = audit.bus_delivered_j - audit.bus_drawn_j
+        figures["mean_harvested_power_w"] = audit.bus_delivered_j / duration_s
+    if end_stop_time_s is not None:
+        figures["linkage_end_stop_fraction"] = end_stop_time_s / duration_s
+    return figures
 
 
 def audit_metrics(audit: EnergyAudit) -> dict[str, Any]:

@@ -126,44 +126,17 @@ def simulate(
     record = np.zeros(4)
     steps = step_count(config)
     done = 0
-
-    def run(count: int) -> int:
-        return int(
-            run_steps(
-                count,
-                sample,
-                road.state,
-                road.kernel_arrays,
-                plant.state,
-                plant.kernel_arrays,
-                with_chain,
-                controller.state,
-                controller.kernel_params,
-                harvester.state,
-                harvester.kernel_params,
-                harvester.generator.current_state,
-                harvester.ledger.electrical.values,
-                harvester.generator.kernel_params,
-                storage.state,
-                storage.kernel_params,
-                record,
-                done,
-                table,
-            )
-        )
-
+    blocks = (road, plant, controller, harvester, storage)
     with compile_lock():  # the loop and every step it calls compile, or load, at its first call
-        run(0)
+        run_steps(0, *_loop_arguments(sample, with_chain, blocks, record, done, table))
     while done < steps:
         count = min(BLOCK_STEPS, steps - done)
         road.reserve(count)
         try:
-            ran = run(count)
+            arguments = _loop_arguments(sample, with_chain, blocks, record, done, table)
+            ran = int(run_steps(count, *arguments))
         except (ArithmeticError, ValueError) as error:
-            raise DivergenceError(
-                f"step {int(record[0])}: the {_BLOCK_NAMES[int(record[1])]} block failed"
-                f" ({error.__class__.__name__}: {error}); the run diverged"
-            ) from None
+            raise _failed(record, error) from None
         if record[3]:
             raise DivergenceError(
                 f"step {done + ran}: the {_diverged_block(table[ran, : len(columns)])} block's"
@@ -197,6 +170,49 @@ def simulate(
         trace={name: trace_table[:, column] for column, name in enumerate(columns)},
         metrics=accumulator.metrics(audit, plant.air_time_s, plant.end_stop_time_s),
         audit=audit,
+    )
+
+
+def _loop_arguments(
+    sample: np.ndarray,
+    with_chain: bool,
+    blocks: tuple[Any, ...],
+    record: np.ndarray,
+    done: int,
+    table: np.ndarray,
+) -> tuple[Any, ...]:
+    """The compiled loop's arguments after its count of steps: the blocks' arrays read afresh
+    for each block of steps (a random road lays itself further ahead into new arrays), the
+    loop's record, the first step and the table."""
+    road, plant, controller, harvester, storage = blocks
+    return (
+        sample,
+        road.state,
+        road.kernel_arrays,
+        plant.state,
+        plant.kernel_arrays,
+        with_chain,
+        controller.state,
+        controller.kernel_params,
+        harvester.state,
+        harvester.kernel_params,
+        harvester.generator.current_state,
+        harvester.ledger.electrical.values,
+        harvester.generator.kernel_params,
+        storage.state,
+        storage.kernel_params,
+        record,
+        done,
+        table,
+    )
+
+
+def _failed(record: np.ndarray, error: Exception) -> DivergenceError:
+    """The divergence a block's exception inside the compiled loop means, naming its step and
+    block (the loop's ``record``)."""
+    return DivergenceError(
+        f"step {int(record[0])}: the {_BLOCK_NAMES[int(record[1])]} block failed"
+        f" ({error.__class__.__name__}: {error}); the run diverged"
     )
 
 

@@ -233,42 +233,12 @@ def load_vehicle(
             " overrides, or {})"
         )
     base = _corner_config_path(where, section.get("corner_config", "default.yaml"))
-    resolved: dict[str, Config] = {}
-    for name in CORNERS:
-        own = corners[name] or {}
-        if not isinstance(own, dict):
-            raise ConfigError(f"vehicle.corners.{name}: give a mapping of KEY: VALUE overrides")
-        road_keys = sorted(key for key in own if str(key).startswith("road_profile."))
-        if road_keys:
-            raise ConfigError(
-                f"vehicle.corners.{name}.{road_keys[0]}: the road is the vehicle's; set it in"
-                " the corner config or with --set for every corner"
-            )
-        bus_keys = sorted(key for key in own if str(key).startswith("rectifier_supercap."))
-        if shared_bus and bus_keys:
-            raise ConfigError(
-                f"vehicle.corners.{name}.{bus_keys[0]}: the shared bus is the corner config's;"
-                " set it there or with --set"
-            )
-        if body is not None and "quarter_car.body_mass_kg" in own:
-            raise ConfigError(
-                f"vehicle.corners.{name}.quarter_car.body_mass_kg: with a body, each corner"
-                " carries its share of vehicle.body.mass_kg; move the centre of mass"
-                " (cg_behind_front_axle_m) instead"
-            )
-        corner_overrides = [f"{key}={_yaml_value(value)}" for key, value in own.items()]
-        if body is not None:
-            share = float(body.static_share_kg[CORNERS.index(name)])
-            corner_overrides.append(f"quarter_car.body_mass_kg={share!r}")
-        wheel = [
-            f"road_profile.wheel={name}",
-            f"road_profile.wheelbase_m={wheelbase!r}",
-            f"road_profile.track_width_m={track!r}",
-        ]
-        try:
-            resolved[name] = resolve(base, [*overrides, *corner_overrides, *wheel], duration_s)
-        except ConfigError as error:
-            raise ConfigError(f"vehicle.corners.{name}: {error}") from None
+    resolved = {
+        name: _corner(
+            name, corners[name], base, overrides, duration_s, (wheelbase, track), body, shared_bus
+        )
+        for name in CORNERS
+    }
     road = resolved[CORNERS[0]]
     if road["road_profile.profile"] != "iso8608":
         raise ConfigError(
@@ -276,6 +246,55 @@ def load_vehicle(
             " iso8608 road (its two tracks)"
         )
     return Vehicle(wheelbase, track, resolved, body, shared_bus)
+
+
+def _corner(
+    name: str,
+    own: Any,
+    base: Path,
+    overrides: list[str],
+    duration_s: float | None,
+    axles_m: tuple[float, float],
+    body: Any,
+    shared_bus: bool,
+) -> Config:
+    """One corner's config: the corner config, the run's overrides, the corner's own (no road
+    keys, no bus keys on a shared bus, no body mass with a body) and its wheel's place."""
+    own = own or {}
+    if not isinstance(own, dict):
+        raise ConfigError(f"vehicle.corners.{name}: give a mapping of KEY: VALUE overrides")
+    road_keys = sorted(key for key in own if str(key).startswith("road_profile."))
+    if road_keys:
+        raise ConfigError(
+            f"vehicle.corners.{name}.{road_keys[0]}: the road is the vehicle's; set it in"
+            " the corner config or with --set for every corner"
+        )
+    bus_keys = sorted(key for key in own if str(key).startswith("rectifier_supercap."))
+    if shared_bus and bus_keys:
+        raise ConfigError(
+            f"vehicle.corners.{name}.{bus_keys[0]}: the shared bus is the corner config's;"
+            " set it there or with --set"
+        )
+    if body is not None and "quarter_car.body_mass_kg" in own:
+        raise ConfigError(
+            f"vehicle.corners.{name}.quarter_car.body_mass_kg: with a body, each corner"
+            " carries its share of vehicle.body.mass_kg; move the centre of mass"
+            " (cg_behind_front_axle_m) instead"
+        )
+    corner_overrides = [f"{key}={_yaml_value(value)}" for key, value in own.items()]
+    if body is not None:
+        share = float(body.static_share_kg[CORNERS.index(name)])
+        corner_overrides.append(f"quarter_car.body_mass_kg={share!r}")
+    wheelbase, track = axles_m
+    wheel = [
+        f"road_profile.wheel={name}",
+        f"road_profile.wheelbase_m={wheelbase!r}",
+        f"road_profile.track_width_m={track!r}",
+    ]
+    try:
+        return resolve(base, [*overrides, *corner_overrides, *wheel], duration_s)
+    except ConfigError as error:
+        raise ConfigError(f"vehicle.corners.{name}: {error}") from None
 
 
 def _yaml_value(value: Any) -> str:
@@ -315,6 +334,156 @@ def simulate_vehicle(vehicle: Vehicle) -> VehicleResult:
     return VehicleResult(runs, vehicle_metrics({name: run.metrics for name, run in runs.items()}))
 
 
+class _FullCarRun:
+    """The full car and its corners' chains as ``simulate_full_car`` steps them: the blocks,
+    the tables of one block of steps per corner, and the body's accelerations."""
+
+    def __init__(self, vehicle: Vehicle) -> None:
+        assert vehicle.body is not None
+        self.configs = [vehicle.corners[name] for name in CORNERS]
+        first = self.configs[0]
+        self.dt = period_s(first)
+        self.steps = step_count(first)
+        self.with_chain = [config.has_energy_chain for config in self.configs]
+        self.roads = [build_road(config) for config in self.configs]
+        self.samples = [np.array(road.step()) for road in self.roads]
+        self.plant = FullCar(
+            vehicle.body,
+            [quarter_car_parameters(config) for config in self.configs],
+            [end_stops(config) for config in self.configs],
+            self.dt,
+            np.array([sample[2] for sample in self.samples]),
+        )
+        self.shared = build_storage(first) if vehicle.shared_bus else None
+        self.chains = [
+            (
+                build_controller(config),
+                build_harvester(config),
+                build_storage(config) if self.shared is None else self.shared,
+            )
+            for config in self.configs
+        ]
+        self.accumulators = [MetricsAccumulator(config) for config in self.configs]
+        self.ride = BodyRide(vehicle.body, float(first["sim.rate_hz"]))
+        width = len(PLANT_COLUMNS) + len(ENERGY_COLUMNS)
+        self.tables = [np.zeros((BLOCK_STEPS, width)) for _ in CORNERS]
+        self.body_accel = np.zeros((BLOCK_STEPS, 3))
+        self.records = [np.zeros(4) for _ in CORNERS]
+        self.harvest = np.zeros(OUTPUT_SLOTS)
+        self.bus = np.zeros(8)
+        self.forces = np.zeros(len(CORNERS))
+
+    def step(self, index: int, step: int) -> None:
+        """One exchange step, into row ``index`` of the tables: the roads ahead, the corners
+        observed, each corner's chain, the shared bus, the plant advanced."""
+        upcoming = [np.array(road.step()) for road in self.roads]
+        heights = np.array([sample[2] for sample in self.samples])
+        states = self.plant.observe(heights)
+        self.body_accel[index] = self.plant.body_accel
+        charge_c = square_a2s = 0.0
+        for corner, (controller, harvester, storage) in enumerate(self.chains):
+            energy = self.tables[corner][index][len(PLANT_COLUMNS) :]
+            self.forces[corner] = 0.0
+            if not self.with_chain[corner]:
+                continue
+            blocks = (
+                controller.state,
+                controller.kernel_params,
+                harvester.state,
+                harvester.kernel_params,
+                harvester.generator.current_state,
+                harvester.ledger.electrical.values,
+                harvester.generator.kernel_params,
+                storage.state,
+                storage.kernel_params,
+                states[corner],
+                self.harvest,
+            )
+            if self.shared is None:
+                self.forces[corner] = corner_chain_step(
+                    *blocks, self.bus, energy, self.dt, self.records[corner]
+                )
+            else:
+                self.forces[corner] = corner_linkage_step(
+                    *blocks, energy, self.dt, self.records[corner]
+                )
+                charge_c += self.harvest[9]
+                square_a2s += self.harvest[10]
+        if self.shared is not None:
+            bus = self.bus
+            storage_step(self.shared.state, self.shared.kernel_params, charge_c, square_a2s, bus)
+            for corner in range(len(CORNERS)):
+                if self.with_chain[corner]:
+                    energy = self.tables[corner][index][len(PLANT_COLUMNS) :]
+                    energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
+        works = self.plant.advance(
+            heights, np.array([sample[2] for sample in upcoming]), self.forces
+        )
+        for corner in range(len(CORNERS)):
+            row = self.tables[corner][index]
+            row[:4] = self.samples[corner]
+            row[4:13] = states[corner]
+            row[13], row[14] = self.forces[corner], works[corner]
+            self.records[corner][MECHANICAL_INPUT_J] -= works[corner]
+            if not math.isfinite(float(np.sum(row))):
+                raise DivergenceError(
+                    f"step {step}: the {CORNERS[corner]} corner's state is no"
+                    " longer finite; the run diverged"
+                )
+        self.samples = upcoming
+
+    def add_block(self, count: int) -> None:
+        """The first ``count`` rows of the tables into each corner's metrics and the body's."""
+        for corner, config in enumerate(self.configs):
+            columns = trace_columns(config)
+            block = self.tables[corner][:count]
+            self.accumulators[corner].add_trace(
+                {name: block[:, column] for column, name in enumerate(columns)}
+            )
+        self.ride.add(self.body_accel[:count])
+
+    def metrics(self) -> dict[str, Any]:
+        """Each corner's metrics, the vehicle's totals, the shared bus's audit, the body's ride."""
+        plant, shared, steps = self.plant, self.shared, self.steps
+        corner_metrics: dict[str, dict[str, Any]] = {}
+        for corner, name in enumerate(CORNERS):
+            _, harvester, storage = self.chains[corner]
+            audit = (
+                None
+                if shared is not None
+                else energy_audit(
+                    float(self.records[corner][MECHANICAL_INPUT_J]),
+                    harvester.ledger,
+                    storage.ledger,
+                    steps,
+                    storage.capacitor_voltage_v,
+                    float(plant.end_stop_j[corner]),
+                )
+                if self.with_chain[corner]
+                else None
+            )
+            corner_metrics[name] = self.accumulators[corner].metrics(
+                audit, float(plant.air_time_s[corner]), float(plant.end_stop_time_s[corner])
+            )
+        metrics = vehicle_metrics(corner_metrics)
+        if shared is not None:
+            ledgers = [self.chains[corner][1].ledger for corner in range(len(CORNERS))]
+            vehicle_audit = shared_bus_audit(
+                [float(record[MECHANICAL_INPUT_J]) for record in self.records],
+                [harvester_terms(ledger) for ledger in ledgers],
+                [float(value) for value in plant.end_stop_j],
+                storage_terms(shared.ledger),
+                steps,
+                sum(ledger.engaged_steps for ledger in ledgers),
+                sum(ledger.end_stop_steps for ledger in ledgers),
+                max(ledger.peak_dc_current_a for ledger in ledgers),
+                shared.capacitor_voltage_v,
+            )
+            metrics["vehicle.energy_balance_error"] = vehicle_audit.relative_error
+        metrics.update(self.ride.metrics())
+        return metrics
+
+
 def simulate_full_car(vehicle: Vehicle) -> VehicleResult:
     """The full car (``model.full_car``) with each corner's energy chain, in the graph's exchange
     order (``simulation``): the roads' samples now and one step ahead, the plant's corners
@@ -322,139 +491,16 @@ def simulate_full_car(vehicle: Vehicle) -> VehicleResult:
     composition) turning its corner's state into its force, the plant advanced under the four
     forces. Returns each corner's metrics, as ``simulate`` computes them from the corner's signals
     and ledgers, the vehicle's totals, and the body's ride (``BODY_METRICS``)."""
-    assert vehicle.body is not None
-    configs = [vehicle.corners[name] for name in CORNERS]
-    first = configs[0]
-    dt = period_s(first)
-    steps = step_count(first)
-    with_chain = [config.has_energy_chain for config in configs]
-    roads = [build_road(config) for config in configs]
-    samples = [np.array(road.step()) for road in roads]
-    plant = FullCar(
-        vehicle.body,
-        [quarter_car_parameters(config) for config in configs],
-        [end_stops(config) for config in configs],
-        dt,
-        np.array([sample[2] for sample in samples]),
-    )
-    shared = build_storage(first) if vehicle.shared_bus else None
-    chains = [
-        (
-            build_controller(config),
-            build_harvester(config),
-            build_storage(config) if shared is None else shared,
-        )
-        for config in configs
-    ]
-    accumulators = [MetricsAccumulator(config) for config in configs]
-    ride = BodyRide(vehicle.body, float(first["sim.rate_hz"]))
-    width = len(PLANT_COLUMNS) + len(ENERGY_COLUMNS)
-    tables = [np.zeros((BLOCK_STEPS, width)) for _ in CORNERS]
-    body_accel = np.zeros((BLOCK_STEPS, 3))
-    records = [np.zeros(4) for _ in CORNERS]
-    harvest = np.zeros(OUTPUT_SLOTS)
-    bus = np.zeros(8)
-    forces = np.zeros(len(CORNERS))
+    run = _FullCarRun(vehicle)
     done = 0
     with compile_lock():
-        while done < steps:
-            count = min(BLOCK_STEPS, steps - done)
+        while done < run.steps:
+            count = min(BLOCK_STEPS, run.steps - done)
             for index in range(count):
-                upcoming = [np.array(road.step()) for road in roads]
-                heights = np.array([sample[2] for sample in samples])
-                states = plant.observe(heights)
-                body_accel[index] = plant.body_accel
-                charge_c = square_a2s = 0.0
-                for corner, (controller, harvester, storage) in enumerate(chains):
-                    energy = tables[corner][index][len(PLANT_COLUMNS) :]
-                    forces[corner] = 0.0
-                    if not with_chain[corner]:
-                        continue
-                    blocks = (
-                        controller.state,
-                        controller.kernel_params,
-                        harvester.state,
-                        harvester.kernel_params,
-                        harvester.generator.current_state,
-                        harvester.ledger.electrical.values,
-                        harvester.generator.kernel_params,
-                        storage.state,
-                        storage.kernel_params,
-                        states[corner],
-                        harvest,
-                    )
-                    if shared is None:
-                        forces[corner] = corner_chain_step(
-                            *blocks, bus, energy, dt, records[corner]
-                        )
-                    else:
-                        forces[corner] = corner_linkage_step(*blocks, energy, dt, records[corner])
-                        charge_c += harvest[9]
-                        square_a2s += harvest[10]
-                if shared is not None:
-                    storage_step(shared.state, shared.kernel_params, charge_c, square_a2s, bus)
-                    for corner in range(len(CORNERS)):
-                        if with_chain[corner]:
-                            energy = tables[corner][index][len(PLANT_COLUMNS) :]
-                            energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
-                works = plant.advance(heights, np.array([sample[2] for sample in upcoming]), forces)
-                for corner in range(len(CORNERS)):
-                    row = tables[corner][index]
-                    row[:4] = samples[corner]
-                    row[4:13] = states[corner]
-                    row[13], row[14] = forces[corner], works[corner]
-                    records[corner][MECHANICAL_INPUT_J] -= works[corner]
-                    if not math.isfinite(float(np.sum(row))):
-                        raise DivergenceError(
-                            f"step {done + index}: the {CORNERS[corner]} corner's state is no"
-                            " longer finite; the run diverged"
-                        )
-                samples = upcoming
-            for corner, config in enumerate(configs):
-                columns = trace_columns(config)
-                block = tables[corner][:count]
-                accumulators[corner].add_trace(
-                    {name: block[:, column] for column, name in enumerate(columns)}
-                )
-            ride.add(body_accel[:count])
+                run.step(index, done + index)
+            run.add_block(count)
             done += count
-    corner_metrics: dict[str, dict[str, Any]] = {}
-    for corner, name in enumerate(CORNERS):
-        _, harvester, storage = chains[corner]
-        audit = (
-            None
-            if shared is not None
-            else energy_audit(
-                float(records[corner][MECHANICAL_INPUT_J]),
-                harvester.ledger,
-                storage.ledger,
-                steps,
-                storage.capacitor_voltage_v,
-                float(plant.end_stop_j[corner]),
-            )
-            if with_chain[corner]
-            else None
-        )
-        corner_metrics[name] = accumulators[corner].metrics(
-            audit, float(plant.air_time_s[corner]), float(plant.end_stop_time_s[corner])
-        )
-    metrics = vehicle_metrics(corner_metrics)
-    if shared is not None:
-        ledgers = [chains[corner][1].ledger for corner in range(len(CORNERS))]
-        vehicle_audit = shared_bus_audit(
-            [float(record[MECHANICAL_INPUT_J]) for record in records],
-            [harvester_terms(ledger) for ledger in ledgers],
-            [float(value) for value in plant.end_stop_j],
-            storage_terms(shared.ledger),
-            steps,
-            sum(ledger.engaged_steps for ledger in ledgers),
-            sum(ledger.end_stop_steps for ledger in ledgers),
-            max(ledger.peak_dc_current_a for ledger in ledgers),
-            shared.capacitor_voltage_v,
-        )
-        metrics["vehicle.energy_balance_error"] = vehicle_audit.relative_error
-    metrics.update(ride.metrics())
-    return VehicleResult({}, metrics)
+    return VehicleResult({}, run.metrics())
 
 
 def vehicle_metrics(corner_metrics: dict[str, dict[str, Any]]) -> dict[str, Any]:

@@ -165,10 +165,15 @@ class RunMonitor:
         self.startup_s = math.nan
         self._start_future: Any = None
         self.subscriptions: list[Any] = []
-        if node is None:
-            return
+        if node is not None:
+            self._subscribe(node, local_bus)
+
+    def _subscribe(self, node: Any, local_bus: Any) -> None:
+        """Take the watched topics (from the local bus of a one-process run, else from DDS), make
+        the road's start client, and record the topics."""
         from std_srvs.srv import Trigger
 
+        recorder = self.recorder
         if local_bus is not None:
             for topic in self.watched:
                 local_bus.subscribe(topic.name, self._receiver(topic))

@@ -371,6 +371,29 @@ def _step_to_the_end(
     return started_at
 
 
+def _serve_foxglove(
+    beside: contextlib.ExitStack, context: Any, executor: Any, port: int, monitors: list[RunMonitor]
+) -> None:
+    """Serve the one corner's topics to Foxglove from this process, fed by its run monitor."""
+    from suspension_regen.nodes.foxglove_bridge import embedded_bridge
+
+    (monitor,) = monitors
+    fed = [monitor.absolute(topic.name) for topic in monitor.watched]
+    bridge_node, bridge = beside.enter_context(
+        embedded_bridge(context, port, monitor.namespace, fed)
+    )
+    executor.add_node(bridge_node)
+    monitor.tap = bridge.feed
+
+
+def _body_ride(body_watch: BodyWatch) -> dict[str, float]:
+    """The body's ride from what the run monitor took of ``/vehicle/body``, every step of it."""
+    if body_watch.gaps:
+        raise GraphFault(f"messages were lost on the way to the run monitor: {body_watch.gaps[0]}")
+    body_watch.flush()
+    return body_watch.ride.metrics()
+
+
 def _run_corners(
     corners: list[Corner],
     params_files: list[Path],
@@ -438,15 +461,7 @@ def _run_corners(
         if body is not None:
             body_watch = BodyWatch(monitor_node, body, corners[0].config, recorder)
         if foxglove_port is not None:
-            from suspension_regen.nodes.foxglove_bridge import embedded_bridge
-
-            (monitor,) = monitors
-            fed = [monitor.absolute(topic.name) for topic in monitor.watched]
-            bridge_node, bridge = beside.enter_context(
-                embedded_bridge(context, foxglove_port, monitor.namespace, fed)
-            )
-            executor.add_node(bridge_node)
-            monitor.tap = bridge.feed
+            _serve_foxglove(beside, context, executor, foxglove_port, monitors)
         _start_block_nodes(
             nodes, children, corners, buses, params_files, realtime, context, node_names
         )
@@ -461,12 +476,7 @@ def _run_corners(
         )
         wall_s = time.monotonic() - started_at
         if body_watch is not None:
-            if body_watch.gaps:
-                raise GraphFault(
-                    f"messages were lost on the way to the run monitor: {body_watch.gaps[0]}"
-                )
-            body_watch.flush()
-            vehicle_metrics.update(body_watch.ride.metrics())
+            vehicle_metrics.update(_body_ride(body_watch))
         if shared_bus:
             vehicle_metrics.update(shared_bus_metrics(monitors))
         outcomes = [
