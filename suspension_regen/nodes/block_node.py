@@ -32,6 +32,7 @@ from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
 )
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -64,7 +65,7 @@ from suspension_regen.nodes.interfaces import (
 from suspension_regen.nodes.ledgers import encoded
 from suspension_regen.nodes.node_parameters import descriptor, params_file_values, python_value
 from suspension_regen.nodes.spinning import SliceSpinner
-from suspension_regen.nodes.transport import Bus
+from suspension_regen.nodes.transport import Bus, HeldWriter
 
 TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
 
@@ -234,11 +235,22 @@ class BlockNode(Node):
     # Start-up ---------------------------------------------------------------------------------
 
     def publisher(self, topic: Topic) -> Any:
-        """Create (once) the publisher of one of this node's topics."""
+        """Create (once) the publisher of one of this node's topics; composed on a local bus, a
+        writer that publishes on DDS only once an outside reader matches (``HeldWriter``)."""
         if topic.name not in self._step_publishers:
-            self._step_publishers[topic.name] = self.create_publisher(
-                topic.type, topic.name, STEP_QOS
-            )
+            if self.local_bus is None:
+                self._step_publishers[topic.name] = self.create_publisher(
+                    topic.type, topic.name, STEP_QOS
+                )
+            else:
+                held = HeldWriter(STEP_QOS.depth)
+                held.publisher = self.create_publisher(
+                    topic.type,
+                    topic.name,
+                    STEP_QOS,
+                    event_callbacks=PublisherEventCallbacks(matched=held.matched),
+                )
+                self._step_publishers[topic.name] = held
         return self._step_publishers[topic.name]
 
     def time_ns(self, step: int) -> int:

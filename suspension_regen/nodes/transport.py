@@ -81,3 +81,39 @@ class LocalBus:
                     break
         finally:
             self._draining = False
+
+
+class HeldWriter:
+    """A step topic's DDS writer in a one-process graph, written to only once an outside reader
+    has matched it.
+
+    The graph's own readers take the topic from the ``LocalBus``, so until another stack
+    subscribes a DDS publication reaches nobody and only costs the step its time. Meanwhile the
+    writer keeps the last ``depth`` messages itself, as the writer's transient-local history
+    would, and publishes them, in order, when the first reader matches: that reader gets what the
+    topic's QoS promises a late joiner, and every reader after it is served by DDS as before.
+    """
+
+    def __init__(self, depth: int) -> None:
+        self.publisher: Any = None
+        self.open = False
+        self._held: deque[bytes] = deque(maxlen=depth)
+
+    def publish(self, data: bytes) -> None:
+        """Publish ``data`` on DDS once a reader has matched; until then keep it."""
+        if self.open:
+            self.publisher.publish(data)
+        else:
+            self._held.append(data)
+
+    def matched(self, info: Any) -> None:
+        """The writer's matched event: on the first reader, publish what was kept and open."""
+        if self.open or info.current_count <= 0:
+            return
+        while self._held:
+            self.publisher.publish(self._held.popleft())
+        self.open = True
+
+    def get_subscription_count(self) -> int:
+        """The DDS readers matched (the graph's own, on the local bus, are not among them)."""
+        return int(self.publisher.get_subscription_count())

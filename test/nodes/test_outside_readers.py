@@ -69,13 +69,15 @@ def test_ten_outside_readers_one_never_spinning_change_nothing_and_raise_no_faul
         readers.wait()
 
 
-def test_a_late_joining_reader_gets_the_history_the_qos_promises(ros_node):
+@pytest.mark.parametrize("mode", [[], ["--single-process"]], ids=["multi", "single"])
+def test_a_late_joining_reader_gets_the_history_the_qos_promises(ros_node, mode):
     """A reader with the topics' own QoS joins a real-time drive after it has stepped: it is
     handed every step from the first (fewer than the writers' 1000 kept), in order, and then
-    the live ones."""
+    the live ones. In one process the writers publish on DDS only once a reader matches, having
+    kept the history meanwhile (``nodes.transport.HeldWriter``)."""
     node, executor = ros_node
     process = subprocess.Popen(
-        run_command("--duration", "8", "--realtime", "--set", "sim.rate_hz=100.0"),
+        run_command("--duration", "8", "--realtime", "--set", "sim.rate_hz=100.0", *mode),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,

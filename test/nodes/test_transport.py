@@ -3,7 +3,7 @@ a reader that publishes is never re-entered, and a long queue yields after a tim
 
 import time
 
-from suspension_regen.nodes.transport import LocalBus
+from suspension_regen.nodes.transport import HeldWriter, LocalBus
 
 
 def test_every_reader_gets_every_message_in_order():
@@ -62,3 +62,32 @@ def test_a_long_queue_yields_after_its_time_slice():
     while len(delivered) < 1000:
         bus.drain()
     assert [int.from_bytes(d, "little") for d in delivered] == list(range(1000))
+
+
+class FakeWriter:
+    def __init__(self):
+        self.sent: list[bytes] = []
+
+    def publish(self, data):
+        self.sent.append(data)
+
+
+class Matched:
+    def __init__(self, count):
+        self.current_count = count
+
+
+def test_a_held_writer_publishes_nothing_until_a_reader_matches_then_the_last_depth_in_order():
+    held = HeldWriter(3)
+    held.publisher = FakeWriter()
+    for index in range(5):
+        held.publish(bytes([index]))
+    assert held.publisher.sent == []
+    held.matched(Matched(0))
+    assert held.publisher.sent == [] and not held.open
+    held.matched(Matched(1))
+    held.publish(b"\x05")
+    assert held.publisher.sent == [b"\x02", b"\x03", b"\x04", b"\x05"]
+    held.matched(Matched(0))  # once open it stays open: a later reader is DDS's to serve
+    held.publish(b"\x06")
+    assert held.publisher.sent[-1] == b"\x06"
