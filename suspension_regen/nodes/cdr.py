@@ -50,7 +50,6 @@ ENCAPSULATION = b"\x00\x01\x00\x00"
 """CDR, little endian, no options."""
 _STAMP = struct.Struct("<iI")
 _U32 = struct.Struct("<I")
-_F64 = struct.Struct("<d")
 NANOSECONDS_PER_SECOND = 1_000_000_000
 Number = float | int | bool
 
