@@ -17,6 +17,7 @@ import numpy as np
 
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
+from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.controller import Controller, ControllerSettings
 from suspension_regen.model.kinds import (
     CORNERS,
@@ -404,6 +405,37 @@ def controller_settings(config: Config) -> ControllerSettings:
 def build_controller(config: Config) -> Controller:
     """The controller, its LQR designed on the plant this config builds."""
     return Controller(controller_settings(config), quarter_car_parameters(config), period_s(config))
+
+
+ChainArrays = tuple[
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+    FloatArray,
+]
+"""The nine arrays of :func:`chain_arrays`, in order."""
+
+
+def chain_arrays(controller: Controller, harvester: Harvester, storage: Storage) -> ChainArrays:
+    """A corner's energy chain as the compiled steps take it: the controller's state and
+    parameters, the linkage-generator's (with its machine's currents, tally and parameters), the
+    bus's; read afresh where a block may have replaced an array."""
+    return (
+        controller.state,
+        controller.kernel_params,
+        harvester.state,
+        harvester.kernel_params,
+        harvester.generator.current_state,
+        harvester.ledger.electrical.values,
+        harvester.generator.kernel_params,
+        storage.state,
+        storage.kernel_params,
+    )
 
 
 def build_storage(config: Config) -> Storage:

@@ -37,6 +37,7 @@ from suspension_regen.blocks import (
     build_harvester,
     build_road,
     build_storage,
+    chain_arrays,
     compile_lock,
     end_stops,
     period_s,
@@ -387,15 +388,7 @@ class _FullCarRun:
             if not self.with_chain[corner]:
                 continue
             blocks = (
-                controller.state,
-                controller.kernel_params,
-                harvester.state,
-                harvester.kernel_params,
-                harvester.generator.current_state,
-                harvester.ledger.electrical.values,
-                harvester.generator.kernel_params,
-                storage.state,
-                storage.kernel_params,
+                *chain_arrays(controller, harvester, storage),
                 states[corner],
                 self.harvest,
             )
