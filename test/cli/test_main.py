@@ -1,0 +1,23 @@
+"""Every command the parser offers has its handler, and every handler its command."""
+
+import pytest
+
+from suspension_regen.cli.main import HANDLERS, build_parser
+
+
+def test_every_command_has_a_handler_and_every_handler_a_command():
+    parser = build_parser()
+    (commands,) = [a for a in parser._actions if a.dest == "command"]
+    assert commands.choices is not None
+    offered = set(commands.choices)
+    assert offered - {"foxglove"} == set(HANDLERS)  # foxglove goes to the bridge's own parser
+
+
+def test_a_command_without_its_arguments_is_refused_in_one_line(capsys):
+    from suspension_regen.cli import main
+
+    with pytest.raises(SystemExit) as leaving:
+        main(["sweep"])
+    assert leaving.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "sweep" in err[0] and "(see --help)" in err[0]
