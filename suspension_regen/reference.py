@@ -99,7 +99,66 @@ def topic_reference() -> str:
     return "\n".join(lines) + "\n"
 
 
-PAGES = {"configuration.md": configuration_reference, "topics.md": topic_reference}
+def contract_reference() -> str:
+    """The stepping contract (Markdown) an outside node follows in place of a block (``run
+    --external``): per block, what it reads and which stamp each input of step k carries, what
+    it publishes and with which stamp, the QoS, and what it must do at the start and the end."""
+    from suspension_regen.nodes import interfaces as ifc
+    from suspension_regen.nodes.registry import block_node_classes
+
+    def kind(topic: Any) -> str:
+        return f"`{topic.type.__module__.split('.')[0]}/{topic.type.__name__}`"
+
+    profile = ifc.STEP_QOS
+    lines = [
+        "# Your own node in the loop",
+        "",
+        "Generated from the node and topic definitions in `suspension_regen/nodes/` when the",
+        "manual is built. `suspension-regen run --external NODE` starts the graph without block",
+        "`NODE`; a node of your own takes its place by following the contract below. The",
+        "graph waits `--external-timeout` seconds (30 by default) for publishers of that block's",
+        "topics, then gives up with one line naming them. `examples/skyhook_controller.py` is",
+        "such a node for `active_controller`: plain rclpy and standard messages.",
+        "",
+        "**The rules, for every block.**",
+        "- Topic names are relative to the graph's namespace (`/suspension` by default).",
+        f"- QoS: {profile.reliability.name.lower()}, {profile.durability.name.lower()}, keep the"
+        f" last {profile.depth}, for what you read and what you publish. A node that starts"
+        " late still gets the run's first steps.",
+        "- Step k's messages are stamped `t_k = k / sim.rate_hz` exactly (integer nanoseconds:",
+        "  `round(k * 1e9 / rate_hz)`). Stamp each output with the step it answers.",
+        "- Lockstep: answer step k once you hold every input it needs; publish nothing before",
+        "  your first input, and exactly one message per output topic per step, in step order.",
+        "- The graph's run ends when every topic holds its messages; your node may stay. Its",
+        "  messages are recorded like any node's; it reports nothing on `/diagnostics`.",
+        "- A node that stops answering is named as a stalled node is; a slow one is waited for.",
+        "",
+    ]
+    for node_class in block_node_classes():
+        block = node_class.block
+        lines += [f"## `{block}`", "", "| reads | type | at step k it uses the message stamped |"]
+        lines.append("|---|---|---|")
+        for item in node_class.inputs:
+            lag = "t_k" if item.lag == 0 else f"t_(k-{item.lag})"
+            if block == "road_profile":
+                lag = "t_k, or up to `lead_steps` (8) steps earlier: the road may run ahead"
+            start = f", from step {item.first_step} on" if item.first_step else ""
+            lines.append(f"| `{item.topic.name}` | {kind(item.topic)} | {lag}{start} |")
+        lines += ["", "| publishes | type | stamped | fields |", "|---|---|---|---|"]
+        for topic in ifc.STEP_TOPICS:
+            if topic.publisher != block:
+                continue
+            stamped = "t_0 .. t_N, one per instant" if topic.per_instant else "t_k, step k"
+            lines.append(f"| `{topic.name}` | {kind(topic)} | {stamped} | {topic.fields} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+PAGES = {
+    "configuration.md": configuration_reference,
+    "topics.md": topic_reference,
+    "outside_nodes.md": contract_reference,
+}
 """The manual's generated pages (under ``docs/``) and what writes each."""
 
 
@@ -120,4 +179,10 @@ if __name__ == "__main__":  # python -m suspension_regen.reference docs
         print(page)
 
 
-__all__ = ["PAGES", "configuration_reference", "topic_reference", "write_pages"]
+__all__ = [
+    "PAGES",
+    "configuration_reference",
+    "contract_reference",
+    "topic_reference",
+    "write_pages",
+]

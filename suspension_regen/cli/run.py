@@ -15,9 +15,10 @@ from suspension_regen.cli.arguments import (
     fresh_bag,
     namespace,
     port,
+    positive_seconds,
     print_metrics,
 )
-from suspension_regen.config import resolve
+from suspension_regen.config import NODE_NAMES, resolve
 from suspension_regen.errors import ConfigError
 from suspension_regen.interrupts import EXIT_INTERRUPTED
 from suspension_regen.progress import Progress
@@ -71,6 +72,22 @@ def add_parsers(commands: Any) -> None:
         " free port) while it runs",
     )
     run.add_argument(
+        "--external",
+        action="append",
+        default=[],
+        choices=NODE_NAMES,
+        metavar="NODE",
+        help="do not start this block: a node outside the graph stands in for it, following the"
+        " stepping contract (docs/outside_nodes.md); repeatable",
+    )
+    run.add_argument(
+        "--external-timeout",
+        type=positive_seconds,
+        default=30.0,
+        metavar="S",
+        help="how long to wait for the outside nodes' topics before giving up (default 30)",
+    )
+    run.add_argument(
         "--vehicle",
         type=Path,
         nargs="?",
@@ -117,6 +134,7 @@ def _reported(duration_s: float, start: Callable[[Progress], Outcome]) -> Outcom
 
 
 def run_command(args: argparse.Namespace) -> int:
+    from suspension_regen.graph.processes import OutsideNodes
     from suspension_regen.graph.run import run_graph
 
     if args.vehicle is not None:
@@ -142,6 +160,7 @@ def run_command(args: argparse.Namespace) -> int:
             record=record,
             progress=progress,
             foxglove_port=args.foxglove,
+            outside=OutsideNodes(frozenset(args.external), args.external_timeout),
         ),
     )
     if isinstance(outcome, int):
@@ -163,6 +182,7 @@ def _run_vehicle(args: argparse.Namespace) -> int:
             ("--road-from", args.road_from),
             ("--foxglove", args.foxglove),
             ("--namespace", None if args.namespace == "/suspension" else args.namespace),
+            ("--external", args.external or None),
         )
         if value is not None
     ]

@@ -103,6 +103,7 @@ class RunMonitor:
         local_bus: Any = None,
         clock_from: str | None = None,
         stand_ins: Mapping[str, str] | None = None,
+        outside: frozenset[str] = frozenset(),
     ) -> None:
         """``keep_trace``: also keep every step's signals (memory grows with the run), for
         plots; the metrics never need them. ``clock_from``: the full name of the road that
@@ -112,8 +113,15 @@ class RunMonitor:
         names, the full name of the vehicle's node that does its part instead (``quarter_car``:
         ``/vehicle/full_car``, whose reports carry each corner's ledger under the corner's name;
         ``rectifier_supercap``: the shared bus, which leaves the audit to the whole vehicle).
+        ``outside``: blocks that nodes outside the graph stand in for (``run --external``): they
+        report nothing on ``/diagnostics``, are ready once their topics have publishers, and
+        their topics come over DDS even in a one-process run.
         """
         self.node = node
+        self.outside = outside
+        self.outside_topics = frozenset(
+            topic.name for topic in ifc.STEP_TOPICS if topic.publisher in outside
+        )
         self.recorder = recorder
         self.config = config
         self.namespace = namespace.rstrip("/")
@@ -176,7 +184,19 @@ class RunMonitor:
         recorder = self.recorder
         if local_bus is not None:
             for topic in self.watched:
-                local_bus.subscribe(topic.name, self._receiver(topic))
+                if topic.name not in self.outside_topics:
+                    local_bus.subscribe(topic.name, self._receiver(topic))
+            self.subscriptions = [
+                node.create_subscription(
+                    topic.type,
+                    self.absolute(topic.name),
+                    self._receiver(topic),
+                    ifc.STEP_QOS,
+                    raw=True,
+                )
+                for topic in self.watched
+                if topic.name in self.outside_topics
+            ]
         else:
             self.subscriptions = [
                 node.create_subscription(
@@ -398,14 +418,25 @@ class RunMonitor:
         waiting = [
             name
             for name in NODE_NAMES
-            if self._phase(name)
+            if name not in self.outside
+            and self._phase(name)
             not in (ifc.NodePhase.READY, ifc.NodePhase.RUNNING, ifc.NodePhase.FINISHED)
         ]
+        waiting += [f"outside node publishing {topic}" for topic in self.outside_missing()]
         if any(subscription.get_publisher_count() == 0 for subscription in self.subscriptions):
             waiting.append("run monitor (topics not matched)")
         if not self.start_client.service_is_ready():
             waiting.append("road_profile (~/start not offered)")
         return waiting
+
+    def outside_missing(self) -> list[str]:
+        """The outside nodes' topics (full names) that nothing publishes yet."""
+        return [
+            subscription.topic_name
+            for subscription in self.subscriptions
+            if subscription.get_publisher_count() == 0
+            and any(subscription.topic_name == self.absolute(name) for name in self.outside_topics)
+        ]
 
     def start(self) -> None:
         """Ask the road to take its first step."""
@@ -441,7 +472,7 @@ class RunMonitor:
             if self.counts[topic.name] <= step and self.counts[topic.name] < self.expected(topic):
                 return topic.publisher
         for name in NODE_NAMES:
-            if self._phase(name) != ifc.NodePhase.FINISHED:
+            if name not in self.outside and self._phase(name) != ifc.NodePhase.FINISHED:
                 return name
         return "unknown"
 
@@ -481,7 +512,11 @@ class RunMonitor:
 
     def has_ledgers(self) -> bool:
         """Whether every node's final report (with its energy ledger) has come."""
-        return all(self._phase(name) == ifc.NodePhase.FINISHED for name in NODE_NAMES)
+        return all(
+            self._phase(name) == ifc.NodePhase.FINISHED
+            for name in NODE_NAMES
+            if name not in self.outside
+        )
 
     def audit(self) -> EnergyAudit | None:
         """The energy audit from the nodes' final ledgers (none in passive, or without the
@@ -563,9 +598,11 @@ RUN_FACTS = (
     "late_step_fraction",
     "worst_lateness_ms",
     "step_latency_p99_ms",
+    "external_nodes",
 )
 """Keys of a graph run's own facts (how it ran, not what it simulated), printed beside its
-metrics; the last four only for ``--realtime``.
+metrics; the lateness keys only for ``--realtime``, ``external_nodes`` (the blocks outside
+nodes stood in for) only with ``--external``.
 """
 
 

@@ -25,6 +25,26 @@ corner's name)."""
 
 
 @dataclass(frozen=True)
+class OutsideNodes:
+    """The blocks that nodes outside the graph stand in for (``run --external``): the launcher
+    starts none of them, waits up to ``timeout_s`` for publishers of their topics, and takes
+    their messages over DDS like any node's."""
+
+    blocks: frozenset[str] = frozenset()
+    timeout_s: float = 30.0
+
+    def topics(self) -> frozenset[str]:
+        """The step topics (relative names) the outside nodes publish."""
+        from suspension_regen.nodes.interfaces import STEP_TOPICS
+
+        return frozenset(topic.name for topic in STEP_TOPICS if topic.publisher in self.blocks)
+
+
+NO_OUTSIDE_NODES = OutsideNodes()
+"""Every block started by the launcher."""
+
+
+@dataclass(frozen=True)
 class Corner:
     """One quarter car's graph of five nodes in a run: its namespace and config. ``clock``: its
     road publishes ``/clock`` (one corner of a vehicle does, for every corner)."""

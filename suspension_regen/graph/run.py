@@ -37,9 +37,11 @@ from suspension_regen.graph.monitor import (
     what_the_nodes_say,
 )
 from suspension_regen.graph.processes import (
+    NO_OUTSIDE_NODES,
     VEHICLE_MONITOR_NAMESPACE,
     ChildProcesses,
     Corner,
+    OutsideNodes,
     node_arguments,
     process_age_s,
     vehicle_node_arguments,
@@ -87,10 +89,12 @@ def run_graph(
     record: Path | None = None,
     progress: Progress | None = None,
     foxglove_port: int | None = None,
+    outside: OutsideNodes = NO_OUTSIDE_NODES,
 ) -> GraphRun:
     """Run the graph on ``config`` to the end and return its metrics; with ``record``, write the
     run's bag there; ``progress`` follows the steps done (and, in real time, the late ones);
-    with ``foxglove_port``, serve the graph's topics to Foxglove there while it runs.
+    with ``foxglove_port``, serve the graph's topics to Foxglove there while it runs; the blocks
+    of ``outside`` are not started: nodes outside the graph stand in for them.
 
     Raises:
         GraphFault: a node died, stalled or never became ready (the message names it).
@@ -99,7 +103,14 @@ def run_graph(
     """
     corner = Corner(namespace, config)
     (outcome,) = run_corners(
-        [corner], namespace, realtime, single_process, record, progress, foxglove_port
+        [corner],
+        namespace,
+        realtime,
+        single_process,
+        record,
+        progress,
+        foxglove_port,
+        outside=outside,
     )
     return outcome
 
@@ -156,6 +167,7 @@ def run_corners(
     body: Any = None,
     vehicle_metrics: dict[str, float] | None = None,
     shared_bus: bool = False,
+    outside: OutsideNodes = NO_OUTSIDE_NODES,
 ) -> list[GraphRun]:
     """Run the graphs of ``corners`` together to the end (the one of :func:`run_graph` and
     :func:`run_vehicle_graph`), the run monitor under ``monitor_namespace``; what only the whole
@@ -190,6 +202,7 @@ def run_corners(
                 vehicle_file,
                 vehicle_metrics if vehicle_metrics is not None else {},
                 shared_bus,
+                outside,
             )
 
 
@@ -216,6 +229,7 @@ def _start_block_nodes(
     realtime: bool,
     context: Any,
     node_names: tuple[str, ...],
+    outside_topics: frozenset[str],
 ) -> None:
     """Each corner's block nodes: composed here on its local bus (appended to ``nodes`` one by
     one, so that each made before an interrupt is destroyed), or started as processes."""
@@ -226,6 +240,7 @@ def _start_block_nodes(
                 node_class(
                     shared_values=corner.config.values,
                     local_bus=bus,
+                    outside_topics=outside_topics,
                     context=context,
                     cli_args=node_arguments(
                         node_class.block, params_file, corner.namespace, realtime, corner.clock
@@ -299,9 +314,20 @@ def _raise_on_faults(
             raise recorder.failure
 
 
-def _start_when_ready(monitors: list[RunMonitor], began: float, now: float) -> bool:
+def _start_when_ready(
+    monitors: list[RunMonitor], began: float, now: float, outside: OutsideNodes
+) -> bool:
     """Start every corner's road once every node is ready; whether it started. A node not ready
-    after ``STARTUP_S`` is a fault naming it."""
+    after ``STARTUP_S`` is a fault naming it, and so is an outside node whose topics have no
+    publisher after ``outside.timeout_s``."""
+    if outside.blocks and now - began > outside.timeout_s:
+        missing = [topic for monitor in monitors for topic in monitor.outside_missing()]
+        if missing:
+            raise GraphFault(
+                f"no outside node for {', '.join(sorted(outside.blocks))} after"
+                f" {outside.timeout_s:g} s: nothing publishes {', '.join(missing)} (the stepping"
+                " contract: docs/outside_nodes.md)"
+            )
     waiting = [
         waits if len(monitors) == 1 else f"{monitor.namespace}: {waits}"
         for monitor in monitors
@@ -337,6 +363,7 @@ def _step_to_the_end(
     recorder: BagWriter | None,
     progress: Progress | None,
     realtime: bool,
+    outside: OutsideNodes,
 ) -> float:
     """Spin the run until every topic has its messages, watching for faults, starting the roads
     once every node is ready; returns when stepping began (``time.monotonic``)."""
@@ -364,7 +391,7 @@ def _step_to_the_end(
                 progress.update(done, monitors[0].progress(realtime)[1])
             now = time.monotonic()
             if not monitors[0].started:
-                if _start_when_ready(monitors, began, now):
+                if _start_when_ready(monitors, began, now, outside):
                     started_at = now
             else:
                 _raise_on_stall(monitors, watch, now)
@@ -407,6 +434,7 @@ def _run_corners(
     vehicle_file: Path | None,
     vehicle_metrics: dict[str, float],
     shared_bus: bool,
+    outside: OutsideNodes,
 ) -> list[GraphRun]:
     """:func:`run_corners` once its signal handlers and params file are in place: whatever
     happens from here on, every node is stopped and the bag closed before it returns or raises.
@@ -430,7 +458,9 @@ def _run_corners(
     beside = contextlib.ExitStack()
     monitors: list[RunMonitor] = []
     stand_ins = vehicle_stand_ins(body is not None, shared_bus)
-    node_names = tuple(name for name in NODE_NAMES if name not in stand_ins)
+    node_names = tuple(
+        name for name in NODE_NAMES if name not in stand_ins and name not in outside.blocks
+    )
     try:
         rclpy.init(
             args=["suspension-regen"],
@@ -454,6 +484,7 @@ def _run_corners(
                     local_bus=bus,
                     clock_from=None if corner.clock else clock_from,
                     stand_ins=stand_ins,
+                    outside=outside.blocks,
                 )
             )
         listen_to_diagnostics(monitor_node, monitors, recorder)
@@ -463,7 +494,15 @@ def _run_corners(
         if foxglove_port is not None:
             _serve_foxglove(beside, context, executor, foxglove_port, monitors)
         _start_block_nodes(
-            nodes, children, corners, buses, params_files, realtime, context, node_names
+            nodes,
+            children,
+            corners,
+            buses,
+            params_files,
+            realtime,
+            context,
+            node_names,
+            outside.topics(),
         )
         _start_vehicle_nodes(
             nodes, children, corners, buses, params_files, context, vehicle_file, shared_bus
@@ -472,7 +511,7 @@ def _run_corners(
             executor.add_node(node)
         spinner = SliceSpinner(executor, monitor_node)
         started_at = _step_to_the_end(
-            monitors, body_watch, spinner, children, nodes, recorder, progress, realtime
+            monitors, body_watch, spinner, children, nodes, recorder, progress, realtime, outside
         )
         wall_s = time.monotonic() - started_at
         if body_watch is not None:
@@ -489,6 +528,9 @@ def _run_corners(
             )
             for corner, monitor in zip(corners, monitors, strict=True)
         ]
+        if outside.blocks:
+            for outcome in outcomes:
+                outcome.facts["external_nodes"] = ",".join(sorted(outside.blocks))
     except (GraphCollision, RecordingFailed):
         faulted = True
         raise

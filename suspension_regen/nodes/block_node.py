@@ -113,11 +113,14 @@ class BlockNode(Node):
         self,
         shared_values: Mapping[str, Value] | None = None,
         local_bus: Bus | None = None,
+        outside_topics: frozenset[str] = frozenset(),
         **node_options: Any,
     ) -> None:
         """``shared_values``: the keys of the params file every node of the graph was given (the
         launcher's), so that another node's keys need no parameter-service round trip;
-        ``local_bus``: the inputs come from nodes in this process, through it.
+        ``local_bus``: the inputs come from nodes in this process, through it, but for
+        ``outside_topics``, which nodes outside the graph publish (``run --external``): those
+        come over DDS.
         """
         super().__init__(self.block, **node_options)
         self._shared = dict(shared_values or {})
@@ -158,8 +161,9 @@ class BlockNode(Node):
         self._input_plan: list[tuple[str, dict[int, Any], int, int]] = []
         """Per input, once configured: topic, buffer, lag and first step (the stepping loop's)."""
         """Why a node composed in the launcher's process stopped stepping, if it failed."""
+        self._outside_inputs = [item for item in self.inputs if item.topic.name in outside_topics]
         for item in self.inputs:
-            if local_bus is not None:
+            if local_bus is not None and item.topic.name not in outside_topics:
                 local_bus.subscribe(item.topic.name, self._receiver(item))
             else:
                 self.create_subscription(
@@ -330,7 +334,7 @@ class BlockNode(Node):
         if self.config is None:
             return False
         if self.local_bus is not None:
-            return True
+            return all(self.count_publishers(item.topic.name) > 0 for item in self._outside_inputs)
         for topic_name, publisher in self._step_publishers.items():
             if publisher.get_subscription_count() < len(_readers(topic_name)):
                 return False

@@ -1,0 +1,93 @@
+"""Your own node in the loop (``run --external``): the example controller, which imports nothing
+of this package, stands in for ``active_controller`` and the run gives the built-in controller's
+metrics; a graph whose outside node never comes gives up in one line naming what it waited for."""
+
+import ast
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import default_signal_dispositions
+from test_graph import TIMEOUT_S, assert_metrics_equal, run_command
+
+from suspension_regen.config import resolve
+from suspension_regen.simulation import simulate
+
+pytestmark = pytest.mark.graph
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "skyhook_controller.py"
+SEMI = ["--set", "active_controller.mode=semi_skyhook"]
+
+
+def start_example(*parameters):
+    """The example controller as a user starts it, in its own process."""
+    arguments = [a for name, value in parameters for a in ("-p", f"{name}:={value}")]
+    return subprocess.Popen(
+        [sys.executable, str(EXAMPLE), "--ros-args", *arguments],
+        preexec_fn=default_signal_dispositions,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def stop(process):
+    process.terminate()
+    try:
+        process.communicate(timeout=10)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.communicate()
+
+
+def test_the_example_imports_nothing_of_this_package():
+    imported = set()
+    for node in ast.walk(ast.parse(EXAMPLE.read_text())):
+        if isinstance(node, ast.Import):
+            imported |= {alias.name.split(".")[0] for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            imported.add(node.module.split(".")[0])
+    assert imported <= {"__future__", "rclpy", "geometry_msgs", "sensor_msgs", "std_msgs"}
+
+
+@pytest.mark.parametrize("mode", [[], ["--single-process"]], ids=["multi", "single"])
+def test_the_example_controller_in_the_loop_gives_the_built_in_controllers_metrics(mode):
+    example = start_example(("mode", "semi"))
+    try:
+        done = subprocess.run(
+            run_command("--json", "--duration", "2", "--external", "active_controller", *SEMI)
+            + mode,
+            check=False,
+            capture_output=True,
+            text=True,
+            timeout=TIMEOUT_S,
+        )
+    finally:
+        stop(example)
+    assert done.returncode == 0, done.stderr
+    graph = json.loads(done.stdout)
+    assert graph["external_nodes"] == "active_controller"
+    config = resolve(None, ["active_controller.mode=semi_skyhook"], 2.0)
+    assert_metrics_equal(graph, simulate(config).metrics)
+
+
+def test_an_outside_node_that_never_comes_ends_the_run_in_one_line_naming_its_topics():
+    started = time.monotonic()
+    done = subprocess.run(
+        run_command(
+            "--duration", "2", "--external", "active_controller", "--external-timeout", "3"
+        ),
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT_S,
+    )
+    took_s = time.monotonic() - started
+    assert done.returncode == 1, done.stderr
+    line = done.stderr.strip().splitlines()[-1]
+    assert "no outside node for active_controller after 3 s" in line, done.stderr
+    assert "/suspension/controller/force_command" in line and "outside_nodes.md" in line
+    assert took_s < 60.0
