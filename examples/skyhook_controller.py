@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import rclpy
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -90,11 +91,11 @@ class SkyhookController(Node):
 
 
 def main() -> None:
-    rclpy.init()
+    rclpy.init()  # Ctrl-C and SIGTERM shut rclpy down, which ends the spin
     node = SkyhookController()
     try:
         rclpy.spin(node)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         node.destroy_node()

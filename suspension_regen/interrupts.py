@@ -4,11 +4,13 @@ A background job of a shell starts with SIGINT ignored, and Python then installs
 its own; these handlers are installed explicitly. The exception a handler raises is lost when
 the signal lands in code that swallows exceptions (a fork's at-fork hooks, a finaliser), so it
 also sets ``SIGNALLED``, which long loops check; Python's report of that lost exception ("Exception
-ignored in ...", with a traceback) is not printed, since the command still ends as interrupted.
+ignored in ...", with a traceback) is not printed, and the interrupt is delivered again, where it
+can end the command.
 """
 
 from __future__ import annotations
 
+import _thread
 import signal
 import sys
 import threading
@@ -41,9 +43,14 @@ _REPORT_UNRAISABLE = sys.unraisablehook
 
 
 def _unraisable(report: Any) -> None:
-    """Drop the report of a ``KeyboardInterrupt`` lost where exceptions cannot travel (the
-    signal is noted in ``SIGNALLED`` and ends the command); report everything else."""
+    """Drop the report of a ``KeyboardInterrupt`` lost where exceptions cannot travel, and
+    deliver the interrupt again a moment later, in the main thread's own code, so the command
+    still ends at once (not only where a loop checks ``SIGNALLED``); report everything else."""
     if isinstance(report.exc_value, KeyboardInterrupt) and SIGNALLED.is_set():
+        if signal.getsignal(signal.SIGINT) is _interrupt:
+            again = threading.Timer(0.01, _thread.interrupt_main, args=(signal.SIGINT,))
+            again.daemon = True
+            again.start()
         return
     _REPORT_UNRAISABLE(report)
 

@@ -28,6 +28,15 @@ SCRIPT = textwrap.dedent(
     if sys.argv[1] == "signal":
         SignalledInFinaliser()
         print("signalled" if SIGNALLED.is_set() else "not signalled")
+    elif sys.argv[1] == "loop":
+        tick = -1
+        try:
+            SignalledInFinaliser()
+            for tick in range(500):  # a long loop that never looks at SIGNALLED
+                time.sleep(0.01)
+            print("ran to the end")
+        except KeyboardInterrupt:
+            print(f"interrupted at tick {tick}")
     else:
         FailsInFinaliser()
         print("done")
@@ -50,6 +59,13 @@ def test_an_interrupt_lost_in_a_finaliser_is_noted_and_not_reported():
     done = run("signal")
     assert done.stdout.strip() == "signalled", done
     assert "Traceback" not in done.stderr and "Exception ignored" not in done.stderr, done.stderr
+
+
+def test_an_interrupt_lost_in_a_finaliser_still_ends_a_loop_that_never_checks():
+    done = run("loop")
+    assert done.stdout.startswith("interrupted at tick"), done
+    assert int(done.stdout.split()[-1]) < 50, done.stdout
+    assert "Traceback" not in done.stderr, done.stderr
 
 
 def test_any_other_exception_lost_in_a_finaliser_is_still_reported():

@@ -35,12 +35,15 @@ def start_example(*parameters):
 
 
 def stop(process):
+    """Stop the example as a user would (SIGTERM); it must leave cleanly."""
     process.terminate()
     try:
-        process.communicate(timeout=10)
+        _, err = process.communicate(timeout=10)
     except subprocess.TimeoutExpired:
         process.kill()
         process.communicate()
+        raise
+    assert process.returncode == 0 and "Traceback" not in err, err
 
 
 def test_the_example_imports_nothing_of_this_package():
@@ -51,6 +54,14 @@ def test_the_example_imports_nothing_of_this_package():
         elif isinstance(node, ast.ImportFrom) and node.module:
             imported.add(node.module.split(".")[0])
     assert imported <= {"__future__", "rclpy", "geometry_msgs", "sensor_msgs", "std_msgs"}
+
+
+def test_the_example_leaves_no_shared_memory_behind():
+    before = {p.name for p in Path("/dev/shm").glob("fastrtps_*")}
+    example = start_example()
+    time.sleep(3.0)
+    stop(example)
+    assert {p.name for p in Path("/dev/shm").glob("fastrtps_*")} <= before
 
 
 @pytest.mark.parametrize("mode", [[], ["--single-process"]], ids=["multi", "single"])
