@@ -182,32 +182,25 @@ class RunMonitor:
         from std_srvs.srv import Trigger
 
         recorder = self.recorder
-        if local_bus is not None:
-            for topic in self.watched:
-                if topic.name not in self.outside_topics:
-                    local_bus.subscribe(topic.name, self._receiver(topic))
-            self.subscriptions = [
-                node.create_subscription(
-                    topic.type,
-                    self.absolute(topic.name),
-                    self._receiver(topic),
-                    ifc.STEP_QOS,
-                    raw=True,
-                )
-                for topic in self.watched
-                if topic.name in self.outside_topics
-            ]
-        else:
-            self.subscriptions = [
-                node.create_subscription(
-                    topic.type,
-                    self.absolute(topic.name),
-                    self._receiver(topic),
-                    ifc.STEP_QOS,
-                    raw=True,
-                )
-                for topic in self.watched
-            ]
+        on_bus = (
+            set()
+            if local_bus is None
+            else {topic.name for topic in self.watched if topic.name not in self.outside_topics}
+        )
+        for topic in self.watched:
+            if topic.name in on_bus:
+                local_bus.subscribe(topic.name, self._receiver(topic))
+        self.subscriptions = [
+            node.create_subscription(
+                topic.type,
+                self.absolute(topic.name),
+                self._receiver(topic),
+                ifc.STEP_QOS,
+                raw=True,
+            )
+            for topic in self.watched
+            if topic.name not in on_bus
+        ]
         self.start_client = node.create_client(Trigger, f"{self.namespace}/road_profile/start")
         if recorder is not None:
             for topic in self.watched:
