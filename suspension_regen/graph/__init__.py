@@ -3,6 +3,7 @@ vehicle's whole-car audit, the stall rule, the run-info record, Fast DDS's share
 and ``run_graph`` / ``run_vehicle_graph`` over them (``run``)."""
 
 __all__ = [
+    "launched",
     "liveness",
     "monitor",
     "processes",

@@ -30,6 +30,7 @@ import numpy as np
 
 from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphCollision, GraphFault, RecordingFailed
+from suspension_regen.graph.launched import Launched
 from suspension_regen.graph.monitor import (
     COLLISION_CHECK_S,
     RunMonitor,
@@ -47,9 +48,8 @@ from suspension_regen.graph.processes import (
     vehicle_node_arguments,
 )
 from suspension_regen.graph.run_info import plain_yaml, run_info, vehicle_run_info
-from suspension_regen.graph.shared_memory import remove_stale_shared_memory
 from suspension_regen.graph.vehicle_audit import BodyWatch, shared_bus_metrics, vehicle_stand_ins
-from suspension_regen.interrupts import SIGNALLED, interruptible, note_signals, noted_only
+from suspension_regen.interrupts import SIGNALLED, interruptible, noted_only
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.environment import apply_ros_environment
 from suspension_regen.nodes.registry import block_node_classes
@@ -221,18 +221,17 @@ def _recorder(
 
 
 def _start_block_nodes(
-    nodes: list[Any],
-    children: ChildProcesses,
+    launched: Launched,
     corners: list[Corner],
     buses: list[Any],
     params_files: list[Path],
     realtime: bool,
-    context: Any,
     node_names: tuple[str, ...],
     outside_topics: frozenset[str],
 ) -> None:
-    """Each corner's block nodes: composed here on its local bus (appended to ``nodes`` one by
-    one, so that each made before an interrupt is destroyed), or started as processes."""
+    """Each corner's block nodes: composed here on its local bus (appended to the launched nodes
+    one by one, so that each made before an interrupt is destroyed), or started as processes."""
+    nodes, children, context = launched.nodes, launched.children, launched.context
     for corner, bus, params_file in zip(corners, buses, params_files, strict=True):
         if bus is not None:
             made = len(nodes)
@@ -255,17 +254,16 @@ def _start_block_nodes(
 
 
 def _start_vehicle_nodes(
-    nodes: list[Any],
-    children: ChildProcesses,
+    launched: Launched,
     corners: list[Corner],
     buses: list[Any],
     params_files: list[Path],
-    context: Any,
     vehicle_file: Path | None,
     shared_bus: bool,
 ) -> None:
     """The whole vehicle's nodes under ``/vehicle``: the full car (with a body) and the shared
     bus, composed on the corners' routed buses or started as processes."""
+    nodes, children, context = launched.nodes, launched.children, launched.context
     from suspension_regen.nodes.full_car import FullCarNode, RoutedBus
     from suspension_regen.nodes.shared_bus import SharedBusNode
 
@@ -441,120 +439,63 @@ def _run_corners(
     """
     import rclpy
     from rclpy.executors import ExternalShutdownException
-    from rclpy.experimental import EventsExecutor
-    from rclpy.signals import SignalHandlerOptions
 
-    from suspension_regen.nodes.spinning import SliceSpinner
     from suspension_regen.nodes.transport import LocalBus
 
-    clock_from = next(f"{corner.namespace}/road_profile" for corner in corners if corner.clock)
-    context = rclpy.Context()
-    children = ChildProcesses()
+    launched = Launched(rclpy.Context())
     recorder: BagWriter | None = None
-    executor: Any = None
-    nodes: list[Any] = []
     interrupted = faulted = False
-    spinner: SliceSpinner | None = None
-    beside = contextlib.ExitStack()
+    spinner: Any = None
     monitors: list[RunMonitor] = []
     stand_ins = vehicle_stand_ins(body is not None, shared_bus)
     node_names = tuple(
         name for name in NODE_NAMES if name not in stand_ins and name not in outside.blocks
     )
     try:
-        rclpy.init(
-            args=["suspension-regen"],
-            context=context,
-            signal_handler_options=SignalHandlerOptions.NO,
-        )
-        recorder = _recorder(record, corners, body, shared_bus)
-        executor = EventsExecutor(context=context)
-        monitor_node = rclpy.create_node(
-            "run_monitor", namespace=monitor_namespace, context=context
-        )
-        nodes.append(monitor_node)
+        recorder = launched.recorder = _recorder(record, corners, body, shared_bus)
+        executor, monitor_node = launched.begin(monitor_namespace)
         buses = [LocalBus() if single_process else None for _ in corners]
-        for corner, bus in zip(corners, buses, strict=True):
-            monitors.append(
-                RunMonitor(
-                    monitor_node,
-                    corner.config,
-                    corner.namespace,
-                    recorder,
-                    local_bus=bus,
-                    clock_from=None if corner.clock else clock_from,
-                    stand_ins=stand_ins,
-                    outside=outside.blocks,
-                )
-            )
+        monitors.extend(
+            _corner_monitors(monitor_node, corners, buses, recorder, stand_ins, outside.blocks)
+        )
         listen_to_diagnostics(monitor_node, monitors, recorder)
         body_watch = None
         if body is not None:
             body_watch = BodyWatch(monitor_node, body, corners[0].config, recorder)
         if foxglove_port is not None:
-            _serve_foxglove(beside, context, executor, foxglove_port, monitors)
+            _serve_foxglove(launched.beside, launched.context, executor, foxglove_port, monitors)
         _start_block_nodes(
-            nodes,
-            children,
-            corners,
-            buses,
-            params_files,
-            realtime,
-            context,
-            node_names,
-            outside.topics(),
+            launched, corners, buses, params_files, realtime, node_names, outside.topics()
         )
-        _start_vehicle_nodes(
-            nodes, children, corners, buses, params_files, context, vehicle_file, shared_bus
-        )
-        for node in nodes:
-            executor.add_node(node)
-        spinner = SliceSpinner(executor, monitor_node)
+        _start_vehicle_nodes(launched, corners, buses, params_files, vehicle_file, shared_bus)
+        spinner = launched.spin(monitor_node)
         started_at = _step_to_the_end(
-            monitors, body_watch, spinner, children, nodes, recorder, progress, realtime, outside
+            monitors,
+            body_watch,
+            spinner,
+            launched.children,
+            launched.nodes,
+            recorder,
+            progress,
+            realtime,
+            outside,
         )
         wall_s = time.monotonic() - started_at
         if body_watch is not None:
             vehicle_metrics.update(_body_ride(body_watch))
         if shared_bus:
             vehicle_metrics.update(shared_bus_metrics(monitors))
-        outcomes = [
-            GraphRun(
-                config=corner.config,
-                metrics=monitor.metrics(),
-                trace=monitor.trace(),
-                wall_s=wall_s,
-                facts=monitor.run_facts(wall_s, realtime),
-            )
-            for corner, monitor in zip(corners, monitors, strict=True)
-        ]
-        if outside.blocks:
-            for outcome in outcomes:
-                outcome.facts["external_nodes"] = ",".join(sorted(outside.blocks))
+        outcomes = _outcomes(corners, monitors, wall_s, realtime, outside.blocks)
     except (GraphCollision, RecordingFailed):
         faulted = True
         raise
     except GraphFault as fault:
         faulted = True
-        seen = next((m.seen_collision for m in monitors if m.seen_collision is not None), None)
-        if seen is not None:
-            raise GraphCollision(seen) from None
-        said = what_the_nodes_say(spinner, monitors)
-        raise GraphFault(f"{fault}{said}") from None
+        raise _explained(fault, monitors, spinner) from None
     except (ExternalShutdownException, KeyboardInterrupt):
         interrupted = True
     finally:
-        note_signals()  # a signal while stopping is kept for after: the run ends as interrupted
-        killed = children.stop(recorder.close if recorder is not None else None)
-        if executor is not None:
-            executor.shutdown()
-        beside.close()
-        for node in nodes:
-            node.destroy_node()
-        if context.ok():
-            rclpy.shutdown(context=context)
-        if faulted or killed:
-            remove_stale_shared_memory()
+        launched.stop(faulted)
     if interrupted or SIGNALLED.is_set():
         SIGNALLED.clear()
         raise KeyboardInterrupt
@@ -563,3 +504,62 @@ def _run_corners(
     for outcome in outcomes:
         outcome.facts["wall_s"] = process_age_s()
     return outcomes
+
+
+def _corner_monitors(
+    monitor_node: Any,
+    corners: list[Corner],
+    buses: list[Any],
+    recorder: BagWriter | None,
+    stand_ins: dict[str, str],
+    outside_blocks: frozenset[str],
+) -> list[RunMonitor]:
+    """One run monitor per corner on the launcher's node; a corner without the clock takes the
+    time from the corner that has it."""
+    clock_from = next(f"{corner.namespace}/road_profile" for corner in corners if corner.clock)
+    return [
+        RunMonitor(
+            monitor_node,
+            corner.config,
+            corner.namespace,
+            recorder,
+            local_bus=bus,
+            clock_from=None if corner.clock else clock_from,
+            stand_ins=stand_ins,
+            outside=outside_blocks,
+        )
+        for corner, bus in zip(corners, buses, strict=True)
+    ]
+
+
+def _outcomes(
+    corners: list[Corner],
+    monitors: list[RunMonitor],
+    wall_s: float,
+    realtime: bool,
+    outside_blocks: frozenset[str],
+) -> list[GraphRun]:
+    """Each corner's metrics, trace and run facts, once the graph has stepped to the end."""
+    outcomes = [
+        GraphRun(
+            config=corner.config,
+            metrics=monitor.metrics(),
+            trace=monitor.trace(),
+            wall_s=wall_s,
+            facts=monitor.run_facts(wall_s, realtime),
+        )
+        for corner, monitor in zip(corners, monitors, strict=True)
+    ]
+    if outside_blocks:
+        for outcome in outcomes:
+            outcome.facts["external_nodes"] = ",".join(sorted(outside_blocks))
+    return outcomes
+
+
+def _explained(fault: GraphFault, monitors: list[RunMonitor], spinner: Any) -> GraphFault:
+    """The fault a run ends with: a collision with another graph where a monitor saw one (a
+    stall it caused would hide the cause), else the fault with what the nodes reported."""
+    seen = next((m.seen_collision for m in monitors if m.seen_collision is not None), None)
+    if seen is not None:
+        return GraphCollision(seen)
+    return GraphFault(f"{fault}{what_the_nodes_say(spinner, monitors)}")
