@@ -19,10 +19,10 @@ from typing import Any
 
 from suspension_regen.config import resolve
 from suspension_regen.model.controller import Controller
-from suspension_regen.model.harvester import Harvester
+from suspension_regen.model.linkage_generator import LinkageGenerator
 from suspension_regen.model.quarter_car import QuarterCar
+from suspension_regen.model.rectifier_supercap import RectifierSupercap
 from suspension_regen.model.road import RandomRoad
-from suspension_regen.model.storage import Storage
 from suspension_regen.simulation import simulate
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -32,8 +32,8 @@ NODES: dict[str, list[tuple[type, str]]] = {
     "road_profile": [(RandomRoad, "step")],
     "quarter_car": [(QuarterCar, "observe"), (QuarterCar, "advance")],
     "active_controller": [(Controller, "step")],
-    "linkage_generator": [(Harvester, "step")],
-    "rectifier_supercap": [(Storage, "step")],
+    "linkage_generator": [(LinkageGenerator, "step")],
+    "rectifier_supercap": [(RectifierSupercap, "step")],
 }
 
 

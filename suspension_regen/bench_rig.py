@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass
 from importlib import resources
 
-from suspension_regen.blocks import build_harvester, build_storage, period_s
+from suspension_regen.blocks import build_linkage_generator, build_rectifier_supercap, period_s
 from suspension_regen.config import Config
 
 BENCH_CYCLES = 6
@@ -43,8 +43,8 @@ def paper_table2() -> list[dict[str, float]]:
 
 def run_bench_point(config: Config, excitation_hz: float) -> BenchPoint:
     """Drive the linkage with the bench's sine stroke at ``excitation_hz`` and measure the load."""
-    harvester = build_harvester(config, strut_mass=math.inf)
-    storage = build_storage(config)
+    linkage_generator = build_linkage_generator(config, strut_mass=math.inf)
+    storage = build_rectifier_supercap(config)
     load_ohm = config["rectifier_supercap.load_resistance_ohm"]
     amplitude = config["road_profile.sine_amplitude_m"]
     dt = period_s(config)
@@ -56,7 +56,7 @@ def run_bench_point(config: Config, excitation_hz: float) -> BenchPoint:
         t = index * dt
         source_v, source_ohm = storage.thevenin()
         phase = omega * t
-        step = harvester.step(
+        step = linkage_generator.step(
             amplitude * math.sin(phase),
             amplitude * omega * math.cos(phase),
             -amplitude * omega * omega * math.sin(phase),

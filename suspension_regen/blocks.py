@@ -17,7 +17,6 @@ import numpy as np
 
 from suspension_regen.config import Config
 from suspension_regen.model import iso8608
-from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.controller import Controller, ControllerSettings
 from suspension_regen.model.kinds import (
     CORNERS,
@@ -31,6 +30,7 @@ from suspension_regen.model.linkage import (
     hollow_shaft_torsional_stiffness_n_m_per_rad,
 )
 from suspension_regen.model.quarter_car import EndStops, QuarterCar, QuarterCarParameters
+from suspension_regen.model.rectifier_supercap import RectifierSupercap, RectifierSupercapParameters
 from suspension_regen.model.road import (
     GRID_SPACING_M,
     EventRoad,
@@ -41,14 +41,14 @@ from suspension_regen.model.road import (
     SineRoad,
     SweepRoad,
 )
-from suspension_regen.model.storage import Storage, StorageParameters
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
 
+    from suspension_regen.model.chain import ChainArrays
     from suspension_regen.model.generator import GeneratorParameters
-    from suspension_regen.model.harvester import Harvester
     from suspension_regen.model.inverter import InverterParameters
+    from suspension_regen.model.linkage_generator import LinkageGenerator
 
 KMH_TO_MPS = 1.0 / 3.6
 
@@ -267,7 +267,7 @@ def end_stops(config: Config) -> EndStops | None:
     )
 
 
-def build_plant(config: Config, initial_road_height_m: float) -> QuarterCar:
+def build_quarter_car(config: Config, initial_road_height_m: float) -> QuarterCar:
     """The quarter car with its end stops, at rest on the first road height."""
     return QuarterCar(
         quarter_car_parameters(config), period_s(config), initial_road_height_m, end_stops(config)
@@ -306,13 +306,13 @@ def torsional_stiffness_n_m_per_rad(config: Config) -> float:
     )
 
 
-def build_harvester(config: Config, strut_mass: float | None = None) -> Harvester:
+def build_linkage_generator(config: Config, strut_mass: float | None = None) -> LinkageGenerator:
     """The linkage-generator block, driving a strut of ``strut_mass`` (the car's by default;
     ``inf``, a velocity source).
 
     The energy chain's compiled kernels load here, so only a process that runs it pays for them.
     """
-    from suspension_regen.model.harvester import DrivetrainParameters, Harvester
+    from suspension_regen.model.linkage_generator import DrivetrainParameters, LinkageGenerator
 
     drivetrain = _from_keys(
         config,
@@ -322,7 +322,7 @@ def build_harvester(config: Config, strut_mass: float | None = None) -> Harveste
         slip_torque_n_m=config["linkage_generator.slip_torque_n_m"] or math.inf,
     )
     mass = strut_mass_kg(config) if strut_mass is None else strut_mass
-    return Harvester(
+    return LinkageGenerator(
         linkage_installation(config),
         drivetrain,
         generator_parameters(config),
@@ -375,7 +375,7 @@ def warm_up(config: Config, block: str) -> None:
         if block == "road_profile":
             SineRoad(0.0, 1.0, 1.0, period_s(config)).step()  # every road has the same step
         elif block == "quarter_car":
-            plant = build_plant(config, 0.0)
+            plant = build_quarter_car(config, 0.0)
             plant.observe(0.0)
             plant.advance(0.0, 0.0, 0.0)
         elif block == "active_controller":
@@ -383,9 +383,9 @@ def warm_up(config: Config, block: str) -> None:
                 QuarterCarState(*[0.0] * len(QuarterCarState._fields)), 0.0
             )
         elif block == "linkage_generator":
-            build_harvester(config).step(0.0, 0.05, 0.0, 40.0, 0.05, 0.0, Drive.OFF)
+            build_linkage_generator(config).step(0.0, 0.05, 0.0, 40.0, 0.05, 0.0, Drive.OFF)
         elif block == "rectifier_supercap":
-            build_storage(config).step(0.0, 0.0)
+            build_rectifier_supercap(config).step(0.0, 0.0)
         elif block != "full_car":  # plain numpy: nothing to compile
             raise ValueError(f"no block {block!r}")
 
@@ -407,37 +407,27 @@ def build_controller(config: Config) -> Controller:
     return Controller(controller_settings(config), quarter_car_parameters(config), period_s(config))
 
 
-ChainArrays = tuple[
-    FloatArray,
-    FloatArray,
-    FloatArray,
-    FloatArray,
-    FloatArray,
-    FloatArray,
-    FloatArray,
-    FloatArray,
-    FloatArray,
-]
-"""The nine arrays of :func:`chain_arrays`, in order."""
-
-
-def chain_arrays(controller: Controller, harvester: Harvester, storage: Storage) -> ChainArrays:
+def chain_arrays(
+    controller: Controller, linkage_generator: LinkageGenerator, storage: RectifierSupercap
+) -> ChainArrays:
     """A corner's energy chain as the compiled steps take it: the controller's state and
     parameters, the linkage-generator's (with its machine's currents, tally and parameters), the
     bus's; read afresh where a block may have replaced an array."""
     return (
         controller.state,
         controller.kernel_params,
-        harvester.state,
-        harvester.kernel_params,
-        harvester.generator.current_state,
-        harvester.ledger.electrical.values,
-        harvester.generator.kernel_params,
+        linkage_generator.state,
+        linkage_generator.kernel_params,
+        linkage_generator.generator.current_state,
+        linkage_generator.ledger.electrical.values,
+        linkage_generator.generator.kernel_params,
         storage.state,
         storage.kernel_params,
     )
 
 
-def build_storage(config: Config) -> Storage:
+def build_rectifier_supercap(config: Config) -> RectifierSupercap:
     """The rectifier-supercapacitor block's DC bus."""
-    return Storage(_from_keys(config, StorageParameters, "rectifier_supercap."), period_s(config))
+    return RectifierSupercap(
+        _from_keys(config, RectifierSupercapParameters, "rectifier_supercap."), period_s(config)
+    )

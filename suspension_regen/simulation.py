@@ -28,10 +28,10 @@ import numpy as np
 
 from suspension_regen.blocks import (
     build_controller,
-    build_harvester,
-    build_plant,
+    build_linkage_generator,
+    build_quarter_car,
+    build_rectifier_supercap,
     build_road,
-    build_storage,
     chain_arrays,
     compile_lock,
     period_s,
@@ -41,11 +41,11 @@ from suspension_regen.config import Config
 from suspension_regen.errors import DivergenceError
 from suspension_regen.metrics import MetricsAccumulator
 from suspension_regen.model.chain import (
-    CONTROLLER_BLOCK,
-    LINKAGE_BLOCK,
-    PLANT_BLOCK,
-    ROAD_BLOCK,
-    STORAGE_BLOCK,
+    ACTIVE_CONTROLLER_BLOCK,
+    LINKAGE_GENERATOR_BLOCK,
+    QUARTER_CAR_BLOCK,
+    RECTIFIER_SUPERCAP_BLOCK,
+    ROAD_PROFILE_BLOCK,
     run_steps,
 )
 from suspension_regen.model.energy import EnergyAudit
@@ -76,11 +76,11 @@ its memory, unless the trace is kept."""
 
 TraceBlock = dict[str, np.ndarray]
 _BLOCK_NAMES = {
-    ROAD_BLOCK: "road_profile",
-    PLANT_BLOCK: "quarter_car",
-    CONTROLLER_BLOCK: "active_controller",
-    LINKAGE_BLOCK: "linkage_generator",
-    STORAGE_BLOCK: "rectifier_supercap",
+    ROAD_PROFILE_BLOCK: "road_profile",
+    QUARTER_CAR_BLOCK: "quarter_car",
+    ACTIVE_CONTROLLER_BLOCK: "active_controller",
+    LINKAGE_GENERATOR_BLOCK: "linkage_generator",
+    RECTIFIER_SUPERCAP_BLOCK: "rectifier_supercap",
 }
 
 
@@ -115,11 +115,11 @@ def simulate(
     road = build_road(config)
     first = road.step()
     sample = np.array(first)
-    plant = build_plant(config, first.height_m)
+    plant = build_quarter_car(config, first.height_m)
     with_chain = config.has_energy_chain
     controller = build_controller(config)
-    harvester = build_harvester(config)
-    storage = build_storage(config)
+    linkage_generator = build_linkage_generator(config)
+    storage = build_rectifier_supercap(config)
     columns = trace_columns(config)
     accumulator = MetricsAccumulator(config)
     kept: list[np.ndarray] = []
@@ -127,7 +127,7 @@ def simulate(
     record = np.zeros(4)
     steps = step_count(config)
     done = 0
-    blocks = (road, plant, controller, harvester, storage)
+    blocks = (road, plant, controller, linkage_generator, storage)
     with compile_lock():  # the loop and every step it calls compile, or load, at its first call
         run_steps(0, *_loop_arguments(sample, with_chain, blocks, record, done, table))
     while done < steps:
@@ -159,7 +159,7 @@ def simulate(
     if with_chain:
         audit = energy_audit(
             float(record[2]),
-            harvester.ledger,
+            linkage_generator.ledger,
             storage.ledger,
             steps,
             storage.capacitor_voltage_v,
@@ -185,7 +185,7 @@ def _loop_arguments(
     """The compiled loop's arguments after its count of steps: the blocks' arrays read afresh
     for each block of steps (a random road lays itself further ahead into new arrays), the
     loop's record, the first step and the table."""
-    road, plant, controller, harvester, storage = blocks
+    road, plant, controller, linkage_generator, storage = blocks
     return (
         sample,
         road.state,
@@ -193,7 +193,7 @@ def _loop_arguments(
         plant.state,
         plant.kernel_arrays,
         with_chain,
-        *chain_arrays(controller, harvester, storage),
+        chain_arrays(controller, linkage_generator, storage),
         record,
         done,
         table,
@@ -214,7 +214,7 @@ class SteppedBlocks(NamedTuple):
 
     linkage_input_j: float
     plant: Any
-    harvester: Any
+    linkage_generator: Any
     storage: Any
 
 
@@ -224,16 +224,16 @@ def step_blocks(
     """The blocks of ``config`` stepped one call at a time from Python, as the graph's nodes step
     them (each block's wrapper around its compiled step), in the exchange order of
     ``model.chain.run_steps``: the baseline the benchmarks time the compiled loop against, and
-    the path a test can reach into between blocks (``on_harvest(harvester, step)`` after each
-    linkage-generator step)."""
+    the path a test can reach into between blocks (``on_harvest(linkage_generator, step)`` after
+    each linkage-generator step)."""
     road = build_road(config)
     sample = road.step()
-    plant = build_plant(config, sample.height_m)
+    plant = build_quarter_car(config, sample.height_m)
     chain = config.has_energy_chain
-    controller, harvester, storage = (
+    controller, linkage_generator, storage = (
         build_controller(config),
-        build_harvester(config),
-        build_storage(config),
+        build_linkage_generator(config),
+        build_rectifier_supercap(config),
     )
     linkage_input_j = 0.0
     for _ in range(step_count(config)):
@@ -242,7 +242,7 @@ def step_blocks(
         force = 0.0
         if chain:
             command = controller.step(state, storage.capacitor_voltage_v)
-            harvest = harvester.step(
+            harvest = linkage_generator.step(
                 state.suspension_travel_m,
                 state.body_velocity_mps - state.wheel_velocity_mps,
                 state.body_accel_mps2 - state.wheel_accel_mps2,
@@ -251,9 +251,9 @@ def step_blocks(
                 command.drive,
             )
             if on_harvest is not None:
-                on_harvest(harvester, harvest)
+                on_harvest(linkage_generator, harvest)
             storage.step(harvest.dc_charge_c, harvest.dc_square_a2s)
             force = harvest.force_n
         linkage_input_j -= plant.advance(sample.height_m, upcoming.height_m, force)
         sample = upcoming
-    return SteppedBlocks(linkage_input_j, plant, harvester, storage)
+    return SteppedBlocks(linkage_input_j, plant, linkage_generator, storage)

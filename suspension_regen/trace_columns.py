@@ -23,7 +23,7 @@ class EnergyRow(NamedTuple):
 
     commanded_force_n: float
     drive_mode: float
-    """The drive's code (``model.harvester.Drive.code``)."""
+    """The drive's code (``model.linkage_generator.Drive.code``)."""
     linkage_force_n: float
     disc_angle_rad: float
     disc_speed_rad_s: float

@@ -34,9 +34,9 @@ import yaml
 
 from suspension_regen.blocks import (
     build_controller,
-    build_harvester,
+    build_linkage_generator,
+    build_rectifier_supercap,
     build_road,
-    build_storage,
     chain_arrays,
     compile_lock,
     end_stops,
@@ -53,15 +53,19 @@ from suspension_regen.model.chain import (
     corner_linkage_step,
 )
 from suspension_regen.model.energy import audit as energy_audit
-from suspension_regen.model.energy import harvester_terms, shared_bus_audit, storage_terms
+from suspension_regen.model.energy import (
+    linkage_generator_terms,
+    rectifier_supercap_terms,
+    shared_bus_audit,
+)
 from suspension_regen.model.full_car import BodyParameters, FullCar
-from suspension_regen.model.harvester import OUTPUT_SLOTS
 from suspension_regen.model.kinds import (
     CORNERS,
     TRACK_WIDTH_RANGE_M,
     WHEELBASE_RANGE_M,
 )
-from suspension_regen.model.storage import storage_step
+from suspension_regen.model.linkage_generator import OUTPUT_SLOTS
+from suspension_regen.model.rectifier_supercap import rectifier_supercap_step
 from suspension_regen.simulation import BLOCK_STEPS, RunResult, simulate
 from suspension_regen.trace_columns import ENERGY_COLUMNS, PLANT_COLUMNS, trace_columns
 
@@ -355,12 +359,12 @@ class _FullCarRun:
             self.dt,
             np.array([sample[2] for sample in self.samples]),
         )
-        self.shared = build_storage(first) if vehicle.shared_bus else None
+        self.shared = build_rectifier_supercap(first) if vehicle.shared_bus else None
         self.chains = [
             (
                 build_controller(config),
-                build_harvester(config),
-                build_storage(config) if self.shared is None else self.shared,
+                build_linkage_generator(config),
+                build_rectifier_supercap(config) if self.shared is None else self.shared,
             )
             for config in self.configs
         ]
@@ -382,13 +386,13 @@ class _FullCarRun:
         states = self.plant.observe(heights)
         self.body_accel[index] = self.plant.body_accel
         charge_c = square_a2s = 0.0
-        for corner, (controller, harvester, storage) in enumerate(self.chains):
+        for corner, (controller, linkage_generator, storage) in enumerate(self.chains):
             energy = self.tables[corner][index][len(PLANT_COLUMNS) :]
             self.forces[corner] = 0.0
             if not self.with_chain[corner]:
                 continue
             blocks = (
-                *chain_arrays(controller, harvester, storage),
+                chain_arrays(controller, linkage_generator, storage),
                 states[corner],
                 self.harvest,
             )
@@ -404,7 +408,9 @@ class _FullCarRun:
                 square_a2s += self.harvest[10]
         if self.shared is not None:
             bus = self.bus
-            storage_step(self.shared.state, self.shared.kernel_params, charge_c, square_a2s, bus)
+            rectifier_supercap_step(
+                self.shared.state, self.shared.kernel_params, charge_c, square_a2s, bus
+            )
             for corner in range(len(CORNERS)):
                 if self.with_chain[corner]:
                     energy = self.tables[corner][index][len(PLANT_COLUMNS) :]
@@ -440,13 +446,13 @@ class _FullCarRun:
         plant, shared, steps = self.plant, self.shared, self.steps
         corner_metrics: dict[str, dict[str, Any]] = {}
         for corner, name in enumerate(CORNERS):
-            _, harvester, storage = self.chains[corner]
+            _, linkage_generator, storage = self.chains[corner]
             audit = (
                 None
                 if shared is not None
                 else energy_audit(
                     float(self.records[corner][MECHANICAL_INPUT_J]),
-                    harvester.ledger,
+                    linkage_generator.ledger,
                     storage.ledger,
                     steps,
                     storage.capacitor_voltage_v,
@@ -463,9 +469,9 @@ class _FullCarRun:
             ledgers = [self.chains[corner][1].ledger for corner in range(len(CORNERS))]
             vehicle_audit = shared_bus_audit(
                 [float(record[MECHANICAL_INPUT_J]) for record in self.records],
-                [harvester_terms(ledger) for ledger in ledgers],
+                [linkage_generator_terms(ledger) for ledger in ledgers],
                 [float(value) for value in plant.end_stop_j],
-                storage_terms(shared.ledger),
+                rectifier_supercap_terms(shared.ledger),
                 steps,
                 sum(ledger.engaged_steps for ledger in ledgers),
                 sum(ledger.end_stop_steps for ledger in ledgers),

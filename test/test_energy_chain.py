@@ -121,15 +121,15 @@ def stepped_audit(overrides, duration_s, misbooked_copper_share=0.0):
     config = resolve(None, overrides, duration_s)
     misbooked = []
 
-    def misbook(harvester, harvest):
+    def misbook(linkage_generator, harvest):
         extra = misbooked_copper_share * abs(harvest.dc_energy_j)
-        harvester.ledger.electrical.values[COPPER] += extra
+        linkage_generator.ledger.electrical.values[COPPER] += extra
         misbooked.append(extra)
 
     done = step_blocks(config, misbook)
     return sum(misbooked), audit(
         done.linkage_input_j,
-        done.harvester.ledger,
+        done.linkage_generator.ledger,
         done.storage.ledger,
         step_count(config),
         done.storage.capacitor_voltage_v,
@@ -139,9 +139,9 @@ def stepped_audit(overrides, duration_s, misbooked_copper_share=0.0):
 
 def test_the_inertias_repayment_leaves_every_other_ledger_to_the_audit():
     """The rotor inertia's energy defect is paid back through the linkage's force
-    (``harvester._repay_inertial_defect``); that reads only the inertia's own terms, so energy
-    a machine books but never lost shows whole in the audit's residual, here on the roughest
-    case, where the repayment does the most."""
+    (``linkage_generator._repay_inertial_defect``); that reads only the inertia's own terms, so
+    energy a machine books but never lost shows whole in the audit's residual, here on the
+    roughest case, where the repayment does the most."""
     case = [
         "road_profile.grade=E",
         "road_profile.speed_kmh=80",

@@ -23,11 +23,11 @@ RUN = (
 """The installed package's road compiled (its kernel is the quickest to compile) and stepped,
 in a fresh process: enough to show where numba puts the cache of a read-only install."""
 HARVEST = (
-    "from suspension_regen.blocks import build_harvester, warm_up;"
+    "from suspension_regen.blocks import build_linkage_generator, warm_up;"
     " from suspension_regen.config import resolve;"
     " config = resolve(None, ['active_controller.mode=regen'], 0.2);"
     " warm_up(config, 'linkage_generator');"
-    " print(build_harvester(config).step(0.001, 0.2, 1.0, 40.0, 0.05))"
+    " print(build_linkage_generator(config).step(0.001, 0.2, 1.0, 40.0, 0.05))"
 )
 """A harvester's first step in a fresh process: it compiles (or loads) the linkage-generator's
 kernels, the block with most of them but the plant, and prints the step."""

@@ -21,9 +21,9 @@ from suspension_regen.errors import GraphCollision, GraphFault
 from suspension_regen.graph.processes import process_age_s
 from suspension_regen.metrics import MetricsAccumulator
 from suspension_regen.model.energy import (
-    STORAGE_TERMS,
+    RECTIFIER_SUPERCAP_TERMS,
     EnergyAudit,
-    harvester_term_names,
+    linkage_generator_term_names,
     with_stops,
 )
 from suspension_regen.model.kinds import Drive
@@ -520,8 +520,8 @@ class RunMonitor:
         linkage = self.reports["linkage_generator"].numbers
         storage = self.reports["rectifier_supercap"].numbers
         plant = self.reports["quarter_car"].numbers
-        terms = {key: linkage[key] for key in harvester_term_names()}
-        terms.update({key: storage[key] for key in STORAGE_TERMS})
+        terms = {key: linkage[key] for key in linkage_generator_term_names()}
+        terms.update({key: storage[key] for key in RECTIFIER_SUPERCAP_TERMS})
         mechanical_input_j, terms = with_stops(
             plant["mechanical_input_j"], terms, plant["end_stop_j"]
         )

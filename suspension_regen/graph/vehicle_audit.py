@@ -13,8 +13,8 @@ from suspension_regen.config import Config
 from suspension_regen.graph.monitor import PENDING_STEPS, RunMonitor
 from suspension_regen.graph.processes import VEHICLE_MONITOR_NAMESPACE
 from suspension_regen.model.energy import (
-    STORAGE_TERMS,
-    harvester_term_names,
+    RECTIFIER_SUPERCAP_TERMS,
+    linkage_generator_term_names,
     shared_bus_audit,
 )
 from suspension_regen.nodes import cdr
@@ -74,9 +74,9 @@ def shared_bus_metrics(monitors: list[RunMonitor]) -> dict[str, float]:
     storage = chains[0].reports["rectifier_supercap"].numbers
     audit = shared_bus_audit(
         [plant["mechanical_input_j"] for plant in plants],
-        [{key: linkage[key] for key in harvester_term_names()} for linkage in linkages],
+        [{key: linkage[key] for key in linkage_generator_term_names()} for linkage in linkages],
         [plant["end_stop_j"] for plant in plants],
-        {key: storage[key] for key in STORAGE_TERMS},
+        {key: storage[key] for key in RECTIFIER_SUPERCAP_TERMS},
         chains[0].steps,
         sum(int(linkage["engaged_steps"]) for linkage in linkages),
         sum(int(linkage["end_stop_steps"]) for linkage in linkages),

@@ -6,8 +6,8 @@ controller's command from that state and the capacitor voltage after the previou
 linkage-generator's response to the state, the command and the bus as it stood, the bus taking
 the linkage's charge, and the plant advancing under the linkage's force. Every block is its own
 compiled step (``road_step``, ``plant_observe`` / ``plant_advance``, ``controller_step``,
-``harvester_step``, ``storage_step``), the same ones the nodes call; this loop only hands their
-outputs on, and writes one row per step of the run's trace.
+``linkage_generator_step``, ``rectifier_supercap_step``), the same ones the nodes call; this loop
+only hands their outputs on, and writes one row per step of the run's trace.
 """
 
 from __future__ import annotations
@@ -19,18 +19,28 @@ import numpy as np
 from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.compiled import kernel
 from suspension_regen.model.controller import controller_step
-from suspension_regen.model.harvester import OUTPUT_SLOTS, harvester_step
+from suspension_regen.model.linkage_generator import OUTPUT_SLOTS, linkage_generator_step
 from suspension_regen.model.quarter_car import PlantArrays, plant_advance, plant_observe
+from suspension_regen.model.rectifier_supercap import rectifier_supercap_step, thevenin
 from suspension_regen.model.road import RoadArrays, road_step
-from suspension_regen.model.storage import storage_step, thevenin
 
 PLANT_WIDTH = 15
 """Trace columns of the road and plant: the road sample (4), the plant state (9), the actuator's
 force and work."""
 ENERGY_WIDTH = 20
 """Trace columns of the energy chain (``simulation.EnergyRow``)."""
-ROAD_BLOCK, PLANT_BLOCK, CONTROLLER_BLOCK, LINKAGE_BLOCK, STORAGE_BLOCK = range(5)
+(
+    ROAD_PROFILE_BLOCK,
+    QUARTER_CAR_BLOCK,
+    ACTIVE_CONTROLLER_BLOCK,
+    LINKAGE_GENERATOR_BLOCK,
+    RECTIFIER_SUPERCAP_BLOCK,
+) = range(5)
 """Where a step was, for the message of a block that fails."""
+ChainArrays = tuple[FloatArray, ...]
+"""A corner's energy chain as the compiled steps take it, nine arrays in order: the controller's
+state and parameters, the linkage-generator's state and parameters, its machine's phase currents,
+electrical tally and parameters, the bus's state and parameters (``blocks.chain_arrays``)."""
 (
     AT_STEP,
     AT_BLOCK,
@@ -43,15 +53,7 @@ linkage (the energy audit's input), and whether a step's state was no longer fin
 
 @kernel
 def corner_linkage_step(
-    controller_s: FloatArray,
-    controller_k: FloatArray,
-    harvester_s: FloatArray,
-    harvester_p: FloatArray,
-    currents: FloatArray,
-    tally: FloatArray,
-    generator_p: FloatArray,
-    storage_s: FloatArray,
-    storage_q: FloatArray,
+    chain: ChainArrays,
     state: FloatArray,
     harvest: FloatArray,
     energy: FloatArray,
@@ -62,15 +64,17 @@ def corner_linkage_step(
     ``state`` and the bus as it stood after the previous step: the linkage's output in
     ``harvest``, the step's energy columns but the bus's into ``energy``; returns the linkage's
     force on the plant."""
-    record[AT_BLOCK] = CONTROLLER_BLOCK
+    controller_s, controller_k, linkage_s, linkage_p, currents, tally, generator_p = chain[:7]
+    storage_s, storage_q = chain[7], chain[8]
+    record[AT_BLOCK] = ACTIVE_CONTROLLER_BLOCK
     command, drive = controller_step(
         controller_s, controller_k, state[0], state[1], state[6], state[7], storage_s[0]
     )
-    record[AT_BLOCK] = LINKAGE_BLOCK
+    record[AT_BLOCK] = LINKAGE_GENERATOR_BLOCK
     source_v, source_ohm = thevenin(storage_s, storage_q)
-    harvester_step(
-        harvester_s,
-        harvester_p,
+    linkage_generator_step(
+        linkage_s,
+        linkage_p,
         currents,
         tally,
         generator_p,
@@ -94,15 +98,7 @@ def corner_linkage_step(
 
 @kernel
 def corner_chain_step(
-    controller_s: FloatArray,
-    controller_k: FloatArray,
-    harvester_s: FloatArray,
-    harvester_p: FloatArray,
-    currents: FloatArray,
-    tally: FloatArray,
-    generator_p: FloatArray,
-    storage_s: FloatArray,
-    storage_q: FloatArray,
+    chain: ChainArrays,
     state: FloatArray,
     harvest: FloatArray,
     bus: FloatArray,
@@ -114,24 +110,9 @@ def corner_chain_step(
     the linkage's charge); writes the step's energy columns into ``energy`` and returns the
     linkage's force on the plant. The one composition of a corner's chain, for a quarter car's
     loop and a vehicle's."""
-    force = corner_linkage_step(
-        controller_s,
-        controller_k,
-        harvester_s,
-        harvester_p,
-        currents,
-        tally,
-        generator_p,
-        storage_s,
-        storage_q,
-        state,
-        harvest,
-        energy,
-        period,
-        record,
-    )
-    record[AT_BLOCK] = STORAGE_BLOCK
-    storage_step(storage_s, storage_q, harvest[9], harvest[10], bus)
+    force = corner_linkage_step(chain, state, harvest, energy, period, record)
+    record[AT_BLOCK] = RECTIFIER_SUPERCAP_BLOCK
+    rectifier_supercap_step(chain[7], chain[8], harvest[9], harvest[10], bus)
     energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
     return force
 
@@ -145,15 +126,7 @@ def run_steps(
     plant_s: FloatArray,
     plant_a: PlantArrays,
     with_chain: bool,
-    controller_s: FloatArray,
-    controller_k: FloatArray,
-    harvester_s: FloatArray,
-    harvester_p: FloatArray,
-    currents: FloatArray,
-    tally: FloatArray,
-    generator_p: FloatArray,
-    storage_s: FloatArray,
-    storage_q: FloatArray,
+    chain: ChainArrays,
     record: FloatArray,
     first_step: int,
     table: FloatArray,
@@ -168,23 +141,15 @@ def run_steps(
     period = road_a[0][1]
     for index in range(steps):
         record[AT_STEP] = first_step + index
-        record[AT_BLOCK] = ROAD_BLOCK
+        record[AT_BLOCK] = ROAD_PROFILE_BLOCK
         road_step(road_s, road_a, upcoming)
-        record[AT_BLOCK] = PLANT_BLOCK
+        record[AT_BLOCK] = QUARTER_CAR_BLOCK
         plant_observe(plant_s, plant_a, sample[2], state)
         row = table[index]
         force = 0.0
         if with_chain:
             force = corner_chain_step(
-                controller_s,
-                controller_k,
-                harvester_s,
-                harvester_p,
-                currents,
-                tally,
-                generator_p,
-                storage_s,
-                storage_q,
+                chain,
                 state,
                 harvest,
                 bus,
@@ -192,7 +157,7 @@ def run_steps(
                 period,
                 record,
             )
-        record[AT_BLOCK] = PLANT_BLOCK
+        record[AT_BLOCK] = QUARTER_CAR_BLOCK
         work = plant_advance(plant_s, plant_a, sample[2], upcoming[2], force)
         row[:4] = sample
         row[4:13] = state

@@ -3,7 +3,7 @@
 A controller maps the plant state at the start of a step, and the supercapacitor
 voltage the bus reported after the previous one, to a :class:`Command`: the force on
 the suspension (positive pushes the body up and the wheel down) and the drive mode
-the inverter may use to make it (a ``model.harvester.Drive``). The force is made by
+the inverter may use to make it (a ``model.linkage_generator.Drive``). The force is made by
 the machine through the linkage, so the physics decides how much of it arrives.
 
 Modes (``active_controller.mode``):
@@ -280,48 +280,34 @@ def controller_step(
         s[C_HELD_STEPS] -= 1.0
         return s[C_FORCE], s[C_DRIVE]
     s[C_HELD_STEPS] = k[K_HOLD_STEPS] - 1.0
-    force, drive = _sample(
-        s,
-        k,
-        body_velocity_mps,
-        wheel_velocity_mps,
-        suspension_travel_m,
-        tire_deflection_m,
-        capacitor_voltage_v,
-    )
+    mode = k[K_MODE]
+    force, drive = 0.0, OFF_CODE
+    if mode not in UNCONTROLLED_CODES:
+        force = law_force_n(
+            k, body_velocity_mps, wheel_velocity_mps, suspension_travel_m, tire_deflection_m
+        )
+        if mode in (ACTIVE_SKYHOOK_CODE, ACTIVE_LQR_CODE) or (
+            mode == ENERGY_AWARE_CODE and _spends(s, k, capacitor_voltage_v)
+        ):
+            drive = MOTOR_CODE
+        else:
+            relative = body_velocity_mps - wheel_velocity_mps
+            force, drive = (force if force * relative < 0.0 else 0.0), REGENERATE_CODE
     s[C_FORCE], s[C_DRIVE] = force, drive
     return force, drive
 
 
 @kernel
-def _sample(
-    s: FloatArray,
-    k: FloatArray,
-    body_velocity_mps: float,
-    wheel_velocity_mps: float,
-    suspension_travel_m: float,
-    tire_deflection_m: float,
-    capacitor_voltage_v: float,
-) -> tuple[float, float]:
-    mode = k[K_MODE]
-    if mode in UNCONTROLLED_CODES:
-        return 0.0, OFF_CODE
-    force = law_force_n(
-        k, body_velocity_mps, wheel_velocity_mps, suspension_travel_m, tire_deflection_m
-    )
-    if mode in (ACTIVE_SKYHOOK_CODE, ACTIVE_LQR_CODE):
-        return force, MOTOR_CODE
-    if mode == ENERGY_AWARE_CODE:
-        if s[C_DECISION] == UNDECIDED:
-            s[C_DECISION] = SPENDING if capacitor_voltage_v >= k[K_SPEND_ABOVE] else HARVESTING
-        elif s[C_DECISION] == SPENDING and capacitor_voltage_v <= k[K_HARVEST_BELOW]:
-            s[C_DECISION] = HARVESTING
-        elif s[C_DECISION] == HARVESTING and capacitor_voltage_v >= k[K_SPEND_ABOVE]:
-            s[C_DECISION] = SPENDING
-        if s[C_DECISION] == SPENDING:
-            return force, MOTOR_CODE
-    relative = body_velocity_mps - wheel_velocity_mps
-    return (force if force * relative < 0.0 else 0.0), REGENERATE_CODE
+def _spends(s: FloatArray, k: FloatArray, capacitor_voltage_v: float) -> bool:
+    """Whether the energy-aware controller spends (motors) at this sample: it decides from the
+    bus voltage at its first sample, then switches with hysteresis between its two thresholds."""
+    if s[C_DECISION] == UNDECIDED:
+        s[C_DECISION] = SPENDING if capacitor_voltage_v >= k[K_SPEND_ABOVE] else HARVESTING
+    elif s[C_DECISION] == SPENDING and capacitor_voltage_v <= k[K_HARVEST_BELOW]:
+        s[C_DECISION] = HARVESTING
+    elif s[C_DECISION] == HARVESTING and capacitor_voltage_v >= k[K_SPEND_ABOVE]:
+        s[C_DECISION] = SPENDING
+    return bool(s[C_DECISION] == SPENDING)
 
 
 def hold_steps(settings: ControllerSettings, exchange_period_s: float) -> int:

@@ -22,10 +22,10 @@ from dataclasses import dataclass
 from functools import cache
 from typing import TYPE_CHECKING
 
-from suspension_regen.model.storage import StorageLedger
+from suspension_regen.model.rectifier_supercap import RectifierSupercapLedger
 
 if TYPE_CHECKING:
-    from suspension_regen.model.harvester import HarvesterLedger
+    from suspension_regen.model.linkage_generator import LinkageGeneratorLedger
 
 
 @dataclass(frozen=True)
@@ -68,16 +68,16 @@ class EnergyAudit:
         return abs(self.residual_j) / scale if scale > 0.0 else 0.0
 
 
-def harvester_terms(harvester: HarvesterLedger) -> dict[str, float]:
+def linkage_generator_terms(linkage_generator: LinkageGeneratorLedger) -> dict[str, float]:
     """The linkage-generator's audit terms (drivetrain, machine, bridge, inverter)."""
-    electrical = harvester.electrical
+    electrical = linkage_generator.electrical
     return {
-        "end_stop_j": harvester.end_stop_j,
-        "torsion_change_j": harvester.torsion_change_j,
-        "gear_j": harvester.gear_j,
-        "friction_j": harvester.friction_j,
-        "clutch_j": harvester.clutch_j,
-        "rotor_kinetic_change_j": harvester.rotor_kinetic_change_j,
+        "end_stop_j": linkage_generator.end_stop_j,
+        "torsion_change_j": linkage_generator.torsion_change_j,
+        "gear_j": linkage_generator.gear_j,
+        "friction_j": linkage_generator.friction_j,
+        "clutch_j": linkage_generator.clutch_j,
+        "rotor_kinetic_change_j": linkage_generator.rotor_kinetic_change_j,
         "copper_j": electrical.copper_j,
         "diode_j": electrical.diode_j,
         "commutation_j": electrical.commutation_j,
@@ -86,7 +86,7 @@ def harvester_terms(harvester: HarvesterLedger) -> dict[str, float]:
     }
 
 
-def storage_terms(storage: StorageLedger) -> dict[str, float]:
+def rectifier_supercap_terms(storage: RectifierSupercapLedger) -> dict[str, float]:
     """The bus's audit terms."""
     return {
         "load_j": storage.load_j,
@@ -144,8 +144,8 @@ def shared_bus_audit(
 
 def audit(
     mechanical_input_j: float,
-    harvester: HarvesterLedger,
-    storage: StorageLedger,
+    linkage_generator: LinkageGeneratorLedger,
+    storage: RectifierSupercapLedger,
     steps: int,
     final_capacitor_voltage_v: float,
     stops_j: float = 0.0,
@@ -156,31 +156,36 @@ def audit(
     what the plant's bump stops took.
     """
     total_input, terms = with_stops(
-        mechanical_input_j, {**harvester_terms(harvester), **storage_terms(storage)}, stops_j
+        mechanical_input_j,
+        {**linkage_generator_terms(linkage_generator), **rectifier_supercap_terms(storage)},
+        stops_j,
     )
     return EnergyAudit(
         total_input,
         terms,
         steps=steps,
-        engaged_steps=harvester.engaged_steps,
-        end_stop_steps=harvester.end_stop_steps,
-        peak_dc_current_a=harvester.peak_dc_current_a,
+        engaged_steps=linkage_generator.engaged_steps,
+        end_stop_steps=linkage_generator.end_stop_steps,
+        peak_dc_current_a=linkage_generator.peak_dc_current_a,
         final_capacitor_voltage_v=final_capacitor_voltage_v,
-        linkage_force_square_n2_s=harvester.force_square_n2_s,
-        bus_delivered_j=harvester.electrical.dc_energy_j + harvester.electrical.dc_drawn_j,
-        bus_drawn_j=harvester.electrical.dc_drawn_j,
+        linkage_force_square_n2_s=linkage_generator.force_square_n2_s,
+        bus_delivered_j=linkage_generator.electrical.dc_energy_j
+        + linkage_generator.electrical.dc_drawn_j,
+        bus_drawn_j=linkage_generator.electrical.dc_drawn_j,
     )
 
 
 @cache
-def harvester_term_names() -> tuple[str, ...]:
+def linkage_generator_term_names() -> tuple[str, ...]:
     """Names of the linkage-generator's audit terms, in audit order (read off a fresh ledger, so
-    the harvester's compiled kernels load only when asked).
+    the linkage-generator's compiled kernels load only when asked).
     """
-    from suspension_regen.model.harvester import HarvesterLedger
+    from suspension_regen.model.linkage_generator import LinkageGeneratorLedger
 
-    return tuple(harvester_terms(HarvesterLedger()))
+    return tuple(linkage_generator_terms(LinkageGeneratorLedger()))
 
 
-STORAGE_TERMS: tuple[str, ...] = tuple(storage_terms(StorageLedger()))
+RECTIFIER_SUPERCAP_TERMS: tuple[str, ...] = tuple(
+    rectifier_supercap_terms(RectifierSupercapLedger())
+)
 """Names of the bus's audit terms, in audit order."""

@@ -51,6 +51,8 @@ from suspension_regen.model.quarter_car import (
     PHASE_SAMPLES,
     EndStops,
     QuarterCarParameters,
+    illinois_guess,
+    illinois_narrowed,
 )
 
 CORNER_COUNT = 4
@@ -522,21 +524,12 @@ class FullCar:
         tolerance = 1e-12 * self.period_s
         moved = count = 0
         while high_s - low_s > tolerance:
-            guess = (low_s * high_value - high_s * low_value) / (high_value - low_value)
-            if count % 4 == 3 or not low_s < guess < high_s:
-                guess = 0.5 * (low_s + high_s)
+            guess = illinois_guess(low_s, high_s, low_value, high_value, count)
             count += 1
             value = float(self._margins(expm(matrix * guess) @ z, contact, zone)[which])
-            if value < 0.0:
-                high_s, high_value = guess, value
-                if moved == -1:
-                    low_value *= 0.5
-                moved = -1
-            else:
-                low_s, low_value = guess, value
-                if moved == 1:
-                    high_value *= 0.5
-                moved = 1
+            low_s, high_s, low_value, high_value, moved = illinois_narrowed(
+                low_s, high_s, low_value, high_value, moved, guess, value
+            )
         return high_s
 
 

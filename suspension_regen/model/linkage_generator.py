@@ -103,7 +103,7 @@ class DrivetrainParameters:
     impact within one step)."""
 
 
-class HarvesterStep(NamedTuple):
+class LinkageGeneratorStep(NamedTuple):
     """What the block reports for one exchange step."""
 
     force_n: float
@@ -155,7 +155,7 @@ class HarvesterStep(NamedTuple):
     P_SLIP_TORQUE,
     P_LOOP_COUNT,
 ) = range(25)
-"""Slots of the block's parameter array (``Harvester.kernel_params``)."""
+"""Slots of the block's parameter array (``LinkageGenerator.kernel_params``)."""
 PARAMETER_SLOTS = 25
 (
     S_ROTOR_SPEED,
@@ -200,14 +200,15 @@ PARAMETER_SLOTS = 25
 """Slots of the block's state array: the rotor, the clutch, what the last step paid for, the
 ledger (``L_``), and the rotor inertia's energy defect (``repay_inertial_defect``)."""
 STATE_SLOTS = 38
-OUTPUT_SLOTS = len(HarvesterStep._fields) + 2
-"""Slots of a step's output array: ``HarvesterStep``'s fields, the three phase currents apart."""
+OUTPUT_SLOTS = len(LinkageGeneratorStep._fields) + 2
+"""Slots of a step's output array: ``LinkageGeneratorStep``'s fields, the three phase currents
+apart."""
 LOCKED_CODE, ONE_WAY_CODE, DUAL_CODE = 0.0, 1.0, 2.0
 CLUTCH_CODES = {Clutch.LOCKED: LOCKED_CODE, Clutch.ONE_WAY: ONE_WAY_CODE, Clutch.DUAL: DUAL_CODE}
 OFF_CODE, MOTOR_CODE = Drive.OFF.code, Drive.MOTOR.code
 
 
-class HarvesterLedger:
+class LinkageGeneratorLedger:
     """Energy totals of the mechanical and electrical side since the start of the run, read from
     the arrays the compiled step updates.
 
@@ -246,9 +247,9 @@ class HarvesterLedger:
         return int(self.state[L_END_STOP_STEPS])
 
 
-class Harvester:
+class LinkageGenerator:
     """The linkage-generator block, stepped once per exchange period: the compiled
-    :func:`harvester_step` on the block's arrays."""
+    :func:`linkage_generator_step` on the block's arrays."""
 
     def __init__(
         self,
@@ -273,16 +274,11 @@ class Harvester:
         self.strut_mass_kg = strut_mass_kg
         self.inverter = inverter
         self.state = np.zeros(STATE_SLOTS)
-        self.ledger = HarvesterLedger(self.state)
+        self.ledger = LinkageGeneratorLedger(self.state)
         self.kernel_params = kernel_parameters(
             installation, drivetrain, period_s, strut_mass_kg, inverter
         )
         self._out = np.zeros(OUTPUT_SLOTS)
-
-    @property
-    def rotor_kinetic_energy_j(self) -> float:
-        """``J w^2 / 2`` now."""
-        return 0.5 * self.drivetrain.rotor_inertia_kg_m2 * float(self.state[S_ROTOR_SPEED]) ** 2
 
     def step(
         self,
@@ -293,7 +289,7 @@ class Harvester:
         source_ohm: float,
         force_command_n: float = 0.0,
         drive: str = Drive.OFF,
-    ) -> HarvesterStep:
+    ) -> LinkageGeneratorStep:
         """Advance one exchange period; see the module docstring.
 
         Args:
@@ -309,7 +305,7 @@ class Harvester:
         if drive not in DRIVES:
             raise ValueError(f"unknown drive {drive!r}; allowed: {', '.join(Drive)}")
         out = self._out
-        harvester_step(
+        linkage_generator_step(
             self.state,
             self.kernel_params,
             self.generator.current_state,
@@ -327,10 +323,10 @@ class Harvester:
         return step_from_output(out)
 
 
-def step_from_output(out: FloatArray) -> HarvesterStep:
-    """The ``HarvesterStep`` a step's output array holds."""
+def step_from_output(out: FloatArray) -> LinkageGeneratorStep:
+    """The ``LinkageGeneratorStep`` a step's output array holds."""
     values = out.tolist()
-    return HarvesterStep(
+    return LinkageGeneratorStep(
         force_n=values[0],
         disc_angle_rad=values[1],
         disc_speed_rad_s=values[2],
@@ -356,7 +352,7 @@ def kernel_parameters(
     strut_mass_kg: float,
     inverter: InverterParameters | None,
 ) -> FloatArray:
-    """The parameter array :func:`harvester_step` reads (slots ``P_``)."""
+    """The parameter array :func:`linkage_generator_step` reads (slots ``P_``)."""
     geometry = installation.geometry
     low, high = installation.travel_range_m
     values = {
@@ -415,7 +411,7 @@ def _angle_curvature(p: FloatArray, angle: float) -> float:
 
 
 @kernel
-def harvester_step(
+def linkage_generator_step(
     s: FloatArray,
     p: FloatArray,
     currents: FloatArray,
@@ -433,7 +429,7 @@ def harvester_step(
     """One exchange period of the linkage-generator (see the module docstring), compiled: ``s``
     the block's state (slots ``S_``, ``L_``), ``p`` its parameters, ``currents``, ``tally`` and
     ``gp`` the machine's phase currents, electrical tally and parameters; the step's outputs go
-    to ``out`` (``HarvesterStep``'s fields in order, the phase currents apart)."""
+    to ``out`` (``LinkageGeneratorStep``'s fields in order, the phase currents apart)."""
     if drive != OFF_CODE and (p[P_INVERTER] == 0.0 or not math.isinf(p[P_TORSION])):
         raise ValueError("an inverter drive needs inverter parameters and a rigid linkage")
     s[S_DRIVE], s[S_FORCE_COMMAND] = drive, force_command_n

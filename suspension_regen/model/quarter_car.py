@@ -420,18 +420,19 @@ def _phase_index(in_contact: bool, zone: int) -> int:
 
 
 @kernel
+def _motion(s: FloatArray) -> tuple[float, float, float, float]:
+    """The body's and wheel's velocities and positions in the plant's state."""
+    return s[S_BODY_VELOCITY], s[S_WHEEL_VELOCITY], s[S_BODY_POSITION], s[S_WHEEL_POSITION]
+
+
+@kernel
 def plant_observe(
     s: FloatArray, arrays: PlantArrays, road_height_m: float, out: FloatArray
 ) -> None:
     """The plant's state at the start of this step, with this step's road height, into ``out``
     (``QuarterCarState``'s fields in order)."""
     scalars, rows, matrices = arrays[0], arrays[3], arrays[4]
-    vb, vw, xb, xw = (
-        s[S_BODY_VELOCITY],
-        s[S_WHEEL_VELOCITY],
-        s[S_BODY_POSITION],
-        s[S_WHEEL_POSITION],
-    )
+    vb, vw, xb, xw = _motion(s)
     held_force = s[S_HELD_FORCE]
     tire_deflection = xw - road_height_m
     tire_load = -scalars[C_TIRE_STIFFNESS] * tire_deflection
@@ -509,12 +510,7 @@ def plant_advance(
     """Move the plant one period on, the road ramping to ``next_road_height_m`` and the force
     held; returns the work the force did on it (see :meth:`QuarterCar.advance`)."""
     scalars, ad, inputs = arrays[0], arrays[1], arrays[2]
-    vb, vw, xb, xw = (
-        s[S_BODY_VELOCITY],
-        s[S_WHEEL_VELOCITY],
-        s[S_BODY_POSITION],
-        s[S_WHEEL_POSITION],
-    )
+    vb, vw, xb, xw = _motion(s)
     low, high, clearance = scalars[C_FREE_LOW], scalars[C_FREE_HIGH], scalars[C_CLEARANCE]
     if (
         s[S_IN_CONTACT] == 0.0
@@ -570,12 +566,7 @@ def _advance_in_phases(
     """
     scalars = arrays[0]
     period = scalars[C_PERIOD]
-    vb, vw, xb, xw = (
-        s[S_BODY_VELOCITY],
-        s[S_WHEEL_VELOCITY],
-        s[S_BODY_POSITION],
-        s[S_WHEEL_POSITION],
-    )
+    vb, vw, xb, xw = _motion(s)
     slope = (next_road_height_m - road_height_m) / period
     z = np.array([vb, vw, xb, xw, road_height_m, slope, actuator_force_n, 1.0])
     start_potential = _stop_potential_j(scalars, xb - xw)
@@ -786,20 +777,45 @@ def _crossing(
     moved = 0
     count = 0
     while high_s - low_s > tolerance:
-        guess = (low_s * high_value - high_s * low_value) / (high_value - low_value)
-        if count % 4 == 3 or not low_s < guess < high_s:
-            guess = 0.5 * (low_s + high_s)
+        guess = illinois_guess(low_s, high_s, low_value, high_value, count)
         count += 1
         _margins(scalars, _apply(expm(matrix * guess), z), in_contact, zone, margins)
-        value = margins[way]
-        if value < 0.0:
-            high_s, high_value = guess, value
-            if moved == -1:
-                low_value *= 0.5
-            moved = -1
-        else:
-            low_s, low_value = guess, value
-            if moved == 1:
-                high_value *= 0.5
-            moved = 1
+        low_s, high_s, low_value, high_value, moved = illinois_narrowed(
+            low_s, high_s, low_value, high_value, moved, guess, margins[way]
+        )
     return float(high_s)
+
+
+@kernel
+def illinois_guess(
+    low_s: float, high_s: float, low_value: float, high_value: float, count: int
+) -> float:
+    """The next point of a regula falsi on the bracket ``[low_s, high_s]``: the secant's root,
+    or the midpoint every fourth try and wherever the secant leaves the bracket."""
+    guess = (low_s * high_value - high_s * low_value) / (high_value - low_value)
+    if count % 4 == 3 or not low_s < guess < high_s:
+        guess = 0.5 * (low_s + high_s)
+    return guess
+
+
+@kernel
+def illinois_narrowed(
+    low_s: float,
+    high_s: float,
+    low_value: float,
+    high_value: float,
+    moved: int,
+    guess: float,
+    value: float,
+) -> tuple[float, float, float, float, int]:
+    """The bracket after the function took ``value`` at ``guess`` (negative: the root lies
+    before it): the Illinois modification halves the value kept at an end that has not moved
+    twice running, so both ends close in a few evaluations; ``moved`` is -1 when the high end
+    moved last, 1 when the low one did."""
+    if value < 0.0:
+        if moved == -1:
+            low_value *= 0.5
+        return low_s, guess, low_value, value, -1
+    if moved == 1:
+        high_value *= 0.5
+    return guess, high_s, value, high_value, 1

@@ -27,7 +27,7 @@ from suspension_regen.model.compiled import kernel
 
 
 @dataclass(frozen=True)
-class StorageParameters:
+class RectifierSupercapParameters:
     """Supercapacitor and load; ``capacitance_f = 0`` means no storage, the load alone."""
 
     capacitance_f: float
@@ -38,7 +38,7 @@ class StorageParameters:
     load_resistance_ohm: float
 
 
-class StorageStep(NamedTuple):
+class RectifierSupercapStep(NamedTuple):
     """Bus state after one exchange step and the energies of the step."""
 
     capacitor_voltage_v: float
@@ -73,7 +73,7 @@ class StorageStep(NamedTuple):
 """Slots of the bus's parameter array."""
 
 
-class StorageLedger:
+class RectifierSupercapLedger:
     """Energy totals of the bus since the start of the run, read from the bus's state array."""
 
     __slots__ = ("state",)
@@ -88,11 +88,11 @@ class StorageLedger:
         self.state = np.zeros(6) if state is None else state
 
 
-class Storage:
-    """The DC bus stepped once per exchange period: the compiled :func:`storage_step` on its
-    arrays."""
+class RectifierSupercap:
+    """The DC bus stepped once per exchange period: the compiled :func:`rectifier_supercap_step`
+    on its arrays."""
 
-    def __init__(self, params: StorageParameters, period_s: float) -> None:
+    def __init__(self, params: RectifierSupercapParameters, period_s: float) -> None:
         if params.capacitance_f > 0.0 and params.initial_voltage_v > params.rated_voltage_v:
             raise ValueError(
                 f"initial voltage {params.initial_voltage_v} V is above the rated voltage"
@@ -112,8 +112,8 @@ class Storage:
         )
         self.state = np.zeros(6)
         self.state[B_VOLTAGE] = params.initial_voltage_v if params.capacitance_f > 0.0 else 0.0
-        self.ledger = StorageLedger(self.state)
-        self._out = np.zeros(len(StorageStep._fields))
+        self.ledger = RectifierSupercapLedger(self.state)
+        self._out = np.zeros(len(RectifierSupercapStep._fields))
 
     @property
     def capacitor_voltage_v(self) -> float:
@@ -130,12 +130,12 @@ class Storage:
         source_v, source_ohm = thevenin(self.state, self.kernel_params)
         return float(source_v), float(source_ohm)
 
-    def step(self, charge_c: float, square_a2s: float) -> StorageStep:
+    def step(self, charge_c: float, square_a2s: float) -> RectifierSupercapStep:
         """Take the bridge's charge and ``int I^2 dt`` of one period; return the bus energies of the
         step (and book them).
         """
-        storage_step(self.state, self.kernel_params, charge_c, square_a2s, self._out)
-        return StorageStep(*self._out.tolist())
+        rectifier_supercap_step(self.state, self.kernel_params, charge_c, square_a2s, self._out)
+        return RectifierSupercapStep(*self._out.tolist())
 
 
 @kernel
@@ -149,11 +149,11 @@ def thevenin(s: FloatArray, q: FloatArray) -> tuple[float, float]:
 
 
 @kernel
-def storage_step(
+def rectifier_supercap_step(
     s: FloatArray, q: FloatArray, charge_c: float, square_a2s: float, out: FloatArray
 ) -> None:
     """One exchange period of the bus (compiled): the state and ledger in ``s`` move on, the
-    step's ``StorageStep`` fields go to ``out``."""
+    step's ``RectifierSupercapStep`` fields go to ``out``."""
     dt, capacitance = q[Q_PERIOD], q[Q_CAPACITANCE]
     _source_v, source_ohm = thevenin(s, q)
     if capacitance == 0.0:

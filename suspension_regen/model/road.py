@@ -372,10 +372,6 @@ class EventRoad(Road):
             }
         )
 
-    def height_at(self, distance_m: float) -> float:
-        """Road height at ``distance_m`` from the start."""
-        return float(_event_height_m(self.kernel_arrays[0], distance_m))
-
 
 @kernel
 def _event_height_m(scalars: FloatArray, distance_m: float) -> float:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-from suspension_regen.model.energy import STORAGE_TERMS, harvester_term_names
+from suspension_regen.model.energy import RECTIFIER_SUPERCAP_TERMS, linkage_generator_term_names
 
 PLANT_LEDGER = ("mechanical_input_j", "air_time_s", "end_stop_time_s", "end_stop_j")
 """The quarter car's (and each corner of a full car's, prefixed ``CORNER.``): the work the road
@@ -23,12 +23,12 @@ ROAD_FACTS = ("late_steps", "paced_steps", "worst_lateness_ms", "step_latency_p9
 
 def linkage_ledger() -> tuple[str, ...]:
     """The linkage-generator's keys: its energy terms, counts of steps, and figures."""
-    return (*harvester_term_names(), *LINKAGE_COUNTS, *LINKAGE_FIGURES)
+    return (*linkage_generator_term_names(), *LINKAGE_COUNTS, *LINKAGE_FIGURES)
 
 
 def storage_ledger() -> tuple[str, ...]:
     """The rectifier-supercapacitor's keys: its energy terms and final voltage."""
-    return (*STORAGE_TERMS, *STORAGE_FIGURES)
+    return (*RECTIFIER_SUPERCAP_TERMS, *STORAGE_FIGURES)
 
 
 def encoded(values: Mapping[str, float | int]) -> dict[str, str]:

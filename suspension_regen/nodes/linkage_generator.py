@@ -11,11 +11,11 @@ from __future__ import annotations
 
 from typing import Any, ClassVar
 
-from suspension_regen.blocks import build_harvester
+from suspension_regen.blocks import build_linkage_generator
 from suspension_regen.config import Config
-from suspension_regen.model.energy import harvester_terms
-from suspension_regen.model.harvester import Harvester
+from suspension_regen.model.energy import linkage_generator_terms
 from suspension_regen.model.kinds import Drive, TorsionModel
+from suspension_regen.model.linkage_generator import LinkageGenerator
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     DC_OUTPUT,
@@ -54,20 +54,20 @@ class LinkageGeneratorNode(BlockNode):
         super().__init__(**node_options)
         for topic in (LINKAGE_FORCE, DC_OUTPUT, LINKAGE_STATE, ENERGY_POWER):
             self.publisher(topic)
-        self.harvester: Harvester | None = None
+        self.linkage_generator: LinkageGenerator | None = None
 
     def configure(self, config: Config) -> None:
         self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
-        self.harvester = None
+        self.linkage_generator = None
         if config.has_energy_chain:
-            self.harvester = build_harvester(config)
+            self.linkage_generator = build_linkage_generator(config)
         self._compliant = config["linkage_generator.torsion_model"] != TorsionModel.RIGID
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         force = 0.0
         dc = DcOutput(0.0, 0.0, 0.0)
         linkage = LinkageState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-        if self.harvester is not None:
+        if self.linkage_generator is not None:
             state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
             drive = drive_of(messages[DRIVE_MODE.name])
             if drive != Drive.OFF and self._compliant:
@@ -77,7 +77,7 @@ class LinkageGeneratorNode(BlockNode):
                 )
                 drive = Drive.OFF
             bus = storage_bus_of(messages[STORAGE_BUS.name])
-            harvest = self.harvester.step(
+            harvest = self.linkage_generator.step(
                 state.suspension_travel_m,
                 state.body_velocity_mps - state.wheel_velocity_mps,
                 state.body_accel_mps2 - state.wheel_accel_mps2,
@@ -107,10 +107,10 @@ class LinkageGeneratorNode(BlockNode):
         )
 
     def ledger_values(self) -> dict[str, float | int]:
-        if self.harvester is None:
+        if self.linkage_generator is None:
             return {}
-        ledger = self.harvester.ledger
-        values: dict[str, float | int] = dict(harvester_terms(ledger))
+        ledger = self.linkage_generator.ledger
+        values: dict[str, float | int] = dict(linkage_generator_terms(ledger))
         values.update(
             engaged_steps=ledger.engaged_steps,
             end_stop_steps=ledger.end_stop_steps,
@@ -124,7 +124,9 @@ class LinkageGeneratorNode(BlockNode):
     def health_values(self) -> dict[str, str]:
         return {
             "fitted": (
-                "no (passive)" if self.config is not None and self.harvester is None else "yes"
+                "no (passive)"
+                if self.config is not None and self.linkage_generator is None
+                else "yes"
             )
         }
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import functools
 from typing import Any, ClassVar
 
-from suspension_regen.blocks import END_STOP_KEYS, build_plant, quarter_car_parameters
+from suspension_regen.blocks import END_STOP_KEYS, build_quarter_car, quarter_car_parameters
 from suspension_regen.config import Config
 from suspension_regen.model.quarter_car import QuarterCar
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
@@ -50,7 +50,7 @@ class QuarterCarNode(BlockNode):
 
     def configure(self, config: Config) -> None:
         self.params = quarter_car_parameters(config)
-        self._new_plant = functools.partial(build_plant, config)
+        self._new_plant = functools.partial(build_quarter_car, config)
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         _, height = road_profile_of(messages[ROAD_PROFILE.name])

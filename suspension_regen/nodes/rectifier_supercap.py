@@ -14,10 +14,10 @@ from typing import Any
 
 from sensor_msgs.msg import BatteryState
 
-from suspension_regen.blocks import build_storage
+from suspension_regen.blocks import build_rectifier_supercap
 from suspension_regen.config import LIVE_KEYS, Config, Value
-from suspension_regen.model.energy import storage_terms
-from suspension_regen.model.storage import Storage
+from suspension_regen.model.energy import rectifier_supercap_terms
+from suspension_regen.model.rectifier_supercap import RectifierSupercap
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     DC_OUTPUT,
@@ -48,11 +48,11 @@ class RectifierSupercapNode(BlockNode):
         super().__init__(**node_options)
         for topic in (*self.bus_topics, *self.state_topics):
             self.publisher(topic)
-        self.storage: Storage
+        self.storage: RectifierSupercap
         self._shunting = False
 
     def configure(self, config: Config) -> None:
-        self.storage = build_storage(config)
+        self.storage = build_rectifier_supercap(config)
         self._publish_bus(0)
 
     def apply_live(self, changes: dict[str, Value], config: Config) -> None:
@@ -108,7 +108,7 @@ class RectifierSupercapNode(BlockNode):
         self._publish_bus(step + 1)
 
     def ledger_values(self) -> dict[str, float | int]:
-        values: dict[str, float | int] = dict(storage_terms(self.storage.ledger))
+        values: dict[str, float | int] = dict(rectifier_supercap_terms(self.storage.ledger))
         values["final_capacitor_voltage_v"] = self.storage.capacitor_voltage_v
         return values
 

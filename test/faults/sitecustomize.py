@@ -16,11 +16,11 @@ if BLOCK == "rectifier_supercap":
     import numpy as np
     from numba import njit
 
-    from suspension_regen.model import storage
+    from suspension_regen.model import rectifier_supercap as storage
 
     COUNTER = storage.B_STORED_CHANGE_J + 1
     """A slot after the bus's own, counting its steps."""
-    working_step = storage.storage_step
+    working_step = storage.rectifier_supercap_step
 
     @njit
     def faulty_step(s, q, charge_c, square_a2s, out):
@@ -29,15 +29,15 @@ if BLOCK == "rectifier_supercap":
         if s[COUNTER] > FIRST_BAD_STEP:
             out[0] = np.nan
 
-    storage.storage_step = faulty_step
-    working_init = storage.Storage.__init__
+    storage.rectifier_supercap_step = faulty_step
+    working_init = storage.RectifierSupercap.__init__
 
     def init_with_counter(self, *args, **kwargs):
         working_init(self, *args, **kwargs)
         self.state = np.append(self.state, 0.0)
         self.ledger.state = self.state
 
-    setattr(storage.Storage, "__init__", init_with_counter)  # noqa: B010 (mypy: no method assignment)
+    setattr(storage.RectifierSupercap, "__init__", init_with_counter)  # noqa: B010 (mypy: no method assignment)
 
     from suspension_regen.model import chain
 

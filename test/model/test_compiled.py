@@ -2,11 +2,11 @@
 
 import os
 
-from suspension_regen.model import chain, compiled, harvester
+from suspension_regen.model import chain, compiled, linkage_generator
 
 
 def test_every_kernel_carries_the_whole_models_stamp():
-    for function in (chain.run_steps, harvester.harvester_step):
+    for function in (chain.run_steps, linkage_generator.linkage_generator_step):
         locator = vars(function)["_cache"]._impl.locator
         assert isinstance(locator, compiled._LOCATORS)
         assert locator.get_source_stamp() == compiled.MODEL_STAMP

@@ -7,7 +7,7 @@ from collections.abc import Callable
 import numpy as np
 import pytest
 
-from suspension_regen.blocks import build_harvester
+from suspension_regen.blocks import build_linkage_generator
 from suspension_regen.config import resolve
 
 RATE_HZ = 1000.0
@@ -19,13 +19,13 @@ def drive(clutch, travel_of_t, seconds=2.0, source=(0.0, 50.0), **keys):
         f"linkage_generator.clutch={clutch}",
         f"sim.rate_hz={RATE_HZ}",
     ] + [f"linkage_generator.{k}={v}" for k, v in keys.items()]
-    harvester = build_harvester(resolve(None, overrides), strut_mass=math.inf)
+    linkage_generator = build_linkage_generator(resolve(None, overrides), strut_mass=math.inf)
     dt = 1.0 / RATE_HZ
     steps = []
     for index in range(int(seconds / dt)):
         travel, rate, accel = travel_of_t(index * dt)
-        steps.append((rate, harvester.step(travel, rate, accel, *source)))
-    return harvester, steps
+        steps.append((rate, linkage_generator.step(travel, rate, accel, *source)))
+    return linkage_generator, steps
 
 
 def sine(
@@ -94,13 +94,13 @@ def test_imposed_stroke_energy_closes(clutch):
     the block booked.
     """
     motion = sine(0.006, 1.2)
-    harvester, steps = drive(clutch, motion, seconds=4.0)
+    linkage_generator, steps = drive(clutch, motion, seconds=4.0)
     dt = 1.0 / RATE_HZ
     work = sum(
         -s.force_n * (motion((i + 1) * dt)[0] - motion(i * dt)[0]) for i, (_, s) in enumerate(steps)
     )
-    assert harvester.ledger.mechanical_j > 0.0
-    assert harvester.ledger.mechanical_j == pytest.approx(work, rel=0.01)
+    assert linkage_generator.ledger.mechanical_j > 0.0
+    assert linkage_generator.ledger.mechanical_j == pytest.approx(work, rel=0.01)
 
 
 def test_end_stop_holds_the_disc_and_the_linkage_carries_no_force():
@@ -116,11 +116,13 @@ def test_a_step_that_reaches_an_end_stop_makes_its_force_only_until_the_stop():
     force over that step is the moving force weighted by the share of the travel before the stop
     (the plant holds one force over the step, and it must do the work the moving part booked),
     not the whole step's, and the force's exact square integral holds only that part."""
-    installation = build_harvester(resolve(None, ["active_controller.mode=regen"])).installation
+    installation = build_linkage_generator(
+        resolve(None, ["active_controller.mode=regen"])
+    ).installation
     high = installation.travel_range_m[1]
     dt, rate = 1.0 / RATE_HZ, 0.05
     start = high - 0.3 * rate * dt - 50 * rate * dt
-    harvester, steps = drive(
+    linkage_generator, steps = drive(
         "locked",
         lambda t: (start + rate * t, rate, 0.0),
         seconds=51 * dt,
@@ -133,7 +135,7 @@ def test_a_step_that_reaches_an_end_stop_makes_its_force_only_until_the_stop():
     assert crossing == pytest.approx(0.3 * moving, rel=0.1)  # the bridge's ripple apart
     stepped = sum(f * f for f in forces) * dt
     part = crossing / 0.3  # the force while moving, 30 % of the step
-    assert harvester.ledger.force_square_n2_s == pytest.approx(
+    assert linkage_generator.ledger.force_square_n2_s == pytest.approx(
         stepped + (part**2 * 0.3 - crossing**2) * dt, rel=1e-6
     )
 
@@ -168,13 +170,13 @@ def motor_drive(command_n, current_limit_a, drive="motor", seconds=2.0):
         "linkage_generator.clutch=locked",
         f"linkage_generator.inverter_current_limit_a={current_limit_a}",
     ]
-    harvester = build_harvester(resolve(None, overrides), strut_mass=math.inf)
+    linkage_generator = build_linkage_generator(resolve(None, overrides), strut_mass=math.inf)
     motion, dt = sine(amplitude=0.002, frequency=0.5), 1.0 / 1000.0
     steps = [
-        harvester.step(*motion(i * dt), 40.0, 0.05, command_n, drive)
+        linkage_generator.step(*motion(i * dt), 40.0, 0.05, command_n, drive)
         for i in range(int(seconds / dt))
     ]
-    return harvester, steps
+    return linkage_generator, steps
 
 
 def test_inverter_makes_the_commanded_force_and_draws_to_push():
@@ -187,14 +189,19 @@ def test_inverter_makes_the_commanded_force_and_draws_to_push():
 
 
 def test_current_limit_caps_the_force_by_the_kinematics():
-    harvester, steps = motor_drive(2000.0, 0.2)
+    linkage_generator, steps = motor_drive(2000.0, 0.2)
     force = np.array([s.force_n for s in steps[200:]])
     angle = np.array([s.disc_angle_rad for s in steps[200:]])
-    per_travel = np.array([harvester.installation.angle_per_travel_rad_per_m(a) for a in angle])
-    eta, ratio = harvester.drivetrain.gear_efficiency, harvester.drivetrain.gear_ratio
+    per_travel = np.array(
+        [linkage_generator.installation.angle_per_travel_rad_per_m(a) for a in angle]
+    )
+    eta, ratio = (
+        linkage_generator.drivetrain.gear_efficiency,
+        linkage_generator.drivetrain.gear_ratio,
+    )
     ceiling = (
         1.5
-        * harvester.generator.params.emf_constant_v_s_per_rad
+        * linkage_generator.generator.params.emf_constant_v_s_per_rad
         * 0.2
         * ratio
         * np.abs(per_travel)

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from suspension_regen.model.storage import Storage, StorageParameters
+from suspension_regen.model.rectifier_supercap import RectifierSupercap, RectifierSupercapParameters
 
 
 def bus(**changes):
@@ -17,7 +17,7 @@ def bus(**changes):
         "load_resistance_ohm": 100.0,
     }
     values.update(changes)
-    return Storage(StorageParameters(**values), 0.001)
+    return RectifierSupercap(RectifierSupercapParameters(**values), 0.001)
 
 
 def test_load_alone_without_capacitor():

@@ -3,7 +3,7 @@ table names what the audit reads."""
 
 import math
 
-from suspension_regen.model.energy import STORAGE_TERMS, harvester_term_names
+from suspension_regen.model.energy import RECTIFIER_SUPERCAP_TERMS, linkage_generator_term_names
 from suspension_regen.nodes.ledgers import (
     decoded,
     encoded,
@@ -27,6 +27,6 @@ def test_a_key_a_bag_does_not_hold_reads_as_nan():
 
 
 def test_the_table_holds_every_term_the_energy_audit_sums():
-    assert set(harvester_term_names()) <= set(linkage_ledger())
-    assert set(STORAGE_TERMS) <= set(storage_ledger())
+    assert set(linkage_generator_term_names()) <= set(linkage_ledger())
+    assert set(RECTIFIER_SUPERCAP_TERMS) <= set(storage_ledger())
     assert len(set(linkage_ledger())) == len(linkage_ledger())
