@@ -1,0 +1,116 @@
+"""Lockstep stepping of a block node, on a local bus in this process: a step is taken only once
+every input it needs is there, steps are taken in order and each once, whatever order the
+messages come in, a node's inputs lag as it declares, and a block that fails ends the node with
+a message naming the step and the block."""
+
+import math
+
+import pytest
+from rclpy.parameter import Parameter
+
+from suspension_regen.config import SPECS, resolve
+from suspension_regen.nodes import interfaces as ifc
+from suspension_regen.nodes.block_node import BlockNode, Input, NodePhase, require_finite
+from suspension_regen.nodes.transport import LocalBus
+
+STEPS = 6
+
+
+class Probe(BlockNode):
+    """A bus node that only records what each step was given: the linkage's output of the same
+    step and, from step 1 on, the bus of the step before."""
+
+    block = "rectifier_supercap"
+    inputs = (Input(ifc.DC_OUTPUT), Input(ifc.STORAGE_BUS, lag=1, first_step=1))
+    fail_at: int | None = None
+
+    def configure(self, config):
+        self.taken = []
+        self.publisher(ifc.STORAGE_STATE)
+
+    def on_step(self, step, messages):
+        if step == self.fail_at:
+            raise ZeroDivisionError("division by zero")
+        stamps = {name: ifc.step_of_bytes(data, self.rate_hz) for name, data in messages.items()}
+        self.taken.append((step, stamps))
+
+
+@pytest.fixture
+def probe():
+    import rclpy
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    config = resolve(None, [f"sim.duration_s={STEPS / 1000}", "sim.rate_hz=1000"])
+    overrides = [
+        Parameter(SPECS[key].name, value=config[key]) for key in ("sim.duration_s", "sim.rate_hz")
+    ]
+    bus = LocalBus()
+    node = Probe(
+        shared_values=config.values,
+        local_bus=bus,
+        context=context,
+        parameter_overrides=overrides,
+    )
+    node._try_configure()
+    yield node, bus
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+
+
+def dc(step):
+    return ifc.dc_output(ifc.time_ns_of(step, 1000.0), ifc.DcOutput(0.0, 0.0, 0.0))
+
+
+def bus_at(step):
+    return ifc.storage_bus(ifc.time_ns_of(step, 1000.0), ifc.StorageBus(0.0, 0.0, 0.0))
+
+
+def deliver(bus, topic, data):
+    bus.publish(topic.name, data)
+    bus.drain()
+
+
+def test_a_step_waits_for_every_input_and_steps_come_in_order(probe):
+    node, bus = probe
+    for step in (2, 0, 1):
+        deliver(bus, ifc.DC_OUTPUT, dc(step))
+    assert [step for step, _ in node.taken] == [0]  # step 1 also needs the bus of step 0
+    deliver(bus, ifc.STORAGE_BUS, bus_at(1))
+    assert [step for step, _ in node.taken] == [0]
+    deliver(bus, ifc.STORAGE_BUS, bus_at(0))
+    assert [step for step, _ in node.taken] == [0, 1, 2]
+    assert node.taken[2] == (2, {ifc.DC_OUTPUT.name: 2, ifc.STORAGE_BUS.name: 1})
+    assert node.taken[0] == (0, {ifc.DC_OUTPUT.name: 0})
+    for step in range(3, STEPS):
+        deliver(bus, ifc.STORAGE_BUS, bus_at(step - 1))
+        deliver(bus, ifc.DC_OUTPUT, dc(step))
+    assert [step for step, _ in node.taken] == list(range(STEPS))
+    assert node.phase == NodePhase.FINISHED
+    assert all(not buffer for buffer in node._buffers.values())
+    deliver(bus, ifc.DC_OUTPUT, dc(STEPS))
+    assert len(node.taken) == STEPS
+
+
+def test_a_block_that_fails_ends_the_node_naming_its_step(probe):
+    node, bus = probe
+    node.fail_at = 1
+    deliver(bus, ifc.STORAGE_BUS, bus_at(0))
+    for step in range(3):
+        deliver(bus, ifc.DC_OUTPUT, dc(step))
+    assert [step for step, _ in node.taken] == [0]
+    assert node.phase == NodePhase.FINISHED
+    assert node.failure is not None
+    assert str(node.failure) == (
+        "step 1: the rectifier_supercap block failed (ZeroDivisionError: division by zero);"
+        " the run diverged"
+    )
+
+
+def test_an_output_that_is_no_longer_finite_is_refused():
+    require_finite(1.0, -2.0, 0.0)
+    for bad in (math.nan, math.inf, -math.inf):
+        with pytest.raises(FloatingPointError):
+            require_finite(1.0, bad)
+    with pytest.raises(FloatingPointError):
+        require_finite(math.inf, -math.inf)
