@@ -438,21 +438,8 @@ def plant_observe(
     tire_load = -scalars[C_TIRE_STIFFNESS] * tire_deflection
     in_contact, zone = s[S_IN_CONTACT] != 0.0, int(s[S_ZONE])
     if in_contact and zone == FREE:
-        body_accel = (
-            rows[0, 0] * vb
-            + rows[0, 1] * vw
-            + rows[0, 2] * xb
-            + rows[0, 3] * xw
-            + rows[0, 5] * held_force
-        )
-        wheel_accel = (
-            rows[1, 0] * vb
-            + rows[1, 1] * vw
-            + rows[1, 2] * xb
-            + rows[1, 3] * xw
-            + rows[1, 4] * road_height_m
-            + rows[1, 5] * held_force
-        )
+        body_accel = _row_rate(rows, 0, vb, vw, xb, xw, road_height_m, held_force)
+        wheel_accel = _row_rate(rows, 1, vb, vw, xb, xw, road_height_m, held_force)
     else:
         matrix = matrices[_phase_index(in_contact, zone)]
         z = np.array([vb, vw, xb, xw, road_height_m, 0.0, held_force, 1.0])
@@ -463,6 +450,29 @@ def plant_observe(
     out[0], out[1], out[2], out[3] = vb, vw, xb, xw
     out[4], out[5], out[6] = body_accel, wheel_accel, xb - xw
     out[7], out[8] = tire_deflection, tire_load
+
+
+@kernel
+def _row_rate(
+    rows: FloatArray,
+    row: int,
+    vb: float,
+    vw: float,
+    xb: float,
+    xw: float,
+    road_height_m: float,
+    force_n: float,
+) -> float:
+    """One acceleration of the free plant, row ``row`` of ``[A | B]`` applied to the state, the
+    road height and the actuator force (the body's road entry is zero)."""
+    return float(
+        rows[row, 0] * vb
+        + rows[row, 1] * vw
+        + rows[row, 2] * xb
+        + rows[row, 3] * xw
+        + rows[row, 4] * road_height_m
+        + rows[row, 5] * force_n
+    )
 
 
 @kernel

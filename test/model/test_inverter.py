@@ -7,14 +7,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from suspension_regen.model.inverter import (
-    current_target,
-    drive_step,
-    phases_from_phasor,
-    phasor_from_phases,
-    regenerating_step,
-    voltage_limit_v,
-)
+from suspension_regen.model import inverter
 
 K_E, R, L, R_ON, POLES = 0.2781, 2.0, 0.1082, 0.05, 4
 
@@ -46,7 +39,9 @@ def integrate(start, voltage, emf, reactance, dt):
 )
 def test_closed_form_step_matches_numerical_integration_and_balances(start, target, speed, bus):
     emf, reactance, dt = K_E * speed, POLES * speed * L, 1e-3
-    step = drive_step(start, target, emf, reactance, R, L, R_ON, K_E, voltage_limit_v(bus), dt)
+    step = inverter.drive_step(
+        start, target, emf, reactance, R, L, R_ON, K_E, inverter.voltage_limit_v(bus), dt
+    )
     end, charge_like, square = integrate(start, step.voltage_v, emf, reactance, dt)
     assert step.end_current_a == pytest.approx(end, abs=1e-9)
     assert step.copper_j == pytest.approx(1.5 * R * square, rel=1e-7, abs=1e-12)
@@ -62,7 +57,7 @@ def test_closed_form_step_matches_numerical_integration_and_balances(start, targ
         ).real
     )
     assert step.dc_energy_j == pytest.approx(terminal, rel=1e-7, abs=1e-10)
-    assert abs(step.voltage_v) <= voltage_limit_v(bus) * (1 + 1e-12)
+    assert abs(step.voltage_v) <= inverter.voltage_limit_v(bus) * (1 + 1e-12)
 
 
 def _current_integral(start, voltage, emf, reactance, dt):
@@ -78,20 +73,33 @@ def _current_integral(start, voltage, emf, reactance, dt):
 
 
 def test_dead_beat_reaches_the_target_when_the_bus_allows_it():
-    step = drive_step(
-        0j, 0.1 + 0j, K_E * 20.0, POLES * 20.0 * L, R, L, R_ON, K_E, voltage_limit_v(48.0), 1e-3
+    step = inverter.drive_step(
+        0j,
+        0.1 + 0j,
+        K_E * 20.0,
+        POLES * 20.0 * L,
+        R,
+        L,
+        R_ON,
+        K_E,
+        inverter.voltage_limit_v(48.0),
+        1e-3,
     )
-    assert abs(step.voltage_v) < voltage_limit_v(48.0)
+    assert abs(step.voltage_v) < inverter.voltage_limit_v(48.0)
     assert step.end_current_a == pytest.approx(0.1 + 0j, abs=1e-12)
 
 
 def test_voltage_limit_slows_the_current():
-    ample = drive_step(0j, 3.0 + 0j, 0.0, 0.0, R, L, R_ON, K_E, 1e3, 1e-3)
-    starved = drive_step(0j, 3.0 + 0j, 0.0, 0.0, R, L, R_ON, K_E, voltage_limit_v(12.0), 1e-3)
+    ample = inverter.drive_step(0j, 3.0 + 0j, 0.0, 0.0, R, L, R_ON, K_E, 1e3, 1e-3)
+    starved = inverter.drive_step(
+        0j, 3.0 + 0j, 0.0, 0.0, R, L, R_ON, K_E, inverter.voltage_limit_v(12.0), 1e-3
+    )
     assert ample.end_current_a.real == pytest.approx(3.0)
-    assert abs(starved.voltage_v) == pytest.approx(voltage_limit_v(12.0))
-    expected = voltage_limit_v(12.0) / (R + R_ON) * (1.0 - math.exp(-(R + R_ON) * 1e-3 / L))
-    assert starved.voltage_v == pytest.approx(-voltage_limit_v(12.0))
+    assert abs(starved.voltage_v) == pytest.approx(inverter.voltage_limit_v(12.0))
+    expected = (
+        inverter.voltage_limit_v(12.0) / (R + R_ON) * (1.0 - math.exp(-(R + R_ON) * 1e-3 / L))
+    )
+    assert starved.voltage_v == pytest.approx(-inverter.voltage_limit_v(12.0))
     assert starved.end_current_a.real == pytest.approx(expected, rel=1e-9)
 
 
@@ -100,8 +108,10 @@ def test_motoring_draws_from_the_bus_and_braking_feeds_it():
 
     def at_speed(current_a: complex):
         emf, reactance = K_E * speed, POLES * speed * L
-        limit = voltage_limit_v(48.0)
-        return drive_step(current_a, current_a, emf, reactance, R, L, R_ON, K_E, limit, 1e-3)
+        limit = inverter.voltage_limit_v(48.0)
+        return inverter.drive_step(
+            current_a, current_a, emf, reactance, R, L, R_ON, K_E, limit, 1e-3
+        )
 
     brake, motor = at_speed(0.5 + 0j), at_speed(-0.5 + 0j)
     assert brake.dc_energy_j > 0.0 and brake.resisting_torque_n_m > 0.0
@@ -110,39 +120,43 @@ def test_motoring_draws_from_the_bus_and_braking_feeds_it():
 
 
 def test_field_weakening_only_where_the_emf_needs_it():
-    low = current_target(
-        0.2, K_E, K_E * 20.0, POLES * 20.0 * L, R + R_ON, voltage_limit_v(48.0), 5.0
+    low = inverter.current_target(
+        0.2, K_E, K_E * 20.0, POLES * 20.0 * L, R + R_ON, inverter.voltage_limit_v(48.0), 5.0
     )
     assert low.imag == 0.0 and low.real == pytest.approx(0.2 / (1.5 * K_E))
     speed = 150.0
-    emf, reactance, limit = K_E * speed, POLES * speed * L, voltage_limit_v(48.0)
+    emf, reactance, limit = K_E * speed, POLES * speed * L, inverter.voltage_limit_v(48.0)
     assert emf > limit
-    high = current_target(0.0, K_E, emf, reactance, R + R_ON, limit, 5.0)
+    high = inverter.current_target(0.0, K_E, emf, reactance, R + R_ON, limit, 5.0)
     assert high.imag < 0.0
     assert abs(emf - complex(R + R_ON, reactance) * high) == pytest.approx(limit, rel=1e-9)
-    capped = current_target(50.0, K_E, 0.0, 0.0, R + R_ON, limit, 5.0)
+    capped = inverter.current_target(50.0, K_E, 0.0, 0.0, R + R_ON, limit, 5.0)
     assert abs(capped) == pytest.approx(5.0)
 
 
 def test_park_transform_round_trips_and_keeps_the_magnetic_energy():
     for angle in np.linspace(0.0, 2.0 * math.pi, 7):
         current = 0.8 * cmath.exp(0.7j)
-        phases = phases_from_phasor(current, angle)
+        phases = inverter.phases_from_phasor(current, angle)
         assert sum(phases) == pytest.approx(0.0, abs=1e-12)
         assert sum(p * p for p in phases) == pytest.approx(1.5 * abs(current) ** 2)
-        assert phasor_from_phases(phases, angle) == pytest.approx(current, abs=1e-12)
+        assert inverter.phasor_from_phases(phases, angle) == pytest.approx(current, abs=1e-12)
     # In phase with the EMF e_k = K_e w sin(phi_k), a real phasor is pure torque current.
-    phases = phases_from_phasor(1.0 + 0j, 0.3)
+    phases = inverter.phases_from_phasor(1.0 + 0j, 0.3)
     emfs = [math.sin(0.3 - 2.0 * math.pi * k / 3.0) for k in range(3)]
     assert sum(e * i for e, i in zip(emfs, phases, strict=True)) == pytest.approx(1.5)
 
 
 def regenerating(start, torque_n_m, speed, bus):
     emf, reactance = K_E * speed, POLES * speed * L
-    limit = voltage_limit_v(bus)
-    target = current_target(torque_n_m, K_E, emf, reactance, R + R_ON, limit, 20.0)
+    limit = inverter.voltage_limit_v(bus)
+    target = inverter.current_target(torque_n_m, K_E, emf, reactance, R + R_ON, limit, 20.0)
     args = (emf, reactance, R, L, R_ON, K_E, limit, 1.0 / 16000.0)
-    return regenerating_step(start, target, *args), drive_step(start, target, *args), target
+    return (
+        inverter.regenerating_step(start, target, *args),
+        inverter.drive_step(start, target, *args),
+        target,
+    )
 
 
 def test_a_regenerating_drive_builds_its_current_from_the_machines_own_emf():

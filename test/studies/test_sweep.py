@@ -19,6 +19,8 @@ from suspension_regen.simulation import simulate
 from suspension_regen.studies.spec import parse_spec
 from suspension_regen.studies.sweep import run_sweep
 
+ON_TWO_WORKERS = ("sweep", "spec.yaml", "--out", "out", "--workers", "2")
+"""The sweep of ``spec.yaml`` into ``out`` on a local cluster of two workers."""
 SPEC = {
     "set": {"sim.duration_s": 0.5, "linkage_generator.clutch": "one_way"},
     "grid": {"active_controller.mode": ["regen", "active_skyhook"]},
@@ -70,17 +72,7 @@ def test_a_sweep_resumes_where_it_was_killed_and_runs_each_task_once(tmp_path):
     spec = {**SPEC, "set": {"sim.duration_s": 60.0}, "seeds": 6}
     (tmp_path / "spec.yaml").write_text(yaml.safe_dump(spec))
     process = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "suspension_regen.cli",
-            "sweep",
-            "spec.yaml",
-            "--out",
-            "out",
-            "--workers",
-            "2",
-        ],
+        [sys.executable, "-m", "suspension_regen.cli", *ON_TWO_WORKERS],
         cwd=tmp_path,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -94,7 +86,7 @@ def test_a_sweep_resumes_where_it_was_killed_and_runs_each_task_once(tmp_path):
     process.wait(timeout=30)
     finished = rows_of(results)
     assert 3 <= len(finished) < 24
-    done = cli("sweep", "spec.yaml", "--out", "out", "--workers", "2", "--resume", cwd=tmp_path)
+    done = cli(*ON_TWO_WORKERS, "--resume", cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     rows = rows_of(results)
     assert len(rows) == 24 and len({row["task"] for row in rows}) == 24
@@ -106,12 +98,7 @@ def test_a_worker_that_dies_mid_task_has_its_task_run_again(tmp_path):
     (tmp_path / "spec.yaml").write_text(yaml.safe_dump({**SPEC, "set": {"sim.duration_s": 0.5}}))
     done = faulty_run(
         "sweep_worker",
-        "sweep",
-        "spec.yaml",
-        "--out",
-        "out",
-        "--workers",
-        "2",
+        *ON_TWO_WORKERS,
         cwd=tmp_path,
         env={"SUSPENSION_REGEN_TEST_FAULT_MARKER": str(tmp_path / "died")},
     )
