@@ -31,6 +31,7 @@ from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import cdr
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.ledgers import decoded, figure
+from suspension_regen.nodes.step_message import StepMessage
 from suspension_regen.trace_columns import ENERGY_COLUMNS
 
 PUBLISHED_ENERGY_COLUMNS = frozenset(
@@ -139,7 +140,7 @@ class RunMonitor:
         self.gaps: list[str] = []
         self.reports: dict[str, NodeReport] = {}
         self.progress_at = time.monotonic()
-        handlers = {
+        handlers: dict[ifc.Topic, Callable[[int, Any], None]] = {
             ifc.ROAD_PROFILE: self._road,
             ifc.PLANT_STATE: self._plant,
             ifc.FORCE_COMMAND: self._command,
@@ -152,7 +153,8 @@ class RunMonitor:
         }
         self.handlers = handlers
         self._handlers_by_name = {topic.name: handler for topic, handler in handlers.items()}
-        self.tap: Callable[[str, bytes], None] | None = None
+        self._codecs = {topic.name: ifc.codec_of(topic) for topic in ifc.STEP_TOPICS}
+        self.tap: Callable[[str, StepMessage], None] | None = None
         """Handed every step message the monitor takes, with its topic's full name (the Foxglove
         bridge of ``run --foxglove``)."""
         self.clock_from = clock_from or f"{self.namespace}/road_profile"
@@ -194,7 +196,7 @@ class RunMonitor:
             node.create_subscription(
                 topic.type,
                 self.absolute(topic.name),
-                self._receiver(topic),
+                self._bytes_receiver(topic),
                 ifc.STEP_QOS,
                 raw=True,
             )
@@ -210,22 +212,33 @@ class RunMonitor:
         """A topic's full name in this run's namespace."""
         return name if name.startswith("/") else f"{self.namespace}/{name}"
 
-    def _receiver(self, topic: ifc.Topic) -> Any:
+    def _receiver(self, topic: ifc.Topic) -> Callable[[StepMessage], None]:
+        """The reader of one watched topic's messages: the metrics, the bag (the message's bytes,
+        encoded here if it came as values) and the tap."""
         name = topic.name
         full = self.absolute(name)
 
-        def receive(data: bytes) -> None:
-            self.feed(name, data)
+        def receive(message: StepMessage) -> None:
+            self.feed(name, message)
             if self.recorder is not None:
-                self.recorder.write(full, data, cdr.stamp_ns(data))
+                self.recorder.write(full, message.data, message.time_ns)
             if self.tap is not None:
-                self.tap(full, data)
+                self.tap(full, message)
 
         return receive
 
-    def feed(self, name: str, data: bytes) -> None:
-        """Take one serialized step message: its values go into the metrics as they come."""
-        step = ifc.step_of_bytes(data, self.rate_hz)
+    def _bytes_receiver(self, topic: ifc.Topic) -> Callable[[bytes], None]:
+        """The reader of one watched topic's serialized messages (from DDS)."""
+        receive, codec = self._receiver(topic), ifc.codec_of(topic)
+        return lambda data: receive(StepMessage.received(codec, data, self.rate_hz))
+
+    def feed_bytes(self, name: str, data: bytes) -> None:
+        """Take one serialized step message (from a bag), as :meth:`feed`."""
+        self.feed(name, StepMessage.received(self._codecs[name], data, self.rate_hz))
+
+    def feed(self, name: str, message: StepMessage) -> None:
+        """Take one step message: its values go into the metrics as they come."""
+        step = message.step
         if step != self.last_step[name] + 1:
             self.gaps.append(f"{name}: step {step} after {self.last_step[name]}")
         self.last_step[name] = step
@@ -233,7 +246,7 @@ class RunMonitor:
         self.progress_at = time.monotonic()
         handler = self._handlers_by_name.get(name)
         if handler is not None:
-            handler(step, data)
+            handler(step, message.values)
 
     def _queue(self, name: str, values: Any) -> None:
         pending = self._pending[name]
@@ -267,8 +280,8 @@ class RunMonitor:
         for name, value in values.items():
             self._column(name, per_instant)[step] = value
 
-    def _road(self, step: int, data: bytes) -> None:
-        distance_m, height_m = ifc.road_profile_of(data)
+    def _road(self, step: int, values: tuple[float, float]) -> None:
+        distance_m, height_m = values
         previous = self._road_previous
         if previous is not None and step <= self.steps:
             speed_mps = (distance_m - previous[0]) * self.rate_hz
@@ -277,8 +290,8 @@ class RunMonitor:
         if self.keep_trace:
             self._put(step, {"distance_m": distance_m, "height_m": height_m}, True)
 
-    def _plant(self, step: int, data: bytes) -> None:
-        state = ifc.plant_state_of(data, *self.masses)
+    def _plant(self, step: int, joints: ifc.PlantJoints) -> None:
+        state = ifc.plant_state_of(joints, *self.masses)
         self._queue(
             "plant",
             (
@@ -300,31 +313,29 @@ class RunMonitor:
         if self.keep_trace:
             self._put(step, {column: value})
 
-    def _command(self, step: int, data: bytes) -> None:
-        self._energy_signal(step, "command", "commanded_force_n", ifc.force_of(data))
+    def _command(self, step: int, force_n: float) -> None:
+        self._energy_signal(step, "command", "commanded_force_n", force_n)
 
-    def _drive(self, step: int, data: bytes) -> None:
+    def _drive(self, step: int, drive: str) -> None:
         if self.keep_trace:
-            self._put(step, {"drive_mode": Drive(ifc.drive_of(data)).code})
+            self._put(step, {"drive_mode": Drive(drive).code})
 
-    def _linkage(self, step: int, data: bytes) -> None:
+    def _linkage(self, step: int, state: ifc.LinkageState) -> None:
         if self.keep_trace:
-            self._put(step, ifc.linkage_state_of(data)._asdict())
+            self._put(step, state._asdict())
 
-    def _force(self, step: int, data: bytes) -> None:
-        self._energy_signal(step, "force", "linkage_force_n", ifc.force_of(data))
+    def _force(self, step: int, force_n: float) -> None:
+        self._energy_signal(step, "force", "linkage_force_n", force_n)
 
-    def _power(self, step: int, data: bytes) -> None:
-        power_w = ifc.energy_power_of(data).bus_power_w
-        self._energy_signal(step, "power", "bus_power_w", power_w)
+    def _power(self, step: int, power: ifc.EnergyPower) -> None:
+        self._energy_signal(step, "power", "bus_power_w", power.bus_power_w)
 
-    def _bus(self, step: int, data: bytes) -> None:
+    def _bus(self, step: int, bus: ifc.StorageBus) -> None:
         if self.keep_trace:
-            bus = ifc.storage_bus_of(data)
             self._put(step, {"capacitor_voltage_v": bus.capacitor_voltage_v}, True)
 
-    def _storage(self, step: int, data: bytes) -> None:
-        voltage_v, current_a = ifc.storage_state_of(data)
+    def _storage(self, step: int, state: ifc.StorageState) -> None:
+        voltage_v, current_a = state.voltage_v, state.current_a
         if self.energy_chain:
             self._queue("voltage", (voltage_v,))
         if self.keep_trace:

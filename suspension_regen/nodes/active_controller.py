@@ -22,10 +22,7 @@ from suspension_regen.nodes.interfaces import (
     FORCE_COMMAND,
     PLANT_STATE,
     STORAGE_BUS,
-    drive_mode,
-    force_command,
     plant_state_of,
-    storage_bus_of,
 )
 
 QUARTER_CAR_KEYS = tuple(spec.key for spec in SCHEMA if spec.key.startswith("quarter_car."))
@@ -63,12 +60,11 @@ class ActiveControllerNode(BlockNode):
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
-        bus = storage_bus_of(messages[STORAGE_BUS.name])
+        bus = messages[STORAGE_BUS.name]
         command = self.controller.step(state, bus.capacitor_voltage_v)
         require_finite(command.force_n)
-        time_ns = self.time_ns(step)
-        self.send(FORCE_COMMAND, force_command(time_ns, command.force_n))
-        self.send(DRIVE_MODE, drive_mode(time_ns, command.drive))
+        self.send(FORCE_COMMAND, step, command.force_n)
+        self.send(DRIVE_MODE, step, command.drive)
 
 
 def main(args: list[str] | None = None) -> int:

@@ -58,13 +58,14 @@ from suspension_regen.nodes.interfaces import (
     STEP_TOPICS,
     NodePhase,
     Topic,
+    codec_of,
     stamp,
-    step_of_bytes,
     time_ns_of,
 )
 from suspension_regen.nodes.ledgers import encoded
 from suspension_regen.nodes.node_parameters import descriptor, params_file_values, python_value
 from suspension_regen.nodes.spinning import SliceSpinner
+from suspension_regen.nodes.step_message import Codec, StepMessage
 from suspension_regen.nodes.transport import Bus, HeldWriter
 
 TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
@@ -149,6 +150,7 @@ class BlockNode(Node):
         self._pending_live: dict[str, Value] = {}
         self._buffers: dict[str, dict[int, Any]] = {item.topic.name: {} for item in self.inputs}
         self._step_publishers: dict[str, Any] = {}
+        self._codecs: dict[str, Codec] = {}
         self._last_progress = time.monotonic()
         self._last_report = 0.0
         self._stalled_on: str | None = None
@@ -164,10 +166,14 @@ class BlockNode(Node):
         self._outside_inputs = [item for item in self.inputs if item.topic.name in outside_topics]
         for item in self.inputs:
             if local_bus is not None and item.topic.name not in outside_topics:
-                local_bus.subscribe(item.topic.name, self._receiver(item))
+                local_bus.subscribe(item.topic.name, self._receiver(item, local=True))
             else:
                 self.create_subscription(
-                    item.topic.type, item.topic.name, self._receiver(item), STEP_QOS, raw=True
+                    item.topic.type,
+                    item.topic.name,
+                    self._receiver(item, local=False),
+                    STEP_QOS,
+                    raw=True,
                 )
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.create_timer(WATCHDOG_PERIOD_S, self._watch)
@@ -242,6 +248,7 @@ class BlockNode(Node):
         """Create (once) the publisher of one of this node's topics; composed on a local bus, a
         writer that publishes on DDS only once an outside reader matches (``HeldWriter``)."""
         if topic.name not in self._step_publishers:
+            self._codecs[topic.name] = codec_of(topic)
             if self.local_bus is None:
                 self._step_publishers[topic.name] = self.create_publisher(
                     topic.type, topic.name, STEP_QOS
@@ -261,11 +268,17 @@ class BlockNode(Node):
         """``t_step`` in integer nanoseconds, the stamp of the step's messages."""
         return time_ns_of(step, self.rate_hz)
 
-    def send(self, topic: Topic, data: bytes) -> None:
-        """Publish one serialized message (the layouts of ``interfaces`` make them)."""
-        self._step_publishers[topic.name].publish(data)
-        if self.local_bus is not None:
-            self.local_bus.publish(topic.name, data)
+    def send(self, topic: Topic, step: int, values: Any) -> None:
+        """Publish step ``step``'s message of ``topic``, carrying ``values`` (the topic's codec in
+        ``interfaces`` says what they are): on DDS as bytes; composed on a local bus, as values to
+        the readers in this process, and encoded only for a reader that needs the bytes."""
+        writer, codec = self._step_publishers[topic.name], self._codecs[topic.name]
+        message = StepMessage(codec, step, time_ns_of(step, self.rate_hz), values)
+        if self.local_bus is None:
+            writer.publish(message.data)
+        else:
+            writer.publish(message)
+            self.local_bus.publish(topic.name, message)
 
     def configure(self, config: Config) -> None:
         """Build the model blocks once every parameter is known."""
@@ -342,16 +355,21 @@ class BlockNode(Node):
 
     # Lockstep ---------------------------------------------------------------------------------
 
-    def _receiver(self, item: Input) -> Callable[[Any], None]:
+    def _receiver(self, item: Input, local: bool) -> Callable[[Any], None]:
+        """The reader of one input: a local bus hands it messages, DDS their bytes."""
         buffer = self._buffers[item.topic.name]
+        codec = codec_of(item.topic)
 
-        def receive(data: bytes) -> None:
-            step = step_of_bytes(data, self.rate_hz)
-            buffer[step] = data
+        def receive(message: StepMessage) -> None:
+            step = message.step
+            buffer[step] = message
             if step == self.next_step - self.lag_of(item):
                 self._try_steps()
 
-        return receive
+        def receive_bytes(data: bytes) -> None:
+            receive(StepMessage.received(codec, data, self.rate_hz))
+
+        return receive if local else receive_bytes
 
     def lag_of(self, item: Input) -> int:
         """How many steps before the one it feeds an input's message is stamped."""
@@ -390,7 +408,7 @@ class BlockNode(Node):
                 message = buffer.get(needed)
                 if message is None:
                     return
-                messages[name] = message
+                messages[name] = message.values
                 taken.append((buffer, needed))
             if not self.may_step(step):
                 return

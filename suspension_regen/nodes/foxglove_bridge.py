@@ -30,6 +30,7 @@ from typing import Any
 from suspension_regen.nodes.environment import apply_ros_environment, ros_environment
 from suspension_regen.nodes.foxglove_parameters import Listener, Parameters
 from suspension_regen.nodes.foxglove_server import OUTBOX_WATCH, server_factory, stop_servers
+from suspension_regen.nodes.step_message import StepMessage
 
 BRIDGE_NODE = "foxglove_bridge"
 DEFAULT_PORT = 8765
@@ -230,16 +231,16 @@ class Bridge:
             array.header.stamp.sec, array.header.stamp.nanosec = divmod(self.time_ns, 1_000_000_000)
         self._diagnostics.publish(array)
 
-    def feed(self, topic: str, data: bytes) -> None:
+    def feed(self, topic: str, message: StepMessage) -> None:
         """One message of a topic in ``fed``, from the receiver that took it: relayed as if the
-        bridge had received it, and nothing is done while no client watches."""
+        bridge had received it; nothing is done (not even its encoding) while no client watches."""
         if not self.watching:
             return
         relay = self.relays.get(topic)
         if relay is not None and relay.watchers:
-            self.relay(relay, data, topic)
+            self.relay(relay, message.data, topic)
         elif topic == "/clock":
-            self.relay(None, data, topic)
+            self.relay(None, message.data, topic)
 
     def relay(self, relay: Relay | None, data: bytes, topic: str) -> None:
         """One message from the graph (see :meth:`_relay`); an error relaying it is counted and

@@ -26,7 +26,7 @@ from suspension_regen.blocks import end_stops, quarter_car_parameters
 from suspension_regen.config import SCHEMA, Config, check_consistency, parse_params_document
 from suspension_regen.model.full_car import BodyParameters, FullCar
 from suspension_regen.model.kinds import CORNERS
-from suspension_regen.model.quarter_car import QuarterCarState
+from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     BODY_ACCEL,
@@ -35,11 +35,7 @@ from suspension_regen.nodes.interfaces import (
     PLANT_STATE,
     ROAD_PROFILE,
     Topic,
-    body_accel,
-    body_imu,
-    force_of,
-    plant_state,
-    road_profile_of,
+    plant_joints,
 )
 
 NODE_NAME = "full_car"
@@ -85,11 +81,11 @@ class RoutedBus:
         bus, name = self._route(topic_name)
         bus.subscribe(name, reader)
 
-    def publish(self, topic_name: str, data: bytes) -> None:
+    def publish(self, topic_name: str, message: Any) -> None:
         if topic_name.startswith("/vehicle/"):
             return
         bus, name = self._route(topic_name)
-        bus.publish(name, data)
+        bus.publish(name, message)
 
     def drain(self) -> None:
         for bus in self.buses.values():
@@ -134,7 +130,7 @@ class FullCarNode(BlockNode):
         self.params = [quarter_car_parameters(corner) for corner in self.corner_configs]
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
-        heights = np.array([road_profile_of(messages[name])[1] for name in self.roads])
+        heights = np.array([messages[name][1] for name in self.roads])
         if self.plant is None:
             self.plant = FullCar(
                 self.body,
@@ -144,7 +140,7 @@ class FullCarNode(BlockNode):
                 heights,
             )
         else:
-            self._forces_n = np.array([force_of(messages[name]) for name in self.forces])
+            self._forces_n = np.array([messages[name] for name in self.forces])
             self.mechanical_input_j -= self.plant.advance(self._heights_m, heights, self._forces_n)
         road_rates = (heights - self._heights_m) / self.period_s if step > 0 else heights * 0.0
         self._heights_m = heights
@@ -152,22 +148,18 @@ class FullCarNode(BlockNode):
             return
         observed = self.plant.observe(heights)
         require_finite(*observed.ravel().tolist(), *self.plant.body_accel.tolist())
-        time_ns = self.time_ns(step)
         for corner, params in enumerate(self.params):
             state = QuarterCarState(*observed[corner].tolist())
-            self.send(
-                self.states[corner],
-                plant_state(
-                    time_ns,
-                    state,
-                    float(road_rates[corner]),
-                    params.body_mass_kg,
-                    params.wheel_mass_kg,
-                    float(self._forces_n[corner]),
-                ),
+            joints = plant_joints(
+                state,
+                float(road_rates[corner]),
+                params.body_mass_kg,
+                params.wheel_mass_kg,
+                float(self._forces_n[corner]),
             )
-            self.send(self.imus[corner], body_imu(time_ns, state.body_accel_mps2))
-        self.send(BODY_ACCEL, body_accel(time_ns, *self.plant.body_accel.tolist()))
+            self.send(self.states[corner], step, joints)
+            self.send(self.imus[corner], step, state.body_accel_mps2 + GRAVITY_MPS2)
+        self.send(BODY_ACCEL, step, tuple(self.plant.body_accel.tolist()))
 
     def ledger_values(self) -> dict[str, float | int]:
         values: dict[str, float | int] = {}

@@ -43,6 +43,7 @@ Field use (SI units), topic by topic:
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import NamedTuple
@@ -58,8 +59,10 @@ from std_msgs.msg import Header
 from suspension_regen.model.kinds import Drive
 from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState
 from suspension_regen.nodes import cdr
+from suspension_regen.nodes.step_message import Codec
 
 DEFAULT_NAMESPACE = "/suspension"
+_FLOAT32 = struct.Struct("<6f")
 
 
 class NodePhase(StrEnum):
@@ -328,19 +331,25 @@ def clock(time_ns: int) -> bytes:
     return _CLOCK.render(time_ns)
 
 
-def plant_state(
-    time_ns: int,
+class PlantJoints(NamedTuple):
+    """What ``quarter_car/state`` carries, joint by joint (``PLANT_JOINTS``): positions (m),
+    velocities (m/s) and efforts (N)."""
+
+    position: tuple[float, ...]
+    velocity: tuple[float, ...]
+    effort: tuple[float, ...]
+
+
+def plant_joints(
     state: QuarterCarState,
     road_rate_mps: float,
     body_mass_kg: float,
     wheel_mass_kg: float,
     actuator_force_n: float,
-) -> bytes:
-    """``quarter_car/state``: positions, rates and forces of the body, wheel, suspension and tyre
-    joints (``PLANT_JOINTS``).
-    """
-    return _PLANT.render(
-        time_ns,
+) -> PlantJoints:
+    """The plant's state at ``t_k`` as its message carries it: the accelerations as the forces
+    ``m x''``, the actuator force over the previous step, the dynamic tyre load."""
+    return PlantJoints(
         (
             state.body_position_m,
             state.wheel_position_m,
@@ -362,10 +371,30 @@ def plant_state(
     )
 
 
-def plant_state_of(data: bytes, body_mass_kg: float, wheel_mass_kg: float) -> QuarterCarState:
-    """The plant state a ``quarter_car/state`` message reports."""
+def plant_state(
+    time_ns: int,
+    state: QuarterCarState,
+    road_rate_mps: float,
+    body_mass_kg: float,
+    wheel_mass_kg: float,
+    actuator_force_n: float,
+) -> bytes:
+    """``quarter_car/state`` of the plant's state at ``t_k`` (see :func:`plant_joints`)."""
+    joints = plant_joints(state, road_rate_mps, body_mass_kg, wheel_mass_kg, actuator_force_n)
+    return _PLANT.render(time_ns, *joints)
+
+
+def plant_joints_of(data: bytes) -> PlantJoints:
     fields = cdr.read_joint_state(data)
-    position, velocity, effort = fields.position, fields.velocity, fields.effort
+    return PlantJoints(tuple(fields.position), tuple(fields.velocity), tuple(fields.effort))
+
+
+def plant_state_of(
+    joints: PlantJoints, body_mass_kg: float, wheel_mass_kg: float
+) -> QuarterCarState:
+    """The plant's state from what its message carries (the masses turn efforts back into
+    accelerations)."""
+    position, velocity, effort = joints
     return QuarterCarState(
         body_velocity_mps=velocity[0],
         wheel_velocity_mps=velocity[1],
@@ -381,13 +410,17 @@ def plant_state_of(data: bytes, body_mass_kg: float, wheel_mass_kg: float) -> Qu
 
 def body_imu(time_ns: int, body_accel_mps2: float) -> bytes:
     """``quarter_car/body_imu``: the specific force along z (REP 145), no orientation."""
+    return _specific_force(time_ns, body_accel_mps2 + GRAVITY_MPS2)
+
+
+def _specific_force(time_ns: int, specific_force_mps2: float) -> bytes:
     return _IMU.render(
         time_ns,
         cdr.NO_ORIENTATION,
         cdr.UNKNOWN_COVARIANCE,
         (0.0, 0.0, 0.0),
         cdr.ZERO_COVARIANCE,
-        (0.0, 0.0, body_accel_mps2 + GRAVITY_MPS2),
+        (0.0, 0.0, specific_force_mps2),
         cdr.ZERO_COVARIANCE,
     )
 
@@ -542,10 +575,75 @@ def storage_state(time_ns: int, state: StorageState) -> bytes:
     )
 
 
-def storage_state_of(data: bytes) -> tuple[float, float]:
-    """Mean voltage and current of a ``storage/state`` message."""
+def carried(state: StorageState) -> StorageState:
+    """``state`` as its message carries it: every float rounded to BatteryState's 32 bits, so that
+    the values a reader in this process takes are the ones a reader over DDS decodes."""
+    floats = _FLOAT32.unpack(
+        _FLOAT32.pack(
+            state.voltage_v,
+            state.current_a,
+            state.charge_ah,
+            state.capacity_ah,
+            state.percentage,
+            state.capacitor_voltage_v,
+        )
+    )
+    voltage, current, charge, capacity, percentage, capacitor = floats
+    return StorageState(
+        voltage,
+        current,
+        charge,
+        capacity,
+        percentage,
+        state.power_supply_status,
+        state.power_supply_health,
+        capacitor,
+    )
+
+
+def storage_state_of(data: bytes) -> StorageState:
+    """What a ``storage/state`` message carries."""
     fields = cdr.read_battery_state(data)
-    return fields.voltage, fields.current
+    return StorageState(
+        fields.voltage,
+        fields.current,
+        fields.charge,
+        fields.capacity,
+        fields.percentage,
+        fields.power_supply_status,
+        fields.power_supply_health,
+        fields.cell_voltage[0],
+    )
+
+
+def specific_force_of(data: bytes) -> float:
+    """``quarter_car/body_imu``'s vertical specific force (x_b'' + g)."""
+    from rclpy.serialization import deserialize_message
+
+    return float(deserialize_message(data, Imu).linear_acceleration.z)
+
+
+def _clock_of(data: bytes) -> None:
+    return None
+
+
+CODECS: dict[str, Codec] = {
+    ROAD_PROFILE.name: Codec(lambda t, v: road_profile(t, *v), road_profile_of),
+    CLOCK.name: Codec(lambda t, v: clock(t), _clock_of),
+    PLANT_STATE.name: Codec(lambda t, v: _PLANT.render(t, *v), plant_joints_of),
+    BODY_IMU.name: Codec(_specific_force, specific_force_of),
+    FORCE_COMMAND.name: Codec(force_command, force_of),
+    DRIVE_MODE.name: Codec(drive_mode, drive_of),
+    LINKAGE_STATE.name: Codec(linkage_state, linkage_state_of),
+    LINKAGE_FORCE.name: Codec(linkage_force, force_of),
+    DC_OUTPUT.name: Codec(dc_output, dc_output_of),
+    ENERGY_POWER.name: Codec(energy_power, energy_power_of),
+    STORAGE_BUS.name: Codec(storage_bus, storage_bus_of),
+    STORAGE_STATE.name: Codec(storage_state, storage_state_of),
+    BODY_ACCEL.name: Codec(lambda t, v: body_accel(t, *v), body_accel_of),
+}
+"""Each step topic's codec: its values (what its message carries, in the types its functions
+here take and give) to bytes and back."""
 
 
 def time_ns_of(step: int, rate_hz: float) -> int:
@@ -562,3 +660,11 @@ def stamp(step: int, rate_hz: float) -> Time:
     """``t_k`` as a message time (for the typed ``/diagnostics``)."""
     sec, nanosec = cdr.split_ns(time_ns_of(step, rate_hz))
     return Time(sec=sec, nanosec=nanosec)
+
+
+def codec_of(topic: Topic) -> Codec:
+    """A step topic's codec, a vehicle corner's copy (``/CORNER/TOPIC``) included."""
+    codec = CODECS.get(topic.name)
+    if codec is None:
+        codec = CODECS[topic.name.split("/", 2)[2]]
+    return codec

@@ -29,14 +29,7 @@ from suspension_regen.nodes.interfaces import (
     DcOutput,
     EnergyPower,
     LinkageState,
-    dc_output,
-    drive_of,
-    energy_power,
-    force_of,
-    linkage_force,
-    linkage_state,
     plant_state_of,
-    storage_bus_of,
 )
 
 
@@ -69,21 +62,21 @@ class LinkageGeneratorNode(BlockNode):
         linkage = LinkageState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         if self.linkage_generator is not None:
             state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
-            drive = drive_of(messages[DRIVE_MODE.name])
+            drive = messages[DRIVE_MODE.name]
             if drive != Drive.OFF and self._compliant:
                 self.warn(
                     "the inverter drive needs a rigid linkage (torsion_model rigid); running as a"
                     " diode bridge"
                 )
                 drive = Drive.OFF
-            bus = storage_bus_of(messages[STORAGE_BUS.name])
+            bus = messages[STORAGE_BUS.name]
             harvest = self.linkage_generator.step(
                 state.suspension_travel_m,
                 state.body_velocity_mps - state.wheel_velocity_mps,
                 state.body_accel_mps2 - state.wheel_accel_mps2,
                 bus.thevenin_voltage_v,
                 bus.thevenin_resistance_ohm,
-                force_of(messages[FORCE_COMMAND.name]),
+                messages[FORCE_COMMAND.name],
                 drive,
             )
             require_finite(*harvest[:7], *harvest[9:14], *harvest[14])
@@ -97,14 +90,11 @@ class LinkageGeneratorNode(BlockNode):
                 harvest.disc_torque_n_m,
                 harvest.electromagnetic_torque_n_m,
             )
-        time_ns = self.time_ns(step)
-        self.send(LINKAGE_FORCE, linkage_force(time_ns, force))
-        self.send(DC_OUTPUT, dc_output(time_ns, dc))
-        self.send(LINKAGE_STATE, linkage_state(time_ns, linkage))
+        self.send(LINKAGE_FORCE, step, force)
+        self.send(DC_OUTPUT, step, dc)
+        self.send(LINKAGE_STATE, step, linkage)
         net = dc.dc_energy_j / self.period_s
-        self.send(
-            ENERGY_POWER, energy_power(time_ns, EnergyPower(max(net, 0.0), max(-net, 0.0), net))
-        )
+        self.send(ENERGY_POWER, step, EnergyPower(max(net, 0.0), max(-net, 0.0), net))
 
     def ledger_values(self) -> dict[str, float | int]:
         if self.linkage_generator is None:

@@ -14,17 +14,14 @@ from typing import Any, ClassVar
 
 from suspension_regen.blocks import END_STOP_KEYS, build_quarter_car, quarter_car_parameters
 from suspension_regen.config import Config
-from suspension_regen.model.quarter_car import QuarterCar
+from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCar
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
 from suspension_regen.nodes.interfaces import (
     BODY_IMU,
     LINKAGE_FORCE,
     PLANT_STATE,
     ROAD_PROFILE,
-    body_imu,
-    force_of,
-    plant_state,
-    road_profile_of,
+    plant_joints,
 )
 
 
@@ -53,11 +50,11 @@ class QuarterCarNode(BlockNode):
         self._new_plant = functools.partial(build_quarter_car, config)
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
-        _, height = road_profile_of(messages[ROAD_PROFILE.name])
+        _, height = messages[ROAD_PROFILE.name]
         if self.plant is None:
             self.plant = self._new_plant(height)
         else:
-            self._force_n = force_of(messages[LINKAGE_FORCE.name])
+            self._force_n = messages[LINKAGE_FORCE.name]
             self.mechanical_input_j -= self.plant.advance(self._height_m, height, self._force_n)
         road_rate = (height - self._height_m) / self.period_s if step > 0 else 0.0
         self._height_m = height
@@ -65,12 +62,10 @@ class QuarterCarNode(BlockNode):
             return
         state = self.plant.observe(height)
         require_finite(*state)
-        p, time_ns = self.params, self.time_ns(step)
-        self.send(
-            PLANT_STATE,
-            plant_state(time_ns, state, road_rate, p.body_mass_kg, p.wheel_mass_kg, self._force_n),
-        )
-        self.send(BODY_IMU, body_imu(time_ns, state.body_accel_mps2))
+        p = self.params
+        joints = plant_joints(state, road_rate, p.body_mass_kg, p.wheel_mass_kg, self._force_n)
+        self.send(PLANT_STATE, step, joints)
+        self.send(BODY_IMU, step, state.body_accel_mps2 + GRAVITY_MPS2)
 
     def ledger_values(self) -> dict[str, float | int]:
         plant = self.plant

@@ -26,9 +26,7 @@ from suspension_regen.nodes.interfaces import (
     StorageBus,
     StorageState,
     Topic,
-    dc_output_of,
-    storage_bus,
-    storage_state,
+    carried,
 )
 
 SECONDS_PER_HOUR = 3600.0
@@ -64,13 +62,12 @@ class RectifierSupercapNode(BlockNode):
     def _publish_bus(self, step: int) -> None:
         source_v, source_ohm = self.storage.thevenin()
         bus = StorageBus(source_v, source_ohm, self.storage.capacitor_voltage_v)
-        data = storage_bus(self.time_ns(step), bus)
         for topic in self.bus_topics:
-            self.send(topic, data)
+            self.send(topic, step, bus)
 
     def delivered(self, messages: dict[str, Any]) -> tuple[float, float]:
         """The charge and ``int I^2 dt`` the bridge delivered in the step."""
-        dc = dc_output_of(messages[DC_OUTPUT.name])
+        dc = messages[DC_OUTPUT.name]
         return dc.dc_charge_c, dc.dc_square_a2s
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
@@ -97,9 +94,9 @@ class RectifierSupercapNode(BlockNode):
             ),
             capacitor_voltage_v=bus.capacitor_voltage_v,
         )
-        data = storage_state(self.time_ns(step), state)
+        state = carried(state)
         for topic in self.state_topics:
-            self.send(topic, data)
+            self.send(topic, step, state)
         if bus.shunt_j > 0.0 and not self._shunting:
             self.warn(
                 f"supercapacitor at its rated {p.rated_voltage_v:g} V: harvested energy is shunted"

@@ -32,8 +32,6 @@ from suspension_regen.nodes.interfaces import (
     CLOCK,
     ROAD_PROFILE,
     STORAGE_BUS,
-    clock,
-    road_profile,
 )
 
 
@@ -197,10 +195,9 @@ class RoadProfileNode(BlockNode):
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         sample = self.road.step()
         require_finite(*sample)
-        time_ns = self.time_ns(step)
-        self.send(ROAD_PROFILE, road_profile(time_ns, sample.distance_m, sample.height_m))
+        self.send(ROAD_PROFILE, step, (sample.distance_m, sample.height_m))
         if self.publishes_clock:
-            self.send(CLOCK, clock(time_ns))
+            self.send(CLOCK, step, None)
 
     def health_values(self) -> dict[str, str]:
         return {

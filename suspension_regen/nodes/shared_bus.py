@@ -15,7 +15,7 @@ from typing import Any
 from suspension_regen.model.kinds import CORNERS
 from suspension_regen.nodes.block_node import Input, run_node
 from suspension_regen.nodes.full_car import corner_topic
-from suspension_regen.nodes.interfaces import DC_OUTPUT, STORAGE_BUS, STORAGE_STATE, dc_output_of
+from suspension_regen.nodes.interfaces import DC_OUTPUT, STORAGE_BUS, STORAGE_STATE
 from suspension_regen.nodes.rectifier_supercap import RectifierSupercapNode
 
 
@@ -27,7 +27,7 @@ class SharedBusNode(RectifierSupercapNode):
     state_topics = tuple(corner_topic(corner, STORAGE_STATE) for corner in CORNERS)
 
     def delivered(self, messages: dict[str, Any]) -> tuple[float, float]:
-        outputs = [dc_output_of(messages[item.topic.name]) for item in self.inputs]
+        outputs = [messages[item.topic.name] for item in self.inputs]
         return (
             sum(dc.dc_charge_c for dc in outputs),
             sum(dc.dc_square_a2s for dc in outputs),

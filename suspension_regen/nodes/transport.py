@@ -1,5 +1,6 @@
 """How nodes composed in one process hand each other their step messages: the ``Bus`` they read
-and write through, and the ``LocalBus`` that delivers in order without DDS."""
+and write through, the ``LocalBus`` that delivers them in order without DDS, and the
+``HeldWriter`` that publishes a topic on DDS only for outside readers."""
 
 from __future__ import annotations
 
@@ -8,14 +9,16 @@ from collections import deque
 from collections.abc import Callable
 from typing import Any, Protocol
 
+from suspension_regen.nodes.step_message import StepMessage
+
 
 class Bus(Protocol):
     """What a node composed in the launcher's process reads and writes its step topics through
     (a ``LocalBus``, or a vehicle's buses seen as one)."""
 
-    def subscribe(self, topic_name: str, reader: Callable[[bytes], None]) -> None: ...
+    def subscribe(self, topic_name: str, reader: Callable[[StepMessage], None]) -> None: ...
 
-    def publish(self, topic_name: str, data: bytes) -> None: ...
+    def publish(self, topic_name: str, message: StepMessage) -> None: ...
 
     def drain(self) -> None: ...
 
@@ -24,9 +27,10 @@ class LocalBus:
     """Hands each step message to the readers in this process directly (a single-process graph).
 
     rclpy has no intra-process path: a delivery through DDS costs 7-22 us here, most of a
-    step. Nodes composed in one process publish on DDS as always (for every outside reader)
-    and give the same bytes to their co-located readers through this bus instead of DDS
-    subscriptions. Deliveries are queued and handed out in order from one loop, so a node is
+    step. Nodes composed in one process give their co-located readers the message itself
+    (``StepMessage``: its values, encoded only if a reader needs its bytes) through this bus
+    instead of DDS subscriptions, and publish on DDS only for outside readers
+    (``HeldWriter``). Deliveries are queued and handed out in order from one loop, so a node is
     never re-entered while it steps; after ``SLICE_S`` of wall time the loop yields to the
     executor (a periodic timer resumes it: the events executor takes no guard conditions), so
     timers, services and signals are served.
@@ -37,8 +41,8 @@ class LocalBus:
     """How soon the executor resumes deliveries a time slice left queued."""
 
     def __init__(self) -> None:
-        self._readers: dict[str, list[Callable[[bytes], None]]] = {}
-        self._queue: deque[tuple[Callable[[bytes], None], bytes]] = deque()
+        self._readers: dict[str, list[Callable[[StepMessage], None]]] = {}
+        self._queue: deque[tuple[Callable[[StepMessage], None], StepMessage]] = deque()
         self._draining = False
         self._node: Any = None
         self._resume: Any = None
@@ -54,13 +58,13 @@ class LocalBus:
         if self._queue:
             self.drain()
 
-    def subscribe(self, topic_name: str, reader: Callable[[bytes], None]) -> None:
+    def subscribe(self, topic_name: str, reader: Callable[[StepMessage], None]) -> None:
         self._readers.setdefault(topic_name, []).append(reader)
 
-    def publish(self, topic_name: str, data: bytes) -> None:
-        """Queue ``data`` for every reader of the topic (:meth:`drain` hands it over)."""
+    def publish(self, topic_name: str, message: StepMessage) -> None:
+        """Queue ``message`` for every reader of the topic (:meth:`drain` hands it over)."""
         for reader in self._readers.get(topic_name, ()):
-            self._queue.append((reader, data))
+            self._queue.append((reader, message))
 
     def drain(self) -> None:
         """Deliver what is queued, for one time slice at most; a node calls it when it is done
@@ -74,8 +78,8 @@ class LocalBus:
         delivered = 0
         try:
             while queue:
-                reader, data = queue.popleft()
-                reader(data)
+                reader, message = queue.popleft()
+                reader(message)
                 delivered += 1
                 if delivered % 64 == 0 and time.monotonic() > deadline:
                     break
@@ -88,30 +92,31 @@ class HeldWriter:
     has matched it.
 
     The graph's own readers take the topic from the ``LocalBus``, so until another stack
-    subscribes a DDS publication reaches nobody and only costs the step its time. Meanwhile the
-    writer keeps the last ``depth`` messages itself, as the writer's transient-local history
-    would, and publishes them, in order, when the first reader matches: that reader gets what the
-    topic's QoS promises a late joiner, and every reader after it is served by DDS as before.
+    subscribes a DDS publication reaches nobody and only costs the step its time (and its
+    message's encoding). Meanwhile the writer keeps the last ``depth`` messages itself, as the
+    writer's transient-local history would, and publishes them, in order, when the first reader
+    matches: that reader gets what the topic's QoS promises a late joiner, and every reader after
+    it is served by DDS as before.
     """
 
     def __init__(self, depth: int) -> None:
         self.publisher: Any = None
         self.open = False
-        self._held: deque[bytes] = deque(maxlen=depth)
+        self._held: deque[StepMessage] = deque(maxlen=depth)
 
-    def publish(self, data: bytes) -> None:
-        """Publish ``data`` on DDS once a reader has matched; until then keep it."""
+    def publish(self, message: StepMessage) -> None:
+        """Publish ``message`` on DDS once a reader has matched; until then keep it."""
         if self.open:
-            self.publisher.publish(data)
+            self.publisher.publish(message.data)
         else:
-            self._held.append(data)
+            self._held.append(message)
 
     def matched(self, info: Any) -> None:
         """The writer's matched event: on the first reader, publish what was kept and open."""
         if self.open or info.current_count <= 0:
             return
         while self._held:
-            self.publisher.publish(self._held.popleft())
+            self.publisher.publish(self._held.popleft().data)
         self.open = True
 
     def get_subscription_count(self) -> int:

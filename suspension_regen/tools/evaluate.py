@@ -187,7 +187,7 @@ def _evaluate_bag(
                     body.receive(message.data)
                 else:
                     monitor, name = routes[channel.topic]
-                    monitor.feed(name, message.data)
+                    monitor.feed_bytes(name, message.data)
                     progress.update(message.log_time * 1e-9)
     results = {name: _corner_metrics(path, monitor) for name, monitor in monitors.items()}
     if vehicle:

@@ -15,13 +15,15 @@ def fed_monitor(steps):
     masses = monitor.masses
     for step in range(steps + 1):
         time_ns = ifc.time_ns_of(step, 1000.0)
-        monitor.feed(ifc.ROAD_PROFILE.name, ifc.road_profile(time_ns, 0.011 * step, 1e-3))
+        monitor.feed_bytes(ifc.ROAD_PROFILE.name, ifc.road_profile(time_ns, 0.011 * step, 1e-3))
         if step == steps:
             break
         state = QuarterCarState(0.1, 0.2, 0.0, 0.0, 0.5, -0.5, 0.01, -0.002, 30.0)
-        monitor.feed(ifc.PLANT_STATE.name, ifc.plant_state(time_ns, state, 0.0, *masses, 5.0))
-        monitor.feed(ifc.FORCE_COMMAND.name, ifc.force_command(time_ns, 10.0))
-        monitor.feed(ifc.ENERGY_POWER.name, ifc.energy_power(time_ns, ifc.EnergyPower(1, 0, 1)))
+        monitor.feed_bytes(ifc.PLANT_STATE.name, ifc.plant_state(time_ns, state, 0.0, *masses, 5.0))
+        monitor.feed_bytes(ifc.FORCE_COMMAND.name, ifc.force_command(time_ns, 10.0))
+        monitor.feed_bytes(
+            ifc.ENERGY_POWER.name, ifc.energy_power(time_ns, ifc.EnergyPower(1, 0, 1))
+        )
     return monitor
 
 

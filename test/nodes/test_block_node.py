@@ -11,6 +11,7 @@ from rclpy.parameter import Parameter
 from suspension_regen.config import SPECS, resolve
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.block_node import BlockNode, Input, NodePhase, require_finite
+from suspension_regen.nodes.step_message import StepMessage
 from suspension_regen.nodes.transport import LocalBus
 
 STEPS = 6
@@ -31,7 +32,7 @@ class Probe(BlockNode):
     def on_step(self, step, messages):
         if step == self.fail_at:
             raise ZeroDivisionError("division by zero")
-        stamps = {name: ifc.step_of_bytes(data, self.rate_hz) for name, data in messages.items()}
+        stamps = {name: int(values[0]) for name, values in messages.items()}
         self.taken.append((step, stamps))
 
 
@@ -59,15 +60,20 @@ def probe():
 
 
 def dc(step):
-    return ifc.dc_output(ifc.time_ns_of(step, 1000.0), ifc.DcOutput(0.0, 0.0, 0.0))
+    """The linkage's output of ``step``, its first value the step, as the bus hands it on."""
+    return message(ifc.DC_OUTPUT, step, ifc.DcOutput(float(step), 0.0, 0.0))
 
 
 def bus_at(step):
-    return ifc.storage_bus(ifc.time_ns_of(step, 1000.0), ifc.StorageBus(0.0, 0.0, 0.0))
+    return message(ifc.STORAGE_BUS, step, ifc.StorageBus(float(step), 0.0, 0.0))
 
 
-def deliver(bus, topic, data):
-    bus.publish(topic.name, data)
+def message(topic, step, values):
+    return StepMessage(ifc.codec_of(topic), step, ifc.time_ns_of(step, 1000.0), values)
+
+
+def deliver(bus, topic, sent):
+    bus.publish(topic.name, sent)
     bus.drain()
 
 

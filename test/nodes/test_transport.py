@@ -72,6 +72,20 @@ class FakeWriter:
         self.sent.append(data)
 
 
+class Message:
+    """A step message whose bytes are asked for only when it is published."""
+
+    encoded = 0
+
+    def __init__(self, data):
+        self._data = data
+
+    @property
+    def data(self):
+        Message.encoded += 1
+        return self._data
+
+
 class Matched:
     def __init__(self, count):
         self.current_count = count
@@ -80,14 +94,16 @@ class Matched:
 def test_a_held_writer_publishes_nothing_until_a_reader_matches_then_the_last_depth_in_order():
     held = HeldWriter(3)
     held.publisher = FakeWriter()
+    Message.encoded = 0
     for index in range(5):
-        held.publish(bytes([index]))
-    assert held.publisher.sent == []
+        held.publish(Message(bytes([index])))
+    assert held.publisher.sent == [] and Message.encoded == 0
     held.matched(Matched(0))
     assert held.publisher.sent == [] and not held.open
     held.matched(Matched(1))
-    held.publish(b"\x05")
+    held.publish(Message(b"\x05"))
     assert held.publisher.sent == [b"\x02", b"\x03", b"\x04", b"\x05"]
+    assert Message.encoded == 4
     held.matched(Matched(0))  # once open it stays open: a later reader is DDS's to serve
-    held.publish(b"\x06")
+    held.publish(Message(b"\x06"))
     assert held.publisher.sent[-1] == b"\x06"
