@@ -1,25 +1,43 @@
 """The local bus of a one-process graph: every reader gets every message in the order published,
-a reader that publishes is never re-entered, and a long queue yields after a time slice."""
+as values, a reader that publishes is never re-entered, and a long queue yields after a time
+slice; a held writer encodes and publishes only once an outside reader matches."""
 
 import time
 
+from suspension_regen.nodes.step_message import Codec, StepMessage
 from suspension_regen.nodes.transport import HeldWriter, LocalBus
+
+ENCODED: list[bytes] = []
+
+
+def _encode(time_ns, values):
+    ENCODED.append(values)
+    return values
+
+
+RAW = Codec(_encode, lambda data: data)
+"""Messages whose values are their bytes; every encoding is counted."""
+
+
+def m(data: bytes) -> StepMessage:
+    return StepMessage(RAW, 0, 0, data)
 
 
 def test_every_reader_gets_every_message_in_order():
     bus = LocalBus()
     first: list[bytes] = []
     second: list[bytes] = []
-    bus.subscribe("a", first.append)
-    bus.subscribe("a", second.append)
-    bus.subscribe("b", second.append)
+    bus.subscribe("a", lambda message: first.append(message.values))
+    bus.subscribe("a", lambda message: second.append(message.values))
+    bus.subscribe("b", lambda message: second.append(message.values))
     for data in (b"1", b"2"):
-        bus.publish("a", data)
-    bus.publish("b", b"3")
-    bus.publish("nobody", b"4")
+        bus.publish("a", m(data))
+    bus.publish("b", m(b"3"))
+    bus.publish("nobody", m(b"4"))
     bus.drain()
     assert first == [b"1", b"2"]
     assert second == [b"1", b"2", b"3"]
+    assert ENCODED == []  # handed on as values: nothing was encoded
 
 
 def test_a_reader_that_publishes_is_not_re_entered_and_order_is_kept():
@@ -27,19 +45,20 @@ def test_a_reader_that_publishes_is_not_re_entered_and_order_is_kept():
     seen: list[tuple[str, bytes]] = []
     depth = [0]
 
-    def relay(data):
+    def relay(message):
+        data = message.values
         depth[0] += 1
         assert depth[0] == 1, "re-entered"
         seen.append(("relay", data))
         if data == b"x":
-            bus.publish("out", b"y")
+            bus.publish("out", m(b"y"))
             bus.drain()  # from inside the loop: returns at once
         depth[0] -= 1
 
     bus.subscribe("in", relay)
-    bus.subscribe("out", lambda data: seen.append(("out", data)))
-    bus.publish("in", b"x")
-    bus.publish("in", b"z")
+    bus.subscribe("out", lambda message: seen.append(("out", message.values)))
+    bus.publish("in", m(b"x"))
+    bus.publish("in", m(b"z"))
     bus.drain()
     assert seen == [("relay", b"x"), ("relay", b"z"), ("out", b"y")]
 
@@ -48,13 +67,13 @@ def test_a_long_queue_yields_after_its_time_slice():
     bus = LocalBus()
     delivered: list[bytes] = []
 
-    def slow(data):
+    def slow(message):
         time.sleep(0.001)
-        delivered.append(data)
+        delivered.append(message.values)
 
     bus.subscribe("t", slow)
     for index in range(1000):
-        bus.publish("t", index.to_bytes(2, "little"))
+        bus.publish("t", m(index.to_bytes(2, "little")))
     started = time.monotonic()
     bus.drain()
     assert time.monotonic() - started < 0.5
@@ -72,20 +91,6 @@ class FakeWriter:
         self.sent.append(data)
 
 
-class Message:
-    """A step message whose bytes are asked for only when it is published."""
-
-    encoded = 0
-
-    def __init__(self, data):
-        self._data = data
-
-    @property
-    def data(self):
-        Message.encoded += 1
-        return self._data
-
-
 class Matched:
     def __init__(self, count):
         self.current_count = count
@@ -94,16 +99,16 @@ class Matched:
 def test_a_held_writer_publishes_nothing_until_a_reader_matches_then_the_last_depth_in_order():
     held = HeldWriter(3)
     held.publisher = FakeWriter()
-    Message.encoded = 0
+    ENCODED.clear()
     for index in range(5):
-        held.publish(Message(bytes([index])))
-    assert held.publisher.sent == [] and Message.encoded == 0
+        held.publish(m(bytes([index])))
+    assert held.publisher.sent == [] and ENCODED == []
     held.matched(Matched(0))
     assert held.publisher.sent == [] and not held.open
     held.matched(Matched(1))
-    held.publish(Message(b"\x05"))
+    held.publish(m(b"\x05"))
     assert held.publisher.sent == [b"\x02", b"\x03", b"\x04", b"\x05"]
-    assert Message.encoded == 4
+    assert len(ENCODED) == 4  # only what was published was encoded
     held.matched(Matched(0))  # once open it stays open: a later reader is DDS's to serve
-    held.publish(Message(b"\x06"))
+    held.publish(m(b"\x06"))
     assert held.publisher.sent[-1] == b"\x06"
