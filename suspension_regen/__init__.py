@@ -14,6 +14,7 @@ __all__ = [
     "bench_rig",
     "blocks",
     "cli",
+    "collection",
     "config",
     "console",
     "convergence",

@@ -52,7 +52,7 @@ def test_model_never_imports_ros():
 
 LAYERS = (
     ("model",),
-    ("__init__", "errors", "interrupts", "progress", "files"),
+    ("__init__", "errors", "interrupts", "progress", "files", "collection"),
     ("config",),
     ("recording",),
     ("blocks", "trace_columns"),

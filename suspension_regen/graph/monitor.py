@@ -42,8 +42,9 @@ PUBLISHED_ENERGY_COLUMNS = frozenset(
 """The energy chain's trace columns that its topics carry (the rest only ``simulate`` records)."""
 
 
-PENDING_STEPS = 1024
-"""Steps of values the monitor queues before it hands them to the metrics as arrays."""
+PENDING_STEPS = 256
+"""Steps of values the monitor queues before it hands them to the metrics as arrays (few enough
+that a batch takes a fraction of a step's period)."""
 
 
 COLLISION_CHECK_S = 0.5
@@ -73,6 +74,19 @@ _HAND_ON: dict[str, Callable[[MetricsAccumulator, list[np.ndarray]], None]] = {
     "force": lambda metrics, columns: metrics.add_energy(linkage_force_n=columns[0]),
 }
 """How the values queued under each name reach the metrics."""
+
+
+class _Pending:
+    """The values of one kind queued for the metrics, in place (no object a step for the
+    collector to walk); the first batch of each kind is cut shorter than the rest, so that the
+    kinds' batches reach the metrics at different steps, never all in one."""
+
+    __slots__ = ("count", "limit", "rows")
+
+    def __init__(self, first_limit: int) -> None:
+        self.rows: np.ndarray | None = None
+        self.count = 0
+        self.limit = first_limit
 
 
 @dataclass
@@ -132,7 +146,10 @@ class RunMonitor:
         self.keep_trace = keep_trace
         self.accumulator = MetricsAccumulator(config)
         self.energy_chain = config.has_energy_chain
-        self._pending: dict[str, list[Any]] = {name: [] for name in _HAND_ON}
+        self._pending = {
+            name: _Pending(PENDING_STEPS - index * PENDING_STEPS // len(_HAND_ON))
+            for index, name in enumerate(_HAND_ON)
+        }
         self._road_previous: tuple[float, float] | None = None
         self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
         self.counts = {topic.name: 0 for topic in ifc.STEP_TOPICS}
@@ -248,19 +265,23 @@ class RunMonitor:
         if handler is not None:
             handler(step, message.values)
 
-    def _queue(self, name: str, values: Any) -> None:
+    def _queue(self, name: str, values: tuple[float, ...]) -> None:
         pending = self._pending[name]
-        pending.append(values)
-        if len(pending) >= PENDING_STEPS:
+        if pending.rows is None:
+            pending.rows = np.empty((PENDING_STEPS, len(values)))
+        pending.rows[pending.count] = values
+        pending.count += 1
+        if pending.count >= pending.limit:
             self._flush(name)
 
     def _flush(self, name: str) -> None:
         """Hand the values queued under ``name`` to the metrics as arrays."""
         pending = self._pending[name]
-        if not pending:
+        if not pending.count or pending.rows is None:
             return
-        columns = [np.array(column, dtype=float) for column in zip(*pending, strict=True)]
-        pending.clear()
+        rows = pending.rows[: pending.count]
+        columns = [np.ascontiguousarray(rows[:, column]) for column in range(rows.shape[1])]
+        pending.count, pending.limit = 0, PENDING_STEPS
         _HAND_ON[name](self.accumulator, columns)
 
     def _flush_all(self) -> None:

@@ -19,7 +19,6 @@ a node that is not ready after ``STARTUP_S``. A slow machine is not a stall.
 from __future__ import annotations
 
 import contextlib
-import gc
 import tempfile
 import time
 from dataclasses import dataclass, field
@@ -28,6 +27,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from suspension_regen.collection import StepCollector
 from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphCollision, GraphFault, RecordingFailed
 from suspension_regen.graph.launched import Launched
@@ -368,17 +368,20 @@ def _step_to_the_end(
     from suspension_regen.graph.liveness import StallWatch
 
     watch = StallWatch(children.processes)
-    gc.freeze()  # what start-up built stays: full collections no longer pause the steps
+    collector = StepCollector()
+    collector.start()
     began = time.monotonic()
     started_at = 0.0
     checked_at = began
-    with noted_only(wake=spinner.end_slice):
+    with noted_only(wake=spinner.end_slice), contextlib.ExitStack() as stack:
+        stack.callback(collector.stop)
         while not all(monitor.complete() for monitor in monitors) or (
             body_watch is not None and not body_watch.complete()
         ):
             if SIGNALLED.is_set():
                 raise KeyboardInterrupt
             spinner.spin_slice()
+            collector.tick()
             children.check()
             checking = time.monotonic() - checked_at >= COLLISION_CHECK_S
             if checking:
@@ -391,6 +394,7 @@ def _step_to_the_end(
             if not monitors[0].started:
                 if _start_when_ready(monitors, began, now, outside):
                     started_at = now
+                    collector.settled()
             else:
                 _raise_on_stall(monitors, watch, now)
     return started_at

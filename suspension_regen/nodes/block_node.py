@@ -17,7 +17,6 @@ naming the topic and the node that owes it.
 
 from __future__ import annotations
 
-import gc
 import math
 import os
 import sys
@@ -41,6 +40,7 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.utilities import get_default_context
 
 from suspension_regen.blocks import step_count, warm_up
+from suspension_regen.collection import StepCollector
 from suspension_regen.config import (
     GLOBAL_SECTION,
     SCHEMA,
@@ -254,7 +254,7 @@ class BlockNode(Node):
                     topic.type, topic.name, STEP_QOS
                 )
             else:
-                held = HeldWriter(STEP_QOS.depth)
+                held = HeldWriter(STEP_QOS.depth, self._codecs[topic.name])
                 held.publisher = self.create_publisher(
                     topic.type,
                     topic.name,
@@ -550,15 +550,21 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     rclpy.init(args=arguments)
     node: BlockNode | None = None
     executor: Any = None
+    collector = StepCollector()
     status = 0
     try:
         node = node_class(shared_values=params_file_values(arguments))
         executor = EventsExecutor()
         executor.add_node(node)
-        gc.freeze()  # what start-up built stays: full collections no longer pause the steps
+        collector.start()
         spinner = SliceSpinner(executor, node)
+        settled = False
         while rclpy.ok():
             spinner.spin_slice()
+            if not settled and node.phase == NodePhase.RUNNING:
+                collector.settled()
+                settled = True
+            collector.tick()
     except ConfigError as error:
         print(f"{node_class.block}: error: {error}", file=sys.stderr)
         status = 2
@@ -568,6 +574,7 @@ def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        collector.stop()
         if executor is not None:
             executor.shutdown()  # it holds the context, which then could not release its DDS
         if node is not None:

@@ -56,7 +56,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import BatteryState, Imu, JointState
 from std_msgs.msg import Header
 
-from suspension_regen.model.kinds import Drive
+from suspension_regen.model.kinds import DRIVES, Drive
 from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState
 from suspension_regen.nodes import cdr
 from suspension_regen.nodes.step_message import Codec
@@ -627,20 +627,63 @@ def _clock_of(data: bytes) -> None:
     return None
 
 
+def _one(value: float) -> tuple[float]:
+    return (value,)
+
+
+def _first(numbers: list[float]) -> float:
+    return numbers[0]
+
+
+def _plant_numbers(joints: PlantJoints) -> tuple[float, ...]:
+    return (*joints.position, *joints.velocity, *joints.effort)
+
+
+def _plant_rebuilt(numbers: list[float]) -> PlantJoints:
+    return PlantJoints(tuple(numbers[0:4]), tuple(numbers[4:8]), tuple(numbers[8:12]))
+
+
+def _drive_number(drive: str) -> tuple[float]:
+    return (Drive(drive).code,)
+
+
+def _drive_rebuilt(numbers: list[float]) -> str:
+    return str(DRIVES[int(numbers[0])].value)
+
+
+def _storage_rebuilt(numbers: list[float]) -> StorageState:
+    voltage, current, charge, capacity, percentage, status, health, capacitor = numbers
+    return StorageState(
+        voltage, current, charge, capacity, percentage, int(status), int(health), capacitor
+    )
+
+
+def _no_numbers(values: None) -> tuple[()]:
+    return ()
+
+
+def _no_values(numbers: list[float]) -> None:
+    return None
+
+
 CODECS: dict[str, Codec] = {
-    ROAD_PROFILE.name: Codec(lambda t, v: road_profile(t, *v), road_profile_of),
-    CLOCK.name: Codec(lambda t, v: clock(t), _clock_of),
-    PLANT_STATE.name: Codec(lambda t, v: _PLANT.render(t, *v), plant_joints_of),
-    BODY_IMU.name: Codec(_specific_force, specific_force_of),
-    FORCE_COMMAND.name: Codec(force_command, force_of),
-    DRIVE_MODE.name: Codec(drive_mode, drive_of),
-    LINKAGE_STATE.name: Codec(linkage_state, linkage_state_of),
-    LINKAGE_FORCE.name: Codec(linkage_force, force_of),
-    DC_OUTPUT.name: Codec(dc_output, dc_output_of),
-    ENERGY_POWER.name: Codec(energy_power, energy_power_of),
-    STORAGE_BUS.name: Codec(storage_bus, storage_bus_of),
-    STORAGE_STATE.name: Codec(storage_state, storage_state_of),
-    BODY_ACCEL.name: Codec(lambda t, v: body_accel(t, *v), body_accel_of),
+    ROAD_PROFILE.name: Codec(lambda t, v: road_profile(t, *v), road_profile_of, 2),
+    CLOCK.name: Codec(lambda t, v: clock(t), _clock_of, 0, _no_numbers, _no_values),
+    PLANT_STATE.name: Codec(
+        lambda t, v: _PLANT.render(t, *v), plant_joints_of, 12, _plant_numbers, _plant_rebuilt
+    ),
+    BODY_IMU.name: Codec(_specific_force, specific_force_of, 1, _one, _first),
+    FORCE_COMMAND.name: Codec(force_command, force_of, 1, _one, _first),
+    DRIVE_MODE.name: Codec(drive_mode, drive_of, 1, _drive_number, _drive_rebuilt),
+    LINKAGE_STATE.name: Codec(
+        linkage_state, linkage_state_of, 6, rebuild=lambda n: LinkageState(*n)
+    ),
+    LINKAGE_FORCE.name: Codec(linkage_force, force_of, 1, _one, _first),
+    DC_OUTPUT.name: Codec(dc_output, dc_output_of, 3, rebuild=lambda n: DcOutput(*n)),
+    ENERGY_POWER.name: Codec(energy_power, energy_power_of, 3, rebuild=lambda n: EnergyPower(*n)),
+    STORAGE_BUS.name: Codec(storage_bus, storage_bus_of, 3, rebuild=lambda n: StorageBus(*n)),
+    STORAGE_STATE.name: Codec(storage_state, storage_state_of, 8, rebuild=_storage_rebuilt),
+    BODY_ACCEL.name: Codec(lambda t, v: body_accel(t, *v), body_accel_of, 3),
 }
 """Each step topic's codec: its values (what its message carries, in the types its functions
 here take and give) to bytes and back."""

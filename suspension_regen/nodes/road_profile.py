@@ -167,10 +167,9 @@ class RoadProfileNode(BlockNode):
         now = time.monotonic()
         if self._wall_start is None:
             self._wall_start = now
+            self._pacer = self.create_timer(self.period_s, self._paced)
         due = self._wall_start + step * self.period_s
         if now < due:
-            if self._pacer is None:
-                self._pacer = self.create_timer(max(due - now, 1e-4), self._paced)
             return False
         lateness = now - due
         if step > 0:
@@ -187,9 +186,12 @@ class RoadProfileNode(BlockNode):
         return True
 
     def _paced(self) -> None:
-        if self._pacer is not None:
-            self.destroy_timer(self._pacer)
-            self._pacer = None
+        """The pacing timer's tick, one a period from the first step's wall time on: the step
+        now due, if its input is there. (One periodic timer for the run: a one-shot timer a step,
+        created and destroyed by the thousand, stalls the events executor for tens of ms.)"""
+        if self.next_step > self.last_step and self._pacer is not None:
+            self._pacer.cancel()
+            return
         self._try_steps()
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:

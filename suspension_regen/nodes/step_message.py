@@ -11,22 +11,36 @@ what its message carries (``interfaces`` defines them, topic by topic, with thei
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from suspension_regen.nodes import cdr
 
 
 class Codec:
-    """How one topic's values become a message's bytes and back."""
+    """How one topic's values become a message's bytes and back, and a row of numbers and back
+    (for a history kept without an object a message)."""
 
-    __slots__ = ("decode", "encode")
+    __slots__ = ("decode", "encode", "flatten", "rebuild", "width")
 
-    def __init__(self, encode: Callable[[int, Any], bytes], decode: Callable[[bytes], Any]) -> None:
+    def __init__(
+        self,
+        encode: Callable[[int, Any], bytes],
+        decode: Callable[[bytes], Any],
+        width: int,
+        flatten: Callable[[Any], Sequence[float]] = tuple,
+        rebuild: Callable[[list[float]], Any] = tuple,
+    ) -> None:
         self.encode = encode
         """``encode(time_ns, values)``: the serialized message stamped ``time_ns``."""
         self.decode = decode
         """``decode(data)``: the values a serialized message carries."""
+        self.width = width
+        """How many numbers ``flatten`` gives."""
+        self.flatten = flatten
+        """``flatten(values)``: the values as ``width`` numbers."""
+        self.rebuild = rebuild
+        """``rebuild(numbers)``: the values again, equal to those flattened."""
 
 
 _UNREAD: Any = object()

@@ -9,7 +9,9 @@ from collections import deque
 from collections.abc import Callable
 from typing import Any, Protocol
 
-from suspension_regen.nodes.step_message import StepMessage
+import numpy as np
+
+from suspension_regen.nodes.step_message import Codec, StepMessage
 
 
 class Bus(Protocol):
@@ -96,27 +98,42 @@ class HeldWriter:
     message's encoding). Meanwhile the writer keeps the last ``depth`` messages itself, as the
     writer's transient-local history would, and publishes them, in order, when the first reader
     matches: that reader gets what the topic's QoS promises a late joiner, and every reader after
-    it is served by DDS as before.
+    it is served by DDS as before. The history is kept as rows of numbers (the codec's
+    ``flatten``), not as message objects: a thousand objects a second per topic outliving the
+    young generation made each collection walk them, 5 to 10 ms a second in a real-time run.
     """
 
-    def __init__(self, depth: int) -> None:
+    def __init__(self, depth: int, codec: Codec) -> None:
         self.publisher: Any = None
         self.open = False
-        self._held: deque[StepMessage] = deque(maxlen=depth)
+        self._codec = codec
+        self._times = np.zeros(depth, dtype=np.int64)
+        self._rows = np.zeros((depth, codec.width))
+        self._next = 0
+        self._count = 0
 
     def publish(self, message: StepMessage) -> None:
         """Publish ``message`` on DDS once a reader has matched; until then keep it."""
         if self.open:
             self.publisher.publish(message.data)
-        else:
-            self._held.append(message)
+            return
+        index = self._next
+        self._times[index] = message.time_ns
+        if self._codec.width:
+            self._rows[index] = self._codec.flatten(message.values)
+        self._next = (index + 1) % len(self._times)
+        self._count = min(self._count + 1, len(self._times))
 
     def matched(self, info: Any) -> None:
         """The writer's matched event: on the first reader, publish what was kept and open."""
         if self.open or info.current_count <= 0:
             return
-        while self._held:
-            self.publisher.publish(self._held.popleft().data)
+        depth, codec = len(self._times), self._codec
+        for back in range(self._count, 0, -1):
+            index = (self._next - back) % depth
+            values = codec.rebuild(self._rows[index].tolist())
+            self.publisher.publish(codec.encode(int(self._times[index]), values))
+        self._count = 0
         self.open = True
 
     def get_subscription_count(self) -> int:

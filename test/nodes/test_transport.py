@@ -15,12 +15,25 @@ def _encode(time_ns, values):
     return values
 
 
-RAW = Codec(_encode, lambda data: data)
+RAW = Codec(_encode, lambda data: data, 0)
 """Messages whose values are their bytes; every encoding is counted."""
 
 
 def m(data: bytes) -> StepMessage:
     return StepMessage(RAW, 0, 0, data)
+
+
+def _encode_number(time_ns, values):
+    ENCODED.append(values)
+    return bytes([values, time_ns])
+
+
+NUMBER = Codec(_encode_number, lambda data: data[0], 1, lambda v: (float(v),), lambda n: int(n[0]))
+"""Messages carrying one small number (kept by a held writer as a row of numbers)."""
+
+
+def n(value: int) -> StepMessage:
+    return StepMessage(NUMBER, value, 10 + value, value)
 
 
 def test_every_reader_gets_every_message_in_order():
@@ -97,18 +110,18 @@ class Matched:
 
 
 def test_a_held_writer_publishes_nothing_until_a_reader_matches_then_the_last_depth_in_order():
-    held = HeldWriter(3)
+    held = HeldWriter(3, NUMBER)
     held.publisher = FakeWriter()
     ENCODED.clear()
     for index in range(5):
-        held.publish(m(bytes([index])))
+        held.publish(n(index))
     assert held.publisher.sent == [] and ENCODED == []
     held.matched(Matched(0))
     assert held.publisher.sent == [] and not held.open
     held.matched(Matched(1))
-    held.publish(m(b"\x05"))
-    assert held.publisher.sent == [b"\x02", b"\x03", b"\x04", b"\x05"]
+    held.publish(n(5))
+    assert held.publisher.sent == [bytes([i, 10 + i]) for i in (2, 3, 4, 5)]  # values and stamps
     assert len(ENCODED) == 4  # only what was published was encoded
     held.matched(Matched(0))  # once open it stays open: a later reader is DDS's to serve
-    held.publish(m(b"\x06"))
-    assert held.publisher.sent[-1] == b"\x06"
+    held.publish(n(6))
+    assert held.publisher.sent[-1] == bytes([6, 16])
