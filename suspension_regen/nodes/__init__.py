@@ -10,6 +10,7 @@ __all__ = [
     "active_controller",
     "block_node",
     "cdr",
+    "codecs",
     "environment",
     "foxglove_bridge",
     "foxglove_parameters",
@@ -25,5 +26,6 @@ __all__ = [
     "road_profile",
     "shared_bus",
     "spinning",
+    "step_message",
     "transport",
 ]

@@ -51,6 +51,7 @@ from suspension_regen.config import (
     check_value,
 )
 from suspension_regen.errors import ConfigError, DivergenceError
+from suspension_regen.nodes.codecs import codec_of
 from suspension_regen.nodes.interfaces import (
     DIAGNOSTICS,
     DIAGNOSTICS_QOS,
@@ -58,7 +59,6 @@ from suspension_regen.nodes.interfaces import (
     STEP_TOPICS,
     NodePhase,
     Topic,
-    codec_of,
     stamp,
     time_ns_of,
 )

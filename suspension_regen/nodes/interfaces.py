@@ -6,39 +6,8 @@ except ``/clock`` and ``/diagnostics``. Every message of step ``k`` is stamped w
 simulation time ``t_k = k / sim.rate_hz``. The road, ``/clock`` and the bus carry one
 message per instant ``t_0 .. t_N`` of an ``N``-step run (the bus before each step and
 after the last, the road at both ends of every step); every other topic one per step.
-
-Field use (SI units), topic by topic:
-
-``road/profile`` (geometry_msgs/PointStamped)
-    x: distance travelled (m), z: road height (m).
-``quarter_car/state`` (sensor_msgs/JointState)
-    Joints body, wheel, suspension, tire. Position (m): x_b, x_w, x_b - x_w, x_w - x_g;
-    velocity (m/s); effort (N): m_b x_b'', m_w x_w'', the actuator force over the previous
-    step, the dynamic tyre load.
-``quarter_car/body_imu`` (sensor_msgs/Imu)
-    linear_acceleration.z: specific force (REP 145, x_b'' + g); no orientation
-    (covariance[0] = -1).
-``controller/force_command`` (geometry_msgs/WrenchStamped)
-    force.z: commanded force (N, body up).
-``controller/drive_mode`` (std_msgs/Header)
-    frame_id: inverter drive (off, regenerate, motor).
-``linkage/state`` (sensor_msgs/JointState)
-    Joints disc, rotor: angle (rad), speed (rad/s); effort: disc torque, electromagnetic
-    torque (N m).
-``linkage/force`` (geometry_msgs/WrenchStamped)
-    force.z: linkage force on the suspension (N).
-``linkage/dc_output`` (geometry_msgs/Vector3Stamped)
-    x: charge (C), y: int I^2 dt (A^2 s), z: DC energy (J).
-``energy/power`` (geometry_msgs/Vector3Stamped)
-    x: harvested (W), y: spent on motoring (W), z: net (W).
-``storage/bus`` (geometry_msgs/Vector3Stamped)
-    x: Thevenin voltage (V), y: Thevenin resistance (ohm), z: capacitor voltage (V), at t_k.
-``storage/state`` (sensor_msgs/BatteryState)
-    voltage, current (step means), charge and capacity (Ah), percentage, status.
-``/clock`` (rosgraph_msgs/Clock)
-    simulation time.
-``/diagnostics`` (diagnostic_msgs/DiagnosticArray)
-    one status per node: state, step, warnings, ledger.
+What each field carries, with its unit, is the ``fields`` of each topic below (the manual's
+topic table is generated from them); the layouts that write and read them follow.
 """
 
 from __future__ import annotations
@@ -56,10 +25,9 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import BatteryState, Imu, JointState
 from std_msgs.msg import Header
 
-from suspension_regen.model.kinds import DRIVES, Drive
+from suspension_regen.model.kinds import Drive
 from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState
 from suspension_regen.nodes import cdr
-from suspension_regen.nodes.step_message import Codec
 
 DEFAULT_NAMESPACE = "/suspension"
 _FLOAT32 = struct.Struct("<6f")
@@ -381,6 +349,11 @@ def plant_state(
 ) -> bytes:
     """``quarter_car/state`` of the plant's state at ``t_k`` (see :func:`plant_joints`)."""
     joints = plant_joints(state, road_rate_mps, body_mass_kg, wheel_mass_kg, actuator_force_n)
+    return plant_message(time_ns, joints)
+
+
+def plant_message(time_ns: int, joints: PlantJoints) -> bytes:
+    """``quarter_car/state`` carrying ``joints``."""
     return _PLANT.render(time_ns, *joints)
 
 
@@ -410,10 +383,11 @@ def plant_state_of(
 
 def body_imu(time_ns: int, body_accel_mps2: float) -> bytes:
     """``quarter_car/body_imu``: the specific force along z (REP 145), no orientation."""
-    return _specific_force(time_ns, body_accel_mps2 + GRAVITY_MPS2)
+    return specific_force(time_ns, body_accel_mps2 + GRAVITY_MPS2)
 
 
-def _specific_force(time_ns: int, specific_force_mps2: float) -> bytes:
+def specific_force(time_ns: int, specific_force_mps2: float) -> bytes:
+    """``quarter_car/body_imu`` carrying the specific force (``x_b'' + g``) itself."""
     return _IMU.render(
         time_ns,
         cdr.NO_ORIENTATION,
@@ -616,79 +590,6 @@ def storage_state_of(data: bytes) -> StorageState:
     )
 
 
-def specific_force_of(data: bytes) -> float:
-    """``quarter_car/body_imu``'s vertical specific force (x_b'' + g)."""
-    from rclpy.serialization import deserialize_message
-
-    return float(deserialize_message(data, Imu).linear_acceleration.z)
-
-
-def _clock_of(data: bytes) -> None:
-    return None
-
-
-def _one(value: float) -> tuple[float]:
-    return (value,)
-
-
-def _first(numbers: list[float]) -> float:
-    return numbers[0]
-
-
-def _plant_numbers(joints: PlantJoints) -> tuple[float, ...]:
-    return (*joints.position, *joints.velocity, *joints.effort)
-
-
-def _plant_rebuilt(numbers: list[float]) -> PlantJoints:
-    return PlantJoints(tuple(numbers[0:4]), tuple(numbers[4:8]), tuple(numbers[8:12]))
-
-
-def _drive_number(drive: str) -> tuple[float]:
-    return (Drive(drive).code,)
-
-
-def _drive_rebuilt(numbers: list[float]) -> str:
-    return str(DRIVES[int(numbers[0])].value)
-
-
-def _storage_rebuilt(numbers: list[float]) -> StorageState:
-    voltage, current, charge, capacity, percentage, status, health, capacitor = numbers
-    return StorageState(
-        voltage, current, charge, capacity, percentage, int(status), int(health), capacitor
-    )
-
-
-def _no_numbers(values: None) -> tuple[()]:
-    return ()
-
-
-def _no_values(numbers: list[float]) -> None:
-    return None
-
-
-CODECS: dict[str, Codec] = {
-    ROAD_PROFILE.name: Codec(lambda t, v: road_profile(t, *v), road_profile_of, 2),
-    CLOCK.name: Codec(lambda t, v: clock(t), _clock_of, 0, _no_numbers, _no_values),
-    PLANT_STATE.name: Codec(
-        lambda t, v: _PLANT.render(t, *v), plant_joints_of, 12, _plant_numbers, _plant_rebuilt
-    ),
-    BODY_IMU.name: Codec(_specific_force, specific_force_of, 1, _one, _first),
-    FORCE_COMMAND.name: Codec(force_command, force_of, 1, _one, _first),
-    DRIVE_MODE.name: Codec(drive_mode, drive_of, 1, _drive_number, _drive_rebuilt),
-    LINKAGE_STATE.name: Codec(
-        linkage_state, linkage_state_of, 6, rebuild=lambda n: LinkageState(*n)
-    ),
-    LINKAGE_FORCE.name: Codec(linkage_force, force_of, 1, _one, _first),
-    DC_OUTPUT.name: Codec(dc_output, dc_output_of, 3, rebuild=lambda n: DcOutput(*n)),
-    ENERGY_POWER.name: Codec(energy_power, energy_power_of, 3, rebuild=lambda n: EnergyPower(*n)),
-    STORAGE_BUS.name: Codec(storage_bus, storage_bus_of, 3, rebuild=lambda n: StorageBus(*n)),
-    STORAGE_STATE.name: Codec(storage_state, storage_state_of, 8, rebuild=_storage_rebuilt),
-    BODY_ACCEL.name: Codec(lambda t, v: body_accel(t, *v), body_accel_of, 3),
-}
-"""Each step topic's codec: its values (what its message carries, in the types its functions
-here take and give) to bytes and back."""
-
-
 def time_ns_of(step: int, rate_hz: float) -> int:
     """Integer nanoseconds of ``t_k``."""
     return round(step * 1.0e9 / rate_hz)
@@ -703,11 +604,3 @@ def stamp(step: int, rate_hz: float) -> Time:
     """``t_k`` as a message time (for the typed ``/diagnostics``)."""
     sec, nanosec = cdr.split_ns(time_ns_of(step, rate_hz))
     return Time(sec=sec, nanosec=nanosec)
-
-
-def codec_of(topic: Topic) -> Codec:
-    """A step topic's codec, a vehicle corner's copy (``/CORNER/TOPIC``) included."""
-    codec = CODECS.get(topic.name)
-    if codec is None:
-        codec = CODECS[topic.name.split("/", 2)[2]]
-    return codec

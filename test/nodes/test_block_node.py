@@ -11,6 +11,7 @@ from rclpy.parameter import Parameter
 from suspension_regen.config import SPECS, resolve
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.block_node import BlockNode, Input, NodePhase, require_finite
+from suspension_regen.nodes.codecs import codec_of
 from suspension_regen.nodes.step_message import StepMessage
 from suspension_regen.nodes.transport import LocalBus
 
@@ -69,7 +70,7 @@ def bus_at(step):
 
 
 def message(topic, step, values):
-    return StepMessage(ifc.codec_of(topic), step, ifc.time_ns_of(step, 1000.0), values)
+    return StepMessage(codec_of(topic), step, ifc.time_ns_of(step, 1000.0), values)
 
 
 def deliver(bus, topic, sent):
