@@ -10,5 +10,6 @@ __all__ = [
     "run",
     "run_info",
     "shared_memory",
+    "step_values",
     "vehicle_audit",
 ]

@@ -40,7 +40,6 @@ from suspension_regen.graph.monitor import (
 from suspension_regen.graph.processes import (
     NO_OUTSIDE_NODES,
     VEHICLE_MONITOR_NAMESPACE,
-    ChildProcesses,
     Corner,
     OutsideNodes,
     node_arguments,
@@ -356,15 +355,14 @@ def _step_to_the_end(
     monitors: list[RunMonitor],
     body_watch: Any,
     spinner: Any,
-    children: ChildProcesses,
-    nodes: list[Any],
-    recorder: BagWriter | None,
+    launched: Launched,
     progress: Progress | None,
     realtime: bool,
     outside: OutsideNodes,
 ) -> float:
     """Spin the run until every topic has its messages, watching for faults, starting the roads
     once every node is ready; returns when stepping began (``time.monotonic``)."""
+    children, nodes, recorder = launched.children, launched.nodes, launched.recorder
     from suspension_regen.graph.liveness import StallWatch
 
     watch = StallWatch(children.processes)
@@ -474,15 +472,7 @@ def _run_corners(
         _start_vehicle_nodes(launched, corners, buses, params_files, vehicle_file, shared_bus)
         spinner = launched.spin(monitor_node)
         started_at = _step_to_the_end(
-            monitors,
-            body_watch,
-            spinner,
-            launched.children,
-            launched.nodes,
-            recorder,
-            progress,
-            realtime,
-            outside,
+            monitors, body_watch, spinner, launched, progress, realtime, outside
         )
         wall_s = time.monotonic() - started_at
         if body_watch is not None:

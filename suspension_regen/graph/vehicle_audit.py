@@ -10,8 +10,9 @@ import numpy as np
 
 from suspension_regen.blocks import step_count
 from suspension_regen.config import Config
-from suspension_regen.graph.monitor import PENDING_STEPS, RunMonitor
+from suspension_regen.graph.monitor import RunMonitor
 from suspension_regen.graph.processes import VEHICLE_MONITOR_NAMESPACE
+from suspension_regen.graph.step_values import PENDING_STEPS
 from suspension_regen.model.energy import (
     RECTIFIER_SUPERCAP_TERMS,
     linkage_generator_term_names,

@@ -12,7 +12,7 @@ def fed_monitor(steps):
     """A monitor (as evaluate uses it, no ROS) fed the step messages of ``steps`` steps."""
     config = resolve(None, duration_s=steps / 1000.0)
     monitor = RunMonitor(None, config, "/suspension")
-    masses = monitor.masses
+    masses = monitor.values.masses
     for step in range(steps + 1):
         time_ns = ifc.time_ns_of(step, 1000.0)
         monitor.feed_bytes(ifc.ROAD_PROFILE.name, ifc.road_profile(time_ns, 0.011 * step, 1e-3))
@@ -31,7 +31,7 @@ def peak_bytes(steps):
     tracemalloc.start()
     try:
         monitor = fed_monitor(steps)
-        monitor._flush_all()
+        monitor.values.flush_all()
         return tracemalloc.get_traced_memory()[1], monitor
     finally:
         tracemalloc.stop()
@@ -41,6 +41,6 @@ def test_memory_stays_flat_when_the_run_is_ten_times_longer():
     short, _ = peak_bytes(3_000)
     long, monitor = peak_bytes(30_000)
     assert monitor.counts[ifc.PLANT_STATE.name] == 30_000
-    assert monitor.accumulator.steps == 30_000
-    assert monitor.columns == {}
+    assert monitor.values.accumulator.steps == 30_000
+    assert monitor.values.columns == {}
     assert long - short < 300_000, (short, long)
