@@ -9,9 +9,10 @@ The blocks are stepped from Python (as ``simulation.step_blocks`` does) in two w
   earlier. The controller commands step ``k`` from the state at ``t_k-1`` (a digital
   controller's one-sample delay), and the linkage-generator takes the bus as it stood one step
   earlier. The plant does not wait for the linkage's step ``k``: it takes the linkage's force of
-  step ``k - 1`` with that force's sensitivities to the strut's travel, rate and acceleration
-  (found here by finite differences on a copy of the linkage's state). It carries the force to
-  its own state at ``t_k``, and solves the acceleration term against its own acceleration,
+  step ``k - 1`` with that force's sensitivities to the strut's travel, rate and acceleration and
+  to the commanded force (found here by finite differences on a copy of the linkage's state). It
+  carries the force to its own state at ``t_k`` and to the step's command (which the controller
+  published a step earlier), and solves the acceleration term against its own acceleration,
   which is affine in the force. That is stable however large the reflected inertia. The
   linkage's step ``k`` then runs on the plant's state at ``t_k`` as today, and its force is
   what the next step carries on.
@@ -19,7 +20,8 @@ The blocks are stepped from Python (as ``simulation.step_blocks`` does) in two w
 The audit's residual is not closed in the prototype: the work of the carried force against the
 linkage's own booking is reported instead. Each drive prints the sequential metrics and the
 pipelined ones' relative difference, with all three delays and with each alone (``command``,
-``bus``, ``force``), so that each delay's share of the difference shows.
+``bus``, ``force``), so that each delay's share of the difference shows, and the carried force
+without its command term (``force, state only``).
 
     .venv/bin/python bench/pipelined_prototype.py [--duration S] [--set KEY=VALUE ...]
 """
@@ -62,15 +64,16 @@ DRIVES: tuple[tuple[str, list[str]], ...] = (
         ],
     ),
 )
-STEP_V, STEP_A, STEP_X = 1e-4, 1e-2, 1e-6
+STEP_V, STEP_A, STEP_X, STEP_U = 1e-4, 1e-2, 1e-6, 1e-2
 
 
 def _snapshot(linkage: Any) -> list[np.ndarray]:
     return [linkage.state, linkage.generator.current_state, linkage.ledger.electrical.values]
 
 
-def _sensitivities(linkage: Any, inputs: tuple[Any, ...]) -> tuple[float, float, float]:
-    """dF/dx, dF/dv, dF/da of the linkage's step from ``inputs``, its state left as it was."""
+def _sensitivities(linkage: Any, inputs: tuple[Any, ...]) -> tuple[float, ...]:
+    """dF/dx, dF/dv, dF/da and dF/du (the commanded force) of the linkage's step from
+    ``inputs``, its state left as it was."""
     arrays = _snapshot(linkage)
     saved = [array.copy() for array in arrays]
 
@@ -82,11 +85,11 @@ def _sensitivities(linkage: Any, inputs: tuple[Any, ...]) -> tuple[float, float,
 
     base = force_from(inputs)
     slopes = []
-    for slot, delta in ((0, STEP_X), (1, STEP_V), (2, STEP_A)):
+    for slot, delta in ((0, STEP_X), (1, STEP_V), (2, STEP_A), (5, STEP_U)):
         moved = list(inputs)
         moved[slot] += delta
         slopes.append((force_from(tuple(moved)) - base) / delta)
-    return slopes[0], slopes[1], slopes[2]
+    return tuple(slopes)
 
 
 def drive(
@@ -94,6 +97,7 @@ def drive(
     duration_s: float,
     pipelined: bool,
     parts: frozenset[str] = frozenset({"command", "bus", "force"}),
+    carried: frozenset[str] = frozenset({"command"}),
 ) -> dict[str, float]:
     config = resolve(None, overrides, duration_s)
     road = build_road(config)
@@ -106,7 +110,7 @@ def drive(
     strut = 1.0 / mb + 1.0 / mw
     sums = {"body": 0.0, "tire": 0.0, "harvested": 0.0, "spent": 0.0, "mismatch": 0.0}
     held = 0.0
-    last: tuple[float, tuple[float, float, float], tuple[float, float, float]] | None = None
+    last: tuple[float, tuple[float, ...], tuple[float, ...]] | None = None
     previous_state = None
     bus_before = storage.thevenin()
     steps = step_count(config)
@@ -126,10 +130,13 @@ def drive(
         bus = bus_before if pipelined and "bus" in parts else storage.thevenin()
         inputs = (*now, *bus, command.force_n, command.drive)
         if pipelined and last is not None and "force" in parts:
-            force_then, (x0, v0, a0), (sx, sv, sa) = last
-            # F = F0 + sx dx + sv dv + sa (a(F) - a0), a(F) = a_held + strut (F - held)
+            force_then, (x0, v0, a0, u0), (sx, sv, sa, su) = last
+            if "command" not in carried:
+                su = 0.0
+            # F = F0 + sx dx + sv dv + sa (a(F) - a0) + su du, a(F) = a_held + strut (F - held)
             free = (
-                force_then
+                su * (command.force_n - u0)
+                + force_then
                 + sx * (now[0] - x0)
                 + sv * (now[1] - v0)
                 + sa * (now[2] - strut * held - a0)
@@ -147,7 +154,7 @@ def drive(
         if force is None:
             force = harvest.force_n
         if pipelined:
-            last = (harvest.force_n, now, slopes)
+            last = (harvest.force_n, (*now, command.force_n), slopes)
         travel = now[1] / config["sim.rate_hz"]
         sums["mismatch"] += (force - harvest.force_n) * travel
         plant.advance(sample.height_m, upcoming.height_m, force)
@@ -173,12 +180,16 @@ def main() -> None:
     for name, overrides in drives:
         sequential = drive(overrides, args.duration, pipelined=False)
         ways = {
-            "all": frozenset({"command", "bus", "force"}),
-            "command": frozenset({"command"}),
-            "bus": frozenset({"bus"}),
-            "force": frozenset({"force"}),
+            "all": (frozenset({"command", "bus", "force"}), frozenset({"command"})),
+            "command": (frozenset({"command"}), frozenset({"command"})),
+            "bus": (frozenset({"bus"}), frozenset({"command"})),
+            "force": (frozenset({"force"}), frozenset({"command"})),
+            "force, state only": (frozenset({"force"}), frozenset()),
         }
-        results = {way: drive(overrides, args.duration, True, parts) for way, parts in ways.items()}
+        results = {
+            way: drive(overrides, args.duration, True, parts, carried)
+            for way, (parts, carried) in ways.items()
+        }
         print(f"\n{name} ({args.duration:g} s): pipelined against sequential, all delays and each")
         for key, value in sequential.items():
             changes = "  ".join(
