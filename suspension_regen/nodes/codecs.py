@@ -12,51 +12,7 @@ from __future__ import annotations
 from sensor_msgs.msg import Imu
 
 from suspension_regen.model.kinds import DRIVES, Drive
-from suspension_regen.nodes.interfaces import (
-    BODY_ACCEL,
-    BODY_IMU,
-    CLOCK,
-    DC_OUTPUT,
-    DRIVE_MODE,
-    ENERGY_POWER,
-    FORCE_COMMAND,
-    LINKAGE_FORCE,
-    LINKAGE_STATE,
-    PLANT_STATE,
-    ROAD_PROFILE,
-    STORAGE_BUS,
-    STORAGE_STATE,
-    DcOutput,
-    EnergyPower,
-    LinkageState,
-    PlantJoints,
-    StorageBus,
-    StorageState,
-    Topic,
-    body_accel,
-    body_accel_of,
-    clock,
-    dc_output,
-    dc_output_of,
-    drive_mode,
-    drive_of,
-    energy_power,
-    energy_power_of,
-    force_command,
-    force_of,
-    linkage_force,
-    linkage_state,
-    linkage_state_of,
-    plant_joints_of,
-    plant_message,
-    road_profile,
-    road_profile_of,
-    specific_force,
-    storage_bus,
-    storage_bus_of,
-    storage_state,
-    storage_state_of,
-)
+from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.step_message import Codec
 
 
@@ -79,12 +35,12 @@ def _first(numbers: list[float]) -> float:
     return numbers[0]
 
 
-def _plant_numbers(joints: PlantJoints) -> tuple[float, ...]:
+def _plant_numbers(joints: ifc.PlantJoints) -> tuple[float, ...]:
     return (*joints.position, *joints.velocity, *joints.effort)
 
 
-def _plant_rebuilt(numbers: list[float]) -> PlantJoints:
-    return PlantJoints(tuple(numbers[0:4]), tuple(numbers[4:8]), tuple(numbers[8:12]))
+def _plant_rebuilt(numbers: list[float]) -> ifc.PlantJoints:
+    return ifc.PlantJoints(tuple(numbers[0:4]), tuple(numbers[4:8]), tuple(numbers[8:12]))
 
 
 def _drive_number(drive: str) -> tuple[float]:
@@ -95,9 +51,9 @@ def _drive_rebuilt(numbers: list[float]) -> str:
     return str(DRIVES[int(numbers[0])].value)
 
 
-def _storage_rebuilt(numbers: list[float]) -> StorageState:
+def _storage_rebuilt(numbers: list[float]) -> ifc.StorageState:
     voltage, current, charge, capacity, percentage, status, health, capacitor = numbers
-    return StorageState(
+    return ifc.StorageState(
         voltage, current, charge, capacity, percentage, int(status), int(health), capacitor
     )
 
@@ -111,27 +67,37 @@ def _no_values(numbers: list[float]) -> None:
 
 
 CODECS: dict[str, Codec] = {
-    ROAD_PROFILE.name: Codec(lambda t, v: road_profile(t, *v), road_profile_of, 2),
-    CLOCK.name: Codec(lambda t, v: clock(t), _clock_of, 0, _no_numbers, _no_values),
-    PLANT_STATE.name: Codec(plant_message, plant_joints_of, 12, _plant_numbers, _plant_rebuilt),
-    BODY_IMU.name: Codec(specific_force, specific_force_of, 1, _one, _first),
-    FORCE_COMMAND.name: Codec(force_command, force_of, 1, _one, _first),
-    DRIVE_MODE.name: Codec(drive_mode, drive_of, 1, _drive_number, _drive_rebuilt),
-    LINKAGE_STATE.name: Codec(
-        linkage_state, linkage_state_of, 6, rebuild=lambda n: LinkageState(*n)
+    ifc.ROAD_PROFILE.name: Codec(lambda t, v: ifc.road_profile(t, *v), ifc.road_profile_of, 2),
+    ifc.CLOCK.name: Codec(lambda t, v: ifc.clock(t), _clock_of, 0, _no_numbers, _no_values),
+    ifc.PLANT_STATE.name: Codec(
+        ifc.plant_message, ifc.plant_joints_of, 12, _plant_numbers, _plant_rebuilt
     ),
-    LINKAGE_FORCE.name: Codec(linkage_force, force_of, 1, _one, _first),
-    DC_OUTPUT.name: Codec(dc_output, dc_output_of, 3, rebuild=lambda n: DcOutput(*n)),
-    ENERGY_POWER.name: Codec(energy_power, energy_power_of, 3, rebuild=lambda n: EnergyPower(*n)),
-    STORAGE_BUS.name: Codec(storage_bus, storage_bus_of, 3, rebuild=lambda n: StorageBus(*n)),
-    STORAGE_STATE.name: Codec(storage_state, storage_state_of, 8, rebuild=_storage_rebuilt),
-    BODY_ACCEL.name: Codec(lambda t, v: body_accel(t, *v), body_accel_of, 3),
+    ifc.BODY_IMU.name: Codec(ifc.specific_force, specific_force_of, 1, _one, _first),
+    ifc.FORCE_COMMAND.name: Codec(ifc.force_command, ifc.force_of, 1, _one, _first),
+    ifc.DRIVE_MODE.name: Codec(ifc.drive_mode, ifc.drive_of, 1, _drive_number, _drive_rebuilt),
+    ifc.LINKAGE_STATE.name: Codec(
+        ifc.linkage_state, ifc.linkage_state_of, 6, rebuild=lambda n: ifc.LinkageState(*n)
+    ),
+    ifc.LINKAGE_FORCE.name: Codec(ifc.linkage_force, ifc.force_of, 1, _one, _first),
+    ifc.DC_OUTPUT.name: Codec(
+        ifc.dc_output, ifc.dc_output_of, 3, rebuild=lambda n: ifc.DcOutput(*n)
+    ),
+    ifc.ENERGY_POWER.name: Codec(
+        ifc.energy_power, ifc.energy_power_of, 3, rebuild=lambda n: ifc.EnergyPower(*n)
+    ),
+    ifc.STORAGE_BUS.name: Codec(
+        ifc.storage_bus, ifc.storage_bus_of, 3, rebuild=lambda n: ifc.StorageBus(*n)
+    ),
+    ifc.STORAGE_STATE.name: Codec(
+        ifc.storage_state, ifc.storage_state_of, 8, rebuild=_storage_rebuilt
+    ),
+    ifc.BODY_ACCEL.name: Codec(lambda t, v: ifc.body_accel(t, *v), ifc.body_accel_of, 3),
 }
 """Each step topic's codec: its values (what its message carries, in the types its functions
 here take and give) to bytes and back."""
 
 
-def codec_of(topic: Topic) -> Codec:
+def codec_of(topic: ifc.Topic) -> Codec:
     """A step topic's codec, a vehicle corner's copy (``/CORNER/TOPIC``) included."""
     codec = CODECS.get(topic.name)
     if codec is None:
