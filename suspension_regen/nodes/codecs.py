@@ -9,9 +9,11 @@ IMU, a force, a drive's name, the named tuples of the linkage and the bus, ``Non
 
 from __future__ import annotations
 
+from typing import Any
+
 from sensor_msgs.msg import Imu
 
-from suspension_regen.model.kinds import DRIVES, Drive
+from suspension_regen.model.kinds import DRIVES
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.step_message import Codec
 
@@ -23,7 +25,8 @@ def specific_force_of(data: bytes) -> float:
     return float(deserialize_message(data, Imu).linear_acceleration.z)
 
 
-def _clock_of(data: bytes) -> None:
+def _nothing(_: Any) -> None:
+    """``/clock``'s values: it carries its stamp alone."""
     return None
 
 
@@ -43,8 +46,11 @@ def _plant_rebuilt(numbers: list[float]) -> ifc.PlantJoints:
     return ifc.PlantJoints(tuple(numbers[0:4]), tuple(numbers[4:8]), tuple(numbers[8:12]))
 
 
+_DRIVE_CODES = {str(drive.value): drive.code for drive in DRIVES}
+
+
 def _drive_number(drive: str) -> tuple[float]:
-    return (Drive(drive).code,)
+    return (_DRIVE_CODES[drive],)
 
 
 def _drive_rebuilt(numbers: list[float]) -> str:
@@ -62,13 +68,9 @@ def _no_numbers(values: None) -> tuple[()]:
     return ()
 
 
-def _no_values(numbers: list[float]) -> None:
-    return None
-
-
 CODECS: dict[str, Codec] = {
     ifc.ROAD_PROFILE.name: Codec(lambda t, v: ifc.road_profile(t, *v), ifc.road_profile_of, 2),
-    ifc.CLOCK.name: Codec(lambda t, v: ifc.clock(t), _clock_of, 0, _no_numbers, _no_values),
+    ifc.CLOCK.name: Codec(lambda t, v: ifc.clock(t), _nothing, 0, _no_numbers, _nothing),
     ifc.PLANT_STATE.name: Codec(
         ifc.plant_message, ifc.plant_joints_of, 12, _plant_numbers, _plant_rebuilt
     ),

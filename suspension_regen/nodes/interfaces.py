@@ -26,7 +26,7 @@ from sensor_msgs.msg import BatteryState, Imu, JointState
 from std_msgs.msg import Header
 
 from suspension_regen.model.kinds import Drive
-from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState
+from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import cdr
 
 DEFAULT_NAMESPACE = "/suspension"
@@ -339,19 +339,6 @@ def plant_joints(
     )
 
 
-def plant_state(
-    time_ns: int,
-    state: QuarterCarState,
-    road_rate_mps: float,
-    body_mass_kg: float,
-    wheel_mass_kg: float,
-    actuator_force_n: float,
-) -> bytes:
-    """``quarter_car/state`` of the plant's state at ``t_k`` (see :func:`plant_joints`)."""
-    joints = plant_joints(state, road_rate_mps, body_mass_kg, wheel_mass_kg, actuator_force_n)
-    return plant_message(time_ns, joints)
-
-
 def plant_message(time_ns: int, joints: PlantJoints) -> bytes:
     """``quarter_car/state`` carrying ``joints``."""
     return _PLANT.render(time_ns, *joints)
@@ -379,11 +366,6 @@ def plant_state_of(
         tire_deflection_m=position[3],
         dynamic_tire_load_n=effort[3],
     )
-
-
-def body_imu(time_ns: int, body_accel_mps2: float) -> bytes:
-    """``quarter_car/body_imu``: the specific force along z (REP 145), no orientation."""
-    return specific_force(time_ns, body_accel_mps2 + GRAVITY_MPS2)
 
 
 def specific_force(time_ns: int, specific_force_mps2: float) -> bytes:

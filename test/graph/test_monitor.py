@@ -19,7 +19,10 @@ def fed_monitor(steps):
         if step == steps:
             break
         state = QuarterCarState(0.1, 0.2, 0.0, 0.0, 0.5, -0.5, 0.01, -0.002, 30.0)
-        monitor.feed_bytes(ifc.PLANT_STATE.name, ifc.plant_state(time_ns, state, 0.0, *masses, 5.0))
+        monitor.feed_bytes(
+            ifc.PLANT_STATE.name,
+            ifc.plant_message(time_ns, ifc.plant_joints(state, 0.0, *masses, 5.0)),
+        )
         monitor.feed_bytes(ifc.FORCE_COMMAND.name, ifc.force_command(time_ns, 10.0))
         monitor.feed_bytes(
             ifc.ENERGY_POWER.name, ifc.energy_power(time_ns, ifc.EnergyPower(1, 0, 1))

@@ -3,7 +3,7 @@ DDS decodes from the bytes, and what a held writer keeps as numbers rebuilds the
 
 from rclpy.serialization import deserialize_message
 
-from suspension_regen.model.quarter_car import QuarterCarState
+from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.codecs import codec_of
 from suspension_regen.nodes.step_message import StepMessage
@@ -20,7 +20,7 @@ def test_every_topics_values_survive_their_bytes_exactly():
         ifc.ROAD_PROFILE: (12.5, -0.0031),
         ifc.CLOCK: None,
         ifc.PLANT_STATE: ifc.plant_joints(state, 0.05, 400.0, 40.0, -120.0),
-        ifc.BODY_IMU: 1.5 + ifc.GRAVITY_MPS2,
+        ifc.BODY_IMU: 1.5 + GRAVITY_MPS2,
         ifc.FORCE_COMMAND: -512.25,
         ifc.DRIVE_MODE: "regenerate",
         ifc.LINKAGE_STATE: ifc.LinkageState(2.1, 310.0, -0.4, -120.0, 3.5, -0.9),

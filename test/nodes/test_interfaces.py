@@ -10,7 +10,7 @@ import pytest
 from rclpy.serialization import deserialize_message
 
 from suspension_regen.config import NODE_NAMES
-from suspension_regen.model.quarter_car import QuarterCarState
+from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState
 from suspension_regen.nodes import interfaces as ifc
 
 RATE_HZ = 1000.0
@@ -55,7 +55,7 @@ def test_the_road_and_the_clock():
 
 def test_the_plant_state_carries_positions_velocities_and_forces_per_joint():
     state = QuarterCarState(0.31, -0.12, 0.012, -0.004, 1.5, -20.0, 0.016, -0.0042, 310.0)
-    data = ifc.plant_state(TIME_NS, state, 0.05, 400.0, 40.0, -120.0)
+    data = ifc.plant_message(TIME_NS, ifc.plant_joints(state, 0.05, 400.0, 40.0, -120.0))
     message = typed(ifc.PLANT_STATE, data)
     assert list(message.name) == ["body", "wheel", "suspension", "tire"]
     assert list(message.position) == [0.012, -0.004, 0.016, -0.0042]
@@ -64,8 +64,8 @@ def test_the_plant_state_carries_positions_velocities_and_forces_per_joint():
     joints = ifc.plant_joints_of(data)
     assert joints == ifc.plant_joints(state, 0.05, 400.0, 40.0, -120.0)
     assert ifc.plant_state_of(joints, 400.0, 40.0) == pytest.approx(state)
-    imu = typed(ifc.BODY_IMU, ifc.body_imu(TIME_NS, 1.5))
-    assert imu.linear_acceleration.z == pytest.approx(1.5 + ifc.GRAVITY_MPS2)
+    imu = typed(ifc.BODY_IMU, ifc.specific_force(TIME_NS, 1.5 + GRAVITY_MPS2))
+    assert imu.linear_acceleration.z == pytest.approx(1.5 + GRAVITY_MPS2)
     assert imu.orientation_covariance[0] == -1.0
 
 
