@@ -96,6 +96,13 @@ def topic_reference() -> str:
         f" | every node | the run monitor | {qos(ifc.DIAGNOSTICS_QOS)} | per node: every 0.2 s"
         f" until it runs, on every change and fault, every {HEARTBEAT_S:g} s meanwhile |"
     )
+    lines.append(
+        f"| `{ifc.TAKEN_TOPIC}` | `std_msgs/UInt64` | `data`: the steps of every topic the"
+        " launcher's run monitor has taken | the run monitor | `road_profile`, which stays"
+        f" within `monitor_window_steps` ({ifc.MONITOR_WINDOW_STEPS} when the launcher starts"
+        f" it in a process of its own) of it | {qos(ifc.TAKEN_QOS)} | every"
+        f" {ifc.TAKEN_EVERY_STEPS} steps taken, in a run of one process per node |"
+    )
     return "\n".join(lines) + "\n"
 
 

@@ -131,6 +131,11 @@ class RunMonitor:
         self.startup_s = math.nan
         self._start_future: Any = None
         self.subscriptions: list[Any] = []
+        self.also_taken: Callable[[], int] | None = None
+        """How many steps another reader in this process has taken (a vehicle's body watch):
+        counted in what this monitor reports taken."""
+        self._taken_publisher: Any = None
+        self._taken_steps = 0
         if node is not None:
             self._subscribe(node, local_bus)
 
@@ -160,6 +165,12 @@ class RunMonitor:
             if topic.name not in on_bus
         ]
         self.start_client = node.create_client(Trigger, f"{self.namespace}/road_profile/start")
+        if local_bus is None:
+            from std_msgs.msg import UInt64
+
+            self._taken_publisher = node.create_publisher(
+                UInt64, self.absolute(ifc.TAKEN_TOPIC), ifc.TAKEN_QOS
+            )
         if recorder is not None:
             for topic in self.watched:
                 recorder.add_topic(self.absolute(topic.name), topic.type)
@@ -202,6 +213,23 @@ class RunMonitor:
         self.progress_at = time.monotonic()
         if name in self.values.taken:
             self.values.take(name, step, message.values)
+        if self.counts[name] % ifc.TAKEN_EVERY_STEPS == 0:
+            self.say_taken()
+
+    def say_taken(self) -> None:
+        """Tell the road how many steps of every topic (and of ``also_taken``) this process has
+        taken, when that has grown: the road of a multi-process run keeps within its window of
+        it, so the launcher, however slow, never falls further behind than the writers keep."""
+        if self._taken_publisher is None:
+            return
+        from std_msgs.msg import UInt64
+
+        taken = min(self.counts[topic.name] for topic in self.watched)
+        if self.also_taken is not None:
+            taken = min(taken, self.also_taken())
+        if taken > self._taken_steps:
+            self._taken_steps = taken
+            self._taken_publisher.publish(UInt64(data=taken))
 
     def feed_diagnostics(self, message: Any) -> None:
         """Take one ``/diagnostics`` array: the latest status of each of this run's nodes."""

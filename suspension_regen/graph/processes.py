@@ -17,6 +17,7 @@ from pathlib import Path
 from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphFault
 from suspension_regen.nodes.environment import ros_environment
+from suspension_regen.nodes.interfaces import MONITOR_WINDOW_STEPS
 from suspension_regen.nodes.registry import node_module
 
 VEHICLE_MONITOR_NAMESPACE = "/vehicle"
@@ -77,10 +78,16 @@ def prepare_child() -> None:
 
 
 def node_arguments(
-    node: str, params_file: Path, namespace: str, realtime: bool, clock: bool = True
+    node: str,
+    params_file: Path,
+    namespace: str,
+    realtime: bool,
+    clock: bool = True,
+    monitor_window_steps: int = 0,
 ) -> list[str]:
     """The ROS arguments of one block node of a corner: its params file and namespace (and the
-    road's start, pace and clock), on its command line or, in one process, as its own."""
+    road's start, pace, clock and window on the run monitor), on its command line or, in one
+    process, as its own."""
     arguments = ["--ros-args", "--params-file", str(params_file), "-r", f"__ns:={namespace}"]
     if node == "road_profile":
         arguments += [
@@ -91,18 +98,21 @@ def node_arguments(
         ]
         if not clock:
             arguments += ["-p", "publish_clock:=false"]
+        if monitor_window_steps:
+            arguments += ["-p", f"monitor_window_steps:={monitor_window_steps}"]
     return arguments
 
 
 def node_command(
     node: str, params_file: Path, namespace: str, realtime: bool, clock: bool = True
 ) -> list[str]:
-    """The command line that starts one block node under ``namespace``."""
+    """The command line that starts one block node under ``namespace`` in a process of its own
+    (whose road keeps within ``MONITOR_WINDOW_STEPS`` of the launcher's run monitor)."""
     return [
         sys.executable,
         "-m",
         node_module(node),
-        *node_arguments(node, params_file, namespace, realtime, clock),
+        *node_arguments(node, params_file, namespace, realtime, clock, MONITOR_WINDOW_STEPS),
     ]
 
 

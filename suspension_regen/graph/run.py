@@ -344,6 +344,8 @@ def _raise_on_stall(monitors: list[RunMonitor], watch: Any, now: float) -> None:
     node that owes the next step (or the process that stopped)."""
     for key, monitor in enumerate(monitors):
         stall = None if monitor.complete() else watch.stalled(key, monitor.progress_at, now)
+        if stall is not None and monitor.gaps:
+            raise GraphFault(f"messages were lost on the way to the run monitor: {monitor.gaps[0]}")
         if stall is not None:
             waited_s, stopped = stall
             culprit = monitor.stalled_node()
@@ -464,6 +466,9 @@ def _run_corners(
         body_watch = None
         if body is not None:
             body_watch = BodyWatch(monitor_node, body, corners[0].config, recorder)
+            body_watch.taken_by = monitors
+            for monitor in monitors:
+                monitor.also_taken = lambda watch=body_watch: watch.count
         if foxglove_port is not None:
             _serve_foxglove(launched.beside, launched.context, executor, foxglove_port, monitors)
         _start_block_nodes(

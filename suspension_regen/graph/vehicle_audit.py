@@ -35,6 +35,8 @@ class BodyWatch:
         self.gaps: list[str] = []
         self._pending: list[tuple[float, float, float]] = []
         self.recorder = recorder
+        self.taken_by: list[RunMonitor] = []
+        """The corners' monitors, whose word to their roads counts this watch's steps."""
         if recorder is not None:
             recorder.add_topic(ifc.BODY_ACCEL.name, ifc.BODY_ACCEL.type)
         if node is not None:
@@ -52,6 +54,9 @@ class BodyWatch:
         self._pending.append(ifc.body_accel_of(data))
         if len(self._pending) >= PENDING_STEPS:
             self.flush()
+        if self.count % ifc.TAKEN_EVERY_STEPS == 0:
+            for monitor in self.taken_by:
+                monitor.say_taken()
 
     def flush(self) -> None:
         if self._pending:

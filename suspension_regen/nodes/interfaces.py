@@ -56,6 +56,20 @@ STEP_QOS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
+TAKEN_TOPIC = "run_monitor/taken_steps"
+"""Where the launcher's run monitor says how many steps of every topic it has taken (relative to
+the corner's namespace; ``std_msgs/UInt64``)."""
+TAKEN_EVERY_STEPS = 100
+"""The monitor says so each time this many more steps are taken."""
+MONITOR_WINDOW_STEPS = HISTORY_DEPTH // 2
+"""The launcher's window: the road's steps beyond the monitor's last word, well inside what each
+writer keeps however late that word comes (``TAKEN_EVERY_STEPS`` and the bus's lead)."""
+TAKEN_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
 DIAGNOSTICS_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=100,

@@ -5,7 +5,12 @@ corners other than ``front_left`` leave the clock to it: ``publish_clock: false`
 waits for the bus as it stood at ``t_k - lead_steps`` (``storage/bus``): the road,
 which needs nothing from the car, may run that many steps ahead of the rest of the
 graph and no further (``lead_steps: 0`` is a strict lockstep). The first step waits for
-the start (at once with ``autostart``, else the launcher's call of ``~/start``). With
+the start (at once with ``autostart``, else the launcher's call of ``~/start``). Started by the
+launcher in processes of their own, the road also stays within ``monitor_window_steps`` of what
+the run monitor reports it has taken (``run_monitor/taken_steps``, every
+:data:`TAKEN_EVERY_STEPS`): the monitor and the recorder share the launcher's process, and one
+that falls behind the graph by more than the writers keep (``HISTORY_DEPTH``) would lose
+messages. With
 ``realtime`` the graph moves in strict lockstep and each step also waits for its
 wall-clock time; a step whose bus input comes after that time is counted late and
 reported on ``/diagnostics``, never dropped.
@@ -19,6 +24,7 @@ from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from rcl_interfaces.msg import ParameterDescriptor
+from std_msgs.msg import UInt64
 from std_srvs.srv import Trigger
 
 from suspension_regen.blocks import KMH_TO_MPS, build_road
@@ -32,6 +38,8 @@ from suspension_regen.nodes.interfaces import (
     CLOCK,
     ROAD_PROFILE,
     STORAGE_BUS,
+    TAKEN_QOS,
+    TAKEN_TOPIC,
 )
 
 
@@ -110,6 +118,21 @@ class RoadProfileNode(BlockNode):
                 read_only=True,
             ),
         )
+        self.declare_parameter(
+            "monitor_window_steps",
+            0,
+            ParameterDescriptor(
+                description=(
+                    "Steps the road may run ahead of what the run monitor reports taken"
+                    " (0: no monitor to wait for)"
+                ),
+                read_only=True,
+            ),
+        )
+        self.monitor_window_steps = max(0, int(self.get_parameter("monitor_window_steps").value))
+        self.taken_steps = 0
+        if self.monitor_window_steps:
+            self.create_subscription(UInt64, TAKEN_TOPIC, self._on_taken, TAKEN_QOS)
         self.publishes_clock = bool(self.get_parameter("publish_clock").value)
         self.started = bool(self.get_parameter("autostart").value)
         self.realtime = bool(self.get_parameter("realtime").value)
@@ -159,8 +182,15 @@ class RoadProfileNode(BlockNode):
     def lag_of(self, item: Input) -> int:
         return self.lead_steps
 
+    def _on_taken(self, message: UInt64) -> None:
+        if message.data > self.taken_steps:
+            self.taken_steps = message.data
+            self._try_steps()
+
     def may_step(self, step: int) -> bool:
         if not self.started:
+            return False
+        if self.monitor_window_steps and step >= self.taken_steps + self.monitor_window_steps:
             return False
         if not self.realtime:
             return True

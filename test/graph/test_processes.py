@@ -13,6 +13,11 @@ from suspension_regen.graph.processes import (
     process_age_s,
     vehicle_node_arguments,
 )
+from suspension_regen.nodes.interfaces import (
+    HISTORY_DEPTH,
+    MONITOR_WINDOW_STEPS,
+    TAKEN_EVERY_STEPS,
+)
 from suspension_regen.nodes.registry import NODE_CLASSES, VEHICLE_NODE_MODULES, node_module
 
 
@@ -32,6 +37,14 @@ def test_the_road_waits_for_its_start_and_is_told_its_pace_and_clock():
         "-p",
         "publish_clock:=false",
     ]
+
+
+def test_a_road_in_a_process_of_its_own_keeps_within_the_monitors_window():
+    command = node_command("road_profile", Path("p.yaml"), "/car", realtime=False)
+    assert command[-2:] == ["-p", f"monitor_window_steps:={MONITOR_WINDOW_STEPS}"]
+    assert MONITOR_WINDOW_STEPS + TAKEN_EVERY_STEPS + 8 < HISTORY_DEPTH
+    composed = node_arguments("road_profile", Path("p.yaml"), "/car", False)
+    assert not any("monitor_window_steps" in argument for argument in composed)
 
 
 def test_a_vehicle_node_runs_under_vehicle_with_its_description():

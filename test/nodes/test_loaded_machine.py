@@ -1,14 +1,20 @@
 """A busy machine is not a dead node: lockstep runs beside two CPU-bound processes that this test
 starts itself (busy for the whole run, at the same priority) finish correctly, only slower:
 exit 0, the physics equal to ``simulate`` to 1e-6, no fault. The run that once failed here was a
-2 s vehicle run whose final wait for the nodes' energy reports hit a 1 s wall-clock rule."""
+2 s vehicle run whose final wait for the nodes' energy reports hit a 1 s wall-clock rule; a later
+one lost messages because its launcher, slowed by the load, fell behind the nodes by more than
+each writer keeps (the road now waits for the launcher's run monitor)."""
 
 import json
+import os
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import pytest
-from test_graph import TIMEOUT_S, assert_metrics_equal, run_command
+import rclpy
+from test_graph import TIMEOUT_S, assert_metrics_equal, run_command, wait_for_running
 from test_vehicle_graph import vehicle_run
 
 from suspension_regen.config import resolve
@@ -46,3 +52,59 @@ def test_a_lockstep_run_on_a_loaded_machine_finishes_correctly(two_busy_cores, m
 def test_a_vehicle_run_on_a_loaded_machine_finishes_correctly(two_busy_cores, tmp_path):
     graph = vehicle_run("--duration", "2", "--record", str(tmp_path / "vehicle"))
     assert_metrics_equal(graph, simulate_vehicle(load_vehicle(None, [], 2.0)).metrics)
+
+
+CPU_CGROUPS = Path("/sys/fs/cgroup/cpu")
+
+
+@pytest.fixture
+def cpu_quota():
+    """A cgroup (v1 ``cpu``) of the test's own that holds its processes to 15 % of one core."""
+    group = CPU_CGROUPS / f"suspension_regen_test_{os.getpid()}"
+    try:
+        group.mkdir()
+        (group / "cpu.cfs_period_us").write_text("100000")
+        (group / "cpu.cfs_quota_us").write_text("15000")
+    except OSError as error:
+        pytest.skip(f"no cpu cgroup of the test's own here ({error})")
+    yield group
+    for _ in range(50):
+        try:
+            group.rmdir()
+            break
+        except OSError:
+            time.sleep(0.1)
+
+
+def test_a_launcher_slowed_to_a_crawl_loses_nothing_and_the_graph_waits_for_it(cpu_quota, tmp_path):
+    """The launcher's process (its run monitor and recorder) gets 15 % of a core once its nodes
+    step, as on a loaded machine where it has far more to do than any node: the nodes, left
+    free, would run thousands of steps ahead of it, past what each writer keeps, and the run
+    lost messages. The road waits for the monitor instead, and the run finishes correctly."""
+    process = subprocess.Popen(
+        [
+            *(sys.executable, "-m", "suspension_regen.cli", "run", "--json"),
+            *("--duration", "5", "--record", str(tmp_path / "slowed")),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        context = rclpy.Context()
+        rclpy.init(context=context)
+        observer = rclpy.create_node("outside_observer", context=context)
+        executor = rclpy.executors.SingleThreadedExecutor(context=context)
+        executor.add_node(observer)
+        wait_for_running(executor, observer)
+        executor.shutdown()
+        observer.destroy_node()
+        rclpy.shutdown(context=context)
+        (cpu_quota / "cgroup.procs").write_text(str(process.pid))
+        out, err = process.communicate(timeout=TIMEOUT_S)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == 0, err
+    assert_metrics_equal(json.loads(out), simulate(resolve(None, duration_s=5.0)).metrics)
