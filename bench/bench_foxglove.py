@@ -1,9 +1,10 @@
 """Benchmark: the Foxglove bridge never slows the graph (issue 14, part 3).
 
-In the same run: a lockstep drive (``run --json``, one process per node) without the bridge,
-then with ``--foxglove`` and a client that subscribes to every channel and then reads nothing
-(its TCP buffers fill, the server's queue for it overflows); the same for a ``--realtime``
-drive (late steps). Prints the real-time factors and late-step fractions side by side.
+In the same run: a lockstep drive (``run --json``, the default mode: one process) without the
+bridge, then with ``--foxglove`` and a client that subscribes to every channel and then reads
+nothing (its TCP buffers fill, the server's queue for it overflows); the same for a
+``--realtime`` drive (late steps). Prints the real-time factors and late-step fractions side
+by side.
 
     .venv/bin/python bench/bench_foxglove.py [--duration S] [--rate HZ]
 """

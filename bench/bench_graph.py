@@ -72,7 +72,7 @@ def run_command(duration_s: float, *extra: str) -> tuple[dict[str, float], float
 
 
 def mode_flags(mode: str) -> list[str]:
-    return ["--single-process"] if mode == "single" else []
+    return ["--single-process"] if mode == "single" else ["--multi-process"]
 
 
 def verdict(value: float, target: float, larger_is_better: bool) -> str:
@@ -162,7 +162,7 @@ def memory(args: argparse.Namespace) -> None:
 def startup_under_load(args: argparse.Namespace) -> None:
     """Item 5: the start-up figure idle, then beside two CPU-bound processes (best of --repeat)."""
     cases = {
-        "multi-process, lockstep": ["--no-record"],
+        "multi-process, lockstep": ["--no-record", "--multi-process"],
         "single-process, lockstep": ["--no-record", "--single-process"],
         "--foxglove, 100 Hz real time": [
             "--no-record",

@@ -4,7 +4,7 @@ Targets: at most 0.1 % late steps; the peak RSS within 30 MB of a 1-minute run's
 largest process of the graph's: the launcher, which records, and the largest node); a bag that
 ``evaluate`` turns back into the run's metrics exactly.
 
-    .venv/bin/python bench/bench_hour.py [--minutes M] [--single-process]
+    .venv/bin/python bench/bench_hour.py [--minutes M] [--multi-process]
 """
 
 from __future__ import annotations
@@ -37,12 +37,14 @@ def evaluated(bag: Path) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--minutes", type=float, default=60.0, help="the long drive (min)")
-    parser.add_argument("--single-process", action="store_true", help="the one-process graph")
+    parser.add_argument(
+        "--multi-process", action="store_true", help="one process per node (default: one process)"
+    )
     args = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     from suspension_regen.graph.monitor import RUN_FACTS
 
-    mode = ["--single-process"] if args.single_process else []
+    mode = ["--multi-process"] if args.multi_process else []
     with tempfile.TemporaryDirectory() as scratch:
         _, short_mb = drive(1.0, Path(scratch) / "minute", mode)
         long, long_mb = drive(args.minutes, Path(scratch) / "long", mode)

@@ -7,7 +7,7 @@ the extra readers). Each pair of runs (without, then with the readers) gives the
 real-time factors; the median over the pairs is the figure (target: the readers slow the run by
 at most 10 %). Every run's physics metrics must equal the run without readers', and none may fault.
 
-    .venv/bin/python bench/bench_outside_readers.py [--duration S] [--pairs N] [--single-process]
+    .venv/bin/python bench/bench_outside_readers.py [--duration S] [--pairs N] [--multi-process]
 """
 
 from __future__ import annotations
@@ -73,13 +73,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--duration", type=float, default=10.0, help="lockstep drive (s)")
     parser.add_argument("--pairs", type=int, default=3, help="runs without and with readers")
-    parser.add_argument("--single-process", action="store_true", help="the one-process graph")
+    parser.add_argument(
+        "--multi-process", action="store_true", help="one process per node (default: one process)"
+    )
     parser.add_argument(
         "--spinning", type=int, default=READERS - 1, help="readers that spin (the rest never do)"
     )
     args = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    mode = ["--single-process"] if args.single_process else []
+    mode = ["--multi-process"] if args.multi_process else []
     ratios, alone, beside = [], [], []
     reference = None
     for _ in range(max(1, args.pairs)):

@@ -37,7 +37,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'run':<34} {'multi-process':>14} {'ratio':>7} {'single-process':>15} {'ratio':>7}")
     corner = {
         mode: graph_factor(args.duration, *flags)
-        for mode, flags in (("multi", ()), ("single", ("--single-process",)))
+        for mode, flags in (("multi", ("--multi-process",)), ("single", ("--single-process",)))
     }
     print(
         f"{'one corner':<34} {corner['multi']:>13.2f}x {1.0:>7.2f} {corner['single']:>14.2f}x"
@@ -45,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     for label, file in VEHICLES.items():
         chosen = ["--vehicle"] + ([str(default_config_path(file))] if file else [])
-        multi = graph_factor(args.duration, *chosen)
+        multi = graph_factor(args.duration, *chosen, "--multi-process")
         single = graph_factor(args.duration, *chosen, "--single-process")
         print(
             f"{label:<34} {multi:>13.2f}x {multi / corner['multi']:>7.2f}"

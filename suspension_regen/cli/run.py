@@ -26,9 +26,7 @@ from suspension_regen.progress import Progress
 
 def add_parsers(commands: Any) -> None:
     """The ``run`` command."""
-    run = commands.add_parser(
-        "run", help="run the node graph (one process per node) and print its metrics"
-    )
+    run = commands.add_parser("run", help="run the node graph and print its metrics")
     add_config_arguments(run, "default.yaml")
     run.add_argument(
         "--realtime",
@@ -42,10 +40,19 @@ def add_parsers(commands: Any) -> None:
         metavar="NS",
         help="namespace of the graph's nodes and topics (default /suspension)",
     )
-    run.add_argument(
+    processes = run.add_mutually_exclusive_group()
+    processes.add_argument(
         "--single-process",
+        dest="single_process",
         action="store_true",
-        help="compose the five nodes in one executor in this process",
+        default=True,
+        help="compose the nodes in one executor in this process (the default)",
+    )
+    processes.add_argument(
+        "--multi-process",
+        dest="single_process",
+        action="store_false",
+        help="start one process per node (what a graph spread over several hosts does)",
     )
     run.add_argument(
         "--road-from",

@@ -1,8 +1,9 @@
 """``suspension-regen run``: the five block nodes as a graph, watched to the end, with the run's
 metrics.
 
-Each node runs as its own process (or, ``single_process``, all in one executor in
-this process) with the resolved config as its params file. A monitor node here
+The nodes run in one executor in this process (``single_process``, the default: the mode that
+holds real time at 1 kHz on two cores), or each as its own process, with the resolved config as
+their params file. A monitor node here
 subscribes to every step topic and ``/diagnostics``; once every node reports ready it
 calls the road's ``~/start``, and when every topic has its messages and every node has
 reported its ledger it stops the nodes (SIGINT, then SIGKILL after a grace period)
@@ -84,7 +85,7 @@ def run_graph(
     config: Config,
     namespace: str = ifc.DEFAULT_NAMESPACE,
     realtime: bool = False,
-    single_process: bool = False,
+    single_process: bool = True,
     record: Path | None = None,
     progress: Progress | None = None,
     foxglove_port: int | None = None,
@@ -128,7 +129,7 @@ def run_vehicle_graph(
     corners: dict[str, Config],
     body: Any = None,
     realtime: bool = False,
-    single_process: bool = False,
+    single_process: bool = True,
     record: Path | None = None,
     progress: Progress | None = None,
     shared_bus: bool = False,

@@ -48,7 +48,7 @@ def read_only_disk(tmp_path):
     subprocess.run(["umount", "-l", str(where)], check=False)
 
 
-@pytest.mark.parametrize("mode", [[], ["--single-process"]], ids=["multi-process", "single"])
+@pytest.mark.parametrize("mode", [["--multi-process"], []], ids=["multi-process", "single"])
 def test_a_disk_that_fills_mid_run_stops_it_with_a_bag_to_recover(small_disk, tmp_path, mode):
     bag = small_disk / "bag"
     namespace = f"/full_disk_{os.getpid()}_{len(mode)}"

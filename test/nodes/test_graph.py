@@ -32,16 +32,23 @@ pytestmark = pytest.mark.graph
 TIMEOUT_S = 240
 
 
+MULTI_PROCESS = "--multi-process"
+"""A run with one process per node (the default is one process)."""
+
+
 def run_command(*args):
     return [sys.executable, "-m", "suspension_regen.cli", "run", "--no-record", *args]
 
 
 def start_slow_run(duration_s=60.0):
-    """A real-time drive at 100 Hz, by default a minute, long enough for a test to act on it while
-    it runs; started as a terminal would start it (the test may signal it).
+    """A real-time drive at 100 Hz with one process per node, by default a minute, long enough for
+    a test to act on it (or on its nodes) while it runs; started as a terminal would start it (the
+    test may signal it).
     """
     return subprocess.Popen(
-        run_command("--duration", str(duration_s), "--realtime", "--set", "sim.rate_hz=100.0"),
+        run_command(
+            MULTI_PROCESS, "--duration", str(duration_s), "--realtime", "--set", "sim.rate_hz=100.0"
+        ),
         preexec_fn=default_signal_dispositions,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
@@ -83,7 +90,7 @@ def graph_metrics(*args):
 
 
 def test_graph_metrics_equal_the_offline_runner():
-    graph = graph_metrics("--duration", "2")
+    graph = graph_metrics("--duration", "2", MULTI_PROCESS)
     assert_metrics_equal(graph, simulate(resolve(None, duration_s=2.0)).metrics)
     assert 0.0 < graph["startup_s"] < graph["wall_s"]
     assert graph["real_time_factor"] > 2.0 / graph["wall_s"]
@@ -97,8 +104,8 @@ def test_single_process_graph_equals_offline_and_is_deterministic():
         "road_profile.seed=9",
     ]
     sets = [item for override in overrides for item in ("--set", override)]
-    first = graph_metrics("--duration", "1.5", "--single-process", *sets)
-    second = graph_metrics("--duration", "1.5", "--single-process", *sets)
+    first = graph_metrics("--duration", "1.5", *sets)
+    second = graph_metrics("--duration", "1.5", *sets)
     assert physics(first) == physics(second)
     assert_metrics_equal(first, simulate(resolve(None, overrides, 1.5)).metrics)
 
@@ -107,7 +114,6 @@ def test_passive_graph_equals_offline():
     graph = graph_metrics(
         "--duration",
         "1",
-        "--single-process",
         "--set",
         "active_controller.mode=passive",
         "--set",
@@ -150,7 +156,7 @@ def test_two_corners_in_two_domains_run_at_once():
         assert_metrics_equal(json.loads(out), offline)
 
 
-SLOW_DRIVE = ("--duration", "8", "--realtime", "--set", "sim.rate_hz=100.0")
+SLOW_DRIVE = (MULTI_PROCESS, "--duration", "8", "--realtime", "--set", "sim.rate_hz=100.0")
 """A drive that takes 8 s, at a rate two graphs can keep in real time together."""
 
 
@@ -347,7 +353,7 @@ def test_a_finished_run_leaves_no_shared_memory_behind():
     """Every node process destroys its DDS participant before it leaves (it ends with
     ``os._exit`` once that is done), so Fast DDS's shared-memory files go with it."""
     before = shm_files()
-    graph_metrics("--duration", "1", "--no-record")
+    graph_metrics("--duration", "1", MULTI_PROCESS)
     assert shm_files() <= before
 
 
@@ -507,7 +513,9 @@ def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
     observer.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 10)
     overrides = ["sim.rate_hz=100.0"]
     process = subprocess.Popen(
-        run_command("--json", "--duration", "4", "--realtime", "--set", overrides[0]),
+        run_command(
+            MULTI_PROCESS, "--json", "--duration", "4", "--realtime", "--set", overrides[0]
+        ),
         preexec_fn=default_signal_dispositions,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
@@ -545,7 +553,7 @@ def test_sigterm_stops_every_node(ros_node):
 def test_a_graph_whose_state_stops_being_finite_names_the_step_and_the_block(single, tmp_path):
     """The bus voltage turns NaN at step 40 (injected by ``test/faults``): the run ends with one
     line naming the step and the block, exit 1, no bag."""
-    mode = ["--single-process"] if single else []
+    mode = [] if single else [MULTI_PROCESS]
     done = faulty_run(
         "rectifier_supercap",
         *run_command("--duration", "0.5", *mode)[3:],

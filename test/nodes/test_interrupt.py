@@ -123,7 +123,7 @@ STARTUP = [
 )
 def test_a_signal_during_start_up_ends_the_run_within_2_s(tmp_path, moment_s, mode, how):
     namespace = f"/interrupt_{os.getpid()}_{int(moment_s * 100)}_{mode}"
-    extra = ["--single-process"] if mode else []
+    extra = [] if mode else ["--multi-process"]
     process = start(
         ["run", "--duration", "30", "--namespace", namespace, "--record", "bag", *extra], tmp_path
     )
@@ -155,8 +155,8 @@ def test_a_signal_while_stepping_ends_the_run_within_2_s(tmp_path, mode, pace, h
         arguments.append("--vehicle")
     else:
         arguments += ["--namespace", namespace]
-    if mode.endswith("single"):
-        arguments.append("--single-process")
+    if mode.endswith("multi"):
+        arguments.append("--multi-process")
     if pace == "realtime":
         arguments.append("--realtime")
     process = start(arguments, tmp_path)
@@ -180,7 +180,7 @@ def test_a_signal_while_the_run_shuts_down_still_ends_it_as_interrupted(tmp_path
     not cut short (the bag is whole), and the command still reports the interrupt."""
     marker = tmp_path / "closing"
     namespace = f"/closing_{os.getpid()}_{mode}"
-    extra = ["--single-process"] if mode == "single" else []
+    extra = [] if mode == "single" else ["--multi-process"]
     env = {
         **os.environ,
         "PYTHONPATH": os.pathsep.join([str(FAULTS), os.environ.get("PYTHONPATH", "")]),

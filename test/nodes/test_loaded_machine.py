@@ -36,7 +36,7 @@ def two_busy_cores():
         hog.wait()
 
 
-@pytest.mark.parametrize("mode", [[], ["--single-process"]], ids=["multi-process", "single"])
+@pytest.mark.parametrize("mode", [["--multi-process"], []], ids=["multi-process", "single"])
 def test_a_lockstep_run_on_a_loaded_machine_finishes_correctly(two_busy_cores, mode):
     done = subprocess.run(
         run_command("--json", "--duration", "10", *mode),
@@ -49,8 +49,9 @@ def test_a_lockstep_run_on_a_loaded_machine_finishes_correctly(two_busy_cores, m
     assert_metrics_equal(json.loads(done.stdout), simulate(resolve(None, duration_s=10.0)).metrics)
 
 
-def test_a_vehicle_run_on_a_loaded_machine_finishes_correctly(two_busy_cores, tmp_path):
-    graph = vehicle_run("--duration", "2", "--record", str(tmp_path / "vehicle"))
+@pytest.mark.parametrize("mode", [["--multi-process"], []], ids=["multi-process", "single"])
+def test_a_vehicle_run_on_a_loaded_machine_finishes_correctly(two_busy_cores, tmp_path, mode):
+    graph = vehicle_run("--duration", "2", "--record", str(tmp_path / "vehicle"), *mode)
     assert_metrics_equal(graph, simulate_vehicle(load_vehicle(None, [], 2.0)).metrics)
 
 
@@ -83,7 +84,7 @@ def test_a_launcher_slowed_to_a_crawl_loses_nothing_and_the_graph_waits_for_it(c
     lost messages. The road waits for the monitor instead, and the run finishes correctly."""
     process = subprocess.Popen(
         [
-            *(sys.executable, "-m", "suspension_regen.cli", "run", "--json"),
+            *(sys.executable, "-m", "suspension_regen.cli", "run", "--multi-process", "--json"),
             *("--duration", "5", "--record", str(tmp_path / "slowed")),
         ],
         stdout=subprocess.PIPE,

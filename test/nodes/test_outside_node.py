@@ -64,7 +64,7 @@ def test_the_example_leaves_no_shared_memory_behind():
     assert {p.name for p in Path("/dev/shm").glob("fastrtps_*")} <= before
 
 
-@pytest.mark.parametrize("mode", [[], ["--single-process"]], ids=["multi", "single"])
+@pytest.mark.parametrize("mode", [["--multi-process"], []], ids=["multi", "single"])
 def test_the_example_controller_in_the_loop_gives_the_built_in_controllers_metrics(mode):
     example = start_example(("mode", "semi"))
     try:

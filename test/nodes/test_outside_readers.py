@@ -52,7 +52,7 @@ def test_ten_outside_readers_one_never_spinning_change_nothing_and_raise_no_faul
     )
     try:
         assert readers.stdout is not None and readers.stdout.readline().strip() == "ready"
-        for mode in ([], ["--single-process"]):
+        for mode in (["--multi-process"], []):
             done = subprocess.run(
                 run_command("--json", "--duration", "3", *mode),
                 check=False,
@@ -69,7 +69,7 @@ def test_ten_outside_readers_one_never_spinning_change_nothing_and_raise_no_faul
         readers.wait()
 
 
-@pytest.mark.parametrize("mode", [[], ["--single-process"]], ids=["multi", "single"])
+@pytest.mark.parametrize("mode", [["--multi-process"], []], ids=["multi", "single"])
 def test_a_late_joining_reader_gets_the_history_the_qos_promises(ros_node, mode):
     """A reader with the topics' own QoS joins a real-time drive after it has stepped: it is
     handed every step from the first (fewer than the writers' 1000 kept), in order, and then

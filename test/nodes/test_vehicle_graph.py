@@ -75,7 +75,9 @@ def test_a_full_car_graph_equals_the_offline_full_car_with_one_clock_in_one_bag(
     the body's ride and every corner's energy chain equal ``simulate --vehicle`` of the same file,
     the front left road's clock is the only one, and the bag evaluates to the run."""
     bag = tmp_path / "vehicle"
-    graph = vehicle_run("--duration", str(DURATION_S), "--record", str(bag), vehicle=FULL_CAR)
+    graph = vehicle_run(
+        "--multi-process", "--duration", str(DURATION_S), "--record", str(bag), vehicle=FULL_CAR
+    )
     assert_metrics_equal(graph, offline_full_car)
     assert graph["vehicle.rms_pitch_accel_radps2"] > 0.0
     counts = message_counts(bag)
