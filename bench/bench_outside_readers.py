@@ -7,7 +7,11 @@ the extra readers). Each pair of runs (without, then with the readers) gives the
 real-time factors; the median over the pairs is the figure (target: the readers slow the run by
 at most 10 %). Every run's physics metrics must equal the run without readers', and none may fault.
 
+With ``--realtime`` the runs are paced to the wall clock instead, and the figure is their late
+steps beside the readers (target, as for any real-time run: at most 0.1 %).
+
     .venv/bin/python bench/bench_outside_readers.py [--duration S] [--pairs N] [--multi-process]
+                                                   [--realtime]
 """
 
 from __future__ import annotations
@@ -59,7 +63,7 @@ except (KeyboardInterrupt, ExternalShutdownException):
 
 
 def run(duration_s: float, mode: list[str]) -> dict[str, float]:
-    """A lockstep run's printed metrics (a fault ends the benchmark)."""
+    """A run's printed metrics (a fault ends the benchmark)."""
     return console_json(["run", "--json", "--no-record", "--duration", f"{duration_s}", *mode])
 
 
@@ -67,6 +71,13 @@ def physics(metrics: dict[str, float]) -> dict[str, float]:
     from suspension_regen.graph.monitor import RUN_FACTS
 
     return {key: value for key, value in metrics.items() if key not in RUN_FACTS}
+
+
+def cpu_seconds(pid: int) -> float:
+    """User and system CPU seconds process ``pid`` has used so far."""
+    with open(f"/proc/{pid}/stat") as stat:
+        fields = stat.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def main() -> None:
@@ -79,13 +90,15 @@ def main() -> None:
     parser.add_argument(
         "--spinning", type=int, default=READERS - 1, help="readers that spin (the rest never do)"
     )
+    parser.add_argument("--realtime", action="store_true", help="runs paced to the wall clock")
     args = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     mode = ["--multi-process"] if args.multi_process else []
-    ratios, alone, beside = [], [], []
+    pace = ["--realtime"] if args.realtime else []
+    ratios, alone, beside, readers_cpu = [], [], [], []
     reference = None
     for _ in range(max(1, args.pairs)):
-        without = run(args.duration, mode)
+        without = run(args.duration, [*mode, *pace])
         readers = subprocess.Popen(
             [
                 sys.executable,
@@ -101,27 +114,46 @@ def main() -> None:
         try:
             assert readers.stdout is not None and readers.stdout.readline().strip() == "ready"
             time.sleep(1.0)  # discovery
-            with_readers = run(args.duration, mode)
+            cpu_before, wall_before = cpu_seconds(readers.pid), time.monotonic()
+            with_readers = run(args.duration, [*mode, *pace])
+            readers_cpu.append(
+                (cpu_seconds(readers.pid) - cpu_before) / (time.monotonic() - wall_before)
+            )
         finally:
             readers.terminate()
             readers.wait()
         reference = reference or physics(without)
         if physics(without) != reference or physics(with_readers) != reference:
             raise SystemExit("outside readers changed the run's metrics")
-        alone.append(without["real_time_factor"])
-        beside.append(with_readers["real_time_factor"])
+        figure = "late_step_fraction" if args.realtime else "real_time_factor"
+        alone.append(without[figure])
+        beside.append(with_readers[figure])
         ratios.append(with_readers["real_time_factor"] / without["real_time_factor"])
-    ratio = statistics.median(ratios)
-    slowdown = 1.0 - ratio
     print(
-        f"{'one process' if mode else 'one process per node'}, {args.duration:g} s lockstep,"
-        f" {READERS} readers on each of {', '.join(TOPICS)} ({args.spinning} spin)"
+        f"{'one process per node' if mode else 'one process'}, {args.duration:g} s"
+        f" {'real time' if args.realtime else 'lockstep'}, {READERS} readers on each of"
+        f" {', '.join(TOPICS)} ({args.spinning} spin)"
     )
+    if args.realtime:
+        late = max(beside)
+        print(
+            f"  late steps alone {100 * statistics.median(alone):.3f} %, beside the readers"
+            f" {100 * statistics.median(beside):.3f} % (worst {100 * late:.3f} %; target at most"
+            f" 0.1 %: {'met' if late <= 0.001 else 'MISSED'}); metrics unchanged, no fault"
+        )
+    else:
+        ratio = statistics.median(ratios)
+        slowdown = 1.0 - ratio
+        print(
+            f"  real-time factor alone {statistics.median(alone):.2f} x, beside the readers"
+            f" {statistics.median(beside):.2f} x; ratio (median of {len(ratios)} pairs)"
+            f" {ratio:.3f}: slowdown {100 * slowdown:.1f} % (target at most"
+            f" {100 * SLOWDOWN_TARGET:.0f} %:"
+            f" {'met' if slowdown <= SLOWDOWN_TARGET else 'MISSED'}); metrics unchanged, no fault"
+        )
     print(
-        f"  real-time factor alone {statistics.median(alone):.2f} x, beside the readers"
-        f" {statistics.median(beside):.2f} x; ratio (median of {len(ratios)} pairs) {ratio:.3f}:"
-        f" slowdown {100 * slowdown:.1f} % (target at most {100 * SLOWDOWN_TARGET:.0f} %:"
-        f" {'met' if slowdown <= SLOWDOWN_TARGET else 'MISSED'}); metrics unchanged, no fault"
+        f"  the readers' own process took {statistics.median(readers_cpu):.2f} CPU seconds a"
+        f" second meanwhile (of the machine's {os.cpu_count()}), taking the graph's messages"
     )
 
 

@@ -473,10 +473,12 @@ RUN_FACTS = (
     "worst_lateness_ms",
     "step_latency_p99_ms",
     "external_nodes",
+    "scheduling",
 )
 """Keys of a graph run's own facts (how it ran, not what it simulated), printed beside its
-metrics; the lateness keys only for ``--realtime``, ``external_nodes`` (the blocks outside
-nodes stood in for) only with ``--external``.
+metrics; the lateness keys and ``scheduling`` (the stepping thread's policy: ``fifo 10`` or
+``normal``) only for ``--realtime``, ``external_nodes`` (the blocks outside nodes stood in
+for) only with ``--external``.
 """
 
 

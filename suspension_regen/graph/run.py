@@ -48,6 +48,7 @@ from suspension_regen.graph.processes import (
     vehicle_node_arguments,
 )
 from suspension_regen.graph.run_info import plain_yaml, run_info, vehicle_run_info
+from suspension_regen.graph.scheduling import NORMAL, normal_policy, realtime_policy
 from suspension_regen.graph.vehicle_audit import BodyWatch, shared_bus_metrics, vehicle_stand_ins
 from suspension_regen.interrupts import SIGNALLED, interruptible, noted_only
 from suspension_regen.nodes import interfaces as ifc
@@ -171,7 +172,48 @@ def run_corners(
 ) -> list[GraphRun]:
     """Run the graphs of ``corners`` together to the end (the one of :func:`run_graph` and
     :func:`run_vehicle_graph`), the run monitor under ``monitor_namespace``; what only the whole
-    vehicle has (a body's ride, a shared bus's audit) goes into ``vehicle_metrics``."""
+    vehicle has (a body's ride, a shared bus's audit) goes into ``vehicle_metrics``. A one-process
+    real-time run steps on a real-time scheduling policy where permitted (``graph.scheduling``),
+    and every real-time run says which policy it had (``scheduling``)."""
+    policy = realtime_policy() if realtime and single_process else NORMAL
+    try:
+        outcomes = _run_in_scratch(
+            corners,
+            monitor_namespace,
+            realtime,
+            single_process,
+            record,
+            progress,
+            foxglove_port,
+            body,
+            vehicle_metrics,
+            shared_bus,
+            outside,
+        )
+    finally:
+        if policy != NORMAL:
+            normal_policy()
+    if realtime:
+        for outcome in outcomes:
+            outcome.facts["scheduling"] = policy
+    return outcomes
+
+
+def _run_in_scratch(
+    corners: list[Corner],
+    monitor_namespace: str,
+    realtime: bool,
+    single_process: bool,
+    record: Path | None,
+    progress: Progress | None,
+    foxglove_port: int | None,
+    body: Any,
+    vehicle_metrics: dict[str, float] | None,
+    shared_bus: bool,
+    outside: OutsideNodes,
+) -> list[GraphRun]:
+    """:func:`run_corners` with the params files (and a body's vehicle file) in a scratch
+    directory."""
     with interruptible():
         apply_ros_environment()
         with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:

@@ -536,6 +536,22 @@ def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
     assert printed["late_step_fraction"] == printed["late_steps"] / 400
     assert 200.0 <= printed["worst_lateness_ms"] < 600.0
     assert printed["step_latency_p99_ms"] <= 1.02 * printed["worst_lateness_ms"]
+    assert printed["scheduling"] == "normal"
+
+
+def test_a_one_process_real_time_run_says_which_scheduling_policy_it_stepped_on():
+    """``SCHED_FIFO`` where this machine permits it (``graph.scheduling``), else the normal
+    policy; either way the run's results are the lockstep ones."""
+    import resource
+
+    from suspension_regen.graph.scheduling import REALTIME_PRIORITY
+
+    permitted = (
+        os.geteuid() == 0 or resource.getrlimit(resource.RLIMIT_RTPRIO)[0] >= REALTIME_PRIORITY
+    )
+    printed = graph_metrics("--duration", "2", "--realtime", "--set", "sim.rate_hz=100.0")
+    assert printed["scheduling"] == (f"fifo {REALTIME_PRIORITY}" if permitted else "normal")
+    assert_metrics_equal(printed, simulate(resolve(None, ["sim.rate_hz=100.0"], 2.0)).metrics)
 
 
 def test_sigterm_stops_every_node(ros_node):
