@@ -1,6 +1,6 @@
 """A one-process real-time run's scheduling policy: ``SCHED_FIFO`` where permitted, for the
-threads started after it too (ROS's and DDS's), the normal policy where not permitted. Each check runs in a process of
-its own, so the test's own policy never changes."""
+threads started after it too (ROS's and DDS's), the normal policy where not permitted. Each check
+runs in a process of its own, so the test's own policy never changes."""
 
 import os
 import subprocess
