@@ -52,7 +52,10 @@ def main() -> None:
     physics = {key: value for key, value in long.items() if key not in RUN_FACTS}
     differing = [key for key, value in physics.items() if again.get(key) != value]
     fraction = long["late_step_fraction"]
-    print(f"{args.minutes:g} min real time, {'one process' if mode else 'one process per node'}")
+    print(
+        f"{args.minutes:g} min real time, {'one process per node' if mode else 'one process'},"
+        f" scheduling {long.get('scheduling', 'normal')}"
+    )
     print(
         f"  late steps {long['late_steps']} ({100 * fraction:.3f} %; target at most"
         f" {100 * LATE_TARGET:.1f} %: {'met' if fraction <= LATE_TARGET else 'MISSED'}),"
