@@ -177,19 +177,38 @@ def run_corners(
     and every real-time run says which policy it had (``scheduling``)."""
     policy = realtime_policy() if realtime and single_process else NORMAL
     try:
-        outcomes = _run_in_scratch(
-            corners,
-            monitor_namespace,
-            realtime,
-            single_process,
-            record,
-            progress,
-            foxglove_port,
-            body,
-            vehicle_metrics,
-            shared_bus,
-            outside,
-        )
+        with interruptible():
+            apply_ros_environment()
+            with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
+                params_files = []
+                for index, corner in enumerate(corners):
+                    params_files.append(Path(scratch) / f"params_{index}.yaml")
+                    params_files[-1].write_text(plain_yaml(corner.config.to_params_file()))
+                vehicle_file = None
+                if body is not None:
+                    from suspension_regen.nodes.full_car import write_vehicle_file
+
+                    vehicle_file = Path(scratch) / "vehicle.yaml"
+                    write_vehicle_file(
+                        vehicle_file,
+                        body,
+                        {c.namespace.strip("/"): c.config.to_params_file() for c in corners},
+                    )
+                outcomes = _run_corners(
+                    corners,
+                    params_files,
+                    monitor_namespace,
+                    realtime,
+                    single_process,
+                    record,
+                    progress,
+                    foxglove_port,
+                    body,
+                    vehicle_file,
+                    vehicle_metrics if vehicle_metrics is not None else {},
+                    shared_bus,
+                    outside,
+                )
     finally:
         if policy != NORMAL:
             normal_policy()
@@ -197,55 +216,6 @@ def run_corners(
         for outcome in outcomes:
             outcome.facts["scheduling"] = policy
     return outcomes
-
-
-def _run_in_scratch(
-    corners: list[Corner],
-    monitor_namespace: str,
-    realtime: bool,
-    single_process: bool,
-    record: Path | None,
-    progress: Progress | None,
-    foxglove_port: int | None,
-    body: Any,
-    vehicle_metrics: dict[str, float] | None,
-    shared_bus: bool,
-    outside: OutsideNodes,
-) -> list[GraphRun]:
-    """:func:`run_corners` with the params files (and a body's vehicle file) in a scratch
-    directory."""
-    with interruptible():
-        apply_ros_environment()
-        with tempfile.TemporaryDirectory(prefix="suspension-regen-run-") as scratch:
-            params_files = []
-            for index, corner in enumerate(corners):
-                params_files.append(Path(scratch) / f"params_{index}.yaml")
-                params_files[-1].write_text(plain_yaml(corner.config.to_params_file()))
-            vehicle_file = None
-            if body is not None:
-                from suspension_regen.nodes.full_car import write_vehicle_file
-
-                vehicle_file = Path(scratch) / "vehicle.yaml"
-                write_vehicle_file(
-                    vehicle_file,
-                    body,
-                    {c.namespace.strip("/"): c.config.to_params_file() for c in corners},
-                )
-            return _run_corners(
-                corners,
-                params_files,
-                monitor_namespace,
-                realtime,
-                single_process,
-                record,
-                progress,
-                foxglove_port,
-                body,
-                vehicle_file,
-                vehicle_metrics if vehicle_metrics is not None else {},
-                shared_bus,
-                outside,
-            )
 
 
 def _recorder(

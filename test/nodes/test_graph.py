@@ -261,6 +261,22 @@ def wait_for_running(executor, node, namespace="/suspension"):
     return profiles
 
 
+def wait_until_stepping(namespace="/suspension"):
+    """Until a graph under ``namespace`` steps, watched by an observer of this test's own that is
+    gone again when it returns (so no outside reader stays matched)."""
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    observer = rclpy.create_node("outside_observer", context=context)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(observer)
+    try:
+        wait_for_running(executor, observer, namespace)
+    finally:
+        executor.shutdown()
+        observer.destroy_node()
+        rclpy.shutdown(context=context)
+
+
 def set_parameter(executor, node, remote, name, value):
     client = AsyncParameterClient(node, remote)
     assert spin_until(executor, client.services_are_ready, 30)
@@ -364,15 +380,7 @@ def test_a_dead_or_stopped_node_stops_the_graph_and_is_named(node, how):
     shm_before = shm_files()
     process = start_slow_run()
     try:
-        context = rclpy.Context()
-        rclpy.init(context=context)
-        observer = rclpy.create_node("outside_observer", context=context)
-        executor = rclpy.executors.SingleThreadedExecutor(context=context)
-        executor.add_node(observer)
-        wait_for_running(executor, observer)
-        executor.shutdown()
-        observer.destroy_node()
-        rclpy.shutdown(context=context)
+        wait_until_stepping()
         children = children_of(process.pid)
         assert len(children) == 5
         os.kill(node_pid(process.pid, node), how)

@@ -13,8 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
-import rclpy
-from test_graph import TIMEOUT_S, assert_metrics_equal, run_command, wait_for_running
+from test_graph import TIMEOUT_S, assert_metrics_equal, run_command, wait_until_stepping
 from test_vehicle_graph import vehicle_run
 
 from suspension_regen.config import resolve
@@ -92,15 +91,7 @@ def test_a_launcher_slowed_to_a_crawl_loses_nothing_and_the_graph_waits_for_it(c
         text=True,
     )
     try:
-        context = rclpy.Context()
-        rclpy.init(context=context)
-        observer = rclpy.create_node("outside_observer", context=context)
-        executor = rclpy.executors.SingleThreadedExecutor(context=context)
-        executor.add_node(observer)
-        wait_for_running(executor, observer)
-        executor.shutdown()
-        observer.destroy_node()
-        rclpy.shutdown(context=context)
+        wait_until_stepping()
         (cpu_quota / "cgroup.procs").write_text(str(process.pid))
         out, err = process.communicate(timeout=TIMEOUT_S)
     finally:
