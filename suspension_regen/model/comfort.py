@@ -23,9 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy import signal
 
 from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.compiled import kernel
 
 
 @dataclass(frozen=True)
@@ -54,25 +54,42 @@ WEIGHTINGS = {
 (``W_d``), rotational (``W_e``: ``W_d``'s acceleration-velocity transition an octave lower)."""
 
 
-def analog_filter(name: str) -> tuple[FloatArray, FloatArray]:
-    """Numerator and denominator of the weighting ``name`` in descending powers of ``s``.
+def analog_sections(name: str) -> list[tuple[FloatArray, FloatArray]]:
+    """The weighting ``name`` as the product of its second-order factors, each as numerator and
+    denominator quadratics in descending powers of ``s``: ``H_h``, ``H_l``, ``H_t`` (and ``H_s``).
 
     Raises:
         KeyError: a weighting not in ``WEIGHTINGS``.
     """
     w = WEIGHTINGS[name]
     w1, w2, w3, w4 = (2.0 * math.pi * f for f in (w.f1, w.f2, w.f3, w.f4))
-    numerator = np.polymul([1.0, 0.0, 0.0], [w2 * w2])
-    denominator = np.polymul([1.0, w1 / w.q1, w1 * w1], [1.0, w2 / w.q1, w2 * w2])
-    numerator = np.polymul(numerator, [1.0 / w3, 1.0])
-    denominator = np.polymul(denominator, [1.0 / (w4 * w4), 1.0 / (w4 * w.q4), 1.0])
+    sections = [
+        ([1.0, 0.0, 0.0], [1.0, w1 / w.q1, w1 * w1]),
+        ([0.0, 0.0, w2 * w2], [1.0, w2 / w.q1, w2 * w2]),
+        ([0.0, 1.0 / w3, 1.0], [1.0 / (w4 * w4), 1.0 / (w4 * w.q4), 1.0]),
+    ]
     if w.f5 is not None and w.f6 is not None and w.q5 is not None and w.q6 is not None:
         w5, w6 = 2.0 * math.pi * w.f5, 2.0 * math.pi * w.f6
-        numerator = np.polymul(
-            numerator, [(w5 / w6) ** 2 / (w5 * w5), (w5 / w6) ** 2 / (w5 * w.q5), (w5 / w6) ** 2]
+        step = (w5 / w6) ** 2
+        sections.append(
+            (
+                [step / (w5 * w5), step / (w5 * w.q5), step],
+                [1.0 / (w6 * w6), 1.0 / (w6 * w.q6), 1.0],
+            )
         )
-        denominator = np.polymul(denominator, [1.0 / (w6 * w6), 1.0 / (w6 * w.q6), 1.0])
-    return np.asarray(numerator, dtype=np.float64), np.asarray(denominator, dtype=np.float64)
+    return [(np.array(b, dtype=np.float64), np.array(a, dtype=np.float64)) for b, a in sections]
+
+
+def analog_filter(name: str) -> tuple[FloatArray, FloatArray]:
+    """Numerator and denominator of the weighting ``name`` in descending powers of ``s``.
+
+    Raises:
+        KeyError: a weighting not in ``WEIGHTINGS``.
+    """
+    numerator, denominator = np.array([1.0]), np.array([1.0])
+    for b, a in analog_sections(name):
+        numerator, denominator = np.polymul(numerator, b), np.polymul(denominator, a)
+    return np.trim_zeros(numerator, "f"), np.trim_zeros(denominator, "f")
 
 
 def analog_gain(name: str, frequency_hz: npt.ArrayLike) -> FloatArray:
@@ -83,19 +100,46 @@ def analog_gain(name: str, frequency_hz: npt.ArrayLike) -> FloatArray:
 
 
 def digital_filter(name: str, rate_hz: float) -> FloatArray:
-    """Second-order sections of the weighting at ``rate_hz`` (bilinear transform)."""
-    numerator, denominator = analog_filter(name)
-    zeros, poles, gain = signal.tf2zpk(numerator, denominator)
-    z, p, k = signal.bilinear_zpk(zeros, poles, gain, rate_hz)
-    return np.asarray(signal.zpk2sos(z, p, k), dtype=np.float64)
+    """Second-order sections ``[b0, b1, b2, 1, a1, a2]`` of the weighting at ``rate_hz``: each of
+    its analogue factors under the bilinear transform ``s = 2 f_s (z - 1) / (z + 1)``."""
+    k = 2.0 * rate_hz
+    rows = []
+    for b, a in analog_sections(name):
+        digital = []
+        for c2, c1, c0 in (b, a):
+            digital.append(
+                [c2 * k * k + c1 * k + c0, 2.0 * (c0 - c2 * k * k), c2 * k * k - c1 * k + c0]
+            )
+        (b0, b1, b2), (a0, a1, a2) = digital
+        rows.append([b0 / a0, b1 / a0, b2 / a0, 1.0, a1 / a0, a2 / a0])
+    return np.array(rows, dtype=np.float64)
 
 
 def digital_gain(name: str, rate_hz: float, frequency_hz: npt.ArrayLike) -> FloatArray:
     """The gain of :func:`digital_filter` at ``frequency_hz``."""
-    _, response = signal.sosfreqz(
-        digital_filter(name, rate_hz), worN=np.asarray(frequency_hz, dtype=float), fs=rate_hz
-    )
+    z_inverse = np.exp(-2j * math.pi * np.asarray(frequency_hz, dtype=float) / rate_hz)
+    response = np.ones_like(z_inverse)
+    for b0, b1, b2, _, a1, a2 in digital_filter(name, rate_hz):
+        response *= (b0 + z_inverse * (b1 + z_inverse * b2)) / (
+            1.0 + z_inverse * (a1 + z_inverse * a2)
+        )
     return np.asarray(np.abs(response), dtype=np.float64)
+
+
+@kernel
+def filter_sections(sections: FloatArray, values: FloatArray, state: FloatArray) -> FloatArray:
+    """``values`` through the second-order ``sections`` in turn (transposed direct form II),
+    from and into ``state`` (one row of two per section)."""
+    out = values.copy()
+    for i in range(out.size):
+        x = out[i]
+        for row in range(sections.shape[0]):
+            y = sections[row, 0] * x + state[row, 0]
+            state[row, 0] = sections[row, 1] * x - sections[row, 4] * y + state[row, 1]
+            state[row, 1] = sections[row, 2] * x - sections[row, 5] * y
+            x = y
+        out[i] = x
+    return out
 
 
 class WeightedRms:
@@ -111,7 +155,7 @@ class WeightedRms:
         """The next samples."""
         if values.size == 0:
             return
-        weighted, self.state = signal.sosfilt(self.sections, values, zi=self.state)
+        weighted = filter_sections(self.sections, np.asarray(values, dtype=np.float64), self.state)
         self.squares += float(np.dot(weighted, weighted))
         self.samples += int(values.size)
 

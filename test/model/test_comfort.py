@@ -6,7 +6,14 @@ import math
 import numpy as np
 import pytest
 
-from suspension_regen.model.comfort import WeightedRms, analog_gain, digital_gain
+from suspension_regen.model.comfort import (
+    WeightedRms,
+    analog_filter,
+    analog_gain,
+    digital_filter,
+    digital_gain,
+    filter_sections,
+)
 
 W_K_TABLE = {
     0.5: 0.418,
@@ -110,3 +117,32 @@ def test_a_sine_is_weighted_by_its_gain_and_a_stream_equals_the_record():
     expected = W_K_TABLE[frequency_hz] / math.sqrt(2.0)
     assert whole.rms == pytest.approx(expected, rel=0.02)
     assert math.isnan(WeightedRms("W_k", rate_hz).rms)
+
+
+@pytest.mark.parametrize("name", ["W_k", "W_d", "W_e"])
+@pytest.mark.parametrize("rate_hz", [1000.0, 8000.0])
+def test_the_sections_are_scipys_bilinear_design_factor_by_factor(name, rate_hz):
+    """Each analogue factor transformed on its own gives the transfer function that scipy's
+    ``bilinear_zpk`` of the whole filter gives (the run no longer imports ``scipy.signal``): to
+    9e-8 at most, at 0.05 Hz at 8 kHz, where the poles crowd z = 1 and each design rounds its own
+    way."""
+    from scipy import signal
+
+    numerator, denominator = analog_filter(name)
+    zeros, poles, gain = signal.bilinear_zpk(*signal.tf2zpk(numerator, denominator), rate_hz)
+    frequency = np.geomspace(0.05, 0.45 * rate_hz, 400)
+    _, theirs = signal.sosfreqz(signal.zpk2sos(zeros, poles, gain), worN=frequency, fs=rate_hz)
+    assert digital_gain(name, rate_hz, frequency) == pytest.approx(np.abs(theirs), rel=1e-6)
+
+
+def test_the_compiled_filter_is_scipys_sosfilt_carried_over_blocks():
+    from scipy import signal
+
+    sections = digital_filter("W_k", 1000.0)
+    values = np.random.default_rng(5).normal(size=5000)
+    expected, _ = signal.sosfilt(sections, values, zi=np.zeros((sections.shape[0], 2)))
+    state = np.zeros((sections.shape[0], 2))
+    got = np.concatenate(
+        [filter_sections(sections, block, state) for block in np.array_split(values, 7)]
+    )
+    assert got == pytest.approx(expected, rel=1e-12, abs=1e-15)
