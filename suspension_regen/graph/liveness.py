@@ -9,6 +9,10 @@ used instead:
   exits. One that was stopped (SIGSTOP, a debugger) is in the kernel's state ``T``: named once
   the run has made no progress for :data:`STALL_S`. A node that is alive and runnable is slow,
   not dead, until the run has made no progress for :data:`STUCK_S`.
+- **Outside nodes** (``run --external``), whose processes the launcher did not start: one is
+  named once the run has made no progress for :data:`STALL_S` when nothing publishes its topics
+  any more (gone) or its process is in state ``T`` (found by its DDS participant:
+  :func:`participant_process`), else, like any node, after :data:`STUCK_S`.
 - **One process.** Every node runs in the launcher's own process, so whenever the launcher's loop
   runs, the nodes could have run too: only the time the loop itself was scheduled counts
   toward :data:`STALL_S` (an interval between two turns of the loop counts as one slice at
@@ -17,11 +21,12 @@ used instead:
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["STALL_S", "STUCK_S", "StallWatch", "process_state"]
+__all__ = ["STALL_S", "STUCK_S", "StallWatch", "participant_process", "process_state"]
 
 STALL_S = 1.0
 """No progress for this long, with a node's process stopped (or the one process's loop running
@@ -40,6 +45,23 @@ def process_state(pid: int) -> str | None:
             return stat.read().rsplit(")", 1)[1].split()[0]
     except (FileNotFoundError, ProcessLookupError, IndexError):
         return None
+
+
+FAST_DDS_VENDOR = b"\x01\x0f"
+"""The first two bytes of every GUID Fast DDS (eProsima) makes."""
+
+
+def participant_process(gid: bytes) -> int | None:
+    """The process on this machine whose Fast DDS participant made the endpoint GUID ``gid``:
+    Fast DDS writes the low 16 bits of the process id into bytes 4 and 5 of the GUID, so it is
+    the one process here whose id has those bits (``None`` if another vendor's, or not exactly
+    one)."""
+    if gid[:2] != FAST_DDS_VENDOR:
+        return None
+    low_bits = int.from_bytes(gid[4:6], "little")
+    found = [int(entry) for entry in os.listdir("/proc") if entry.isdigit()]
+    candidates = [pid for pid in found if pid & 0xFFFF == low_bits]
+    return candidates[0] if len(candidates) == 1 else None
 
 
 @dataclass
@@ -79,4 +101,16 @@ class StallWatch:
         for name, process in self._processes.items():
             if process_state(process.pid) in ("T", "t"):
                 return waited_s, name
+        return None
+
+    @staticmethod
+    def outside_stalled(
+        progress_at: float, now: float, evidence: str | None
+    ) -> tuple[float, str | None] | None:
+        """``None`` while a run whose missing step an outside node owes is not stalled; otherwise
+        how long it has made no progress and ``evidence`` (the node gone or its process
+        stopped), which names it after :data:`STALL_S` instead of :data:`STUCK_S`."""
+        waited_s = now - progress_at
+        if waited_s >= STUCK_S or (evidence is not None and waited_s >= STALL_S):
+            return waited_s, evidence
         return None

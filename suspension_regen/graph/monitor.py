@@ -332,6 +332,25 @@ class RunMonitor:
             and any(subscription.topic_name == self.absolute(name) for name in self.outside_topics)
         ]
 
+    def outside_evidence(self, block: str) -> str | None:
+        """What shows that the outside node standing in for ``block`` is not merely slow: nothing
+        publishes one of its topics any more, or the process of a publisher is stopped
+        (``graph.liveness``); ``None`` without such evidence."""
+        from suspension_regen.graph.liveness import participant_process, process_state
+
+        for topic in ifc.STEP_TOPICS:
+            if topic.publisher != block:
+                continue
+            name = self.absolute(topic.name)
+            publishers = self.node.get_publishers_info_by_topic(name)
+            if not publishers:
+                return f"the outside node for {block} is gone (nothing publishes {name})"
+            for info in publishers:
+                pid = participant_process(bytes(info.endpoint_gid))
+                if pid is not None and process_state(pid) in ("T", "t"):
+                    return f"the outside node for {block} (process {pid}) is stopped"
+        return None
+
     def start(self) -> None:
         """Ask the road to take its first step."""
         from std_srvs.srv import Trigger

@@ -355,7 +355,19 @@ def _start_when_ready(
 def _raise_on_stall(monitors: list[RunMonitor], watch: Any, now: float) -> None:
     """A corner without progress for longer than the stall rule allows, as a fault naming the
     node that owes the next step (or the process that stopped)."""
+    from suspension_regen.graph.liveness import STALL_S
+
     for key, monitor in enumerate(monitors):
+        if monitor.outside and not monitor.complete() and now - monitor.progress_at >= STALL_S:
+            culprit = monitor.stalled_node()
+            if culprit in monitor.outside:
+                evidence = monitor.outside_evidence(culprit)
+                outside_stall = watch.outside_stalled(monitor.progress_at, now, evidence)
+                if outside_stall is not None:
+                    waited_s, said = outside_stall
+                    said = said or f"the outside node for {culprit} stopped publishing"
+                    raise GraphFault(f"{said}: no progress for {waited_s:.1f} s")
+                continue
         stall = None if monitor.complete() else watch.stalled(key, monitor.progress_at, now)
         if stall is not None and monitor.gaps:
             raise GraphFault(f"messages were lost on the way to the run monitor: {monitor.gaps[0]}")

@@ -1,9 +1,12 @@
 """Your own node in the loop (``run --external``): the example controller, which imports nothing
 of this package, stands in for ``active_controller`` and the run gives the built-in controller's
-metrics; a graph whose outside node never comes gives up in one line naming what it waited for."""
+metrics; a graph whose outside node never comes gives up in one line naming what it waited for,
+and one whose outside node stops or leaves mid-run names it as soon as it has the evidence."""
 
 import ast
 import json
+import os
+import signal
 import subprocess
 import sys
 import time
@@ -11,7 +14,7 @@ from pathlib import Path
 
 import pytest
 from conftest import default_signal_dispositions
-from test_graph import TIMEOUT_S, assert_metrics_equal, run_command
+from test_graph import TIMEOUT_S, assert_metrics_equal, run_command, wait_until_stepping
 
 from suspension_regen.config import resolve
 from suspension_regen.simulation import simulate
@@ -102,3 +105,41 @@ def test_an_outside_node_that_never_comes_ends_the_run_in_one_line_naming_its_to
     assert "no outside node for active_controller after 3 s" in line, done.stderr
     assert "/suspension/controller/force_command" in line and "outside_nodes.md" in line
     assert took_s < 60.0
+
+
+@pytest.mark.parametrize(
+    ("how", "says"),
+    [
+        (signal.SIGSTOP, "(process {pid}) is stopped"),
+        (signal.SIGTERM, "is gone (nothing publishes"),
+    ],
+    ids=["stopped", "gone"],
+)
+def test_an_outside_node_that_stops_or_leaves_mid_run_is_named_within_2_s(how, says):
+    """The example controller, in the loop of a long drive, is stopped (SIGSTOP: its process,
+    found by its DDS participant, is in state T) or leaves (SIGTERM: nothing publishes its
+    topics any more): the run ends with one line naming it, exit 1. Without such evidence a
+    quiet outside node is only slow, and the run would wait ``STUCK_S``."""
+    example = start_example(("mode", "semi"))
+    process = subprocess.Popen(
+        run_command("--duration", "120", "--external", "active_controller", *SEMI),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        wait_until_stepping()
+        os.kill(example.pid, how)
+        hit = time.monotonic()
+        _, err = process.communicate(timeout=60)
+        took_s = time.monotonic() - hit
+    finally:
+        if process.poll() is None:
+            process.kill()
+        os.kill(example.pid, signal.SIGCONT)
+        stop(example)
+    line = err.strip().splitlines()[-1]
+    assert process.returncode == 1, err
+    assert "the outside node for active_controller" in line, line
+    assert says.format(pid=example.pid) in line, line
+    assert took_s < 2.0 + (1.0 if how == signal.SIGTERM else 0.0), took_s
