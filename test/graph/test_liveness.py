@@ -9,7 +9,13 @@ import time
 
 import pytest
 
-from suspension_regen.graph.liveness import STALL_S, STUCK_S, StallWatch, process_state
+from suspension_regen.graph.liveness import (
+    STALL_S,
+    STUCK_S,
+    StallWatch,
+    participant_process,
+    process_state,
+)
 
 
 @pytest.fixture
@@ -63,3 +69,23 @@ def test_a_process_that_is_gone_has_no_state():
     done = subprocess.run([sys.executable, "-c", "pass"], check=True)
     assert done.returncode == 0
     assert process_state(2**22 + 12345) is None
+
+
+def fast_dds_gid(pid: int) -> bytes:
+    """An endpoint GUID as Fast DDS makes one in process ``pid`` (vendor, host, process id's
+    low 16 bits, then the participant's and the entity's ids)."""
+    return b"\x01\x0f" + b"\x78\xfd" + (pid & 0xFFFF).to_bytes(2, "little") + bytes(10)
+
+
+def test_an_outside_node_is_found_by_its_participant_and_another_vendors_is_not():
+    pid = os.getpid()
+    alike = [int(e) for e in os.listdir("/proc") if e.isdigit() and int(e) & 0xFFFF == pid & 0xFFFF]
+    assert participant_process(fast_dds_gid(pid)) == (pid if alike == [pid] else None)
+    assert participant_process(b"\x01\x10" + bytes(14)) is None
+
+
+def test_an_outside_node_with_evidence_is_named_at_a_stall_and_without_at_stuck():
+    assert StallWatch.outside_stalled(0.0, STALL_S - 0.01, "gone") is None
+    assert StallWatch.outside_stalled(0.0, STALL_S, "gone") == (STALL_S, "gone")
+    assert StallWatch.outside_stalled(0.0, STUCK_S - 0.01, None) is None
+    assert StallWatch.outside_stalled(0.0, STUCK_S, None) == (STUCK_S, None)
