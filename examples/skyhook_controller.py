@@ -21,11 +21,13 @@ passive damping on the suspension's relative velocity, held to a force limit.
 
 from __future__ import annotations
 
+import signal
+
 import rclpy
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
@@ -91,11 +93,15 @@ class SkyhookController(Node):
 
 
 def main() -> None:
-    rclpy.init()  # Ctrl-C and SIGTERM shut rclpy down, which ends the spin
+    # Ctrl-C and SIGTERM end the spin between callbacks, before rclpy shuts down (had rclpy's
+    # own handlers shut it down, a publication under way would fail).
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     node = SkyhookController()
     try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
+        while rclpy.ok():
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except KeyboardInterrupt:
         pass
     finally:
         node.destroy_node()

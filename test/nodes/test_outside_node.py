@@ -56,7 +56,8 @@ def test_the_example_imports_nothing_of_this_package():
             imported |= {alias.name.split(".")[0] for alias in node.names}
         elif isinstance(node, ast.ImportFrom) and node.module:
             imported.add(node.module.split(".")[0])
-    assert imported <= {"__future__", "rclpy", "geometry_msgs", "sensor_msgs", "std_msgs"}
+    standard = {"__future__", "signal"}
+    assert imported <= standard | {"rclpy", "geometry_msgs", "sensor_msgs", "std_msgs"}
 
 
 def test_the_example_leaves_no_shared_memory_behind():
