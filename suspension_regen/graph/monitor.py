@@ -213,7 +213,7 @@ class RunMonitor:
         self.progress_at = time.monotonic()
         if name in self.values.taken:
             self.values.take(name, step, message.values)
-        if self.counts[name] % ifc.TAKEN_EVERY_STEPS == 0:
+        if self._taken_publisher is not None and self.counts[name] % ifc.TAKEN_EVERY_STEPS == 0:
             self.say_taken()
 
     def say_taken(self) -> None:
@@ -222,14 +222,12 @@ class RunMonitor:
         it, so the launcher, however slow, never falls further behind than the writers keep."""
         if self._taken_publisher is None:
             return
-        from std_msgs.msg import UInt64
-
         taken = min(self.counts[topic.name] for topic in self.watched)
         if self.also_taken is not None:
             taken = min(taken, self.also_taken())
         if taken > self._taken_steps:
             self._taken_steps = taken
-            self._taken_publisher.publish(UInt64(data=taken))
+            self._taken_publisher.publish(self._taken_publisher.msg_type(data=taken))
 
     def feed_diagnostics(self, message: Any) -> None:
         """Take one ``/diagnostics`` array: the latest status of each of this run's nodes."""

@@ -277,6 +277,15 @@ def wait_until_stepping(namespace="/suspension"):
         rclpy.shutdown(context=context)
 
 
+def signalled(process, pid, how):
+    """Send ``how`` to process ``pid`` (a node of the run ``process``, or an outside node) and
+    wait for the run to end: its stderr and how long after the signal it ended."""
+    os.kill(pid, how)
+    hit = time.monotonic()
+    _, err = process.communicate(timeout=60)
+    return err, time.monotonic() - hit
+
+
 def set_parameter(executor, node, remote, name, value):
     client = AsyncParameterClient(node, remote)
     assert spin_until(executor, client.services_are_ready, 30)
@@ -383,10 +392,7 @@ def test_a_dead_or_stopped_node_stops_the_graph_and_is_named(node, how):
         wait_until_stepping()
         children = children_of(process.pid)
         assert len(children) == 5
-        os.kill(node_pid(process.pid, node), how)
-        hit = time.monotonic()
-        _, err = process.communicate(timeout=60)
-        took = time.monotonic() - hit
+        err, took = signalled(process, node_pid(process.pid, node), how)
     finally:
         if process.poll() is None:
             process.kill()

@@ -14,7 +14,13 @@ from pathlib import Path
 
 import pytest
 from conftest import default_signal_dispositions
-from test_graph import TIMEOUT_S, assert_metrics_equal, run_command, wait_until_stepping
+from test_graph import (
+    TIMEOUT_S,
+    assert_metrics_equal,
+    run_command,
+    signalled,
+    wait_until_stepping,
+)
 
 from suspension_regen.config import resolve
 from suspension_regen.simulation import simulate
@@ -130,10 +136,7 @@ def test_an_outside_node_that_stops_or_leaves_mid_run_is_named_within_2_s(how, s
     )
     try:
         wait_until_stepping()
-        os.kill(example.pid, how)
-        hit = time.monotonic()
-        _, err = process.communicate(timeout=60)
-        took_s = time.monotonic() - hit
+        err, took_s = signalled(process, example.pid, how)
     finally:
         if process.poll() is None:
             process.kill()
