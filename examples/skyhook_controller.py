@@ -93,16 +93,17 @@ class SkyhookController(Node):
 
 
 def main() -> None:
-    # Ctrl-C and SIGTERM end the spin between callbacks, before rclpy shuts down (had rclpy's
-    # own handlers shut it down, a publication under way would fail).
+    # Ctrl-C and SIGTERM only note the request; the loop ends between callbacks, before rclpy
+    # shuts down (an exception raised inside rclpy, or rclpy's own shutdown, would break a
+    # message being taken or published).
+    stop_requested: list[bool] = []
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda *_: stop_requested.append(True))
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    signal.signal(signal.SIGTERM, signal.default_int_handler)
     node = SkyhookController()
     try:
-        while rclpy.ok():
+        while rclpy.ok() and not stop_requested:
             rclpy.spin_once(node, timeout_sec=0.1)
-    except KeyboardInterrupt:
-        pass
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

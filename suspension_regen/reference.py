@@ -139,6 +139,10 @@ def contract_reference() -> str:
         "- The graph's run ends when every topic holds its messages; your node may stay. Its",
         "  messages are recorded like any node's; it reports nothing on `/diagnostics`.",
         "- A node that stops answering is named as a stalled node is; a slow one is waited for.",
+        "- The graph checks what an outside node publishes. A type other than the table's, a",
+        "  stamp that is not a step time or not the next step's, or a value that is not finite",
+        "  ends the run with one line naming the topic, the step and what was wrong (exit 1);",
+        "  the bag keeps every message before it.",
         "",
     ]
     for node_class in block_node_classes():
@@ -157,6 +161,14 @@ def contract_reference() -> str:
                 continue
             stamped = "t_0 .. t_N, one per instant" if topic.per_instant else "t_k, step k"
             lines.append(f"| `{topic.name}` | {kind(topic)} | {stamped} | {topic.fields} |")
+        if block == "road_profile":
+            lines += [
+                "",
+                "The road starts the run: an outside road offers the service `road_profile/start`",
+                "(`std_srvs/Trigger`), which the graph calls once every node is ready, and",
+                "publishes nothing before it. The graph's clock is then the outside road's.",
+                "`test/nodes/replaying_road.py` is such a road: it replays a recording's road.",
+            ]
         lines.append("")
     return "\n".join(lines)
 

@@ -33,6 +33,8 @@ from suspension_regen.nodes.ledgers import decoded, figure
 from suspension_regen.nodes.step_message import StepMessage
 
 COLLISION_CHECK_S = 0.5
+STAMP_TOLERANCE_NS = 1000
+"""How far an outside node's stamp may be from ``t_k`` (a stamp computed in floating point)."""
 """How often the run looks for another graph in its ROS domain that collides with it."""
 
 
@@ -134,6 +136,10 @@ class RunMonitor:
         self.also_taken: Callable[[], int] | None = None
         """How many steps another reader in this process has taken (a vehicle's body watch):
         counted in what this monitor reports taken."""
+        self.outside_fault: str | None = None
+        """The first breach of the stepping contract in an outside node's messages (a stamp that
+        is not the next step's time, a value that is not finite), as the fault's line: that
+        message and every later one of the outside node are neither taken nor recorded."""
         self._taken_publisher: Any = None
         self._taken_steps = 0
         if node is not None:
@@ -192,7 +198,61 @@ class RunMonitor:
             if self.tap is not None:
                 self.tap(full, message)
 
-        return receive
+        if name not in self.outside_topics:
+            return receive
+
+        def checked(message: StepMessage) -> None:
+            if self.outside_fault is not None:
+                return
+            breach = self._breach(name, message)
+            if breach is None:
+                receive(message)
+                return
+            self.outside_fault = (
+                f"the outside node for {topic.publisher} broke the stepping contract on {full}"
+                f" at step {message.step}: {breach} (docs/outside_nodes.md); the bag keeps every"
+                " message before it"
+            )
+
+        return checked
+
+    def _breach(self, name: str, message: StepMessage) -> str | None:
+        """What is wrong with an outside node's message, if anything: a stamp that is not a step
+        time, a step other than the next one, a value that is not finite or not allowed."""
+        off_ns = message.time_ns - ifc.time_ns_of(message.step, self.rate_hz)
+        if abs(off_ns) > min(STAMP_TOLERANCE_NS, 0.01e9 / self.rate_hz):
+            return (
+                f"its stamp {message.time_ns / 1.0e9:.9f} s is not a step time (t_k = k /"
+                f" {self.rate_hz:g} Hz)"
+            )
+        due = self.last_step[name] + 1
+        if message.step != due:
+            return f"it answers step {message.step} where step {due} is due"
+        try:
+            numbers = message.codec.flatten(message.values)
+        except (KeyError, ValueError) as error:
+            return f"it carries a value the contract does not allow ({error})"
+        if not all(math.isfinite(number) for number in numbers):
+            return f"it carries a value that is not finite ({', '.join(map(str, numbers))})"
+        return None
+
+    def outside_type_breach(self) -> str | None:
+        """An outside node that publishes one of its topics with a type other than the contract's
+        (DDS never matches it with the graph's readers), as the fault's line."""
+        from suspension_regen.recording.bag import type_name
+
+        for topic in ifc.STEP_TOPICS:
+            if topic.name not in self.outside_topics:
+                continue
+            full, wanted = self.absolute(topic.name), type_name(topic.type)
+            for info in self.node.get_publishers_info_by_topic(full):
+                if info.topic_type != wanted:
+                    return (
+                        f"the outside node for {topic.publisher} publishes {full} as"
+                        f" {info.topic_type}; the stepping contract wants {wanted}"
+                        " (docs/outside_nodes.md)"
+                    )
+        return None
 
     def _bytes_receiver(self, topic: ifc.Topic) -> Callable[[bytes], None]:
         """The reader of one watched topic's serialized messages (from DDS)."""
@@ -261,7 +321,8 @@ class RunMonitor:
           stepping, any other publisher of ``/clock`` is one; once it runs, only one whose
           messages reached it (its steps then have gaps). A graph started beside a running
           one finds the running one's clock before it starts, and stops itself without
-          publishing one, so the running one goes on undisturbed.
+          publishing one, so the running one goes on undisturbed. The clock of an outside road
+          (a node that publishes this run's ``road/profile`` too) is this run's.
         """
         if self.node is None:
             return None
@@ -288,16 +349,25 @@ class RunMonitor:
                 return self.seen_collision
         if self.started and not self.gaps:
             return None
-        for info in self.node.get_publishers_info_by_topic(ifc.CLOCK.name):
-            if info.node_name == UNKNOWN_NODE:
-                continue
-            publisher = f"{info.node_namespace.rstrip('/')}/{info.node_name}"
-            if publisher != self.clock_from:
+        ours = {self.clock_from}
+        if "road_profile" in self.outside:
+            ours |= set(self._publishers_of(ifc.ROAD_PROFILE.name))
+        for publisher in self._publishers_of(ifc.CLOCK.name):
+            if publisher not in ours:
                 return (
                     f"another graph publishes /clock in ROS domain {domain} ({publisher}); two"
                     f" clocks cannot share a domain: run this one with another ROS_DOMAIN_ID"
                 )
         return None
+
+    def _publishers_of(self, name: str) -> list[str]:
+        """The full names of the nodes that publish a topic of this run (``name``: relative to its
+        namespace, or absolute)."""
+        return [
+            f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+            for info in self.node.get_publishers_info_by_topic(self.absolute(name))
+            if info.node_name != UNKNOWN_NODE
+        ]
 
     # State of the run -----------------------------------------------------------------------
 

@@ -307,13 +307,16 @@ def _raise_on_faults(
     recorder: BagWriter | None,
     checking_collisions: bool,
 ) -> None:
-    """A colliding graph (when ``checking_collisions``), a composed node's failure, or the
-    recorder's, raised."""
+    """A colliding graph or an outside node publishing the wrong type (when
+    ``checking_collisions``), a composed node's failure, or the recorder's, raised."""
     if checking_collisions:
         for monitor in monitors:
             collision = monitor.collision()
             if collision is not None:
                 raise GraphCollision(collision)
+            wrong_type = monitor.outside_type_breach() if monitor.outside else None
+            if wrong_type is not None:
+                raise GraphFault(wrong_type)
     for node in nodes:
         failure = getattr(node, "failure", None)
         if failure is not None:
@@ -360,8 +363,12 @@ def _raise_on_stall(monitors: list[RunMonitor], watch: Any, now: float) -> None:
     for key, monitor in enumerate(monitors):
         if monitor.outside and not monitor.complete() and now - monitor.progress_at >= STALL_S:
             culprit = monitor.stalled_node()
-            if culprit in monitor.outside:
-                evidence = monitor.outside_evidence(culprit)
+            # a node stopped halfway through a publication may have reached some readers and not
+            # others: a stopped outside node is named even where an inside one waits
+            evidence = next(
+                filter(None, map(monitor.outside_evidence, sorted(monitor.outside))), None
+            )
+            if culprit in monitor.outside or evidence is not None:
                 outside_stall = watch.outside_stalled(monitor.progress_at, now, evidence)
                 if outside_stall is not None:
                     waited_s, said = outside_stall
@@ -406,6 +413,9 @@ def _step_to_the_end(
             if SIGNALLED.is_set():
                 raise KeyboardInterrupt
             spinner.spin_slice()
+            for monitor in monitors:
+                if monitor.outside_fault is not None:
+                    raise GraphFault(monitor.outside_fault)
             collector.tick()
             children.check()
             checking = time.monotonic() - checked_at >= COLLISION_CHECK_S

@@ -17,6 +17,7 @@ from conftest import default_signal_dispositions
 from test_graph import (
     TIMEOUT_S,
     assert_metrics_equal,
+    physics,
     run_command,
     signalled,
     wait_until_stepping,
@@ -29,6 +30,7 @@ pytestmark = pytest.mark.graph
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "skyhook_controller.py"
 SEMI = ["--set", "active_controller.mode=semi_skyhook"]
+CLI = [sys.executable, "-m", "suspension_regen.cli"]
 
 
 def start_example(*parameters):
@@ -147,3 +149,107 @@ def test_an_outside_node_that_stops_or_leaves_mid_run_is_named_within_2_s(how, s
     assert "the outside node for active_controller" in line, line
     assert says.format(pid=example.pid) in line, line
     assert took_s < 2.0 + (1.0 if how == signal.SIGTERM else 0.0), took_s
+
+
+BREAKER = Path(__file__).resolve().parent / "breaking_controller.py"
+
+
+@pytest.mark.parametrize(
+    ("breach", "says"),
+    [
+        ("late_stamp", "at step 100: its stamp 0.100500000 s is not a step time"),
+        ("not_finite", "at step 100: it carries a value that is not finite"),
+        ("repeated_step", "at step 99: it answers step 99 where step 100 is due"),
+        (
+            "wrong_type",
+            "publishes /suspension/controller/force_command as std_msgs/msg/Float64; the stepping"
+            " contract wants geometry_msgs/msg/WrenchStamped",
+        ),
+    ],
+)
+def test_an_outside_node_that_breaks_the_contract_is_named_with_the_topic_and_step(
+    breach, says, tmp_path
+):
+    """An outside controller that stamps a step half a period late, sends a force that is not a
+    number, answers a step twice, or publishes its force command as another type: one line
+    naming the topic, the step and what was wrong, exit 1, and the bag keeps what came before."""
+    breaker = subprocess.Popen(
+        [sys.executable, str(BREAKER), "--ros-args", "-p", "mode:=semi", "-p", f"breach:={breach}"],
+        preexec_fn=default_signal_dispositions,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    bag = tmp_path / "bag"
+    recording = ["--record", str(bag)]
+    try:
+        done = subprocess.run(
+            [*CLI, "run", "--duration", "5", "--external", "active_controller", *SEMI, *recording],
+            check=False,
+            capture_output=True,
+            text=True,
+            timeout=TIMEOUT_S,
+        )
+    finally:
+        stop(breaker)
+    assert done.returncode == 1, done.stderr
+    line = done.stderr.strip().splitlines()[-1]
+    assert "the outside node for active_controller" in line, done.stderr
+    assert says in line, line
+    if breach != "wrong_type":
+        assert "/suspension/controller/force_command" in line, line
+        states = recorded_steps(bag, "/suspension/quarter_car/state")
+        assert states[:100] == list(range(100)), states[:5]
+
+
+def recorded_steps(bag, topic):
+    """The steps of ``topic``'s messages in a bag, in log-time order (read with mcap alone)."""
+    from mcap.reader import make_reader
+
+    (file,) = bag.glob("*.mcap")
+    with open(file, "rb") as handle:
+        return [
+            round(message.log_time / 1.0e6)
+            for _, channel, message in make_reader(handle).iter_messages(log_time_order=True)
+            if channel.topic == topic
+        ]
+
+
+ROAD = Path(__file__).resolve().parent / "replaying_road.py"
+
+
+@pytest.mark.parametrize("mode", [["--multi-process"], []], ids=["multi", "single"])
+def test_an_outside_road_replaying_a_recording_gives_the_recorded_runs_metrics(mode, tmp_path):
+    """A road of the user's own (``replaying_road.py``: plain rclpy and mcap) replays the road of
+    a recorded run in place of ``road_profile``: the metrics are the recorded run's."""
+    bag = tmp_path / "bag"
+    command = [*CLI, "run", "--json", "--duration", "2"]
+    recorded = subprocess.run(
+        [*command, "--record", str(bag)],
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT_S,
+    )
+    assert recorded.returncode == 0, recorded.stderr
+    road = subprocess.Popen(
+        [sys.executable, str(ROAD), "--ros-args", "-p", f"bag:={bag}"],
+        preexec_fn=default_signal_dispositions,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        done = subprocess.run(
+            [*command, "--no-record", "--external", "road_profile", *mode],
+            check=False,
+            capture_output=True,
+            text=True,
+            timeout=TIMEOUT_S,
+        )
+    finally:
+        stop(road)
+    assert done.returncode == 0, done.stderr
+    graph = json.loads(done.stdout)
+    assert graph["external_nodes"] == "road_profile"
+    assert_metrics_equal(graph, physics(json.loads(recorded.stdout)))
