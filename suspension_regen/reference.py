@@ -128,7 +128,11 @@ def contract_reference() -> str:
         "such a node for `active_controller`: plain rclpy and standard messages.",
         "",
         "**The rules, for every block.**",
-        "- Topic names are relative to the graph's namespace (`/suspension` by default).",
+        "- Topic names are relative to the graph's namespace (`/suspension` by default). In a",
+        "  vehicle (`run --vehicle`) name the corner, `--external front_left/active_controller`,",
+        "  or every corner, `--external '*/active_controller'`: each corner's topics are under",
+        "  its own namespace (`/front_left` ... `/rear_right`). A full car's plant and a shared",
+        "  bus are one node for the whole car, and cannot be outside nodes.",
         f"- QoS: {profile.reliability.name.lower()}, {profile.durability.name.lower()}, keep the"
         f" last {profile.depth}, for what you read and what you publish. A node that starts"
         " late still gets the run's first steps.",

@@ -59,6 +59,21 @@ def positive_seconds(text: str) -> float:
     )
 
 
+def external_node(text: str) -> str:
+    """A block for an outside node to stand in for: ``BLOCK`` (a run of one corner),
+    ``CORNER/BLOCK`` or ``*/BLOCK`` (a vehicle's corner, or every corner)."""
+    from suspension_regen.config import NODE_NAMES
+    from suspension_regen.model.kinds import CORNERS
+
+    corner, _, block = text.rpartition("/")
+    if block not in NODE_NAMES or (corner and corner not in ("*", *CORNERS)):
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a block: give one of {', '.join(NODE_NAMES)}, or for a vehicle"
+            f" CORNER/BLOCK or '*/BLOCK' (CORNER: {', '.join(CORNERS)})"
+        )
+    return text
+
+
 def fresh_directory(text: str) -> Path:
     path = Path(text)
     if path.exists() and not (path.is_dir() and not any(path.iterdir())):

@@ -12,13 +12,14 @@ from typing import Any, TypeVar
 from suspension_regen.cli.arguments import (
     VEHICLE_DEFAULT,
     add_config_arguments,
+    external_node,
     fresh_bag,
     namespace,
     port,
     positive_seconds,
     print_metrics,
 )
-from suspension_regen.config import NODE_NAMES, resolve
+from suspension_regen.config import resolve
 from suspension_regen.errors import ConfigError
 from suspension_regen.interrupts import EXIT_INTERRUPTED
 from suspension_regen.progress import Progress
@@ -82,10 +83,11 @@ def add_parsers(commands: Any) -> None:
         "--external",
         action="append",
         default=[],
-        choices=NODE_NAMES,
+        type=external_node,
         metavar="NODE",
         help="do not start this block: a node outside the graph stands in for it, following the"
-        " stepping contract (docs/outside_nodes.md); repeatable",
+        " stepping contract (docs/outside_nodes.md); for a vehicle CORNER/BLOCK or '*/BLOCK';"
+        " repeatable",
     )
     run.add_argument(
         "--external-timeout",
@@ -146,6 +148,12 @@ def run_command(args: argparse.Namespace) -> int:
 
     if args.vehicle is not None:
         return _run_vehicle(args)
+    cornered = [entry for entry in args.external if "/" in entry]
+    if cornered:
+        raise ConfigError(
+            f"--external {cornered[0]}: a corner's block is for a vehicle (--vehicle); a run of"
+            " one corner takes the block's name alone"
+        )
     road = (
         ["road_profile.profile=recorded", f"road_profile.recorded_bag={args.road_from.resolve()}"]
         if args.road_from is not None
@@ -179,7 +187,9 @@ def run_command(args: argparse.Namespace) -> int:
 
 
 def _run_vehicle(args: argparse.Namespace) -> int:
+    from suspension_regen.graph.processes import OutsideNodes
     from suspension_regen.graph.run import run_vehicle_graph
+    from suspension_regen.graph.vehicle_audit import vehicle_stand_ins
     from suspension_regen.vehicle import load_vehicle, vehicle_metrics
 
     given = [
@@ -189,7 +199,6 @@ def _run_vehicle(args: argparse.Namespace) -> int:
             ("--road-from", args.road_from),
             ("--foxglove", args.foxglove),
             ("--namespace", None if args.namespace == "/suspension" else args.namespace),
-            ("--external", args.external or None),
         )
         if value is not None
     ]
@@ -201,6 +210,18 @@ def _run_vehicle(args: argparse.Namespace) -> int:
     vehicle = load_vehicle(
         None if args.vehicle == VEHICLE_DEFAULT else args.vehicle, args.overrides, args.duration
     )
+    stood_in = vehicle_stand_ins(vehicle.body is not None, vehicle.shared_bus)
+    for entry in args.external:
+        if "/" not in entry:
+            raise ConfigError(
+                f"--vehicle: --external {entry} names no corner; give CORNER/{entry} (CORNER:"
+                f" {', '.join(vehicle.corners)}) or '*/{entry}' for every corner"
+            )
+        if entry.rpartition("/")[2] in stood_in:
+            raise ConfigError(
+                f"--external {entry}: this vehicle's {entry.rpartition('/')[2]} is one node for"
+                f" the whole car ({stood_in[entry.rpartition('/')[2]]}), not a corner's block"
+            )
     record = _new_bag_path(args)
     run = _reported(
         next(iter(vehicle.corners.values()))["sim.duration_s"],
@@ -212,11 +233,17 @@ def _run_vehicle(args: argparse.Namespace) -> int:
             record=record,
             progress=progress,
             shared_bus=vehicle.shared_bus,
+            outside=OutsideNodes(frozenset(args.external), args.external_timeout),
         ),
     )
     if isinstance(run, int):
         return run
-    facts = next(iter(run.corners.values())).facts
+    facts = dict(next(iter(run.corners.values())).facts)
+    outside = [
+        c.facts["external_nodes"] for c in run.corners.values() if "external_nodes" in c.facts
+    ]
+    if outside:
+        facts["external_nodes"] = ",".join(outside)
     metrics = vehicle_metrics({name: corner.metrics for name, corner in run.corners.items()})
     print_metrics({**metrics, **run.vehicle_metrics, **facts}, args.json)
     if record is not None:

@@ -97,6 +97,9 @@ class RunMonitor:
         """
         self.node = node
         self.outside = outside
+        self.corner: str | None = None
+        """The corner's name in a vehicle's run (``front_left``), for the lines that name its
+        nodes; ``None`` in a run of one corner."""
         self.outside_topics = frozenset(
             topic.name for topic in ifc.STEP_TOPICS if topic.publisher in outside
         )
@@ -209,7 +212,7 @@ class RunMonitor:
                 receive(message)
                 return
             self.outside_fault = (
-                f"the outside node for {topic.publisher} broke the stepping contract on {full}"
+                f"{self.outside_label(topic.publisher)} broke the stepping contract on {full}"
                 f" at step {message.step}: {breach} (docs/outside_nodes.md); the bag keeps every"
                 " message before it"
             )
@@ -248,7 +251,7 @@ class RunMonitor:
             for info in self.node.get_publishers_info_by_topic(full):
                 if info.topic_type != wanted:
                     return (
-                        f"the outside node for {topic.publisher} publishes {full} as"
+                        f"{self.outside_label(topic.publisher)} publishes {full} as"
                         f" {info.topic_type}; the stepping contract wants {wanted}"
                         " (docs/outside_nodes.md)"
                     )
@@ -400,6 +403,12 @@ class RunMonitor:
             and any(subscription.topic_name == self.absolute(name) for name in self.outside_topics)
         ]
 
+    def outside_label(self, block: str) -> str:
+        """How a fault's line names the outside node standing in for ``block`` (with its corner's
+        name in a vehicle)."""
+        where = block if self.corner is None else f"{self.corner}/{block}"
+        return f"the outside node for {where}"
+
     def outside_evidence(self, block: str) -> str | None:
         """What shows that the outside node standing in for ``block`` is not merely slow: nothing
         publishes one of its topics any more, or the process of a publisher is stopped
@@ -412,11 +421,11 @@ class RunMonitor:
             name = self.absolute(topic.name)
             publishers = self.node.get_publishers_info_by_topic(name)
             if not publishers:
-                return f"the outside node for {block} is gone (nothing publishes {name})"
+                return f"{self.outside_label(block)} is gone (nothing publishes {name})"
             for info in publishers:
                 pid = participant_process(bytes(info.endpoint_gid))
                 if pid is not None and process_state(pid) in ("T", "t"):
-                    return f"the outside node for {block} (process {pid}) is stopped"
+                    return f"{self.outside_label(block)} (process {pid}) is stopped"
         return None
 
     def start(self) -> None:

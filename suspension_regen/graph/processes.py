@@ -29,16 +29,29 @@ corner's name)."""
 class OutsideNodes:
     """The blocks that nodes outside the graph stand in for (``run --external``): the launcher
     starts none of them, waits up to ``timeout_s`` for publishers of their topics, and takes
-    their messages over DDS like any node's."""
+    their messages over DDS like any node's. ``blocks``: block names (``active_controller``) for
+    a run of one corner; for a vehicle, ``CORNER/BLOCK`` for one corner's or ``*/BLOCK`` for
+    every corner's."""
 
     blocks: frozenset[str] = frozenset()
     timeout_s: float = 30.0
 
-    def topics(self) -> frozenset[str]:
-        """The step topics (relative names) the outside nodes publish."""
+    def of_corner(self, corner: str) -> frozenset[str]:
+        """The blocks outside nodes stand in for in the corner under namespace ``corner``
+        (``/suspension``, or a vehicle's ``/front_left``)."""
+        name = corner.strip("/")
+        return frozenset(
+            entry.rsplit("/", 1)[-1]
+            for entry in self.blocks
+            if "/" not in entry or entry.rsplit("/", 1)[0] in ("*", name)
+        )
+
+    def topics(self, corner: str) -> frozenset[str]:
+        """The step topics (relative names) the outside nodes of a corner publish."""
         from suspension_regen.nodes.interfaces import STEP_TOPICS
 
-        return frozenset(topic.name for topic in STEP_TOPICS if topic.publisher in self.blocks)
+        blocks = self.of_corner(corner)
+        return frozenset(topic.name for topic in STEP_TOPICS if topic.publisher in blocks)
 
 
 NO_OUTSIDE_NODES = OutsideNodes()

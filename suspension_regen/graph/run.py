@@ -134,12 +134,14 @@ def run_vehicle_graph(
     record: Path | None = None,
     progress: Progress | None = None,
     shared_bus: bool = False,
+    outside: OutsideNodes = NO_OUTSIDE_NODES,
 ) -> VehicleRun:
     """A vehicle's corners as one graph (``run --vehicle``): each corner's nodes under
     ``/CORNER``, the first corner's road the one ``/clock``, one monitor and one bag for them
     all. With a ``body`` (``model.full_car.BodyParameters``) one ``full_car`` node under
     ``/vehicle`` is every corner's plant, and with ``shared_bus`` one ``rectifier_supercap``
-    there is every corner's bus (the audit then the whole vehicle's). Raises as
+    there is every corner's bus (the audit then the whole vehicle's). ``outside``: the corners'
+    blocks that nodes outside the graph stand in for (``CORNER/BLOCK``, ``*/BLOCK``). Raises as
     :func:`run_graph`."""
     names = list(corners)
     vehicle_metrics: dict[str, float] = {}
@@ -153,6 +155,7 @@ def run_vehicle_graph(
         body=body,
         vehicle_metrics=vehicle_metrics,
         shared_bus=shared_bus,
+        outside=outside,
     )
     return VehicleRun(dict(zip(names, runs, strict=True)), vehicle_metrics)
 
@@ -239,30 +242,34 @@ def _start_block_nodes(
     params_files: list[Path],
     realtime: bool,
     node_names: tuple[str, ...],
-    outside_topics: frozenset[str],
+    outside: OutsideNodes,
 ) -> None:
-    """Each corner's block nodes: composed here on its local bus (appended to the launched nodes
-    one by one, so that each made before an interrupt is destroyed), or started as processes."""
+    """Each corner's block nodes (of ``node_names``, less the corner's outside ones): composed here
+    on its local bus (appended to the launched nodes one by one, so that each made before an
+    interrupt is destroyed), or started as processes."""
     nodes, children, context = launched.nodes, launched.children, launched.context
     for corner, bus, params_file in zip(corners, buses, params_files, strict=True):
+        outside_blocks = outside.of_corner(corner.namespace)
+        started = tuple(name for name in node_names if name not in outside_blocks)
         if bus is not None:
             made = len(nodes)
             nodes.extend(
                 node_class(
                     shared_values=corner.config.values,
                     local_bus=bus,
-                    outside_topics=outside_topics,
+                    outside_topics=outside.topics(corner.namespace),
                     context=context,
                     cli_args=node_arguments(
                         node_class.block, params_file, corner.namespace, realtime, corner.clock
                     ),
                 )
                 for node_class in block_node_classes()
-                if node_class.block in node_names
+                if node_class.block in started
             )
-            bus.attach(nodes[made])  # its resume timers on the corner's own clock
+            if len(nodes) > made:
+                bus.attach(nodes[made])  # its resume timers on the corner's own clock
         else:
-            children.start(params_file, corner, realtime, len(corners) > 1, node_names)
+            children.start(params_file, corner, realtime, len(corners) > 1, started)
 
 
 def _start_vehicle_nodes(
@@ -372,7 +379,7 @@ def _raise_on_stall(monitors: list[RunMonitor], watch: Any, now: float) -> None:
                 outside_stall = watch.outside_stalled(monitor.progress_at, now, evidence)
                 if outside_stall is not None:
                     waited_s, said = outside_stall
-                    said = said or f"the outside node for {culprit} stopped publishing"
+                    said = said or f"{monitor.outside_label(culprit)} stopped publishing"
                     raise GraphFault(f"{said}: no progress for {waited_s:.1f} s")
                 continue
         stall = None if monitor.complete() else watch.stalled(key, monitor.progress_at, now)
@@ -487,15 +494,13 @@ def _run_corners(
     spinner: Any = None
     monitors: list[RunMonitor] = []
     stand_ins = vehicle_stand_ins(body is not None, shared_bus)
-    node_names = tuple(
-        name for name in NODE_NAMES if name not in stand_ins and name not in outside.blocks
-    )
+    node_names = tuple(name for name in NODE_NAMES if name not in stand_ins)
     try:
         recorder = launched.recorder = _recorder(record, corners, body, shared_bus)
         executor, monitor_node = launched.begin(monitor_namespace)
         buses = [LocalBus() if single_process else None for _ in corners]
         monitors.extend(
-            _corner_monitors(monitor_node, corners, buses, recorder, stand_ins, outside.blocks)
+            _corner_monitors(monitor_node, corners, buses, recorder, stand_ins, outside)
         )
         listen_to_diagnostics(monitor_node, monitors, recorder)
         body_watch = None
@@ -506,9 +511,7 @@ def _run_corners(
                 monitor.also_taken = lambda watch=body_watch: watch.count
         if foxglove_port is not None:
             _serve_foxglove(launched.beside, launched.context, executor, foxglove_port, monitors)
-        _start_block_nodes(
-            launched, corners, buses, params_files, realtime, node_names, outside.topics()
-        )
+        _start_block_nodes(launched, corners, buses, params_files, realtime, node_names, outside)
         _start_vehicle_nodes(launched, corners, buses, params_files, vehicle_file, shared_bus)
         spinner = launched.spin(monitor_node)
         started_at = _step_to_the_end(
@@ -519,7 +522,7 @@ def _run_corners(
             vehicle_metrics.update(_body_ride(body_watch))
         if shared_bus:
             vehicle_metrics.update(shared_bus_metrics(monitors))
-        outcomes = _outcomes(corners, monitors, wall_s, realtime, outside.blocks)
+        outcomes = _outcomes(corners, monitors, wall_s, realtime)
     except (GraphCollision, RecordingFailed):
         faulted = True
         raise
@@ -546,12 +549,12 @@ def _corner_monitors(
     buses: list[Any],
     recorder: BagWriter | None,
     stand_ins: dict[str, str],
-    outside_blocks: frozenset[str],
+    outside: OutsideNodes,
 ) -> list[RunMonitor]:
     """One run monitor per corner on the launcher's node; a corner without the clock takes the
     time from the corner that has it."""
     clock_from = next(f"{corner.namespace}/road_profile" for corner in corners if corner.clock)
-    return [
+    monitors = [
         RunMonitor(
             monitor_node,
             corner.config,
@@ -560,10 +563,14 @@ def _corner_monitors(
             local_bus=bus,
             clock_from=None if corner.clock else clock_from,
             stand_ins=stand_ins,
-            outside=outside_blocks,
+            outside=outside.of_corner(corner.namespace),
         )
         for corner, bus in zip(corners, buses, strict=True)
     ]
+    if len(corners) > 1:
+        for corner, monitor in zip(corners, monitors, strict=True):
+            monitor.corner = corner.namespace.strip("/")
+    return monitors
 
 
 def _outcomes(
@@ -571,9 +578,9 @@ def _outcomes(
     monitors: list[RunMonitor],
     wall_s: float,
     realtime: bool,
-    outside_blocks: frozenset[str],
 ) -> list[GraphRun]:
-    """Each corner's metrics, trace and run facts, once the graph has stepped to the end."""
+    """Each corner's metrics, trace and run facts (with the blocks outside nodes stood in for,
+    ``external_nodes``), once the graph has stepped to the end."""
     outcomes = [
         GraphRun(
             config=corner.config,
@@ -584,9 +591,12 @@ def _outcomes(
         )
         for corner, monitor in zip(corners, monitors, strict=True)
     ]
-    if outside_blocks:
-        for outcome in outcomes:
-            outcome.facts["external_nodes"] = ",".join(sorted(outside_blocks))
+    for outcome, monitor in zip(outcomes, monitors, strict=True):
+        if monitor.outside:
+            outcome.facts["external_nodes"] = ",".join(
+                block if monitor.corner is None else f"{monitor.corner}/{block}"
+                for block in sorted(monitor.outside)
+            )
     return outcomes
 
 

@@ -24,7 +24,9 @@ from test_graph import (
 )
 
 from suspension_regen.config import resolve
+from suspension_regen.model.kinds import CORNERS
 from suspension_regen.simulation import simulate
+from suspension_regen.vehicle import load_vehicle, simulate_vehicle
 
 pytestmark = pytest.mark.graph
 
@@ -253,3 +255,40 @@ def test_an_outside_road_replaying_a_recording_gives_the_recorded_runs_metrics(m
     graph = json.loads(done.stdout)
     assert graph["external_nodes"] == "road_profile"
     assert_metrics_equal(graph, physics(json.loads(recorded.stdout)))
+
+
+@pytest.mark.parametrize(
+    ("external", "corners", "mode"),
+    [
+        ("front_left/active_controller", ["front_left"], []),
+        ("front_left/active_controller", ["front_left"], ["--multi-process"]),
+        ("*/active_controller", list(CORNERS), []),
+    ],
+    ids=["one-corner-single", "one-corner-multi", "every-corner-single"],
+)
+def test_a_vehicles_corner_controlled_from_outside_gives_the_built_in_vehicles_metrics(
+    external, corners, mode
+):
+    """``run --vehicle --external CORNER/active_controller`` (or ``'*/active_controller'``): the
+    example controller, one per corner under the corner's namespace, in the loop of the shipped
+    vehicle; the car's metrics are ``simulate --vehicle``'s with the built-in controller."""
+    command = [*CLI, "run", "--vehicle", "--json", "--no-record", "--duration", "1"]
+    examples = [
+        start_example(("mode", "semi"), ("graph_namespace", f"/{corner}")) for corner in corners
+    ]
+    try:
+        done = subprocess.run(
+            [*command, "--external", external, *SEMI, *mode],
+            check=False,
+            capture_output=True,
+            text=True,
+            timeout=TIMEOUT_S,
+        )
+    finally:
+        for example in examples:
+            stop(example)
+    assert done.returncode == 0, done.stderr
+    graph = json.loads(done.stdout)
+    assert graph["external_nodes"] == ",".join(f"{c}/active_controller" for c in corners)
+    offline = simulate_vehicle(load_vehicle(None, ["active_controller.mode=semi_skyhook"], 1.0))
+    assert_metrics_equal(graph, offline.metrics)

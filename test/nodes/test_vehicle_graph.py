@@ -144,3 +144,23 @@ def test_a_full_car_on_one_shared_bus_equals_the_offline_one_and_its_bag(tmp_pat
     assert_metrics_equal(graph, offline)
     assert graph["vehicle.energy_balance_error"] < 0.01
     assert_metrics_equal(evaluate_bag(bag)[0], offline, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("arguments", "says"),
+    [
+        (["--vehicle", "--external", "active_controller"], "names no corner; give CORNER/"),
+        (
+            ["--vehicle", str(FULL_CAR), "--external", "*/quarter_car"],
+            "this vehicle's quarter_car is one node for the whole car (/vehicle/full_car)",
+        ),
+        (["--external", "front_left/active_controller"], "a corner's block is for a vehicle"),
+        (["--vehicle", "--external", "rear/active_controller"], "is not a block: give one of"),
+    ],
+)
+def test_outside_nodes_for_a_vehicle_are_named_by_corner_and_refused_where_none_can_be(
+    arguments, says
+):
+    done = cli("run", "--no-record", *arguments)
+    assert done.returncode == 2, done.stderr
+    assert says in done.stderr.strip().splitlines()[-1], done.stderr
