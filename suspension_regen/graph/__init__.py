@@ -5,6 +5,7 @@ them (``run``)."""
 
 __all__ = [
     "launched",
+    "lifecycle",
     "liveness",
     "monitor",
     "processes",

@@ -1,12 +1,13 @@
 """What a run has started in this process, and the one way it is all stopped: the node processes,
-the nodes composed here, the events executor, the recorder, the servers beside the graph and the
-ROS context."""
+the nodes composed here (and what drives their lifecycle), the events executor, the recorder,
+the servers beside the graph and the ROS context."""
 
 from __future__ import annotations
 
 import contextlib
 from typing import Any
 
+from suspension_regen.graph.lifecycle import LifecycleDriver
 from suspension_regen.graph.processes import ChildProcesses
 from suspension_regen.graph.shared_memory import remove_stale_shared_memory
 from suspension_regen.interrupts import note_signals
@@ -24,6 +25,8 @@ class Launched:
         self.nodes: list[Any] = []
         self.recorder: BagWriter | None = None
         self.executor: Any = None
+        self.lifecycle = LifecycleDriver()
+        """Takes the nodes composed here through their lifecycle."""
         self.beside = contextlib.ExitStack()
 
     def begin(self, monitor_namespace: str) -> tuple[Any, Any]:

@@ -97,11 +97,14 @@ def node_arguments(
     realtime: bool,
     clock: bool = True,
     monitor_window_steps: int = 0,
+    managed: bool = False,
 ) -> list[str]:
     """The ROS arguments of one block node of a corner: its params file and namespace (and the
     road's start, pace, clock and window on the run monitor), on its command line or, in one
-    process, as its own."""
+    process, as its own; ``managed``: it waits for the launcher's lifecycle transitions."""
     arguments = ["--ros-args", "--params-file", str(params_file), "-r", f"__ns:={namespace}"]
+    if managed:
+        arguments += ["-p", "managed:=true"]
     if node == "road_profile":
         arguments += [
             "-p",
@@ -129,8 +132,11 @@ def node_command(
     ]
 
 
-def vehicle_node_arguments(params_file: Path, vehicle_file: Path | None = None) -> list[str]:
-    """The ROS arguments of a node of the whole vehicle (the full car's: with its description)."""
+def vehicle_node_arguments(
+    params_file: Path, vehicle_file: Path | None = None, managed: bool = False
+) -> list[str]:
+    """The ROS arguments of a node of the whole vehicle (the full car's: with its description);
+    ``managed``: it waits for the launcher's lifecycle transitions."""
     arguments = [
         "--ros-args",
         "--params-file",
@@ -138,6 +144,8 @@ def vehicle_node_arguments(params_file: Path, vehicle_file: Path | None = None) 
         "-r",
         f"__ns:={VEHICLE_MONITOR_NAMESPACE}",
     ]
+    if managed:
+        arguments += ["-p", "managed:=true"]
     return arguments + ([] if vehicle_file is None else ["-p", f"vehicle_file:={vehicle_file}"])
 
 

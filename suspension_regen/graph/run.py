@@ -248,6 +248,7 @@ def _start_block_nodes(
     on its local bus (appended to the launched nodes one by one, so that each made before an
     interrupt is destroyed), or started as processes."""
     nodes, children, context = launched.nodes, launched.children, launched.context
+    lifecycle = launched.lifecycle
     for corner, bus, params_file in zip(corners, buses, params_files, strict=True):
         outside_blocks = outside.of_corner(corner.namespace)
         started = tuple(name for name in node_names if name not in outside_blocks)
@@ -260,12 +261,19 @@ def _start_block_nodes(
                     outside_topics=outside.topics(corner.namespace),
                     context=context,
                     cli_args=node_arguments(
-                        node_class.block, params_file, corner.namespace, realtime, corner.clock
+                        node_class.block,
+                        params_file,
+                        corner.namespace,
+                        realtime,
+                        corner.clock,
+                        managed=True,
                     ),
                 )
                 for node_class in block_node_classes()
                 if node_class.block in started
             )
+            for node in nodes[made:]:
+                lifecycle.add_composed(node)
             if len(nodes) > made:
                 bus.attach(nodes[made])  # its resume timers on the corner's own clock
         else:
@@ -291,6 +299,7 @@ def _start_vehicle_nodes(
         vehicle_nodes.append((FullCarNode, "full_car", vehicle_file))
     if shared_bus:
         vehicle_nodes.append((SharedBusNode, "shared_bus", None))
+    lifecycle = launched.lifecycle
     for node_class, module, description in vehicle_nodes:
         if buses[0] is not None:
             routed = RoutedBus(
@@ -301,9 +310,10 @@ def _start_vehicle_nodes(
                     shared_values=corners[0].config.values,
                     local_bus=routed,
                     context=context,
-                    cli_args=vehicle_node_arguments(params_files[0], description),
+                    cli_args=vehicle_node_arguments(params_files[0], description, managed=True),
                 )
             )
+            lifecycle.add_composed(nodes[-1])
         else:
             children.start_vehicle_node(module, params_files[0], description)
 
@@ -434,6 +444,7 @@ def _step_to_the_end(
                 progress.update(done, monitors[0].progress(realtime)[1])
             now = time.monotonic()
             if not monitors[0].started:
+                launched.lifecycle.tick()
                 if _start_when_ready(monitors, began, now, outside):
                     started_at = now
                     collector.settled()

@@ -8,6 +8,15 @@ run time (``set_parameters`` fails with the reason). Keys of other blocks it nee
 plant model for the LQR design, the strut's mass, the mode) it asks of their nodes'
 parameter services before it starts.
 
+Lifecycle: every block node is a managed node (``rclpy.lifecycle``), with the standard services
+and transitions mapped onto its phases: ``configure`` builds the model from the parameters (the
+node is then ``inactive``, phase ``configuring``), ``activate`` lets it step (phase ``ready``
+once its topics are matched, then ``running``), ``deactivate`` holds it between steps (the
+lockstep holds the graph), ``cleanup`` drops the model and the steps taken, ``shutdown`` ends
+it. With ``managed: false`` (the default for a node started by hand) it takes ``configure`` and
+``activate`` itself as soon as it can; the launcher starts its nodes with ``managed: true`` and
+drives them (``graph.lifecycle``), and so may any orchestrating stack.
+
 Lockstep: each input topic's messages are held by step; when every input of the next
 step is there, :meth:`BlockNode.on_step` runs and publishes that step's outputs. There
 is no wall-clock pacing (the road node paces in real-time mode). A watchdog reports
@@ -34,7 +43,7 @@ from rcl_interfaces.msg import (
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
-from rclpy.node import Node
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.utilities import get_default_context
@@ -96,7 +105,7 @@ def require_finite(*values: float) -> None:
         raise FloatingPointError("its output is no longer finite")
 
 
-class BlockNode(Node):
+class BlockNode(LifecycleNode):
     """A block of the suspension as a lockstep ROS node; subclasses say what they read, step and
     publish.
     """
@@ -138,6 +147,19 @@ class BlockNode(Node):
             ),
         )
         self.stall_timeout_s = float(self.get_parameter("stall_timeout_s").value)
+        self.declare_parameter(
+            "managed",
+            False,
+            ParameterDescriptor(
+                description=(
+                    "Wait for the lifecycle transitions configure and activate (an orchestrator's,"
+                    " or the launcher's) instead of taking them as soon as it can"
+                ),
+                read_only=True,
+            ),
+        )
+        self.managed = bool(self.get_parameter("managed").value)
+        self.active = False
         self.rate_hz = cast(float, self.values["sim.rate_hz"])
         self.period_s = 1.0 / self.rate_hz
         self.run_steps = step_count(Config(self._config_values()))
@@ -340,11 +362,79 @@ class BlockNode(Node):
         self.configure(config)
         self._try_steps()
 
+    # Lifecycle --------------------------------------------------------------------------------
+
+    def lifecycle_state(self) -> str:
+        """The lifecycle state's label (``unconfigured``, ``inactive``, ``active``, ...)."""
+        return str(self._state_machine.current_state[1])
+
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Build the model; a node still waiting for another node's keys fails the transition
+        (it may be asked again)."""
+        self._try_configure()
+        return (
+            TransitionCallbackReturn.SUCCESS
+            if self.config is not None
+            else TransitionCallbackReturn.FAILURE
+        )
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.active = True
+        self._try_steps()
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.active = False
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Back to the start: no model, no step taken, no input held."""
+        self.config = None
+        self.next_step = 0
+        self.phase = NodePhase.CONFIGURING
+        for buffer in self._buffers.values():
+            buffer.clear()
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.active = False
+        return TransitionCallbackReturn.SUCCESS
+
+    def _LifecycleNodeMixin__change_state(self, transition_id: int) -> TransitionCallbackReturn:
+        """A transition, refused (``FAILURE``, the service's ``success: false``) where the current
+        state has none of that id: rclpy's state machine raises there, and raised inside the
+        ``~/change_state`` service the error would end the node (an orchestrator's request
+        sent twice, or the launcher's repeated after a lost response, is such a request)."""
+        from rclpy.impl.implementation_singleton import rclpy_implementation
+
+        try:
+            result: TransitionCallbackReturn = super()._LifecycleNodeMixin__change_state(  # type: ignore[misc]
+                transition_id
+            )
+        except rclpy_implementation.RCLError:
+            return TransitionCallbackReturn.FAILURE
+        return result
+
+    def destroy_node(self) -> None:
+        """Destroy the node, its lifecycle state machine first: the machine holds the node's
+        handle, and a node it keeps alive keeps its DDS participant (and Fast DDS's shared
+        memory files) past the process's end."""
+        self._state_machine.destroy_when_not_in_use()
+        super().destroy_node()
+
+    def _take_own_transitions(self) -> None:
+        """An unmanaged node's own ``configure`` and ``activate``, as soon as each can succeed."""
+        state = self.lifecycle_state()
+        if state == "unconfigured" and self.trigger_configure() == TransitionCallbackReturn.SUCCESS:
+            state = "inactive"
+        if state == "inactive" and self.config is not None and self.next_step == 0:
+            self.trigger_activate()
+
     def is_ready(self) -> bool:
-        """Configured, every publisher matched by the graph's readers, every input by its
+        """Active, configured, every publisher matched by the graph's readers, every input by its
         publisher.
         """
-        if self.config is None:
+        if self.config is None or not self.active:
             return False
         if self.local_bus is not None:
             return all(self.count_publishers(item.topic.name) > 0 for item in self._outside_inputs)
@@ -394,7 +484,7 @@ class BlockNode(Node):
             self.local_bus.drain()
 
     def _step_while_possible(self) -> None:
-        if self.config is None or self.phase == NodePhase.FINISHED:
+        if self.config is None or not self.active or self.phase == NodePhase.FINISHED:
             return
         plan = self._input_plan
         while self.next_step <= self.last_step:
@@ -472,6 +562,7 @@ class BlockNode(Node):
             self.phase = NodePhase.READY if self.is_ready() else NodePhase.CONFIGURING
         values = {
             "phase": self.phase,
+            "lifecycle": self.lifecycle_state(),
             "step": str(self.next_step),
             "steps": str(self.run_steps),
             **self.health_values(),
@@ -491,7 +582,10 @@ class BlockNode(Node):
         self._diagnostics.publish(array)
 
     def _watch(self) -> None:
-        self._try_configure()
+        if not self.managed:
+            self._take_own_transitions()
+        elif self.config is None:
+            self._fetch_remote()  # so that an orchestrator's configure, asked again, succeeds
         now = time.monotonic()
         if self.phase in (NodePhase.CONFIGURING, NodePhase.READY):
             if now - self._last_report > 0.2:

@@ -182,8 +182,8 @@ DIAGNOSTICS = Topic(
     "/diagnostics",
     DiagnosticArray,
     "",
-    fields="one status per node, named by its full name: phase, step, warnings; ERROR naming"
-    " what stalled; when it finishes, its energy ledger",
+    fields="one status per node, named by its full name: phase, lifecycle state, step, warnings;"
+    " ERROR naming what stalled; when it finishes, its energy ledger",
 )
 BODY_ACCEL = Topic(
     "/vehicle/body/accel",

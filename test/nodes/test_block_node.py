@@ -6,6 +6,7 @@ a message naming the step and the block."""
 import math
 
 import pytest
+from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
 
 from suspension_regen.config import SPECS, resolve
@@ -54,7 +55,8 @@ def probe():
         context=context,
         parameter_overrides=overrides,
     )
-    node._try_configure()
+    assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+    assert node.trigger_activate() == TransitionCallbackReturn.SUCCESS
     yield node, bus
     node.destroy_node()
     rclpy.shutdown(context=context)
@@ -97,6 +99,37 @@ def test_a_step_waits_for_every_input_and_steps_come_in_order(probe):
     assert all(not buffer for buffer in node._buffers.values())
     deliver(bus, ifc.DC_OUTPUT, dc(STEPS))
     assert len(node.taken) == STEPS
+
+
+def test_an_inactive_node_holds_its_steps_and_steps_on_once_active_again(probe):
+    """``deactivate`` holds the node between steps (its inputs are kept), ``activate`` steps on
+    from where it stopped; a transition its state does not have is refused, not raised."""
+    node, bus = probe
+    deliver(bus, ifc.DC_OUTPUT, dc(0))
+    assert node.trigger_deactivate() == TransitionCallbackReturn.SUCCESS
+    assert node.lifecycle_state() == "inactive"
+    deliver(bus, ifc.STORAGE_BUS, bus_at(0))
+    deliver(bus, ifc.DC_OUTPUT, dc(1))
+    assert [step for step, _ in node.taken] == [0]
+    assert node.trigger_deactivate() == TransitionCallbackReturn.FAILURE
+    assert node.trigger_activate() == TransitionCallbackReturn.SUCCESS
+    assert [step for step, _ in node.taken] == [0, 1]
+
+
+def test_cleanup_takes_a_node_back_to_before_its_first_step(probe):
+    node, bus = probe
+    deliver(bus, ifc.DC_OUTPUT, dc(0))
+    deliver(bus, ifc.STORAGE_BUS, bus_at(0))
+    assert node.trigger_deactivate() == TransitionCallbackReturn.SUCCESS
+    assert node.trigger_cleanup() == TransitionCallbackReturn.SUCCESS
+    assert (node.lifecycle_state(), node.config, node.next_step) == ("unconfigured", None, 0)
+    assert not node.is_ready() and all(not buffer for buffer in node._buffers.values())
+    assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+    assert node.trigger_activate() == TransitionCallbackReturn.SUCCESS
+    deliver(bus, ifc.DC_OUTPUT, dc(0))
+    assert [step for step, _ in node.taken] == [0]
+    assert node.trigger_shutdown() == TransitionCallbackReturn.SUCCESS
+    assert node.lifecycle_state() == "finalized"
 
 
 def test_a_block_that_fails_ends_the_node_naming_its_step(probe):
