@@ -33,6 +33,8 @@ from suspension_regen.nodes.ledgers import decoded, figure
 from suspension_regen.nodes.step_message import StepMessage
 
 COLLISION_CHECK_S = 0.5
+AUDITED_NODES = ("quarter_car", "linkage_generator", "rectifier_supercap")
+"""The nodes whose final ledgers make the energy audit."""
 STAMP_TOLERANCE_NS = 1000
 """How far an outside node's stamp may be from ``t_k`` (a stamp computed in floating point)."""
 """How often the run looks for another graph in its ROS domain that collides with it."""
@@ -462,7 +464,9 @@ class RunMonitor:
             if self.counts[topic.name] <= step and self.counts[topic.name] < self.expected(topic):
                 return topic.publisher
         for name in NODE_NAMES:
-            if name not in self.outside and self._phase(name) != ifc.NodePhase.FINISHED:
+            if (name not in self.outside or name in self.reports) and self._phase(
+                name
+            ) != ifc.NodePhase.FINISHED:
                 return name
         return "unknown"
 
@@ -478,11 +482,13 @@ class RunMonitor:
     # Results --------------------------------------------------------------------------------
 
     def has_ledgers(self) -> bool:
-        """Whether every node's final report (with its energy ledger) has come."""
+        """Whether every node's final report (with its energy ledger) has come: the graph's, and
+        an outside node's that reports on ``/diagnostics`` (a block node of this package started
+        by hand, as on another host)."""
         return all(
             self._phase(name) == ifc.NodePhase.FINISHED
             for name in NODE_NAMES
-            if name not in self.outside
+            if name not in self.outside or name in self.reports
         )
 
     def audit(self) -> EnergyAudit | None:
@@ -491,6 +497,8 @@ class RunMonitor:
         """
         if not self.config.has_energy_chain or not self.has_ledgers() or self.shared_storage:
             return None
+        if any(self._phase(name) != ifc.NodePhase.FINISHED for name in AUDITED_NODES):
+            return None  # an outside node that keeps no ledger stands in for one of them
         linkage = self.reports["linkage_generator"].numbers
         storage = self.reports["rectifier_supercap"].numbers
         plant = self.reports["quarter_car"].numbers

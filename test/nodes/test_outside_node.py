@@ -24,7 +24,9 @@ from test_graph import (
 )
 
 from suspension_regen.config import resolve
+from suspension_regen.graph.run_info import plain_yaml
 from suspension_regen.model.kinds import CORNERS
+from suspension_regen.nodes.registry import node_module
 from suspension_regen.simulation import simulate
 from suspension_regen.vehicle import load_vehicle, simulate_vehicle
 
@@ -33,6 +35,7 @@ pytestmark = pytest.mark.graph
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "skyhook_controller.py"
 SEMI = ["--set", "active_controller.mode=semi_skyhook"]
 CLI = [sys.executable, "-m", "suspension_regen.cli"]
+EXTERNAL_LINKAGE = ["--external", "linkage_generator"]
 
 
 def start_example(*parameters):
@@ -292,3 +295,38 @@ def test_a_vehicles_corner_controlled_from_outside_gives_the_built_in_vehicles_m
     assert graph["external_nodes"] == ",".join(f"{c}/active_controller" for c in corners)
     offline = simulate_vehicle(load_vehicle(None, ["active_controller.mode=semi_skyhook"], 1.0))
     assert_metrics_equal(graph, offline.metrics)
+
+
+@pytest.mark.parametrize("mode", [["--multi-process"], []], ids=["multi", "single"])
+def test_a_block_node_started_by_hand_stands_in_as_on_another_host(mode, tmp_path):
+    """The package's own ``linkage_generator`` node, started by hand with the run's params file
+    (as on a second host), stands in for the block: the graph run with ``--external
+    linkage_generator`` gives the offline runner's metrics, its energy audit included (the node
+    reports its ledger)."""
+    config = resolve(None, [], 2.0)
+    params = tmp_path / "params.yaml"
+    params.write_text(plain_yaml(config.to_params_file()))
+    ros_args = ["--ros-args", "--params-file", str(params), "-r", "__ns:=/suspension"]
+    node = subprocess.Popen(
+        [sys.executable, "-m", node_module("linkage_generator"), *ros_args],
+        preexec_fn=default_signal_dispositions,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        done = subprocess.run(
+            [*CLI, "run", "--json", "--no-record", "--duration", "2", *mode, *EXTERNAL_LINKAGE],
+            check=False,
+            capture_output=True,
+            text=True,
+            timeout=TIMEOUT_S,
+        )
+    finally:
+        node.terminate()
+        node.communicate(timeout=10)
+    assert done.returncode == 0, done.stderr
+    graph = json.loads(done.stdout)
+    assert graph["external_nodes"] == "linkage_generator"
+    assert "energy_balance_error" in graph
+    assert_metrics_equal(graph, simulate(config).metrics)
