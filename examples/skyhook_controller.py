@@ -22,6 +22,7 @@ passive damping on the suspension's relative velocity, held to a force limit.
 from __future__ import annotations
 
 import signal
+from collections.abc import Callable
 
 import rclpy
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
@@ -92,7 +93,7 @@ class SkyhookController(Node):
             self.drive_pub.publish(Header(stamp=state.header.stamp, frame_id=drive))
 
 
-def main() -> None:
+def main(make_node: Callable[[], Node] = SkyhookController) -> None:
     # Ctrl-C and SIGTERM only note the request; the loop ends between callbacks, before rclpy
     # shuts down (an exception raised inside rclpy, or rclpy's own shutdown, would break a
     # message being taken or published).
@@ -100,7 +101,7 @@ def main() -> None:
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, lambda *_: stop_requested.append(True))
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    node = SkyhookController()
+    node = make_node()
     try:
         while rclpy.ok() and not stop_requested:
             rclpy.spin_once(node, timeout_sec=0.1)

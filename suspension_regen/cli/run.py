@@ -142,8 +142,19 @@ def _reported(duration_s: float, start: Callable[[Progress], Outcome]) -> Outcom
         return EXIT_INTERRUPTED
 
 
-def run_command(args: argparse.Namespace) -> int:
+def _graph_options(args: argparse.Namespace, record: Path | None) -> dict[str, Any]:
+    """What a run of one corner and a vehicle's take alike from the command line."""
     from suspension_regen.graph.processes import OutsideNodes
+
+    return {
+        "realtime": args.realtime,
+        "single_process": args.single_process,
+        "record": record,
+        "outside": OutsideNodes(frozenset(args.external), args.external_timeout),
+    }
+
+
+def run_command(args: argparse.Namespace) -> int:
     from suspension_regen.graph.run import run_graph
 
     if args.vehicle is not None:
@@ -170,12 +181,9 @@ def run_command(args: argparse.Namespace) -> int:
         lambda progress: run_graph(
             config,
             namespace=args.namespace,
-            realtime=args.realtime,
-            single_process=args.single_process,
-            record=record,
             progress=progress,
             foxglove_port=args.foxglove,
-            outside=OutsideNodes(frozenset(args.external), args.external_timeout),
+            **_graph_options(args, record),
         ),
     )
     if isinstance(outcome, int):
@@ -187,7 +195,6 @@ def run_command(args: argparse.Namespace) -> int:
 
 
 def _run_vehicle(args: argparse.Namespace) -> int:
-    from suspension_regen.graph.processes import OutsideNodes
     from suspension_regen.graph.run import run_vehicle_graph
     from suspension_regen.graph.vehicle_audit import vehicle_stand_ins
     from suspension_regen.vehicle import load_vehicle, vehicle_metrics
@@ -228,12 +235,9 @@ def _run_vehicle(args: argparse.Namespace) -> int:
         lambda progress: run_vehicle_graph(
             vehicle.corners,
             vehicle.body,
-            realtime=args.realtime,
-            single_process=args.single_process,
-            record=record,
             progress=progress,
             shared_bus=vehicle.shared_bus,
-            outside=OutsideNodes(frozenset(args.external), args.external_timeout),
+            **_graph_options(args, record),
         ),
     )
     if isinstance(run, int):

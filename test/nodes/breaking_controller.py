@@ -13,18 +13,11 @@ the tests of what the graph says of an outside node that does (``test_outside_no
 
 from __future__ import annotations
 
-import importlib.util
 import math
-from pathlib import Path
 from typing import Any
 
+from example_module import example
 from std_msgs.msg import Float64
-
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "skyhook_controller.py"
-_spec = importlib.util.spec_from_file_location("skyhook_controller", EXAMPLE)
-assert _spec is not None and _spec.loader is not None
-example: Any = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(example)
 
 
 class _Breaking:
@@ -77,5 +70,4 @@ class BreakingController(example.SkyhookController):
 
 
 if __name__ == "__main__":
-    example.SkyhookController = BreakingController
-    example.main()
+    example.main(BreakingController)

@@ -1,6 +1,7 @@
 """An outside road: it replays the road of a recording, in the loop of a graph run with
 ``--external road_profile`` (``test_outside_node.py``). Plain rclpy, standard messages and
-``mcap``: it imports nothing of suspension_regen.
+``mcap``: it imports nothing of suspension_regen (its ``main`` and QoS are the example
+controller's).
 
     python replaying_road.py --ros-args -p bag:=BAG_DIRECTORY
 
@@ -12,25 +13,17 @@ one step ahead of the car, within the contract's eight).
 
 from __future__ import annotations
 
-import signal
 from pathlib import Path
 
-import rclpy
+from example_module import example
 from geometry_msgs.msg import PointStamped, Vector3Stamped
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
-STEP_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=1000,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
+STEP_QOS = example.STEP_QOS
 
 
 def recorded_road(bag: Path) -> list[PointStamped]:
@@ -91,22 +84,5 @@ class ReplayingRoad(Node):
             self.sent += 1
 
 
-def main() -> None:
-    # Ctrl-C and SIGTERM only note the request; the loop ends between callbacks, before rclpy
-    # shuts down (an exception raised inside rclpy, or rclpy's own shutdown, would break a
-    # message being taken or published).
-    stop_requested: list[bool] = []
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signum, lambda *_: stop_requested.append(True))
-    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    node = ReplayingRoad()
-    try:
-        while rclpy.ok() and not stop_requested:
-            rclpy.spin_once(node, timeout_sec=0.1)
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-
-
 if __name__ == "__main__":
-    main()
+    example.main(ReplayingRoad)

@@ -38,15 +38,27 @@ CLI = [sys.executable, "-m", "suspension_regen.cli"]
 EXTERNAL_LINKAGE = ["--external", "linkage_generator"]
 
 
-def start_example(*parameters):
-    """The example controller as a user starts it, in its own process."""
-    arguments = [a for name, value in parameters for a in ("-p", f"{name}:={value}")]
+def start_outside(*command):
+    """An outside node as a user starts it, in its own process (``python COMMAND``)."""
     return subprocess.Popen(
-        [sys.executable, str(EXAMPLE), "--ros-args", *arguments],
+        [sys.executable, *command],
         preexec_fn=default_signal_dispositions,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
+    )
+
+
+def start_example(*parameters):
+    """The example controller as a user starts it, in its own process."""
+    arguments = [a for name, value in parameters for a in ("-p", f"{name}:={value}")]
+    return start_outside(str(EXAMPLE), "--ros-args", *arguments)
+
+
+def graph_run(*arguments):
+    """``suspension-regen run ARGUMENTS``, to its end."""
+    return subprocess.run(
+        [*CLI, "run", *arguments], check=False, capture_output=True, text=True, timeout=TIMEOUT_S
     )
 
 
@@ -69,7 +81,7 @@ def test_the_example_imports_nothing_of_this_package():
             imported |= {alias.name.split(".")[0] for alias in node.names}
         elif isinstance(node, ast.ImportFrom) and node.module:
             imported.add(node.module.split(".")[0])
-    standard = {"__future__", "signal"}
+    standard = {"__future__", "collections", "signal"}
     assert imported <= standard | {"rclpy", "geometry_msgs", "sensor_msgs", "std_msgs"}
 
 
@@ -85,13 +97,15 @@ def test_the_example_leaves_no_shared_memory_behind():
 def test_the_example_controller_in_the_loop_gives_the_built_in_controllers_metrics(mode):
     example = start_example(("mode", "semi"))
     try:
-        done = subprocess.run(
-            run_command("--json", "--duration", "2", "--external", "active_controller", *SEMI)
-            + mode,
-            check=False,
-            capture_output=True,
-            text=True,
-            timeout=TIMEOUT_S,
+        done = graph_run(
+            "--no-record",
+            "--json",
+            "--duration",
+            "2",
+            "--external",
+            "active_controller",
+            *SEMI,
+            *mode,
         )
     finally:
         stop(example)
@@ -104,14 +118,14 @@ def test_the_example_controller_in_the_loop_gives_the_built_in_controllers_metri
 
 def test_an_outside_node_that_never_comes_ends_the_run_in_one_line_naming_its_topics():
     started = time.monotonic()
-    done = subprocess.run(
-        run_command(
-            "--duration", "2", "--external", "active_controller", "--external-timeout", "3"
-        ),
-        check=False,
-        capture_output=True,
-        text=True,
-        timeout=TIMEOUT_S,
+    done = graph_run(
+        "--no-record",
+        "--duration",
+        "2",
+        "--external",
+        "active_controller",
+        "--external-timeout",
+        "3",
     )
     took_s = time.monotonic() - started
     assert done.returncode == 1, done.stderr
@@ -178,23 +192,13 @@ def test_an_outside_node_that_breaks_the_contract_is_named_with_the_topic_and_st
     """An outside controller that stamps a step half a period late, sends a force that is not a
     number, answers a step twice, or publishes its force command as another type: one line
     naming the topic, the step and what was wrong, exit 1, and the bag keeps what came before."""
-    breaker = subprocess.Popen(
-        [sys.executable, str(BREAKER), "--ros-args", "-p", "mode:=semi", "-p", f"breach:={breach}"],
-        preexec_fn=default_signal_dispositions,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
+    breaker = start_outside(
+        str(BREAKER), "--ros-args", "-p", "mode:=semi", "-p", f"breach:={breach}"
     )
     bag = tmp_path / "bag"
     recording = ["--record", str(bag)]
     try:
-        done = subprocess.run(
-            [*CLI, "run", "--duration", "5", "--external", "active_controller", *SEMI, *recording],
-            check=False,
-            capture_output=True,
-            text=True,
-            timeout=TIMEOUT_S,
-        )
+        done = graph_run("--duration", "5", "--external", "active_controller", *SEMI, *recording)
     finally:
         stop(breaker)
     assert done.returncode == 1, done.stderr
@@ -228,30 +232,12 @@ def test_an_outside_road_replaying_a_recording_gives_the_recorded_runs_metrics(m
     """A road of the user's own (``replaying_road.py``: plain rclpy and mcap) replays the road of
     a recorded run in place of ``road_profile``: the metrics are the recorded run's."""
     bag = tmp_path / "bag"
-    command = [*CLI, "run", "--json", "--duration", "2"]
-    recorded = subprocess.run(
-        [*command, "--record", str(bag)],
-        check=False,
-        capture_output=True,
-        text=True,
-        timeout=TIMEOUT_S,
-    )
+    command = ["--json", "--duration", "2"]
+    recorded = graph_run(*command, "--record", str(bag))
     assert recorded.returncode == 0, recorded.stderr
-    road = subprocess.Popen(
-        [sys.executable, str(ROAD), "--ros-args", "-p", f"bag:={bag}"],
-        preexec_fn=default_signal_dispositions,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    road = start_outside(str(ROAD), "--ros-args", "-p", f"bag:={bag}")
     try:
-        done = subprocess.run(
-            [*command, "--no-record", "--external", "road_profile", *mode],
-            check=False,
-            capture_output=True,
-            text=True,
-            timeout=TIMEOUT_S,
-        )
+        done = graph_run(*command, "--no-record", "--external", "road_profile", *mode)
     finally:
         stop(road)
     assert done.returncode == 0, done.stderr
@@ -275,18 +261,12 @@ def test_a_vehicles_corner_controlled_from_outside_gives_the_built_in_vehicles_m
     """``run --vehicle --external CORNER/active_controller`` (or ``'*/active_controller'``): the
     example controller, one per corner under the corner's namespace, in the loop of the shipped
     vehicle; the car's metrics are ``simulate --vehicle``'s with the built-in controller."""
-    command = [*CLI, "run", "--vehicle", "--json", "--no-record", "--duration", "1"]
+    command = ["--vehicle", "--json", "--no-record", "--duration", "1"]
     examples = [
         start_example(("mode", "semi"), ("graph_namespace", f"/{corner}")) for corner in corners
     ]
     try:
-        done = subprocess.run(
-            [*command, "--external", external, *SEMI, *mode],
-            check=False,
-            capture_output=True,
-            text=True,
-            timeout=TIMEOUT_S,
-        )
+        done = graph_run(*command, "--external", external, *SEMI, *mode)
     finally:
         for example in examples:
             stop(example)
@@ -307,21 +287,9 @@ def test_a_block_node_started_by_hand_stands_in_as_on_another_host(mode, tmp_pat
     params = tmp_path / "params.yaml"
     params.write_text(plain_yaml(config.to_params_file()))
     ros_args = ["--ros-args", "--params-file", str(params), "-r", "__ns:=/suspension"]
-    node = subprocess.Popen(
-        [sys.executable, "-m", node_module("linkage_generator"), *ros_args],
-        preexec_fn=default_signal_dispositions,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    node = start_outside("-m", node_module("linkage_generator"), *ros_args)
     try:
-        done = subprocess.run(
-            [*CLI, "run", "--json", "--no-record", "--duration", "2", *mode, *EXTERNAL_LINKAGE],
-            check=False,
-            capture_output=True,
-            text=True,
-            timeout=TIMEOUT_S,
-        )
+        done = graph_run("--json", "--no-record", "--duration", "2", *mode, *EXTERNAL_LINKAGE)
     finally:
         node.terminate()
         node.communicate(timeout=10)
