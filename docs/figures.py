@@ -294,6 +294,108 @@ def vehicle_figure(duration_s: float = 20.0) -> None:
     print(vehicle_tables(rows))
 
 
+HARVEST_SPEEDS_KMH = (20.0, 40.0, 60.0, 80.0, 100.0)
+HARVEST_GRADES = ("A", "B", "C")
+"""Speeds and ISO 8608 grades of the whole car's harvest table (good to average roads)."""
+
+
+def harvest_runs(duration_s: float) -> list[dict[str, Any]]:
+    """The shipped full car, energy-fed, at each speed and grade: its mean harvested power in
+    all and per wheel, beside the Zuo-Zhang ceiling of the same road and tyres (the power a
+    passive damper dissipates, ``pi^2 k_t Gq(n0) n0^2 v`` a wheel, whatever the damper)."""
+    from suspension_regen.config import default_config_path
+    from suspension_regen.model.iso8608 import grade as iso_grade
+    from suspension_regen.model.kinds import CORNERS
+    from suspension_regen.model.theory import damper_power_ceiling_w
+    from suspension_regen.vehicle import load_vehicle, simulate_vehicle
+
+    rows = []
+    for letter in HARVEST_GRADES:
+        for speed_kmh in HARVEST_SPEEDS_KMH:
+            road = [f"road_profile.grade={letter}", f"road_profile.speed_kmh={speed_kmh}"]
+            vehicle = load_vehicle(default_config_path("full_car.yaml"), road, duration_s)
+            metrics = simulate_vehicle(vehicle).metrics
+            ceiling = sum(
+                float(
+                    damper_power_ceiling_w(
+                        vehicle.corners[name]["quarter_car.tire_stiffness_n_per_m"],
+                        iso_grade(letter).nominal_m3,
+                        speed_kmh / 3.6,
+                    )
+                )
+                for name in CORNERS
+            )
+            rows.append(
+                {
+                    "grade": letter,
+                    "speed_kmh": speed_kmh,
+                    "harvested_w": metrics["vehicle.mean_harvested_power_w"],
+                    "per_wheel_w": {
+                        name: metrics[f"{name}.mean_harvested_power_w"] for name in CORNERS
+                    },
+                    "ceiling_w": ceiling,
+                }
+            )
+    return rows
+
+
+def harvest_table(rows: list[dict[str, Any]]) -> str:
+    """The whole car's harvest against speed and grade (Markdown)."""
+    lines = [
+        "| grade | speed (km/h) | harvested, whole car (W) | a wheel, front / rear (W) |"
+        " passive-damper ceiling, whole car (W) | share of the ceiling |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        wheels = row["per_wheel_w"]
+        front = 0.5 * (wheels["front_left"] + wheels["front_right"])
+        rear = 0.5 * (wheels["rear_left"] + wheels["rear_right"])
+        lines.append(
+            f"| {row['grade']} | {row['speed_kmh']:g} | {row['harvested_w']:.1f}"
+            f" | {front:.1f} / {rear:.1f} | {row['ceiling_w']:.1f}"
+            f" | {100.0 * row['harvested_w'] / row['ceiling_w']:.0f} % |"
+        )
+    return "\n".join(lines)
+
+
+def harvest_figure(duration_s: float = 20.0) -> None:
+    """The shipped full car's harvested power against speed on grades A, B and C, beside the
+    passive-damper ceiling of the same roads (``simulate --vehicle config/full_car.yaml``, 20 s
+    per drive)."""
+    print(f"simulate --vehicle config/full_car.yaml, {duration_s:g} s per drive", flush=True)
+    rows = harvest_runs(duration_s)
+    (OUT / "harvest.json").write_text(json.dumps(rows, indent=1) + "\n")
+    plt = _pyplot()
+    figure, axis = plt.subplots(figsize=(6.4, 4.0))
+    for letter, colour in zip(HARVEST_GRADES, ("tab:green", "tab:blue", "tab:red"), strict=True):
+        chosen = [row for row in rows if row["grade"] == letter]
+        speeds = [row["speed_kmh"] for row in chosen]
+        axis.plot(
+            speeds,
+            [row["harvested_w"] for row in chosen],
+            "o-",
+            color=colour,
+            label=f"grade {letter}, harvested",
+        )
+        axis.plot(
+            speeds,
+            [row["ceiling_w"] for row in chosen],
+            "--",
+            color=colour,
+            label=f"grade {letter}, passive-damper ceiling",
+        )
+    axis.set_yscale("log")
+    axis.set_xlabel("speed (km/h)")
+    axis.set_ylabel("mean power, whole car (W)")
+    axis.set_title("the shipped full car, energy-fed")
+    axis.grid(alpha=0.3, which="both")
+    axis.legend(fontsize=7)
+    figure.tight_layout()
+    figure.savefig(OUT / "harvest.png", dpi=110)
+    plt.close(figure)
+    print(harvest_table(rows))
+
+
 FIGURES: dict[str, Callable[[], None]] = {
     "bench": bench_figure,
     "ride": ride_figure,
@@ -301,6 +403,7 @@ FIGURES: dict[str, Callable[[], None]] = {
     "pareto": pareto_figures,
     "drive": drive_figures,
     "vehicle": vehicle_figure,
+    "harvest": harvest_figure,
 }
 
 
