@@ -84,6 +84,7 @@ class RunMonitor:
         clock_from: str | None = None,
         stand_ins: Mapping[str, str] | None = None,
         outside: frozenset[str] = frozenset(),
+        corner: str | None = None,
     ) -> None:
         """``keep_trace``: also keep every step's signals (memory grows with the run), for
         plots; the metrics never need them. ``clock_from``: the full name of the road that
@@ -95,13 +96,12 @@ class RunMonitor:
         ``rectifier_supercap``: the shared bus, which leaves the audit to the whole vehicle).
         ``outside``: blocks that nodes outside the graph stand in for (``run --external``): they
         report nothing on ``/diagnostics``, are ready once their topics have publishers, and
-        their topics come over DDS even in a one-process run.
+        their topics come over DDS even in a one-process run. ``corner``: the corner's name in
+        a vehicle's run (``front_left``), for the lines that name its nodes.
         """
         self.node = node
         self.outside = outside
-        self.corner: str | None = None
-        """The corner's name in a vehicle's run (``front_left``), for the lines that name its
-        nodes; ``None`` in a run of one corner."""
+        self.corner = corner
         self.outside_topics = frozenset(
             topic.name for topic in ifc.STEP_TOPICS if topic.publisher in outside
         )

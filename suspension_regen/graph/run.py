@@ -565,7 +565,7 @@ def _corner_monitors(
     """One run monitor per corner on the launcher's node; a corner without the clock takes the
     time from the corner that has it."""
     clock_from = next(f"{corner.namespace}/road_profile" for corner in corners if corner.clock)
-    monitors = [
+    return [
         RunMonitor(
             monitor_node,
             corner.config,
@@ -575,13 +575,10 @@ def _corner_monitors(
             clock_from=None if corner.clock else clock_from,
             stand_ins=stand_ins,
             outside=outside.of_corner(corner.namespace),
+            corner=corner.namespace.strip("/") if len(corners) > 1 else None,
         )
         for corner, bus in zip(corners, buses, strict=True)
     ]
-    if len(corners) > 1:
-        for corner, monitor in zip(corners, monitors, strict=True):
-            monitor.corner = corner.namespace.strip("/")
-    return monitors
 
 
 def _outcomes(
