@@ -2,8 +2,8 @@
 are managed (``managed: true``): it takes them through ``configure`` and ``activate``
 (``nodes.block_node`` maps them onto its phases) before the road is asked to start, calling the
 transitions directly. The node processes of a multi-process run take the two transitions
-themselves: a service's first responses are lost until its server has matched the client, so
-driven through ``~/change_state`` they had to be asked again and again (``docs/graph.md``,
+themselves: driven through ``~/change_state`` they had to be asked again and again, a
+service's first responses being lost until its server has matched the client (``docs/graph.md``,
 "Managed nodes")."""
 
 from __future__ import annotations
