@@ -210,7 +210,9 @@ def _evaluate_bag(
 
 def _corner_metrics(path: Path, monitor: Any) -> dict[str, Any]:
     """One corner's metrics from what its monitor took of the bag."""
+    from suspension_regen.config import NODE_NAMES
     from suspension_regen.errors import GraphFault
+    from suspension_regen.graph.monitor import AUDITED_NODES
 
     short = [
         monitor.absolute(topic.name)
@@ -222,6 +224,9 @@ def _corner_metrics(path: Path, monitor: Any) -> dict[str, Any]:
             f"{path}: the recording stops short on {', '.join(short)} (a run cut off, or another"
             " run's bag)"
         )
+    if all(name in monitor.reports for name in AUDITED_NODES):
+        # a block that never reported while the audited ones did was an outside node
+        monitor.outside = frozenset(name for name in NODE_NAMES if name not in monitor.reports)
     try:
         metrics: dict[str, Any] = monitor.metrics()
     except (GraphFault, KeyError) as error:

@@ -116,6 +116,30 @@ def test_the_example_controller_in_the_loop_gives_the_built_in_controllers_metri
     assert_metrics_equal(graph, simulate(config).metrics)
 
 
+def test_a_bag_recorded_with_an_outside_controller_evaluates_to_the_runs_metrics(tmp_path):
+    """``evaluate`` of a bag whose controller was an outside node gives the run's metrics."""
+    from suspension_regen.tools.evaluate import evaluate_bag
+
+    bag = tmp_path / "bag"
+    example = start_example(("mode", "semi"))
+    try:
+        done = graph_run(
+            "--json",
+            "--duration",
+            "2",
+            "--external",
+            "active_controller",
+            *SEMI,
+            "--record",
+            str(bag),
+        )
+    finally:
+        stop(example)
+    assert done.returncode == 0, done.stderr
+    evaluated, _ = evaluate_bag(bag)
+    assert_metrics_equal(json.loads(done.stdout), evaluated)
+
+
 def test_an_outside_node_that_never_comes_ends_the_run_in_one_line_naming_its_topics():
     started = time.monotonic()
     done = graph_run(
