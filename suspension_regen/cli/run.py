@@ -219,15 +219,16 @@ def _run_vehicle(args: argparse.Namespace) -> int:
     )
     stood_in = vehicle_stand_ins(vehicle.body is not None, vehicle.shared_bus)
     for entry in args.external:
+        block = entry.rpartition("/")[2]
         if "/" not in entry:
             raise ConfigError(
                 f"--vehicle: --external {entry} names no corner; give CORNER/{entry} (CORNER:"
                 f" {', '.join(vehicle.corners)}) or '*/{entry}' for every corner"
             )
-        if entry.rpartition("/")[2] in stood_in:
+        if block in stood_in:
             raise ConfigError(
-                f"--external {entry}: this vehicle's {entry.rpartition('/')[2]} is one node for"
-                f" the whole car ({stood_in[entry.rpartition('/')[2]]}), not a corner's block"
+                f"--external {entry}: this vehicle's {block} is one node for the whole car"
+                f" ({stood_in[block]}), not a corner's block"
             )
     record = _new_bag_path(args)
     run = _reported(

@@ -33,11 +33,11 @@ from suspension_regen.nodes.ledgers import decoded, figure
 from suspension_regen.nodes.step_message import StepMessage
 
 COLLISION_CHECK_S = 0.5
+"""How often the run looks for another graph in its ROS domain that collides with it."""
 AUDITED_NODES = ("quarter_car", "linkage_generator", "rectifier_supercap")
 """The nodes whose final ledgers make the energy audit."""
 STAMP_TOLERANCE_NS = 1000
 """How far an outside node's stamp may be from ``t_k`` (a stamp computed in floating point)."""
-"""How often the run looks for another graph in its ROS domain that collides with it."""
 
 
 NEWCOMER_GRACE_S = 2.0
@@ -464,11 +464,14 @@ class RunMonitor:
             if self.counts[topic.name] <= step and self.counts[topic.name] < self.expected(topic):
                 return topic.publisher
         for name in NODE_NAMES:
-            if (name not in self.outside or name in self.reports) and self._phase(
-                name
-            ) != ifc.NodePhase.FINISHED:
+            if self._owes_ledger(name) and self._phase(name) != ifc.NodePhase.FINISHED:
                 return name
         return "unknown"
+
+    def _owes_ledger(self, name: str) -> bool:
+        """Whether node ``name`` reports a final ledger: the graph's nodes, and an outside node
+        that reports on ``/diagnostics`` (a block node of this package started by hand)."""
+        return name not in self.outside or name in self.reports
 
     def diagnosed(self) -> str:
         """What the nodes' own diagnostics said about a stall, if anything."""
@@ -482,13 +485,12 @@ class RunMonitor:
     # Results --------------------------------------------------------------------------------
 
     def has_ledgers(self) -> bool:
-        """Whether every node's final report (with its energy ledger) has come: the graph's, and
-        an outside node's that reports on ``/diagnostics`` (a block node of this package started
-        by hand, as on another host)."""
+        """Whether the final report (with its energy ledger) of every node that owes one has
+        come."""
         return all(
             self._phase(name) == ifc.NodePhase.FINISHED
             for name in NODE_NAMES
-            if name not in self.outside or name in self.reports
+            if self._owes_ledger(name)
         )
 
     def audit(self) -> EnergyAudit | None:

@@ -427,7 +427,7 @@ class BlockNode(LifecycleNode):
         state = self.lifecycle_state()
         if state == "unconfigured" and self.trigger_configure() == TransitionCallbackReturn.SUCCESS:
             state = "inactive"
-        if state == "inactive" and self.config is not None and self.next_step == 0:
+        if state == "inactive" and self.next_step == 0:
             self.trigger_activate()
 
     def is_ready(self) -> bool:
