@@ -26,7 +26,9 @@ class Launched:
         self.recorder: BagWriter | None = None
         self.executor: Any = None
         self.lifecycle = LifecycleDriver()
-        """Takes the nodes composed here through their lifecycle."""
+        """Takes the nodes started here, and the node processes, through their lifecycle."""
+        self.monitor_node: Any = None
+        """The launcher's own node (the run monitors', and the lifecycle services' client)."""
         self.beside = contextlib.ExitStack()
 
     def begin(self, monitor_namespace: str) -> tuple[Any, Any]:
@@ -46,6 +48,7 @@ class Launched:
             "run_monitor", namespace=monitor_namespace, context=self.context
         )
         self.nodes.append(monitor_node)
+        self.monitor_node = monitor_node
         return self.executor, monitor_node
 
     def spin(self, monitor_node: Any) -> Any:

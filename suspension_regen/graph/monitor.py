@@ -588,9 +588,15 @@ for) only with ``--external``.
 """
 
 
-def listen_to_diagnostics(node: Any, monitors: list[RunMonitor], recorder: Any) -> None:
+def listen_to_diagnostics(
+    node: Any,
+    monitors: list[RunMonitor],
+    recorder: Any,
+    also: Callable[[Any], None] | None = None,
+) -> None:
     """One ``/diagnostics`` subscription for every monitor of the run, recorded once: each
-    monitor keeps the statuses of its own namespace's nodes."""
+    monitor keeps the statuses of its own namespace's nodes (and ``also`` is given every
+    array)."""
     if recorder is not None:
         recorder.add_topic(
             ifc.DIAGNOSTICS.name, ifc.DIAGNOSTICS.type, transient_local=False, depth=100
@@ -604,6 +610,8 @@ def listen_to_diagnostics(node: Any, monitors: list[RunMonitor], recorder: Any) 
             recorder.write(ifc.DIAGNOSTICS.name, data, cdr.stamp_ns(data))
         for monitor in monitors:
             monitor.feed_diagnostics(message)
+        if also is not None:
+            also(message)
 
     node.create_subscription(
         ifc.DIAGNOSTICS.type, ifc.DIAGNOSTICS.name, receive, ifc.DIAGNOSTICS_QOS

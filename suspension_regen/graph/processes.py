@@ -123,12 +123,15 @@ def node_command(
     node: str, params_file: Path, namespace: str, realtime: bool, clock: bool = True
 ) -> list[str]:
     """The command line that starts one block node under ``namespace`` in a process of its own
-    (whose road keeps within ``MONITOR_WINDOW_STEPS`` of the launcher's run monitor)."""
+    (whose road keeps within ``MONITOR_WINDOW_STEPS`` of the launcher's run monitor), managed:
+    it waits for the launcher's lifecycle transitions."""
     return [
         sys.executable,
         "-m",
         node_module(node),
-        *node_arguments(node, params_file, namespace, realtime, clock, MONITOR_WINDOW_STEPS),
+        *node_arguments(
+            node, params_file, namespace, realtime, clock, MONITOR_WINDOW_STEPS, managed=True
+        ),
     ]
 
 
@@ -187,7 +190,7 @@ class ChildProcesses:
                 sys.executable,
                 "-m",
                 node_module(module),
-                *vehicle_node_arguments(params_file, vehicle_file),
+                *vehicle_node_arguments(params_file, vehicle_file, managed=True),
             ],
             env=ros_environment(),
             stdin=subprocess.DEVNULL,

@@ -278,6 +278,10 @@ def _start_block_nodes(
                 bus.attach(nodes[made])  # its resume timers on the corner's own clock
         else:
             children.start(params_file, corner, realtime, len(corners) > 1, started)
+            for name in started:
+                lifecycle.add_process(
+                    launched.monitor_node, f"{corner.namespace.rstrip('/')}/{name}"
+                )
 
 
 def _start_vehicle_nodes(
@@ -316,6 +320,7 @@ def _start_vehicle_nodes(
             lifecycle.add_composed(nodes[-1])
         else:
             children.start_vehicle_node(module, params_files[0], description)
+            lifecycle.add_process(launched.monitor_node, f"{VEHICLE_MONITOR_NAMESPACE}/{module}")
 
 
 def _raise_on_faults(
@@ -513,7 +518,9 @@ def _run_corners(
         monitors.extend(
             _corner_monitors(monitor_node, corners, buses, recorder, stand_ins, outside)
         )
-        listen_to_diagnostics(monitor_node, monitors, recorder)
+        listen_to_diagnostics(
+            monitor_node, monitors, recorder, also=launched.lifecycle.feed_diagnostics
+        )
         body_watch = None
         if body is not None:
             body_watch = BodyWatch(monitor_node, body, corners[0].config, recorder)

@@ -21,10 +21,18 @@ from suspension_regen.nodes.interfaces import (
 from suspension_regen.nodes.registry import NODE_CLASSES, VEHICLE_NODE_MODULES, node_module
 
 
-def test_a_block_node_runs_its_own_module_with_the_graphs_params_and_namespace():
+def test_a_block_node_runs_its_own_module_with_the_graphs_params_and_namespace_managed():
     command = node_command("quarter_car", Path("p.yaml"), "/car", realtime=False)
     assert command[:3] == [sys.executable, "-m", "suspension_regen.nodes.quarter_car"]
-    assert command[3:] == ["--ros-args", "--params-file", "p.yaml", "-r", "__ns:=/car"]
+    assert command[3:] == [
+        "--ros-args",
+        "--params-file",
+        "p.yaml",
+        "-r",
+        "__ns:=/car",
+        "-p",
+        "managed:=true",
+    ]
 
 
 def test_the_road_waits_for_its_start_and_is_told_its_pace_and_clock():
@@ -50,8 +58,8 @@ def test_a_road_in_a_process_of_its_own_keeps_within_the_monitors_window():
 def test_a_vehicle_node_runs_under_vehicle_with_its_description():
     base = ["--ros-args", "--params-file", "p.yaml", "-r", "__ns:=/vehicle"]
     assert vehicle_node_arguments(Path("p.yaml")) == base
-    described = vehicle_node_arguments(Path("p.yaml"), Path("car.yaml"))
-    assert described == [*base, "-p", "vehicle_file:=car.yaml"]
+    described = vehicle_node_arguments(Path("p.yaml"), Path("car.yaml"), managed=True)
+    assert described == [*base, "-p", "managed:=true", "-p", "vehicle_file:=car.yaml"]
 
 
 def test_every_module_in_the_node_table_exists():
