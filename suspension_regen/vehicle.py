@@ -44,7 +44,7 @@ from suspension_regen.blocks import (
     quarter_car_parameters,
     step_count,
 )
-from suspension_regen.config import Config, default_config_path, resolve
+from suspension_regen.config import Config, default_config_path, load_params_file, resolve_values
 from suspension_regen.errors import ConfigError, DivergenceError
 from suspension_regen.metrics import BodyRide, MetricsAccumulator, flat_metrics
 from suspension_regen.model.chain import (
@@ -139,6 +139,8 @@ def _number(
     return float(value)
 
 
+VEHICLE_FIELDS = ("corner_config", "wheelbase_m", "track_width_m", "corners", "body", "storage_bus")
+"""A vehicle file's ``vehicle:`` keys."""
 STORAGE_BUSES = ("per_corner", "shared")
 """A vehicle file's ``storage_bus``: one bus per corner (the default) or one for the car."""
 BODY_KEYS = {
@@ -188,14 +190,22 @@ def _body(section: Any, wheelbase_m: float, track_width_m: float) -> BodyParamet
     )
 
 
-def load_vehicle(
-    path: Path | None, overrides: list[str], duration_s: float | None = None
-) -> Vehicle:
-    """The vehicle of ``path`` (default: the shipped one), with ``overrides`` (``KEY=VALUE``)
-    applied to every corner.
+@dataclass(frozen=True)
+class VehicleFile:
+    """A vehicle file as read: where it is, its ``vehicle:`` section, and its corner config's
+    values, read once (a study's worker builds the vehicle from these, without the files)."""
+
+    where: str
+    section: dict[str, Any]
+    corner_values: dict[str, Any]
+    corner_source: str
+
+
+def read_vehicle_file(path: Path | None) -> VehicleFile:
+    """The vehicle file at ``path`` (default: the shipped one) and its corner config, read.
 
     Raises:
-        ConfigError: a file or value that cannot be used (the message says what is allowed).
+        ConfigError: a file that cannot be read, is not YAML or is not a vehicle file.
     """
     where = default_vehicle_path() if path is None else path
     try:
@@ -210,12 +220,41 @@ def load_vehicle(
             f"vehicle file {str(where)!r}: give one mapping `vehicle:` with corner_config,"
             " wheelbase_m, track_width_m and corners"
         )
-    allowed = ("corner_config", "wheelbase_m", "track_width_m", "corners", "body", "storage_bus")
-    unknown = set(section) - set(allowed)
+    unknown = set(section) - set(VEHICLE_FIELDS)
     if unknown:
         raise ConfigError(
-            f"vehicle.{sorted(unknown)[0]}: unknown key; allowed: {', '.join(allowed)}"
+            f"vehicle.{sorted(unknown)[0]}: unknown key; allowed: {', '.join(VEHICLE_FIELDS)}"
         )
+    base = _corner_config_path(where, section.get("corner_config", "default.yaml"))
+    try:
+        corner_values = load_params_file(base)
+    except ConfigError as error:
+        raise ConfigError(f"vehicle.corner_config: {error}") from None
+    return VehicleFile(str(where), section, corner_values, str(base))
+
+
+def load_vehicle(
+    path: Path | None, overrides: list[str], duration_s: float | None = None
+) -> Vehicle:
+    """The vehicle of ``path`` (default: the shipped one), with ``overrides`` (``KEY=VALUE``)
+    applied to every corner.
+
+    Raises:
+        ConfigError: a file or value that cannot be used (the message says what is allowed).
+    """
+    return build_vehicle(read_vehicle_file(path), overrides, duration_s)
+
+
+def build_vehicle(
+    document: VehicleFile, overrides: list[str], duration_s: float | None = None
+) -> Vehicle:
+    """The vehicle of a vehicle file read (:func:`read_vehicle_file`), with ``overrides``
+    (``KEY=VALUE``) applied to every corner.
+
+    Raises:
+        ConfigError: a value that cannot be used (the message says what is allowed).
+    """
+    section = document.section
     wheelbase = _number(section, "wheelbase_m", WHEELBASE_RANGE_M)
     track = _number(section, "track_width_m", TRACK_WIDTH_RANGE_M)
     body = _body(section["body"], wheelbase, track) if "body" in section else None
@@ -237,10 +276,16 @@ def load_vehicle(
             f"vehicle.corners: {named!r}; give each of {', '.join(CORNERS)} once (its"
             " overrides, or {})"
         )
-    base = _corner_config_path(where, section.get("corner_config", "default.yaml"))
     resolved = {
         name: _corner(
-            name, corners[name], base, overrides, duration_s, (wheelbase, track), body, shared_bus
+            name,
+            corners[name],
+            document,
+            overrides,
+            duration_s,
+            (wheelbase, track),
+            body,
+            shared_bus,
         )
         for name in CORNERS
     }
@@ -256,7 +301,7 @@ def load_vehicle(
 def _corner(
     name: str,
     own: Any,
-    base: Path,
+    document: VehicleFile,
     overrides: list[str],
     duration_s: float | None,
     axles_m: tuple[float, float],
@@ -286,7 +331,7 @@ def _corner(
             " carries its share of vehicle.body.mass_kg; move the centre of mass"
             " (cg_behind_front_axle_m) instead"
         )
-    corner_overrides = [f"{key}={_yaml_value(value)}" for key, value in own.items()]
+    corner_overrides = [override_text(key, value) for key, value in own.items()]
     if body is not None:
         share = float(body.static_share_kg[CORNERS.index(name)])
         corner_overrides.append(f"quarter_car.body_mass_kg={share!r}")
@@ -297,13 +342,21 @@ def _corner(
         f"road_profile.track_width_m={track!r}",
     ]
     try:
-        return resolve(base, [*overrides, *corner_overrides, *wheel], duration_s)
+        return resolve_values(
+            document.corner_values,
+            document.corner_source,
+            [*overrides, *corner_overrides, *wheel],
+            duration_s,
+        )
     except ConfigError as error:
         raise ConfigError(f"vehicle.corners.{name}: {error}") from None
 
 
-def _yaml_value(value: Any) -> str:
-    return yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()
+def override_text(key: str, value: Any) -> str:
+    """``KEY=VALUE`` of a typed value, as ``--set`` takes it (its YAML, which gives a float back
+    to the last digit)."""
+    text = yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()
+    return f"{key}={text}"
 
 
 def _corner_config_path(vehicle_file: Path, named: Any) -> Path:

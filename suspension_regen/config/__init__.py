@@ -34,7 +34,13 @@ from suspension_regen.config.params_file import (
     parse_override,
     parse_params_document,
 )
-from suspension_regen.config.resolved import HARVEST_ONLY_CAR, Config, resolve, with_values
+from suspension_regen.config.resolved import (
+    HARVEST_ONLY_CAR,
+    Config,
+    resolve,
+    resolve_values,
+    with_values,
+)
 from suspension_regen.config.rules import check_consistency
 from suspension_regen.config.schema import LIVE_KEYS, SCHEMA, SPECS
 
@@ -55,5 +61,6 @@ __all__ = [
     "parse_override",
     "parse_params_document",
     "resolve",
+    "resolve_values",
     "with_values",
 ]

@@ -89,12 +89,23 @@ def resolve(
     validated.
     """
     source = path if path is not None else default_config_path()
+    return resolve_values(load_params_file(source), str(source), overrides, duration_s)
+
+
+def resolve_values(
+    file_values: Mapping[str, Value],
+    source: str,
+    overrides: list[str] | tuple[str, ...] = (),
+    duration_s: float | None = None,
+) -> Config:
+    """:func:`resolve` of a params file already read (``file_values``, from ``source``): for a
+    process that has the file's values but not the file (a study's worker)."""
     values: dict[str, Value] = {spec.key: spec.default for spec in SCHEMA}
-    values.update(load_params_file(source))
+    values.update(file_values)
     for text in overrides:
         key, value = parse_override(text)
         values[key] = value
     if duration_s is not None:
         values["sim.duration_s"] = check_value(SPECS["sim.duration_s"], float(duration_s))
     check_consistency(values)
-    return Config(values=values, source=str(source), overrides=tuple(overrides))
+    return Config(values=values, source=source, overrides=tuple(overrides))

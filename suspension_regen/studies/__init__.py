@@ -1,5 +1,6 @@
 """Design studies over many drives: sweeps and Monte Carlo (``sweep``) and optimisation
-(``optimize``) on Dask, each task one ``simulate`` of one fully resolved config.
+(``optimize``) on Dask, each task one ``simulate`` of one fully resolved config, or one
+``simulate --vehicle`` of a whole car (``vehicles``).
 """
 
-__all__ = ["optimize", "results", "spec", "sweep"]
+__all__ = ["optimize", "results", "spec", "sweep", "vehicles"]

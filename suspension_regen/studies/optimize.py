@@ -34,20 +34,39 @@ from typing import Any
 
 from suspension_regen.config import SPECS, Config, Value
 from suspension_regen.errors import ConfigError
+from suspension_regen.model.kinds import CORNERS
 from suspension_regen.studies.results import OK
 from suspension_regen.studies.spec import (
     SEED_KEY,
     base_and_fixed,
-    checked_key,
-    checked_value,
     count_field,
+    drive_values,
     read_document,
     refuse,
     road_seeds,
     section_of,
+    study_key,
+    study_value,
+    study_vehicle,
 )
+from suspension_regen.studies.vehicles import (
+    VEHICLE_KEY,
+    config_key_of,
+    is_vehicle_key,
+    vehicle_task_values,
+)
+from suspension_regen.vehicle import VehicleFile
 
-OPTIMIZE_FIELDS = ("base", "set", "design", "seeds", "trials", "population", "root_seed")
+OPTIMIZE_FIELDS = (
+    "base",
+    "vehicle",
+    "set",
+    "design",
+    "seeds",
+    "trials",
+    "population",
+    "root_seed",
+)
 STUDY = "study.log"
 STUDY_NAME = "optimize"
 
@@ -90,7 +109,10 @@ class Problem:
         [dict[str, Value], list[Any], list[dict[str, Any]]], tuple[list[float], float] | None
     ]
     constraint_name: str = "constraint"
-    describe: Callable[[dict[str, Value]], Mapping[str, Any]] = field(default=lambda design: {})
+    describe: Callable[[dict[str, Value], str], Mapping[str, Mapping[str, Any]]] = field(
+        default=lambda design, name: {}
+    )
+    """A design's files, named from ``name`` (``design_01``): file name to YAML document."""
 
 
 @dataclass(frozen=True)
@@ -104,29 +126,34 @@ class OptimizeSpec:
     trials: int
     population: int
     root_seed: int
+    vehicle: VehicleFile | None = None
+    """The vehicle file of a study of a whole car (``base_values`` are then its corner
+    config's)."""
 
 
-def _dimension(key: str, raw: Any, where: str) -> Dimension:
-    spec = SPECS[key]
+def _dimension(key: str, raw: Any, where: str, vehicle: VehicleFile | None = None) -> Dimension:
+    own = vehicle is not None and is_vehicle_key(key)
+    spec = None if own else SPECS[config_key_of(key)]
     if not isinstance(raw, list) or not raw:
         raise refuse(where, "a design key takes [low, high] bounds or a list of choices")
-    numeric = spec.kind in (int, float) and spec.choices is None
+    numeric = spec is None or (spec.kind in (int, float) and spec.choices is None)
     if (
         numeric
         and len(raw) == 2
         and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw)
     ):
         low, high = (
-            checked_value(key, value, f"{where}[{index}]") for index, value in enumerate(raw)
+            study_value(key, value, f"{where}[{index}]", vehicle) for index, value in enumerate(raw)
         )
         assert isinstance(low, (int, float)) and isinstance(high, (int, float))
         if not low < high:
             raise refuse(where, f"the bounds must be increasing, not [{low}, {high}]")
-        return Dimension(key, float(low), float(high), whole=spec.kind is int)
+        return Dimension(key, float(low), float(high), whole=spec is not None and spec.kind is int)
     if numeric:
-        raise refuse(where, f"a numeric key takes [low, high] bounds within {spec.allowed()}")
+        allowed = "its range" if spec is None else spec.allowed()
+        raise refuse(where, f"a numeric key takes [low, high] bounds within {allowed}")
     choices = tuple(
-        checked_value(key, value, f"{where}[{index}]") for index, value in enumerate(raw)
+        study_value(key, value, f"{where}[{index}]", vehicle) for index, value in enumerate(raw)
     )
     return Dimension(key, choices=choices)
 
@@ -144,9 +171,12 @@ def parse_optimize_spec(document: Any, where: str, directory: Path) -> OptimizeS
     unknown = [str(name) for name in document if name not in OPTIMIZE_FIELDS]
     if unknown:
         raise refuse(where, f"unknown field {unknown[0]!r}; allowed: {', '.join(OPTIMIZE_FIELDS)}")
-    base_values, fixed = base_and_fixed(document, where, directory)
+    vehicle = study_vehicle(document, where, directory)
+    base_values, fixed = base_and_fixed(document, where, directory, vehicle)
     space = tuple(
-        _dimension(checked_key(key, f"{where}: design"), raw, f"{where}: design.{key}")
+        _dimension(
+            study_key(key, f"{where}: design", vehicle), raw, f"{where}: design.{key}", vehicle
+        )
         for key, raw in section_of(document, "design", where).items()
     )
     if not space:
@@ -162,6 +192,7 @@ def parse_optimize_spec(document: Any, where: str, directory: Path) -> OptimizeS
         trials=count_field(document, "trials", 50, 1, where),
         population=count_field(document, "population", 20, 2, where),
         root_seed=count_field(document, "root_seed", 0, 0, where),
+        vehicle=vehicle,
     )
 
 
@@ -175,18 +206,94 @@ def design_values(spec: OptimizeSpec, design: Mapping[str, Value]) -> dict[str, 
     return {**spec.base_values, **spec.fixed, **design}
 
 
+PASSIVE = {"active_controller.mode": "passive"}
+"""The reference every design is scored against: the same car with passive dampers."""
+
+
+def _passive(vehicle: VehicleFile | None) -> dict[str, Value]:
+    """:data:`PASSIVE`, of a vehicle on every corner (over a corner's own mode too)."""
+    if vehicle is None:
+        return dict(PASSIVE)
+    return {**PASSIVE, **{f"{corner}.active_controller.mode": "passive" for corner in CORNERS}}
+
+
+def _ride_scores(
+    vehicle: VehicleFile | None,
+) -> tuple[
+    Callable[[Mapping[str, Any]], float],
+    Callable[[Mapping[str, Any], Mapping[str, Any]], float],
+    str,
+]:
+    """What a drive is scored by: its body's RMS acceleration; its tyre load against the passive
+    drive's; the name of its net energy. A quarter car's are its own. A vehicle's are the
+    acceleration at the driver's seat (with a body; without one, the corners' mean), the worst
+    corner's tyre load ratio (the car holds the road no better than its worst wheel) and the
+    car's net energy."""
+    if vehicle is None:
+        return (
+            lambda drive: float(drive["rms_body_accel_mps2"]),
+            lambda drive, passive: float(
+                drive["rms_dynamic_tire_load_n"] / passive["rms_dynamic_tire_load_n"]
+            ),
+            "net_energy_j",
+        )
+
+    def body(drive: Mapping[str, Any]) -> float:
+        if "vehicle.rms_seat_accel_mps2" in drive:
+            return float(drive["vehicle.rms_seat_accel_mps2"])
+        return sum(float(drive[f"{c}.rms_body_accel_mps2"]) for c in CORNERS) / len(CORNERS)
+
+    def tire(drive: Mapping[str, Any], passive: Mapping[str, Any]) -> float:
+        key = "rms_dynamic_tire_load_n"
+        return max(float(drive[f"{c}.{key}"] / passive[f"{c}.{key}"]) for c in CORNERS)
+
+    return body, tire, "vehicle.net_energy_j"
+
+
+def describe_design(
+    spec: OptimizeSpec, design: Mapping[str, Value], name: str
+) -> dict[str, Mapping[str, Any]]:
+    """A design's files: its params file; of a vehicle, its vehicle file (the design's vehicle and
+    corner keys applied) and the params file its corners start from (the corner config with the
+    design's every-corner keys), so that ``simulate --vehicle DESIGN.yaml`` drives it."""
+    if spec.vehicle is None:
+        return {
+            f"{name}.yaml": Config(
+                values=design_values(spec, design), source="optimize"
+            ).to_params_file()
+        }
+    carried = vehicle_task_values(spec.vehicle, {**spec.fixed, **design})
+    corners = {
+        **spec.base_values,
+        **{key: value for key, value in carried["set"].items() if key != SEED_KEY},
+    }
+    section = {**carried[VEHICLE_KEY]["section"], "corner_config": f"{name}.corners.yaml"}
+    return {
+        f"{name}.yaml": {"vehicle": section},
+        f"{name}.corners.yaml": Config(values=corners, source="optimize").to_params_file(),
+    }
+
+
 def suspension_problem(spec: OptimizeSpec) -> Problem:
-    """Inhibition up, tyre load ratio down, net energy at least zero, over the spec's seeds."""
+    """Inhibition up, tyre load ratio down, net energy at least zero, over the spec's seeds (of a
+    vehicle: :func:`_ride_scores`)."""
     from suspension_regen.studies.sweep import run_task
 
     seeds = road_seeds(spec.root_seed, spec.seeds)
     passive: dict[int, dict[str, Any]] = {}
+    body, tire_ratio, net_key = _ride_scores(spec.vehicle)
+
+    def drive(settings: Mapping[str, Value], seed: int) -> dict[str, Any]:
+        return drive_values(spec.base_values, spec.vehicle, {**settings, SEED_KEY: seed})
+
+    def seed_of(task: Mapping[str, Any]) -> Any:
+        return (task["set"] if spec.vehicle is not None else task)[SEED_KEY]
 
     def tasks(design: dict[str, Value]) -> list[Any]:
-        values = design_values(spec, design)
-        drives = [{**values, SEED_KEY: seed} for seed in seeds]
+        settings = {**spec.fixed, **design}
+        drives = [drive(settings, seed) for seed in seeds]
         return drives + [
-            {**values, SEED_KEY: seed, "active_controller.mode": "passive"}
+            drive({**settings, **_passive(spec.vehicle)}, seed)
             for seed in seeds
             if seed not in passive
         ]
@@ -197,7 +304,7 @@ def suspension_problem(spec: OptimizeSpec) -> Problem:
         drives = outcomes[: len(seeds)]
         passive.update(
             {
-                task[SEED_KEY]: outcome
+                seed_of(task): outcome
                 for task, outcome in zip(
                     drives_run[len(seeds) :], outcomes[len(seeds) :], strict=True
                 )
@@ -207,14 +314,11 @@ def suspension_problem(spec: OptimizeSpec) -> Problem:
         if any(outcome["status"] != OK for outcome in drives) or len(passive) < len(seeds):
             return None
         inhibition = [
-            1.0 - drive["rms_body_accel_mps2"] / passive[seed]["rms_body_accel_mps2"]
+            1.0 - body(drive) / body(passive[seed])
             for seed, drive in zip(seeds, drives, strict=True)
         ]
-        tire = [
-            drive["rms_dynamic_tire_load_n"] / passive[seed]["rms_dynamic_tire_load_n"]
-            for seed, drive in zip(seeds, drives, strict=True)
-        ]
-        net = [drive["net_energy_j"] for drive in drives]
+        tire = [tire_ratio(drive, passive[seed]) for seed, drive in zip(seeds, drives, strict=True)]
+        net = [drive[net_key] for drive in drives]
         return [100.0 * sum(inhibition) / len(seeds), sum(tire) / len(seeds)], -sum(net) / len(
             seeds
         )
@@ -227,9 +331,7 @@ def suspension_problem(spec: OptimizeSpec) -> Problem:
         run=run_task,
         score=score,
         constraint_name="minus_net_energy_j",
-        describe=lambda design: Config(
-            values=design_values(spec, design), source="optimize"
-        ).to_params_file(),
+        describe=lambda design, name: describe_design(spec, design, name),
     )
 
 
@@ -370,9 +472,10 @@ def write_front(problem: Problem, study: Any, out: Path) -> list[Any]:
                 constraint_of(trial),
             ]
         )
-        staging = designs / f".{name}.yaml.partial"
-        staging.write_text(yaml.safe_dump(problem.describe(dict(trial.params)), sort_keys=False))
-        os.replace(staging, designs / f"{name}.yaml")
+        for file_name, document in problem.describe(dict(trial.params), name).items():
+            staging = designs / f".{file_name}.partial"
+            staging.write_text(yaml.safe_dump(dict(document), sort_keys=False))
+            os.replace(staging, designs / file_name)
     staging = out / ".pareto.csv.partial"
     with open(staging, "w", newline="") as handle:
         writer = csv.writer(handle, lineterminator="\n")

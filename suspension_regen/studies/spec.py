@@ -3,6 +3,7 @@
 A spec is YAML::
 
     base: my_car.yaml            # params file, relative to the spec (default: the package's)
+    # vehicle: full_car.yaml     # or a whole car: a vehicle file (``studies.vehicles``)
     set:                         # fixed overrides
       sim.duration_s: 60.0
     grid:                        # Cartesian product of the axes
@@ -42,9 +43,18 @@ from suspension_regen.config import (
     load_params_file,
 )
 from suspension_regen.errors import ConfigError
+from suspension_regen.studies.vehicles import (
+    checked_vehicle_key,
+    config_key_of,
+    is_vehicle_key,
+    vehicle_file_of,
+    vehicle_key_value,
+    vehicle_task_values,
+)
+from suspension_regen.vehicle import VehicleFile
 
 SEED_KEY = "road_profile.seed"
-SPEC_FIELDS = ("base", "set", "grid", "zip", "seeds", "root_seed")
+SPEC_FIELDS = ("base", "vehicle", "set", "grid", "zip", "seeds", "root_seed")
 MAX_TASKS = 1_000_000
 
 
@@ -55,7 +65,8 @@ class Task:
     task_id: str
     point: tuple[tuple[str, Value], ...]
     seed: int
-    values: Mapping[str, Value]
+    values: Mapping[str, Any]
+    """The config's values; of a vehicle's drive, ``studies.vehicles.vehicle_task_values``."""
 
 
 @dataclass(frozen=True)
@@ -69,6 +80,9 @@ class SweepSpec:
     zipped: Mapping[str, list[Value]]
     seeds: int
     root_seed: int
+    vehicle: VehicleFile | None = None
+    """The vehicle file of a study of a whole car (``base_values`` are then its corner
+    config's)."""
 
     @property
     def swept_keys(self) -> tuple[str, ...]:
@@ -97,14 +111,25 @@ class SweepSpec:
         found = []
         for point in self.points():
             for seed in seeds:
-                values = {**self.base_values, **self.fixed, **dict(point)}
+                settings = {**self.fixed, **dict(point)}
                 if seed is not None:
-                    values[SEED_KEY] = seed
-                found.append(Task(task_hash(values), point, int(values[SEED_KEY]), values))  # type: ignore[arg-type]
+                    settings[SEED_KEY] = seed
+                values = drive_values(self.base_values, self.vehicle, settings)
+                seed_value = settings.get(SEED_KEY, self.base_values[SEED_KEY])
+                found.append(Task(task_hash(values), point, int(seed_value), values))  # type: ignore[arg-type]
         return found
 
 
-def task_hash(values: Mapping[str, Value]) -> str:
+def drive_values(
+    base_values: Mapping[str, Value], vehicle: VehicleFile | None, settings: Mapping[str, Value]
+) -> dict[str, Any]:
+    """A drive's task values: the base config with ``settings``, or the vehicle's with them."""
+    if vehicle is not None:
+        return vehicle_task_values(vehicle, settings)
+    return {**base_values, **settings}
+
+
+def task_hash(values: Mapping[str, Any]) -> str:
     """The task's identity: a hash of its fully resolved config and the package version."""
     text = json.dumps({"version": __version__, "config": dict(values)}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -127,6 +152,21 @@ def checked_value(key: str, raw: Any, where: str) -> Value:
         raise refuse(where, str(error)) from None
 
 
+def study_key(key: Any, where: str, vehicle: VehicleFile | None) -> str:
+    """A key a study may set: a config key, or of a study of a vehicle its keys
+    (``studies.vehicles``)."""
+    if vehicle is not None:
+        return checked_vehicle_key(key, where, vehicle)
+    return checked_key(key, where)
+
+
+def study_value(key: str, raw: Any, where: str, vehicle: VehicleFile | None) -> Value:
+    """A value of a study's key (:func:`study_key`), checked."""
+    if vehicle is not None and is_vehicle_key(key):
+        return vehicle_key_value(key, raw, where)
+    return checked_value(config_key_of(key) if vehicle is not None else key, raw, where)
+
+
 def checked_key(key: Any, where: str) -> str:
     if not isinstance(key, str) or key not in SPECS:
         raise refuse(
@@ -137,7 +177,7 @@ def checked_key(key: Any, where: str) -> str:
     return key
 
 
-def axis_values(key: str, raw: Any, where: str) -> list[Value]:
+def axis_values(key: str, raw: Any, where: str, vehicle: VehicleFile | None = None) -> list[Value]:
     """An axis's values: a list, or a range ``{from, to, count}`` / ``{from, to, step}``."""
     if isinstance(raw, Mapping):
         if set(raw) not in ({"from", "to", "count"}, {"from", "to", "step"}):
@@ -162,14 +202,17 @@ def axis_values(key: str, raw: Any, where: str) -> list[Value]:
             if count < 1:
                 raise refuse(where, "the range is empty: `to` is below `from`")
             numbers = [float(low) + index * float(step) for index in range(count)]
-        if SPECS[key].kind is int:
+        whole = (vehicle is None or not is_vehicle_key(key)) and SPECS[
+            config_key_of(key)
+        ].kind is int
+        if whole:
             numbers = [round(number) for number in numbers]
         raw = numbers
     if not isinstance(raw, list):
         raise refuse(where, f"an axis is a list of values or a range, not {type(raw).__name__}")
     if not raw:
         raise refuse(where, "the axis is empty; give it at least one value")
-    return [checked_value(key, item, f"{where}[{index}]") for index, item in enumerate(raw)]
+    return [study_value(key, item, f"{where}[{index}]", vehicle) for index, item in enumerate(raw)]
 
 
 def section_of(document: Mapping[str, Any], name: str, where: str) -> Mapping[Any, Any]:
@@ -190,23 +233,39 @@ def count_field(document: Mapping[str, Any], name: str, default: int, low: int, 
     return value
 
 
+def study_vehicle(document: Mapping[str, Any], where: str, directory: Path) -> VehicleFile | None:
+    """The vehicle file a study spec names (``vehicle:``), read; ``None`` for a quarter car's."""
+    if "vehicle" not in document:
+        return None
+    if "base" in document:
+        raise refuse(
+            where,
+            "give base (a params file) or vehicle (a vehicle file, which names its corners'"
+            " params file), not both",
+        )
+    return vehicle_file_of(document["vehicle"], where, directory)
+
+
 def base_and_fixed(
-    document: Mapping[str, Any], where: str, directory: Path
+    document: Mapping[str, Any], where: str, directory: Path, vehicle: VehicleFile | None = None
 ) -> tuple[dict[str, Value], dict[str, Value]]:
-    """A study spec's ``base`` params file (every key, defaults filled in) and ``set``
-    overrides."""
-    base = document.get("base")
-    if base is not None and not isinstance(base, str):
-        raise refuse(f"{where}: base", "expected the path of a params file")
-    base_path = default_config_path() if base is None else (directory / base)
-    if not base_path.is_file():
-        raise refuse(f"{where}: base", f"no params file {str(base_path)!r}")
+    """A study spec's ``base`` params file (every key, defaults filled in; of a vehicle, its
+    corner config) and ``set`` overrides."""
     base_values: dict[str, Value] = {spec.key: spec.default for spec in SPECS.values()}
-    base_values.update(load_params_file(base_path))
-    fixed = {
-        checked_key(key, f"{where}: set"): checked_value(key, raw, f"{where}: set.{key}")
-        for key, raw in section_of(document, "set", where).items()
-    }
+    if vehicle is not None:
+        base_values.update(vehicle.corner_values)
+    else:
+        base = document.get("base")
+        if base is not None and not isinstance(base, str):
+            raise refuse(f"{where}: base", "expected the path of a params file")
+        base_path = default_config_path() if base is None else (directory / base)
+        if not base_path.is_file():
+            raise refuse(f"{where}: base", f"no params file {str(base_path)!r}")
+        base_values.update(load_params_file(base_path))
+    fixed: dict[str, Value] = {}
+    for key, raw in section_of(document, "set", where).items():
+        checked = study_key(key, f"{where}: set", vehicle)
+        fixed[checked] = study_value(checked, raw, f"{where}: set.{key}", vehicle)
     return base_values, fixed
 
 
@@ -249,13 +308,18 @@ def parse_spec(document: Any, where: str, directory: Path) -> SweepSpec:
     unknown = [str(name) for name in document if name not in SPEC_FIELDS]
     if unknown:
         raise refuse(where, f"unknown field {unknown[0]!r}; allowed: {', '.join(SPEC_FIELDS)}")
-    base_values, fixed = base_and_fixed(document, where, directory)
+    vehicle = study_vehicle(document, where, directory)
+    base_values, fixed = base_and_fixed(document, where, directory, vehicle)
     grid = {
-        checked_key(key, f"{where}: grid"): axis_values(key, raw, f"{where}: grid.{key}")
+        study_key(key, f"{where}: grid", vehicle): axis_values(
+            key, raw, f"{where}: grid.{key}", vehicle
+        )
         for key, raw in section_of(document, "grid", where).items()
     }
     zipped = {
-        checked_key(key, f"{where}: zip"): axis_values(key, raw, f"{where}: zip.{key}")
+        study_key(key, f"{where}: zip", vehicle): axis_values(
+            key, raw, f"{where}: zip.{key}", vehicle
+        )
         for key, raw in section_of(document, "zip", where).items()
     }
     lengths = {len(values) for values in zipped.values()}
@@ -277,6 +341,7 @@ def parse_spec(document: Any, where: str, directory: Path) -> SweepSpec:
         zipped=zipped,
         seeds=count_field(document, "seeds", 1, 1, where),
         root_seed=count_field(document, "root_seed", 0, 0, where),
+        vehicle=vehicle,
     )
     total = len(spec.points()) * (1 if SEED_KEY in spec.swept_keys else spec.seeds)
     if total > MAX_TASKS:

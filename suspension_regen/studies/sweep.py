@@ -17,9 +17,9 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from suspension_regen.config import Value
 from suspension_regen.errors import ConfigError
 from suspension_regen.metrics import flat_metrics
+from suspension_regen.model.kinds import CORNERS
 from suspension_regen.studies.results import (
     FAILED,
     OK,
@@ -30,7 +30,8 @@ from suspension_regen.studies.results import (
     summarize,
     write_summary,
 )
-from suspension_regen.studies.spec import SEED_KEY, SweepSpec, Task
+from suspension_regen.studies.spec import SEED_KEY, SweepSpec, Task, drive_values
+from suspension_regen.studies.vehicles import VEHICLE_KEY
 
 WORKER_DEATHS_ALLOWED = 3
 """How many times a task may lose its worker before it is recorded as failed."""
@@ -38,11 +39,14 @@ MAX_BATCH = 8
 BATCHES_PER_WORKER = 8
 
 
-def run_task(values: Mapping[str, Value]) -> dict[str, Any]:
-    """One task: ``simulate`` of the config, its metrics as flat columns, or its error."""
+def run_task(values: Mapping[str, Any]) -> dict[str, Any]:
+    """One task: ``simulate`` of the config (of a vehicle's drive, ``simulate --vehicle``), its
+    metrics as flat columns, or its error."""
     from suspension_regen.config import Config, check_consistency
     from suspension_regen.simulation import simulate
 
+    if VEHICLE_KEY in values:
+        return _run_vehicle_task(values)
     try:
         check_consistency(values)
         result = simulate(Config(values=dict(values), source="sweep"), keep_trace=False)
@@ -51,7 +55,29 @@ def run_task(values: Mapping[str, Value]) -> dict[str, Any]:
     return {"status": OK, "error": "", **flat_metrics(result.metrics)}
 
 
-def run_tasks(batch: list[Mapping[str, Value]]) -> list[dict[str, Any]]:
+def _run_vehicle_task(values: Mapping[str, Any]) -> dict[str, Any]:
+    """One drive of a whole car (``studies.vehicles.vehicle_task_values``): ``simulate --vehicle``
+    of it, the vehicle's metrics (each corner's, the car's totals, the body's ride), or its
+    error."""
+    from suspension_regen.vehicle import (
+        VehicleFile,
+        build_vehicle,
+        override_text,
+        simulate_vehicle,
+    )
+
+    try:
+        vehicle = build_vehicle(
+            VehicleFile(**values[VEHICLE_KEY]),
+            [override_text(key, value) for key, value in values["set"].items()],
+        )
+        result = simulate_vehicle(vehicle)
+    except Exception as error:  # noqa: BLE001 (any failure of one task is that task's result)
+        return {"status": FAILED, "error": f"{error.__class__.__name__}: {error}"}
+    return {"status": OK, "error": "", **flat_metrics(result.metrics)}
+
+
+def run_tasks(batch: list[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """Several tasks in one Dask task (:func:`run_task` each), so that the scheduler's cost is
     paid once for them."""
     return [run_task(values) for values in batch]
@@ -69,7 +95,10 @@ def metric_names(spec: SweepSpec) -> list[str]:
     """Every metric column a task can have: those of a short regen drive and a passive one."""
     names: dict[str, None] = {}
     for mode in ("regen", "passive"):
-        values = {**spec.base_values, "active_controller.mode": mode, "sim.duration_s": 0.01}
+        short = {"active_controller.mode": mode, "sim.duration_s": 0.01}
+        if spec.vehicle is not None:
+            short.update({f"{corner}.active_controller.mode": mode for corner in CORNERS})
+        values = drive_values(spec.base_values, spec.vehicle, short)
         names.update(
             dict.fromkeys(key for key in run_task(values) if key not in ("status", "error"))
         )

@@ -32,7 +32,7 @@ TOY = Problem(
     tasks=lambda design: [design["x"]],
     run=toy_drive,
     score=toy_score,
-    describe=lambda design: {"x": design["x"]},
+    describe=lambda design, name: {f"{name}.yaml": {"x": design["x"]}},
 )
 
 
