@@ -54,6 +54,14 @@ class LauncherNode:
         return self.clients[name]
 
 
+CONFIGURE, ACTIVATE = Transition.TRANSITION_CONFIGURE, Transition.TRANSITION_ACTIVATE
+
+
+def asked(client):
+    """The transitions asked of ``client``'s node, in order."""
+    return [transition for transition, _ in client.requests]
+
+
 def status(name, state):
     return DiagnosticArray(
         status=[DiagnosticStatus(name=name, values=[KeyValue(key="lifecycle", value=state)])]
@@ -75,19 +83,26 @@ def driven():
     return driver, node.clients["/car/quarter_car/change_state"]
 
 
+@pytest.fixture
+def configuring(driven, clock):
+    """A node process whose service is offered, asked to configure once."""
+    driver, client = driven
+    client.ready = True
+    driver.tick()
+    return driver, client
+
+
 def test_a_node_process_is_asked_to_configure_once_its_service_is_offered(driven, clock):
     driver, client = driven
     driver.tick()
     assert client.requests == []
     client.ready = True
     driver.tick()
-    assert [transition for transition, _ in client.requests] == [Transition.TRANSITION_CONFIGURE]
+    assert asked(client) == [CONFIGURE]
 
 
-def test_a_request_without_an_answer_is_sent_again_after_the_resend_time(driven, clock):
-    driver, client = driven
-    client.ready = True
-    driver.tick()
+def test_a_request_without_an_answer_is_sent_again_after_the_resend_time(configuring, clock):
+    driver, client = configuring
     clock[0] += RESEND_S / 2
     driver.tick()
     assert len(client.requests) == 1
@@ -97,59 +112,42 @@ def test_a_request_without_an_answer_is_sent_again_after_the_resend_time(driven,
     assert client.removed == [client.requests[0][1]]
 
 
-def test_a_configured_node_is_asked_to_activate_and_an_active_one_is_left_alone(driven, clock):
-    driver, client = driven
-    client.ready = True
-    driver.tick()
+def test_a_configured_node_is_asked_to_activate_and_an_active_one_is_left_alone(configuring, clock):
+    driver, client = configuring
     client.requests[0][1].answer(True)
     driver.tick()
-    assert [transition for transition, _ in client.requests] == [
-        Transition.TRANSITION_CONFIGURE,
-        Transition.TRANSITION_ACTIVATE,
-    ]
+    assert asked(client) == [CONFIGURE, ACTIVATE]
     client.requests[1][1].answer(True)
     clock[0] += 10 * RESEND_S
     driver.tick()
     assert len(client.requests) == 2
 
 
-def test_the_state_is_read_from_diagnostics_when_the_answer_is_lost(driven, clock):
-    driver, client = driven
-    client.ready = True
-    driver.tick()
+def test_the_state_is_read_from_diagnostics_when_the_answer_is_lost(configuring, clock):
+    driver, client = configuring
     driver.feed_diagnostics(status("/car/quarter_car", "inactive"))
     driver.tick()
-    assert client.requests[-1][0] == Transition.TRANSITION_ACTIVATE
+    assert asked(client)[-1] == ACTIVATE
 
 
-def test_a_status_sent_before_a_transition_does_not_take_the_node_back(driven, clock):
-    driver, client = driven
-    client.ready = True
-    driver.tick()
+def test_a_status_sent_before_a_transition_does_not_take_the_node_back(configuring, clock):
+    driver, client = configuring
     client.requests[0][1].answer(True)
     driver.tick()
     driver.feed_diagnostics(status("/car/quarter_car", "unconfigured"))
     clock[0] += RESEND_S / 2
     driver.tick()
-    assert [transition for transition, _ in client.requests] == [
-        Transition.TRANSITION_CONFIGURE,
-        Transition.TRANSITION_ACTIVATE,
-    ]
+    assert asked(client) == [CONFIGURE, ACTIVATE]
 
 
-def test_a_refused_configure_is_asked_again_after_the_resend_time(driven, clock):
-    driver, client = driven
-    client.ready = True
-    driver.tick()
+def test_a_refused_configure_is_asked_again_after_the_resend_time(configuring, clock):
+    driver, client = configuring
     client.requests[0][1].answer(False)  # still waiting for another node's keys
     driver.tick()
     assert len(client.requests) == 1
     clock[0] += RESEND_S
     driver.tick()
-    assert [transition for transition, _ in client.requests] == [
-        Transition.TRANSITION_CONFIGURE,
-        Transition.TRANSITION_CONFIGURE,
-    ]
+    assert asked(client) == [CONFIGURE, CONFIGURE]
 
 
 def test_composed_nodes_are_taken_through_configure_and_activate_directly():

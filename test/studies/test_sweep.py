@@ -68,8 +68,10 @@ def test_a_row_is_exactly_a_direct_simulate_of_its_config(threaded_cluster, tmp_
         assert row[name] == ("" if value is None else str(value)), name
 
 
-def test_a_sweep_resumes_where_it_was_killed_and_runs_each_task_once(tmp_path):
-    spec = {**SPEC, "set": {"sim.duration_s": 60.0}, "seeds": 6}
+def killed_and_resumed(spec, tmp_path, rows_before_kill, tasks):
+    """``sweep`` of ``spec`` on two workers, killed (SIGKILL, its workers too) once its results
+    hold ``rows_before_kill`` rows, then resumed: that each task then has one row, the rows
+    written before the kill kept as they were."""
     (tmp_path / "spec.yaml").write_text(yaml.safe_dump(spec))
     process = subprocess.Popen(
         [sys.executable, "-m", "suspension_regen.cli", *ON_TWO_WORKERS],
@@ -80,18 +82,24 @@ def test_a_sweep_resumes_where_it_was_killed_and_runs_each_task_once(tmp_path):
     )
     results = tmp_path / "out" / "results.csv"
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and (not results.exists() or len(rows_of(results)) < 3):
+    while time.monotonic() < deadline and (
+        not results.exists() or len(rows_of(results)) < rows_before_kill
+    ):
         time.sleep(0.01)
     os.killpg(process.pid, signal.SIGKILL)
     process.wait(timeout=30)
     finished = rows_of(results)
-    assert 3 <= len(finished) < 24
+    assert rows_before_kill <= len(finished) < tasks
     done = cli(*ON_TWO_WORKERS, "--resume", cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     rows = rows_of(results)
-    assert len(rows) == 24 and len({row["task"] for row in rows}) == 24
+    assert len(rows) == tasks and len({row["task"] for row in rows}) == tasks
     assert rows[: len(finished)] == finished
-    assert f"{24 - len(finished)} tasks run" in done.stdout
+    assert f"{tasks - len(finished)} tasks run" in done.stdout
+
+
+def test_a_sweep_resumes_where_it_was_killed_and_runs_each_task_once(tmp_path):
+    killed_and_resumed({**SPEC, "set": {"sim.duration_s": 60.0}, "seeds": 6}, tmp_path, 3, 24)
 
 
 def test_a_worker_that_dies_mid_task_has_its_task_run_again(tmp_path):

@@ -1,16 +1,9 @@
 """Studies of a whole car: a spec's ``vehicle:``, its keys (every corner's, one corner's, the
 vehicle's own), rows equal to a direct ``simulate --vehicle``, failed rows, resume after a kill."""
 
-import csv
-import os
-import signal
-import subprocess
-import sys
-import time
-
 import pytest
 import yaml
-from test_cli import cli
+from test_sweep import killed_and_resumed, rows_of
 
 from suspension_regen.config import default_config_path
 from suspension_regen.errors import ConfigError
@@ -30,11 +23,6 @@ SPEC = {
     "zip": {"vehicle.wheelbase_m": [2.6, 2.8]},
     "seeds": 1,
 }
-
-
-def rows_of(path):
-    with open(path, newline="") as handle:
-        return list(csv.DictReader(handle))
 
 
 def direct_metrics(task, tmp_path):
@@ -134,30 +122,7 @@ def test_a_bad_vehicle_spec_is_refused_in_one_line(spec, said, tmp_path):
 
 
 def test_a_vehicle_sweep_resumes_where_it_was_killed_and_runs_each_task_once(tmp_path):
-    spec = {**SPEC, "set": {"sim.duration_s": 4.0}}
-    (tmp_path / "spec.yaml").write_text(yaml.safe_dump(spec))
-    command = ("sweep", "spec.yaml", "--out", "out", "--workers", "2")
-    process = subprocess.Popen(
-        [sys.executable, "-m", "suspension_regen.cli", *command],
-        cwd=tmp_path,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,
-    )
-    results = tmp_path / "out" / "results.csv"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and (not results.exists() or len(rows_of(results)) < 2):
-        time.sleep(0.01)
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait(timeout=30)
-    finished = rows_of(results)
-    assert 2 <= len(finished) < 8
-    done = cli(*command, "--resume", cwd=tmp_path)
-    assert done.returncode == 0, done.stderr
-    rows = rows_of(results)
-    assert len(rows) == 8 and len({row["task"] for row in rows}) == 8
-    assert rows[: len(finished)] == finished
-    assert f"{8 - len(finished)} tasks run" in done.stdout
+    killed_and_resumed({**SPEC, "set": {"sim.duration_s": 4.0}}, tmp_path, 2, 8)
 
 
 def test_a_front_design_of_a_vehicle_is_a_vehicle_file_whose_drive_gives_its_scores(
