@@ -47,6 +47,7 @@ from suspension_regen.blocks import (
 from suspension_regen.config import Config, default_config_path, load_params_file, resolve_values
 from suspension_regen.errors import ConfigError, DivergenceError
 from suspension_regen.metrics import BodyRide, MetricsAccumulator, flat_metrics
+from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.chain import (
     MECHANICAL_INPUT_J,
     corner_chain_step,
@@ -59,6 +60,7 @@ from suspension_regen.model.energy import (
     shared_bus_audit,
 )
 from suspension_regen.model.full_car import BodyParameters, FullCar
+from suspension_regen.model.full_car_chain import ADVANCE_PHASED, DIVERGED, run_full_car_steps
 from suspension_regen.model.kinds import (
     CORNERS,
     TRACK_WIDTH_RANGE_M,
@@ -402,15 +404,16 @@ class _FullCarRun:
         first = self.configs[0]
         self.dt = period_s(first)
         self.steps = step_count(first)
-        self.with_chain = [config.has_energy_chain for config in self.configs]
+        self.with_chain = np.array([config.has_energy_chain for config in self.configs])
         self.roads = [build_road(config) for config in self.configs]
-        self.samples = [np.array(road.step()) for road in self.roads]
+        self.samples = np.array([road.step() for road in self.roads])
+        self.upcoming = np.zeros_like(self.samples)
         self.plant = FullCar(
             vehicle.body,
             [quarter_car_parameters(config) for config in self.configs],
             [end_stops(config) for config in self.configs],
             self.dt,
-            np.array([sample[2] for sample in self.samples]),
+            self.samples[:, 2].copy(),
         )
         self.shared = build_rectifier_supercap(first) if vehicle.shared_bus else None
         self.chains = [
@@ -424,19 +427,72 @@ class _FullCarRun:
         self.accumulators = [MetricsAccumulator(config) for config in self.configs]
         self.ride = BodyRide(vehicle.body, float(first["sim.rate_hz"]))
         width = len(PLANT_COLUMNS) + len(ENERGY_COLUMNS)
-        self.tables = [np.zeros((BLOCK_STEPS, width)) for _ in CORNERS]
+        self.tables = np.zeros((len(CORNERS), BLOCK_STEPS, width))
         self.body_accel = np.zeros((BLOCK_STEPS, 3))
-        self.records = [np.zeros(4) for _ in CORNERS]
+        self.records = np.zeros((len(CORNERS), 4))
         self.harvest = np.zeros(OUTPUT_SLOTS)
         self.bus = np.zeros(8)
         self.forces = np.zeros(len(CORNERS))
+        self.works = np.zeros(len(CORNERS))
+        self.states = np.zeros((len(CORNERS), 9))
 
-    def step(self, index: int, step: int) -> None:
-        """One exchange step, into row ``index`` of the tables: the roads ahead, the corners
-        observed, each corner's chain, the shared bus, the plant advanced."""
-        upcoming = [np.array(road.step()) for road in self.roads]
-        heights = np.array([sample[2] for sample in self.samples])
-        states = self.plant.observe(heights)
+    def run_block(self, count: int, done: int) -> None:
+        """The block's ``count`` steps (the run's ``done`` to ``done + count``): in the compiled
+        loop while the plant is in its free phase, each other step here, with the plant's phased
+        advance."""
+        for road in self.roads:
+            road.reserve(count)
+        index = 0
+        while index < count:
+            if not self.plant.all_free():
+                self._observe_and_chains(index)
+                self._advance(index, done + index)
+                index += 1
+                continue
+            index, ended = self._compiled(index, count)
+            if ended == ADVANCE_PHASED:
+                self._advance(index, done + index)
+                index += 1
+            elif ended == DIVERGED:
+                self._raise_diverged(index, done + index)
+
+    def _compiled(self, start: int, stop: int) -> tuple[int, int]:
+        """Steps ``start`` to ``stop`` of the block in ``model.full_car_chain``'s loop."""
+        plant = self.plant
+        ended: tuple[int, int] = run_full_car_steps(
+            start,
+            stop,
+            self.samples,
+            self.upcoming,
+            tuple((road.state, road.kernel_arrays) for road in self.roads),
+            plant.state,
+            plant.held_force_n,
+            plant.free_arrays,
+            self.with_chain,
+            tuple(chain_arrays(*chain) for chain in self.chains),
+            self.shared is not None,
+            self._bus_arrays(),
+            self.states,
+            self.forces,
+            self.works,
+            self.harvest,
+            self.bus,
+            self.records,
+            self.tables,
+            self.body_accel,
+            self.dt,
+        )
+        return ended
+
+    def _bus_arrays(self) -> tuple[FloatArray, FloatArray]:
+        storage = self.shared if self.shared is not None else self.chains[0][2]
+        return storage.state, storage.kernel_params
+
+    def _observe_and_chains(self, index: int) -> None:
+        """The first part of a step, into row ``index`` of the tables: the roads ahead, the
+        corners observed, each corner's chain, the shared bus."""
+        self.upcoming[:] = [road.step() for road in self.roads]
+        self.states[:] = self.plant.observe(self.samples[:, 2].copy())
         self.body_accel[index] = self.plant.body_accel
         charge_c = square_a2s = 0.0
         for corner, (controller, linkage_generator, storage) in enumerate(self.chains):
@@ -446,7 +502,7 @@ class _FullCarRun:
                 continue
             blocks = (
                 chain_arrays(controller, linkage_generator, storage),
-                states[corner],
+                self.states[corner],
                 self.harvest,
             )
             if self.shared is None:
@@ -461,28 +517,34 @@ class _FullCarRun:
                 square_a2s += self.harvest[10]
         if self.shared is not None:
             bus = self.bus
-            rectifier_supercap_step(
-                self.shared.state, self.shared.kernel_params, charge_c, square_a2s, bus
-            )
+            rectifier_supercap_step(*self._bus_arrays(), charge_c, square_a2s, bus)
             for corner in range(len(CORNERS)):
                 if self.with_chain[corner]:
                     energy = self.tables[corner][index][len(PLANT_COLUMNS) :]
                     energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
+
+    def _advance(self, index: int, step: int) -> None:
+        """The rest of a step: the plant advanced (its phased advance where a phase changes) and
+        the corners' rows."""
         works = self.plant.advance(
-            heights, np.array([sample[2] for sample in upcoming]), self.forces
+            self.samples[:, 2].copy(), self.upcoming[:, 2].copy(), self.forces.copy()
         )
         for corner in range(len(CORNERS)):
             row = self.tables[corner][index]
             row[:4] = self.samples[corner]
-            row[4:13] = states[corner]
+            row[4:13] = self.states[corner]
             row[13], row[14] = self.forces[corner], works[corner]
             self.records[corner][MECHANICAL_INPUT_J] -= works[corner]
-            if not math.isfinite(float(np.sum(row))):
+        self._raise_diverged(index, step)
+        self.samples[:] = self.upcoming
+
+    def _raise_diverged(self, index: int, step: int) -> None:
+        for corner in range(len(CORNERS)):
+            if not math.isfinite(float(np.sum(self.tables[corner][index]))):
                 raise DivergenceError(
                     f"step {step}: the {CORNERS[corner]} corner's state is no"
                     " longer finite; the run diverged"
                 )
-        self.samples = upcoming
 
     def add_block(self, count: int) -> None:
         """The first ``count`` rows of the tables into each corner's metrics and the body's."""
@@ -548,8 +610,7 @@ def simulate_full_car(vehicle: Vehicle) -> VehicleResult:
     with compile_lock():
         while done < run.steps:
             count = min(BLOCK_STEPS, run.steps - done)
-            for index in range(count):
-                run.step(index, done + index)
+            run.run_block(count, done)
             run.add_block(count)
             done += count
     return VehicleResult({}, run.metrics())

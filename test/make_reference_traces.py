@@ -1,7 +1,10 @@
 """Write ``test/data/reference_traces.npz``: the traces of a fixed set of runs (every column, every
 tenth step of 2 s at 1 kHz) and the bench rig's Table 2 points, as the implementation that writes
 it computes them. ``test_reference_traces.py`` compares the current implementation with them, so
-a rewrite of a block (issue 12's compiled kernels) is checked column by column.
+a rewrite of a block (issue 12's compiled kernels) is checked column by column. And
+``test/data/full_car_reference.json``: every metric of a fixed set of full-car drives (smooth and
+rough roads, each mode's kind, a shared bus), which ``test/model/test_full_car_chain.py`` holds the
+full car's compiled loop to.
 
     .venv/bin/python test/make_reference_traces.py
 """
@@ -47,6 +50,22 @@ RUNS: dict[str, list[str]] = {
     ],
 }
 OUT = Path(__file__).parent / "data" / "reference_traces.npz"
+FULL_CAR_OUT = Path(__file__).parent / "data" / "full_car_reference.json"
+FULL_CAR_RUNS: dict[str, tuple[str, list[str]]] = {
+    "grade_b_40_default": ("per_corner", ["road_profile.grade=B", "road_profile.speed_kmh=40"]),
+    "grade_c_60_default": ("per_corner", ROUGH),
+    "grade_d_60_regen": (
+        "per_corner",
+        ["road_profile.grade=D", "road_profile.speed_kmh=60", "active_controller.mode=regen"],
+    ),
+    "grade_c_40_passive": (
+        "per_corner",
+        ["road_profile.grade=C", "road_profile.speed_kmh=40", "active_controller.mode=passive"],
+    ),
+    "grade_c_60_shared": ("shared", ROUGH),
+}
+"""Full-car drives of 3 s: each the shipped full car (``storage_bus`` as named), overridden."""
+FULL_CAR_DURATION_S = 3.0
 
 
 def traces() -> dict[str, np.ndarray]:
@@ -64,7 +83,34 @@ def traces() -> dict[str, np.ndarray]:
     return arrays
 
 
+def full_car_metrics(directory: Path) -> dict[str, dict[str, Any]]:
+    """Every metric of each of ``FULL_CAR_RUNS`` (its shared-bus car's file written in
+    ``directory``)."""
+    import yaml
+
+    from suspension_regen.vehicle import load_vehicle, simulate_vehicle
+
+    shipped = default_config_path("full_car.yaml")
+    document = yaml.safe_load(shipped.read_text())
+    document["vehicle"]["corner_config"] = str(default_config_path("default.yaml"))
+    document["vehicle"]["storage_bus"] = "shared"
+    shared = directory / "full_car_shared_bus.yaml"
+    shared.write_text(yaml.safe_dump(document))
+    files = {"per_corner": shipped, "shared": shared}
+    return {
+        name: simulate_vehicle(load_vehicle(files[bus], overrides, FULL_CAR_DURATION_S)).metrics
+        for name, (bus, overrides) in FULL_CAR_RUNS.items()
+    }
+
+
 if __name__ == "__main__":
+    import json
+    import tempfile
+
     arrays: dict[str, Any] = traces()  # savez's keyword arrays are typed as its options
     np.savez_compressed(OUT, **arrays)
     print(f"wrote {OUT} ({OUT.stat().st_size / 1e3:.0f} kB)")
+    with tempfile.TemporaryDirectory() as directory:
+        metrics = full_car_metrics(Path(directory))
+    FULL_CAR_OUT.write_text(json.dumps(metrics, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {FULL_CAR_OUT}")

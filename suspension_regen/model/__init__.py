@@ -13,6 +13,7 @@ __all__ = [
     "controller",
     "energy",
     "full_car",
+    "full_car_chain",
     "generator",
     "inverter",
     "iso8608",

@@ -27,8 +27,11 @@ wheels, every corner moves as that quarter car with a body of ``M / 4`` (the dec
 The plant is stepped as the quarter car is: the actuator forces held and the roads ramping over
 each exchange period, every phase (each tyre on or off the road, each travel free or against a
 stop) linear and integrated exactly through the matrix exponential, the moments a step changes
-phase located on the exact solution, and the stops' damping heat from Van Loan's integral. It is
-plain numpy (the expensive path, a change of phase, is a few matrix exponentials of order 27).
+phase located on the exact solution, and the stops' damping heat from Van Loan's integral. The
+free phase (every tyre on the road, every travel clear of its stops), where a step is one product
+with the period's propagator, is compiled (:func:`full_car_observe`,
+:func:`full_car_free_advance`), and ``model.full_car_chain`` runs it in one loop with the
+corners' chains; the phased path, a few matrix exponentials of order 27, is numpy.
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ import numpy as np
 from scipy.linalg import eigh, expm
 
 from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.compiled import kernel
 from suspension_regen.model.quarter_car import (
     CHORD_ACCEL_BOUND_MPS2,
     COMPRESSION_STOP,
@@ -74,6 +78,10 @@ SIZE = ONE + 1
 forces, and 1."""
 CORNER_OUTPUTS = 9
 """Per corner, the quarter car's observed state (``QuarterCarState``'s fields)."""
+FullCarArrays = tuple[FloatArray, ...]
+"""The plant's constants as its compiled free-phase steps read them (``FullCar.kernel_arrays``):
+the corner Jacobian, the static tyre loads, the tyre stiffnesses, the contact clearances, the
+free travel's bounds, the free phase's matrix and its propagator over one period."""
 
 
 @dataclass(frozen=True)
@@ -195,6 +203,7 @@ class FullCar:
         self._matrices: dict[tuple[tuple[bool, ...], tuple[int, ...]], FloatArray] = {}
         self._propagators: dict[tuple[tuple[bool, ...], tuple[int, ...], int], FloatArray] = {}
         self._heat: dict[tuple[tuple[bool, ...], tuple[int, ...], int], FloatArray] = {}
+        self._free_arrays: FullCarArrays | None = None
         self.contact = [True] * CORNER_COUNT
         self.zone = [FREE] * CORNER_COUNT
         self.held_force_n = np.zeros(CORNER_COUNT)
@@ -204,6 +213,32 @@ class FullCar:
         self.body_accel = np.zeros(BODY_DOF)
         self.state = np.zeros(2 * DOF)
         self.state[DOF:] = self.equilibrium_m(np.asarray(initial_road_heights_m, dtype=float))
+
+    @property
+    def free_arrays(self) -> FullCarArrays:
+        """The constants of the compiled free-phase steps (:data:`FullCarArrays`), made once."""
+        if self._free_arrays is None:
+            self._free_arrays = self._kernel_arrays()
+        return self._free_arrays
+
+    def _kernel_arrays(self) -> FullCarArrays:
+        everywhere = (True,) * CORNER_COUNT, (FREE,) * CORNER_COUNT
+        propagator, _ = self._propagator(*everywhere, self.period_s, 1)
+        return (
+            np.ascontiguousarray(self.jacobian),
+            self.static_load_n,
+            self.tire_stiffness,
+            self.clearance_n,
+            self.free_low,
+            self.free_high,
+            np.ascontiguousarray(self.phase_matrix(*everywhere)),
+            np.ascontiguousarray(propagator),
+        )
+
+    def all_free(self) -> bool:
+        """Whether every tyre is on the road and every travel clear of its stops: the phase the
+        compiled steps (``full_car_observe``, ``full_car_free_advance``) take."""
+        return all(self.contact) and all(zone == FREE for zone in self.zone)
 
     # The linear system of each phase -------------------------------------------------------
 
@@ -317,8 +352,15 @@ class FullCar:
 
     def observe(self, road_heights_m: FloatArray) -> FloatArray:
         """Each corner's state at the start of this step (4 x ``CORNER_OUTPUTS``, the fields of
-        ``QuarterCarState``), with this step's road heights; sets ``body_accel``."""
+        ``QuarterCarState``), with this step's road heights; sets ``body_accel``. In the free
+        phase, the compiled step's (:func:`full_car_observe`)."""
         heights = np.asarray(road_heights_m, dtype=float)
+        if self.all_free():
+            observed = np.zeros((CORNER_COUNT, CORNER_OUTPUTS))
+            full_car_observe(
+                self.state, self.held_force_n, self.free_arrays, heights, observed, self.body_accel
+            )
+            return observed
         z = self._augmented(heights, np.zeros(CORNER_COUNT), self.held_force_n)
         rates = self.phase_matrix(tuple(self.contact), tuple(self.zone)) @ z
         accel = rates[V : V + DOF]
@@ -338,22 +380,15 @@ class FullCar:
         out[:, 8] = np.where(self.contact, load, -self.static_load_n)
         return out
 
-    def _clear(self, z: FloatArray) -> bool:
-        """Whether every tyre pushes with margin and every travel is clear of its stops."""
-        travel = self.travel_m(z)
-        return bool(
-            np.all(self.tire_force_n(z) >= self.clearance_n)
-            and np.all(self.free_low < travel)
-            and np.all(travel < self.free_high)
-        )
-
     def advance(
         self,
         road_heights_m: FloatArray,
         next_road_heights_m: FloatArray,
         actuator_forces_n: FloatArray,
     ) -> FloatArray:
-        """Move the plant one period on: roads ramping to the next heights, forces held.
+        """Move the plant one period on: roads ramping to the next heights, forces held. A
+        period that stays in the free phase is the compiled step's
+        (:func:`full_car_free_advance`), any other the phased advance's.
 
         Returns:
             The work each corner's actuator force did on the plant in the step (J): its force
@@ -361,19 +396,23 @@ class FullCar:
         """
         heights = np.asarray(road_heights_m, dtype=float)
         forces = np.asarray(actuator_forces_n, dtype=float)
-        rates = (np.asarray(next_road_heights_m, dtype=float) - heights) / self.period_s
+        next_heights = np.asarray(next_road_heights_m, dtype=float)
+        works = np.zeros(CORNER_COUNT)
+        if self.all_free() and full_car_free_advance(
+            self.state,
+            self.held_force_n,
+            self.free_arrays,
+            heights,
+            next_heights,
+            forces,
+            self.period_s,
+            works,
+        ):
+            return works
+        rates = (next_heights - heights) / self.period_s
         z = self._augmented(heights, rates, forces)
         start_travel = self.travel_m(z)
-        free = all(self.contact) and all(zone == FREE for zone in self.zone)
-        end = None
-        if free and self._clear(z):
-            everywhere = (True,) * CORNER_COUNT, (FREE,) * CORNER_COUNT
-            propagator, _ = self._propagator(*everywhere, self.period_s, 1)
-            end = propagator @ z
-            if not self._clear(end):
-                end = None
-        if end is None:
-            end = self._advance_in_phases(z)
+        end = self._advance_in_phases(z)
         self.state = end[: 2 * DOF].copy()
         self.held_force_n = forces.copy()
         return np.asarray(forces * (self.travel_m(end) - start_travel), dtype=np.float64)
@@ -533,9 +572,108 @@ class FullCar:
         return high_s
 
 
+@kernel
+def _augmented_state(
+    state: FloatArray, heights: FloatArray, rates: FloatArray, forces: FloatArray
+) -> FloatArray:
+    z = np.zeros(SIZE)
+    z[: 2 * DOF] = state
+    z[H : H + CORNER_COUNT] = heights
+    z[HD : HD + CORNER_COUNT] = rates
+    z[F : F + CORNER_COUNT] = forces
+    z[ONE] = 1.0
+    return z
+
+
+@kernel
+def _travels(jacobian: FloatArray, z: FloatArray) -> FloatArray:
+    body_points: FloatArray = np.dot(jacobian, np.ascontiguousarray(z[X : X + BODY_DOF]))
+    return body_points - z[X + BODY_DOF : X + DOF]
+
+
+@kernel
+def _clear_of_phase_changes(arrays: FullCarArrays, z: FloatArray) -> bool:
+    """Whether every tyre pushes with margin and every travel is clear of its stops (by the
+    chord a step's curvature may take), so that the free phase holds there."""
+    static_load, tire_stiffness, clearance = arrays[1], arrays[2], arrays[3]
+    free_low, free_high = arrays[4], arrays[5]
+    travel = _travels(arrays[0], z)
+    for i in range(CORNER_COUNT):
+        force = static_load[i] + tire_stiffness[i] * (z[H + i] - z[X + BODY_DOF + i])
+        if not (force >= clearance[i] and free_low[i] < travel[i] and travel[i] < free_high[i]):
+            return False
+    return True
+
+
+@kernel
+def full_car_observe(
+    state: FloatArray,
+    held_force_n: FloatArray,
+    arrays: FullCarArrays,
+    heights: FloatArray,
+    out: FloatArray,
+    body_accel: FloatArray,
+) -> None:
+    """``FullCar.observe`` in the free phase (every tyre on the road, every travel free): each
+    corner's state into the rows of ``out``, the body's accelerations into ``body_accel``."""
+    jacobian, tire_stiffness = arrays[0], arrays[2]
+    z = _augmented_state(state, heights, np.zeros(CORNER_COUNT), held_force_n)
+    rates = np.dot(arrays[6], z)
+    accel = np.ascontiguousarray(rates[V : V + DOF])
+    body_accel[:] = accel[:BODY_DOF]
+    velocities = np.ascontiguousarray(z[V : V + DOF])
+    positions = np.ascontiguousarray(z[X : X + DOF])
+    body_velocity = np.dot(jacobian, np.ascontiguousarray(velocities[:BODY_DOF]))
+    body_position = np.dot(jacobian, np.ascontiguousarray(positions[:BODY_DOF]))
+    body_acceleration = np.dot(jacobian, np.ascontiguousarray(accel[:BODY_DOF]))
+    for i in range(CORNER_COUNT):
+        wheel = positions[BODY_DOF + i]
+        out[i, 0] = body_velocity[i]
+        out[i, 1] = velocities[BODY_DOF + i]
+        out[i, 2] = body_position[i]
+        out[i, 3] = wheel
+        out[i, 4] = body_acceleration[i]
+        out[i, 5] = accel[BODY_DOF + i]
+        out[i, 6] = body_position[i] - wheel
+        out[i, 7] = wheel - heights[i]
+        out[i, 8] = -tire_stiffness[i] * (wheel - heights[i])
+
+
+@kernel
+def full_car_free_advance(
+    state: FloatArray,
+    held_force_n: FloatArray,
+    arrays: FullCarArrays,
+    heights: FloatArray,
+    next_heights: FloatArray,
+    forces: FloatArray,
+    period_s: float,
+    works: FloatArray,
+) -> bool:
+    """``FullCar.advance`` where the whole period stays in the free phase: the state, the held
+    forces and each actuator's work (``works``) updated, and ``True``; ``False``, and nothing
+    changed, where the start or the end of the period is not clear of a change of phase (the
+    phased advance, ``FullCar.advance``, then takes the step)."""
+    rates = (next_heights - heights) / period_s
+    z = _augmented_state(state, heights, rates, forces)
+    if not _clear_of_phase_changes(arrays, z):
+        return False
+    end = np.dot(arrays[7], z)
+    if not _clear_of_phase_changes(arrays, end):
+        return False
+    start_travel = _travels(arrays[0], z)
+    end_travel = _travels(arrays[0], end)
+    state[:] = end[: 2 * DOF]
+    held_force_n[:] = forces
+    works[:] = forces * (end_travel - start_travel)
+    return True
+
+
 __all__ = [
     "BodyParameters",
     "FullCar",
+    "full_car_free_advance",
+    "full_car_observe",
     "mass_and_stiffness",
     "natural_modes",
 ]

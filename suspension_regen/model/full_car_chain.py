@@ -1,0 +1,127 @@
+"""The full car's blocks composed in a compiled loop, in the graph's exchange order, as
+``model.chain`` composes one corner's.
+
+Each step: the four roads' samples one step ahead, the plant's corners observed, each corner's
+energy chain (``chain.corner_chain_step``; on a shared bus ``chain.corner_linkage_step`` and one
+bus for the four), and the plant advanced under the four forces. The loop takes the steps the
+plant spends in its free phase (every tyre on the road, every travel clear of its stops:
+``full_car.full_car_observe`` and ``full_car.full_car_free_advance``). A step whose period
+would leave that phase is handed back at its advance: the plant's exact phased advance
+(``FullCar.advance``, each phase's own solution, the events located inside the step) takes it,
+and the steps that follow it out of the free phase, in Python.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from suspension_regen.model.arrays import FloatArray
+from suspension_regen.model.chain import (
+    ENERGY_WIDTH,
+    MECHANICAL_INPUT_J,
+    PLANT_WIDTH,
+    corner_chain_step,
+    corner_linkage_step,
+)
+from suspension_regen.model.compiled import kernel
+from suspension_regen.model.full_car import (
+    CORNER_COUNT,
+    FullCarArrays,
+    full_car_free_advance,
+    full_car_observe,
+)
+from suspension_regen.model.rectifier_supercap import rectifier_supercap_step
+from suspension_regen.model.road import road_step
+
+RAN, ADVANCE_PHASED, DIVERGED = range(3)
+"""How :func:`run_full_car_steps` ended: every step taken; the plant's advance of the step it
+returned at is the phased one's (everything before it in that step is done); that step's state
+is no longer finite."""
+
+
+@kernel
+def run_full_car_steps(
+    start: int,
+    stop: int,
+    samples: FloatArray,
+    upcoming: FloatArray,
+    roads: tuple,  # type: ignore[type-arg]
+    plant_state: FloatArray,
+    held_force_n: FloatArray,
+    plant_arrays: FullCarArrays,
+    with_chain: NDArray[np.bool_],
+    chains: tuple,  # type: ignore[type-arg]
+    shared: bool,
+    shared_bus: tuple[FloatArray, FloatArray],
+    states: FloatArray,
+    forces: FloatArray,
+    works: FloatArray,
+    harvest: FloatArray,
+    bus: FloatArray,
+    records: FloatArray,
+    tables: FloatArray,
+    body_accel: FloatArray,
+    period: float,
+) -> tuple[int, int]:
+    """Steps ``start`` to ``stop`` of a block (rows of ``tables``, each corner's, and of
+    ``body_accel``) from the roads' ``samples``, the plant in its free phase; returns where it
+    ended and how (:data:`RAN`, :data:`ADVANCE_PHASED`, :data:`DIVERGED`). Handed back at a
+    phased advance, that step's ``upcoming`` samples, corner ``states`` and ``forces`` are as the
+    advance needs them."""
+    heights = np.zeros(CORNER_COUNT)
+    next_heights = np.zeros(CORNER_COUNT)
+    for index in range(start, stop):
+        for corner in range(CORNER_COUNT):
+            road_step(roads[corner][0], roads[corner][1], upcoming[corner])
+            heights[corner] = samples[corner, 2]
+            next_heights[corner] = upcoming[corner, 2]
+        full_car_observe(
+            plant_state, held_force_n, plant_arrays, heights, states, body_accel[index]
+        )
+        charge_c = square_a2s = 0.0
+        for corner in range(CORNER_COUNT):
+            forces[corner] = 0.0
+            if not with_chain[corner]:
+                continue
+            energy = tables[corner, index, PLANT_WIDTH:]
+            if shared:
+                forces[corner] = corner_linkage_step(
+                    chains[corner], states[corner], harvest, energy, period, records[corner]
+                )
+                charge_c += harvest[9]
+                square_a2s += harvest[10]
+            else:
+                forces[corner] = corner_chain_step(
+                    chains[corner], states[corner], harvest, bus, energy, period, records[corner]
+                )
+        if shared:
+            rectifier_supercap_step(shared_bus[0], shared_bus[1], charge_c, square_a2s, bus)
+            for corner in range(CORNER_COUNT):
+                if with_chain[corner]:
+                    row = tables[corner, index]
+                    row[PLANT_WIDTH + 17] = bus[0]
+                    row[PLANT_WIDTH + 18] = bus[1]
+                    row[PLANT_WIDTH + 19] = bus[2]
+        if not full_car_free_advance(
+            plant_state, held_force_n, plant_arrays, heights, next_heights, forces, period, works
+        ):
+            return index, ADVANCE_PHASED
+        for corner in range(CORNER_COUNT):
+            row = tables[corner, index]
+            row[:4] = samples[corner]
+            row[4:13] = states[corner]
+            row[13], row[14] = forces[corner], works[corner]
+            records[corner, MECHANICAL_INPUT_J] -= works[corner]
+            total = 0.0
+            for column in range(PLANT_WIDTH + ENERGY_WIDTH):
+                total += row[column]
+            if not math.isfinite(total):
+                return index, DIVERGED
+        samples[:] = upcoming
+    return stop, RAN
+
+
+__all__ = ["ADVANCE_PHASED", "DIVERGED", "RAN", "run_full_car_steps"]
