@@ -47,11 +47,8 @@ from suspension_regen.blocks import (
 from suspension_regen.config import Config, default_config_path, load_params_file, resolve_values
 from suspension_regen.errors import ConfigError, DivergenceError
 from suspension_regen.metrics import BodyRide, MetricsAccumulator, flat_metrics
-from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.chain import (
     MECHANICAL_INPUT_J,
-    corner_chain_step,
-    corner_linkage_step,
 )
 from suspension_regen.model.energy import audit as energy_audit
 from suspension_regen.model.energy import (
@@ -60,14 +57,13 @@ from suspension_regen.model.energy import (
     shared_bus_audit,
 )
 from suspension_regen.model.full_car import BodyParameters, FullCar
-from suspension_regen.model.full_car_chain import ADVANCE_PHASED, DIVERGED, run_full_car_steps
+from suspension_regen.model.full_car_chain import DIVERGED, run_full_car_steps
 from suspension_regen.model.kinds import (
     CORNERS,
     TRACK_WIDTH_RANGE_M,
     WHEELBASE_RANGE_M,
 )
 from suspension_regen.model.linkage_generator import OUTPUT_SLOTS
-from suspension_regen.model.rectifier_supercap import rectifier_supercap_step
 from suspension_regen.simulation import BLOCK_STEPS, RunResult, simulate
 from suspension_regen.trace_columns import ENERGY_COLUMNS, PLANT_COLUMNS, trace_columns
 
@@ -437,41 +433,29 @@ class _FullCarRun:
         self.states = np.zeros((len(CORNERS), 9))
 
     def run_block(self, count: int, done: int) -> None:
-        """The block's ``count`` steps (the run's ``done`` to ``done + count``): in the compiled
-        loop while the plant is in its free phase, each other step here, with the plant's phased
-        advance."""
+        """The block's ``count`` steps (the run's ``done`` to ``done + count``) in
+        ``model.full_car_chain``'s compiled loop."""
         for road in self.roads:
             road.reserve(count)
-        index = 0
-        while index < count:
-            if not self.plant.all_free():
-                self._observe_and_chains(index)
-                self._advance(index, done + index)
-                index += 1
-                continue
-            index, ended = self._compiled(index, count)
-            if ended == ADVANCE_PHASED:
-                self._advance(index, done + index)
-                index += 1
-            elif ended == DIVERGED:
-                self._raise_diverged(index, done + index)
-
-    def _compiled(self, start: int, stop: int) -> tuple[int, int]:
-        """Steps ``start`` to ``stop`` of the block in ``model.full_car_chain``'s loop."""
         plant = self.plant
-        ended: tuple[int, int] = run_full_car_steps(
-            start,
-            stop,
+        storage = self.shared if self.shared is not None else self.chains[0][2]
+        index, ended = run_full_car_steps(
+            0,
+            count,
             self.samples,
             self.upcoming,
             tuple((road.state, road.kernel_arrays) for road in self.roads),
             plant.state,
             plant.held_force_n,
-            plant.free_arrays,
+            plant.contact,
+            plant.zone,
+            plant.tallies,
+            plant.arrays,
+            plant.caches,
             self.with_chain,
             tuple(chain_arrays(*chain) for chain in self.chains),
             self.shared is not None,
-            self._bus_arrays(),
+            (storage.state, storage.kernel_params),
             self.states,
             self.forces,
             self.works,
@@ -482,69 +466,16 @@ class _FullCarRun:
             self.body_accel,
             self.dt,
         )
-        return ended
-
-    def _bus_arrays(self) -> tuple[FloatArray, FloatArray]:
-        storage = self.shared if self.shared is not None else self.chains[0][2]
-        return storage.state, storage.kernel_params
-
-    def _observe_and_chains(self, index: int) -> None:
-        """The first part of a step, into row ``index`` of the tables: the roads ahead, the
-        corners observed, each corner's chain, the shared bus."""
-        self.upcoming[:] = [road.step() for road in self.roads]
-        self.states[:] = self.plant.observe(self.samples[:, 2].copy())
-        self.body_accel[index] = self.plant.body_accel
-        charge_c = square_a2s = 0.0
-        for corner, (controller, linkage_generator, storage) in enumerate(self.chains):
-            energy = self.tables[corner][index][len(PLANT_COLUMNS) :]
-            self.forces[corner] = 0.0
-            if not self.with_chain[corner]:
-                continue
-            blocks = (
-                chain_arrays(controller, linkage_generator, storage),
-                self.states[corner],
-                self.harvest,
+        if ended == DIVERGED:
+            corner = next(
+                corner
+                for corner in range(len(CORNERS))
+                if not math.isfinite(float(np.sum(self.tables[corner][index])))
             )
-            if self.shared is None:
-                self.forces[corner] = corner_chain_step(
-                    *blocks, self.bus, energy, self.dt, self.records[corner]
-                )
-            else:
-                self.forces[corner] = corner_linkage_step(
-                    *blocks, energy, self.dt, self.records[corner]
-                )
-                charge_c += self.harvest[9]
-                square_a2s += self.harvest[10]
-        if self.shared is not None:
-            bus = self.bus
-            rectifier_supercap_step(*self._bus_arrays(), charge_c, square_a2s, bus)
-            for corner in range(len(CORNERS)):
-                if self.with_chain[corner]:
-                    energy = self.tables[corner][index][len(PLANT_COLUMNS) :]
-                    energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
-
-    def _advance(self, index: int, step: int) -> None:
-        """The rest of a step: the plant advanced (its phased advance where a phase changes) and
-        the corners' rows."""
-        works = self.plant.advance(
-            self.samples[:, 2].copy(), self.upcoming[:, 2].copy(), self.forces.copy()
-        )
-        for corner in range(len(CORNERS)):
-            row = self.tables[corner][index]
-            row[:4] = self.samples[corner]
-            row[4:13] = self.states[corner]
-            row[13], row[14] = self.forces[corner], works[corner]
-            self.records[corner][MECHANICAL_INPUT_J] -= works[corner]
-        self._raise_diverged(index, step)
-        self.samples[:] = self.upcoming
-
-    def _raise_diverged(self, index: int, step: int) -> None:
-        for corner in range(len(CORNERS)):
-            if not math.isfinite(float(np.sum(self.tables[corner][index]))):
-                raise DivergenceError(
-                    f"step {step}: the {CORNERS[corner]} corner's state is no"
-                    " longer finite; the run diverged"
-                )
+            raise DivergenceError(
+                f"step {done + index}: the {CORNERS[corner]} corner's state is no longer"
+                " finite; the run diverged"
+            )
 
     def add_block(self, count: int) -> None:
         """The first ``count`` rows of the tables into each corner's metrics and the body's."""

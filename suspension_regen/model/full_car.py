@@ -27,23 +27,28 @@ wheels, every corner moves as that quarter car with a body of ``M / 4`` (the dec
 The plant is stepped as the quarter car is: the actuator forces held and the roads ramping over
 each exchange period, every phase (each tyre on or off the road, each travel free or against a
 stop) linear and integrated exactly through the matrix exponential, the moments a step changes
-phase located on the exact solution, and the stops' damping heat from Van Loan's integral. The
-free phase (every tyre on the road, every travel clear of its stops), where a step is one product
-with the period's propagator, is compiled (:func:`full_car_observe`,
-:func:`full_car_free_advance`), and ``model.full_car_chain`` runs it in one loop with the
-corners' chains; the phased path, a few matrix exponentials of order 27, is numpy.
+phase located on the exact solution, and the stops' damping heat from Van Loan's integral. Both
+paths are compiled (:func:`full_car_observe`, :func:`full_car_advance`): the free phase (every
+tyre on the road, every travel clear of its stops), where a step is one product with the
+period's cached propagator, and the phased one, which builds each phase's propagator of order
+27 by a scaled and squared Pade approximant and caches it by phase code. ``model.full_car_chain``
+runs them in one loop with the corners' chains, and the ``full_car`` node calls the same steps.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
-from scipy.linalg import eigh, expm
+from numpy.typing import NDArray
+from scipy.linalg import eigh
 
 from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.compiled import kernel
+from suspension_regen.model.matrix_exponential import expm
+from suspension_regen.model.matrix_exponential import product as _product
 from suspension_regen.model.quarter_car import (
     CHORD_ACCEL_BOUND_MPS2,
     COMPRESSION_STOP,
@@ -78,10 +83,10 @@ SIZE = ONE + 1
 forces, and 1."""
 CORNER_OUTPUTS = 9
 """Per corner, the quarter car's observed state (``QuarterCarState``'s fields)."""
-FullCarArrays = tuple[FloatArray, ...]
-"""The plant's constants as its compiled free-phase steps read them (``FullCar.kernel_arrays``):
-the corner Jacobian, the static tyre loads, the tyre stiffnesses, the contact clearances, the
-free travel's bounds, the free phase's matrix and its propagator over one period."""
+FullCarArrays = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+"""The plant's constants as its compiled steps read them (``FullCar.arrays``): the corner
+Jacobian (4 x 3), the corner table (``CORNER_COLUMNS``), the body's inverse mass and inertias,
+and the exchange period (one element)."""
 
 
 @dataclass(frozen=True)
@@ -163,10 +168,14 @@ class FullCar:
 
     Each corner reports what a quarter car reports (``observe``), with its body point in place of
     the quarter car's body, so each corner's energy chain and controller step as on a quarter car.
+    Its steps are compiled (:func:`full_car_observe`, :func:`full_car_advance`); this class holds
+    their state, constants and caches.
 
     Attributes:
         air_time_s, end_stop_time_s, end_stop_j: per corner, as ``QuarterCar``'s.
         body_accel: ``[z'', theta'', phi'']`` observed at the start of this step.
+        contact, zone: each corner's phase (its tyre on the road; its travel ``FREE`` or on a
+            stop).
     """
 
     def __init__(
@@ -181,204 +190,89 @@ class FullCar:
         self.corners = corners
         self.stops = stops
         self.period_s = period_s
-        self.jacobian = body.corner_jacobian()
-        self.inverse_body_mass = np.array(
+        self.jacobian = np.ascontiguousarray(body.corner_jacobian())
+        shares = body.static_share_kg
+        table = np.zeros((CORNER_COUNT, CORNER_COLUMNS))
+        chord = CHORD_ACCEL_BOUND_MPS2 * period_s * period_s / 8.0
+        for i, (corner, stop) in enumerate(zip(corners, stops, strict=True)):
+            static_load = (shares[i] + corner.wheel_mass_kg) * GRAVITY_MPS2
+            table[i, C_SPRING] = corner.spring_stiffness_n_per_m
+            table[i, C_DAMPING] = corner.damping_n_s_per_m
+            table[i, C_WHEEL_MASS] = corner.wheel_mass_kg
+            table[i, C_TIRE] = corner.tire_stiffness_n_per_m
+            table[i, C_STATIC_LOAD] = static_load
+            table[i, C_CLEARANCE] = max(
+                CONTACT_CLEARANCE * static_load, corner.tire_stiffness_n_per_m * chord
+            )
+            table[i, C_FREE_LOW] = -np.inf if stop is None else stop.compression_travel_m + chord
+            table[i, C_FREE_HIGH] = np.inf if stop is None else stop.extension_travel_m - chord
+            if stop is not None:
+                table[i, C_HAS_STOP] = 1.0
+                table[i, C_STOP_STIFFNESS] = stop.stiffness_n_per_m
+                table[i, C_STOP_DAMPING] = stop.damping_n_s_per_m
+                table[i, C_COMPRESSION] = stop.compression_travel_m
+                table[i, C_EXTENSION] = stop.extension_travel_m
+        inverse_body_mass = np.array(
             [1.0 / body.mass_kg, 1.0 / body.pitch_inertia_kg_m2, 1.0 / body.roll_inertia_kg_m2]
         )
-        shares = body.static_share_kg
-        self.static_load_n = np.array(
-            [(shares[i] + corner.wheel_mass_kg) * GRAVITY_MPS2 for i, corner in enumerate(corners)]
+        self.arrays: FullCarArrays = (
+            self.jacobian,
+            table,
+            inverse_body_mass,
+            np.array([period_s]),
         )
-        self.tire_stiffness = np.array([corner.tire_stiffness_n_per_m for corner in corners])
-        chord = CHORD_ACCEL_BOUND_MPS2 * period_s * period_s / 8.0
-        self.clearance_n = np.maximum(
-            CONTACT_CLEARANCE * self.static_load_n, self.tire_stiffness * chord
-        )
-        self.free_low = np.array(
-            [-np.inf if stop is None else stop.compression_travel_m + chord for stop in stops]
-        )
-        self.free_high = np.array(
-            [np.inf if stop is None else stop.extension_travel_m - chord for stop in stops]
-        )
-        self._matrices: dict[tuple[tuple[bool, ...], tuple[int, ...]], FloatArray] = {}
-        self._propagators: dict[tuple[tuple[bool, ...], tuple[int, ...], int], FloatArray] = {}
-        self._heat: dict[tuple[tuple[bool, ...], tuple[int, ...], int], FloatArray] = {}
-        self._free_arrays: FullCarArrays | None = None
-        self.contact = [True] * CORNER_COUNT
-        self.zone = [FREE] * CORNER_COUNT
+        self.caches = _phase_caches()
+        self.contact = np.ones(CORNER_COUNT, dtype=np.bool_)
+        self.zone = np.full(CORNER_COUNT, FREE, dtype=np.int64)
         self.held_force_n = np.zeros(CORNER_COUNT)
-        self.air_time_s = np.zeros(CORNER_COUNT)
-        self.end_stop_time_s = np.zeros(CORNER_COUNT)
-        self.end_stop_j = np.zeros(CORNER_COUNT)
+        self.tallies: FloatArray = np.zeros((3, CORNER_COUNT))
+        """Per corner: the air time, the time on a stop and the stops' energy."""
         self.body_accel = np.zeros(BODY_DOF)
         self.state = np.zeros(2 * DOF)
         self.state[DOF:] = self.equilibrium_m(np.asarray(initial_road_heights_m, dtype=float))
 
     @property
-    def free_arrays(self) -> FullCarArrays:
-        """The constants of the compiled free-phase steps (:data:`FullCarArrays`), made once."""
-        if self._free_arrays is None:
-            self._free_arrays = self._kernel_arrays()
-        return self._free_arrays
+    def air_time_s(self) -> FloatArray:
+        """Each tyre's time off the road (s)."""
+        row: FloatArray = self.tallies[0]
+        return row
 
-    def _kernel_arrays(self) -> FullCarArrays:
-        everywhere = (True,) * CORNER_COUNT, (FREE,) * CORNER_COUNT
-        propagator, _ = self._propagator(*everywhere, self.period_s, 1)
-        return (
-            np.ascontiguousarray(self.jacobian),
-            self.static_load_n,
-            self.tire_stiffness,
-            self.clearance_n,
-            self.free_low,
-            self.free_high,
-            np.ascontiguousarray(self.phase_matrix(*everywhere)),
-            np.ascontiguousarray(propagator),
-        )
+    @property
+    def end_stop_time_s(self) -> FloatArray:
+        """Each travel's time on a stop (s)."""
+        row: FloatArray = self.tallies[1]
+        return row
 
-    def all_free(self) -> bool:
-        """Whether every tyre is on the road and every travel clear of its stops: the phase the
-        compiled steps (``full_car_observe``, ``full_car_free_advance``) take."""
-        return all(self.contact) and all(zone == FREE for zone in self.zone)
-
-    # The linear system of each phase -------------------------------------------------------
+    @property
+    def end_stop_j(self) -> FloatArray:
+        """The energy each corner's stops took (J): their damping's heat and the elastic energy
+        they hold at the end."""
+        row: FloatArray = self.tallies[2]
+        return row
 
     def equilibrium_m(self, road_heights_m: FloatArray) -> FloatArray:
         """Positions at rest on these road heights with no actuator force (``K x = K_t h``)."""
         _, stiffness = mass_and_stiffness(self.body, self.corners)
         load = np.zeros(DOF)
-        load[BODY_DOF:] = self.tire_stiffness * road_heights_m
+        load[BODY_DOF:] = self.arrays[1][:, C_TIRE] * road_heights_m
         return np.asarray(np.linalg.solve(stiffness, load), dtype=np.float64)
-
-    def _strut_row(self, i: int, zone: int) -> FloatArray:
-        """``S_i`` (the strut's force up on the body at corner ``i``) as a row on ``z``."""
-        corner = self.corners[i]
-        row = np.zeros(SIZE)
-        ks, cs = corner.spring_stiffness_n_per_m, corner.damping_n_s_per_m
-        stop = self.stops[i]
-        constant = 0.0
-        if zone != FREE and stop is not None:
-            ks += stop.stiffness_n_per_m
-            cs += stop.damping_n_s_per_m
-            constant = stop.stiffness_n_per_m * stop.edge_m(zone)
-        row[X : X + BODY_DOF] = -ks * self.jacobian[i]
-        row[X + BODY_DOF + i] = ks
-        row[V : V + BODY_DOF] = -cs * self.jacobian[i]
-        row[V + BODY_DOF + i] = cs
-        row[F + i] = 1.0
-        row[ONE] = constant
-        return row
-
-    def phase_matrix(self, contact: tuple[bool, ...], zone: tuple[int, ...]) -> FloatArray:
-        """``z' = M z`` in one phase (each tyre on or off, each travel free or on a stop)."""
-        key = (contact, zone)
-        matrix = self._matrices.get(key)
-        if matrix is not None:
-            return matrix
-        matrix = np.zeros((SIZE, SIZE))
-        matrix[X : X + DOF, V : V + DOF] = np.eye(DOF)
-        matrix[H : H + CORNER_COUNT, HD : HD + CORNER_COUNT] = np.eye(CORNER_COUNT)
-        for i in range(CORNER_COUNT):
-            strut = self._strut_row(i, zone[i])
-            matrix[V : V + BODY_DOF] += np.outer(self.inverse_body_mass * self.jacobian[i], strut)
-            tire = np.zeros(SIZE)
-            if contact[i]:
-                tire[H + i] = self.tire_stiffness[i]
-                tire[X + BODY_DOF + i] = -self.tire_stiffness[i]
-            else:
-                tire[ONE] = -self.static_load_n[i]
-            matrix[V + BODY_DOF + i] = (tire - strut) / self.corners[i].wheel_mass_kg
-        self._matrices[key] = matrix
-        return matrix
-
-    def _rate_row(self, i: int) -> FloatArray:
-        """The travel rate ``p_i'`` as a row on ``z``."""
-        row = np.zeros(SIZE)
-        row[V : V + BODY_DOF] = self.jacobian[i]
-        row[V + BODY_DOF + i] = -1.0
-        return row
-
-    def _propagator(
-        self, contact: tuple[bool, ...], zone: tuple[int, ...], duration_s: float, cached: int
-    ) -> tuple[FloatArray, FloatArray]:
-        """``exp(M t)`` and, per corner on a stop, Van Loan's ``G_i`` (``z0' G_i z0`` is the heat
-        its damping makes over ``t``); ``cached`` names a duration worth keeping (0: none, 1: the
-        whole period, 2: a sample interval of it)."""
-        key = (contact, zone, cached)
-        if cached and key in self._propagators:
-            return self._propagators[key], self._heat[key]
-        matrix = self.phase_matrix(contact, zone)
-        propagator = expm(matrix * duration_s)
-        heat = np.zeros((CORNER_COUNT, SIZE, SIZE))
-        for i in range(CORNER_COUNT):
-            stop = self.stops[i]
-            if zone[i] == FREE or stop is None:
-                continue
-            rate = self._rate_row(i)
-            weight = stop.damping_n_s_per_m * np.outer(rate, rate)
-            block = np.zeros((2 * SIZE, 2 * SIZE))
-            block[:SIZE, :SIZE] = -matrix.T
-            block[:SIZE, SIZE:] = weight
-            block[SIZE:, SIZE:] = matrix
-            exponential = expm(block * duration_s)
-            heat[i] = propagator.T @ exponential[:SIZE, SIZE:]
-        if cached:
-            self._propagators[key], self._heat[key] = propagator, heat
-        return propagator, heat
-
-    # Stepping ------------------------------------------------------------------------------
-
-    def _augmented(self, heights: FloatArray, rates: FloatArray, forces: FloatArray) -> FloatArray:
-        z = np.zeros(SIZE)
-        z[: 2 * DOF] = self.state
-        z[H : H + CORNER_COUNT] = heights
-        z[HD : HD + CORNER_COUNT] = rates
-        z[F : F + CORNER_COUNT] = forces
-        z[ONE] = 1.0
-        return z
-
-    def travel_m(self, z: FloatArray) -> FloatArray:
-        """The suspension travels ``p_i`` of an augmented state."""
-        return np.asarray(
-            self.jacobian @ z[X : X + BODY_DOF] - z[X + BODY_DOF : X + DOF], dtype=np.float64
-        )
-
-    def tire_force_n(self, z: FloatArray) -> FloatArray:
-        """``F_s,i + k_t,i (h_i - z_wi)``: the contact force each tyre would carry."""
-        return np.asarray(
-            self.static_load_n
-            + self.tire_stiffness * (z[H : H + CORNER_COUNT] - z[X + BODY_DOF : X + DOF]),
-            dtype=np.float64,
-        )
 
     def observe(self, road_heights_m: FloatArray) -> FloatArray:
         """Each corner's state at the start of this step (4 x ``CORNER_OUTPUTS``, the fields of
-        ``QuarterCarState``), with this step's road heights; sets ``body_accel``. In the free
-        phase, the compiled step's (:func:`full_car_observe`)."""
-        heights = np.asarray(road_heights_m, dtype=float)
-        if self.all_free():
-            observed = np.zeros((CORNER_COUNT, CORNER_OUTPUTS))
-            full_car_observe(
-                self.state, self.held_force_n, self.free_arrays, heights, observed, self.body_accel
-            )
-            return observed
-        z = self._augmented(heights, np.zeros(CORNER_COUNT), self.held_force_n)
-        rates = self.phase_matrix(tuple(self.contact), tuple(self.zone)) @ z
-        accel = rates[V : V + DOF]
-        self.body_accel = accel[:BODY_DOF].copy()
-        out = np.zeros((CORNER_COUNT, CORNER_OUTPUTS))
-        velocities, positions = z[V : V + DOF], z[X : X + DOF]
-        wheel = positions[BODY_DOF:]
-        out[:, 0] = self.jacobian @ velocities[:BODY_DOF]
-        out[:, 1] = velocities[BODY_DOF:]
-        out[:, 2] = self.jacobian @ positions[:BODY_DOF]
-        out[:, 3] = wheel
-        out[:, 4] = self.jacobian @ accel[:BODY_DOF]
-        out[:, 5] = accel[BODY_DOF:]
-        out[:, 6] = out[:, 2] - wheel
-        out[:, 7] = wheel - heights
-        load = -self.tire_stiffness * (wheel - heights)
-        out[:, 8] = np.where(self.contact, load, -self.static_load_n)
-        return out
+        ``QuarterCarState``), with this step's road heights; sets ``body_accel``."""
+        observed = np.zeros((CORNER_COUNT, CORNER_OUTPUTS))
+        full_car_observe(
+            self.state,
+            self.held_force_n,
+            self.contact,
+            self.zone,
+            self.arrays,
+            self.caches,
+            np.ascontiguousarray(road_heights_m, dtype=np.float64),
+            observed,
+            self.body_accel,
+        )
+        return observed
 
     def advance(
         self,
@@ -386,190 +280,212 @@ class FullCar:
         next_road_heights_m: FloatArray,
         actuator_forces_n: FloatArray,
     ) -> FloatArray:
-        """Move the plant one period on: roads ramping to the next heights, forces held. A
-        period that stays in the free phase is the compiled step's
-        (:func:`full_car_free_advance`), any other the phased advance's.
+        """Move the plant one period on: roads ramping to the next heights, forces held.
 
         Returns:
             The work each corner's actuator force did on the plant in the step (J): its force
             times the change of its travel.
         """
-        heights = np.asarray(road_heights_m, dtype=float)
-        forces = np.asarray(actuator_forces_n, dtype=float)
-        next_heights = np.asarray(next_road_heights_m, dtype=float)
         works = np.zeros(CORNER_COUNT)
-        if self.all_free() and full_car_free_advance(
+        full_car_advance(
             self.state,
             self.held_force_n,
-            self.free_arrays,
-            heights,
-            next_heights,
-            forces,
-            self.period_s,
+            self.contact,
+            self.zone,
+            self.tallies,
+            self.arrays,
+            self.caches,
+            np.ascontiguousarray(road_heights_m, dtype=np.float64),
+            np.ascontiguousarray(next_road_heights_m, dtype=np.float64),
+            np.ascontiguousarray(actuator_forces_n, dtype=np.float64),
             works,
-        ):
-            return works
-        rates = (next_heights - heights) / self.period_s
-        z = self._augmented(heights, rates, forces)
-        start_travel = self.travel_m(z)
-        end = self._advance_in_phases(z)
-        self.state = end[: 2 * DOF].copy()
-        self.held_force_n = forces.copy()
-        return np.asarray(forces * (self.travel_m(end) - start_travel), dtype=np.float64)
+        )
+        return works
 
-    def _potential_j(self, i: int, travel_m: float) -> float:
-        stop = self.stops[i]
-        return 0.0 if stop is None else stop.potential_j(travel_m)
 
-    def _advance_in_phases(self, z: FloatArray) -> FloatArray:
-        """One step near or across a change of phase of any corner: each phase's exact solution,
-        switched at every lift-off, touchdown, and arrival at or departure from a stop."""
-        start = [self._potential_j(i, p) for i, p in enumerate(self.travel_m(z))]
-        contact, zone = self._phase_at(z, tuple(self.contact), tuple(self.zone))
-        elapsed = 0.0
-        heat = np.zeros(CORNER_COUNT)
-        for changes in range(MAX_PHASE_CHANGES + 1):
-            remaining = self.period_s - elapsed
-            whole = elapsed == 0.0
-            propagator, heats = self._propagator(contact, zone, remaining, 1 if whole else 0)
-            end = propagator @ z
-            change = (
-                self._first_change(z, contact, zone, remaining, end, whole)
-                if changes < MAX_PHASE_CHANGES
-                else -1.0
-            )
-            duration = remaining if change < 0.0 else change
-            if change >= 0.0:
-                propagator, heats = self._propagator(contact, zone, change, 0)
-                end = propagator @ z
-            for i in range(CORNER_COUNT):
-                if not contact[i]:
-                    self.air_time_s[i] += duration
-                if zone[i] != FREE:
-                    self.end_stop_time_s[i] += duration
-                    heat[i] += float(z @ heats[i] @ z)
-            z = end
-            elapsed += duration
-            if change < 0.0:
-                break
-            contact, zone = self._phase_at(z, contact, zone)
-        self.contact, self.zone = list(contact), list(zone)
-        for i, travel in enumerate(self.travel_m(z)):
-            if self.stops[i] is not None:
-                self.end_stop_j[i] += self._potential_j(i, travel) - start[i] + heat[i]
-        return z
+(
+    C_SPRING,
+    C_DAMPING,
+    C_WHEEL_MASS,
+    C_TIRE,
+    C_STATIC_LOAD,
+    C_CLEARANCE,
+    C_FREE_LOW,
+    C_FREE_HIGH,
+    C_HAS_STOP,
+    C_STOP_STIFFNESS,
+    C_STOP_DAMPING,
+    C_COMPRESSION,
+    C_EXTENSION,
+) = range(13)
+CORNER_COLUMNS = 13
+"""Columns of the plant's corner table (``FullCarArrays``' second): each corner's spring,
+damper, wheel mass, tyre stiffness, static tyre load, contact clearance, the free travel's bounds
+(its stops less a step's chord), and its stops (whether it has them, their stiffness and damping,
+the compression and extension travels at which they begin)."""
+PHASE_CODES = 2**CORNER_COUNT * 3**CORNER_COUNT
+"""How many phases the plant has: each tyre on or off, each travel free or on either stop."""
+WHOLE_PERIOD, SAMPLE_INTERVAL = 1, 2
+"""The durations whose propagators are kept: the whole period, the phase search's sample
+interval of it (0: a duration not kept)."""
 
-    def _phase_at(
-        self, z: FloatArray, previous_contact: tuple[bool, ...], previous_zone: tuple[int, ...]
-    ) -> tuple[tuple[bool, ...], tuple[int, ...]]:
-        """Each corner's phase, decided as ``quarter_car._phase_at`` decides it."""
-        force = self.tire_force_n(z)
-        travel = self.travel_m(z)
-        contact: list[bool] = []
-        zone: list[int] = []
-        for i in range(CORNER_COUNT):
-            if force[i] != 0.0:
-                contact.append(bool(force[i] > 0.0))
-            else:
-                closing = z[HD + i] - z[V + BODY_DOF + i]
-                contact.append(bool(closing >= 0.0) if closing != 0.0 else previous_contact[i])
-            stop = self.stops[i]
-            where = FREE if stop is None else stop.zone(float(travel[i]))
-            if stop is not None and where == FREE:
-                rate = float(self._rate_row(i) @ z)
-                if travel[i] == stop.extension_travel_m and rate > 0.0:
-                    where = EXTENSION_STOP
-                elif travel[i] == stop.compression_travel_m and rate < 0.0:
-                    where = COMPRESSION_STOP
-            zone.append(where)
-        return tuple(contact), tuple(zone)
 
-    def _margins(
-        self, z: FloatArray, contact: tuple[bool, ...], zone: tuple[int, ...]
-    ) -> FloatArray:
-        """How far ``z`` is from leaving its phase, per corner and way out (tyre; either edge or
-        the stop's edge): all at least zero in the phase, ``inf`` where there is no way out."""
-        margins = np.full((CORNER_COUNT, 3), np.inf)
-        force = self.tire_force_n(z)
-        travel = self.travel_m(z)
-        for i in range(CORNER_COUNT):
-            margins[i, 0] = force[i] if contact[i] else -force[i]
-            stop = self.stops[i]
-            if stop is None:
-                continue
-            if zone[i] == FREE:
-                margins[i, 1] = stop.extension_travel_m - travel[i]
-                margins[i, 2] = travel[i] - stop.compression_travel_m
-            elif zone[i] == EXTENSION_STOP:
-                margins[i, 1] = travel[i] - stop.extension_travel_m
-            else:
-                margins[i, 1] = stop.compression_travel_m - travel[i]
-        return margins
+def _phase_caches() -> tuple[Any, Any, Any]:
+    """The plant's caches, filled as its phases are met: each phase's matrix, and the
+    propagators and stop heat matrices of the kept durations (keyed by phase code and duration
+    kind)."""
+    from numba import types
+    from numba.typed import Dict
 
-    def _first_change(
-        self,
-        z: FloatArray,
-        contact: tuple[bool, ...],
-        zone: tuple[int, ...],
-        duration_s: float,
-        end: FloatArray,
-        whole: bool,
-    ) -> float:
-        """When inside ``duration_s`` the state first leaves its phase (to within 1e-12 of the
-        period), or -1: sampled at ``PHASE_SAMPLES`` points, then located on the exact solution."""
-        step, _ = self._propagator(contact, zone, duration_s / PHASE_SAMPLES, 2 if whole else 0)
-        low_margins = self._margins(z, contact, zone)
-        previous, state = 0.0, z
-        for sample in range(1, PHASE_SAMPLES + 1):
-            at = duration_s * sample / PHASE_SAMPLES
-            state = end if sample == PHASE_SAMPLES else step @ state
-            margins = self._margins(state, contact, zone)
-            if np.min(margins) < 0.0:
-                matrix = self.phase_matrix(contact, zone)
-                first = math.inf
-                for i, way in zip(*np.nonzero(margins < 0.0), strict=True):
-                    first = min(
-                        first,
-                        self._crossing(
-                            matrix,
-                            z,
-                            contact,
-                            zone,
-                            (int(i), int(way)),
-                            previous,
-                            at,
-                            float(low_margins[i, way]),
-                            float(margins[i, way]),
-                        ),
-                    )
-                return first
-            previous, low_margins = at, margins
-        return -1.0
+    matrix = types.float64[:, :]
+    return (
+        Dict.empty(key_type=types.int64, value_type=matrix),
+        Dict.empty(key_type=types.int64, value_type=matrix),
+        Dict.empty(key_type=types.int64, value_type=types.float64[:, :, :]),
+    )
 
-    def _crossing(
-        self,
-        matrix: FloatArray,
-        z: FloatArray,
-        contact: tuple[bool, ...],
-        zone: tuple[int, ...],
-        which: tuple[int, int],
-        low_s: float,
-        high_s: float,
-        low_value: float,
-        high_value: float,
-    ) -> float:
-        """The first time past which margin ``which`` is negative (regula falsi, Illinois), as
-        ``quarter_car._crossing``."""
-        tolerance = 1e-12 * self.period_s
-        moved = count = 0
-        while high_s - low_s > tolerance:
-            guess = illinois_guess(low_s, high_s, low_value, high_value, count)
-            count += 1
-            value = float(self._margins(expm(matrix * guess) @ z, contact, zone)[which])
-            low_s, high_s, low_value, high_value, moved = illinois_narrowed(
-                low_s, high_s, low_value, high_value, moved, guess, value
-            )
-        return high_s
+
+@kernel
+def _phase_code(contact: NDArray[np.bool_], zone: NDArray[np.int64]) -> int:
+    """The phase's index below ``PHASE_CODES``: per corner, its tyre (on or off) and its travel
+    (free or on either stop)."""
+    code = 0
+    for i in range(CORNER_COUNT):
+        code = code * 6 + (3 if contact[i] else 0) + zone[i] + 1
+    return code
+
+
+@kernel
+def _edge_m(table: FloatArray, i: int, zone: int) -> float:
+    if zone == EXTENSION_STOP:
+        return float(table[i, C_EXTENSION])
+    if zone == COMPRESSION_STOP:
+        return float(table[i, C_COMPRESSION])
+    return 0.0
+
+
+@kernel
+def _zone_of(table: FloatArray, i: int, travel_m: float) -> int:
+    if table[i, C_HAS_STOP] == 0.0:
+        return FREE
+    if travel_m > table[i, C_EXTENSION]:
+        return EXTENSION_STOP
+    if travel_m < table[i, C_COMPRESSION]:
+        return COMPRESSION_STOP
+    return FREE
+
+
+@kernel
+def _potential_j(table: FloatArray, i: int, travel_m: float) -> float:
+    """Elastic energy corner ``i``'s stops hold at this travel (``EndStops.potential_j``)."""
+    zone = _zone_of(table, i, travel_m)
+    if zone == FREE:
+        return 0.0
+    beyond = travel_m - _edge_m(table, i, zone)
+    return float(0.5 * table[i, C_STOP_STIFFNESS] * beyond * beyond)
+
+
+@kernel
+def _strut_row(arrays: FullCarArrays, i: int, zone: int) -> FloatArray:
+    """``S_i`` (the strut's force up on the body at corner ``i``) as a row on ``z``."""
+    jacobian, table = arrays[0], arrays[1]
+    row = np.zeros(SIZE)
+    ks, cs = table[i, C_SPRING], table[i, C_DAMPING]
+    constant = 0.0
+    if zone != FREE and table[i, C_HAS_STOP] != 0.0:
+        ks += table[i, C_STOP_STIFFNESS]
+        cs += table[i, C_STOP_DAMPING]
+        constant = table[i, C_STOP_STIFFNESS] * _edge_m(table, i, zone)
+    for j in range(BODY_DOF):
+        row[X + j] = -ks * jacobian[i, j]
+        row[V + j] = -cs * jacobian[i, j]
+    row[X + BODY_DOF + i] = ks
+    row[V + BODY_DOF + i] = cs
+    row[F + i] = 1.0
+    row[ONE] = constant
+    return row
+
+
+@kernel
+def _rate_row(jacobian: FloatArray, i: int) -> FloatArray:
+    """The travel rate ``p_i'`` as a row on ``z``."""
+    row = np.zeros(SIZE)
+    for j in range(BODY_DOF):
+        row[V + j] = jacobian[i, j]
+    row[V + BODY_DOF + i] = -1.0
+    return row
+
+
+@kernel
+def _phase_matrix(
+    arrays: FullCarArrays, caches: Any, contact: NDArray[np.bool_], zone: NDArray[np.int64]
+) -> FloatArray:
+    """``z' = M z`` in one phase (each tyre on or off, each travel free or on a stop)."""
+    code = _phase_code(contact, zone)
+    if code in caches[0]:
+        kept: FloatArray = caches[0][code]
+        return kept
+    jacobian, table, inverse_body_mass = arrays[0], arrays[1], arrays[2]
+    matrix = np.zeros((SIZE, SIZE))
+    for j in range(DOF):
+        matrix[X + j, V + j] = 1.0
+    for j in range(CORNER_COUNT):
+        matrix[H + j, HD + j] = 1.0
+    for i in range(CORNER_COUNT):
+        strut = _strut_row(arrays, i, zone[i])
+        for a in range(BODY_DOF):
+            weight = inverse_body_mass[a] * jacobian[i, a]
+            for b in range(SIZE):
+                matrix[V + a, b] += weight * strut[b]
+        tire = np.zeros(SIZE)
+        if contact[i]:
+            tire[H + i] = table[i, C_TIRE]
+            tire[X + BODY_DOF + i] = -table[i, C_TIRE]
+        else:
+            tire[ONE] = -table[i, C_STATIC_LOAD]
+        for b in range(SIZE):
+            matrix[V + BODY_DOF + i, b] = (tire[b] - strut[b]) / table[i, C_WHEEL_MASS]
+    caches[0][code] = matrix
+    return matrix
+
+
+@kernel
+def _propagator(
+    arrays: FullCarArrays,
+    caches: Any,
+    contact: NDArray[np.bool_],
+    zone: NDArray[np.int64],
+    duration_s: float,
+    kept: int,
+) -> tuple[FloatArray, FloatArray]:
+    """``exp(M t)`` and, per corner on a stop, Van Loan's ``G_i`` (``z0' G_i z0`` is the heat
+    its damping makes over ``t``); ``kept``: a duration whose propagator is kept
+    (``WHOLE_PERIOD``, ``SAMPLE_INTERVAL``; 0 for none)."""
+    key = _phase_code(contact, zone) * 3 + kept
+    if kept != 0 and key in caches[1]:
+        return caches[1][key], caches[2][key]
+    table = arrays[1]
+    matrix = _phase_matrix(arrays, caches, contact, zone)
+    propagator = expm(matrix * duration_s)
+    heat = np.zeros((CORNER_COUNT, SIZE, SIZE))
+    for i in range(CORNER_COUNT):
+        if zone[i] == FREE or table[i, C_HAS_STOP] == 0.0:
+            continue
+        rate = _rate_row(arrays[0], i)
+        block = np.zeros((2 * SIZE, 2 * SIZE))
+        for a in range(SIZE):
+            for b in range(SIZE):
+                block[a, b] = -matrix[b, a]
+                block[a, SIZE + b] = table[i, C_STOP_DAMPING] * (rate[a] * rate[b])
+                block[SIZE + a, SIZE + b] = matrix[a, b]
+        exponential = expm(block * duration_s)
+        heat[i] = _product(
+            np.ascontiguousarray(propagator.T), np.ascontiguousarray(exponential[:SIZE, SIZE:])
+        )
+    if kept != 0:
+        caches[1][key] = propagator
+        caches[2][key] = heat
+    return propagator, heat
 
 
 @kernel
@@ -586,21 +502,38 @@ def _augmented_state(
 
 
 @kernel
-def _travels(jacobian: FloatArray, z: FloatArray) -> FloatArray:
-    body_points: FloatArray = np.dot(jacobian, np.ascontiguousarray(z[X : X + BODY_DOF]))
-    return body_points - z[X + BODY_DOF : X + DOF]
+def _apply(matrix: FloatArray, z: FloatArray) -> FloatArray:
+    """``matrix @ z`` through BLAS, as numpy computes it: a discontinuity at rest (a clutch or
+    a stop deciding on a sign) turns a different rounding into a different drive."""
+    out: FloatArray = np.dot(np.ascontiguousarray(matrix), np.ascontiguousarray(z))
+    return out
 
 
 @kernel
-def _clear_of_phase_changes(arrays: FullCarArrays, z: FloatArray) -> bool:
+def _travels(jacobian: FloatArray, z: FloatArray) -> FloatArray:
+    """The suspension travels ``p_i`` of an augmented state."""
+    travel: FloatArray = _apply(jacobian, z[X : X + BODY_DOF]) - z[X + BODY_DOF : X + DOF]
+    return travel
+
+
+@kernel
+def _tire_force_n(table: FloatArray, z: FloatArray, i: int) -> float:
+    """``F_s,i + k_t,i (h_i - z_wi)``: the contact force tyre ``i`` would carry."""
+    return float(table[i, C_STATIC_LOAD] + table[i, C_TIRE] * (z[H + i] - z[X + BODY_DOF + i]))
+
+
+@kernel
+def _clear(arrays: FullCarArrays, z: FloatArray) -> bool:
     """Whether every tyre pushes with margin and every travel is clear of its stops (by the
     chord a step's curvature may take), so that the free phase holds there."""
-    static_load, tire_stiffness, clearance = arrays[1], arrays[2], arrays[3]
-    free_low, free_high = arrays[4], arrays[5]
+    table = arrays[1]
     travel = _travels(arrays[0], z)
     for i in range(CORNER_COUNT):
-        force = static_load[i] + tire_stiffness[i] * (z[H + i] - z[X + BODY_DOF + i])
-        if not (force >= clearance[i] and free_low[i] < travel[i] and travel[i] < free_high[i]):
+        if not (
+            _tire_force_n(table, z, i) >= table[i, C_CLEARANCE]
+            and table[i, C_FREE_LOW] < travel[i]
+            and travel[i] < table[i, C_FREE_HIGH]
+        ):
             return False
     return True
 
@@ -609,70 +542,266 @@ def _clear_of_phase_changes(arrays: FullCarArrays, z: FloatArray) -> bool:
 def full_car_observe(
     state: FloatArray,
     held_force_n: FloatArray,
+    contact: NDArray[np.bool_],
+    zone: NDArray[np.int64],
     arrays: FullCarArrays,
+    caches: Any,
     heights: FloatArray,
     out: FloatArray,
     body_accel: FloatArray,
 ) -> None:
-    """``FullCar.observe`` in the free phase (every tyre on the road, every travel free): each
-    corner's state into the rows of ``out``, the body's accelerations into ``body_accel``."""
-    jacobian, tire_stiffness = arrays[0], arrays[2]
+    """Each corner's state at the start of this step into the rows of ``out`` (the fields of
+    ``QuarterCarState``), the body's accelerations into ``body_accel``."""
+    jacobian, table = arrays[0], arrays[1]
     z = _augmented_state(state, heights, np.zeros(CORNER_COUNT), held_force_n)
-    rates = np.dot(arrays[6], z)
-    accel = np.ascontiguousarray(rates[V : V + DOF])
-    body_accel[:] = accel[:BODY_DOF]
-    velocities = np.ascontiguousarray(z[V : V + DOF])
-    positions = np.ascontiguousarray(z[X : X + DOF])
-    body_velocity = np.dot(jacobian, np.ascontiguousarray(velocities[:BODY_DOF]))
-    body_position = np.dot(jacobian, np.ascontiguousarray(positions[:BODY_DOF]))
-    body_acceleration = np.dot(jacobian, np.ascontiguousarray(accel[:BODY_DOF]))
+    rates = _apply(_phase_matrix(arrays, caches, contact, zone), z)
+    for j in range(BODY_DOF):
+        body_accel[j] = rates[V + j]
+    velocity = _apply(jacobian, z[V : V + BODY_DOF])
+    position = _apply(jacobian, z[X : X + BODY_DOF])
+    acceleration = _apply(jacobian, rates[V : V + BODY_DOF])
     for i in range(CORNER_COUNT):
-        wheel = positions[BODY_DOF + i]
-        out[i, 0] = body_velocity[i]
-        out[i, 1] = velocities[BODY_DOF + i]
-        out[i, 2] = body_position[i]
+        wheel = z[X + BODY_DOF + i]
+        out[i, 0] = velocity[i]
+        out[i, 1] = z[V + BODY_DOF + i]
+        out[i, 2] = position[i]
         out[i, 3] = wheel
-        out[i, 4] = body_acceleration[i]
-        out[i, 5] = accel[BODY_DOF + i]
-        out[i, 6] = body_position[i] - wheel
+        out[i, 4] = acceleration[i]
+        out[i, 5] = rates[V + BODY_DOF + i]
+        out[i, 6] = position[i] - wheel
         out[i, 7] = wheel - heights[i]
-        out[i, 8] = -tire_stiffness[i] * (wheel - heights[i])
+        load = -table[i, C_TIRE] * (wheel - heights[i])
+        out[i, 8] = load if contact[i] else -table[i, C_STATIC_LOAD]
 
 
 @kernel
-def full_car_free_advance(
+def _phase_at(
+    arrays: FullCarArrays,
+    z: FloatArray,
+    previous_contact: NDArray[np.bool_],
+) -> tuple[NDArray[np.bool_], NDArray[np.int64]]:
+    """Each corner's phase, decided as ``quarter_car``'s is: the tyre on the road while it
+    pushes (or, at exactly zero force, while it closes or was on it), the travel on a stop
+    beyond its edge (or at the edge and moving onto it)."""
+    jacobian, table = arrays[0], arrays[1]
+    travel = _travels(jacobian, z)
+    contact = np.zeros(CORNER_COUNT, dtype=np.bool_)
+    zone = np.zeros(CORNER_COUNT, dtype=np.int64)
+    for i in range(CORNER_COUNT):
+        force = _tire_force_n(table, z, i)
+        if force != 0.0:
+            contact[i] = force > 0.0
+        else:
+            closing = z[HD + i] - z[V + BODY_DOF + i]
+            contact[i] = closing >= 0.0 if closing != 0.0 else previous_contact[i]
+        where = _zone_of(table, i, travel[i])
+        if table[i, C_HAS_STOP] != 0.0 and where == FREE:
+            rate = np.dot(np.ascontiguousarray(_rate_row(jacobian, i)), np.ascontiguousarray(z))
+            if travel[i] == table[i, C_EXTENSION] and rate > 0.0:
+                where = EXTENSION_STOP
+            elif travel[i] == table[i, C_COMPRESSION] and rate < 0.0:
+                where = COMPRESSION_STOP
+        zone[i] = where
+    return contact, zone
+
+
+@kernel
+def _margins(
+    arrays: FullCarArrays, z: FloatArray, contact: NDArray[np.bool_], zone: NDArray[np.int64]
+) -> FloatArray:
+    """How far ``z`` is from leaving its phase, per corner and way out (tyre; either edge or
+    the stop's edge): all at least zero in the phase, ``inf`` where there is no way out."""
+    table = arrays[1]
+    margins = np.full((CORNER_COUNT, 3), np.inf)
+    travel = _travels(arrays[0], z)
+    for i in range(CORNER_COUNT):
+        force = _tire_force_n(table, z, i)
+        margins[i, 0] = force if contact[i] else -force
+        if table[i, C_HAS_STOP] == 0.0:
+            continue
+        if zone[i] == FREE:
+            margins[i, 1] = table[i, C_EXTENSION] - travel[i]
+            margins[i, 2] = travel[i] - table[i, C_COMPRESSION]
+        elif zone[i] == EXTENSION_STOP:
+            margins[i, 1] = travel[i] - table[i, C_EXTENSION]
+        else:
+            margins[i, 1] = table[i, C_COMPRESSION] - travel[i]
+    return margins
+
+
+@kernel
+def _crossing(
+    arrays: FullCarArrays,
+    matrix: FloatArray,
+    z: FloatArray,
+    contact: NDArray[np.bool_],
+    zone: NDArray[np.int64],
+    corner: int,
+    way: int,
+    low_s: float,
+    high_s: float,
+    low_value: float,
+    high_value: float,
+) -> float:
+    """The first time past which margin ``(corner, way)`` is negative (regula falsi, Illinois),
+    as ``quarter_car``'s."""
+    tolerance = 1e-12 * arrays[3][0]
+    moved = count = 0
+    while high_s - low_s > tolerance:
+        guess = illinois_guess(low_s, high_s, low_value, high_value, count)
+        count += 1
+        value = _margins(arrays, _apply(expm(matrix * guess), z), contact, zone)[corner, way]
+        low_s, high_s, low_value, high_value, moved = illinois_narrowed(
+            low_s, high_s, low_value, high_value, moved, guess, value
+        )
+    return high_s
+
+
+@kernel
+def _first_change(
+    arrays: FullCarArrays,
+    caches: Any,
+    z: FloatArray,
+    contact: NDArray[np.bool_],
+    zone: NDArray[np.int64],
+    duration_s: float,
+    end: FloatArray,
+    whole: bool,
+) -> float:
+    """When inside ``duration_s`` the state first leaves its phase (to within 1e-12 of the
+    period), or -1: sampled at ``PHASE_SAMPLES`` points, then located on the exact solution."""
+    kept = SAMPLE_INTERVAL if whole else 0
+    step, _ = _propagator(arrays, caches, contact, zone, duration_s / PHASE_SAMPLES, kept)
+    low_margins = _margins(arrays, z, contact, zone)
+    previous, state = 0.0, z
+    for sample in range(1, PHASE_SAMPLES + 1):
+        at = duration_s * sample / PHASE_SAMPLES
+        state = end if sample == PHASE_SAMPLES else _apply(step, state)
+        margins = _margins(arrays, state, contact, zone)
+        if np.min(margins) < 0.0:
+            matrix = _phase_matrix(arrays, caches, contact, zone)
+            first = np.inf
+            for i in range(CORNER_COUNT):
+                for way in range(3):
+                    if margins[i, way] < 0.0:
+                        first = min(
+                            first,
+                            _crossing(
+                                arrays,
+                                matrix,
+                                z,
+                                contact,
+                                zone,
+                                i,
+                                way,
+                                previous,
+                                at,
+                                low_margins[i, way],
+                                margins[i, way],
+                            ),
+                        )
+            return first
+        previous, low_margins = at, margins
+    return -1.0
+
+
+@kernel
+def _advance_in_phases(
+    arrays: FullCarArrays,
+    caches: Any,
+    contact: NDArray[np.bool_],
+    zone: NDArray[np.int64],
+    tallies: FloatArray,
+    z: FloatArray,
+) -> FloatArray:
+    """One step near or across a change of phase of any corner: each phase's exact solution,
+    switched at every lift-off, touchdown, and arrival at or departure from a stop; the phase
+    and the tallies (air time, time on a stop, the stops' energy) updated."""
+    table, period = arrays[1], arrays[3][0]
+    travel = _travels(arrays[0], z)
+    start = np.zeros(CORNER_COUNT)
+    for i in range(CORNER_COUNT):
+        start[i] = _potential_j(table, i, travel[i])
+    now_contact, now_zone = _phase_at(arrays, z, contact)
+    elapsed = 0.0
+    heat = np.zeros(CORNER_COUNT)
+    for changes in range(MAX_PHASE_CHANGES + 1):
+        remaining = period - elapsed
+        whole = elapsed == 0.0
+        kept = WHOLE_PERIOD if whole else 0
+        propagator, heats = _propagator(arrays, caches, now_contact, now_zone, remaining, kept)
+        end = _apply(propagator, z)
+        change = -1.0
+        if changes < MAX_PHASE_CHANGES:
+            change = _first_change(arrays, caches, z, now_contact, now_zone, remaining, end, whole)
+        duration = remaining if change < 0.0 else change
+        if change >= 0.0:
+            propagator, heats = _propagator(arrays, caches, now_contact, now_zone, change, 0)
+            end = _apply(propagator, z)
+        for i in range(CORNER_COUNT):
+            if not now_contact[i]:
+                tallies[0, i] += duration
+            if now_zone[i] != FREE:
+                tallies[1, i] += duration
+                heat[i] += np.sum(_apply(np.ascontiguousarray(heats[i]), z) * z)
+        z = end
+        elapsed += duration
+        if change < 0.0:
+            break
+        now_contact, now_zone = _phase_at(arrays, z, now_contact)
+    contact[:] = now_contact
+    zone[:] = now_zone
+    travel = _travels(arrays[0], z)
+    for i in range(CORNER_COUNT):
+        if table[i, C_HAS_STOP] != 0.0:
+            tallies[2, i] += _potential_j(table, i, travel[i]) - start[i] + heat[i]
+    return z
+
+
+@kernel
+def full_car_advance(
     state: FloatArray,
     held_force_n: FloatArray,
+    contact: NDArray[np.bool_],
+    zone: NDArray[np.int64],
+    tallies: FloatArray,
     arrays: FullCarArrays,
+    caches: Any,
     heights: FloatArray,
     next_heights: FloatArray,
     forces: FloatArray,
-    period_s: float,
     works: FloatArray,
-) -> bool:
-    """``FullCar.advance`` where the whole period stays in the free phase: the state, the held
-    forces and each actuator's work (``works``) updated, and ``True``; ``False``, and nothing
-    changed, where the start or the end of the period is not clear of a change of phase (the
-    phased advance, ``FullCar.advance``, then takes the step)."""
-    rates = (next_heights - heights) / period_s
+) -> None:
+    """Move the plant one period on: roads ramping to the next heights, forces held; each
+    actuator's work over the step (its force times the change of its travel) into ``works``.
+    A period that starts and ends clear of every change of phase is one product with the free
+    phase's propagator; any other, each phase's exact solution (:func:`_advance_in_phases`)."""
+    period = arrays[3][0]
+    rates = (next_heights - heights) / period
     z = _augmented_state(state, heights, rates, forces)
-    if not _clear_of_phase_changes(arrays, z):
-        return False
-    end = np.dot(arrays[7], z)
-    if not _clear_of_phase_changes(arrays, end):
-        return False
     start_travel = _travels(arrays[0], z)
-    end_travel = _travels(arrays[0], end)
+    free = True
+    for i in range(CORNER_COUNT):
+        free = free and contact[i] and zone[i] == FREE
+    end = z
+    advanced = False
+    if free and _clear(arrays, z):
+        propagator, _ = _propagator(arrays, caches, contact, zone, period, WHOLE_PERIOD)
+        end = _apply(propagator, z)
+        advanced = _clear(arrays, end)
+    if not advanced:
+        end = _advance_in_phases(arrays, caches, contact, zone, tallies, z)
     state[:] = end[: 2 * DOF]
     held_force_n[:] = forces
-    works[:] = forces * (end_travel - start_travel)
-    return True
+    end_travel = _travels(arrays[0], end)
+    for i in range(CORNER_COUNT):
+        works[i] = forces[i] * (end_travel[i] - start_travel[i])
 
 
 __all__ = [
     "BodyParameters",
     "FullCar",
-    "full_car_free_advance",
+    "full_car_advance",
     "full_car_observe",
     "mass_and_stiffness",
     "natural_modes",

@@ -1,19 +1,17 @@
 """The full car's blocks composed in a compiled loop, in the graph's exchange order, as
 ``model.chain`` composes one corner's.
 
-Each step: the four roads' samples one step ahead, the plant's corners observed, each corner's
-energy chain (``chain.corner_chain_step``; on a shared bus ``chain.corner_linkage_step`` and one
-bus for the four), and the plant advanced under the four forces. The loop takes the steps the
-plant spends in its free phase (every tyre on the road, every travel clear of its stops:
-``full_car.full_car_observe`` and ``full_car.full_car_free_advance``). A step whose period
-would leave that phase is handed back at its advance: the plant's exact phased advance
-(``FullCar.advance``, each phase's own solution, the events located inside the step) takes it,
-and the steps that follow it out of the free phase, in Python.
+Each step: the four roads' samples one step ahead, the plant's corners observed
+(``full_car.full_car_observe``), each corner's energy chain (``chain.corner_chain_step``; on a
+shared bus ``chain.corner_linkage_step`` and one bus for the four), and the plant advanced under
+the four forces (``full_car.full_car_advance``: each phase exact, the changes of phase located
+inside the step). These are the steps the graph's ``full_car`` node takes through ``FullCar``.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -30,16 +28,15 @@ from suspension_regen.model.compiled import kernel
 from suspension_regen.model.full_car import (
     CORNER_COUNT,
     FullCarArrays,
-    full_car_free_advance,
+    full_car_advance,
     full_car_observe,
 )
 from suspension_regen.model.rectifier_supercap import rectifier_supercap_step
 from suspension_regen.model.road import road_step
 
-RAN, ADVANCE_PHASED, DIVERGED = range(3)
-"""How :func:`run_full_car_steps` ended: every step taken; the plant's advance of the step it
-returned at is the phased one's (everything before it in that step is done); that step's state
-is no longer finite."""
+RAN, DIVERGED = range(2)
+"""How :func:`run_full_car_steps` ended: every step taken; the state of the step it returned
+at is no longer finite."""
 
 
 @kernel
@@ -51,7 +48,11 @@ def run_full_car_steps(
     roads: tuple,  # type: ignore[type-arg]
     plant_state: FloatArray,
     held_force_n: FloatArray,
+    contact: NDArray[np.bool_],
+    zone: NDArray[np.int64],
+    tallies: FloatArray,
     plant_arrays: FullCarArrays,
+    caches: Any,
     with_chain: NDArray[np.bool_],
     chains: tuple,  # type: ignore[type-arg]
     shared: bool,
@@ -67,10 +68,8 @@ def run_full_car_steps(
     period: float,
 ) -> tuple[int, int]:
     """Steps ``start`` to ``stop`` of a block (rows of ``tables``, each corner's, and of
-    ``body_accel``) from the roads' ``samples``, the plant in its free phase; returns where it
-    ended and how (:data:`RAN`, :data:`ADVANCE_PHASED`, :data:`DIVERGED`). Handed back at a
-    phased advance, that step's ``upcoming`` samples, corner ``states`` and ``forces`` are as the
-    advance needs them."""
+    ``body_accel``) from the roads' ``samples``; returns where it ended and how (:data:`RAN`,
+    :data:`DIVERGED`)."""
     heights = np.zeros(CORNER_COUNT)
     next_heights = np.zeros(CORNER_COUNT)
     for index in range(start, stop):
@@ -79,7 +78,15 @@ def run_full_car_steps(
             heights[corner] = samples[corner, 2]
             next_heights[corner] = upcoming[corner, 2]
         full_car_observe(
-            plant_state, held_force_n, plant_arrays, heights, states, body_accel[index]
+            plant_state,
+            held_force_n,
+            contact,
+            zone,
+            plant_arrays,
+            caches,
+            heights,
+            states,
+            body_accel[index],
         )
         charge_c = square_a2s = 0.0
         for corner in range(CORNER_COUNT):
@@ -105,10 +112,19 @@ def run_full_car_steps(
                     row[PLANT_WIDTH + 17] = bus[0]
                     row[PLANT_WIDTH + 18] = bus[1]
                     row[PLANT_WIDTH + 19] = bus[2]
-        if not full_car_free_advance(
-            plant_state, held_force_n, plant_arrays, heights, next_heights, forces, period, works
-        ):
-            return index, ADVANCE_PHASED
+        full_car_advance(
+            plant_state,
+            held_force_n,
+            contact,
+            zone,
+            tallies,
+            plant_arrays,
+            caches,
+            heights,
+            next_heights,
+            forces,
+            works,
+        )
         for corner in range(CORNER_COUNT):
             row = tables[corner, index]
             row[:4] = samples[corner]
@@ -124,4 +140,4 @@ def run_full_car_steps(
     return stop, RAN
 
 
-__all__ = ["ADVANCE_PHASED", "DIVERGED", "RAN", "run_full_car_steps"]
+__all__ = ["DIVERGED", "RAN", "run_full_car_steps"]

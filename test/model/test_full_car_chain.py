@@ -1,7 +1,6 @@
-"""The full car's compiled loop against the full car stepped in Python: every metric of the
-reference drives (``test/make_reference_traces.py``, written by the Python loop before the
-compiled one) to 1e-9, and on a rough road both the compiled free-phase steps and the plant's
-phased advance at work."""
+"""The full car's compiled loop against the full car stepped in Python and numpy: every metric of
+the reference drives (``test/make_reference_traces.py``, written by the Python loop before the
+compiled one) to 1e-9, rough roads with their end stops and lift-off among them."""
 
 import json
 import math
@@ -9,9 +8,11 @@ import math
 import pytest
 from make_reference_traces import FULL_CAR_OUT, full_car_metrics
 
-from suspension_regen.model.full_car import FullCar
-
 TOLERANCE = 1e-9
+AUDIT_FLOOR = 1e-11
+"""The audit's relative error is a residual, the difference of energies a million times larger:
+it is held to this absolute floor (its rounding), every other metric to ``TOLERANCE`` of itself.
+The compiled plant's matrix exponentials round differently from scipy's in the last bits."""
 
 
 @pytest.fixture(scope="module")
@@ -27,24 +28,7 @@ def test_every_metric_of_the_reference_drives_is_unchanged(current):
         for name, value in metrics.items():
             now = current[drive][name]
             if isinstance(value, float) and math.isfinite(value):
-                assert now == pytest.approx(value, rel=TOLERANCE, abs=1e-12), (drive, name)
+                floor = AUDIT_FLOOR if name.endswith("energy_balance_error") else 1e-12
+                assert now == pytest.approx(value, rel=TOLERANCE, abs=floor), (drive, name)
             else:
                 assert now == value, (drive, name)
-
-
-def test_a_rough_road_takes_both_the_compiled_steps_and_the_phased_advance(monkeypatch, tmp_path):
-    from suspension_regen.config import default_config_path
-    from suspension_regen.vehicle import load_vehicle, simulate_vehicle
-
-    phased = []
-    advance = FullCar.advance
-
-    def counted(self, *arguments):
-        phased.append(1)
-        return advance(self, *arguments)
-
-    monkeypatch.setattr(FullCar, "advance", counted)
-    steps = 2000
-    rough = ["road_profile.grade=C", "road_profile.speed_kmh=40"]
-    simulate_vehicle(load_vehicle(default_config_path("full_car.yaml"), rough, steps / 1000.0))
-    assert 0 < len(phased) < steps
