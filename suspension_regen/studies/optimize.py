@@ -81,6 +81,9 @@ class Dimension:
     choices: tuple[Value, ...] = ()
     whole: bool = False
     """Whether the bounds are integers (an integer key)."""
+    log: bool = False
+    """Whether the key is searched on a log scale (``[low, high, log]``): weights and gains
+    that matter by their order of magnitude."""
 
     def suggest(self, trial: Any) -> Value:
         """This key's value for an Optuna trial."""
@@ -89,8 +92,8 @@ class Dimension:
             return chosen
         assert self.low is not None and self.high is not None
         if self.whole:
-            return int(trial.suggest_int(self.key, int(self.low), int(self.high)))
-        return float(trial.suggest_float(self.key, self.low, self.high))
+            return int(trial.suggest_int(self.key, int(self.low), int(self.high), log=self.log))
+        return float(trial.suggest_float(self.key, self.low, self.high, log=self.log))
 
 
 @dataclass(frozen=True)
@@ -137,21 +140,29 @@ def _dimension(key: str, raw: Any, where: str, vehicle: VehicleFile | None = Non
     if not isinstance(raw, list) or not raw:
         raise refuse(where, "a design key takes [low, high] bounds or a list of choices")
     numeric = spec is None or (spec.kind in (int, float) and spec.choices is None)
+    log = numeric and len(raw) == 3 and raw[2] == "log"
+    bounds = raw[:2] if log else raw
     if (
         numeric
-        and len(raw) == 2
-        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw)
+        and len(bounds) == 2
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in bounds)
     ):
         low, high = (
-            study_value(key, value, f"{where}[{index}]", vehicle) for index, value in enumerate(raw)
+            study_value(key, value, f"{where}[{index}]", vehicle)
+            for index, value in enumerate(bounds)
         )
         assert isinstance(low, (int, float)) and isinstance(high, (int, float))
         if not low < high:
             raise refuse(where, f"the bounds must be increasing, not [{low}, {high}]")
-        return Dimension(key, float(low), float(high), whole=spec is not None and spec.kind is int)
+        if log and not low > 0:
+            raise refuse(where, f"a log scale needs bounds above zero, not [{low}, {high}]")
+        whole = spec is not None and spec.kind is int
+        return Dimension(key, float(low), float(high), whole=whole, log=log)
     if numeric:
         allowed = "its range" if spec is None else spec.allowed()
-        raise refuse(where, f"a numeric key takes [low, high] bounds within {allowed}")
+        raise refuse(
+            where, f"a numeric key takes [low, high] or [low, high, log] bounds within {allowed}"
+        )
     choices = tuple(
         study_value(key, value, f"{where}[{index}]", vehicle) for index, value in enumerate(raw)
     )

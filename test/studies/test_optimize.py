@@ -95,9 +95,33 @@ def test_a_front_design_is_a_params_file_simulate_accepts(threaded_cluster, tmp_
         ({"design": {"no.such_key": [1.0, 2.0]}}, "unknown key"),
         ({"design": {"road_profile.speed_kmh": [20.0, 80.0]}, "trials": 0}, "trials"),
         ({"design": {"road_profile.speed_kmh": [20.0, 80.0]}, "generations": 3}, "unknown field"),
+        (
+            {"design": {"active_controller.lqr_tire_weight_per_s4": [0.0, 1.0e5, "log"]}},
+            "above zero",
+        ),
+        (
+            {"design": {"active_controller.lqr_tire_weight_per_s4": [10.0, 1.0e5, "ln"]}},
+            "[low, high, log]",
+        ),
     ],
 )
 def test_bad_optimize_specs_are_refused_in_one_line(document, names, tmp_path):
     with pytest.raises(ConfigError) as refused:
         parse_optimize_spec(document, "spec.yaml", tmp_path)
     assert names in str(refused.value) and "\n" not in str(refused.value)
+
+
+def test_a_log_scaled_key_is_searched_over_its_orders_of_magnitude(tmp_path):
+    import optuna
+
+    key = "active_controller.lqr_tire_weight_per_s4"
+    spec = parse_optimize_spec({"design": {key: [10.0, 1.0e5, "log"]}}, "spec.yaml", tmp_path)
+    (dimension,) = spec.space
+    assert (dimension.low, dimension.high, dimension.log) == (10.0, 1.0e5, True)
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0))
+    values = [dimension.suggest(study.ask()) for _ in range(400)]
+    assert all(isinstance(value, float) for value in values)
+    assert all(10.0 <= float(value) <= 1.0e5 for value in values)  # type: ignore[arg-type]
+    below_1000 = sum(float(value) < 1000.0 for value in values) / len(values)  # type: ignore[arg-type]
+    assert below_1000 == pytest.approx(0.5, abs=0.08)  # half the decades; linear: 1 %
