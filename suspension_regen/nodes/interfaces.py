@@ -545,30 +545,21 @@ def storage_state(time_ns: int, state: StorageState) -> bytes:
     )
 
 
+_CARRIED_FLOATS = (
+    "voltage_v",
+    "current_a",
+    "charge_ah",
+    "capacity_ah",
+    "percentage",
+    "capacitor_voltage_v",
+)
+
+
 def carried(state: StorageState) -> StorageState:
     """``state`` as its message carries it: every float rounded to BatteryState's 32 bits, so that
     the values a reader in this process takes are the ones a reader over DDS decodes."""
-    floats = _FLOAT32.unpack(
-        _FLOAT32.pack(
-            state.voltage_v,
-            state.current_a,
-            state.charge_ah,
-            state.capacity_ah,
-            state.percentage,
-            state.capacitor_voltage_v,
-        )
-    )
-    voltage, current, charge, capacity, percentage, capacitor = floats
-    return StorageState(
-        voltage,
-        current,
-        charge,
-        capacity,
-        percentage,
-        state.power_supply_status,
-        state.power_supply_health,
-        capacitor,
-    )
+    floats = _FLOAT32.unpack(_FLOAT32.pack(*(getattr(state, name) for name in _CARRIED_FLOATS)))
+    return state._replace(**dict(zip(_CARRIED_FLOATS, floats, strict=True)))
 
 
 def storage_state_of(data: bytes) -> StorageState:
