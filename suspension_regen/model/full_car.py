@@ -87,6 +87,16 @@ FullCarArrays = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
 """The plant's constants as its compiled steps read them (``FullCar.arrays``): the corner
 Jacobian (4 x 3), the corner table (``CORNER_COLUMNS``), the body's inverse mass and inertias,
 and the exchange period (one element)."""
+FullCarKernelState = tuple[
+    FloatArray,
+    FloatArray,
+    NDArray[np.bool_],
+    NDArray[np.int64],
+    FloatArray,
+    FullCarArrays,
+    Any,
+]
+"""``FullCar.kernel_state``: the plant as its compiled steps take it."""
 
 
 @dataclass(frozen=True)
@@ -230,6 +240,17 @@ class FullCar:
         self.body_accel = np.zeros(BODY_DOF)
         self.state = np.zeros(2 * DOF)
         self.state[DOF:] = self.equilibrium_m(np.asarray(initial_road_heights_m, dtype=float))
+        self.kernel_state: FullCarKernelState = (
+            self.state,
+            self.held_force_n,
+            self.contact,
+            self.zone,
+            self.tallies,
+            self.arrays,
+            self.caches,
+        )
+        """What the compiled steps take and update, in place: the state, the held forces, the
+        phase, the tallies, the constants and the caches."""
 
     @property
     def air_time_s(self) -> FloatArray:
@@ -262,12 +283,7 @@ class FullCar:
         ``QuarterCarState``), with this step's road heights; sets ``body_accel``."""
         observed = np.zeros((CORNER_COUNT, CORNER_OUTPUTS))
         full_car_observe(
-            self.state,
-            self.held_force_n,
-            self.contact,
-            self.zone,
-            self.arrays,
-            self.caches,
+            self.kernel_state,
             np.ascontiguousarray(road_heights_m, dtype=np.float64),
             observed,
             self.body_accel,
@@ -288,13 +304,7 @@ class FullCar:
         """
         works = np.zeros(CORNER_COUNT)
         full_car_advance(
-            self.state,
-            self.held_force_n,
-            self.contact,
-            self.zone,
-            self.tallies,
-            self.arrays,
-            self.caches,
+            self.kernel_state,
             np.ascontiguousarray(road_heights_m, dtype=np.float64),
             np.ascontiguousarray(next_road_heights_m, dtype=np.float64),
             np.ascontiguousarray(actuator_forces_n, dtype=np.float64),
@@ -540,18 +550,11 @@ def _clear(arrays: FullCarArrays, z: FloatArray) -> bool:
 
 @kernel
 def full_car_observe(
-    state: FloatArray,
-    held_force_n: FloatArray,
-    contact: NDArray[np.bool_],
-    zone: NDArray[np.int64],
-    arrays: FullCarArrays,
-    caches: Any,
-    heights: FloatArray,
-    out: FloatArray,
-    body_accel: FloatArray,
+    plant: FullCarKernelState, heights: FloatArray, out: FloatArray, body_accel: FloatArray
 ) -> None:
     """Each corner's state at the start of this step into the rows of ``out`` (the fields of
     ``QuarterCarState``), the body's accelerations into ``body_accel``."""
+    state, held_force_n, contact, zone, _, arrays, caches = plant
     jacobian, table = arrays[0], arrays[1]
     z = _augmented_state(state, heights, np.zeros(CORNER_COUNT), held_force_n)
     rates = _apply(_phase_matrix(arrays, caches, contact, zone), z)
@@ -760,13 +763,7 @@ def _advance_in_phases(
 
 @kernel
 def full_car_advance(
-    state: FloatArray,
-    held_force_n: FloatArray,
-    contact: NDArray[np.bool_],
-    zone: NDArray[np.int64],
-    tallies: FloatArray,
-    arrays: FullCarArrays,
-    caches: Any,
+    plant: FullCarKernelState,
     heights: FloatArray,
     next_heights: FloatArray,
     forces: FloatArray,
@@ -776,6 +773,7 @@ def full_car_advance(
     actuator's work over the step (its force times the change of its travel) into ``works``.
     A period that starts and ends clear of every change of phase is one product with the free
     phase's propagator; any other, each phase's exact solution (:func:`_advance_in_phases`)."""
+    state, held_force_n, contact, zone, tallies, arrays, caches = plant
     period = arrays[3][0]
     rates = (next_heights - heights) / period
     z = _augmented_state(state, heights, rates, forces)
@@ -801,6 +799,7 @@ def full_car_advance(
 __all__ = [
     "BodyParameters",
     "FullCar",
+    "FullCarKernelState",
     "full_car_advance",
     "full_car_observe",
     "mass_and_stiffness",

@@ -11,7 +11,6 @@ inside the step). These are the steps the graph's ``full_car`` node takes throug
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -27,7 +26,7 @@ from suspension_regen.model.chain import (
 from suspension_regen.model.compiled import kernel
 from suspension_regen.model.full_car import (
     CORNER_COUNT,
-    FullCarArrays,
+    FullCarKernelState,
     full_car_advance,
     full_car_observe,
 )
@@ -46,13 +45,7 @@ def run_full_car_steps(
     samples: FloatArray,
     upcoming: FloatArray,
     roads: tuple,  # type: ignore[type-arg]
-    plant_state: FloatArray,
-    held_force_n: FloatArray,
-    contact: NDArray[np.bool_],
-    zone: NDArray[np.int64],
-    tallies: FloatArray,
-    plant_arrays: FullCarArrays,
-    caches: Any,
+    plant: FullCarKernelState,
     with_chain: NDArray[np.bool_],
     chains: tuple,  # type: ignore[type-arg]
     shared: bool,
@@ -77,17 +70,7 @@ def run_full_car_steps(
             road_step(roads[corner][0], roads[corner][1], upcoming[corner])
             heights[corner] = samples[corner, 2]
             next_heights[corner] = upcoming[corner, 2]
-        full_car_observe(
-            plant_state,
-            held_force_n,
-            contact,
-            zone,
-            plant_arrays,
-            caches,
-            heights,
-            states,
-            body_accel[index],
-        )
+        full_car_observe(plant, heights, states, body_accel[index])
         charge_c = square_a2s = 0.0
         for corner in range(CORNER_COUNT):
             forces[corner] = 0.0
@@ -112,19 +95,7 @@ def run_full_car_steps(
                     row[PLANT_WIDTH + 17] = bus[0]
                     row[PLANT_WIDTH + 18] = bus[1]
                     row[PLANT_WIDTH + 19] = bus[2]
-        full_car_advance(
-            plant_state,
-            held_force_n,
-            contact,
-            zone,
-            tallies,
-            plant_arrays,
-            caches,
-            heights,
-            next_heights,
-            forces,
-            works,
-        )
+        full_car_advance(plant, heights, next_heights, forces, works)
         for corner in range(CORNER_COUNT):
             row = tables[corner, index]
             row[:4] = samples[corner]
