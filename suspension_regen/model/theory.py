@@ -89,6 +89,34 @@ class FrequencyResponse:
     tire_deflection_per_m: complex
 
 
+@dataclass(frozen=True)
+class Mode:
+    """A free vibration mode of the linear quarter car: its undamped natural frequency and its
+    damping ratio, from the eigenvalue pair ``-zeta w +- j w sqrt(1 - zeta^2)``."""
+
+    natural_frequency_hz: float
+    damping_ratio: float
+
+
+def natural_modes(params: QuarterCarParameters) -> tuple[Mode, Mode]:
+    """The body-bounce and wheel-hop modes (in that order) of the plant with its strut's
+    viscous damping ``params.damping_n_s_per_m``. An overdamped mode (two real eigenvalues) has
+    a damping ratio of at least 1: ``(l1 + l2) / (2 sqrt(l1 l2))``."""
+    a, _ = continuous_matrices(params)
+    eigenvalues = np.linalg.eigvals(a)
+    pairs = [
+        Mode(abs(root) / (2.0 * math.pi), -root.real / abs(root))
+        for root in eigenvalues
+        if root.imag > 0.0
+    ]
+    real_roots = sorted(-root.real for root in eigenvalues if root.imag == 0.0)
+    for first, second in zip(real_roots[0::2], real_roots[1::2], strict=True):
+        product = math.sqrt(first * second)
+        pairs.append(Mode(product / (2.0 * math.pi), (first + second) / (2.0 * product)))
+    body, wheel = sorted(pairs, key=lambda mode: mode.natural_frequency_hz)
+    return body, wheel
+
+
 def frequency_response(params: QuarterCarParameters, frequency_hz: float) -> FrequencyResponse:
     """Steady-state response of the passive plant to ``x_g = exp(j 2 pi f t)``."""
     a, b = continuous_matrices(params)

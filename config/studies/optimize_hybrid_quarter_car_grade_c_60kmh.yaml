@@ -1,0 +1,25 @@
+# The hybrid question (issue 28): is there a self-powered design that beats the paper's
+# inhibition with a dynamic tyre load no worse than the passive car's, once some parallel
+# passive damping stays beside the harvester? the default car (one corner), grade C at 60 km/h.
+#   suspension-regen optimize config/studies/optimize_hybrid_quarter_car_grade_c_60kmh.yaml --out DIR
+# docs/figures.py hybrid runs the eight such specs and answers it (docs/studies.md).
+set:
+  road_profile.grade: C
+  road_profile.speed_kmh: 60.0
+  sim.duration_s: 30.0
+design:
+  quarter_car.parasitic_damping_n_s_per_m: [0.0, 3000.0]
+  active_controller.mode: [regen, semi_skyhook, semi_groundhook, active_skyhook, active_lqr, energy_aware]
+  active_controller.energy_aware_law: [skyhook, lqr]
+  active_controller.skyhook_damping_n_s_per_m: [100.0, 8000.0]
+  active_controller.groundhook_damping_n_s_per_m: [0.0, 4000.0]
+  active_controller.passive_damping_n_s_per_m: [0.0, 3000.0]
+  active_controller.lqr_body_accel_weight: [0.1, 10.0, log]
+  active_controller.lqr_travel_weight_per_s4: [10.0, 100000.0, log]
+  active_controller.lqr_tire_weight_per_s4: [10.0, 100000.0, log]
+  active_controller.force_limit_n: [200.0, 3000.0]
+  linkage_generator.gear_ratio: [5.0, 40.0]
+seeds: 2
+trials: 360
+population: 24
+root_seed: 0
