@@ -141,12 +141,6 @@ def rescore(spec: OptimizeSpec, design: Mapping[str, Value], seeds: int) -> Resc
     return Rescored(*columns)
 
 
-def shipped_design(spec: OptimizeSpec) -> dict[str, Value]:
-    """The shipped values of the spec's design keys (its base config's, with its ``set``)."""
-    values = {**spec.base_values, **spec.fixed}
-    return {dimension.key: values[dimension.key] for dimension in spec.space}
-
-
 def dominates_on_every_seed(candidate: Rescored, reference: Rescored) -> bool:
     """Whether ``candidate`` is better than ``reference`` in every objective (more inhibition,
     less tyre load, more net energy) on every seed: better beyond the seeds' spread, as the
@@ -205,6 +199,5 @@ __all__ = [
     "qualifying",
     "rescore",
     "scored_trials",
-    "shipped_design",
     "wheel_hop",
 ]

@@ -85,6 +85,13 @@ class Dimension:
     """Whether the key is searched on a log scale (``[low, high, log]``): weights and gains
     that matter by their order of magnitude."""
 
+    def holds(self, value: Value) -> bool:
+        """Whether ``value`` is one of this key's choices or inside its bounds."""
+        if self.choices:
+            return value in self.choices
+        assert self.low is not None and self.high is not None
+        return isinstance(value, (int, float)) and self.low <= value <= self.high
+
     def suggest(self, trial: Any) -> Value:
         """This key's value for an Optuna trial."""
         if self.choices:
@@ -116,6 +123,8 @@ class Problem:
         default=lambda design, name: {}
     )
     """A design's files, named from ``name`` (``design_01``): file name to YAML document."""
+    start: Mapping[str, Value] = field(default_factory=dict)
+    """The design a new study tries first (its keys inside the space; the others sampled)."""
 
 
 @dataclass(frozen=True)
@@ -285,9 +294,21 @@ def describe_design(
     }
 
 
+def starting_design(spec: OptimizeSpec) -> dict[str, Value]:
+    """The car the spec starts from (its base config with its ``set``), as far as the design
+    space holds its values: the first design a new study tries, so that the front is measured
+    against the car as it is."""
+    values = {**spec.base_values, **spec.fixed}
+    return {
+        dimension.key: values[dimension.key]
+        for dimension in spec.space
+        if dimension.key in values and dimension.holds(values[dimension.key])
+    }
+
+
 def suspension_problem(spec: OptimizeSpec) -> Problem:
     """Inhibition up, tyre load ratio down, net energy at least zero, over the spec's seeds (of a
-    vehicle: :func:`_ride_scores`)."""
+    vehicle: :func:`_ride_scores`); a new study starts from :func:`starting_design`."""
     from suspension_regen.studies.sweep import run_task
 
     seeds = road_seeds(spec.root_seed, spec.seeds)
@@ -343,6 +364,7 @@ def suspension_problem(spec: OptimizeSpec) -> Problem:
         score=score,
         constraint_name="minus_net_energy_j",
         describe=lambda design, name: describe_design(spec, design, name),
+        start=starting_design(spec),
     )
 
 
@@ -363,6 +385,8 @@ def _open_study(problem: Problem, path: Path, population: int, seed: int, resume
     )
     for stale in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
         study.tell(stale.number, state=TrialState.FAIL)  # in flight when the last run was killed
+    if not study.trials and problem.start:
+        study.enqueue_trial(dict(problem.start))
     return study
 
 

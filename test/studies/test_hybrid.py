@@ -5,24 +5,13 @@ known."""
 import pytest
 
 from suspension_regen.config import resolve
-from suspension_regen.studies.hybrid import (
-    DAMPING_KEY,
-    Rescored,
-    Scored,
-    dominates_on_every_seed,
-    front_of,
-    open_study,
-    qualifying,
-    rescore,
-    scored_trials,
-    shipped_design,
-    wheel_hop,
-)
-from suspension_regen.studies.optimize import parse_optimize_spec, run_optimize
+from suspension_regen.studies import hybrid
+from suspension_regen.studies.hybrid import DAMPING_KEY
+from suspension_regen.studies.optimize import parse_optimize_spec, run_optimize, starting_design
 
 
 def scored(number, damping, inhibition, tire):
-    return Scored(number, {DAMPING_KEY: damping}, inhibition, tire, 1.0)
+    return hybrid.Scored(number, {DAMPING_KEY: damping}, inhibition, tire, 1.0)
 
 
 def test_the_designs_that_answer_yes_least_damped_first():
@@ -33,18 +22,18 @@ def test_the_designs_that_answer_yes_least_damped_first():
         scored(3, 50.0, 40.0, 0.90),  # short of the paper's inhibition
         scored(4, 600.0, 51.9, 1.00),  # both at the bar
     ]
-    found = qualifying(designs, paper_inhibition_pct=51.9)
+    found = hybrid.qualifying(designs, paper_inhibition_pct=51.9)
     assert [design.number for design in found] == [1, 4, 0]
-    assert qualifying(designs, paper_inhibition_pct=70.0) == []
+    assert hybrid.qualifying(designs, paper_inhibition_pct=70.0) == []
 
 
 def test_better_on_every_seed_in_every_objective_or_not_at_all():
-    reference = Rescored((50.0, 40.0), (1.5, 1.6), (10.0, 5.0), (30.0, 20.0))
-    better = Rescored((51.0, 41.0), (1.4, 1.5), (11.0, 6.0), (31.0, 21.0))
-    one_seed_worse = Rescored((51.0, 39.0), (1.4, 1.5), (11.0, 6.0), (31.0, 21.0))
-    assert dominates_on_every_seed(better, reference)
-    assert not dominates_on_every_seed(one_seed_worse, reference)
-    assert not dominates_on_every_seed(reference, reference)
+    reference = hybrid.Rescored((50.0, 40.0), (1.5, 1.6), (10.0, 5.0), (30.0, 20.0))
+    better = hybrid.Rescored((51.0, 41.0), (1.4, 1.5), (11.0, 6.0), (31.0, 21.0))
+    one_seed_worse = hybrid.Rescored((51.0, 39.0), (1.4, 1.5), (11.0, 6.0), (31.0, 21.0))
+    assert hybrid.dominates_on_every_seed(better, reference)
+    assert not hybrid.dominates_on_every_seed(one_seed_worse, reference)
+    assert not hybrid.dominates_on_every_seed(reference, reference)
 
 
 def test_a_passive_car_has_its_dampers_damping_and_mode():
@@ -52,7 +41,7 @@ def test_a_passive_car_has_its_dampers_damping_and_mode():
     from suspension_regen.model.theory import natural_modes
 
     config = resolve(None, ["active_controller.mode=passive"], 2.0)
-    hop = wheel_hop(config)
+    hop = hybrid.wheel_hop(config)
     assert hop.equivalent_damping_n_s_per_m == config["quarter_car.damping_n_s_per_m"]
     _, mode = natural_modes(quarter_car_parameters(config))
     assert hop.damping_ratio == mode.damping_ratio
@@ -79,9 +68,9 @@ def test_a_linkage_made_to_damp_is_seen_as_that_damping():
     take what the machine fails to track; a law it cannot follow (its current and voltage
     limits) damps less than it asks, but more than a lighter law."""
     parallel = 100.0
-    light = wheel_hop(pure_damper(200.0, parallel))
+    light = hybrid.wheel_hop(pure_damper(200.0, parallel))
     assert light.equivalent_damping_n_s_per_m == pytest.approx(parallel + 200.0, rel=0.10)
-    heavy = wheel_hop(pure_damper(2000.0, parallel))
+    heavy = hybrid.wheel_hop(pure_damper(2000.0, parallel))
     assert light.equivalent_damping_n_s_per_m < heavy.equivalent_damping_n_s_per_m < 2100.0
     assert 0.0 < light.damping_ratio < heavy.damping_ratio < 1.0
 
@@ -95,13 +84,15 @@ def test_a_studys_trials_front_and_fresh_seeds(threaded_cluster, tmp_path):
     }
     spec = parse_optimize_spec(document, "spec.yaml", tmp_path)
     front = run_optimize(spec, tmp_path / "out", 4, scheduler=threaded_cluster)
-    study = open_study(tmp_path / "out")
+    study = hybrid.open_study(tmp_path / "out")
     assert len(study.trials) == 4
-    feasible = scored_trials(study)
-    assert {design.number for design in front_of(spec, study)} == {trial.number for trial in front}
+    feasible = hybrid.scored_trials(study)
+    assert {design.number for design in hybrid.front_of(spec, study)} == {
+        trial.number for trial in front
+    }
     assert {trial.number for trial in front} <= {design.number for design in feasible}
-    shipped = shipped_design(spec)
+    shipped = starting_design(spec)
     assert shipped == {DAMPING_KEY: 100.0}
-    again = rescore(spec, shipped, seeds=2)
+    again = hybrid.rescore(spec, shipped, seeds=2)
     assert len(again.inhibition_pct) == 2 and again.inhibition_pct[0] != again.inhibition_pct[1]
     assert all(energy > 0.0 for energy in again.harvested_energy_j)

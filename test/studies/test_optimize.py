@@ -11,6 +11,7 @@ from suspension_regen.studies.optimize import (
     Problem,
     parse_optimize_spec,
     run_optimize,
+    starting_design,
     suspension_problem,
 )
 
@@ -125,3 +126,33 @@ def test_a_log_scaled_key_is_searched_over_its_orders_of_magnitude(tmp_path):
     assert all(10.0 <= float(value) <= 1.0e5 for value in values)  # type: ignore[arg-type]
     below_1000 = sum(float(value) < 1000.0 for value in values) / len(values)  # type: ignore[arg-type]
     assert below_1000 == pytest.approx(0.5, abs=0.08)  # half the decades; linear: 1 %
+
+
+def test_a_new_study_tries_the_car_it_starts_from_first(threaded_cluster, tmp_path):
+    from dataclasses import replace
+
+    from suspension_regen.studies.hybrid import open_study
+
+    key = "active_controller.skyhook_damping_n_s_per_m"
+    assert starting_design(spec_for(tmp_path)) == {key: 3000.0}  # the default, inside the bounds
+    outside = parse_optimize_spec({"design": {key: [4000.0, 5000.0]}}, "spec.yaml", tmp_path)
+    assert starting_design(outside) == {}  # a value the space does not hold is not forced on it
+    started = replace(TOY, start={"x": 2.5})
+    run_optimize(
+        spec_for(tmp_path, population=4),
+        tmp_path / "out",
+        6,
+        scheduler=threaded_cluster,
+        problem=started,
+    )
+    run_optimize(
+        spec_for(tmp_path, population=4),
+        tmp_path / "out",
+        9,
+        scheduler=threaded_cluster,
+        resume=True,
+        problem=started,
+    )
+    trials = sorted(open_study(tmp_path / "out").trials, key=lambda trial: trial.number)
+    assert trials[0].params == {"x": 2.5}
+    assert [trial.params["x"] for trial in trials[1:]].count(2.5) == 0  # once, not on resume
