@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import shutil
 import subprocess
 import sys
@@ -148,17 +149,6 @@ def tradeoff_figure() -> None:
         points = suspension_regen("tradeoff", "--out", str(picture), "--duration", "60", "--json")
         shutil.copy(picture, OUT / "tradeoff.png")
     (OUT / "tradeoff.json").write_text(points)
-
-
-def pareto_figures() -> None:
-    """The self-powered Pareto fronts (inhibition against tyre load) at 40 and 60 km/h."""
-    for speed in ("40", "60"):
-        spec = ROOT / "config" / "studies" / f"optimize_grade_b_{speed}kmh.yaml"
-        with tempfile.TemporaryDirectory() as scratch:
-            out = Path(scratch) / "study"
-            print(suspension_regen("optimize", str(spec), "--out", str(out), "--workers", "2"))
-            shutil.copy(out / "pareto.png", OUT / f"pareto_grade_b_{speed}kmh.png")
-            shutil.copy(out / "pareto.csv", OUT / f"pareto_grade_b_{speed}kmh.csv")
 
 
 # A recorded drive --------------------------------------------------------------------------
@@ -396,14 +386,353 @@ def harvest_figure(duration_s: float = 20.0) -> None:
     print(harvest_table(rows))
 
 
+# The hybrid question -----------------------------------------------------------------------
+
+HYBRID_CARS = ("quarter_car", "full_car")
+FRESH_SEEDS = 3
+"""Fresh road seeds a design is driven on again before it answers the question."""
+CANDIDATES = 8
+"""The study's designs that answer yes, least parallel damping first, tried on fresh seeds."""
+
+
+def hybrid_spec(car: str, letter: str, speed_kmh: float) -> Path:
+    """The optimize spec of one car on one road (``config/studies/optimize_hybrid_*.yaml``)."""
+    name = f"optimize_hybrid_{car}_grade_{letter.lower()}_{speed_kmh:g}kmh.yaml"
+    return ROOT / "config" / "studies" / name
+
+
+def _corner_config(spec: Any, design: dict[str, Any], seed: int) -> Any:
+    """The config of a design's corner driven alone on the study's road."""
+    from suspension_regen.config import Config
+    from suspension_regen.studies.spec import SEED_KEY
+
+    values = {**spec.base_values, **spec.fixed, **design, SEED_KEY: seed}
+    return Config(values=values, source="figures")
+
+
+def hybrid_case(car: str, letter: str, speed_kmh: float, scratch: Path) -> dict[str, Any]:
+    """One study of the hybrid question, run and answered (``suspension_regen.studies.hybrid``)."""
+    from dataclasses import asdict
+
+    from suspension_regen.ride import paper_table3
+    from suspension_regen.studies.hybrid import (
+        DAMPING_KEY,
+        FRESH_ROOT_SEED,
+        front_of,
+        open_study,
+        qualifying,
+        rescore,
+        scored_trials,
+        wheel_hop,
+    )
+    from suspension_regen.studies.optimize import load_optimize_spec, starting_design
+    from suspension_regen.studies.spec import road_seeds
+
+    path = hybrid_spec(car, letter, speed_kmh)
+    out = scratch / path.stem
+    print(suspension_regen("optimize", str(path), "--out", str(out), "--workers", "2"), flush=True)
+    shutil.copy(out / "pareto.csv", OUT / f"{path.stem.removeprefix('optimize_')}.csv")
+    spec = load_optimize_spec(path)
+    study = open_study(out)
+    feasible = scored_trials(study)
+    front = front_of(spec, study)
+    paper_pct = paper_table3()[speed_kmh]["inhibition_ratio_pct"]
+    shipped = starting_design(spec)
+    fresh_seed = road_seeds(FRESH_ROOT_SEED, 1)[0]
+    passive_hop = wheel_hop(
+        _corner_config(spec, {**shipped, "active_controller.mode": "passive"}, fresh_seed)
+    )
+    case: dict[str, Any] = {
+        "car": car,
+        "grade": letter,
+        "speed_kmh": speed_kmh,
+        "duration_s": spec.fixed["sim.duration_s"],
+        "paper_inhibition_pct": paper_pct,
+        "trials": len(study.trials),
+        "feasible": [feasible_point(design) for design in feasible],
+        "front": [
+            {
+                **asdict(design),
+                "wheel_hop": asdict(
+                    wheel_hop(_corner_config(spec, dict(design.design), fresh_seed))
+                ),
+            }
+            for design in front
+        ],
+        "passive_wheel_hop": asdict(passive_hop),
+        "shipped": asdict(rescore(spec, shipped, FRESH_SEEDS)),
+        "shipped_wheel_hop": asdict(wheel_hop(_corner_config(spec, shipped, fresh_seed))),
+        "answer": None,
+    }
+    for candidate in qualifying(feasible, paper_pct)[:CANDIDATES]:
+        fresh = rescore(spec, candidate.design, FRESH_SEEDS)
+        if fresh.mean(fresh.inhibition_pct) < paper_pct or fresh.mean(fresh.tire_load_ratio) > 1.0:
+            continue
+        if fresh.mean(fresh.net_energy_j) < 0.0:
+            continue
+        lighter = {**candidate.design, DAMPING_KEY: shipped[DAMPING_KEY]}
+        case["answer"] = {
+            "design": asdict(candidate),
+            "fresh": asdict(fresh),
+            "with_shipped_damping": asdict(rescore(spec, lighter, FRESH_SEEDS)),
+        }
+        break
+    return case
+
+
+def feasible_point(design: Any) -> dict[str, float]:
+    """What the figure shows of a self-powered design that is not on the front."""
+    return {
+        "parallel_damping_n_s_per_m": design.parallel_damping_n_s_per_m,
+        "inhibition_pct": design.inhibition_pct,
+        "tire_load_ratio": design.tire_load_ratio,
+    }
+
+
+def hybrid_answer_table(cases: list[dict[str, Any]]) -> str:
+    """Each study's answer (Markdown, as the design studies page quotes it)."""
+    from statistics import mean
+
+    lines = [
+        "| car | road | paper's inhibition | self-powered designs (front) | best inhibition with"
+        " the passive tyre load or better | parallel damping such designs need | best tyre"
+        " load ratio beating the paper | a design that answers yes on fresh seeds |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for case in cases:
+        front, paper = case["front"], case["paper_inhibition_pct"]
+        holding = [design for design in front if design["tire_load_ratio"] <= 1.0]
+        riding = [design for design in front if design["inhibition_pct"] >= paper]
+        damping = [
+            design["design"]["quarter_car.parasitic_damping_n_s_per_m"] for design in holding
+        ]
+        best = max((design["inhibition_pct"] for design in holding), default=math.nan)
+        if riding:
+            least = min(riding, key=lambda design: design["tire_load_ratio"])
+            shipped = least["number"] == 0  # a new study tries the shipped car first
+            ratio = f"{least['tire_load_ratio']:.2f}" + (
+                " (the shipped default)" if shipped else ""
+            )
+        else:
+            top = max(design["inhibition_pct"] for design in front)
+            ratio = f"none beats it (best {top:.1f} %)"
+        answer = case["answer"]
+        if answer is None:
+            yes = "none"
+        else:
+            fresh = answer["fresh"]
+            parallel = answer["design"]["design"]["quarter_car.parasitic_damping_n_s_per_m"]
+            with_it = mean(fresh["harvested_energy_j"]) / case["duration_s"]
+            without = (
+                mean(answer["with_shipped_damping"]["harvested_energy_j"]) / case["duration_s"]
+            )
+            yes = (
+                f"{mean(fresh['inhibition_pct']):.1f} % at {mean(fresh['tire_load_ratio']):.2f},"
+                f" {parallel:.0f} N s/m, costing {without - with_it:.1f} W of {without:.1f} W"
+            )
+        lines.append(
+            f"| {case['car'].replace('_', ' ')} | grade {case['grade']}, {case['speed_kmh']:g} km/h"
+            f" | {paper:.1f} % | {len(case['feasible'])} ({len(front)}) | {best:.1f} %"
+            f" | {min(damping, default=math.nan):.0f} N s/m or more | {ratio} | {yes} |"
+        )
+    return "\n".join(lines)
+
+
+def hybrid_figure() -> None:
+    """The hybrid question on both cars and four roads: every feasible design by its parallel
+    damping, the fronts, the paper's inhibition and the passive car's tyre load; and the
+    wheel-hop mode's damping ratio along each front."""
+    with tempfile.TemporaryDirectory() as scratch:
+        cases = [
+            hybrid_case(car, letter, speed_kmh, Path(scratch))
+            for car in HYBRID_CARS
+            for letter, speed_kmh in VEHICLE_CASES
+        ]
+    for case in cases:
+        case["challengers"] = default_challengers(case)
+    hybrid_results(cases, across_roads(cases))
+
+
+def hybrid_results(cases: list[dict[str, Any]], across: dict[str, Any]) -> None:
+    """``hybrid.json``, the two figures, and the tables the manual quotes."""
+    (OUT / "hybrid.json").write_text(
+        json.dumps({"cases": cases, "across_roads": across}, indent=1) + "\n"
+    )
+    hybrid_plots(cases)
+    print(hybrid_answer_table(cases))
+    print(challenger_lines(cases))
+    for car, found in across.items():
+        print(
+            f"{car}: {found['tried']} designs that beat the default on grade C, on grade B at"
+            f" 40 km/h: {found['beating']} beat it there on every seed; their inhibition there"
+            f" {found['inhibition_pct'][0]:.1f} to {found['inhibition_pct'][1]:.1f} %, tyre load"
+            f" {found['tire_load_ratio'][0]:.2f} to {found['tire_load_ratio'][1]:.2f}"
+        )
+
+
+def across_roads(cases: list[dict[str, Any]]) -> dict[str, Any]:
+    """Whether a design that beats the shipped default on grade C (every objective, every fresh
+    seed) also beats it on the default's own road, grade B at 40 km/h, on the same fresh seeds:
+    a default must be better everywhere it is shipped for, not on one road."""
+    from statistics import mean
+
+    from suspension_regen.studies.hybrid import Rescored, dominates_on_every_seed, rescore
+    from suspension_regen.studies.optimize import load_optimize_spec
+
+    across: dict[str, Any] = {}
+    for car in HYBRID_CARS:
+        own = [case for case in cases if case["car"] == car]
+        home = next(case for case in own if (case["grade"], case["speed_kmh"]) == ("B", 40.0))
+        spec = load_optimize_spec(hybrid_spec(car, "B", 40.0))
+        shipped = Rescored(**{key: tuple(value) for key, value in home["shipped"].items()})
+        scores = []
+        for case in own:
+            if case["grade"] != "C":
+                continue
+            winners = {c["number"] for c in case["challengers"] if c["better_on_every_seed"]}
+            for design in case["front"]:
+                if design["number"] in winners:
+                    fresh = rescore(spec, design["design"], FRESH_SEEDS)
+                    scores.append((fresh, dominates_on_every_seed(fresh, shipped)))
+        inhibition = [mean(fresh.inhibition_pct) for fresh, _ in scores]
+        tire = [mean(fresh.tire_load_ratio) for fresh, _ in scores]
+        across[car] = {
+            "tried": len(scores),
+            "beating": sum(beats for _, beats in scores),
+            "inhibition_pct": [
+                min(inhibition, default=math.nan),
+                max(inhibition, default=math.nan),
+            ],
+            "tire_load_ratio": [min(tire, default=math.nan), max(tire, default=math.nan)],
+        }
+    return across
+
+
+def default_challengers(case: dict[str, Any]) -> list[dict[str, Any]]:
+    """The front designs whose study scores beat the shipped default's (on fresh seeds) in
+    every objective, each driven on the same fresh seeds as the default: whether it is better
+    on every seed in every objective (``studies.hybrid.dominates_on_every_seed``)."""
+    from dataclasses import asdict
+    from statistics import mean
+
+    from suspension_regen.studies.hybrid import Rescored, dominates_on_every_seed, rescore
+    from suspension_regen.studies.optimize import load_optimize_spec
+
+    spec = load_optimize_spec(hybrid_spec(case["car"], case["grade"], case["speed_kmh"]))
+    shipped = Rescored(**{key: tuple(value) for key, value in case["shipped"].items()})
+    found = []
+    for design in case["front"]:
+        if (
+            design["inhibition_pct"] > mean(shipped.inhibition_pct)
+            and design["tire_load_ratio"] < mean(shipped.tire_load_ratio)
+            and design["net_energy_j"] > mean(shipped.net_energy_j)
+        ):
+            fresh = rescore(spec, design["design"], FRESH_SEEDS)
+            found.append(
+                {
+                    "number": design["number"],
+                    "fresh": asdict(fresh),
+                    "better_on_every_seed": dominates_on_every_seed(fresh, shipped),
+                }
+            )
+    return found
+
+
+def challenger_lines(cases: list[dict[str, Any]]) -> str:
+    """Which front designs beat the shipped default, per study (plain lines)."""
+    lines = []
+    for case in cases:
+        where = f"{case['car']} grade {case['grade']} {case['speed_kmh']:g} km/h"
+        better = [c["number"] for c in case["challengers"] if c["better_on_every_seed"]]
+        lines.append(
+            f"{where}: {len(case['challengers'])} front designs beat the default in the study,"
+            f" {len(better)} on every fresh seed in every objective {better}"
+        )
+    return "\n".join(lines)
+
+
+def hybrid_plots(cases: list[dict[str, Any]]) -> None:
+    """``hybrid.png`` (the designs and fronts) and ``hybrid_wheel_hop.png`` from the cases."""
+    from statistics import mean
+
+    plt = _pyplot()
+    figure, axes = plt.subplots(
+        2, 4, figsize=(13.0, 6.4), sharex=True, sharey="row", layout="constrained"
+    )
+    scale = None
+    for axis, case in zip(axes.flat, cases, strict=True):
+        feasible = case["feasible"]
+        scale = axis.scatter(
+            [design["tire_load_ratio"] for design in feasible],
+            [design["inhibition_pct"] for design in feasible],
+            c=[design["parallel_damping_n_s_per_m"] for design in feasible],
+            cmap="viridis",
+            vmin=0.0,
+            vmax=3000.0,
+            s=9,
+        )
+        front = sorted(case["front"], key=lambda design: design["tire_load_ratio"])
+        axis.plot(
+            [design["tire_load_ratio"] for design in front],
+            [design["inhibition_pct"] for design in front],
+            "k-",
+            lw=1.0,
+            label="front",
+        )
+        shipped = case["shipped"]
+        axis.plot(
+            mean(shipped["tire_load_ratio"]),
+            mean(shipped["inhibition_pct"]),
+            "r*",
+            ms=10,
+            label="shipped default",
+        )
+        axis.axhline(case["paper_inhibition_pct"], color="tab:red", ls="--", lw=0.8)
+        axis.axvline(1.0, color="tab:blue", ls="--", lw=0.8)
+        axis.set_title(
+            f"{case['car'].replace('_', ' ')}, grade {case['grade']}, {case['speed_kmh']:g} km/h",
+            fontsize=9,
+        )
+        axis.grid(alpha=0.3)
+    axes[0, 0].set_ylabel("inhibition of body acceleration (%)")
+    axes[1, 0].set_ylabel("inhibition at the driver's seat (%)")
+    for axis in axes[1]:
+        axis.set_xlabel("tyre load / passive car's (worst wheel)")
+    axes[0, 0].legend(fontsize=7)
+    figure.colorbar(scale, ax=axes, label="parallel passive damping (N s/m)", shrink=0.8)
+    figure.savefig(OUT / "hybrid.png", dpi=100)
+    plt.close(figure)
+
+    figure, axis = plt.subplots(figsize=(6.4, 4.0))
+    for case in cases:
+        front = sorted(case["front"], key=lambda design: design["tire_load_ratio"])
+        axis.plot(
+            [design["tire_load_ratio"] for design in front],
+            [design["wheel_hop"]["damping_ratio"] for design in front],
+            "o-" if case["car"] == "quarter_car" else "s--",
+            ms=3,
+            label=f"{case['car'].replace('_', ' ')}, {case['grade']} {case['speed_kmh']:g}",
+        )
+    axis.axhline(
+        cases[0]["passive_wheel_hop"]["damping_ratio"], color="k", ls=":", label="passive car"
+    )
+    axis.set_xlabel("tyre load / passive car's (along the front)")
+    axis.set_ylabel("wheel-hop damping ratio")
+    axis.grid(alpha=0.3)
+    axis.legend(fontsize=6, ncol=2)
+    figure.tight_layout()
+    figure.savefig(OUT / "hybrid_wheel_hop.png", dpi=110)
+    plt.close(figure)
+
+
 FIGURES: dict[str, Callable[[], None]] = {
     "bench": bench_figure,
     "ride": ride_figure,
     "tradeoff": tradeoff_figure,
-    "pareto": pareto_figures,
     "drive": drive_figures,
     "vehicle": vehicle_figure,
     "harvest": harvest_figure,
+    "hybrid": hybrid_figure,
 }
 
 
