@@ -413,6 +413,7 @@ def _corner_config(spec: Any, design: dict[str, Any], seed: int) -> Any:
 def hybrid_case(car: str, letter: str, speed_kmh: float, scratch: Path) -> dict[str, Any]:
     """One study of the hybrid question, run and answered (``suspension_regen.studies.hybrid``)."""
     from dataclasses import asdict
+    from statistics import mean
 
     from suspension_regen.ride import paper_table3
     from suspension_regen.studies.hybrid import (
@@ -466,9 +467,9 @@ def hybrid_case(car: str, letter: str, speed_kmh: float, scratch: Path) -> dict[
     }
     for candidate in qualifying(feasible, paper_pct)[:CANDIDATES]:
         fresh = rescore(spec, candidate.design, FRESH_SEEDS)
-        if fresh.mean(fresh.inhibition_pct) < paper_pct or fresh.mean(fresh.tire_load_ratio) > 1.0:
+        if mean(fresh.inhibition_pct) < paper_pct or mean(fresh.tire_load_ratio) > 1.0:
             continue
-        if fresh.mean(fresh.net_energy_j) < 0.0:
+        if mean(fresh.net_energy_j) < 0.0:
             continue
         lighter = {**candidate.design, DAMPING_KEY: shipped[DAMPING_KEY]}
         case["answer"] = {

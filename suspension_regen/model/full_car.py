@@ -198,9 +198,6 @@ class FullCar:
     ) -> None:
         self.body = body
         self.corners = corners
-        self.stops = stops
-        self.period_s = period_s
-        self.jacobian = np.ascontiguousarray(body.corner_jacobian())
         shares = body.static_share_kg
         table = np.zeros((CORNER_COUNT, CORNER_COLUMNS))
         chord = CHORD_ACCEL_BOUND_MPS2 * period_s * period_s / 8.0
@@ -226,7 +223,7 @@ class FullCar:
             [1.0 / body.mass_kg, 1.0 / body.pitch_inertia_kg_m2, 1.0 / body.roll_inertia_kg_m2]
         )
         self.arrays: FullCarArrays = (
-            self.jacobian,
+            np.ascontiguousarray(body.corner_jacobian()),
             table,
             inverse_body_mass,
             np.array([period_s]),

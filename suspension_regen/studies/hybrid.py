@@ -115,11 +115,6 @@ class Rescored:
     net_energy_j: tuple[float, ...]
     harvested_energy_j: tuple[float, ...]
 
-    @staticmethod
-    def mean(values: Sequence[float]) -> float:
-        """The mean over the seeds."""
-        return float(np.mean(values))
-
 
 def rescore(spec: OptimizeSpec, design: Mapping[str, Value], seeds: int) -> Rescored:
     """``design`` on ``seeds`` fresh road seeds (from :data:`FRESH_ROOT_SEED`), scored as the
