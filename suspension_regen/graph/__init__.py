@@ -4,6 +4,7 @@ clean-up, a real-time run's scheduling policy, and ``run_graph`` / ``run_vehicle
 them (``run``)."""
 
 __all__ = [
+    "diagnostics",
     "launched",
     "lifecycle",
     "liveness",
@@ -13,6 +14,7 @@ __all__ = [
     "run_info",
     "scheduling",
     "shared_memory",
+    "start_nodes",
     "step_values",
     "vehicle_audit",
 ]

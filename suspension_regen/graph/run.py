@@ -24,42 +24,32 @@ import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from suspension_regen.collection import StepCollector
 from suspension_regen.config import NODE_NAMES, Config
 from suspension_regen.errors import GraphCollision, GraphFault, RecordingFailed
+from suspension_regen.graph.diagnostics import listen_to_diagnostics, what_the_nodes_say
 from suspension_regen.graph.launched import Launched
-from suspension_regen.graph.monitor import (
-    COLLISION_CHECK_S,
-    RunMonitor,
-    listen_to_diagnostics,
-    what_the_nodes_say,
-)
+from suspension_regen.graph.monitor import COLLISION_CHECK_S, RunMonitor
 from suspension_regen.graph.processes import (
     NO_OUTSIDE_NODES,
     VEHICLE_MONITOR_NAMESPACE,
     Corner,
     OutsideNodes,
-    node_arguments,
     process_age_s,
-    vehicle_node_arguments,
 )
 from suspension_regen.graph.run_info import plain_yaml, run_info, vehicle_run_info
 from suspension_regen.graph.scheduling import NORMAL, normal_policy, realtime_policy
+from suspension_regen.graph.start_nodes import start_block_nodes, start_vehicle_nodes
 from suspension_regen.graph.vehicle_audit import BodyWatch, shared_bus_metrics, vehicle_stand_ins
 from suspension_regen.interrupts import SIGNALLED, interruptible, noted_only
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.environment import apply_ros_environment
-from suspension_regen.nodes.registry import block_node_classes
 from suspension_regen.progress import Progress
 from suspension_regen.recording.bag import BagWriter
-
-if TYPE_CHECKING:
-    from suspension_regen.nodes.block_node import BlockNode
-
 
 STARTUP_S = 120.0
 """How long the nodes may take to become ready: on a fresh install each compiles its block's
@@ -233,94 +223,6 @@ def _recorder(
         else vehicle_run_info(corners, body, shared_bus)
     )
     return BagWriter(record, info)
-
-
-def _start_block_nodes(
-    launched: Launched,
-    corners: list[Corner],
-    buses: list[Any],
-    params_files: list[Path],
-    realtime: bool,
-    node_names: tuple[str, ...],
-    outside: OutsideNodes,
-) -> None:
-    """Each corner's block nodes (of ``node_names``, less the corner's outside ones): composed here
-    on its local bus (appended to the launched nodes one by one, so that each made before an
-    interrupt is destroyed), or started as processes."""
-    nodes, children, context = launched.nodes, launched.children, launched.context
-    lifecycle = launched.lifecycle
-    for corner, bus, params_file in zip(corners, buses, params_files, strict=True):
-        outside_blocks = outside.of_corner(corner.namespace)
-        started = tuple(name for name in node_names if name not in outside_blocks)
-        if bus is not None:
-            made = len(nodes)
-            nodes.extend(
-                node_class(
-                    shared_values=corner.config.values,
-                    local_bus=bus,
-                    outside_topics=outside.topics(corner.namespace),
-                    context=context,
-                    cli_args=node_arguments(
-                        node_class.block,
-                        params_file,
-                        corner.namespace,
-                        realtime,
-                        corner.clock,
-                        managed=True,
-                    ),
-                )
-                for node_class in block_node_classes()
-                if node_class.block in started
-            )
-            for node in nodes[made:]:
-                lifecycle.add_composed(node)
-            if len(nodes) > made:
-                bus.attach(nodes[made])  # its resume timers on the corner's own clock
-        else:
-            children.start(params_file, corner, realtime, len(corners) > 1, started)
-            for name in started:
-                lifecycle.add_process(
-                    launched.monitor_node, f"{corner.namespace.rstrip('/')}/{name}"
-                )
-
-
-def _start_vehicle_nodes(
-    launched: Launched,
-    corners: list[Corner],
-    buses: list[Any],
-    params_files: list[Path],
-    vehicle_file: Path | None,
-    shared_bus: bool,
-) -> None:
-    """The whole vehicle's nodes under ``/vehicle``: the full car (with a body) and the shared
-    bus, composed on the corners' routed buses or started as processes."""
-    nodes, children, context = launched.nodes, launched.children, launched.context
-    from suspension_regen.nodes.full_car import FullCarNode, RoutedBus
-    from suspension_regen.nodes.shared_bus import SharedBusNode
-
-    vehicle_nodes: list[tuple[type[BlockNode], str, Path | None]] = []
-    if vehicle_file is not None:
-        vehicle_nodes.append((FullCarNode, "full_car", vehicle_file))
-    if shared_bus:
-        vehicle_nodes.append((SharedBusNode, "shared_bus", None))
-    lifecycle = launched.lifecycle
-    for node_class, module, description in vehicle_nodes:
-        if buses[0] is not None:
-            routed = RoutedBus(
-                {corner.namespace: bus for corner, bus in zip(corners, buses, strict=True)}
-            )
-            nodes.append(
-                node_class(
-                    shared_values=corners[0].config.values,
-                    local_bus=routed,
-                    context=context,
-                    cli_args=vehicle_node_arguments(params_files[0], description, managed=True),
-                )
-            )
-            lifecycle.add_composed(nodes[-1])
-        else:
-            children.start_vehicle_node(module, params_files[0], description)
-            lifecycle.add_process(launched.monitor_node, f"{VEHICLE_MONITOR_NAMESPACE}/{module}")
 
 
 def _raise_on_faults(
@@ -529,8 +431,8 @@ def _run_corners(
                 monitor.also_taken = lambda watch=body_watch: watch.count
         if foxglove_port is not None:
             _serve_foxglove(launched.beside, launched.context, executor, foxglove_port, monitors)
-        _start_block_nodes(launched, corners, buses, params_files, realtime, node_names, outside)
-        _start_vehicle_nodes(launched, corners, buses, params_files, vehicle_file, shared_bus)
+        start_block_nodes(launched, corners, buses, params_files, realtime, node_names, outside)
+        start_vehicle_nodes(launched, corners, buses, params_files, vehicle_file, shared_bus)
         spinner = launched.spin(monitor_node)
         started_at = _step_to_the_end(
             monitors, body_watch, spinner, launched, progress, realtime, outside

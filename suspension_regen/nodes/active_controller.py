@@ -16,7 +16,7 @@ from suspension_regen.config import LIVE_KEYS, SCHEMA, Config, Value
 from suspension_regen.errors import ConfigError
 from suspension_regen.model.controller import Controller
 from suspension_regen.model.kinds import ControllerMode
-from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
 from suspension_regen.nodes.interfaces import (
     DRIVE_MODE,
     FORCE_COMMAND,
@@ -24,6 +24,7 @@ from suspension_regen.nodes.interfaces import (
     STORAGE_BUS,
     plant_state_of,
 )
+from suspension_regen.nodes.node_main import run_node
 
 QUARTER_CAR_KEYS = tuple(spec.key for spec in SCHEMA if spec.key.startswith("quarter_car."))
 

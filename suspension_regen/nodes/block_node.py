@@ -1,12 +1,12 @@
-"""What every block node shares: parameters from the schema, lockstep inputs, diagnostics, a clean
-main().
+"""What every block node shares: parameters from the schema, lockstep inputs, diagnostics (its
+process's ``main()`` is ``node_main.run_node``).
 
 A block node declares its own section's keys and the shared ``sim.*`` keys as ROS
 parameters, with descriptors (description and unit, range, read-only unless the key
 may change live), and refuses a bad value at start (one line on stderr, exit 2) or at
 run time (``set_parameters`` fails with the reason). Keys of other blocks it needs (the
 plant model for the LQR design, the strut's mass, the mode) it asks of their nodes'
-parameter services before it starts.
+parameter services before it starts (``remote_keys``).
 
 Lifecycle: every block node is a managed node (``rclpy.lifecycle``), with the standard services
 and transitions mapped onto its phases: ``configure`` builds the model from the parameters (the
@@ -27,29 +27,21 @@ naming the topic and the node that owes it.
 from __future__ import annotations
 
 import math
-import os
-import sys
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar, cast
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
 )
 from rclpy.event_handler import PublisherEventCallbacks
-from rclpy.executors import ExternalShutdownException
-from rclpy.experimental import EventsExecutor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
-from rclpy.parameter import Parameter, parameter_value_to_python
-from rclpy.parameter_client import AsyncParameterClient
-from rclpy.utilities import get_default_context
+from rclpy.parameter import Parameter
 
 from suspension_regen.blocks import step_count, warm_up
-from suspension_regen.collection import StepCollector
 from suspension_regen.config import (
     GLOBAL_SECTION,
     SCHEMA,
@@ -72,15 +64,14 @@ from suspension_regen.nodes.interfaces import (
     time_ns_of,
 )
 from suspension_regen.nodes.ledgers import encoded
-from suspension_regen.nodes.node_parameters import descriptor, params_file_values, python_value
-from suspension_regen.nodes.spinning import SliceSpinner
+from suspension_regen.nodes.node_parameters import descriptor, python_value
+from suspension_regen.nodes.remote_keys import RemoteKeys
 from suspension_regen.nodes.step_message import Codec, StepMessage
 from suspension_regen.nodes.transport import Bus, HeldWriter
 
 TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
 
 HEARTBEAT_S = 1.0
-REMOTE_RETRY_S = 1.0
 WATCHDOG_PERIOD_S = 0.1
 
 
@@ -133,8 +124,7 @@ class BlockNode(LifecycleNode):
         come over DDS.
         """
         super().__init__(self.block, **node_options)
-        self._shared = dict(shared_values or {})
-        self._remote: dict[str, dict[str, Value]] = {}
+        self._remote = RemoteKeys(self, self.remote_keys, shared_values or {})
         self.values = self._declare_schema_parameters()
         self.declare_parameter(
             "stall_timeout_s",
@@ -167,8 +157,6 @@ class BlockNode(LifecycleNode):
         self.phase = NodePhase.CONFIGURING
         self.next_step = 0
         self.config: Config | None = None
-        self._remote_clients = {node: AsyncParameterClient(self, node) for node in self.remote_keys}
-        self._remote_pending: dict[str, tuple[Any, float]] = {}
         self._pending_live: dict[str, Value] = {}
         self._buffers: dict[str, dict[int, Any]] = {item.topic.name: {} for item in self.inputs}
         self._step_publishers: dict[str, Any] = {}
@@ -182,9 +170,9 @@ class BlockNode(LifecycleNode):
         )
         self.local_bus = local_bus
         self.failure: DivergenceError | None = None
+        """Why a node composed in the launcher's process stopped stepping, if it failed."""
         self._input_plan: list[tuple[str, dict[int, Any], int, int]] = []
         """Per input, once configured: topic, buffer, lag and first step (the stepping loop's)."""
-        """Why a node composed in the launcher's process stopped stepping, if it failed."""
         self._outside_inputs = [item for item in self.inputs if item.topic.name in outside_topics]
         for item in self.inputs:
             if local_bus is not None and item.topic.name not in outside_topics:
@@ -228,14 +216,13 @@ class BlockNode(LifecycleNode):
 
     def _config_values(self) -> dict[str, Value]:
         merged: dict[str, Value] = {spec.key: spec.default for spec in SCHEMA}
-        for remote in self._remote.values():
-            merged.update(remote)
+        merged.update(self._remote.values())
         merged.update(self.values)
         return merged
 
     def _known_keys(self) -> set[str]:
         """Keys this node holds: its own, and those it asked of other nodes."""
-        return set(self.values) | {key for remote in self._remote.values() for key in remote}
+        return set(self.values) | set(self._remote.values())
 
     def _on_set_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
         names = {name: key for key, name in self._own_specs()}
@@ -305,50 +292,11 @@ class BlockNode(LifecycleNode):
     def configure(self, config: Config) -> None:
         """Build the model blocks once every parameter is known."""
 
-    def _fetch_remote(self) -> None:
-        """Ask each other node for the keys this one needs; a request unanswered for a second is
-        asked again.
-
-        A service response can be lost while the server has not yet matched this
-        client's response reader, so the first request may never be answered.
-        """
-        now = time.monotonic()
-        for node, client in self._remote_clients.items():
-            keys = self.remote_keys[node]
-            if node not in self._remote and all(key in self._shared for key in keys):
-                self._remote[node] = {key: self._shared[key] for key in keys}
-            if node in self._remote or not client.services_are_ready():
-                continue
-            pending = self._remote_pending.get(node)
-            if pending is not None:
-                future, sent = pending
-                if now - sent < REMOTE_RETRY_S:
-                    continue
-                future.cancel()
-            names = [SPECS[key].name for key in keys]
-            future = client.get_parameters(names)
-            self._remote_pending[node] = (future, now)
-            future.add_done_callback(
-                lambda done, node=node, keys=keys: self._remote_done(node, keys, done)
-            )
-
-    def _remote_done(self, node: str, keys: tuple[str, ...], future: Any) -> None:
-        if future.cancelled() or node in self._remote:
-            return
-        self._remote_pending.pop(node, None)
-        response = future.result()
-        if response is None or len(response.values) != len(keys):
-            return
-        values: dict[str, Value] = {}
-        for key, message in zip(keys, response.values, strict=True):
-            values[key] = check_value(SPECS[key], python_value(parameter_value_to_python(message)))
-        self._remote[node] = values
-
     def _try_configure(self) -> None:
         if self.config is not None:
             return
-        self._fetch_remote()
-        if len(self._remote) < len(self.remote_keys):
+        self._remote.fetch()
+        if not self._remote.complete():
             return
         config = Config(self._config_values(), source=f"node {self.get_fully_qualified_name()}")
         check_consistency(config.values, available=self._known_keys())
@@ -585,7 +533,7 @@ class BlockNode(LifecycleNode):
         if not self.managed:
             self._take_own_transitions()
         elif self.config is None:
-            self._fetch_remote()  # so that an orchestrator's configure, asked again, succeeds
+            self._remote.fetch()  # so that an orchestrator's configure, asked again, succeeds
         now = time.monotonic()
         if self.phase in (NodePhase.CONFIGURING, NodePhase.READY):
             if now - self._last_report > 0.2:
@@ -628,54 +576,3 @@ def _readers(topic_name: str) -> tuple[str, ...]:
     corner (``/front_left/quarter_car/state``)."""
     topic = TOPICS_BY_NAME.get(topic_name) or TOPICS_BY_NAME.get(topic_name.split("/", 2)[-1])
     return () if topic is None else topic.readers
-
-
-def run_node(node_class: type[BlockNode], args: list[str] | None = None) -> int:
-    """``main()`` of a block node: start, spin until shut down (Ctrl-C, SIGTERM), clean up, and end
-    the process with its exit status.
-
-    The events executor spins in slices (:class:`SliceSpinner`): its ``spin()`` busy-waits and
-    does not see the shutdown a signal triggers. Once the executor, the node and its DDS
-    participant are destroyed (their shared memory released), the process leaves at once: the
-    interpreter's and Fast DDS's own teardown took over a second per process when a vehicle's
-    twenty nodes stopped together on two cores, past the launcher's grace.
-    """
-    arguments = args if args is not None else sys.argv
-    rclpy.init(args=arguments)
-    node: BlockNode | None = None
-    executor: Any = None
-    collector = StepCollector()
-    status = 0
-    try:
-        node = node_class(shared_values=params_file_values(arguments))
-        executor = EventsExecutor()
-        executor.add_node(node)
-        collector.start()
-        spinner = SliceSpinner(executor, node)
-        settled = False
-        while rclpy.ok():
-            spinner.spin_slice()
-            if not settled and node.phase == NodePhase.RUNNING:
-                collector.settled()
-                settled = True
-            collector.tick()
-    except ConfigError as error:
-        print(f"{node_class.block}: error: {error}", file=sys.stderr)
-        status = 2
-    except DivergenceError as error:
-        print(f"{node_class.block}: error: {error}", file=sys.stderr)
-        status = 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        collector.stop()
-        if executor is not None:
-            executor.shutdown()  # it holds the context, which then could not release its DDS
-        if node is not None:
-            node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-        get_default_context().destroy()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)

@@ -27,7 +27,7 @@ from suspension_regen.config import SCHEMA, Config, check_consistency, parse_par
 from suspension_regen.model.full_car import BodyParameters, FullCar
 from suspension_regen.model.kinds import CORNERS
 from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState
-from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
 from suspension_regen.nodes.interfaces import (
     BODY_ACCEL,
     BODY_IMU,
@@ -37,6 +37,7 @@ from suspension_regen.nodes.interfaces import (
     Topic,
     plant_joints,
 )
+from suspension_regen.nodes.node_main import run_node
 
 NODE_NAME = "full_car"
 

@@ -16,7 +16,7 @@ from suspension_regen.config import Config
 from suspension_regen.model.energy import linkage_generator_terms
 from suspension_regen.model.kinds import Drive, TorsionModel
 from suspension_regen.model.linkage_generator import LinkageGenerator
-from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
 from suspension_regen.nodes.interfaces import (
     DC_OUTPUT,
     DRIVE_MODE,
@@ -31,6 +31,7 @@ from suspension_regen.nodes.interfaces import (
     LinkageState,
     plant_state_of,
 )
+from suspension_regen.nodes.node_main import run_node
 
 
 class LinkageGeneratorNode(BlockNode):

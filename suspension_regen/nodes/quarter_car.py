@@ -15,7 +15,7 @@ from typing import Any, ClassVar
 from suspension_regen.blocks import END_STOP_KEYS, build_quarter_car, quarter_car_parameters
 from suspension_regen.config import Config
 from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCar
-from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
 from suspension_regen.nodes.interfaces import (
     BODY_IMU,
     LINKAGE_FORCE,
@@ -23,6 +23,7 @@ from suspension_regen.nodes.interfaces import (
     ROAD_PROFILE,
     plant_joints,
 )
+from suspension_regen.nodes.node_main import run_node
 
 
 class QuarterCarNode(BlockNode):

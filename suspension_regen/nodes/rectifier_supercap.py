@@ -18,7 +18,7 @@ from suspension_regen.blocks import build_rectifier_supercap
 from suspension_regen.config import LIVE_KEYS, Config, Value
 from suspension_regen.model.energy import rectifier_supercap_terms
 from suspension_regen.model.rectifier_supercap import RectifierSupercap
-from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
 from suspension_regen.nodes.interfaces import (
     DC_OUTPUT,
     STORAGE_BUS,
@@ -28,6 +28,7 @@ from suspension_regen.nodes.interfaces import (
     Topic,
     carried,
 )
+from suspension_regen.nodes.node_main import run_node
 
 SECONDS_PER_HOUR = 3600.0
 

@@ -33,7 +33,7 @@ from suspension_regen.errors import ConfigError
 from suspension_regen.model import iso8608
 from suspension_regen.model.kinds import RoadProfile
 from suspension_regen.model.road import RandomRoad
-from suspension_regen.nodes.block_node import BlockNode, Input, require_finite, run_node
+from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
 from suspension_regen.nodes.interfaces import (
     CLOCK,
     ROAD_PROFILE,
@@ -41,6 +41,7 @@ from suspension_regen.nodes.interfaces import (
     TAKEN_QOS,
     TAKEN_TOPIC,
 )
+from suspension_regen.nodes.node_main import run_node
 
 
 class LatencyHistogram:
