@@ -35,6 +35,19 @@ def default_signal_dispositions() -> None:
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
+def cli(*args, cwd=None, timeout=300, env=None):
+    """The ``suspension-regen`` command in a child process (``env`` adds to its environment)."""
+    return subprocess.run(
+        [sys.executable, "-m", "suspension_regen.cli", *args],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=timeout,
+        env=None if env is None else {**os.environ, **env},
+    )
+
+
 @pytest.fixture
 def ros_node():
     """A plain rclpy node of the test's own, outside the graph, and its executor."""

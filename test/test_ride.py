@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 import pytest
-from test_cli import cli
+from conftest import cli
 
 from suspension_regen.config import resolve
 from suspension_regen.errors import ConfigError

@@ -7,7 +7,7 @@ import re
 
 import numpy as np
 import pytest
-from test_cli import cli
+from conftest import cli
 
 from suspension_regen.blocks import build_road
 from suspension_regen.cli import main

@@ -1,6 +1,7 @@
 """Every command the parser offers has its handler, and every handler its command."""
 
 import pytest
+from conftest import cli
 
 from suspension_regen.cli.main import HANDLERS, build_parser
 
@@ -21,3 +22,8 @@ def test_a_command_without_its_arguments_is_refused_in_one_line(capsys):
     assert leaving.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "sweep" in err[0] and "(see --help)" in err[0]
+
+
+def test_unknown_command_and_missing_command():
+    assert cli("fly").returncode == 2
+    assert cli().returncode == 2

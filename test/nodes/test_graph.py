@@ -442,35 +442,6 @@ def test_a_node_stopped_halfway_through_its_publications_is_the_one_named(stoppe
     assert monitor.stalled_node() == stopped
 
 
-@pytest.mark.parametrize(
-    ("node", "arguments", "says"),
-    [
-        ("road_profile", ["-p", "grade:=Z"], "road_profile.grade: 'Z' is not allowed"),
-        (
-            "road_profile",
-            ["-p", "speed_kmh:=50"],
-            "road_profile.speed_kmh: int 50 has the wrong type",
-        ),
-        (
-            "rectifier_supercap",
-            ["-p", "initial_voltage_v:=60.0"],
-            "is above rectifier_supercap.rated_voltage_v",
-        ),
-        ("quarter_car", ["-p", "sim.rate_hz:=nan"], "sim.rate_hz: nan is not a finite number"),
-    ],
-)
-def test_a_node_started_with_invalid_parameters_exits_2_naming_the_key(node, arguments, says):
-    done = subprocess.run(
-        [sys.executable, "-m", f"suspension_regen.nodes.{node}", "--ros-args", *arguments],
-        check=False,
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
-    assert done.returncode == 2
-    assert says in done.stderr and done.stderr.strip().count("\n") == 0, done.stderr
-
-
 def test_a_node_takes_the_shipped_params_file_and_describes_its_parameters(ros_node):
     observer, executor = ros_node
     shipped = Path(__file__).resolve().parents[2] / "config" / "default.yaml"

@@ -1,6 +1,6 @@
-"""A block node's own process (``node_main.run_node``): a bad parameter ends it with one line and
-status 2; SIGINT or SIGTERM while it waits for its inputs ends it at once with status 0, its
-participant's shared memory released."""
+"""A block node's own process (``node_main.run_node``): a bad parameter ends it with one line
+naming the key and status 2; SIGINT or SIGTERM while it waits for its inputs ends it at once,
+with status 0."""
 
 import os
 import signal
@@ -25,13 +25,33 @@ def node_process(*parameters):
     )
 
 
-def test_a_bad_parameter_ends_the_node_with_one_line_and_status_2():
-    child = node_process("body_mass_kg:=-5.0")
-    _, stderr = child.communicate(timeout=60)
-    assert child.returncode == 2
-    lines = stderr.strip().splitlines()
-    assert len(lines) == 1, stderr
-    assert lines[0].startswith("quarter_car: error:") and "body_mass_kg" in lines[0]
+@pytest.mark.parametrize(
+    ("node", "arguments", "says"),
+    [
+        ("road_profile", ["-p", "grade:=Z"], "road_profile.grade: 'Z' is not allowed"),
+        (
+            "road_profile",
+            ["-p", "speed_kmh:=50"],
+            "road_profile.speed_kmh: int 50 has the wrong type",
+        ),
+        (
+            "rectifier_supercap",
+            ["-p", "initial_voltage_v:=60.0"],
+            "is above rectifier_supercap.rated_voltage_v",
+        ),
+        ("quarter_car", ["-p", "sim.rate_hz:=nan"], "sim.rate_hz: nan is not a finite number"),
+    ],
+)
+def test_a_node_started_with_invalid_parameters_exits_2_naming_the_key(node, arguments, says):
+    done = subprocess.run(
+        [sys.executable, "-m", f"suspension_regen.nodes.{node}", "--ros-args", *arguments],
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 2
+    assert says in done.stderr and done.stderr.strip().count("\n") == 0, done.stderr
 
 
 @pytest.mark.parametrize("signal_number", [signal.SIGINT, signal.SIGTERM])

@@ -7,8 +7,8 @@ import subprocess
 import sys
 
 import pytest
+from conftest import cli
 from mcap.reader import make_reader
-from test_cli import cli
 from test_graph import TIMEOUT_S, assert_metrics_equal
 
 from suspension_regen.config import default_config_path

@@ -11,13 +11,12 @@ from typing import Any, cast
 
 import pytest
 import yaml
-from conftest import default_signal_dispositions
+from conftest import cli, default_signal_dispositions
 from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
 from rosbags.highlevel import AnyReader
 from rosbags.interfaces import Connection, ConnectionExtRosbag2
 from rosbags.typesys import get_types_from_msg
-from test_cli import cli
 
 from suspension_regen.config import resolve
 from suspension_regen.graph.monitor import RUN_FACTS

@@ -18,9 +18,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import cli
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
-from test_cli import cli
 
 from suspension_regen import cli as command_line
 from suspension_regen.errors import BagError

@@ -10,8 +10,7 @@ import time
 
 import pytest
 import yaml
-from conftest import faulty_run
-from test_cli import cli
+from conftest import cli, faulty_run
 
 from suspension_regen.config import Config
 from suspension_regen.metrics import flat_metrics

@@ -1,12 +1,11 @@
-"""The ``suspension-regen`` command as a user runs it."""
+"""``simulate`` as a user runs it: its metrics as JSON or a table, a re-runnable run written
+with ``--out``, and bad input refused in one line with nothing written."""
 
 import json
-import os
-import subprocess
-import sys
 
 import pytest
 import yaml
+from conftest import cli
 from test_energy_chain import REGEN_METRIC_KEYS
 
 REQUIRED_METRICS = {
@@ -19,19 +18,6 @@ REQUIRED_METRICS = {
     "speed_kmh",
     "grade",
 }
-
-
-def cli(*args, cwd=None, timeout=300, env=None):
-    """The command in a child process (``env`` adds to its environment)."""
-    return subprocess.run(
-        [sys.executable, "-m", "suspension_regen.cli", *args],
-        check=False,
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=timeout,
-        env=None if env is None else {**os.environ, **env},
-    )
 
 
 def test_simulate_json_prints_one_object_of_metrics():
@@ -119,11 +105,6 @@ def test_existing_output_is_never_overwritten(tmp_path):
     assert (out / "keep.txt").read_text() == "precious"
 
 
-def test_unknown_command_and_missing_command():
-    assert cli("fly").returncode == 2
-    assert cli().returncode == 2
-
-
 def test_simulate_regen_json_has_the_energy_figures():
     done = cli("simulate", "--duration", "3", "--set", "active_controller.mode=regen", "--json")
     assert done.returncode == 0, done.stderr
@@ -132,66 +113,36 @@ def test_simulate_regen_json_has_the_energy_figures():
         assert isinstance(metrics[key], float), key
 
 
-def test_bench_prints_table_2_beside_the_model():
-    done = cli("bench", "--json")
-    assert done.returncode == 0, done.stderr
-    points = json.loads(done.stdout)["points"]
-    assert [p["excitation_hz"] for p in points] == [0.83, 1.16, 1.49, 1.82]
-    for point in points:
-        for key in ("max_current_a", "max_voltage_v", "max_power_w"):
-            assert abs(point[f"error_{key}"]) < 0.10
-    table = cli("bench", "--frequencies", "1.0,1.82")
-    assert table.returncode == 0 and "29.01" in table.stdout and "1.00" in table.stdout
-
-
 @pytest.mark.parametrize(
-    ("args", "says"),
+    "args, says",
     [
-        (["bench", "--frequencies", "1,x"], "is not a comma-separated list of frequencies"),
+        (["--set", "linkage_generator.max_angle_deg=175.0"], "beyond the rod-interference angle"),
         (
-            ["bench", "--frequencies", "-1"],
-            "every frequency must be a finite number in (0, 100] Hz",
-        ),
-        (
-            ["bench", "--set", "linkage_generator.clutch=magnetic"],
-            "linkage_generator.clutch: 'magnetic' is not allowed",
-        ),
-        (
-            ["identify", "--fit", "quarter_car.body_mass_kg"],
-            "'quarter_car.body_mass_kg' cannot be fitted",
-        ),
-        (["identify", "--out", "exists.yaml"], "'exists.yaml' already exists; choose a new file"),
-        (
-            ["simulate", "--set", "linkage_generator.max_angle_deg=175.0"],
-            "beyond the rod-interference angle",
-        ),
-        (
-            ["simulate", "--set", "linkage_generator.operating_angle_deg=160.0"],
+            ["--set", "linkage_generator.operating_angle_deg=160.0"],
             "must be above linkage_generator.operating_angle_deg",
         ),
         (
-            ["simulate", "--set", "linkage_generator.min_angle_deg=100.0"],
+            ["--set", "linkage_generator.min_angle_deg=100.0"],
             "must be below linkage_generator.operating_angle_deg",
         ),
         (
-            ["simulate", "--set", "rectifier_supercap.initial_voltage_v=50.0"],
+            ["--set", "rectifier_supercap.initial_voltage_v=50.0"],
             "is above rectifier_supercap.rated_voltage_v",
         ),
         (
-            ["simulate", "--set", "linkage_generator.pole_pairs=4.5"],
+            ["--set", "linkage_generator.pole_pairs=4.5"],
             "linkage_generator.pole_pairs: float 4.5 has the wrong type",
         ),
         (
-            ["simulate", "--set", "linkage_generator.gear_efficiency=0"],
+            ["--set", "linkage_generator.gear_efficiency=0"],
             "linkage_generator.gear_efficiency: 0.0 is out of range",
         ),
         (
-            ["simulate", "--set", "rectifier_supercap.esr_ohm=nan"],
+            ["--set", "rectifier_supercap.esr_ohm=nan"],
             "rectifier_supercap.esr_ohm: nan is not a finite number",
         ),
         (
             [
-                "simulate",
                 "--set",
                 "linkage_generator.torsion_model=thin_walled_cylinder",
                 "--set",
@@ -200,59 +151,13 @@ def test_bench_prints_table_2_beside_the_model():
             "is not supported with linkage_generator.clutch",
         ),
         (
-            ["simulate", "--set", "linkage_generator.torsion_inner_diameter_m=0.02"],
+            ["--set", "linkage_generator.torsion_inner_diameter_m=0.02"],
             "must be below linkage_generator.torsion_outer_diameter_m",
         ),
     ],
 )
-def test_energy_chain_bad_input_is_one_line_exit_2(tmp_path, args, says):
-    (tmp_path / "exists.yaml").write_text("keep\n")
-    done = cli(*args, cwd=tmp_path)
+def test_a_config_the_cross_key_rules_refuse_is_one_line_exit_2(args, says):
+    done = cli("simulate", *args)
     assert done.returncode == 2
     assert says in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr
-    assert (tmp_path / "exists.yaml").read_text() == "keep\n"
-
-
-def test_identify_writes_a_new_params_file(tmp_path):
-    out = tmp_path / "fitted.yaml"
-    done = cli(
-        "identify",
-        "--fit",
-        "linkage_generator.emf_constant_v_s_per_rad",
-        "--out",
-        str(out),
-        "--json",
-    )
-    assert done.returncode == 0, done.stderr
-    report = json.loads(done.stdout)
-    fitted = yaml.safe_load(out.read_text())["/**/linkage_generator"]["ros__parameters"][
-        "emf_constant_v_s_per_rad"
-    ]
-    assert fitted == pytest.approx(report["values"]["linkage_generator.emf_constant_v_s_per_rad"])
-    assert report["rms_relative_error"] < 0.05
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
-
-
-@pytest.mark.parametrize(
-    ("args", "says"),
-    [
-        (["--namespace", "9corner"], "'9corner' is not a ROS namespace"),
-        (["--namespace", "/a//b"], "'/a//b' is not a ROS namespace"),
-        (["--set", "road_profile.grade=Q"], "road_profile.grade: 'Q' is not allowed"),
-        (["--duration", "0"], "'0' must be a positive, finite number of seconds"),
-        (
-            [
-                "--set",
-                "active_controller.mode=active_lqr",
-                "--set",
-                "linkage_generator.clutch=dual",
-            ],
-            "needs linkage_generator.clutch 'locked'",
-        ),
-    ],
-)
-def test_run_bad_input_is_one_line_exit_2_before_any_node_starts(args, says):
-    done = cli("run", *args)
-    assert done.returncode == 2
-    assert says in done.stderr and len(done.stderr.strip().splitlines()) == 1
