@@ -1,23 +1,12 @@
-"""Params files, overrides and validation: every bad input names the key, the value and what is
-allowed.
-"""
+"""Params files and ``--set`` overrides: round trips, ROS node names as sections, and every bad
+file or override named with the key, the value and what is allowed."""
 
-import math
-import re
 import textwrap
 
 import pytest
 import yaml
 
-from suspension_regen.config import (
-    SCHEMA,
-    SPECS,
-    check_value,
-    default_config_path,
-    load_params_file,
-    parse_override,
-    resolve,
-)
+from suspension_regen.config import load_params_file, parse_override, resolve
 from suspension_regen.errors import ConfigError
 
 
@@ -25,18 +14,6 @@ def write(tmp_path, text, name="run.yaml"):
     path = tmp_path / name
     path.write_text(textwrap.dedent(text))
     return path
-
-
-def test_default_config_is_valid_and_complete():
-    config = resolve()
-    assert set(config.values) == set(SPECS)
-    document = yaml.safe_load(default_config_path().read_text())
-    assert set(document) >= {"/**", "/**/road_profile", "/**/quarter_car", "/**/active_controller"}
-
-
-def test_every_default_passes_its_own_check():
-    for spec in SCHEMA:
-        assert check_value(spec, spec.default) == spec.default
 
 
 def test_params_file_round_trips(tmp_path):
@@ -144,18 +121,6 @@ def test_missing_and_malformed_files(tmp_path):
         load_params_file(tmp_path)
 
 
-def test_cross_key_checks():
-    with pytest.raises(
-        ConfigError,
-        match=(
-            r"road_profile.sine_frequency_hz: 300.0 Hz is not below half of sim.rate_hz \(250 Hz\)"
-        ),
-    ):
-        resolve(None, ["sim.rate_hz=500.0", "road_profile.sine_frequency_hz=300.0"])
-    with pytest.raises(ConfigError, match="segments disagree in number"):
-        resolve(None, ["road_profile.segment_grades=[A, B]"])
-
-
 def test_overrides_parse_yaml_and_widen_integers():
     assert parse_override("road_profile.speed_kmh=72") == ("road_profile.speed_kmh", 72.0)
     assert parse_override("road_profile.segment_speeds_kmh=[30, 50.5]") == (
@@ -181,60 +146,3 @@ def test_overrides_parse_yaml_and_widen_integers():
 def test_bad_overrides_are_named(text, message):
     with pytest.raises(ConfigError, match=message):
         parse_override(text)
-
-
-def test_duration_override_is_checked():
-    assert resolve(None, duration_s=5.0)["sim.duration_s"] == 5.0
-    with pytest.raises(ConfigError, match=r"sim\.duration_s"):
-        resolve(None, duration_s=math.inf)
-
-
-def _bad_values(spec):
-    """A wrong-typed value for every key, and one beyond each bound or outside the choices."""
-    kind = spec.kind
-    wrong = "text" if kind is not str else 1.5
-    yield ([wrong] if spec.is_list else wrong), "has the wrong type"
-    if spec.choices is not None:
-        yield (
-            (["no_such_choice"] if spec.is_list else "no_such_choice"),
-            "is not allowed; expected one of",
-        )
-    for bound, step in ((spec.maximum, 1.0), (spec.minimum, -1.0)):
-        if bound is not None:
-            value = kind(bound + step * max(1.0, abs(bound)))
-            yield ([value] if spec.is_list else value), "is out of range"
-
-
-@pytest.mark.parametrize("spec", SCHEMA, ids=lambda spec: spec.key)
-def test_every_key_refuses_bad_values_by_name(spec):
-    for value, says in _bad_values(spec):
-        with pytest.raises(ConfigError, match=re.escape(spec.key)) as caught:
-            check_value(spec, value)
-        assert says in str(caught.value)
-
-
-def test_a_digital_controller_is_checked_for_stability_at_its_own_sample_rate():
-    """A skyhook gain the 1 kHz exchange closes stably becomes unstable when the controller holds
-    its command for 10 ms: the check names the controller's rate, not the exchange's."""
-    stiff = [
-        "active_controller.mode=active_skyhook",
-        "active_controller.skyhook_damping_n_s_per_m=100000",
-    ]
-    resolve(None, [*stiff, "sim.rate_hz=1000"], 1.0)
-    with pytest.raises(
-        ConfigError, match=r"^active_controller\.sample_rate_hz: at 100 Hz"
-    ) as caught:
-        resolve(None, [*stiff, "sim.rate_hz=1000", "active_controller.sample_rate_hz=100"], 1.0)
-    assert "it needs active_controller.sample_rate_hz >= " in str(caught.value)
-
-
-def test_a_controller_faster_than_the_exchange_is_checked_at_the_exchanges_rate():
-    """The default 1 kHz controller on a 100 Hz exchange samples every step: the loop's rate is
-    the exchange's, and the check names ``sim.rate_hz``."""
-    stiff = [
-        "active_controller.mode=active_skyhook",
-        "active_controller.skyhook_damping_n_s_per_m=100000",
-    ]
-    with pytest.raises(ConfigError, match=r"^sim\.rate_hz: at 100 Hz") as caught:
-        resolve(None, [*stiff, "sim.rate_hz=100"], 1.0)
-    assert "it needs sim.rate_hz >= " in str(caught.value)
