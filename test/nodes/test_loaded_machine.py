@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
-from test_graph import TIMEOUT_S, assert_metrics_equal, run_command, wait_until_stepping
+from graph_runs import TIMEOUT_S, assert_metrics_equal, run_command, wait_until_stepping
 from test_vehicle_graph import vehicle_run
 
 from suspension_regen.config import resolve

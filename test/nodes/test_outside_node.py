@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 from conftest import default_signal_dispositions
-from test_graph import (
+from graph_runs import (
     TIMEOUT_S,
     assert_metrics_equal,
     physics,

@@ -11,7 +11,7 @@ import time
 from typing import Any
 
 import pytest
-from test_graph import TIMEOUT_S, assert_metrics_equal, run_command, spin_until
+from graph_runs import TIMEOUT_S, assert_metrics_equal, run_command, spin_until
 
 from suspension_regen.config import resolve
 from suspension_regen.nodes.interfaces import HISTORY_DEPTH, STEP_QOS, STEP_TOPICS

@@ -8,8 +8,8 @@ import sys
 
 import pytest
 from conftest import cli
+from graph_runs import TIMEOUT_S, assert_metrics_equal
 from mcap.reader import make_reader
-from test_graph import TIMEOUT_S, assert_metrics_equal
 
 from suspension_regen.config import default_config_path
 from suspension_regen.model.kinds import CORNERS

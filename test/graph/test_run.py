@@ -4,7 +4,6 @@ corners, faults.
 
 import itertools
 import json
-import math
 import os
 import re
 import signal
@@ -15,29 +14,27 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-import rclpy
 from conftest import default_signal_dispositions, faulty_run
-from geometry_msgs.msg import PointStamped
+from graph_runs import (
+    MULTI_PROCESS,
+    TIMEOUT_S,
+    assert_metrics_equal,
+    physics,
+    run_command,
+    signalled,
+    spin_until,
+    wait_for_running,
+    wait_until_stepping,
+)
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import BatteryState
 
 from suspension_regen.config import resolve
-from suspension_regen.graph.monitor import RUN_FACTS
 from suspension_regen.simulation import simulate
 
 pytestmark = pytest.mark.graph
-
-TIMEOUT_S = 240
-
-
-MULTI_PROCESS = "--multi-process"
-"""A run with one process per node (the default is one process)."""
-
-
-def run_command(*args):
-    return [sys.executable, "-m", "suspension_regen.cli", "run", "--no-record", *args]
 
 
 def start_slow_run(duration_s=60.0):
@@ -54,31 +51,6 @@ def start_slow_run(duration_s=60.0):
         stderr=subprocess.PIPE,
         text=True,
     )
-
-
-def flat(metrics, prefix=""):
-    for key, value in metrics.items():
-        if isinstance(value, dict):
-            yield from flat(value, prefix + key + ".")
-        else:
-            yield prefix + key, value
-
-
-def physics(metrics):
-    """A run's metrics without its run facts (how long it took, how late its steps were)."""
-    return {key: value for key, value in metrics.items() if key not in RUN_FACTS}
-
-
-def assert_metrics_equal(graph, offline, rel=1e-6):
-    """The physics metrics agree; the graph's run facts (``RUN_FACTS``) are its own."""
-    graph = {key: value for key, value in flat(graph) if key not in RUN_FACTS}
-    offline = dict(flat(offline))
-    assert graph.keys() == offline.keys()
-    for key, expected in offline.items():
-        if isinstance(expected, float) and math.isfinite(expected):
-            assert graph[key] == pytest.approx(expected, rel=rel, abs=1e-12), key
-        else:
-            assert graph[key] == expected, key
 
 
 def graph_metrics(*args):
@@ -216,13 +188,6 @@ def test_a_graph_started_under_a_running_ones_namespace_stops_and_says_why(ros_n
     ), first_err
 
 
-def spin_until(executor, condition, timeout_s):
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline and not condition():
-        executor.spin_once(timeout_sec=0.05)
-    return condition()
-
-
 def answered(executor, send, timeout_s=30, resend_s=2.0):
     """The result of a service call, sent again while unanswered: a response can be lost before the
     server matches the client.
@@ -252,38 +217,6 @@ def test_an_outside_subscriber_receives_storage_state_and_clock(ros_node):
     times = [c.clock.sec + 1e-9 * c.clock.nanosec for c in clocks]
     assert all(b > a for a, b in itertools.pairwise(times))
     assert all(40.0 < s.voltage < 48.5 and s.present and 0.0 < s.percentage <= 1.0 for s in states)
-
-
-def wait_for_running(executor, node, namespace="/suspension"):
-    profiles: list[PointStamped] = []
-    node.create_subscription(PointStamped, f"{namespace}/road/profile", profiles.append, 10)
-    assert spin_until(executor, lambda: len(profiles) > 5, 120), "the graph did not start"
-    return profiles
-
-
-def wait_until_stepping(namespace="/suspension"):
-    """Until a graph under ``namespace`` steps, watched by an observer of this test's own that is
-    gone again when it returns (so no outside reader stays matched)."""
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    observer = rclpy.create_node("outside_observer", context=context)
-    executor = rclpy.executors.SingleThreadedExecutor(context=context)
-    executor.add_node(observer)
-    try:
-        wait_for_running(executor, observer, namespace)
-    finally:
-        executor.shutdown()
-        observer.destroy_node()
-        rclpy.shutdown(context=context)
-
-
-def signalled(process, pid, how):
-    """Send ``how`` to process ``pid`` (a node of the run ``process``, or an outside node) and
-    wait for the run to end: its stderr and how long after the signal it ended."""
-    os.kill(pid, how)
-    hit = time.monotonic()
-    _, err = process.communicate(timeout=60)
-    return err, time.monotonic() - hit
 
 
 def set_parameter(executor, node, remote, name, value):
