@@ -1,5 +1,6 @@
 """Test-wide isolation (DDS on loopback, a ROS domain of this run's own) and shared fixtures."""
 
+import json
 import os
 import signal
 import subprocess
@@ -97,3 +98,44 @@ def threaded_cluster():
         n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
     ) as cluster:
         yield cluster.scheduler_address
+
+
+RECORDED_RATE_HZ = 500.0
+RECORDED_DURATION_S = 1.0
+RECORDED_STEPS = round(RECORDED_RATE_HZ * RECORDED_DURATION_S)
+"""The recorded run's rate, length and steps (``recorded``)."""
+
+
+def slow_recorded_run(bag: str) -> list[str]:
+    """A minute's single-process real-time drive at 100 Hz, recorded in ``bag``: long enough to
+    be cut off by the test.
+    """
+    return [
+        *[sys.executable, "-m", "suspension_regen.cli", "run", "--single-process", "--realtime"],
+        *["--duration", "60", "--set", "sim.rate_hz=100.0", "--record", bag],
+    ]
+
+
+@pytest.fixture(scope="session")
+def recorded(tmp_path_factory):
+    """One recorded single-process run (the bag) and the metrics it printed, for every test that
+    reads a recording."""
+    from suspension_regen.graph.monitor import RUN_FACTS
+
+    where = tmp_path_factory.mktemp("recorded")
+    done = cli(
+        "run",
+        "--single-process",
+        "--duration",
+        str(RECORDED_DURATION_S),
+        "--set",
+        f"sim.rate_hz={RECORDED_RATE_HZ}",
+        "--record",
+        "bag",
+        "--json",
+        cwd=where,
+    )
+    assert done.returncode == 0, done.stderr
+    printed = json.loads(done.stdout)
+    assert set(RUN_FACTS[:3]) <= printed.keys()
+    return where / "bag", {key: value for key, value in printed.items() if key not in RUN_FACTS}

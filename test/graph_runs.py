@@ -1,9 +1,11 @@
-"""What the graph's tests share: the ``run`` command line, a run's physics metrics compared with
-the offline runner's, waiting for a graph to step (watched by an observer that is gone again),
-and timing a run's end after a signal."""
+"""What the graph's tests share: the ``run`` command line and a vehicle run's metrics, a run's
+physics metrics compared with the offline runner's, waiting for a graph to step (watched by an
+observer that is gone again), and timing a run's end after a signal."""
 
+import json
 import math
 import os
+import subprocess
 import sys
 import time
 
@@ -87,3 +89,26 @@ def signalled(process, pid, how):
     hit = time.monotonic()
     _, err = process.communicate(timeout=60)
     return err, time.monotonic() - hit
+
+
+def vehicle_run(*args, vehicle=None):
+    """``run --vehicle [FILE] --json ARGS``'s printed metrics."""
+    chosen = [] if vehicle is None else [str(vehicle)]
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "suspension_regen.cli",
+            "run",
+            "--vehicle",
+            *chosen,
+            "--json",
+            *args,
+        ],
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT_S,
+    )
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)

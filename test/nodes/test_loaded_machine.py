@@ -13,8 +13,13 @@ import time
 from pathlib import Path
 
 import pytest
-from graph_runs import TIMEOUT_S, assert_metrics_equal, run_command, wait_until_stepping
-from test_vehicle_graph import vehicle_run
+from graph_runs import (
+    TIMEOUT_S,
+    assert_metrics_equal,
+    run_command,
+    vehicle_run,
+    wait_until_stepping,
+)
 
 from suspension_regen.config import resolve
 from suspension_regen.simulation import simulate

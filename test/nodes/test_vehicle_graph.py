@@ -2,13 +2,10 @@
 ``/clock``, one bag, equal to ``simulate --vehicle``."""
 
 import glob
-import json
-import subprocess
-import sys
 
 import pytest
 from conftest import cli
-from graph_runs import TIMEOUT_S, assert_metrics_equal
+from graph_runs import assert_metrics_equal, vehicle_run
 from mcap.reader import make_reader
 
 from suspension_regen.config import default_config_path
@@ -19,29 +16,6 @@ from suspension_regen.vehicle import load_vehicle, simulate_vehicle
 pytestmark = pytest.mark.graph
 
 DURATION_S = 1.0
-
-
-def vehicle_run(*args, vehicle=None):
-    """``run --vehicle [FILE] --json ARGS``'s printed metrics."""
-    chosen = [] if vehicle is None else [str(vehicle)]
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "suspension_regen.cli",
-            "run",
-            "--vehicle",
-            *chosen,
-            "--json",
-            *args,
-        ],
-        check=False,
-        capture_output=True,
-        text=True,
-        timeout=TIMEOUT_S,
-    )
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
 
 
 @pytest.fixture(scope="module")

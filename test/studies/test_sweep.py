@@ -1,6 +1,5 @@
 """Sweeps on Dask: threaded workers for the logic, worker processes for deaths and kills."""
 
-import csv
 import json
 import os
 import signal
@@ -11,6 +10,7 @@ import time
 import pytest
 import yaml
 from conftest import cli, faulty_run
+from study_runs import ON_TWO_WORKERS, killed_and_resumed, rows_of
 
 from suspension_regen.config import Config
 from suspension_regen.metrics import flat_metrics
@@ -18,19 +18,12 @@ from suspension_regen.simulation import simulate
 from suspension_regen.studies.spec import parse_spec
 from suspension_regen.studies.sweep import run_sweep
 
-ON_TWO_WORKERS = ("sweep", "spec.yaml", "--out", "out", "--workers", "2")
-"""The sweep of ``spec.yaml`` into ``out`` on a local cluster of two workers."""
 SPEC = {
     "set": {"sim.duration_s": 0.5, "linkage_generator.clutch": "one_way"},
     "grid": {"active_controller.mode": ["regen", "active_skyhook"]},
     "zip": {"road_profile.speed_kmh": [40.0, 60.0], "road_profile.grade": ["B", "C"]},
     "seeds": 2,
 }
-
-
-def rows_of(path):
-    with open(path, newline="") as handle:
-        return list(csv.DictReader(handle))
 
 
 def test_every_task_is_a_row_and_a_refused_config_is_a_failed_row(threaded_cluster, tmp_path):
@@ -65,36 +58,6 @@ def test_a_row_is_exactly_a_direct_simulate_of_its_config(threaded_cluster, tmp_
     row = rows[task.task_id]
     for name, value in direct.items():
         assert row[name] == ("" if value is None else str(value)), name
-
-
-def killed_and_resumed(spec, tmp_path, rows_before_kill, tasks):
-    """``sweep`` of ``spec`` on two workers, killed (SIGKILL, its workers too) once its results
-    hold ``rows_before_kill`` rows, then resumed: that each task then has one row, the rows
-    written before the kill kept as they were."""
-    (tmp_path / "spec.yaml").write_text(yaml.safe_dump(spec))
-    process = subprocess.Popen(
-        [sys.executable, "-m", "suspension_regen.cli", *ON_TWO_WORKERS],
-        cwd=tmp_path,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,
-    )
-    results = tmp_path / "out" / "results.csv"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and (
-        not results.exists() or len(rows_of(results)) < rows_before_kill
-    ):
-        time.sleep(0.01)
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait(timeout=30)
-    finished = rows_of(results)
-    assert rows_before_kill <= len(finished) < tasks
-    done = cli(*ON_TWO_WORKERS, "--resume", cwd=tmp_path)
-    assert done.returncode == 0, done.stderr
-    rows = rows_of(results)
-    assert len(rows) == tasks and len({row["task"] for row in rows}) == tasks
-    assert rows[: len(finished)] == finished
-    assert f"{tasks - len(finished)} tasks run" in done.stdout
 
 
 def test_a_sweep_resumes_where_it_was_killed_and_runs_each_task_once(tmp_path):

@@ -3,7 +3,7 @@ vehicle's own), rows equal to a direct ``simulate --vehicle``, failed rows, resu
 
 import pytest
 import yaml
-from test_sweep import killed_and_resumed, rows_of
+from study_runs import killed_and_resumed, rows_of
 
 from suspension_regen.config import default_config_path
 from suspension_regen.errors import ConfigError
