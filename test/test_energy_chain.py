@@ -1,16 +1,10 @@
-"""The energy chain in the offline runner: audit closure, the road's ceiling, the paper's bench
-test.
-"""
-
-import itertools
+"""The energy chain in the offline runner: the audit closes, the harvest stays below the road's
+ceiling, the energy figures are reported (the paper's bench test: ``test_bench_rig``)."""
 
 import numpy as np
 import pytest
-import yaml
 
-from suspension_regen.bench_rig import paper_table2, run_bench_point
-from suspension_regen.config import HARVEST_ONLY_CAR, default_config_path, resolve
-from suspension_regen.identify import identify, with_values
+from suspension_regen.config import HARVEST_ONLY_CAR, resolve
 from suspension_regen.simulation import simulate
 
 REGEN = list(HARVEST_ONLY_CAR)
@@ -202,72 +196,6 @@ def test_regen_metrics_are_reported():
     for key in REGEN_METRIC_KEYS:
         assert key in metrics
     assert metrics["peak_voltage_v"] >= metrics["storage_final_voltage_v"] * 0.99
-
-
-PROTOTYPE = default_config_path("prototype.yaml")
-
-
-def test_bench_reproduces_table_2_within_ten_percent():
-    config = resolve(PROTOTYPE)
-    for row in paper_table2():
-        point = run_bench_point(config, row["excitation_hz"])
-        assert point.max_current_a == pytest.approx(row["max_current_a"], rel=0.10)
-        assert point.max_voltage_v == pytest.approx(row["max_voltage_v"], rel=0.10)
-        assert point.max_power_w == pytest.approx(row["max_power_w"], rel=0.10)
-        assert point.max_power_w == pytest.approx(point.max_voltage_v**2 / 50.0)
-
-
-def test_bench_voltage_grows_more_slowly_than_frequency_and_between_table_points():
-    config = resolve(PROTOTYPE)
-    frequencies = [0.5, 0.83, 1.0, 1.16, 1.49, 1.82, 2.5]
-    volts = [run_bench_point(config, f).max_voltage_v for f in frequencies]
-    assert all(b > a for a, b in itertools.pairwise(volts))
-    per_hz = [v / f for v, f in zip(volts, frequencies, strict=True)]
-    assert all(b < a for a, b in itertools.pairwise(per_hz))
-    assert volts[0] < volts[1] and volts[1] < volts[2] < volts[3]
-
-
-def test_without_inductance_the_growth_is_nearly_linear():
-    """The sublinear growth comes from the winding inductance, not from the fit."""
-    config = resolve(PROTOTYPE, ["linkage_generator.phase_inductance_h=0.0"])
-    low, high = (run_bench_point(config, f).max_voltage_v for f in (0.83, 1.82))
-    assert high / low > 0.85 * 1.82 / 0.83
-
-
-@pytest.mark.slow
-def test_prototype_values_come_from_identify():
-    """From a neutral start the least-squares fit lands on the values config/prototype.yaml
-    holds.
-    """
-    shipped = resolve(PROTOTYPE)
-    start = with_values(
-        shipped,
-        {
-            "linkage_generator.emf_constant_v_s_per_rad": 0.15,
-            "linkage_generator.phase_inductance_h": 0.03,
-        },
-    )
-    keys = ["linkage_generator.emf_constant_v_s_per_rad", "linkage_generator.phase_inductance_h"]
-    result = identify(start, keys)
-    for key in keys:
-        assert result.values[key] == pytest.approx(shipped[key], rel=0.02)
-    assert result.rms_relative_error < 0.02
-
-
-def test_car_default_carries_the_identified_generator():
-    car = yaml.safe_load(default_config_path().read_text())["/**/linkage_generator"][
-        "ros__parameters"
-    ]
-    bench = yaml.safe_load(PROTOTYPE.read_text())["/**/linkage_generator"]["ros__parameters"]
-    for key in (
-        "emf_constant_v_s_per_rad",
-        "phase_inductance_h",
-        "phase_resistance_ohm",
-        "pole_pairs",
-        "gear_ratio",
-        "rotor_inertia_kg_m2",
-    ):
-        assert car[key] == bench[key], key
 
 
 def test_compliant_linkage_audit_closes_on_the_road():
