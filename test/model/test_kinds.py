@@ -1,0 +1,40 @@
+"""The model's closed sets: each member parses from the word parameters and messages use, the
+drives' trace codes are the ones the compiled blocks test for, and the groups of modes the rules
+name divide the modes between them."""
+
+import pytest
+
+from suspension_regen.model import linkage_generator
+from suspension_regen.model.kinds import (
+    DRIVES,
+    INVERTER_MODES,
+    MODE_LAWS,
+    MODES,
+    MOTORING_MODES,
+    UNCONTROLLED_MODES,
+    Clutch,
+    ControllerMode,
+    Drive,
+)
+
+
+@pytest.mark.parametrize("kind", [Clutch, Drive, ControllerMode])
+def test_each_member_parses_from_and_prints_as_its_word(kind):
+    for member in kind:
+        assert kind(str(member)) is member
+        assert f"{member}" == member.value
+
+
+def test_the_drives_codes_are_their_places_and_those_the_compiled_step_tests_for():
+    assert [drive.code for drive in DRIVES] == [0.0, 1.0, 2.0]
+    assert Drive.OFF.code == linkage_generator.OFF_CODE
+
+
+def test_every_mode_is_uncontrolled_or_runs_the_inverter_and_motoring_needs_the_inverter():
+    assert set(MODES) == INVERTER_MODES | UNCONTROLLED_MODES
+    assert not INVERTER_MODES & UNCONTROLLED_MODES
+    assert MOTORING_MODES <= INVERTER_MODES
+
+
+def test_every_controlled_mode_but_the_energy_aware_one_has_a_fixed_law():
+    assert set(MODE_LAWS) == INVERTER_MODES - {ControllerMode.ENERGY_AWARE}
