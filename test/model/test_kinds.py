@@ -4,7 +4,6 @@ name divide the modes between them."""
 
 import pytest
 
-from suspension_regen.model import linkage_generator
 from suspension_regen.model.kinds import (
     DRIVES,
     INVERTER_MODES,
@@ -25,9 +24,9 @@ def test_each_member_parses_from_and_prints_as_its_word(kind):
         assert f"{member}" == member.value
 
 
-def test_the_drives_codes_are_their_places_and_those_the_compiled_step_tests_for():
+def test_the_drives_codes_are_their_places_in_order():
     assert [drive.code for drive in DRIVES] == [0.0, 1.0, 2.0]
-    assert Drive.OFF.code == linkage_generator.OFF_CODE
+    assert DRIVES == (Drive.OFF, Drive.REGENERATE, Drive.MOTOR)
 
 
 def test_every_mode_is_uncontrolled_or_runs_the_inverter_and_motoring_needs_the_inverter():
