@@ -1,6 +1,6 @@
 """The model's closed sets: each member parses from the word parameters and messages use, the
-drives' trace codes are the ones the compiled blocks test for, and the groups of modes the rules
-name divide the modes between them."""
+drives' trace codes are their places in order, and the groups of modes the rules name divide
+the modes between them."""
 
 import pytest
 
