@@ -196,7 +196,7 @@ def test_a_signal_while_the_run_shuts_down_still_ends_it_as_interrupted(tmp_path
 
 
 @pytest.fixture(scope="module")
-def recorded(tmp_path_factory):
+def long_recording(tmp_path_factory):
     """A 30 s drive's bag, for the tools."""
     where = tmp_path_factory.mktemp("recorded")
     subprocess.run(
@@ -209,14 +209,14 @@ def recorded(tmp_path_factory):
     return where / "bag"
 
 
-def test_a_signal_ends_replay_within_2_s(recorded, tmp_path):
-    process = start(["replay", str(recorded)], tmp_path)
+def test_a_signal_ends_replay_within_2_s(long_recording, tmp_path):
+    process = start(["replay", str(long_recording)], tmp_path)
     time.sleep(4.0)
     signal_and_check(process, signal.SIGINT)
 
 
-def test_a_signal_ends_evaluate_within_2_s(recorded, tmp_path):
-    process = start(["evaluate", str(recorded), "--plots", "plots"], tmp_path)
+def test_a_signal_ends_evaluate_within_2_s(long_recording, tmp_path):
+    process = start(["evaluate", str(long_recording), "--plots", "plots"], tmp_path)
     time.sleep(1.5)
     signal_and_check(process, signal.SIGTERM)
     assert not (tmp_path / "plots").exists()
