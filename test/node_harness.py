@@ -21,7 +21,15 @@ class Composed:
     the launcher's shared values) and active, on a bus of its own; :attr:`heard` holds the values
     of each output topic, by step."""
 
-    def __init__(self, node_class: Any, config: Config, outputs: Iterable[ifc.Topic]) -> None:
+    def __init__(
+        self,
+        node_class: Any,
+        config: Config,
+        outputs: Iterable[ifc.Topic],
+        **node_parameters: Any,
+    ) -> None:
+        """``node_parameters``: the node's own parameters beyond the schema's (the road's
+        ``autostart``, ``lead_steps``, ...)."""
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
         self.rate_hz = config["sim.rate_hz"]
@@ -31,7 +39,10 @@ class Composed:
             shared_values=config.values,
             local_bus=self.bus,
             context=self.context,
-            parameter_overrides=[Parameter(spec.name, value=config[spec.key]) for spec in own],
+            parameter_overrides=[
+                *(Parameter(spec.name, value=config[spec.key]) for spec in own),
+                *(Parameter(name, value=value) for name, value in node_parameters.items()),
+            ],
         )
         self.heard: dict[str, dict[int, Any]] = {}
         for topic in outputs:
