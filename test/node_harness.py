@@ -2,7 +2,7 @@
 heard on its outputs: what each node's own tests use to check that it steps its block as the
 offline runner does."""
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import rclpy
@@ -46,13 +46,16 @@ class Composed:
         )
         self.heard: dict[str, dict[int, Any]] = {}
         for topic in outputs:
-            taken = self.heard.setdefault(topic.name, {})
-            self.bus.subscribe(
-                topic.name,
-                lambda message, taken=taken: taken.__setitem__(message.step, message.values),
-            )
+            self.bus.subscribe(topic.name, self._keeper(self.heard.setdefault(topic.name, {})))
         assert self.node.trigger_configure() == TransitionCallbackReturn.SUCCESS
         assert self.node.trigger_activate() == TransitionCallbackReturn.SUCCESS
+
+    @staticmethod
+    def _keeper(taken: dict[int, Any]) -> Callable[[StepMessage], None]:
+        def keep(message: StepMessage) -> None:
+            taken[message.step] = message.values
+
+        return keep
 
     def give(self, topic: ifc.Topic, step: int, values: Any) -> None:
         """Step ``step``'s message of an input topic, handed over at once."""

@@ -35,6 +35,7 @@ def force(step, corner):
 def vehicle_file(tmp_path):
     vehicle = load_vehicle(default_config_path("full_car.yaml"), [], 0.03)
     path = tmp_path / "vehicle.yaml"
+    assert vehicle.body is not None
     write_vehicle_file(
         path, vehicle.body, {c: config.to_params_file() for c, config in vehicle.corners.items()}
     )

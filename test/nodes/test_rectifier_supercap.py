@@ -21,7 +21,8 @@ def run(overrides, duration_s=0.03):
     bus = Composed(RectifierSupercapNode, config, (ifc.STORAGE_BUS, ifc.STORAGE_STATE))
     steps = step_count(config)
     for step in range(steps):
-        bus.give(ifc.DC_OUTPUT, step, ifc.DcOutput(*charge_at(step), 0.0))
+        charge_c, square_a2s = charge_at(step)
+        bus.give(ifc.DC_OUTPUT, step, ifc.DcOutput(charge_c, square_a2s, 0.0))
     return config, bus, steps
 
 
