@@ -213,3 +213,26 @@ def test_colcon_build_installs_where_ros2_run_looks(tmp_path):
     assert (
         install / "share" / "ament_index" / "resource_index" / "packages" / "suspension_regen"
     ).is_file()
+
+
+def _has_logic(path):
+    """Whether a module defines a function or method (not only declarations: tables of keys,
+    error types)."""
+    return any(
+        isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef)
+        for node in ast.walk(ast.parse(path.read_text()))
+    )
+
+
+def test_every_module_with_logic_has_a_test_module_of_its_name():
+    """``test/`` mirrors the package: ``suspension_regen/a/b.py`` is tested in ``test/a/test_b.py``
+    (the validation suites that cross blocks stand beside them at the top of ``test/``)."""
+    package = ROOT / "suspension_regen"
+    missing = [
+        str(path.relative_to(package))
+        for path in sorted(package.rglob("*.py"))
+        if path.name not in ("__init__.py", "__main__.py")
+        and _has_logic(path)
+        and not (ROOT / "test" / path.relative_to(package).parent / f"test_{path.name}").is_file()
+    ]
+    assert missing == []
