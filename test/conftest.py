@@ -49,6 +49,19 @@ def cli(*args, cwd=None, timeout=300, env=None):
     )
 
 
+def refused_in_one_line(capsys, *arguments):
+    """The one line of the parser's refusal of ``suspension-regen ARGUMENTS`` (in this process),
+    after checking it exits 2 with nothing else on stderr."""
+    from suspension_regen.cli import main
+
+    with pytest.raises(SystemExit) as leaving:
+        main(list(arguments))
+    assert leaving.value.code == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1, lines
+    return lines[0]
+
+
 @pytest.fixture
 def ros_node():
     """A plain rclpy node of the test's own, outside the graph, and its executor."""

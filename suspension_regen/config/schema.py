@@ -14,14 +14,16 @@ from suspension_regen.config.sections import (
     sim,
 )
 
-SCHEMA: tuple[ParameterSpec, ...] = (
-    *sim.SECTION,
-    *road_profile.SECTION,
-    *quarter_car.SECTION,
-    *linkage_generator.SECTION,
-    *rectifier_supercap.SECTION,
-    *active_controller.SECTION,
-)
+SECTIONS: dict[str, tuple[ParameterSpec, ...]] = {
+    "sim": sim.SECTION,
+    "road_profile": road_profile.SECTION,
+    "quarter_car": quarter_car.SECTION,
+    "linkage_generator": linkage_generator.SECTION,
+    "rectifier_supercap": rectifier_supercap.SECTION,
+    "active_controller": active_controller.SECTION,
+}
+"""Each block's section (and the shared ``sim`` keys), by the prefix of its keys."""
+SCHEMA: tuple[ParameterSpec, ...] = tuple(spec for section in SECTIONS.values() for spec in section)
 SPECS: dict[str, ParameterSpec] = {spec.key: spec for spec in SCHEMA}
 LIVE_KEYS = frozenset(
     {

@@ -1,7 +1,6 @@
 """Every command the parser offers has its handler, and every handler its command."""
 
-import pytest
-from conftest import cli
+from conftest import cli, refused_in_one_line
 
 from suspension_regen.cli.main import HANDLERS, build_parser
 
@@ -15,13 +14,8 @@ def test_every_command_has_a_handler_and_every_handler_a_command():
 
 
 def test_a_command_without_its_arguments_is_refused_in_one_line(capsys):
-    from suspension_regen.cli import main
-
-    with pytest.raises(SystemExit) as leaving:
-        main(["sweep"])
-    assert leaving.value.code == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "sweep" in err[0] and "(see --help)" in err[0]
+    line = refused_in_one_line(capsys, "sweep")
+    assert "sweep" in line and "(see --help)" in line
 
 
 def test_unknown_command_and_missing_command():

@@ -5,30 +5,26 @@ its plots written to a new directory, and a bag with nothing to recover leaving 
 import json
 
 import pytest
+from conftest import refused_in_one_line
 
 from suspension_regen.cli import main
 
 pytestmark = pytest.mark.graph
 
 
-def refused(capsys, *arguments):
-    with pytest.raises(SystemExit) as leaving:
-        main(list(arguments))
-    assert leaving.value.code == 2
-    lines = capsys.readouterr().err.strip().splitlines()
-    assert len(lines) == 1
-    return lines[0]
-
-
 def test_their_options_are_refused_in_one_line(capsys, tmp_path):
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "keep.png").write_bytes(b"keep")
-    assert "playback rate must be" in refused(capsys, "replay", "bag", "--rate", "0")
-    assert "not a number of seconds" in refused(capsys, "replay", "bag", "--delay", "soon")
-    assert "not an empty directory" in refused(
+    assert "playback rate must be" in refused_in_one_line(capsys, "replay", "bag", "--rate", "0")
+    assert "not a number of seconds" in refused_in_one_line(
+        capsys, "replay", "bag", "--delay", "soon"
+    )
+    assert "not an empty directory" in refused_in_one_line(
         capsys, "evaluate", "bag", "--plots", str(tmp_path / "full")
     )
-    assert "already exists" in refused(capsys, "recover", "bag", "-o", str(tmp_path / "full"))
+    assert "already exists" in refused_in_one_line(
+        capsys, "recover", "bag", "-o", str(tmp_path / "full")
+    )
     assert (tmp_path / "full" / "keep.png").read_bytes() == b"keep"
 
 

@@ -5,24 +5,18 @@ import csv
 
 import pytest
 import yaml
+from conftest import refused_in_one_line
 
 from suspension_regen.cli import main
 
 
-def refused(capsys, *arguments):
-    with pytest.raises(SystemExit) as leaving:
-        main(list(arguments))
-    assert leaving.value.code == 2
-    lines = capsys.readouterr().err.strip().splitlines()
-    assert len(lines) == 1
-    return lines[0]
-
-
 @pytest.mark.parametrize("command", ["sweep", "optimize"])
 def test_their_options_are_refused_in_one_line(capsys, command):
-    assert "--out" in refused(capsys, command, "spec.yaml")
-    assert "from 1 to" in refused(capsys, command, "spec.yaml", "--out", "o", "--workers", "0")
-    both = refused(
+    assert "--out" in refused_in_one_line(capsys, command, "spec.yaml")
+    assert "from 1 to" in refused_in_one_line(
+        capsys, command, "spec.yaml", "--out", "o", "--workers", "0"
+    )
+    both = refused_in_one_line(
         capsys, command, "spec.yaml", "--out", "o", "--workers", "2", "--scheduler", "tcp://x:1"
     )
     assert "not allowed with argument" in both

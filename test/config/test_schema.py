@@ -1,37 +1,18 @@
-"""The schema's sections: each holds only its own block's keys, every key once, each default
-allowed by its own declaration, and the live keys are keys of the schema."""
+"""The schema's sections: each holds only its own block's keys, every key once, and the live keys
+are keys of the blocks' own sections (each default passing its own check: ``test_parameter``)."""
 
-from suspension_regen.config import LIVE_KEYS, NODE_NAMES, SCHEMA, SPECS, check_value
-from suspension_regen.config.sections import (
-    active_controller,
-    linkage_generator,
-    quarter_car,
-    rectifier_supercap,
-    road_profile,
-    sim,
-)
-
-SECTIONS = {
-    "sim": sim.SECTION,
-    "road_profile": road_profile.SECTION,
-    "quarter_car": quarter_car.SECTION,
-    "linkage_generator": linkage_generator.SECTION,
-    "rectifier_supercap": rectifier_supercap.SECTION,
-    "active_controller": active_controller.SECTION,
-}
+from suspension_regen.config import LIVE_KEYS, NODE_NAMES, SCHEMA, SPECS
+from suspension_regen.config.schema import SECTIONS
 
 
-def test_each_section_holds_its_own_blocks_keys_and_the_schema_is_their_sum():
+def test_each_section_holds_its_own_blocks_keys_and_every_key_is_declared_once():
     for block, section in SECTIONS.items():
         assert section, block
         assert all(spec.key.split(".", 1)[0] == block for spec in section), block
     assert set(SECTIONS) - {"sim"} == set(NODE_NAMES)
-    assert list(SCHEMA) == [spec for section in SECTIONS.values() for spec in section]
-    assert len(SPECS) == len(SCHEMA)
+    assert len(SPECS) == len(SCHEMA)  # every key once
 
 
-def test_every_default_is_allowed_and_every_live_key_exists():
-    for spec in SCHEMA:
-        assert check_value(spec, spec.default) == spec.default, spec.key
+def test_every_live_key_is_a_key_of_a_blocks_own_section():
     assert set(SPECS) >= LIVE_KEYS
     assert all(SPECS[key].node != "/**" for key in LIVE_KEYS)
