@@ -210,6 +210,54 @@ def new_file_path(text: str) -> Path:
     return path
 
 
+def add_json_option(parser: argparse.ArgumentParser, what: str) -> None:
+    """``--json``: print ``what`` (``the metrics``) as one JSON object instead of a table."""
+    parser.add_argument("--json", action="store_true", help=f"print {what} as one JSON object")
+
+
+def add_vehicle_option(parser: argparse.ArgumentParser, whole_car: str) -> None:
+    """``--vehicle [FILE]``: a whole car (``whole_car`` says how the command runs one) instead of
+    one corner."""
+    parser.add_argument(
+        "--vehicle",
+        type=Path,
+        nargs="?",
+        const=VEHICLE_DEFAULT,
+        metavar="FILE",
+        help=f"a whole car: {whole_car} (FILE: a vehicle file; default the shipped"
+        " config/vehicle.yaml)",
+    )
+
+
+def add_foxglove_option(parser: argparse.ArgumentParser, served: str) -> None:
+    """``--foxglove [PORT]``: serve ``served`` (``the graph's topics``) to Foxglove on loopback."""
+    parser.add_argument(
+        "--foxglove",
+        type=port,
+        nargs="?",
+        const=8765,
+        metavar="PORT",
+        help=f"serve {served} to Foxglove on ws://127.0.0.1:PORT (default 8765; 0: any free port)",
+    )
+
+
+def add_cluster_options(parser: argparse.ArgumentParser) -> None:
+    """Where a study runs: ``--workers N`` of a local cluster, or a running ``--scheduler``."""
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument(
+        "--workers",
+        type=count,
+        metavar="N",
+        help="worker processes of the local cluster (default: one per core)",
+    )
+    where.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="a running Dask scheduler, e.g. tcp://127.0.0.1:8786 (default: a local cluster,"
+        " or Dask's scheduler-address setting)",
+    )
+
+
 def print_metrics(metrics: dict[str, Any], as_json: bool) -> None:
     if as_json:
         print(json.dumps(metrics))

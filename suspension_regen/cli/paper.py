@@ -13,6 +13,7 @@ import yaml
 
 from suspension_regen.cli.arguments import (
     add_config_arguments,
+    add_json_option,
     frequencies,
     gains,
     key_list,
@@ -38,7 +39,7 @@ def add_parsers(commands: Any) -> None:
         metavar="LIST",
         help="comma-separated excitation frequencies in Hz (default: Table 2's)",
     )
-    bench.add_argument("--json", action="store_true", help="print the results as one JSON object")
+    add_json_option(bench, "the results")
 
     ride = commands.add_parser(
         "ride", help="passive against energy-fed on a grade B road at the paper's Table 3 speeds"
@@ -50,7 +51,7 @@ def add_parsers(commands: Any) -> None:
         metavar="LIST",
         help="comma-separated speeds in km/h (default: 10,30,40,60)",
     )
-    ride.add_argument("--json", action="store_true", help="print the rows as one JSON object")
+    add_json_option(ride, "the rows")
 
     trade = commands.add_parser(
         "tradeoff",
@@ -73,7 +74,7 @@ def add_parsers(commands: Any) -> None:
         metavar="LIST",
         help="comma-separated skyhook gains in N s/m (default: 500,1000,2000,3000,5000,8000)",
     )
-    trade.add_argument("--json", action="store_true", help="print the points as one JSON object")
+    add_json_option(trade, "the points")
 
     fit = commands.add_parser(
         "identify", help="fit the prototype's unknown parameters to Table 2 by least squares"
@@ -91,7 +92,7 @@ def add_parsers(commands: Any) -> None:
         metavar="FILE",
         help="write the starting config with the fitted values to a new params file",
     )
-    fit.add_argument("--json", action="store_true", help="print the fit as one JSON object")
+    add_json_option(fit, "the fit")
 
 
 def _prototype_config(path: Path | None) -> Path:

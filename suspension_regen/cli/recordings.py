@@ -9,9 +9,10 @@ from pathlib import Path
 from typing import Any
 
 from suspension_regen.cli.arguments import (
+    add_foxglove_option,
+    add_json_option,
     fresh_bag,
     fresh_directory,
-    port,
     positive_seconds,
     print_metrics,
     rate,
@@ -45,9 +46,7 @@ def add_parsers(commands: Any) -> None:
         metavar="DIR",
         help="write PNG plots (accelerations, current, storage, road PSD) to a new directory",
     )
-    evaluate.add_argument(
-        "--json", action="store_true", help="print the metrics as one JSON object"
-    )
+    add_json_option(evaluate, "the metrics")
 
     replay = commands.add_parser(
         "replay", help="publish a recording with its recorded timing and /clock, as if live"
@@ -73,14 +72,7 @@ def add_parsers(commands: Any) -> None:
             "wait before the first message and after the last, for subscribers to match (default 1)"
         ),
     )
-    replay.add_argument(
-        "--foxglove",
-        type=port,
-        nargs="?",
-        const=8765,
-        metavar="PORT",
-        help="serve the replayed topics to Foxglove on ws://127.0.0.1:PORT (default 8765)",
-    )
+    add_foxglove_option(replay, "the replayed topics")
 
     recover = commands.add_parser(
         "recover",

@@ -12,10 +12,12 @@ from typing import Any, TypeVar
 from suspension_regen.cli.arguments import (
     VEHICLE_DEFAULT,
     add_config_arguments,
+    add_foxglove_option,
+    add_json_option,
+    add_vehicle_option,
     external_node,
     fresh_bag,
     namespace,
-    port,
     positive_seconds,
     print_metrics,
 )
@@ -69,16 +71,8 @@ def add_parsers(commands: Any) -> None:
         help="bag directory to record the run in (default: bags/run-<date>-<time>)",
     )
     recording.add_argument("--no-record", action="store_true", help="do not record the run")
-    run.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
-    run.add_argument(
-        "--foxglove",
-        type=port,
-        nargs="?",
-        const=8765,
-        metavar="PORT",
-        help="serve the graph's topics to Foxglove on ws://127.0.0.1:PORT (default 8765; 0: any"
-        " free port) while it runs",
-    )
+    add_json_option(run, "the metrics")
+    add_foxglove_option(run, "the graph's topics")
     run.add_argument(
         "--external",
         action="append",
@@ -96,14 +90,9 @@ def add_parsers(commands: Any) -> None:
         metavar="S",
         help="how long to wait for the outside nodes' topics before giving up (default 30)",
     )
-    run.add_argument(
-        "--vehicle",
-        type=Path,
-        nargs="?",
-        const=VEHICLE_DEFAULT,
-        metavar="FILE",
-        help="a whole car: four corners under /front_left ... /rear_right on one two-track road,"
-        " one /clock, one bag (FILE: a vehicle file; default the shipped config/vehicle.yaml)",
+    add_vehicle_option(
+        run,
+        "four corners under /front_left ... /rear_right on one two-track road, one /clock, one bag",
     )
 
 

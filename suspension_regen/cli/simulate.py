@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import argparse
 import csv
-from pathlib import Path
 from typing import Any
 
 from suspension_regen.cli.arguments import (
     VEHICLE_DEFAULT,
     add_config_arguments,
+    add_json_option,
+    add_vehicle_option,
     fresh_directory,
     print_metrics,
     write_run_files,
@@ -30,18 +31,8 @@ def add_parsers(commands: Any) -> None:
         metavar="DIR",
         help="write trace.csv, metrics.json and the resolved config.yaml to a new directory",
     )
-    simulate.add_argument(
-        "--json", action="store_true", help="print the metrics as one JSON object"
-    )
-    simulate.add_argument(
-        "--vehicle",
-        type=Path,
-        nargs="?",
-        const=VEHICLE_DEFAULT,
-        metavar="FILE",
-        help="a whole car: four corners on one two-track road (FILE: a vehicle file; default"
-        " the shipped config/vehicle.yaml)",
-    )
+    add_json_option(simulate, "the metrics")
+    add_vehicle_option(simulate, "four corners on one two-track road")
 
 
 def simulate_command(args: argparse.Namespace) -> int:

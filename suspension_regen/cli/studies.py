@@ -6,9 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from suspension_regen.cli.arguments import (
-    count,
-)
+from suspension_regen.cli.arguments import add_cluster_options, count
 
 
 def add_parsers(commands: Any) -> None:
@@ -20,19 +18,7 @@ def add_parsers(commands: Any) -> None:
     sweep.add_argument(
         "--out", type=Path, required=True, metavar="DIR", help="new directory for the results"
     )
-    where = sweep.add_mutually_exclusive_group()
-    where.add_argument(
-        "--workers",
-        type=count,
-        metavar="N",
-        help="worker processes of the local cluster (default: one per core)",
-    )
-    where.add_argument(
-        "--scheduler",
-        metavar="ADDRESS",
-        help="a running Dask scheduler, e.g. tcp://127.0.0.1:8786 (default: a local cluster,"
-        " or Dask's scheduler-address setting)",
-    )
+    add_cluster_options(sweep)
     sweep.add_argument(
         "--resume", action="store_true", help="skip the tasks already in DIR's results"
     )
@@ -49,11 +35,7 @@ def add_parsers(commands: Any) -> None:
     search.add_argument(
         "--trials", type=count, metavar="N", help="designs to try in all (default: the spec's)"
     )
-    where = search.add_mutually_exclusive_group()
-    where.add_argument(
-        "--workers", type=count, metavar="N", help="worker processes of the local cluster"
-    )
-    where.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler")
+    add_cluster_options(search)
     search.add_argument(
         "--resume", action="store_true", help="continue the study stored in DIR/study.log"
     )
