@@ -86,7 +86,7 @@ def product(a: FloatArray, b: FloatArray) -> FloatArray:
 def _solve(a: FloatArray, b: FloatArray) -> FloatArray:
     """``a^-1 b`` by Gaussian elimination with partial pivoting (small matrices; numba's
     ``np.linalg.solve`` takes many seconds to compile)."""
-    n = a.shape[0]
+    n, columns = a.shape[0], b.shape[1]
     lu = a.copy()
     x = b.copy()
     for k in range(n):
@@ -97,15 +97,16 @@ def _solve(a: FloatArray, b: FloatArray) -> FloatArray:
         if pivot != k:
             for column in range(n):
                 lu[k, column], lu[pivot, column] = lu[pivot, column], lu[k, column]
+            for column in range(columns):
                 x[k, column], x[pivot, column] = x[pivot, column], x[k, column]
         for row in range(k + 1, n):
             factor = lu[row, k] / lu[k, k]
             for column in range(k + 1, n):
                 lu[row, column] -= factor * lu[k, column]
-            for column in range(n):
+            for column in range(columns):
                 x[row, column] -= factor * x[k, column]
     for k in range(n - 1, -1, -1):
-        for column in range(n):
+        for column in range(columns):
             total = x[k, column]
             for inner in range(k + 1, n):
                 total -= lu[k, inner] * x[inner, column]

@@ -50,6 +50,5 @@ def test_the_plain_loop_product_and_solve_equal_numpys():
     generator = np.random.default_rng(7)
     a, b = generator.standard_normal((5, 5)), generator.standard_normal((5, 3))
     assert np.allclose(product(a, b), a @ b, rtol=1e-13, atol=1e-14)
-    b = generator.standard_normal((5, 5))  # the solve takes square right-hand sides, as expm's
     well_posed = a + 5.0 * np.eye(5)
     assert np.allclose(_solve(well_posed, b), np.linalg.solve(well_posed, b), rtol=1e-12)
