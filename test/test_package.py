@@ -20,7 +20,7 @@ def test_ci_runs_the_readmes_test_command():
     assert len(commands) == 2
     test_command = next(c for c in commands if "pytest" in c)
     ci = (ROOT / ".ci" / "run").read_text()
-    assert test_command in ci.splitlines()
+    assert f"{test_command} || exit 1" in ci.splitlines()  # any failing step fails the run
     assert "ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST" in ci
 
 
