@@ -76,11 +76,12 @@ def test_an_inverter_drive_converges_where_no_end_stop_is_reached(mode, metrics)
 
 
 def test_a_current_loop_once_per_exchange_step_does_not_converge():
-    """The control that the test above passes is the one it checks: a current loop slowed to
-    the exchange's rate puts the harvested energy at 2 kHz more than 2 % off 16 kHz's."""
+    """The control that the test above passes is the one it checks: a current loop run at the
+    exchange's rate, once a step, puts the harvested energy at 2 kHz more than 2 % off 16 kHz's."""
     calm = ["road_profile.sine_amplitude_m=0.001", "active_controller.mode=energy_aware"]
-    tied = ["linkage_generator.inverter_current_loop_rate_hz=100"]
-    coarse, fine = drive(2000.0, *calm, *tied), drive(16000.0, *calm, *tied)
+    tied = "linkage_generator.inverter_current_loop_rate_hz="  # the exchange's own rate
+    coarse = drive(2000.0, *calm, f"{tied}2000")
+    fine = drive(16000.0, *calm, f"{tied}16000")
     assert abs(coarse["harvested_energy_j"] / fine["harvested_energy_j"] - 1.0) > 0.02
 
 

@@ -196,6 +196,20 @@ def _inverter_needs(values: Mapping[str, Any]) -> None:
                 )
 
 
+@_rule("sim.rate_hz", "linkage_generator.inverter_current_loop_rate_hz", "active_controller.mode")
+def _current_loop_not_outrun(values: Mapping[str, Any]) -> None:
+    """The inverter's current loop runs a whole number of its periods per exchange step, at least
+    one: an exchange faster than the loop would run it once a step, a faster controller, and the
+    drive's energies would change with ``sim.rate_hz`` (3-10 % between 16 and 32 kHz, measured)."""
+    loop_hz = values["linkage_generator.inverter_current_loop_rate_hz"]
+    if values["active_controller.mode"] in INVERTER_MODES and values["sim.rate_hz"] > loop_hz:
+        raise ConfigError(
+            f"sim.rate_hz: {values['sim.rate_hz']:g} Hz is above the inverter's current loop"
+            f" (linkage_generator.inverter_current_loop_rate_hz {loop_hz:g} Hz), which would then"
+            f" run once per step, a faster controller; keep sim.rate_hz at or below {loop_hz:g} Hz"
+        )
+
+
 @_rule("active_controller.harvest_below_voltage_v", "active_controller.spend_above_voltage_v")
 def _hysteresis(values: Mapping[str, Any]) -> None:
     if (

@@ -44,3 +44,16 @@ def test_a_controller_faster_than_the_exchange_is_checked_at_the_exchanges_rate(
     with pytest.raises(ConfigError, match=r"^sim\.rate_hz: at 100 Hz") as caught:
         resolve(None, [*stiff, "sim.rate_hz=100"], 1.0)
     assert "it needs sim.rate_hz >= " in str(caught.value)
+
+
+def test_an_exchange_faster_than_the_current_loop_is_refused_with_an_inverter_mode():
+    """Above the loop's rate the loop would run once per exchange step, a faster controller."""
+    resolve(None, ["sim.rate_hz=16000"], 0.01)
+    resolve(None, ["sim.rate_hz=32000", "active_controller.mode=regen"], 0.01)  # no inverter
+    with pytest.raises(
+        ConfigError, match=r"^sim\.rate_hz: 32000 Hz is above the inverter's current loop"
+    ):
+        resolve(None, ["sim.rate_hz=32000"], 0.01)
+    resolve(
+        None, ["sim.rate_hz=32000", "linkage_generator.inverter_current_loop_rate_hz=32000"], 0.01
+    )

@@ -285,7 +285,8 @@ SECTION: tuple[ParameterSpec, ...] = (
         16000.0,
         "Hz",
         "Rate of the inverter's digital current loop (one voltage per period, its own clock):"
-        " a whole number of periods per exchange step, at least one.",
+        " a whole number of periods per exchange step, at least one (with an inverter mode,"
+        " sim.rate_hz may not exceed it).",
         100.0,
         1000000.0,
     ),
