@@ -11,8 +11,11 @@ from suspension_regen.graph.monitor import RunMonitor
 from suspension_regen.nodes import cdr
 from suspension_regen.nodes import interfaces as ifc
 
-NOTICE_S = 1.5
-"""How long a fault waits for the other nodes' own reports before stopping them."""
+NOTICE_S = 1.2
+"""How long after a run's last progress a fault waits for the other nodes' own reports before
+stopping them: their watchdogs speak after half a second of quiet, and a stall is named after
+:data:`~suspension_regen.graph.liveness.STALL_S`, so the wait costs a fault at most a fifth of a
+second and keeps the 2 s a dead or stopped node is named within."""
 
 
 def listen_to_diagnostics(
@@ -46,14 +49,15 @@ def listen_to_diagnostics(
 
 
 def what_the_nodes_say(spinner: Any, monitors: list[RunMonitor]) -> str:
-    """Give the surviving nodes' watchdogs a moment to report, and quote what they said."""
+    """Give the surviving nodes' watchdogs until :data:`NOTICE_S` after the run's last
+    progress to report, and quote what they said."""
     if not monitors or spinner is None:
         return ""
 
     def said() -> str:
         return "; ".join(text for monitor in monitors if (text := monitor.diagnosed()))
 
-    deadline = time.monotonic() + NOTICE_S
+    deadline = min(time.monotonic(), *(monitor.progress_at for monitor in monitors)) + NOTICE_S
     while time.monotonic() < deadline and not said():
         spinner.spin_slice()
     return f"; /diagnostics: {said()}" if said() else ""

@@ -17,9 +17,10 @@ from suspension_regen.nodes import interfaces as ifc
 class Monitor:
     """A corner's monitor as the subscription sees it."""
 
-    def __init__(self, says=""):
+    def __init__(self, says="", progress_at=None):
         self.fed = []
         self.says = says
+        self.progress_at = time.monotonic() if progress_at is None else progress_at
 
     def feed_diagnostics(self, message):
         self.fed.append(message)
@@ -28,8 +29,8 @@ class Monitor:
         return self.says
 
 
-def monitors(*sayings: str) -> list[Any]:
-    return [Monitor(says) for says in sayings]
+def monitors(*sayings: str, progress_at=None) -> list[Any]:
+    return [Monitor(says, progress_at) for says in sayings]
 
 
 class Recorder:
@@ -92,3 +93,19 @@ def test_a_fault_waits_for_silent_nodes_a_moment_and_no_longer():
     waited = time.monotonic() - began
     assert diagnostics.NOTICE_S <= waited < diagnostics.NOTICE_S + 1.0 and spinner.slices > 10
     assert what_the_nodes_say(None, monitors("x")) == ""
+
+
+def test_the_wait_runs_from_the_last_progress_not_from_the_fault():
+    """A stall is named a second after the last progress: the watchdogs get what is left of
+    ``NOTICE_S`` from then, not ``NOTICE_S`` more (which would push the line past 2 s)."""
+    spinner = Spinner()
+    began = time.monotonic()
+    quiet = monitors("", "", progress_at=began - 1.0)
+    quiet[1].progress_at = began - 0.2
+    assert what_the_nodes_say(spinner, quiet) == ""
+    waited = time.monotonic() - began
+    assert diagnostics.NOTICE_S - 1.0 <= waited < diagnostics.NOTICE_S - 0.8, waited
+    long_ago = monitors("", progress_at=began - 10.0)
+    began = time.monotonic()
+    assert what_the_nodes_say(spinner, long_ago) == ""
+    assert time.monotonic() - began < 0.1

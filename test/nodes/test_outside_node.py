@@ -191,7 +191,7 @@ def test_an_outside_node_that_stops_or_leaves_mid_run_is_named_within_2_s(how, s
     assert process.returncode == 1, err
     assert "the outside node for active_controller" in line, line
     assert says.format(pid=example.pid) in line, line
-    assert took_s < 2.0 + (1.0 if how == signal.SIGTERM else 0.0), took_s
+    assert took_s < 2.0 + (1.0 if how == signal.SIGTERM else 0.0), (took_s, line)
 
 
 BREAKER = Path(__file__).resolve().parent / "breaking_controller.py"
