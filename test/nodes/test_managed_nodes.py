@@ -23,17 +23,23 @@ NAMESPACE = "/managed"
 STEPS = 300
 
 
-def call(node, executor, client, request, timeout_s=10.0):
-    """A service's answer, the request sent again each second without one (a response can be
-    lost before the server matches the client)."""
+def call(node, executor, client, request, timeout_s=60.0):
+    """A service's first answer, the request sent again each second without one (a response can
+    be lost before the server matches the client). Every request sent stays awaited: a
+    transition that takes longer than a second (``configure`` on a loaded machine) answers the
+    first, and a resent one is refused as asked twice."""
     deadline = time.monotonic() + timeout_s
+    futures = []
     while time.monotonic() < deadline:
         if not client.wait_for_service(timeout_sec=1.0):
             continue
-        future = client.call_async(request)
-        executor.spin_until_future_complete(future, timeout_sec=1.0)
-        if future.done() and future.result() is not None:
-            return future.result()
+        futures.append(client.call_async(request))
+        resend_at = time.monotonic() + 1.0
+        while time.monotonic() < min(resend_at, deadline):
+            executor.spin_once(timeout_sec=0.05)
+            answered = [f for f in futures if f.done() and f.result() is not None]
+            if answered:
+                return answered[0].result()
     raise AssertionError(f"no answer from {client.srv_name}")
 
 
