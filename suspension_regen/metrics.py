@@ -166,6 +166,7 @@ class MetricsAccumulator:
         self.last_speed_mps = math.nan
         self.body_accel, self.wheel_accel = Moments(), Moments()
         self.weighted_body_accel = WeightedRms("W_k", self.rate_hz)
+        self._last_velocities = np.empty((0, 2))
         self.travel, self.tire_deflection, self.tire_load = Moments(), Moments(), Moments()
         self.lift_off_steps = 0
         self.damper_power = Moments()
@@ -195,17 +196,31 @@ class MetricsAccumulator:
 
     def add_plant(
         self,
-        body_accel_mps2: np.ndarray,
-        wheel_accel_mps2: np.ndarray,
+        body_velocity_mps: np.ndarray,
+        wheel_velocity_mps: np.ndarray,
         travel_m: np.ndarray,
         tire_deflection_m: np.ndarray,
         tire_load_n: np.ndarray,
-        relative_velocity_mps: np.ndarray,
     ) -> None:
-        """The plant's outputs at consecutive steps."""
+        """The plant's outputs at consecutive steps.
+
+        The accelerations judged are each step's mean, ``(v[k+1] - v[k]) f_s``, from the
+        velocities at the steps' starts: the acceleration at a step's start is the one the
+        last step's held force gives, half a step old, and with the rotor's inertia in that
+        force its RMS was first order in the step (issue 29: the default car's RMS body
+        acceleration on grade B at 40 km/h 0.2432, 0.2407 and 0.2387 m/s^2 at 1, 2 and 8 kHz;
+        the step means' 0.2380, 0.2381 and 0.2381). A run of ``n`` steps gives ``n - 1``.
+        """
+        velocities = np.concatenate(
+            (self._last_velocities, np.column_stack((body_velocity_mps, wheel_velocity_mps)))
+        )
+        self._last_velocities = velocities[-1:]
+        means = np.diff(velocities, axis=0) * self.rate_hz
+        body_accel_mps2 = np.ascontiguousarray(means[:, 0])
         self.body_accel.add_array(body_accel_mps2)
         self.weighted_body_accel.add_array(body_accel_mps2)
-        self.wheel_accel.add_array(wheel_accel_mps2)
+        self.wheel_accel.add_array(means[:, 1])
+        relative_velocity_mps = body_velocity_mps - wheel_velocity_mps
         self.travel.add_array(travel_m)
         self.tire_deflection.add_array(tire_deflection_m)
         self.tire_load.add_array(tire_load_n)
@@ -237,12 +252,11 @@ class MetricsAccumulator:
         """Every step of a whole trace (``simulate``'s columns)."""
         self.add_road_arrays(trace["distance_m"], trace["height_m"], trace["speed_mps"])
         self.add_plant(
-            trace["body_accel_mps2"],
-            trace["wheel_accel_mps2"],
+            trace["body_velocity_mps"],
+            trace["wheel_velocity_mps"],
             trace["suspension_travel_m"],
             trace["tire_deflection_m"],
             trace["dynamic_tire_load_n"],
-            trace["body_velocity_mps"] - trace["wheel_velocity_mps"],
         )
         if self.config.has_energy_chain:
             self.add_energy(

@@ -85,6 +85,18 @@ def test_a_current_loop_once_per_exchange_step_does_not_converge():
     assert abs(coarse["harvested_energy_j"] / fine["harvested_energy_j"] - 1.0) > 0.02
 
 
+def test_the_ride_metrics_converge_where_the_rotor_reacts_inside_every_step():
+    """A 1 mm sweep never reaches an end stop, and the rotor's inertia reacts in every step: the
+    acceleration at a step's start, with the last step's force, put the RMS body acceleration at
+    1 kHz 2.0 % above 8 kHz's (first order: 2.09, 0.91, 0.37 and 0.12 % above 16 kHz's at 1, 2,
+    4 and 8 kHz), while the travel was within 0.1 %. Each step's mean acceleration converges."""
+    calm = ["road_profile.sine_amplitude_m=0.001", "active_controller.mode=regen"]
+    coarse, fine = drive(1000.0, *calm), drive(8000.0, *calm)
+    assert fine["linkage_end_stop_fraction"] == 0.0
+    for metric in ("rms_body_accel_mps2", "rms_weighted_body_accel_mps2", "rms_wheel_accel_mps2"):
+        assert coarse[metric] == pytest.approx(fine[metric], rel=0.005), metric
+
+
 def test_a_one_way_clutch_under_a_regenerating_drive_converges():
     """A 2 mm sweep through a one-way clutch, semi-active skyhook. The current loop now brakes a
     rotor that overruns the clutch (it knows nothing of the clutch) and regenerates the largest
@@ -108,27 +120,24 @@ def test_a_one_way_clutch_under_a_regenerating_drive_converges():
 KNOWN_MISSES: dict[str, set[str]] = {
     "sweep 3 mm, regen": {
         "rms_body_accel_mps2",
-        "rms_weighted_body_accel_mps2",
         "linkage_end_stop_fraction",
         "wheel_lift_off_fraction",
     },
     "sweep 2 mm, one-way clutch": {"rms_linkage_force_n"},
-    "bump 80 mm at 40 km/h, energy-aware": {
+    "bump 80 mm at 40 km/h, energy-aware": set(METRICS)
+    - {
         "rms_body_accel_mps2",
+        "rms_weighted_body_accel_mps2",
         "rms_wheel_accel_mps2",
-        "rms_linkage_force_n",
-        "rms_suspension_travel_m",
-        "harvested_energy_j",
-        "actuation_energy_j",
-        "net_energy_j",
-        "linkage_end_stop_fraction",
+        "rms_dynamic_tire_load_n",
+        "wheel_lift_off_fraction",
     },
-    "grade C 60 km/h, active skyhook": {"rms_body_accel_mps2"},
 }
-"""The figures still beyond 2 % at 1 kHz, reported in issue 29 (14 of 107; 32 at the start of
-session 11): a drive that only grazes its end stops, the one-way clutch's engagements, the bump's
-energy-aware drive, whose mode switches on the bus voltage. The test below checks every other
-figure, so a fix shows as a figure to take off this list, and a regression fails."""
+"""The figures still beyond 2 % at 1 kHz, reported in issue 29 (10 of 107; 32 at the start of
+session 11, 14 before the accelerations were judged as step means): a drive that only grazes
+its end stops, the one-way clutch's engagements, the bump's energy-aware drive, which meets a
+tipping point at 1.40 s (``docs/model.md``). The test below checks every other figure, so a fix
+shows as a figure to take off this list, and a regression fails."""
 
 
 @pytest.mark.parametrize("name", list(CASES))

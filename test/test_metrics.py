@@ -80,6 +80,23 @@ def test_a_run_fed_in_blocks_of_any_size_gives_simulates_metrics(mode):
             assert metrics[key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
 
 
+def test_the_accelerations_judged_are_each_steps_mean():
+    """``rms_body_accel_mps2`` and ``rms_wheel_accel_mps2`` are the RMS of ``(v[k+1] - v[k]) f_s``
+    over a run's ``n - 1`` steps, not of the trace's accelerations at the steps' starts (which
+    the last step's force gives)."""
+    config = resolve(None, ["sim.duration_s=3.0", "active_controller.mode=regen"])
+    result = simulate(config)
+    rate_hz = float(config["sim.rate_hz"])
+    for metric, velocity, sampled in (
+        ("rms_body_accel_mps2", "body_velocity_mps", "body_accel_mps2"),
+        ("rms_wheel_accel_mps2", "wheel_velocity_mps", "wheel_accel_mps2"),
+    ):
+        means = np.diff(result.trace[velocity]) * rate_hz
+        assert result.metrics[metric] == pytest.approx(math.sqrt(np.mean(means**2)), rel=1e-12)
+        at_starts = math.sqrt(np.mean(result.trace[sampled] ** 2))
+        assert abs(result.metrics[metric] / at_starts - 1.0) > 1e-6, metric
+
+
 def test_nested_metrics_flatten_to_dotted_keys():
     flat = flat_metrics({"a": 1.0, "energy_audit_j": {"input": 2.0, "residual": 0.5}})
     assert flat == {"a": 1.0, "energy_audit_j.input": 2.0, "energy_audit_j.residual": 0.5}

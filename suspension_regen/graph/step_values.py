@@ -150,12 +150,11 @@ class StepValues:
         self._queue(
             "plant",
             (
-                state.body_accel_mps2,
-                state.wheel_accel_mps2,
+                state.body_velocity_mps,
+                state.wheel_velocity_mps,
                 state.suspension_travel_m,
                 state.tire_deflection_m,
                 state.dynamic_tire_load_n,
-                state.body_velocity_mps - state.wheel_velocity_mps,
             ),
         )
         if self.keep_trace:

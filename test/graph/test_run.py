@@ -442,8 +442,10 @@ def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
     wait_for_running(executor, observer)
     slow = node_pid(process.pid, "linkage_generator")
     os.kill(slow, signal.SIGSTOP)
+    stopped_at = time.monotonic()
     time.sleep(0.3)
     os.kill(slow, signal.SIGCONT)
+    stopped_ms = 1000.0 * (time.monotonic() - stopped_at)  # more than 300 on a loaded machine
     spin_until(executor, lambda: process.poll() is not None, TIMEOUT_S)
     out, err = process.communicate(timeout=60)
     assert process.returncode == 0, err
@@ -452,7 +454,7 @@ def test_real_time_counts_late_steps_and_loses_nothing(ros_node):
     assert 20 <= printed["late_steps"] <= 200, printed["late_steps"]
     assert max(late) == printed["late_steps"]
     assert printed["late_step_fraction"] == printed["late_steps"] / 400
-    assert 200.0 <= printed["worst_lateness_ms"] < 600.0
+    assert 0.67 * stopped_ms <= printed["worst_lateness_ms"] < stopped_ms + 300.0, stopped_ms
     assert printed["step_latency_p99_ms"] <= 1.02 * printed["worst_lateness_ms"]
     assert printed["scheduling"] == "normal"
 
