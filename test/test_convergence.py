@@ -97,6 +97,26 @@ def test_the_ride_metrics_converge_where_the_rotor_reacts_inside_every_step():
         assert coarse[metric] == pytest.approx(fine[metric], rel=0.005), metric
 
 
+def test_the_full_cars_ride_converges():
+    """The shipped full car on its default road (20 s): its body's heave, pitch, roll and seat
+    figures at 1 kHz within 1 % of 8 kHz's. Taken over the body's accelerations at the steps'
+    starts they were 1.7-2.6 % above (pitch 0.11168 against 0.10886 rad/s^2)."""
+    from suspension_regen.config import default_config_path
+    from suspension_regen.metrics import BODY_METRICS
+    from suspension_regen.vehicle import load_vehicle, simulate_vehicle
+
+    def ride(rate_hz):
+        vehicle = load_vehicle(
+            default_config_path("full_car.yaml"), [f"sim.rate_hz={rate_hz}"], 20.0
+        )
+        return simulate_vehicle(vehicle).metrics
+
+    coarse, fine = ride(1000.0), ride(8000.0)
+    for metric in BODY_METRICS:
+        key = f"vehicle.{metric}"
+        assert coarse[key] == pytest.approx(fine[key], rel=0.01), key
+
+
 def test_a_one_way_clutch_under_a_regenerating_drive_converges():
     """A 2 mm sweep through a one-way clutch, semi-active skyhook. The current loop now brakes a
     rotor that overruns the clutch (it knows nothing of the clutch) and regenerates the largest

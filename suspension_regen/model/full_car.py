@@ -95,6 +95,7 @@ FullCarKernelState = tuple[
     FloatArray,
     FullCarArrays,
     Any,
+    FloatArray,
 ]
 """``FullCar.kernel_state``: the plant as its compiled steps take it."""
 
@@ -183,7 +184,12 @@ class FullCar:
 
     Attributes:
         air_time_s, end_stop_time_s, end_stop_j: per corner, as ``QuarterCar``'s.
-        body_accel: ``[z'', theta'', phi'']`` observed at the start of this step.
+        body_accel: ``[z'', theta'', phi'']`` observed at the start of this step: the body's
+            mean accelerations over the last step, ``(v[k] - v[k-1]) f_s`` (zero before the
+            first). The acceleration at a step's start is the one the last step's held forces
+            give, half a step old, and its RMS was first order in the step (issue 29: the
+            shipped car's RMS pitch acceleration on grade B at 40 km/h 2.6 % above 8 kHz's at
+            1 kHz).
         contact, zone: each corner's phase (its tyre on the road; its travel ``FREE`` or on a
             stop).
     """
@@ -235,6 +241,8 @@ class FullCar:
         self.tallies: FloatArray = np.zeros((3, CORNER_COUNT))
         """Per corner: the air time, the time on a stop and the stops' energy."""
         self.body_accel = np.zeros(BODY_DOF)
+        self.mean_body_accel = np.zeros(BODY_DOF)
+        """The body's mean accelerations over the last step, which the next observation gives."""
         self.state = np.zeros(2 * DOF)
         self.state[DOF:] = self.equilibrium_m(np.asarray(initial_road_heights_m, dtype=float))
         self.kernel_state: FullCarKernelState = (
@@ -245,9 +253,10 @@ class FullCar:
             self.tallies,
             self.arrays,
             self.caches,
+            self.mean_body_accel,
         )
         """What the compiled steps take and update, in place: the state, the held forces, the
-        phase, the tallies, the constants and the caches."""
+        phase, the tallies, the constants, the caches and the body's last mean accelerations."""
 
     @property
     def air_time_s(self) -> FloatArray:
@@ -550,13 +559,14 @@ def full_car_observe(
     plant: FullCarKernelState, heights: FloatArray, out: FloatArray, body_accel: FloatArray
 ) -> None:
     """Each corner's state at the start of this step into the rows of ``out`` (the fields of
-    ``QuarterCarState``), the body's accelerations into ``body_accel``."""
-    state, held_force_n, contact, zone, _, arrays, caches = plant
+    ``QuarterCarState``), the body's mean accelerations over the last step into ``body_accel``
+    (``FullCar.body_accel``)."""
+    state, held_force_n, contact, zone, _, arrays, caches, mean_body_accel = plant
     jacobian, table = arrays[0], arrays[1]
     z = _augmented_state(state, heights, np.zeros(CORNER_COUNT), held_force_n)
     rates = _apply(_phase_matrix(arrays, caches, contact, zone), z)
     for j in range(BODY_DOF):
-        body_accel[j] = rates[V + j]
+        body_accel[j] = mean_body_accel[j]
     velocity = _apply(jacobian, z[V : V + BODY_DOF])
     position = _apply(jacobian, z[X : X + BODY_DOF])
     acceleration = _apply(jacobian, rates[V : V + BODY_DOF])
@@ -770,7 +780,7 @@ def full_car_advance(
     actuator's work over the step (its force times the change of its travel) into ``works``.
     A period that starts and ends clear of every change of phase is one product with the free
     phase's propagator; any other, each phase's exact solution (:func:`_advance_in_phases`)."""
-    state, held_force_n, contact, zone, tallies, arrays, caches = plant
+    state, held_force_n, contact, zone, tallies, arrays, caches, mean_body_accel = plant
     period = arrays[3][0]
     rates = (next_heights - heights) / period
     z = _augmented_state(state, heights, rates, forces)
@@ -786,6 +796,8 @@ def full_car_advance(
         advanced = _clear(arrays, end)
     if not advanced:
         end = _advance_in_phases(arrays, caches, contact, zone, tallies, z)
+    for j in range(BODY_DOF):
+        mean_body_accel[j] = (end[V + j] - z[V + j]) / period
     state[:] = end[: 2 * DOF]
     held_force_n[:] = forces
     end_travel = _travels(arrays[0], end)

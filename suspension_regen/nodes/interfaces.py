@@ -189,11 +189,13 @@ BODY_ACCEL = Topic(
     "/vehicle/body/accel",
     AccelStamped,
     "full_car",
-    fields="a full car's body at its centre of mass: `accel.linear.z` heave (m/s^2),"
-    " `accel.angular.x` roll, left side up, `accel.angular.y` pitch, nose down (rad/s^2)",
+    fields="a full car's body at its centre of mass, each the mean over the step before the"
+    " stamp: `accel.linear.z` heave (m/s^2), `accel.angular.x` roll, left side up,"
+    " `accel.angular.y` pitch, nose down (rad/s^2)",
 )
 """A full car's body accelerations at its centre of mass (REP 103 axes: x forward, y left, z up):
-heave along z, roll about x (left side up), pitch about y (nose down)."""
+heave along z, roll about x (left side up), pitch about y (nose down); each the body's mean
+over the step before the stamp (zero at the first), as its ride metrics take them."""
 
 STEP_TOPICS: tuple[Topic, ...] = (
     ROAD_PROFILE,
