@@ -57,16 +57,17 @@ def test_a_limiter_that_never_slips_changes_nothing():
     ("mode", "metrics"),
     [
         ("active_skyhook", ("harvested_energy_j", "actuation_energy_j", "rms_body_accel_mps2")),
-        ("energy_aware", ("harvested_energy_j",)),
+        ("energy_aware", ("harvested_energy_j", "actuation_energy_j", "rms_body_accel_mps2")),
     ],
 )
 def test_an_inverter_drive_converges_where_no_end_stop_is_reached(mode, metrics):
     """A 1 mm sweep never reaches an end stop. With the current loop at its own rate the
     energies of the inverter modes at 2 kHz are within 2 % of 16 kHz's; with a dead-beat loop
     once per exchange step they were not (energy-aware: 38.1 J against 35.2 J). The default
-    energy-aware law (LQR) still converges only to first order in its other figures (at 2 kHz
-    it draws 4.8 % less, 1.25 J against 1.31 J, and its RMS body acceleration is 2.6 % higher):
-    left out here and reported in issue 29."""
+    energy-aware law's RMS body acceleration was 2.6 % higher at 2 kHz while it was taken at
+    the steps' starts; as the steps' means it is within 0.2 % (0.1134 against 0.1136 m/s^2).
+    Its drawn energy, 1.28 J against 1.27 J here, is 4 % low at 1 kHz (1.22 J): the law's
+    command, sampled at 1 kHz, is held over a whole exchange step."""
     calm = ["road_profile.sine_amplitude_m=0.001", f"active_controller.mode={mode}"]
     coarse, fine = drive(2000.0, *calm), drive(16000.0, *calm)
     assert fine["linkage_end_stop_fraction"] == 0.0
