@@ -6,6 +6,8 @@ spin, one never does (``--spinning 0``: none spins, which leaves the publishers'
 the extra readers). Each pair of runs (without, then with the readers) gives the ratio of their
 real-time factors; the median over the pairs is the figure (target: the readers slow the run by
 at most 10 %). Every run's physics metrics must equal the run without readers', and none may fault.
+The spinning readers say what share of the messages published to them they took, so that a run
+the readers matched late, or could not keep up with, is seen for what it measured.
 
 With ``--realtime`` the runs are paced to the wall clock instead, and the figure is their late
 steps beside the readers (target, as for any real-time run: at most 0.1 %).
@@ -59,6 +61,7 @@ try:
         executor.spin_once(timeout_sec=0.05)
 except (KeyboardInterrupt, ExternalShutdownException):
     pass
+print(received[0], flush=True)
 """
 
 
@@ -82,7 +85,7 @@ def cpu_seconds(pid: int) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
-    parser.add_argument("--duration", type=float, default=10.0, help="lockstep drive (s)")
+    parser.add_argument("--duration", type=float, default=30.0, help="lockstep drive (s)")
     parser.add_argument("--pairs", type=int, default=3, help="runs without and with readers")
     parser.add_argument(
         "--multi-process", action="store_true", help="one process per node (default: one process)"
@@ -95,7 +98,7 @@ def main() -> None:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     mode = ["--multi-process"] if args.multi_process else []
     pace = ["--realtime"] if args.realtime else []
-    ratios, alone, beside, readers_cpu = [], [], [], []
+    ratios, alone, beside, readers_cpu, taken = [], [], [], [], []
     reference = None
     for _ in range(max(1, args.pairs)):
         without = run(args.duration, [*mode, *pace])
@@ -121,7 +124,10 @@ def main() -> None:
             )
         finally:
             readers.terminate()
-            readers.wait()
+            received = readers.communicate(timeout=30)[0].split()
+        published = len(TOPICS) * args.spinning * with_readers["steps"]
+        if received and published:
+            taken.append(int(received[-1]) / published)
         reference = reference or physics(without)
         if physics(without) != reference or physics(with_readers) != reference:
             raise SystemExit("outside readers changed the run's metrics")
@@ -155,6 +161,12 @@ def main() -> None:
         f"  the readers' own process took {statistics.median(readers_cpu):.2f} CPU seconds a"
         f" second meanwhile (of the machine's {os.cpu_count()}), taking the graph's messages"
     )
+    if taken:
+        print(
+            f"  the {args.spinning} spinning readers took {100 * statistics.median(taken):.1f} % of"
+            " the messages the run published to them (keep_last 10: a reader that falls behind"
+            " loses the oldest)"
+        )
 
 
 if __name__ == "__main__":

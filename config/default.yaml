@@ -10,6 +10,7 @@
     sim:
       rate_hz: 1000.0
       duration_s: 60.0
+      exchange: sequential
 
 /**/road_profile:
   ros__parameters:

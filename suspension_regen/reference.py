@@ -80,9 +80,12 @@ def topic_reference() -> str:
         "| topic | type | fields | publisher | read in the graph by | QoS | messages |",
         "|---|---|---|---|---|---|---|",
     ]
-    for topic in (*ifc.STEP_TOPICS, ifc.BODY_ACCEL):
+    for topic in (*ifc.STEP_TOPICS, ifc.BODY_ACCEL, *ifc.PIPELINE_TOPICS):
         kind = f"{topic.type.__module__.split('.')[0]}/{topic.type.__name__}"
         readers = ", ".join(f"`{reader}`" for reader in topic.readers) or "-"
+        if topic.pipelined_readers is not None:
+            pipelined = ", ".join(f"`{reader}`" for reader in topic.pipelined_readers) or "none"
+            readers += f" (pipelined: {pipelined})"
         count = "N + 1" if topic.per_instant else "N"
         lines.append(
             f"| `{topic.name}` | `{kind}` | {topic.fields} | `{topic.publisher}` | {readers} |"
@@ -147,6 +150,8 @@ def contract_reference() -> str:
         "  stamp that is not a step time or not the next step's, or a value that is not finite",
         "  ends the run with one line naming the topic, the step and what was wrong (exit 1);",
         "  the bag keeps every message before it.",
+        "- Outside nodes step in the sequential exchange (`sim.exchange: sequential`, the",
+        "  default): a pipelined run is refused with `--external`.",
         "",
     ]
     for node_class in block_node_classes():

@@ -42,14 +42,17 @@ from suspension_regen.errors import DivergenceError
 from suspension_regen.metrics import MetricsAccumulator
 from suspension_regen.model.chain import (
     ACTIVE_CONTROLLER_BLOCK,
+    EXCHANGE_SLOTS,
     LINKAGE_GENERATOR_BLOCK,
     QUARTER_CAR_BLOCK,
     RECTIFIER_SUPERCAP_BLOCK,
     ROAD_PROFILE_BLOCK,
     run_steps,
+    run_steps_pipelined,
 )
 from suspension_regen.model.energy import EnergyAudit
 from suspension_regen.model.energy import audit as energy_audit
+from suspension_regen.model.kinds import Exchange
 from suspension_regen.progress import Progress
 from suspension_regen.trace_columns import (
     ENERGY_COLUMNS,
@@ -128,14 +131,15 @@ def simulate(
     steps = step_count(config)
     done = 0
     blocks = (road, plant, controller, linkage_generator, storage)
+    loop = _loop(config)
     with compile_lock():  # the loop and every step it calls compile, or load, at its first call
-        run_steps(0, *_loop_arguments(sample, with_chain, blocks, record, done, table))
+        loop(0, *_loop_arguments(sample, with_chain, blocks, record, done, table))
     while done < steps:
         count = min(BLOCK_STEPS, steps - done)
         road.reserve(count)
         try:
             arguments = _loop_arguments(sample, with_chain, blocks, record, done, table)
-            ran = int(run_steps(count, *arguments))
+            ran = int(loop(count, *arguments))
         except (ArithmeticError, ValueError) as error:
             raise _failed(record, error) from None
         if record[3]:
@@ -172,6 +176,35 @@ def simulate(
         metrics=accumulator.metrics(audit, plant.air_time_s, plant.end_stop_time_s),
         audit=audit,
     )
+
+
+def _loop(config: Config) -> Callable[..., int]:
+    """The compiled loop of ``config``'s exchange (``sim.exchange``): ``run_steps``, or
+    ``run_steps_pipelined`` with what the exchange carries from one block of steps to the next
+    (a run with no energy chain has nothing to pipeline)."""
+    if config["sim.exchange"] != Exchange.PIPELINED or not config.has_energy_chain:
+        return run_steps
+    carried = np.zeros(EXCHANGE_SLOTS)
+
+    def pipelined(steps: int, *arguments: Any) -> int:
+        sample, road_s, road_a, plant_s, plant_a, _, chain, record, first, table = arguments
+        return int(
+            run_steps_pipelined(
+                steps,
+                sample,
+                road_s,
+                road_a,
+                plant_s,
+                plant_a,
+                chain,
+                record,
+                first,
+                table,
+                carried,
+            )
+        )
+
+    return pipelined
 
 
 def _loop_arguments(

@@ -62,6 +62,7 @@ from suspension_regen.model.kinds import (
     CORNERS,
     TRACK_WIDTH_RANGE_M,
     WHEELBASE_RANGE_M,
+    Exchange,
 )
 from suspension_regen.model.linkage_generator import OUTPUT_SLOTS
 from suspension_regen.simulation import BLOCK_STEPS, RunResult, simulate
@@ -288,6 +289,11 @@ def build_vehicle(
         for name in CORNERS
     }
     road = resolved[CORNERS[0]]
+    if road["sim.exchange"] != Exchange.SEQUENTIAL:
+        raise ConfigError(
+            f"sim.exchange: {road['sim.exchange']!r}; a vehicle steps its corners in the"
+            " sequential exchange (the pipelined one runs one corner so far)"
+        )
     if road["road_profile.profile"] != "iso8608":
         raise ConfigError(
             f"road_profile.profile: {road['road_profile.profile']!r}; a vehicle drives an"

@@ -34,5 +34,8 @@ def test_the_configuration_reference_lists_every_key_the_cli_takes_and_nothing_e
 
 def test_the_topic_table_lists_every_topic_of_the_graph():
     listed = set(re.findall(r"^\| `([a-z_/]+)` \|", (DOCS / "topics.md").read_text(), re.M))
-    graph = {topic.name for topic in (*ifc.STEP_TOPICS, ifc.BODY_ACCEL, ifc.DIAGNOSTICS)}
+    graph = {
+        topic.name
+        for topic in (*ifc.STEP_TOPICS, ifc.BODY_ACCEL, *ifc.PIPELINE_TOPICS, ifc.DIAGNOSTICS)
+    }
     assert listed == graph | {ifc.TAKEN_TOPIC}

@@ -24,6 +24,7 @@ from suspension_regen.cli.arguments import (
 from suspension_regen.config import resolve
 from suspension_regen.errors import ConfigError
 from suspension_regen.interrupts import EXIT_INTERRUPTED
+from suspension_regen.model.kinds import Exchange
 from suspension_regen.progress import Progress
 
 
@@ -160,6 +161,12 @@ def run_command(args: argparse.Namespace) -> int:
         else []
     )
     config = resolve(args.config, [*args.overrides, *road], args.duration)
+    if args.external and config["sim.exchange"] == Exchange.PIPELINED:
+        raise ConfigError(
+            f"--external {args.external[0]}: an outside node steps in the sequential exchange"
+            " (docs/outside_nodes.md); sim.exchange: pipelined needs the graph's own plant and"
+            " controller for their prediction and law"
+        )
     if args.road_from is not None:
         from suspension_regen.blocks import build_road
 

@@ -18,9 +18,22 @@ import numpy as np
 
 from suspension_regen.model.arrays import FloatArray
 from suspension_regen.model.compiled import kernel
-from suspension_regen.model.controller import controller_step
+from suspension_regen.model.controller import (
+    K_FORCE_LIMIT,
+    command_law,
+    controller_step,
+    corrected_command,
+)
 from suspension_regen.model.linkage_generator import OUTPUT_SLOTS, linkage_generator_step
-from suspension_regen.model.quarter_car import PlantArrays, plant_advance, plant_observe
+from suspension_regen.model.quarter_car import (
+    S_HELD_FORCE,
+    PlantArrays,
+    corrected_state,
+    plant_advance,
+    plant_observe,
+    plant_predict,
+    prediction_probe_n,
+)
 from suspension_regen.model.rectifier_supercap import rectifier_supercap_step, thevenin
 from suspension_regen.model.road import RoadArrays, road_step
 
@@ -49,6 +62,24 @@ electrical tally and parameters, the bus's state and parameters (``blocks.chain_
 ) = range(4)
 """Slots of the loop's own record: the step and block it is in, the work the suspension did on the
 linkage (the energy audit's input), and whether a step's state was no longer finite."""
+(
+    X_STARTED,
+    X_FORCE,
+    X_FORCE_BEFORE,
+    X_COMMAND,
+    X_DRIVE,
+    X_BUS_V,
+    X_BUS_OHM,
+    X_CAPACITOR_V,
+    X_LAW_FORCE,
+) = range(9)
+X_PREDICTION, X_SENSITIVITY, X_SEEN, X_GRADIENT = 9, 18, 27, 36
+EXCHANGE_SLOTS = 40
+"""Slots of what the pipelined exchange carries from one step to the next, as the nodes' messages
+of the step before do: whether the blocks have stepped once, the linkage's last two forces, the
+controller's command and drive, the bus as it stood, the law's force behind the command, the
+plant's prediction and its sensitivity (``QuarterCarState``'s 9 fields each), the state the
+linkage and the controller last stepped from, and the law's gradient (4)."""
 
 
 @kernel
@@ -171,6 +202,140 @@ def run_steps(
                 total += row[column]
             finite = finite and math.isfinite(total)
         if not finite:
+            record[DIVERGED] = 1.0
+            return index
+    return steps
+
+
+@kernel
+def run_steps_pipelined(
+    steps: int,
+    sample: FloatArray,
+    road_s: FloatArray,
+    road_a: RoadArrays,
+    plant_s: FloatArray,
+    plant_a: PlantArrays,
+    chain: ChainArrays,
+    record: FloatArray,
+    first_step: int,
+    table: FloatArray,
+    carried: FloatArray,
+) -> int:
+    """:func:`run_steps` with the pipelined exchange (``sim.exchange: pipelined``): each block
+    steps from the others' outputs of the step before, as the graph's nodes then do, with
+    ``carried`` (slots ``X_``) holding those outputs from one call to the next.
+
+    - The plant advances under the linkage's force of the step before (as in sequential), and
+      predicts its next state under the force it holds, with that prediction's change per newton
+      (:func:`quarter_car.plant_predict`).
+    - The linkage corrects the prediction of the step before with its own last two forces
+      (exact wherever the plant kept one phase over the step), so it steps from the state the
+      sequential exchange hands it; it applies the controller's command of the step before moved
+      along its law's gradient by the state's change since
+      (:func:`controller.corrected_command`), and sees the bus as it stood a step earlier.
+    - The controller steps from the same corrected state and sends the law behind its command
+      (:func:`controller.command_law`): a digital controller's one-sample delay, with the
+      linear part of the law carried over it. A row's command and drive are the controller's
+      of that step, as its messages carry them.
+    - At the first step the linkage and the controller have heard nothing yet: no force, no
+      command (drive off), as the nodes' first step gives.
+    """
+    upcoming = np.zeros(4)
+    state = np.zeros(9)
+    seen = np.zeros(9)
+    change = np.zeros(4)
+    harvest = np.zeros(OUTPUT_SLOTS)
+    bus = np.zeros(8)
+    period = road_a[0][1]
+    controller_s, controller_k, linkage_s, linkage_p, currents, tally, generator_p = chain[:7]
+    storage_s, storage_q = chain[7], chain[8]
+    prediction = carried[X_PREDICTION:X_SENSITIVITY]
+    sensitivity = carried[X_SENSITIVITY:X_SEEN]
+    last_seen = carried[X_SEEN:X_GRADIENT]
+    gradient = carried[X_GRADIENT:EXCHANGE_SLOTS]
+    for index in range(steps):
+        record[AT_STEP] = first_step + index
+        record[AT_BLOCK] = ROAD_PROFILE_BLOCK
+        road_step(road_s, road_a, upcoming)
+        record[AT_BLOCK] = QUARTER_CAR_BLOCK
+        plant_observe(plant_s, plant_a, sample[2], state)
+        row = table[index]
+        energy = row[PLANT_WIDTH:]
+        force = 0.0
+        bus_v, bus_ohm, capacitor_v = carried[X_BUS_V], carried[X_BUS_OHM], carried[X_CAPACITOR_V]
+        carried[X_BUS_V], carried[X_BUS_OHM] = thevenin(storage_s, storage_q)
+        carried[X_CAPACITOR_V] = storage_s[0]
+        if carried[X_STARTED] != 0.0:
+            corrected_state(
+                prediction, sensitivity, carried[X_FORCE] - carried[X_FORCE_BEFORE], seen
+            )
+            relative = seen[0] - seen[1]
+            change[0], change[1] = seen[0] - last_seen[0], seen[1] - last_seen[1]
+            change[2], change[3] = seen[6] - last_seen[6], seen[7] - last_seen[7]
+            record[AT_BLOCK] = LINKAGE_GENERATOR_BLOCK
+            drive = carried[X_DRIVE]
+            command = corrected_command(
+                controller_k[K_FORCE_LIMIT], carried[X_LAW_FORCE], drive, gradient, change, relative
+            )
+            linkage_generator_step(
+                linkage_s,
+                linkage_p,
+                currents,
+                tally,
+                generator_p,
+                seen[6],
+                relative,
+                seen[4] - seen[5],
+                bus_v,
+                bus_ohm,
+                command,
+                drive,
+                harvest,
+            )
+            force = float(harvest[0])
+            energy[2:11] = harvest[:9]
+            energy[11], energy[12], energy[13] = harvest[14], harvest[15], harvest[16]
+            energy[14] = harvest[11]
+            energy[15] = harvest[12] / period
+            energy[16] = harvest[13] / period
+            record[AT_BLOCK] = ACTIVE_CONTROLLER_BLOCK
+            carried[X_COMMAND], carried[X_DRIVE] = controller_step(
+                controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], capacitor_v
+            )
+            carried[X_LAW_FORCE] = command_law(
+                controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], gradient
+            )
+            last_seen[:] = seen
+        else:
+            energy[2:17] = 0.0
+        energy[0], energy[1] = carried[X_COMMAND], carried[X_DRIVE]
+        record[AT_BLOCK] = RECTIFIER_SUPERCAP_BLOCK
+        rectifier_supercap_step(storage_s, storage_q, harvest[9], harvest[10], bus)
+        energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
+        record[AT_BLOCK] = QUARTER_CAR_BLOCK
+        probe = prediction_probe_n(carried[X_FORCE], carried[X_FORCE_BEFORE])
+        plant_predict(
+            plant_s,
+            plant_a,
+            sample[2],
+            upcoming[2],
+            plant_s[S_HELD_FORCE],
+            probe,
+            prediction,
+            sensitivity,
+        )
+        carried[X_FORCE_BEFORE], carried[X_FORCE] = carried[X_FORCE], force
+        carried[X_STARTED] = 1.0
+        work = plant_advance(plant_s, plant_a, sample[2], upcoming[2], force)
+        row[:4] = sample
+        row[4:13] = state
+        row[13], row[14] = force, work
+        sample[:] = upcoming
+        record[MECHANICAL_INPUT_J] -= work
+        total = 0.0
+        for column in range(PLANT_WIDTH, PLANT_WIDTH + ENERGY_WIDTH):
+            total += row[column]
+        if not (math.isfinite(work + state[2] + state[1]) and math.isfinite(total)):
             record[DIVERGED] = 1.0
             return index
     return steps

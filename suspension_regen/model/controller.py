@@ -222,6 +222,21 @@ class Controller:
             )
         )
 
+    def law(self, plant: QuarterCarState) -> tuple[float, tuple[float, ...]]:
+        """The law behind the command :meth:`step` just gave from ``plant``: its force before
+        the limit and the gate, and its gradient (:func:`command_law`)."""
+        gradient = np.zeros(4)
+        force = command_law(
+            self.state,
+            self.kernel_params,
+            plant.body_velocity_mps,
+            plant.wheel_velocity_mps,
+            plant.suspension_travel_m,
+            plant.tire_deflection_m,
+            gradient,
+        )
+        return float(force), tuple(gradient.tolist())
+
     def step(self, plant: QuarterCarState, capacitor_voltage_v: float) -> Command:
         """The command for this step from the plant state and the supercapacitor voltage."""
         force, drive = controller_step(
@@ -295,6 +310,76 @@ def controller_step(
             force, drive = (force if force * relative < 0.0 else 0.0), REGENERATE_CODE
     s[C_FORCE], s[C_DRIVE] = force, drive
     return force, drive
+
+
+@kernel
+def command_law(
+    s: FloatArray,
+    k: FloatArray,
+    body_velocity_mps: float,
+    wheel_velocity_mps: float,
+    suspension_travel_m: float,
+    tire_deflection_m: float,
+    gradient: FloatArray,
+) -> float:
+    """The law behind the command :func:`controller_step` just gave from this state: returns the
+    law's force before the force limit and the semi-active gate, and writes its gradient
+    ``d force / d [x_b', x_w', x_b - x_w, x_w - x_g]`` (N s/m, N/m) into ``gradient``. Where
+    the controller holds the command of an earlier sample, or its mode has no law, it returns
+    that command with a zero gradient.
+
+    The pipelined exchange sends both beside the command, so that the linkage-generator, which
+    applies the command a period after the controller computed it, applies the law at the state
+    it steps from (:func:`corrected_command`): the law's linear part carried over the
+    one-sample delay, its limit and gate taken where it is applied."""
+    gradient[:] = 0.0
+    sampled = s[C_HELD_STEPS] == k[K_HOLD_STEPS] - 1.0
+    law = k[K_LAW]
+    if not sampled or k[K_MODE] in UNCONTROLLED_CODES or law == NO_LAW:
+        return float(s[C_FORCE])
+    if law == SKYHOOK_LAW:
+        gradient[0] = -k[K_SKYHOOK] - k[K_PASSIVE]
+        gradient[1] = k[K_PASSIVE]
+    elif law == GROUNDHOOK_LAW:
+        gradient[0] = -k[K_PASSIVE]
+        gradient[1] = k[K_GROUNDHOOK] + k[K_PASSIVE]
+    else:
+        for index in range(4):
+            gradient[index] = -k[K_GAINS + index]
+    return float(
+        gradient[0] * body_velocity_mps
+        + gradient[1] * wheel_velocity_mps
+        + gradient[2] * suspension_travel_m
+        + gradient[3] * tire_deflection_m
+    )
+
+
+@kernel
+def corrected_command(
+    force_limit_n: float,
+    law_force_n: float,
+    drive: float,
+    gradient: FloatArray,
+    state_change: FloatArray,
+    relative_velocity_mps: float,
+) -> float:
+    """The command for a state ``state_change`` (``[x_b', x_w', x_b - x_w, x_w - x_g]``) on from
+    the one the controller computed it from (:func:`command_law`): the law's force moved along
+    its gradient, held to the force limit, and when braking put through the semi-active gate (a
+    force against the relative velocity), as the controller does; a held command (no gradient)
+    as it is."""
+    force = law_force_n
+    moved = False
+    for index in range(4):
+        if gradient[index] != 0.0:
+            moved = True
+            force += gradient[index] * state_change[index]
+    if not moved:
+        return float(law_force_n)
+    force = max(-force_limit_n, min(force_limit_n, force))
+    if drive == REGENERATE_CODE and force * relative_velocity_mps >= 0.0:
+        return 0.0
+    return float(force)
 
 
 @kernel

@@ -22,6 +22,18 @@ class Clutch(StrEnum):
     """A full-wave motion rectifier: both strokes drive the rotor the same way round."""
 
 
+class Exchange(StrEnum):
+    """How the blocks hand each other their outputs within a step (``sim.exchange``)."""
+
+    SEQUENTIAL = "sequential"
+    """In the order the messages flow: the plant, the controller, the linkage, the plant again;
+    three hops in series per step."""
+    PIPELINED = "pipelined"
+    """Every block steps from the others' outputs of the step before, so all step at once and a
+    step waits for one hop; the plant's prediction and the controller's gradient carry the
+    coupling across the step's delay."""
+
+
 class Stroke(StrEnum):
     """A direction of suspension travel."""
 

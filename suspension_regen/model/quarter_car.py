@@ -304,6 +304,25 @@ class QuarterCar:
         plant_observe(self.state, self.kernel_arrays, road_height_m, self._out)
         return QuarterCarState(*self._out.tolist())
 
+    def predict(
+        self, road_height_m: float, next_road_height_m: float, probe_n: float
+    ) -> tuple[QuarterCarState, QuarterCarState]:
+        """The state at the next step under the force held now, and its change per newton of
+        the force over the step, over ``probe_n`` (:func:`plant_predict`); the plant does not
+        move."""
+        prediction, sensitivity = np.zeros(len(self._out)), np.zeros(len(self._out))
+        plant_predict(
+            self.state,
+            self.kernel_arrays,
+            road_height_m,
+            next_road_height_m,
+            float(self.state[S_HELD_FORCE]),
+            probe_n,
+            prediction,
+            sensitivity,
+        )
+        return QuarterCarState(*prediction.tolist()), QuarterCarState(*sensitivity.tolist())
+
     def advance(
         self, road_height_m: float, next_road_height_m: float, actuator_force_n: float
     ) -> float:
@@ -539,6 +558,54 @@ def plant_advance(
     s[S_BODY_POSITION], s[S_WHEEL_POSITION] = xb_next, xw_next
     s[S_HELD_FORCE] = force
     return float(force * (xb_next - xw_next - (xb - xw)))
+
+
+@kernel
+def plant_predict(
+    s: FloatArray,
+    arrays: PlantArrays,
+    road_height_m: float,
+    next_road_height_m: float,
+    held_force_n: float,
+    probe_n: float,
+    prediction: FloatArray,
+    sensitivity: FloatArray,
+) -> None:
+    """The state the plant will show at the next step if the force it holds now is held over
+    this one too (``prediction``, ``QuarterCarState``'s fields), and that state's change per
+    newton of the force over the step (``sensitivity``), from a second prediction 1 N apart;
+    ``s`` is left as it was. The pipelined exchange's coupling: a block that learns the step's
+    real force corrects the prediction with it (:func:`corrected_state`), exactly wherever the
+    plant stays in one phase over the step, since each phase is linear. Where a change of phase
+    (a stop reached, the tyre lifting off or landing) falls inside the step the correction is
+    the secant over ``probe_n`` (:func:`prediction_probe_n`: the force's last change, the likely
+    size of the next)."""
+    ahead = s.copy()
+    plant_advance(ahead, arrays, road_height_m, next_road_height_m, held_force_n)
+    plant_observe(ahead, arrays, next_road_height_m, prediction)
+    ahead[:] = s
+    plant_advance(ahead, arrays, road_height_m, next_road_height_m, held_force_n + probe_n)
+    plant_observe(ahead, arrays, next_road_height_m, sensitivity)
+    for index in range(len(sensitivity)):
+        sensitivity[index] = (sensitivity[index] - prediction[index]) / probe_n
+
+
+@kernel
+def prediction_probe_n(held_force_n: float, force_before_n: float) -> float:
+    """How far apart :func:`plant_predict`'s two predictions are: the held force's change from
+    the one before it, at least 1 N either way."""
+    change = held_force_n - force_before_n
+    return float(change if abs(change) >= 1.0 else 1.0)
+
+
+@kernel
+def corrected_state(
+    prediction: FloatArray, sensitivity: FloatArray, force_change_n: float, out: FloatArray
+) -> None:
+    """The plant's predicted state corrected for a force over the step ``force_change_n`` away
+    from the one the prediction held (:func:`plant_predict`), into ``out``."""
+    for index in range(len(out)):
+        out[index] = prediction[index] + sensitivity[index] * force_change_n
 
 
 @kernel

@@ -52,10 +52,12 @@ from suspension_regen.config import (
     check_value,
 )
 from suspension_regen.errors import ConfigError, DivergenceError
+from suspension_regen.model.kinds import Exchange
 from suspension_regen.nodes.codecs import codec_of
 from suspension_regen.nodes.interfaces import (
     DIAGNOSTICS,
     DIAGNOSTICS_QOS,
+    PIPELINE_TOPICS,
     STEP_QOS,
     STEP_TOPICS,
     NodePhase,
@@ -69,7 +71,7 @@ from suspension_regen.nodes.remote_keys import RemoteKeys
 from suspension_regen.nodes.step_message import Codec, StepMessage
 from suspension_regen.nodes.transport import Bus, HeldWriter
 
-TOPICS_BY_NAME = {topic.name: topic for topic in STEP_TOPICS}
+TOPICS_BY_NAME = {topic.name: topic for topic in (*STEP_TOPICS, *PIPELINE_TOPICS)}
 
 HEARTBEAT_S = 1.0
 WATCHDOG_PERIOD_S = 0.1
@@ -84,6 +86,10 @@ class Input:
     topic: Topic
     lag: int = 0
     first_step: int = 0
+    ahead: int = 0
+    """With ``ahead`` > 0 the step also takes the messages stamped up to ``ahead`` steps later
+    (the road under the wheel a step on), as a tuple of values from the one it uses up; steps
+    past the node's run take only the first."""
 
 
 def require_finite(*values: float) -> None:
@@ -105,6 +111,8 @@ class BlockNode(LifecycleNode):
     live_keys: frozenset[str] = frozenset()
     remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {}
     inputs: tuple[Input, ...] = ()
+    pipelined_inputs: tuple[Input, ...] | None = None
+    """What it steps on under ``sim.exchange: pipelined``, where that differs from ``inputs``."""
     steps_past_the_run: int = 0
     """Steps beyond the run's ``N`` this node still takes (the road's and the plant's closing
     instant t_N).
@@ -126,6 +134,9 @@ class BlockNode(LifecycleNode):
         super().__init__(self.block, **node_options)
         self._remote = RemoteKeys(self, self.remote_keys, shared_values or {})
         self.values = self._declare_schema_parameters()
+        self.pipelined = self.values.get("sim.exchange") == Exchange.PIPELINED
+        if self.pipelined and self.pipelined_inputs is not None:
+            self.inputs = self.pipelined_inputs
         self.declare_parameter(
             "stall_timeout_s",
             0.5,
@@ -171,8 +182,9 @@ class BlockNode(LifecycleNode):
         self.local_bus = local_bus
         self.failure: DivergenceError | None = None
         """Why a node composed in the launcher's process stopped stepping, if it failed."""
-        self._input_plan: list[tuple[str, dict[int, Any], int, int]] = []
-        """Per input, once configured: topic, buffer, lag and first step (the stepping loop's)."""
+        self._input_plan: list[tuple[str, dict[int, Any], int, int, int]] = []
+        """Per input, once configured: topic, buffer, lag, first step and steps ahead (the stepping
+        loop's)."""
         self._outside_inputs = [item for item in self.inputs if item.topic.name in outside_topics]
         for item in self.inputs:
             if local_bus is not None and item.topic.name not in outside_topics:
@@ -302,7 +314,13 @@ class BlockNode(LifecycleNode):
         check_consistency(config.values, available=self._known_keys())
         self.config = config
         self._input_plan = [
-            (item.topic.name, self._buffers[item.topic.name], self.lag_of(item), item.first_step)
+            (
+                item.topic.name,
+                self._buffers[item.topic.name],
+                self.lag_of(item),
+                item.first_step,
+                item.ahead,
+            )
             for item in self.inputs
         ]
         if self.block:
@@ -387,7 +405,7 @@ class BlockNode(LifecycleNode):
         if self.local_bus is not None:
             return all(self.count_publishers(item.topic.name) > 0 for item in self._outside_inputs)
         for topic_name, publisher in self._step_publishers.items():
-            if publisher.get_subscription_count() < len(_readers(topic_name)):
+            if publisher.get_subscription_count() < len(_readers(topic_name, self.pipelined)):
                 return False
         return all(self.count_publishers(item.topic.name) > 0 for item in self.inputs)
 
@@ -401,7 +419,7 @@ class BlockNode(LifecycleNode):
         def receive(message: StepMessage) -> None:
             step = message.step
             buffer[step] = message
-            if step == self.next_step - self.lag_of(item):
+            if step - item.ahead <= self.next_step - self.lag_of(item) <= step:
                 self._try_steps()
 
         def receive_bytes(data: bytes) -> None:
@@ -439,14 +457,23 @@ class BlockNode(LifecycleNode):
             step = self.next_step
             messages: dict[str, Any] = {}
             taken: list[tuple[dict[int, Any], int]] = []
-            for name, buffer, lag, first_step in plan:
+            for name, buffer, lag, first_step, ahead in plan:
                 needed = step - lag
                 if step < first_step or needed < 0:
                     continue
                 message = buffer.get(needed)
                 if message is None:
                     return
-                messages[name] = message.values
+                if ahead and step < self.run_steps:
+                    values = [message.values]
+                    for offset in range(1, ahead + 1):
+                        later = buffer.get(needed + offset)
+                        if later is None:
+                            return
+                        values.append(later.values)
+                    messages[name] = tuple(values)
+                else:
+                    messages[name] = message.values
                 taken.append((buffer, needed))
             if not self.may_step(step):
                 return
@@ -566,13 +593,17 @@ class BlockNode(LifecycleNode):
     def _missing_input(self, step: int) -> Topic | None:
         for item in self.inputs:
             needed = self._needed_step(item, step)
-            if needed is not None and needed not in self._buffers[item.topic.name]:
+            if needed is None:
+                continue
+            ahead = item.ahead if step < self.run_steps else 0
+            buffer = self._buffers[item.topic.name]
+            if any(needed + offset not in buffer for offset in range(ahead + 1)):
                 return item.topic
         return None
 
 
-def _readers(topic_name: str) -> tuple[str, ...]:
-    """The graph's readers of a step topic, by its name or its full name under a vehicle's
-    corner (``/front_left/quarter_car/state``)."""
+def _readers(topic_name: str, pipelined: bool) -> tuple[str, ...]:
+    """The graph's readers of a step topic under the exchange, by its name or its full name
+    under a vehicle's corner (``/front_left/quarter_car/state``)."""
     topic = TOPICS_BY_NAME.get(topic_name) or TOPICS_BY_NAME.get(topic_name.split("/", 2)[-1])
-    return () if topic is None else topic.readers
+    return () if topic is None else topic.readers_in(pipelined)

@@ -68,12 +68,13 @@ def _no_numbers(values: None) -> tuple[()]:
     return ()
 
 
+_PLANT_CODEC = Codec(ifc.plant_message, ifc.plant_joints_of, 12, _plant_numbers, _plant_rebuilt)
+"""The plant's joints: its state, and the pipelined exchange's prediction, sensitivity and law."""
+
 CODECS: dict[str, Codec] = {
     ifc.ROAD_PROFILE.name: Codec(lambda t, v: ifc.road_profile(t, *v), ifc.road_profile_of, 2),
     ifc.CLOCK.name: Codec(lambda t, v: ifc.clock(t), _nothing, 0, _no_numbers, _nothing),
-    ifc.PLANT_STATE.name: Codec(
-        ifc.plant_message, ifc.plant_joints_of, 12, _plant_numbers, _plant_rebuilt
-    ),
+    **{topic.name: _PLANT_CODEC for topic in (ifc.PLANT_STATE, *ifc.PIPELINE_TOPICS)},
     ifc.BODY_IMU.name: Codec(ifc.specific_force, specific_force_of, 1, _one, _first),
     ifc.FORCE_COMMAND.name: Codec(ifc.force_command, ifc.force_of, 1, _one, _first),
     ifc.DRIVE_MODE.name: Codec(ifc.drive_mode, ifc.drive_of, 1, _drive_number, _drive_rebuilt),

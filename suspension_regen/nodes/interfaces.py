@@ -13,6 +13,7 @@ topic table is generated from them); the layouts that write and read them follow
 from __future__ import annotations
 
 import struct
+from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import NamedTuple
@@ -92,6 +93,14 @@ class Topic:
     """One message per instant t_0 .. t_N (N + 1) instead of one per step."""
     fields: str = ""
     """What its fields carry, with units (the manual's topic table)."""
+    pipelined_readers: tuple[str, ...] | None = None
+    """The graph's nodes that read it under ``sim.exchange: pipelined``, where not ``readers``."""
+
+    def readers_in(self, pipelined: bool) -> tuple[str, ...]:
+        """The graph's nodes that read it under the exchange (``pipelined`` or sequential)."""
+        if pipelined and self.pipelined_readers is not None:
+            return self.pipelined_readers
+        return self.readers
 
 
 ROAD_PROFILE = Topic(
@@ -110,6 +119,7 @@ PLANT_STATE = Topic(
     JointState,
     "quarter_car",
     ("active_controller", "linkage_generator"),
+    pipelined_readers=(),
     fields="joints `body`, `wheel`, `suspension`, `tire`: position (x_b, x_w, x_b - x_w,"
     " x_w - x_g; m), velocity (m/s), effort (m_b x_b'', m_w x_w'', the actuator force over the"
     " previous step, the dynamic tyre load; N)",
@@ -147,6 +157,7 @@ LINKAGE_FORCE = Topic(
     WrenchStamped,
     "linkage_generator",
     ("quarter_car",),
+    pipelined_readers=("quarter_car", "active_controller"),
     fields="`wrench.force.z`: the linkage's force on the suspension over the step (N)",
 )
 DC_OUTPUT = Topic(
@@ -197,6 +208,39 @@ BODY_ACCEL = Topic(
 heave along z, roll about x (left side up), pitch about y (nose down); each the body's mean
 over the step before the stamp (zero at the first), as its ride metrics take them."""
 
+PLANT_PREDICTION = Topic(
+    "quarter_car/predicted_state",
+    JointState,
+    "quarter_car",
+    ("active_controller", "linkage_generator"),
+    fields="`sim.exchange: pipelined` only. As `quarter_car/state`, stamped t_k: the state at"
+    " t_k+1 if the actuator force the plant holds at t_k is held over the step from t_k too (its"
+    " effort on `suspension`: that force)",
+)
+PLANT_SENSITIVITY = Topic(
+    "quarter_car/state_per_newton",
+    JointState,
+    "quarter_car",
+    ("active_controller", "linkage_generator"),
+    fields="`sim.exchange: pipelined` only. The change of `quarter_car/predicted_state`, field by"
+    " field, per newton of the actuator force over the step from t_k (m/N, m/s/N; effort N/N)",
+)
+COMMAND_LAW = Topic(
+    "controller/command_law",
+    JointState,
+    "active_controller",
+    ("linkage_generator",),
+    fields="`sim.exchange: pipelined` only. The law behind `controller/force_command`: effort on"
+    " `suspension` the law's force before the force limit and the semi-active gate (N);"
+    " velocity on `body`, `wheel` and position on `suspension`, `tire` its change per unit of"
+    " each (N s/m, N/m). Where the command is held from an earlier sample: the command, and"
+    " zeros",
+)
+PIPELINE_TOPICS: tuple[Topic, ...] = (PLANT_PREDICTION, PLANT_SENSITIVITY, COMMAND_LAW)
+"""The topics only the pipelined exchange publishes, once per step: what carries the coupling
+across the step each block waits for (not recorded: a recording holds the physics, and these
+follow from it)."""
+
 STEP_TOPICS: tuple[Topic, ...] = (
     ROAD_PROFILE,
     CLOCK,
@@ -228,6 +272,9 @@ LINKAGE_JOINTS = ["disc", "rotor"]
 FRAMES = {
     ROAD_PROFILE.name: "road",
     PLANT_STATE.name: "suspension",
+    PLANT_PREDICTION.name: "suspension",
+    PLANT_SENSITIVITY.name: "suspension",
+    COMMAND_LAW.name: "suspension",
     BODY_IMU.name: "body",
     FORCE_COMMAND.name: "suspension",
     LINKAGE_STATE.name: "linkage",
@@ -355,8 +402,24 @@ def plant_joints(
     )
 
 
+def command_law_joints(law_force_n: float, gradient: Sequence[float]) -> PlantJoints:
+    """``controller/command_law``'s joints: the law's force, and its gradient over
+    ``[x_b', x_w', x_b - x_w, x_w - x_g]`` (``model.controller.command_law``)."""
+    return PlantJoints(
+        (0.0, 0.0, gradient[2], gradient[3]),
+        (gradient[0], gradient[1], 0.0, 0.0),
+        (0.0, 0.0, law_force_n, 0.0),
+    )
+
+
+def command_law_of(joints: PlantJoints) -> tuple[float, tuple[float, float, float, float]]:
+    """The law's force and gradient a ``controller/command_law`` message carries."""
+    position, velocity, effort = joints
+    return effort[2], (velocity[0], velocity[1], position[2], position[3])
+
+
 def plant_message(time_ns: int, joints: PlantJoints) -> bytes:
-    """``quarter_car/state`` carrying ``joints``."""
+    """``quarter_car/state`` (or another topic of the plant's joints) carrying ``joints``."""
     return _PLANT.render(time_ns, *joints)
 
 
@@ -382,6 +445,31 @@ def plant_state_of(
         tire_deflection_m=position[3],
         dynamic_tire_load_n=effort[3],
     )
+
+
+def corrected_plant_state(
+    prediction: PlantJoints,
+    sensitivity: PlantJoints,
+    force_change_n: float,
+    body_mass_kg: float,
+    wheel_mass_kg: float,
+) -> QuarterCarState:
+    """The plant's state at ``t_k`` from its prediction stamped ``t_k-1`` and that prediction's
+    sensitivity (``quarter_car/predicted_state``, ``quarter_car/state_per_newton``), for the
+    linkage's force over the step from ``t_k-1`` ``force_change_n`` away from the one the plant
+    held (``model.quarter_car.corrected_state``)."""
+    import numpy as np
+
+    from suspension_regen.model.quarter_car import corrected_state
+
+    out = np.zeros(len(QuarterCarState._fields))
+    corrected_state(
+        np.array(plant_state_of(prediction, body_mass_kg, wheel_mass_kg)),
+        np.array(plant_state_of(sensitivity, body_mass_kg, wheel_mass_kg)),
+        force_change_n,
+        out,
+    )
+    return QuarterCarState(*out.tolist())
 
 
 def specific_force(time_ns: int, specific_force_mps2: float) -> bytes:

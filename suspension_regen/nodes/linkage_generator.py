@@ -5,30 +5,44 @@ for the step and the bus at ``t_k``, and publishes the force on the suspension o
 the step (``linkage/force``), the charge it delivered to the bus
 (``linkage/dc_output``), its joints (``linkage/state``) and the power harvested and
 spent (``energy/power``). In ``passive`` (no linkage fitted) it publishes zeros.
+
+Under ``sim.exchange: pipelined`` step ``k`` takes everything stamped ``t_k-1``: the plant's
+prediction, corrected with its own last two forces (the state at ``t_k``), the controller's
+command moved along the law's gradient to that state (``controller/command_law``), and the bus
+at ``t_k-1``. Its first step, having heard nothing, publishes zeros.
 """
 
 from __future__ import annotations
 
 from typing import Any, ClassVar
 
+import numpy as np
+
 from suspension_regen.blocks import build_linkage_generator
 from suspension_regen.config import Config
+from suspension_regen.model.controller import corrected_command
 from suspension_regen.model.energy import linkage_generator_terms
 from suspension_regen.model.kinds import Drive, TorsionModel
 from suspension_regen.model.linkage_generator import LinkageGenerator
+from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
 from suspension_regen.nodes.interfaces import (
+    COMMAND_LAW,
     DC_OUTPUT,
     DRIVE_MODE,
     ENERGY_POWER,
     FORCE_COMMAND,
     LINKAGE_FORCE,
     LINKAGE_STATE,
+    PLANT_PREDICTION,
+    PLANT_SENSITIVITY,
     PLANT_STATE,
     STORAGE_BUS,
     DcOutput,
     EnergyPower,
     LinkageState,
+    command_law_of,
+    corrected_plant_state,
     plant_state_of,
 )
 from suspension_regen.nodes.node_main import run_node
@@ -40,15 +54,30 @@ class LinkageGeneratorNode(BlockNode):
     block = "linkage_generator"
     remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {
         "quarter_car": ("quarter_car.body_mass_kg", "quarter_car.wheel_mass_kg"),
-        "active_controller": ("active_controller.mode",),
+        "active_controller": ("active_controller.mode", "active_controller.force_limit_n"),
     }
     inputs = (Input(PLANT_STATE), Input(FORCE_COMMAND), Input(DRIVE_MODE), Input(STORAGE_BUS))
+    pipelined_inputs = tuple(
+        Input(topic, lag=1, first_step=1)
+        for topic in (
+            PLANT_PREDICTION,
+            PLANT_SENSITIVITY,
+            FORCE_COMMAND,
+            DRIVE_MODE,
+            COMMAND_LAW,
+            STORAGE_BUS,
+        )
+    )
 
     def __init__(self, **node_options: Any) -> None:
         super().__init__(**node_options)
         for topic in (LINKAGE_FORCE, DC_OUTPUT, LINKAGE_STATE, ENERGY_POWER):
             self.publisher(topic)
         self.linkage_generator: LinkageGenerator | None = None
+        self._forces_n = (0.0, 0.0)
+        """Its forces over the last two steps, the later second (pipelined)."""
+        self._last_state = QuarterCarState(*(0.0,) * len(QuarterCarState._fields))
+        """The state it last stepped from (pipelined)."""
 
     def configure(self, config: Config) -> None:
         self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
@@ -56,13 +85,25 @@ class LinkageGeneratorNode(BlockNode):
         if config.has_energy_chain:
             self.linkage_generator = build_linkage_generator(config)
         self._compliant = config["linkage_generator.torsion_model"] != TorsionModel.RIGID
+        self.force_limit_n = float(config["active_controller.force_limit_n"])
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
         force = 0.0
         dc = DcOutput(0.0, 0.0, 0.0)
         linkage = LinkageState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-        if self.linkage_generator is not None:
-            state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
+        if self.linkage_generator is not None and not (self.pipelined and step == 0):
+            command = messages[FORCE_COMMAND.name]
+            if self.pipelined:
+                before, last = self._forces_n
+                state = corrected_plant_state(
+                    messages[PLANT_PREDICTION.name],
+                    messages[PLANT_SENSITIVITY.name],
+                    last - before,
+                    *self.masses,
+                )
+                command = self._command_at(state, messages)
+            else:
+                state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
             drive = messages[DRIVE_MODE.name]
             if drive != Drive.OFF and self._compliant:
                 self.warn(
@@ -77,7 +118,7 @@ class LinkageGeneratorNode(BlockNode):
                 state.body_accel_mps2 - state.wheel_accel_mps2,
                 bus.thevenin_voltage_v,
                 bus.thevenin_resistance_ohm,
-                messages[FORCE_COMMAND.name],
+                command,
                 drive,
             )
             require_finite(*harvest[:7], *harvest[9:14], *harvest[14])
@@ -91,11 +132,38 @@ class LinkageGeneratorNode(BlockNode):
                 harvest.disc_torque_n_m,
                 harvest.electromagnetic_torque_n_m,
             )
+        self._forces_n = (self._forces_n[1], force)
         self.send(LINKAGE_FORCE, step, force)
         self.send(DC_OUTPUT, step, dc)
         self.send(LINKAGE_STATE, step, linkage)
         net = dc.dc_energy_j / self.period_s
         self.send(ENERGY_POWER, step, EnergyPower(max(net, 0.0), max(-net, 0.0), net))
+
+    def _command_at(self, state: QuarterCarState, messages: dict[str, Any]) -> float:
+        """The controller's command of the step before, for ``state``: moved along its law's
+        gradient by the state's change since the one both stepped from
+        (``model.controller.corrected_command``)."""
+        law_force, gradient = command_law_of(messages[COMMAND_LAW.name])
+        last = self._last_state
+        change = np.array(
+            [
+                state.body_velocity_mps - last.body_velocity_mps,
+                state.wheel_velocity_mps - last.wheel_velocity_mps,
+                state.suspension_travel_m - last.suspension_travel_m,
+                state.tire_deflection_m - last.tire_deflection_m,
+            ]
+        )
+        self._last_state = state
+        return float(
+            corrected_command(
+                self.force_limit_n,
+                law_force,
+                Drive(messages[DRIVE_MODE.name]).code,
+                np.array(gradient),
+                change,
+                state.body_velocity_mps - state.wheel_velocity_mps,
+            )
+        )
 
     def ledger_values(self) -> dict[str, float | int]:
         if self.linkage_generator is None:

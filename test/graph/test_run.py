@@ -82,6 +82,41 @@ def test_single_process_graph_equals_offline_and_is_deterministic():
     assert_metrics_equal(first, simulate(resolve(None, overrides, 1.5)).metrics)
 
 
+PIPELINED_DRIVE = [
+    "sim.exchange=pipelined",
+    "road_profile.grade=C",
+    "road_profile.speed_kmh=60.0",
+    "active_controller.mode=semi_skyhook",
+]
+"""A drive whose plant meets its stops: the prediction's correction is then a secant, which the
+graph and the offline runner must take alike."""
+
+
+@pytest.mark.parametrize(
+    "mode",
+    [[], [MULTI_PROCESS], ["--realtime"]],
+    ids=["one process", "one process per node", "real time"],
+)
+def test_the_pipelined_graph_equals_the_offline_runner(mode):
+    sets = [item for override in PIPELINED_DRIVE for item in ("--set", override)]
+    graph = graph_metrics("--duration", "2", "--no-record", *mode, *sets)
+    offline = simulate(resolve(None, PIPELINED_DRIVE, 2.0)).metrics
+    assert offline["linkage_end_stop_fraction"] > 0.0
+    assert_metrics_equal(graph, offline)
+
+
+def test_an_outside_node_in_the_pipelined_exchange_is_refused():
+    done = subprocess.run(
+        run_command("--external", "active_controller", "--set", "sim.exchange=pipelined"),
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT_S,
+    )
+    assert done.returncode == 2
+    assert "an outside node steps in the sequential exchange" in done.stderr
+
+
 def test_passive_graph_equals_offline():
     graph = graph_metrics(
         "--duration",

@@ -42,3 +42,53 @@ def test_the_compiled_loop_equals_the_blocks_stepped_from_python(overrides):
     assert compiled.audit.final_capacitor_voltage_v == pytest.approx(
         stepped.storage.capacitor_voltage_v, rel=1e-13
     )
+
+
+PHYSICS = (
+    "rms_body_accel_mps2",
+    "rms_weighted_body_accel_mps2",
+    "rms_wheel_accel_mps2",
+    "rms_dynamic_tire_load_n",
+    "rms_suspension_travel_m",
+    "rms_linkage_force_n",
+    "harvested_energy_j",
+    "actuation_energy_j",
+    "net_energy_j",
+)
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        ["road_profile.speed_kmh=30.0"],
+        ["road_profile.speed_kmh=60.0"],
+        ["active_controller.mode=semi_groundhook"],
+        ["active_controller.mode=active_skyhook"],
+        ["active_controller.mode=regen", "linkage_generator.clutch=one_way"],
+    ],
+    ids=[
+        "Table 3, 30 km/h",
+        "Table 3, 60 km/h",
+        "semi-active groundhook",
+        "active skyhook",
+        "regen, one-way clutch",
+    ],
+)
+def test_the_pipelined_exchange_gives_the_sequential_ones_physics(overrides):
+    """Where the plant keeps its phase over the steps, the plant's prediction corrected with the
+    linkage's force is the state the sequential exchange hands on, and the law's gradient carries
+    the command over the controller's one-sample delay: the two exchanges agree to 0.1 %, and
+    their energy audits close alike."""
+    sequential = simulate(resolve(None, overrides, 10.0)).metrics
+    pipelined = simulate(resolve(None, [*overrides, "sim.exchange=pipelined"], 10.0)).metrics
+    for key in PHYSICS:
+        assert pipelined[key] == pytest.approx(sequential[key], rel=1e-3, abs=1e-9), key
+    assert abs(pipelined["energy_balance_error"] - sequential["energy_balance_error"]) < 1e-5
+
+
+def test_a_vehicle_refuses_the_pipelined_exchange():
+    from suspension_regen.errors import ConfigError
+    from suspension_regen.vehicle import load_vehicle
+
+    with pytest.raises(ConfigError, match="sim.exchange: 'pipelined'; a vehicle steps"):
+        load_vehicle(None, ["sim.exchange=pipelined"])

@@ -271,3 +271,36 @@ def test_the_plant_conserves_energy_through_the_stops():
     mechanical = 0.5 * (mb * vb**2 + mw * vw**2 + ks * (xb - xw) ** 2) + tire
     assert plant.end_stop_time_s > 0.1 and plant.air_time_s > 0.1
     assert work - plant.end_stop_j == pytest.approx(mechanical, rel=1e-9)
+
+
+def test_the_prediction_corrected_with_the_real_force_is_the_next_state():
+    """The pipelined exchange's coupling: the state one step ahead under the held force, moved
+    along its sensitivity by the real force's difference, is the state the plant then reaches:
+    to rounding wherever it stays in one phase, and within 1e-8 through the stops and the flight
+    (where it is the secant over the probe, exact where the real change equals the probe)."""
+    car = QuarterCarParameters(320.0, 45.0, 22000.0, 100.0, 200000.0)
+    period_s, steps = 1e-3, 600
+    times = np.arange(steps + 1) * period_s
+    heights = 0.004 * np.sin(2 * np.pi * 11.0 * times)
+    forces = 2500.0 * np.sign(np.sin(2 * np.pi * 4.0 * times[:-1])) + 300.0 * np.sin(times[:-1] * 90)
+    plant = QuarterCar(car, period_s, heights[0], STOPS)
+    linear, phased = [], []
+    held = 0.0
+    for step in range(steps):
+        plant.observe(heights[step])
+        for probe in (1.0, forces[step] - held):
+            if abs(probe) < 1.0:
+                continue
+            prediction, sensitivity = plant.predict(heights[step], heights[step + 1], probe)
+            corrected = np.array(prediction) + np.array(sensitivity) * (forces[step] - held)
+            ahead = QuarterCar(car, period_s, heights[0], STOPS)
+            ahead.state[:] = plant.state
+            ahead.advance(heights[step], heights[step + 1], forces[step])
+            actual = np.array(ahead.observe(heights[step + 1]))
+            error = np.max(np.abs(corrected - actual) / (1e-3 + np.abs(actual)))
+            (linear if probe == 1.0 else phased).append(error)
+        plant.advance(heights[step], heights[step + 1], forces[step])
+        held = forces[step]
+    assert plant.air_time_s > 0.05 and plant.end_stop_time_s > 0.05
+    assert np.max(phased) < 1e-8 and np.max(linear) < 1e-8
+    assert np.median(linear) < 1e-12
