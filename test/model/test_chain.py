@@ -90,5 +90,5 @@ def test_a_vehicle_refuses_the_pipelined_exchange():
     from suspension_regen.errors import ConfigError
     from suspension_regen.vehicle import load_vehicle
 
-    with pytest.raises(ConfigError, match="sim.exchange: 'pipelined'; a vehicle steps"):
+    with pytest.raises(ConfigError, match=r"sim\.exchange: 'pipelined'; a vehicle steps"):
         load_vehicle(None, ["sim.exchange=pipelined"])

@@ -216,7 +216,7 @@ def test_the_command_law_is_the_laws_gradient_and_carries_it_over_a_step(mode):
                 after.tire_deflection_m - before.tire_deflection_m,
             ]
         )
-        code = there.drive.code
+        code = Drive(there.drive).code
         moved = corrected_command(
             4000.0,
             law,
@@ -239,4 +239,4 @@ def test_a_held_command_has_no_gradient_and_is_applied_as_it_is():
     gradient = np.ones(4)
     law = command_law(controller.state, controller.kernel_params, 0.3, 0.0, 0.0, 0.0, gradient)
     assert law == held.force_n and not gradient.any()
-    assert corrected_command(1e4, law, held.drive.code, gradient, np.ones(4), 1.0) == law
+    assert corrected_command(1e4, law, Drive(held.drive).code, gradient, np.ones(4), 1.0) == law

@@ -282,9 +282,11 @@ def test_the_prediction_corrected_with_the_real_force_is_the_next_state():
     period_s, steps = 1e-3, 600
     times = np.arange(steps + 1) * period_s
     heights = 0.004 * np.sin(2 * np.pi * 11.0 * times)
-    forces = 2500.0 * np.sign(np.sin(2 * np.pi * 4.0 * times[:-1])) + 300.0 * np.sin(times[:-1] * 90)
+    steady = 2500.0 * np.sign(np.sin(2 * np.pi * 4.0 * times[:-1]))
+    forces = steady + 300.0 * np.sin(times[:-1] * 90.0)
     plant = QuarterCar(car, period_s, heights[0], STOPS)
-    linear, phased = [], []
+    linear: list[float] = []
+    phased: list[float] = []
     held = 0.0
     for step in range(steps):
         plant.observe(heights[step])
