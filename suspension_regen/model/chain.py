@@ -237,8 +237,9 @@ def run_steps_pipelined(
       (:func:`controller.command_law`): a digital controller's one-sample delay, with the
       linear part of the law carried over it. A row's command and drive are the controller's
       of that step, as its messages carry them.
-    - At the first step the linkage and the controller have heard nothing yet: no force, no
-      command (drive off), as the nodes' first step gives.
+    - At the first step the linkage and the controller have heard nothing yet: they step from
+      the plant at rest (``quarter_car.AT_REST``, as it starts) and the bus as it starts, the
+      linkage with no command (drive off), as the nodes' first step does.
     """
     upcoming = np.zeros(4)
     state = np.zeros(9)
@@ -261,7 +262,6 @@ def run_steps_pipelined(
         plant_observe(plant_s, plant_a, sample[2], state)
         row = table[index]
         energy = row[PLANT_WIDTH:]
-        force = 0.0
         bus_v, bus_ohm, capacitor_v = carried[X_BUS_V], carried[X_BUS_OHM], carried[X_CAPACITOR_V]
         carried[X_BUS_V], carried[X_BUS_OHM] = thevenin(storage_s, storage_q)
         carried[X_CAPACITOR_V] = storage_s[0]
@@ -269,45 +269,47 @@ def run_steps_pipelined(
             corrected_state(
                 prediction, sensitivity, carried[X_FORCE] - carried[X_FORCE_BEFORE], seen
             )
-            relative = seen[0] - seen[1]
-            change[0], change[1] = seen[0] - last_seen[0], seen[1] - last_seen[1]
-            change[2], change[3] = seen[6] - last_seen[6], seen[7] - last_seen[7]
-            record[AT_BLOCK] = LINKAGE_GENERATOR_BLOCK
-            drive = carried[X_DRIVE]
-            command = corrected_command(
-                controller_k[K_FORCE_LIMIT], carried[X_LAW_FORCE], drive, gradient, change, relative
-            )
-            linkage_generator_step(
-                linkage_s,
-                linkage_p,
-                currents,
-                tally,
-                generator_p,
-                seen[6],
-                relative,
-                seen[4] - seen[5],
-                bus_v,
-                bus_ohm,
-                command,
-                drive,
-                harvest,
-            )
-            force = float(harvest[0])
-            energy[2:11] = harvest[:9]
-            energy[11], energy[12], energy[13] = harvest[14], harvest[15], harvest[16]
-            energy[14] = harvest[11]
-            energy[15] = harvest[12] / period
-            energy[16] = harvest[13] / period
-            record[AT_BLOCK] = ACTIVE_CONTROLLER_BLOCK
-            carried[X_COMMAND], carried[X_DRIVE] = controller_step(
-                controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], capacitor_v
-            )
-            carried[X_LAW_FORCE] = command_law(
-                controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], gradient
-            )
-            last_seen[:] = seen
-        else:
-            energy[2:17] = 0.0
+        else:  # the first step: the plant at rest, the bus as it starts
+            seen[:] = 0.0
+            bus_v, bus_ohm = carried[X_BUS_V], carried[X_BUS_OHM]
+            capacitor_v = carried[X_CAPACITOR_V]
+        relative = seen[0] - seen[1]
+        change[0], change[1] = seen[0] - last_seen[0], seen[1] - last_seen[1]
+        change[2], change[3] = seen[6] - last_seen[6], seen[7] - last_seen[7]
+        record[AT_BLOCK] = LINKAGE_GENERATOR_BLOCK
+        drive = carried[X_DRIVE]
+        command = corrected_command(
+            controller_k[K_FORCE_LIMIT], carried[X_LAW_FORCE], drive, gradient, change, relative
+        )
+        linkage_generator_step(
+            linkage_s,
+            linkage_p,
+            currents,
+            tally,
+            generator_p,
+            seen[6],
+            relative,
+            seen[4] - seen[5],
+            bus_v,
+            bus_ohm,
+            command,
+            drive,
+            harvest,
+        )
+        force = float(harvest[0])
+        energy[2:11] = harvest[:9]
+        energy[11], energy[12], energy[13] = harvest[14], harvest[15], harvest[16]
+        energy[14] = harvest[11]
+        energy[15] = harvest[12] / period
+        energy[16] = harvest[13] / period
+        record[AT_BLOCK] = ACTIVE_CONTROLLER_BLOCK
+        carried[X_COMMAND], carried[X_DRIVE] = controller_step(
+            controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], capacitor_v
+        )
+        carried[X_LAW_FORCE] = command_law(
+            controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], gradient
+        )
+        last_seen[:] = seen
         energy[0], energy[1] = carried[X_COMMAND], carried[X_DRIVE]
         record[AT_BLOCK] = RECTIFIER_SUPERCAP_BLOCK
         rectifier_supercap_step(storage_s, storage_q, harvest[9], harvest[10], bus)

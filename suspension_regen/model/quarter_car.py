@@ -590,6 +590,12 @@ def plant_predict(
         sensitivity[index] = (sensitivity[index] - prediction[index]) / probe_n
 
 
+AT_REST = QuarterCarState(*(0.0,) * len(QuarterCarState._fields))
+"""The plant's state at ``t_0`` as the blocks that read it take it: at rest in its static
+equilibrium on the first road height, as :class:`QuarterCar` starts (its absolute positions,
+which no block reads, apart). The pipelined exchange's first step steps from it."""
+
+
 @kernel
 def prediction_probe_n(held_force_n: float, force_before_n: float) -> float:
     """How far apart :func:`plant_predict`'s two predictions are: the held force's change from

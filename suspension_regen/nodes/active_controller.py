@@ -10,7 +10,7 @@ Under ``sim.exchange: pipelined`` step ``k`` takes the plant's prediction stampe
 corrected with the linkage's force over the step from ``t_k-1`` (the state at ``t_k``), and
 the bus at ``t_k-1``; it also publishes the law behind its command
 (``controller/command_law``), which the linkage applies a step later. Its first step, having
-heard nothing, commands nothing (drive off).
+heard nothing of the plant, steps from the plant at rest, as it starts.
 """
 
 from __future__ import annotations
@@ -21,7 +21,8 @@ from suspension_regen.blocks import build_controller
 from suspension_regen.config import LIVE_KEYS, SCHEMA, Config, Value
 from suspension_regen.errors import ConfigError
 from suspension_regen.model.controller import Controller
-from suspension_regen.model.kinds import ControllerMode, Drive
+from suspension_regen.model.kinds import ControllerMode
+from suspension_regen.model.quarter_car import AT_REST
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
 from suspension_regen.nodes.interfaces import (
     COMMAND_LAW,
@@ -48,9 +49,12 @@ class ActiveControllerNode(BlockNode):
     live_keys = frozenset(key for key in LIVE_KEYS if key.startswith("active_controller."))
     remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {"quarter_car": QUARTER_CAR_KEYS}
     inputs = (Input(PLANT_STATE), Input(STORAGE_BUS))
-    pipelined_inputs = tuple(
-        Input(topic, lag=1, first_step=1)
-        for topic in (PLANT_PREDICTION, PLANT_SENSITIVITY, LINKAGE_FORCE, STORAGE_BUS)
+    pipelined_inputs = (
+        *(
+            Input(topic, lag=1, first_step=1)
+            for topic in (PLANT_PREDICTION, PLANT_SENSITIVITY, LINKAGE_FORCE)
+        ),
+        Input(STORAGE_BUS, lag=1, first_step=1, early=True),
     )
 
     def __init__(self, **node_options: Any) -> None:
@@ -83,10 +87,7 @@ class ActiveControllerNode(BlockNode):
         if not self.pipelined:
             state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
         elif step == 0:
-            self.send(FORCE_COMMAND, step, 0.0)
-            self.send(DRIVE_MODE, step, Drive.OFF)
-            self.send(COMMAND_LAW, step, command_law_joints(0.0, (0.0,) * 4))
-            return
+            state = AT_REST
         else:
             force = messages[LINKAGE_FORCE.name]
             state = corrected_plant_state(

@@ -90,6 +90,9 @@ class Input:
     """With ``ahead`` > 0 the step also takes the messages stamped up to ``ahead`` steps later
     (the road under the wheel a step on), as a tuple of values from the one it uses up; steps
     past the node's run take only the first."""
+    early: bool = False
+    """Steps before ``first_step`` read, without using it up, the message ``first_step`` uses
+    (the bus as it stood at the start, for the first step of a pipelined run)."""
 
 
 def require_finite(*values: float) -> None:
@@ -182,9 +185,9 @@ class BlockNode(LifecycleNode):
         self.local_bus = local_bus
         self.failure: DivergenceError | None = None
         """Why a node composed in the launcher's process stopped stepping, if it failed."""
-        self._input_plan: list[tuple[str, dict[int, Any], int, int, int]] = []
-        """Per input, once configured: topic, buffer, lag, first step and steps ahead (the stepping
-        loop's)."""
+        self._input_plan: list[tuple[str, dict[int, Any], int, int, int, bool]] = []
+        """Per input, once configured: topic, buffer, lag, first step, steps ahead and whether
+        earlier steps read ahead (the stepping loop's)."""
         self._outside_inputs = [item for item in self.inputs if item.topic.name in outside_topics]
         for item in self.inputs:
             if local_bus is not None and item.topic.name not in outside_topics:
@@ -320,6 +323,7 @@ class BlockNode(LifecycleNode):
                 self.lag_of(item),
                 item.first_step,
                 item.ahead,
+                item.early,
             )
             for item in self.inputs
         ]
@@ -419,7 +423,9 @@ class BlockNode(LifecycleNode):
         def receive(message: StepMessage) -> None:
             step = message.step
             buffer[step] = message
-            if step - item.ahead <= self.next_step - self.lag_of(item) <= step:
+            now = self.next_step - self.lag_of(item)
+            early = item.early and self.next_step < item.first_step
+            if now <= step <= now + item.ahead or (early and step == item.first_step - item.lag):
                 self._try_steps()
 
         def receive_bytes(data: bytes) -> None:
@@ -457,7 +463,13 @@ class BlockNode(LifecycleNode):
             step = self.next_step
             messages: dict[str, Any] = {}
             taken: list[tuple[dict[int, Any], int]] = []
-            for name, buffer, lag, first_step, ahead in plan:
+            for name, buffer, lag, first_step, ahead, early in plan:
+                if step < first_step and early:
+                    first = buffer.get(first_step - lag)
+                    if first is None:
+                        return
+                    messages[name] = first.values
+                    continue
                 needed = step - lag
                 if step < first_step or needed < 0:
                     continue
@@ -593,6 +605,8 @@ class BlockNode(LifecycleNode):
     def _missing_input(self, step: int) -> Topic | None:
         for item in self.inputs:
             needed = self._needed_step(item, step)
+            if needed is None and item.early and step < item.first_step:
+                needed = item.first_step - item.lag
             if needed is None:
                 continue
             ahead = item.ahead if step < self.run_steps else 0

@@ -9,7 +9,8 @@ spent (``energy/power``). In ``passive`` (no linkage fitted) it publishes zeros.
 Under ``sim.exchange: pipelined`` step ``k`` takes everything stamped ``t_k-1``: the plant's
 prediction, corrected with its own last two forces (the state at ``t_k``), the controller's
 command moved along the law's gradient to that state (``controller/command_law``), and the bus
-at ``t_k-1``. Its first step, having heard nothing, publishes zeros.
+at ``t_k-1``. Its first step, having heard nothing of the plant, steps from the plant at
+rest, as it starts, with no command (drive off).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from suspension_regen.model.controller import corrected_command
 from suspension_regen.model.energy import linkage_generator_terms
 from suspension_regen.model.kinds import Drive, TorsionModel
 from suspension_regen.model.linkage_generator import LinkageGenerator
-from suspension_regen.model.quarter_car import QuarterCarState
+from suspension_regen.model.quarter_car import AT_REST, QuarterCarState
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
 from suspension_regen.nodes.interfaces import (
     COMMAND_LAW,
@@ -57,16 +58,18 @@ class LinkageGeneratorNode(BlockNode):
         "active_controller": ("active_controller.mode", "active_controller.force_limit_n"),
     }
     inputs = (Input(PLANT_STATE), Input(FORCE_COMMAND), Input(DRIVE_MODE), Input(STORAGE_BUS))
-    pipelined_inputs = tuple(
-        Input(topic, lag=1, first_step=1)
-        for topic in (
-            PLANT_PREDICTION,
-            PLANT_SENSITIVITY,
-            FORCE_COMMAND,
-            DRIVE_MODE,
-            COMMAND_LAW,
-            STORAGE_BUS,
-        )
+    pipelined_inputs = (
+        *(
+            Input(topic, lag=1, first_step=1)
+            for topic in (
+                PLANT_PREDICTION,
+                PLANT_SENSITIVITY,
+                FORCE_COMMAND,
+                DRIVE_MODE,
+                COMMAND_LAW,
+            )
+        ),
+        Input(STORAGE_BUS, lag=1, first_step=1, early=True),
     )
 
     def __init__(self, **node_options: Any) -> None:
@@ -76,7 +79,7 @@ class LinkageGeneratorNode(BlockNode):
         self.linkage_generator: LinkageGenerator | None = None
         self._forces_n = (0.0, 0.0)
         """Its forces over the last two steps, the later second (pipelined)."""
-        self._last_state = QuarterCarState(*(0.0,) * len(QuarterCarState._fields))
+        self._last_state = AT_REST
         """The state it last stepped from (pipelined)."""
 
     def configure(self, config: Config) -> None:
@@ -91,9 +94,13 @@ class LinkageGeneratorNode(BlockNode):
         force = 0.0
         dc = DcOutput(0.0, 0.0, 0.0)
         linkage = LinkageState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-        if self.linkage_generator is not None and not (self.pipelined and step == 0):
-            command = messages[FORCE_COMMAND.name]
-            if self.pipelined:
+        if self.linkage_generator is not None:
+            if not self.pipelined:
+                state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
+                command, drive = messages[FORCE_COMMAND.name], messages[DRIVE_MODE.name]
+            elif step == 0:
+                state, command, drive = AT_REST, 0.0, Drive.OFF
+            else:
                 before, last = self._forces_n
                 state = corrected_plant_state(
                     messages[PLANT_PREDICTION.name],
@@ -101,10 +108,8 @@ class LinkageGeneratorNode(BlockNode):
                     last - before,
                     *self.masses,
                 )
-                command = self._command_at(state, messages)
-            else:
-                state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
-            drive = messages[DRIVE_MODE.name]
+                command, drive = self._command_at(state, messages), messages[DRIVE_MODE.name]
+            self._last_state = state
             if drive != Drive.OFF and self._compliant:
                 self.warn(
                     "the inverter drive needs a rigid linkage (torsion_model rigid); running as a"
@@ -153,7 +158,6 @@ class LinkageGeneratorNode(BlockNode):
                 state.tire_deflection_m - last.tire_deflection_m,
             ]
         )
-        self._last_state = state
         return float(
             corrected_command(
                 self.force_limit_n,
