@@ -1,0 +1,174 @@
+"""Benchmark: the pipelined exchange against the sequential one, in accuracy and in speed.
+
+1. Accuracy (``--only accuracy``): ``simulate`` of each drive with ``sim.exchange`` sequential
+   and pipelined, every physics metric side by side; the worst deviation per drive, and over
+   all with its drive (target: within 1 % on every physics metric). Rough drives are chaotic:
+   beside each one the same sequential drive at a speed 1e-9 apart shows how far a perturbation
+   that small moves its figures, the drive's own sensitivity.
+2. Speed (``--only speed``): lockstep graph runs at 1 kHz on the default config, one process and
+   one process per node, each exchange, beside ``simulate`` of the same drive in the same run
+   (targets for one process per node, pipelined: at least 2 x real time and 1/150 of
+   ``simulate``).
+
+    .venv/bin/python bench/bench_exchange.py [--only accuracy,speed] [--duration S] [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from timing import console_json
+
+from suspension_regen.config import resolve
+from suspension_regen.simulation import simulate
+
+PHYSICS = (
+    "rms_body_accel_mps2",
+    "rms_weighted_body_accel_mps2",
+    "rms_wheel_accel_mps2",
+    "rms_dynamic_tire_load_n",
+    "rms_suspension_travel_m",
+    "rms_linkage_force_n",
+    "harvested_energy_j",
+    "actuation_energy_j",
+    "net_energy_j",
+    "linkage_end_stop_fraction",
+    "wheel_lift_off_fraction",
+)
+TABLE_3 = {
+    f"Table 3, {speed:g} km/h": [f"road_profile.speed_kmh={speed}"] for speed in (10, 30, 40, 60)
+}
+SMOOTH = {
+    "regen, grade B": ["active_controller.mode=regen"],
+    "semi-active skyhook, grade B": ["active_controller.mode=semi_skyhook"],
+    "semi-active groundhook, grade B": ["active_controller.mode=semi_groundhook"],
+    "active skyhook, grade B": ["active_controller.mode=active_skyhook"],
+    "active LQR, grade B": ["active_controller.mode=active_lqr"],
+    "bump": ["road_profile.profile=bump"],
+    "sweep": ["road_profile.profile=sweep"],
+}
+ROUGH = {
+    f"{mode}, grade {grade}, {speed:g} km/h": [
+        f"active_controller.mode={mode}",
+        f"road_profile.grade={grade}",
+        f"road_profile.speed_kmh={speed}",
+    ]
+    for mode, grade, speed in (
+        ("regen", "C", 60),
+        ("energy_aware", "C", 60),
+        ("active_skyhook", "C", 60),
+        ("semi_groundhook", "C", 60),
+        ("energy_aware", "D", 40),
+        ("semi_skyhook", "D", 40),
+        ("regen", "E", 60),
+        ("energy_aware", "E", 60),
+    )
+}
+ROUGH["regen, one-way clutch, grade D, 40 km/h"] = [
+    "active_controller.mode=regen",
+    "road_profile.grade=D",
+    "linkage_generator.clutch=one_way",
+]
+ACCURACY_TARGET = 0.01
+SPEED_TARGET = 2.0
+SIMULATE_SHARE_TARGET = 1.0 / 150.0
+
+
+def deviations(reference: dict[str, float], other: dict[str, float]) -> list[tuple[float, str]]:
+    """Each physics metric's relative deviation, largest first."""
+    found = []
+    for key in PHYSICS:
+        base, value = reference.get(key), other.get(key)
+        if base is None or value is None:
+            continue
+        found.append((abs(value - base) / abs(base) if base else abs(value), key))
+    return sorted(found, reverse=True)
+
+
+def metrics(overrides: list[str], duration_s: float) -> dict[str, float]:
+    return simulate(resolve(None, overrides, duration_s), keep_trace=False).metrics
+
+
+def accuracy(duration_s: float) -> None:
+    print(f"accuracy: simulate of {duration_s:g} s drives, pipelined against sequential")
+    worst = (0.0, "", "")
+    for drive, overrides in {**TABLE_3, **SMOOTH, **ROUGH}.items():
+        sequential = metrics(overrides, duration_s)
+        pipelined = metrics([*overrides, "sim.exchange=pipelined"], duration_s)
+        found = deviations(sequential, pipelined)
+        top, key = found[0]
+        line = (
+            f"  {drive:42s} worst {100 * top:6.2f} % ({key}); audit"
+            f" {100 * sequential['energy_balance_error']:.3f} % -> "
+            f"{100 * pipelined['energy_balance_error']:.3f} %"
+        )
+        if drive in ROUGH:
+            speed = resolve(None, overrides, duration_s)["road_profile.speed_kmh"]
+            nudged = metrics(
+                [*overrides, f"road_profile.speed_kmh={speed * (1 + 1e-9)}"], duration_s
+            )
+            chaos, chaos_key = deviations(sequential, nudged)[0]
+            line += f"; sequential at a speed 1e-9 apart: {100 * chaos:.2f} % ({chaos_key})"
+        print(line, flush=True)
+        worst = max(worst, (top, drive, key))
+    top, drive, key = worst
+    verdict = "met" if top <= ACCURACY_TARGET else "MISSED"
+    print(
+        f"  worst over all: {100 * top:.2f} % ({key}, {drive}); target at most"
+        f" {100 * ACCURACY_TARGET:g} %: {verdict}"
+    )
+
+
+def speed(duration_s: float, repeat: int) -> None:
+    print(f"speed: lockstep graph drives of {duration_s:g} s at 1 kHz, best of {repeat}")
+    simulate(resolve(None, duration_s=0.1))  # the compiled steps loaded before the clock starts
+    began = time.perf_counter()
+    simulate(resolve(None, duration_s=duration_s), keep_trace=False)
+    offline = duration_s / (time.perf_counter() - began)
+    print(f"  simulate                                    {offline:8.1f} x real time")
+    for mode in ("--single-process", "--multi-process"):
+        for exchange in ("sequential", "pipelined"):
+            factor = max(
+                console_json(
+                    [
+                        "run",
+                        "--json",
+                        "--no-record",
+                        "--duration",
+                        f"{duration_s}",
+                        mode,
+                        "--set",
+                        f"sim.exchange={exchange}",
+                    ]
+                )["real_time_factor"]
+                for _ in range(max(1, repeat))
+            )
+            line = (
+                f"  graph {mode[2:]:15s} {exchange:10s}        {factor:8.2f} x real time"
+                f"  (1/{offline / factor:.0f} of simulate; {1e6 / (factor * 1000):6.0f} us a step)"
+            )
+            if mode == "--multi-process" and exchange == "pipelined":
+                met = factor >= SPEED_TARGET and factor / offline >= SIMULATE_SHARE_TARGET
+                line += (
+                    f"  targets {SPEED_TARGET:g} x and 1/{1 / SIMULATE_SHARE_TARGET:.0f}:"
+                    f" {'met' if met else 'MISSED'}"
+                )
+            print(line, flush=True)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
+    parser.add_argument("--only", default="accuracy,speed", help="accuracy, speed or both")
+    parser.add_argument("--duration", type=float, default=20.0, help="simulated seconds a drive")
+    parser.add_argument("--repeat", type=int, default=2, help="graph runs per figure, best kept")
+    args = parser.parse_args()
+    sections = set(args.only.split(","))
+    if "accuracy" in sections:
+        accuracy(args.duration)
+    if "speed" in sections:
+        speed(args.duration, args.repeat)
+
+
+if __name__ == "__main__":
+    main()
