@@ -21,21 +21,9 @@ import time
 from timing import console_json
 
 from suspension_regen.config import resolve
+from suspension_regen.convergence import METRICS as PHYSICS
 from suspension_regen.simulation import simulate
 
-PHYSICS = (
-    "rms_body_accel_mps2",
-    "rms_weighted_body_accel_mps2",
-    "rms_wheel_accel_mps2",
-    "rms_dynamic_tire_load_n",
-    "rms_suspension_travel_m",
-    "rms_linkage_force_n",
-    "harvested_energy_j",
-    "actuation_energy_j",
-    "net_energy_j",
-    "linkage_end_stop_fraction",
-    "wheel_lift_off_fraction",
-)
 TABLE_3 = {
     f"Table 3, {speed:g} km/h": [f"road_profile.speed_kmh={speed}"] for speed in (10, 30, 40, 60)
 }
@@ -149,10 +137,11 @@ def speed(duration_s: float, repeat: int) -> None:
                 f"  (1/{offline / factor:.0f} of simulate; {1e6 / (factor * 1000):6.0f} us a step)"
             )
             if mode == "--multi-process" and exchange == "pipelined":
-                met = factor >= SPEED_TARGET and factor / offline >= SIMULATE_SHARE_TARGET
+                fast = "met" if factor >= SPEED_TARGET else "MISSED"
+                share = "met" if factor / offline >= SIMULATE_SHARE_TARGET else "MISSED"
                 line += (
-                    f"  targets {SPEED_TARGET:g} x and 1/{1 / SIMULATE_SHARE_TARGET:.0f}:"
-                    f" {'met' if met else 'MISSED'}"
+                    f"  target {SPEED_TARGET:g} x: {fast}; target"
+                    f" 1/{1 / SIMULATE_SHARE_TARGET:.0f} of simulate: {share}"
                 )
             print(line, flush=True)
 

@@ -119,12 +119,19 @@ def corner_linkage_step(
         harvest,
     )
     energy[0], energy[1] = command, drive
+    linkage_energy_columns(harvest, period, energy)
+    return float(harvest[0])
+
+
+@kernel
+def linkage_energy_columns(harvest: FloatArray, period: float, energy: FloatArray) -> None:
+    """The linkage-generator's columns of a step's energy row (``simulation.EnergyRow``, after
+    the command and the drive, before the bus's) from its step's output ``harvest``."""
     energy[2:11] = harvest[:9]
     energy[11], energy[12], energy[13] = harvest[14], harvest[15], harvest[16]
     energy[14] = harvest[11]
     energy[15] = harvest[12] / period
     energy[16] = harvest[13] / period
-    return float(harvest[0])
 
 
 @kernel
@@ -297,11 +304,7 @@ def run_steps_pipelined(
             harvest,
         )
         force = float(harvest[0])
-        energy[2:11] = harvest[:9]
-        energy[11], energy[12], energy[13] = harvest[14], harvest[15], harvest[16]
-        energy[14] = harvest[11]
-        energy[15] = harvest[12] / period
-        energy[16] = harvest[13] / period
+        linkage_energy_columns(harvest, period, energy)
         record[AT_BLOCK] = ACTIVE_CONTROLLER_BLOCK
         carried[X_COMMAND], carried[X_DRIVE] = controller_step(
             controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], capacitor_v

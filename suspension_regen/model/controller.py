@@ -212,43 +212,32 @@ class Controller:
 
     def law_force_n(self, plant: QuarterCarState) -> float:
         """The control law's force, before the mode's limits."""
-        return float(
-            law_force_n(
-                self.kernel_params,
-                plant.body_velocity_mps,
-                plant.wheel_velocity_mps,
-                plant.suspension_travel_m,
-                plant.tire_deflection_m,
-            )
-        )
+        return float(law_force_n(self.kernel_params, *law_inputs(plant)))
 
     def law(self, plant: QuarterCarState) -> tuple[float, tuple[float, ...]]:
         """The law behind the command :meth:`step` just gave from ``plant``: its force before
         the limit and the gate, and its gradient (:func:`command_law`)."""
         gradient = np.zeros(4)
-        force = command_law(
-            self.state,
-            self.kernel_params,
-            plant.body_velocity_mps,
-            plant.wheel_velocity_mps,
-            plant.suspension_travel_m,
-            plant.tire_deflection_m,
-            gradient,
-        )
+        force = command_law(self.state, self.kernel_params, *law_inputs(plant), gradient)
         return float(force), tuple(gradient.tolist())
 
     def step(self, plant: QuarterCarState, capacitor_voltage_v: float) -> Command:
         """The command for this step from the plant state and the supercapacitor voltage."""
         force, drive = controller_step(
-            self.state,
-            self.kernel_params,
-            plant.body_velocity_mps,
-            plant.wheel_velocity_mps,
-            plant.suspension_travel_m,
-            plant.tire_deflection_m,
-            capacitor_voltage_v,
+            self.state, self.kernel_params, *law_inputs(plant), capacitor_voltage_v
         )
         return Command(force, DRIVES[int(drive)])
+
+
+def law_inputs(plant: QuarterCarState) -> tuple[float, float, float, float]:
+    """What every law reads of the plant's state: ``x_b'``, ``x_w'``, the suspension travel and
+    the tyre deflection."""
+    return (
+        plant.body_velocity_mps,
+        plant.wheel_velocity_mps,
+        plant.suspension_travel_m,
+        plant.tire_deflection_m,
+    )
 
 
 @kernel

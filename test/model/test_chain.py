@@ -6,6 +6,7 @@ final voltage."""
 import pytest
 
 from suspension_regen.config import resolve
+from suspension_regen.convergence import METRICS as PHYSICS
 from suspension_regen.simulation import simulate, step_blocks
 
 CORNERS = {
@@ -42,19 +43,6 @@ def test_the_compiled_loop_equals_the_blocks_stepped_from_python(overrides):
     assert compiled.audit.final_capacitor_voltage_v == pytest.approx(
         stepped.storage.capacitor_voltage_v, rel=1e-13
     )
-
-
-PHYSICS = (
-    "rms_body_accel_mps2",
-    "rms_weighted_body_accel_mps2",
-    "rms_wheel_accel_mps2",
-    "rms_dynamic_tire_load_n",
-    "rms_suspension_travel_m",
-    "rms_linkage_force_n",
-    "harvested_energy_j",
-    "actuation_energy_j",
-    "net_energy_j",
-)
 
 
 @pytest.mark.parametrize(

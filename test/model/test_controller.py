@@ -171,57 +171,27 @@ def test_a_digital_controller_holds_its_command_between_samples():
 
 @pytest.mark.parametrize("mode", ["active_skyhook", "semi_groundhook", "active_lqr"])
 def test_the_command_law_is_the_laws_gradient_and_carries_it_over_a_step(mode):
-    """``command_law`` gives the law's force before its limit and gate, and its gradient: a
+    """``Controller.law`` gives the law's force before its limit and gate, and its gradient: a
     command moved along it to another state is the command the controller gives there."""
-    from suspension_regen.model.controller import command_law, corrected_command
+    from suspension_regen.model.controller import corrected_command, law_inputs
 
     settings = ControllerSettings(mode, force_limit_n=4000.0)
-    code = 0.0
     for before, after in zip(random_states(60, 1), random_states(60, 2), strict=True):
         controller = Controller(settings, PLANT)
         controller.step(before, 40.0)
-        gradient = np.zeros(4)
-        law = command_law(
-            controller.state,
-            controller.kernel_params,
-            before.body_velocity_mps,
-            before.wheel_velocity_mps,
-            before.suspension_travel_m,
-            before.tire_deflection_m,
-            gradient,
-        )
+        law, gradient = controller.law(before)
         assert law == pytest.approx(
-            float(
-                np.dot(
-                    gradient,
-                    [
-                        before.body_velocity_mps,
-                        before.wheel_velocity_mps,
-                        before.suspension_travel_m,
-                        before.tire_deflection_m,
-                    ],
-                )
-            ),
-            rel=1e-12,
-            abs=1e-9,
+            float(np.dot(gradient, law_inputs(before))), rel=1e-12, abs=1e-9
         )
         if abs(law) < 4000.0:
             assert controller.law_force_n(before) == pytest.approx(law, rel=1e-12, abs=1e-9)
         there = Controller(settings, PLANT).step(after, 40.0)
-        change = np.array(
-            [
-                after.body_velocity_mps - before.body_velocity_mps,
-                after.wheel_velocity_mps - before.wheel_velocity_mps,
-                after.suspension_travel_m - before.suspension_travel_m,
-                after.tire_deflection_m - before.tire_deflection_m,
-            ]
-        )
-        code = Drive(there.drive).code
+        change = np.subtract(law_inputs(after), law_inputs(before))
         moved = corrected_command(
             4000.0,
             law,
-            code,
-            gradient,
+            Drive(there.drive).code,
+            np.array(gradient),
             change,
             after.body_velocity_mps - after.wheel_velocity_mps,
         )
@@ -229,14 +199,14 @@ def test_the_command_law_is_the_laws_gradient_and_carries_it_over_a_step(mode):
 
 
 def test_a_held_command_has_no_gradient_and_is_applied_as_it_is():
-    from suspension_regen.model.controller import command_law, corrected_command
+    from suspension_regen.model.controller import corrected_command
 
     settings = ControllerSettings("active_skyhook", sample_rate_hz=250.0)
     controller = Controller(settings, PLANT, exchange_period_s=1e-3)
     first = controller.step(state(0.1), 40.0)
     held = controller.step(state(0.3), 40.0)
     assert held.force_n == first.force_n
-    gradient = np.ones(4)
-    law = command_law(controller.state, controller.kernel_params, 0.3, 0.0, 0.0, 0.0, gradient)
-    assert law == held.force_n and not gradient.any()
-    assert corrected_command(1e4, law, Drive(held.drive).code, gradient, np.ones(4), 1.0) == law
+    law, gradient = controller.law(state(0.3))
+    assert law == held.force_n and not any(gradient)
+    moved = corrected_command(1e4, law, Drive(held.drive).code, np.array(gradient), np.ones(4), 1.0)
+    assert moved == law
