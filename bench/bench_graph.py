@@ -104,16 +104,15 @@ def speed(args: argparse.Namespace) -> None:
     print(f"lockstep drives of {args.duration:g} s on the default config, best of {args.repeat}")
     for rate in (500.0, 1000.0):
         config = resolve(None, [f"sim.rate_hz={rate}"], args.duration)
+        simulate(resolve(None, [f"sim.rate_hz={rate}"], 0.1))  # compiled steps loaded first
         began = time.perf_counter()
-        simulate(config)
+        simulate(config, keep_trace=False)
         offline = args.duration / (time.perf_counter() - began)
         print(f"  {rate:g} Hz  simulate                {offline:8.1f} x real time")
         for mode in ("single", "multi"):
             runs = [
-                run_command(args.duration, "--no-record", "--set", f"sim.rate_hz={rate}")
-                if mode == "multi"
-                else run_command(
-                    args.duration, "--no-record", "--single-process", "--set", f"sim.rate_hz={rate}"
+                run_command(
+                    args.duration, "--no-record", *mode_flags(mode), "--set", f"sim.rate_hz={rate}"
                 )
                 for _ in range(max(1, args.repeat))
             ]
