@@ -13,9 +13,9 @@ from suspension_regen.nodes import interfaces as ifc
 
 NOTICE_S = 1.2
 """How long after a run's last progress a fault waits for the other nodes' own reports before
-stopping them: their watchdogs speak after half a second of quiet, and a stall is named after
-:data:`~suspension_regen.graph.liveness.STALL_S`, so the wait costs a fault at most a fifth of a
-second and keeps the 2 s a dead or stopped node is named within."""
+stopping them: their watchdogs speak after half a second of quiet, and the wait ends at the
+first report, so a stopped node, named after
+:data:`~suspension_regen.graph.liveness.EVIDENCE_S`, is still named within 2 s."""
 
 
 def listen_to_diagnostics(

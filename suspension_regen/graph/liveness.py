@@ -7,10 +7,10 @@ used instead:
 
 - **One process per node.** A node whose process has died is caught by the launcher as it
   exits. One that was stopped (SIGSTOP, a debugger) is in the kernel's state ``T``: named once
-  the run has made no progress for :data:`STALL_S`. A node that is alive and runnable is slow,
-  not dead, until the run has made no progress for :data:`STUCK_S`.
+  the run has made no progress for :data:`EVIDENCE_S`. A node that is alive and runnable is
+  slow, not dead, until the run has made no progress for :data:`STUCK_S`.
 - **Outside nodes** (``run --external``), whose processes the launcher did not start: one is
-  named once the run has made no progress for :data:`STALL_S` when nothing publishes its topics
+  named once the run has made no progress for :data:`EVIDENCE_S` when nothing publishes its topics
   any more (gone) or its process is in state ``T`` (found by its DDS participant:
   :func:`participant_process`), else, like any node, after :data:`STUCK_S`.
 - **One process.** Every node runs in the launcher's own process, so whenever the launcher's loop
@@ -26,11 +26,20 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["STALL_S", "STUCK_S", "StallWatch", "participant_process", "process_state"]
+__all__ = [
+    "EVIDENCE_S",
+    "STALL_S",
+    "STUCK_S",
+    "StallWatch",
+    "participant_process",
+    "process_state",
+]
 
 STALL_S = 1.0
-"""No progress for this long, with a node's process stopped (or the one process's loop running
-all along), is a stall."""
+"""No progress while the one process's loop ran for this long is a stall."""
+EVIDENCE_S = 0.5
+"""No progress for this long, with a node's process stopped or an outside node gone, is a stall:
+that evidence no busy machine gives, so it is named as soon as a step is overdue."""
 STUCK_S = 15.0
 """No progress for this long is a stall whatever the processes' states (a hung node)."""
 TURN_S = 0.1
@@ -96,7 +105,7 @@ class StallWatch:
             return waited_s, None
         if not self._processes:
             return (waited_s, None) if quiet.scheduled_s >= STALL_S else None
-        if waited_s < STALL_S:
+        if waited_s < EVIDENCE_S:
             return None
         for name, process in self._processes.items():
             if process_state(process.pid) in ("T", "t"):
@@ -109,8 +118,8 @@ class StallWatch:
     ) -> tuple[float, str | None] | None:
         """``None`` while a run whose missing step an outside node owes is not stalled; otherwise
         how long it has made no progress and ``evidence`` (the node gone or its process
-        stopped), which names it after :data:`STALL_S` instead of :data:`STUCK_S`."""
+        stopped), which names it after :data:`EVIDENCE_S` instead of :data:`STUCK_S`."""
         waited_s = now - progress_at
-        if waited_s >= STUCK_S or (evidence is not None and waited_s >= STALL_S):
+        if waited_s >= STUCK_S or (evidence is not None and waited_s >= EVIDENCE_S):
             return waited_s, evidence
         return None

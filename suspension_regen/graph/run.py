@@ -282,10 +282,10 @@ def _start_when_ready(
 def _raise_on_stall(monitors: list[RunMonitor], watch: Any, now: float) -> None:
     """A corner without progress for longer than the stall rule allows, as a fault naming the
     node that owes the next step (or the process that stopped)."""
-    from suspension_regen.graph.liveness import STALL_S
+    from suspension_regen.graph.liveness import EVIDENCE_S
 
     for key, monitor in enumerate(monitors):
-        if monitor.outside and not monitor.complete() and now - monitor.progress_at >= STALL_S:
+        if monitor.outside and not monitor.complete() and now - monitor.progress_at >= EVIDENCE_S:
             culprit = monitor.stalled_node()
             # a node stopped halfway through a publication may have reached some readers and not
             # others: a stopped outside node is named even where an inside one waits

@@ -10,6 +10,7 @@ import time
 import pytest
 
 from suspension_regen.graph.liveness import (
+    EVIDENCE_S,
     STALL_S,
     STUCK_S,
     StallWatch,
@@ -41,8 +42,8 @@ def test_a_stopped_process_is_named_once_the_run_has_waited_a_stall(busy):
         while process_state(busy.pid) not in ("T", "t") and time.monotonic() < deadline:
             time.sleep(0.01)
         assert process_state(busy.pid) in ("T", "t")
-        assert watch.stalled(0, progress_at=0.0, now=0.5 * STALL_S) is None
-        assert watch.stalled(0, progress_at=0.0, now=STALL_S) == (STALL_S, "road_profile")
+        assert watch.stalled(0, progress_at=0.0, now=0.9 * EVIDENCE_S) is None
+        assert watch.stalled(0, progress_at=0.0, now=EVIDENCE_S) == (EVIDENCE_S, "road_profile")
     finally:
         os.kill(busy.pid, signal.SIGCONT)
     assert process_state(busy.pid) not in ("T", "t")
@@ -85,7 +86,7 @@ def test_an_outside_node_is_found_by_its_participant_and_another_vendors_is_not(
 
 
 def test_an_outside_node_with_evidence_is_named_at_a_stall_and_without_at_stuck():
-    assert StallWatch.outside_stalled(0.0, STALL_S - 0.01, "gone") is None
-    assert StallWatch.outside_stalled(0.0, STALL_S, "gone") == (STALL_S, "gone")
+    assert StallWatch.outside_stalled(0.0, EVIDENCE_S - 0.01, "gone") is None
+    assert StallWatch.outside_stalled(0.0, EVIDENCE_S, "gone") == (EVIDENCE_S, "gone")
     assert StallWatch.outside_stalled(0.0, STUCK_S - 0.01, None) is None
     assert StallWatch.outside_stalled(0.0, STUCK_S, None) == (STUCK_S, None)

@@ -23,6 +23,22 @@ def test_evaluate_gives_the_metrics_the_run_printed(recorded):
     assert json.loads(done.stdout) == printed
 
 
+def test_evaluate_gives_the_metrics_a_pipelined_run_printed(tmp_path):
+    """A pipelined run's messages mean what a sequential run's do (its own topics are not
+    recorded), so its bag gives back its metrics."""
+    from suspension_regen.graph.monitor import RUN_FACTS
+
+    bag = tmp_path / "pipelined"
+    done = cli(
+        "run", "--duration", "1", "--json", "--record", str(bag), "--set", "sim.exchange=pipelined"
+    )
+    assert done.returncode == 0, done.stderr
+    printed = {k: v for k, v in json.loads(done.stdout).items() if k not in RUN_FACTS}
+    evaluated = cli("evaluate", str(bag), "--json")
+    assert evaluated.returncode == 0, evaluated.stderr
+    assert json.loads(evaluated.stdout) == printed
+
+
 def _bag_with_one_topic(path):
     writer = BagWriter(path)
     writer.add_topic("/suspension/road/profile", STEP_TOPICS[0].type)
