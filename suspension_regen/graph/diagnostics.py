@@ -14,8 +14,7 @@ from suspension_regen.nodes import interfaces as ifc
 NOTICE_S = 1.2
 """How long after a run's last progress a fault waits for the other nodes' own reports before
 stopping them: their watchdogs speak after half a second of quiet, and the wait ends at the
-first report, so a stopped node, named after
-:data:`~suspension_regen.graph.liveness.EVIDENCE_S`, is still named within 2 s."""
+first report, so a stopped node is still named within 2 s."""
 
 
 def listen_to_diagnostics(

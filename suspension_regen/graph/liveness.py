@@ -7,8 +7,9 @@ used instead:
 
 - **One process per node.** A node whose process has died is caught by the launcher as it
   exits. One that was stopped (SIGSTOP, a debugger) is in the kernel's state ``T``: named once
-  the run has made no progress for :data:`EVIDENCE_S`. A node that is alive and runnable is
-  slow, not dead, until the run has made no progress for :data:`STUCK_S`.
+  the run has made no progress for :data:`STALL_S`, when the other nodes' watchdogs have
+  spoken. A node that is alive and runnable is slow, not dead, until the run has made no
+  progress for :data:`STUCK_S`.
 - **Outside nodes** (``run --external``), whose processes the launcher did not start: one is
   named once the run has made no progress for :data:`EVIDENCE_S` when nothing publishes its topics
   any more (gone) or its process is in state ``T`` (found by its DDS participant:
@@ -36,10 +37,11 @@ __all__ = [
 ]
 
 STALL_S = 1.0
-"""No progress while the one process's loop ran for this long is a stall."""
+"""No progress for this long, with a node's process stopped (or the one process's loop running
+all along), is a stall."""
 EVIDENCE_S = 0.5
-"""No progress for this long, with a node's process stopped or an outside node gone, is a stall:
-that evidence no busy machine gives, so it is named as soon as a step is overdue."""
+"""No progress for this long, with an outside node gone or its process stopped, is a stall: that
+evidence no busy machine gives, and an outside node has no watchdog of the graph's to wait for."""
 STUCK_S = 15.0
 """No progress for this long is a stall whatever the processes' states (a hung node)."""
 TURN_S = 0.1
@@ -105,7 +107,7 @@ class StallWatch:
             return waited_s, None
         if not self._processes:
             return (waited_s, None) if quiet.scheduled_s >= STALL_S else None
-        if waited_s < EVIDENCE_S:
+        if waited_s < STALL_S:
             return None
         for name, process in self._processes.items():
             if process_state(process.pid) in ("T", "t"):

@@ -42,8 +42,8 @@ def test_a_stopped_process_is_named_once_the_run_has_waited_a_stall(busy):
         while process_state(busy.pid) not in ("T", "t") and time.monotonic() < deadline:
             time.sleep(0.01)
         assert process_state(busy.pid) in ("T", "t")
-        assert watch.stalled(0, progress_at=0.0, now=0.9 * EVIDENCE_S) is None
-        assert watch.stalled(0, progress_at=0.0, now=EVIDENCE_S) == (EVIDENCE_S, "road_profile")
+        assert watch.stalled(0, progress_at=0.0, now=0.5 * STALL_S) is None
+        assert watch.stalled(0, progress_at=0.0, now=STALL_S) == (STALL_S, "road_profile")
     finally:
         os.kill(busy.pid, signal.SIGCONT)
     assert process_state(busy.pid) not in ("T", "t")
