@@ -156,6 +156,57 @@ def corner_chain_step(
 
 
 @kernel
+def begin_step(
+    record: FloatArray,
+    step: int,
+    road_s: FloatArray,
+    road_a: RoadArrays,
+    upcoming: FloatArray,
+    plant_s: FloatArray,
+    plant_a: PlantArrays,
+    sample: FloatArray,
+    state: FloatArray,
+) -> None:
+    """Begin a step of either exchange: the road's sample at the step's end into ``upcoming``,
+    and the plant's state at its start into ``state``."""
+    record[AT_STEP] = step
+    record[AT_BLOCK] = ROAD_PROFILE_BLOCK
+    road_step(road_s, road_a, upcoming)
+    record[AT_BLOCK] = QUARTER_CAR_BLOCK
+    plant_observe(plant_s, plant_a, sample[2], state)
+
+
+@kernel
+def end_step(
+    row: FloatArray,
+    sample: FloatArray,
+    state: FloatArray,
+    force: float,
+    work: float,
+    upcoming: FloatArray,
+    with_chain: bool,
+    record: FloatArray,
+) -> bool:
+    """End a step of either exchange: fill the plant's part of its ``row``, move the road on to
+    ``upcoming``, book the plant's work; returns whether the step stayed finite (if not,
+    ``record[DIVERGED]`` is set)."""
+    row[:4] = sample
+    row[4:13] = state
+    row[13], row[14] = force, work
+    sample[:] = upcoming
+    finite = math.isfinite(work + state[2] + state[1])
+    if with_chain:
+        record[MECHANICAL_INPUT_J] -= work
+        total = 0.0
+        for column in range(PLANT_WIDTH, PLANT_WIDTH + ENERGY_WIDTH):
+            total += row[column]
+        finite = finite and math.isfinite(total)
+    if not finite:
+        record[DIVERGED] = 1.0
+    return finite
+
+
+@kernel
 def run_steps(
     steps: int,
     sample: FloatArray,
@@ -178,11 +229,9 @@ def run_steps(
     bus = np.zeros(8)
     period = road_a[0][1]
     for index in range(steps):
-        record[AT_STEP] = first_step + index
-        record[AT_BLOCK] = ROAD_PROFILE_BLOCK
-        road_step(road_s, road_a, upcoming)
-        record[AT_BLOCK] = QUARTER_CAR_BLOCK
-        plant_observe(plant_s, plant_a, sample[2], state)
+        begin_step(
+            record, first_step + index, road_s, road_a, upcoming, plant_s, plant_a, sample, state
+        )
         row = table[index]
         force = 0.0
         if with_chain:
@@ -197,19 +246,7 @@ def run_steps(
             )
         record[AT_BLOCK] = QUARTER_CAR_BLOCK
         work = plant_advance(plant_s, plant_a, sample[2], upcoming[2], force)
-        row[:4] = sample
-        row[4:13] = state
-        row[13], row[14] = force, work
-        sample[:] = upcoming
-        finite = math.isfinite(work + state[2] + state[1])
-        if with_chain:
-            record[MECHANICAL_INPUT_J] -= work
-            total = 0.0
-            for column in range(PLANT_WIDTH, PLANT_WIDTH + ENERGY_WIDTH):
-                total += row[column]
-            finite = finite and math.isfinite(total)
-        if not finite:
-            record[DIVERGED] = 1.0
+        if not end_step(row, sample, state, force, work, upcoming, with_chain, record):
             return index
     return steps
 
@@ -262,11 +299,9 @@ def run_steps_pipelined(
     last_seen = carried[X_SEEN:X_GRADIENT]
     gradient = carried[X_GRADIENT:EXCHANGE_SLOTS]
     for index in range(steps):
-        record[AT_STEP] = first_step + index
-        record[AT_BLOCK] = ROAD_PROFILE_BLOCK
-        road_step(road_s, road_a, upcoming)
-        record[AT_BLOCK] = QUARTER_CAR_BLOCK
-        plant_observe(plant_s, plant_a, sample[2], state)
+        begin_step(
+            record, first_step + index, road_s, road_a, upcoming, plant_s, plant_a, sample, state
+        )
         row = table[index]
         energy = row[PLANT_WIDTH:]
         bus_v, bus_ohm, capacitor_v = carried[X_BUS_V], carried[X_BUS_OHM], carried[X_CAPACITOR_V]
@@ -332,15 +367,6 @@ def run_steps_pipelined(
         carried[X_FORCE_BEFORE], carried[X_FORCE] = carried[X_FORCE], force
         carried[X_STARTED] = 1.0
         work = plant_advance(plant_s, plant_a, sample[2], upcoming[2], force)
-        row[:4] = sample
-        row[4:13] = state
-        row[13], row[14] = force, work
-        sample[:] = upcoming
-        record[MECHANICAL_INPUT_J] -= work
-        total = 0.0
-        for column in range(PLANT_WIDTH, PLANT_WIDTH + ENERGY_WIDTH):
-            total += row[column]
-        if not (math.isfinite(work + state[2] + state[1]) and math.isfinite(total)):
-            record[DIVERGED] = 1.0
+        if not end_step(row, sample, state, force, work, upcoming, True, record):
             return index
     return steps
