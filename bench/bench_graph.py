@@ -2,16 +2,19 @@
 
 Every figure comes from ``suspension-regen run ... --json`` started as a subprocess (its own
 run facts: ``startup_s`` from the command to the first step, ``real_time_factor`` over the
-stepping, the real-time lateness keys) and from ``simulate`` of the same drive here:
+stepping, the real-time lateness keys) and from ``simulate`` of the same drive here. The
+targets are issue 26's, lockstep at 1 kHz on the default config:
 
-1. start-up, multi- and single-process (targets: at most 3 s and 2 s);
-2. lockstep real-time factor at 500 Hz and 1 kHz, single- and multi-process, beside
-   ``simulate`` (targets at 1 kHz: 1.5 x multi-process, 5 x single-process), and the per-step
-   wall budget that explains a miss;
-3. ``--realtime`` at 1 kHz: late steps (target: at most 0.1 % over a 60 s multi-process drive);
-4. peak RSS of a 10-minute lockstep run against a 1-minute run (target: within 30 MB), recorded;
-5. start-up, command to first step, idle and beside two CPU-bound processes this script starts
-   (target: loaded at most twice idle), with ``--foxglove`` at 100 Hz real time as well.
+1. speed, each beside ``simulate`` of the same drive (factor and ratio):
+   - one process, recorded: at least 10 x real time and 1/40 of ``simulate``;
+   - one process per node, ``sim.exchange=pipelined``: at least 2 x and 1/150 of ``simulate``;
+   - ``run --vehicle`` (the shipped four corners), one process: at least 2 x;
+   - one process unrecorded, one process per node sequential: shown, no target;
+   - start-up, command to first step: at most 1 s in one process, 2 s in one per node;
+2. ``--realtime`` at 1 kHz: late steps, at most 0.1 % over a 60 s drive in both modes;
+3. peak RSS of a 10-minute lockstep run against a 1-minute run (target: within 30 MB), recorded;
+4. start-up idle and beside two CPU-bound processes this script starts (target: loaded at
+   most twice idle), with ``--foxglove`` at 100 Hz real time as well.
 
     .venv/bin/python bench/bench_graph.py [--duration S] [--repeat N] [--memory-minutes M]
         [--only speed,realtime,memory,startup]
@@ -26,12 +29,13 @@ import subprocess
 import sys
 import tempfile
 import time
+from typing import NamedTuple
 
 from suspension_regen.config import resolve
 from suspension_regen.simulation import simulate
+from suspension_regen.vehicle import load_vehicle, simulate_vehicle
 
-STARTUP_TARGETS_S = {"multi": 3.0, "single": 2.0}
-SPEED_TARGETS = {("multi", 1000.0): 1.5, ("single", 1000.0): 5.0}
+STARTUP_TARGETS_S = {"multi": 2.0, "single": 1.0}
 LATE_TARGET = 0.001
 MEMORY_TARGET_MB = 30.0
 LOADED_STARTUP_TARGET = 2.0
@@ -99,36 +103,84 @@ def main() -> None:
         startup_under_load(args)
 
 
-def speed(args: argparse.Namespace) -> None:
+class Case(NamedTuple):
+    """One line of the speed table: the run's flags and its targets (None: shown only)."""
 
-    print(f"lockstep drives of {args.duration:g} s on the default config, best of {args.repeat}")
-    for rate in (500.0, 1000.0):
-        config = resolve(None, [f"sim.rate_hz={rate}"], args.duration)
-        simulate(resolve(None, [f"sim.rate_hz={rate}"], 0.1))  # compiled steps loaded first
-        began = time.perf_counter()
-        simulate(config, keep_trace=False)
-        offline = args.duration / (time.perf_counter() - began)
-        print(f"  {rate:g} Hz  simulate                {offline:8.1f} x real time")
-        for mode in ("single", "multi"):
-            runs = [
-                run_command(
-                    args.duration, "--no-record", *mode_flags(mode), "--set", f"sim.rate_hz={rate}"
-                )
-                for _ in range(max(1, args.repeat))
-            ]
-            factor = max(run[0]["real_time_factor"] for run in runs)
-            startup = min(run[0]["startup_s"] for run in runs)
-            target = SPEED_TARGETS.get((mode, rate))
-            budget_us = 1e6 / (factor * rate)
-            line = (
-                f"  {rate:g} Hz  graph, {mode}-process  {factor:8.2f} x real time"
-                f"  ({offline / factor:5.1f} x slower than simulate; {budget_us:6.0f} us of wall"
-                f" per step)  start-up {startup:.2f} s"
-                f" ({verdict(startup, STARTUP_TARGETS_S[mode], False)})"
+    name: str
+    mode: str
+    flags: tuple[str, ...]
+    factor_target: float | None
+    share_target: float | None
+
+
+CASES = (
+    Case("one process, recorded", "single", ("--record", "bag"), 10.0, 1 / 40),
+    Case("one process, unrecorded", "single", ("--no-record",), None, None),
+    Case("one process per node, sequential", "multi", ("--no-record",), None, None),
+    Case(
+        "one process per node, pipelined",
+        "multi",
+        ("--no-record", "--set", "sim.exchange=pipelined"),
+        2.0,
+        1 / 150,
+    ),
+)
+VEHICLE_TARGET = 2.0
+
+
+def timed_simulate(duration_s: float, overrides: list[str]) -> float:
+    """``simulate``'s real-time factor on the default config, its compiled steps loaded first."""
+    simulate(resolve(None, overrides, 0.1))
+    config = resolve(None, overrides, duration_s)
+    began = time.perf_counter()
+    simulate(config, keep_trace=False)
+    return duration_s / (time.perf_counter() - began)
+
+
+def speed(args: argparse.Namespace) -> None:
+    print(f"lockstep drives of {args.duration:g} s at 1 kHz, default config, best of {args.repeat}")
+    offline = {
+        exchange: timed_simulate(args.duration, [f"sim.exchange={exchange}"])
+        for exchange in ("sequential", "pipelined")
+    }
+    for exchange, factor in offline.items():
+        print(f"  simulate, {exchange:<10}               {factor:8.1f} x real time")
+    for case in CASES:
+        runs = [
+            run_command(args.duration, *mode_flags(case.mode), *case.flags)
+            for _ in range(max(1, args.repeat))
+        ]
+        factor = max(run[0]["real_time_factor"] for run in runs)
+        startup = min(run[0]["startup_s"] for run in runs)
+        baseline = offline["pipelined" if "sim.exchange=pipelined" in case.flags else "sequential"]
+        line = (
+            f"  {case.name:<34} {factor:8.2f} x real time, 1/{baseline / factor:.0f} of"
+            f" simulate ({1e3 / factor:6.0f} us a step); start-up {startup:.2f} s"
+            f" ({verdict(startup, STARTUP_TARGETS_S[case.mode], False)})"
+        )
+        if case.factor_target is not None and case.share_target is not None:
+            line += (
+                f"; speed {verdict(factor, case.factor_target, True)},"
+                f" share target 1/{1 / case.share_target:.0f}:"
+                f" {'met' if factor / baseline >= case.share_target else 'MISSED'}"
             )
-            if target is not None:
-                line += f"  speed {verdict(factor, target, True)}"
-            print(line)
+        print(line)
+    vehicle = load_vehicle(None, [], args.duration)
+    simulate_vehicle(load_vehicle(None, [], 0.1))
+    began = time.perf_counter()
+    simulate_vehicle(vehicle)
+    offline_vehicle = args.duration / (time.perf_counter() - began)
+    runs = [
+        run_command(args.duration, "--single-process", "--no-record", "--vehicle")
+        for _ in range(max(1, args.repeat))
+    ]
+    factor = max(run[0]["real_time_factor"] for run in runs)
+    print(
+        f"  simulate --vehicle                 {offline_vehicle:8.1f} x real time\n"
+        f"  run --vehicle, one process         {factor:8.2f} x real time, 1/"
+        f"{offline_vehicle / factor:.0f} of simulate --vehicle ({1e3 / factor:6.0f} us a step);"
+        f" {verdict(factor, VEHICLE_TARGET, True)}"
+    )
 
 
 def realtime(args: argparse.Namespace) -> None:
