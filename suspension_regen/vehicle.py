@@ -289,10 +289,10 @@ def build_vehicle(
         for name in CORNERS
     }
     road = resolved[CORNERS[0]]
-    if road["sim.exchange"] != Exchange.SEQUENTIAL:
+    if body is not None and road["sim.exchange"] != Exchange.SEQUENTIAL:
         raise ConfigError(
-            f"sim.exchange: {road['sim.exchange']!r}; a vehicle steps its corners in the"
-            " sequential exchange (the pipelined one runs one corner so far)"
+            f"sim.exchange: {road['sim.exchange']!r}; a vehicle with a body steps its corners in"
+            " the sequential exchange (the pipelined one runs independent corners so far)"
         )
     if road["road_profile.profile"] != "iso8608":
         raise ConfigError(

@@ -74,9 +74,11 @@ def test_the_pipelined_exchange_gives_the_sequential_ones_physics(overrides):
     assert abs(pipelined["energy_balance_error"] - sequential["energy_balance_error"]) < 1e-5
 
 
-def test_a_vehicle_refuses_the_pipelined_exchange():
+def test_a_vehicle_with_a_body_refuses_the_pipelined_exchange():
+    from suspension_regen.config import default_config_path
     from suspension_regen.errors import ConfigError
     from suspension_regen.vehicle import load_vehicle
 
-    with pytest.raises(ConfigError, match=r"sim\.exchange: 'pipelined'; a vehicle steps"):
-        load_vehicle(None, ["sim.exchange=pipelined"])
+    load_vehicle(None, ["sim.exchange=pipelined"])
+    with pytest.raises(ConfigError, match=r"sim\.exchange: 'pipelined'; a vehicle with a body"):
+        load_vehicle(default_config_path("full_car.yaml"), ["sim.exchange=pipelined"])

@@ -82,6 +82,19 @@ def test_a_vehicle_in_one_process_equals_the_offline_vehicle(offline, offline_fu
     )
 
 
+@pytest.mark.parametrize("mode", ["--single-process", "--multi-process"])
+def test_a_pipelined_vehicle_graph_equals_the_offline_pipelined_vehicle(mode):
+    """Independent corners in the pipelined exchange, each corner's nodes stepping from the
+    others' outputs of the step before, as ``simulate --vehicle`` steps them."""
+    overrides = ["sim.exchange=pipelined", "road_profile.grade=C"]
+    offline = simulate_vehicle(load_vehicle(None, overrides, DURATION_S)).metrics
+    sequential = simulate_vehicle(load_vehicle(None, overrides[1:], DURATION_S)).metrics
+    assert offline["front_left.harvested_energy_j"] != sequential["front_left.harvested_energy_j"]
+    setting = [item for override in overrides for item in ("--set", override)]
+    graph = vehicle_run(mode, "--duration", str(DURATION_S), "--no-record", *setting)
+    assert_metrics_equal(graph, offline)
+
+
 @pytest.mark.parametrize(
     ("option", "says"),
     [
