@@ -47,9 +47,7 @@ from suspension_regen.blocks import (
 from suspension_regen.config import Config, default_config_path, load_params_file, resolve_values
 from suspension_regen.errors import ConfigError, DivergenceError
 from suspension_regen.metrics import BodyRide, MetricsAccumulator, flat_metrics
-from suspension_regen.model.chain import (
-    MECHANICAL_INPUT_J,
-)
+from suspension_regen.model.chain import EXCHANGE_SLOTS, MECHANICAL_INPUT_J
 from suspension_regen.model.energy import audit as energy_audit
 from suspension_regen.model.energy import (
     linkage_generator_terms,
@@ -57,7 +55,11 @@ from suspension_regen.model.energy import (
     shared_bus_audit,
 )
 from suspension_regen.model.full_car import BodyParameters, FullCar
-from suspension_regen.model.full_car_chain import DIVERGED, run_full_car_steps
+from suspension_regen.model.full_car_chain import (
+    DIVERGED,
+    run_full_car_steps,
+    run_full_car_steps_pipelined,
+)
 from suspension_regen.model.kinds import (
     CORNERS,
     TRACK_WIDTH_RANGE_M,
@@ -289,11 +291,6 @@ def build_vehicle(
         for name in CORNERS
     }
     road = resolved[CORNERS[0]]
-    if body is not None and road["sim.exchange"] != Exchange.SEQUENTIAL:
-        raise ConfigError(
-            f"sim.exchange: {road['sim.exchange']!r}; a vehicle with a body steps its corners in"
-            " the sequential exchange (the pipelined one runs independent corners so far)"
-        )
     if road["road_profile.profile"] != "iso8608":
         raise ConfigError(
             f"road_profile.profile: {road['road_profile.profile']!r}; a vehicle drives an"
@@ -437,6 +434,11 @@ class _FullCarRun:
         self.forces = np.zeros(len(CORNERS))
         self.works = np.zeros(len(CORNERS))
         self.states = np.zeros((len(CORNERS), 9))
+        self.pipelined = first["sim.exchange"] == Exchange.PIPELINED and bool(self.with_chain.any())
+        self.carried = np.zeros((len(CORNERS), EXCHANGE_SLOTS))
+        """Each corner's row of what the pipelined exchange carries (``model.chain``'s ``X_``)."""
+        self.sensitivity = np.zeros((len(CORNERS), len(CORNERS), 9))
+        """Corner ``i``'s predicted state per newton of corner ``j``'s force (pipelined)."""
 
     def run_block(self, count: int, done: int) -> None:
         """The block's ``count`` steps (the run's ``done`` to ``done + count``) in
@@ -445,7 +447,7 @@ class _FullCarRun:
             road.reserve(count)
         plant = self.plant
         storage = self.shared if self.shared is not None else self.chains[0][2]
-        index, ended = run_full_car_steps(
+        arguments = (
             0,
             count,
             self.samples,
@@ -466,6 +468,10 @@ class _FullCarRun:
             self.body_accel,
             self.dt,
         )
+        if self.pipelined:
+            index, ended = run_full_car_steps_pipelined(*arguments, self.carried, self.sensitivity)
+        else:
+            index, ended = run_full_car_steps(*arguments)
         if ended == DIVERGED:
             corner = next(
                 corner

@@ -252,6 +252,74 @@ def run_steps(
 
 
 @kernel
+def corner_linkage_step_pipelined(
+    chain: ChainArrays,
+    carried: FloatArray,
+    seen: FloatArray,
+    harvest: FloatArray,
+    energy: FloatArray,
+    period: float,
+    record: FloatArray,
+) -> float:
+    """One corner's linkage-generator and controller in a step of the pipelined exchange, from
+    ``seen``, the plant's state at the step's start as the plant's prediction of the step before
+    gives it, corrected with the forces over that step (at the first step, the plant at rest):
+    the linkage applies the controller's command of the step before moved along its law's
+    gradient by the state's change since (:func:`controller.corrected_command`) and takes the
+    bus as it stood a step earlier; the controller then steps from ``seen`` and sends its law.
+    ``carried`` is the corner's row of what the exchange carries (slots ``X_``); the linkage's
+    output goes into ``harvest`` and the step's energy columns but the bus's into ``energy``;
+    returns the linkage's force on the plant. The one composition of a pipelined corner, for a
+    quarter car's loop and a full car's."""
+    controller_s, controller_k, linkage_s, linkage_p, currents, tally, generator_p = chain[:7]
+    storage_s, storage_q = chain[7], chain[8]
+    last_seen = carried[X_SEEN:X_GRADIENT]
+    gradient = carried[X_GRADIENT:EXCHANGE_SLOTS]
+    change = np.zeros(4)
+    bus_v, bus_ohm, capacitor_v = carried[X_BUS_V], carried[X_BUS_OHM], carried[X_CAPACITOR_V]
+    carried[X_BUS_V], carried[X_BUS_OHM] = thevenin(storage_s, storage_q)
+    carried[X_CAPACITOR_V] = storage_s[0]
+    if carried[X_STARTED] == 0.0:  # the first step: the bus as it starts
+        bus_v, bus_ohm = carried[X_BUS_V], carried[X_BUS_OHM]
+        capacitor_v = carried[X_CAPACITOR_V]
+    relative = seen[0] - seen[1]
+    change[0], change[1] = seen[0] - last_seen[0], seen[1] - last_seen[1]
+    change[2], change[3] = seen[6] - last_seen[6], seen[7] - last_seen[7]
+    record[AT_BLOCK] = LINKAGE_GENERATOR_BLOCK
+    drive = carried[X_DRIVE]
+    command = corrected_command(
+        controller_k[K_FORCE_LIMIT], carried[X_LAW_FORCE], drive, gradient, change, relative
+    )
+    linkage_generator_step(
+        linkage_s,
+        linkage_p,
+        currents,
+        tally,
+        generator_p,
+        seen[6],
+        relative,
+        seen[4] - seen[5],
+        bus_v,
+        bus_ohm,
+        command,
+        drive,
+        harvest,
+    )
+    force = float(harvest[0])
+    linkage_energy_columns(harvest, period, energy)
+    record[AT_BLOCK] = ACTIVE_CONTROLLER_BLOCK
+    carried[X_COMMAND], carried[X_DRIVE] = controller_step(
+        controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], capacitor_v
+    )
+    carried[X_LAW_FORCE] = command_law(
+        controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], gradient
+    )
+    last_seen[:] = seen
+    energy[0], energy[1] = carried[X_COMMAND], carried[X_DRIVE]
+    return force
+
+
+@kernel
 def run_steps_pipelined(
     steps: int,
     sample: FloatArray,
@@ -288,67 +356,25 @@ def run_steps_pipelined(
     upcoming = np.zeros(4)
     state = np.zeros(9)
     seen = np.zeros(9)
-    change = np.zeros(4)
     harvest = np.zeros(OUTPUT_SLOTS)
     bus = np.zeros(8)
     period = road_a[0][1]
-    controller_s, controller_k, linkage_s, linkage_p, currents, tally, generator_p = chain[:7]
     storage_s, storage_q = chain[7], chain[8]
     prediction = carried[X_PREDICTION:X_SENSITIVITY]
     sensitivity = carried[X_SENSITIVITY:X_SEEN]
-    last_seen = carried[X_SEEN:X_GRADIENT]
-    gradient = carried[X_GRADIENT:EXCHANGE_SLOTS]
     for index in range(steps):
         begin_step(
             record, first_step + index, road_s, road_a, upcoming, plant_s, plant_a, sample, state
         )
         row = table[index]
         energy = row[PLANT_WIDTH:]
-        bus_v, bus_ohm, capacitor_v = carried[X_BUS_V], carried[X_BUS_OHM], carried[X_CAPACITOR_V]
-        carried[X_BUS_V], carried[X_BUS_OHM] = thevenin(storage_s, storage_q)
-        carried[X_CAPACITOR_V] = storage_s[0]
         if carried[X_STARTED] != 0.0:
             corrected_state(
                 prediction, sensitivity, carried[X_FORCE] - carried[X_FORCE_BEFORE], seen
             )
-        else:  # the first step: the plant at rest, the bus as it starts
+        else:
             seen[:] = 0.0
-            bus_v, bus_ohm = carried[X_BUS_V], carried[X_BUS_OHM]
-            capacitor_v = carried[X_CAPACITOR_V]
-        relative = seen[0] - seen[1]
-        change[0], change[1] = seen[0] - last_seen[0], seen[1] - last_seen[1]
-        change[2], change[3] = seen[6] - last_seen[6], seen[7] - last_seen[7]
-        record[AT_BLOCK] = LINKAGE_GENERATOR_BLOCK
-        drive = carried[X_DRIVE]
-        command = corrected_command(
-            controller_k[K_FORCE_LIMIT], carried[X_LAW_FORCE], drive, gradient, change, relative
-        )
-        linkage_generator_step(
-            linkage_s,
-            linkage_p,
-            currents,
-            tally,
-            generator_p,
-            seen[6],
-            relative,
-            seen[4] - seen[5],
-            bus_v,
-            bus_ohm,
-            command,
-            drive,
-            harvest,
-        )
-        force = float(harvest[0])
-        linkage_energy_columns(harvest, period, energy)
-        record[AT_BLOCK] = ACTIVE_CONTROLLER_BLOCK
-        carried[X_COMMAND], carried[X_DRIVE] = controller_step(
-            controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], capacitor_v
-        )
-        carried[X_LAW_FORCE] = command_law(
-            controller_s, controller_k, seen[0], seen[1], seen[6], seen[7], gradient
-        )
-        last_seen[:] = seen
-        energy[0], energy[1] = carried[X_COMMAND], carried[X_DRIVE]
+        force = corner_linkage_step_pipelined(chain, carried, seen, harvest, energy, period, record)
         record[AT_BLOCK] = RECTIFIER_SUPERCAP_BLOCK
         rectifier_supercap_step(storage_s, storage_q, harvest[9], harvest[10], bus)
         energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]

@@ -318,6 +318,28 @@ class FullCar:
         )
         return works
 
+    def predict(
+        self,
+        road_heights_m: FloatArray,
+        next_road_heights_m: FloatArray,
+        probes_n: FloatArray,
+    ) -> tuple[FloatArray, FloatArray]:
+        """The corners' states at the next step under the forces held now (4 x
+        ``CORNER_OUTPUTS``), and corner ``i``'s change per newton of corner ``j``'s force over
+        the step, over ``probes_n`` (4 x 4 x ``CORNER_OUTPUTS``; :func:`full_car_predict`); the
+        plant does not move."""
+        prediction = np.zeros((CORNER_COUNT, CORNER_OUTPUTS))
+        sensitivity = np.zeros((CORNER_COUNT, CORNER_COUNT, CORNER_OUTPUTS))
+        full_car_predict(
+            self.kernel_state,
+            np.ascontiguousarray(road_heights_m, dtype=np.float64),
+            np.ascontiguousarray(next_road_heights_m, dtype=np.float64),
+            np.ascontiguousarray(probes_n, dtype=np.float64),
+            prediction,
+            sensitivity,
+        )
+        return prediction, sensitivity
+
 
 (
     C_SPRING,
@@ -805,12 +827,66 @@ def full_car_advance(
         works[i] = forces[i] * (end_travel[i] - start_travel[i])
 
 
+@kernel
+def _predicted_corners(
+    plant: FullCarKernelState,
+    heights: FloatArray,
+    next_heights: FloatArray,
+    forces: FloatArray,
+    out: FloatArray,
+) -> None:
+    """Each corner's state at the next step were the plant advanced under ``forces`` (the rows
+    of ``out``, as :func:`full_car_observe` gives them); the plant is left as it was."""
+    state, held_force_n, contact, zone, tallies, arrays, caches, mean_body_accel = plant
+    ahead = (
+        state.copy(),
+        held_force_n.copy(),
+        contact.copy(),
+        zone.copy(),
+        tallies.copy(),
+        arrays,
+        caches,
+        mean_body_accel.copy(),
+    )
+    full_car_advance(ahead, heights, next_heights, forces, np.zeros(CORNER_COUNT))
+    full_car_observe(ahead, next_heights, out, np.zeros(BODY_DOF))
+
+
+@kernel
+def full_car_predict(
+    plant: FullCarKernelState,
+    heights: FloatArray,
+    next_heights: FloatArray,
+    probes_n: FloatArray,
+    prediction: FloatArray,
+    sensitivity: FloatArray,
+) -> None:
+    """The corners' states at the next step if the forces the plant holds now are held over this
+    one too (the rows of ``prediction``), and corner ``i``'s change per newton of corner ``j``'s
+    force over the step (``sensitivity[i, j]``), each from a prediction with that force
+    ``probes_n[j]`` apart; the plant is left as it was. The full car's coupling in the
+    pipelined exchange, as :func:`quarter_car.plant_predict` is a corner's: through the body,
+    every corner's force moves every corner, and a corner corrects its prediction with all four
+    forces' changes, exactly wherever the plant stays in one phase over the step."""
+    held = plant[1]
+    _predicted_corners(plant, heights, next_heights, held.copy(), prediction)
+    probed = np.zeros((CORNER_COUNT, CORNER_OUTPUTS))
+    for j in range(CORNER_COUNT):
+        forces = held.copy()
+        forces[j] += probes_n[j]
+        _predicted_corners(plant, heights, next_heights, forces, probed)
+        for i in range(CORNER_COUNT):
+            for field in range(CORNER_OUTPUTS):
+                sensitivity[i, j, field] = (probed[i, field] - prediction[i, field]) / probes_n[j]
+
+
 __all__ = [
     "BodyParameters",
     "FullCar",
     "FullCarKernelState",
     "full_car_advance",
     "full_car_observe",
+    "full_car_predict",
     "mass_and_stiffness",
     "natural_modes",
 ]

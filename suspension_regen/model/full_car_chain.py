@@ -20,22 +20,104 @@ from suspension_regen.model.chain import (
     ENERGY_WIDTH,
     MECHANICAL_INPUT_J,
     PLANT_WIDTH,
+    X_FORCE,
+    X_FORCE_BEFORE,
+    X_PREDICTION,
+    X_STARTED,
     corner_chain_step,
     corner_linkage_step,
+    corner_linkage_step_pipelined,
 )
 from suspension_regen.model.compiled import kernel
 from suspension_regen.model.full_car import (
     CORNER_COUNT,
+    CORNER_OUTPUTS,
     FullCarKernelState,
     full_car_advance,
     full_car_observe,
+    full_car_predict,
 )
+from suspension_regen.model.quarter_car import prediction_probe_n
 from suspension_regen.model.rectifier_supercap import rectifier_supercap_step
 from suspension_regen.model.road import road_step
 
 RAN, DIVERGED = range(2)
 """How :func:`run_full_car_steps` ended: every step taken; the state of the step it returned
 at is no longer finite."""
+
+
+@kernel
+def _begin_step(
+    roads: tuple,  # type: ignore[type-arg]
+    samples: FloatArray,
+    upcoming: FloatArray,
+    heights: FloatArray,
+    next_heights: FloatArray,
+    plant: FullCarKernelState,
+    states: FloatArray,
+    body_accel: FloatArray,
+) -> None:
+    """A step's start in either exchange: each road's sample at the step's end into
+    ``upcoming``, the heights now and then, the corners' states and the body's accelerations."""
+    for corner in range(CORNER_COUNT):
+        road_step(roads[corner][0], roads[corner][1], upcoming[corner])
+        heights[corner] = samples[corner, 2]
+        next_heights[corner] = upcoming[corner, 2]
+    full_car_observe(plant, heights, states, body_accel)
+
+
+@kernel
+def _shared_bus_step(
+    shared_bus: tuple[FloatArray, FloatArray],
+    charge_c: float,
+    square_a2s: float,
+    bus: FloatArray,
+    with_chain: NDArray[np.bool_],
+    tables: FloatArray,
+    index: int,
+) -> None:
+    """The one bus of the four corners taking their summed charge, its columns into each
+    corner's row."""
+    rectifier_supercap_step(shared_bus[0], shared_bus[1], charge_c, square_a2s, bus)
+    for corner in range(CORNER_COUNT):
+        if with_chain[corner]:
+            row = tables[corner, index]
+            row[PLANT_WIDTH + 17] = bus[0]
+            row[PLANT_WIDTH + 18] = bus[1]
+            row[PLANT_WIDTH + 19] = bus[2]
+
+
+@kernel
+def _end_step(
+    plant: FullCarKernelState,
+    heights: FloatArray,
+    next_heights: FloatArray,
+    samples: FloatArray,
+    upcoming: FloatArray,
+    states: FloatArray,
+    forces: FloatArray,
+    works: FloatArray,
+    records: FloatArray,
+    tables: FloatArray,
+    index: int,
+) -> bool:
+    """A step's end in either exchange: the plant advanced under the four forces, each corner's
+    row of the plant filled and its work booked, the roads moved on; whether it stayed
+    finite."""
+    full_car_advance(plant, heights, next_heights, forces, works)
+    for corner in range(CORNER_COUNT):
+        row = tables[corner, index]
+        row[:4] = samples[corner]
+        row[4:13] = states[corner]
+        row[13], row[14] = forces[corner], works[corner]
+        records[corner, MECHANICAL_INPUT_J] -= works[corner]
+        total = 0.0
+        for column in range(PLANT_WIDTH + ENERGY_WIDTH):
+            total += row[column]
+        if not math.isfinite(total):
+            return False
+    samples[:] = upcoming
+    return True
 
 
 @kernel
@@ -66,11 +148,9 @@ def run_full_car_steps(
     heights = np.zeros(CORNER_COUNT)
     next_heights = np.zeros(CORNER_COUNT)
     for index in range(start, stop):
-        for corner in range(CORNER_COUNT):
-            road_step(roads[corner][0], roads[corner][1], upcoming[corner])
-            heights[corner] = samples[corner, 2]
-            next_heights[corner] = upcoming[corner, 2]
-        full_car_observe(plant, heights, states, body_accel[index])
+        _begin_step(
+            roads, samples, upcoming, heights, next_heights, plant, states, body_accel[index]
+        )
         charge_c = square_a2s = 0.0
         for corner in range(CORNER_COUNT):
             forces[corner] = 0.0
@@ -88,27 +168,118 @@ def run_full_car_steps(
                     chains[corner], states[corner], harvest, bus, energy, period, records[corner]
                 )
         if shared:
-            rectifier_supercap_step(shared_bus[0], shared_bus[1], charge_c, square_a2s, bus)
-            for corner in range(CORNER_COUNT):
-                if with_chain[corner]:
-                    row = tables[corner, index]
-                    row[PLANT_WIDTH + 17] = bus[0]
-                    row[PLANT_WIDTH + 18] = bus[1]
-                    row[PLANT_WIDTH + 19] = bus[2]
-        full_car_advance(plant, heights, next_heights, forces, works)
-        for corner in range(CORNER_COUNT):
-            row = tables[corner, index]
-            row[:4] = samples[corner]
-            row[4:13] = states[corner]
-            row[13], row[14] = forces[corner], works[corner]
-            records[corner, MECHANICAL_INPUT_J] -= works[corner]
-            total = 0.0
-            for column in range(PLANT_WIDTH + ENERGY_WIDTH):
-                total += row[column]
-            if not math.isfinite(total):
-                return index, DIVERGED
-        samples[:] = upcoming
+            _shared_bus_step(shared_bus, charge_c, square_a2s, bus, with_chain, tables, index)
+        if not _end_step(
+            plant,
+            heights,
+            next_heights,
+            samples,
+            upcoming,
+            states,
+            forces,
+            works,
+            records,
+            tables,
+            index,
+        ):
+            return index, DIVERGED
     return stop, RAN
 
 
-__all__ = ["DIVERGED", "RAN", "run_full_car_steps"]
+@kernel
+def run_full_car_steps_pipelined(
+    start: int,
+    stop: int,
+    samples: FloatArray,
+    upcoming: FloatArray,
+    roads: tuple,  # type: ignore[type-arg]
+    plant: FullCarKernelState,
+    with_chain: NDArray[np.bool_],
+    chains: tuple,  # type: ignore[type-arg]
+    shared: bool,
+    shared_bus: tuple[FloatArray, FloatArray],
+    states: FloatArray,
+    forces: FloatArray,
+    works: FloatArray,
+    harvest: FloatArray,
+    bus: FloatArray,
+    records: FloatArray,
+    tables: FloatArray,
+    body_accel: FloatArray,
+    period: float,
+    carried: FloatArray,
+    sensitivity: FloatArray,
+) -> tuple[int, int]:
+    """:func:`run_full_car_steps` in the pipelined exchange (``sim.exchange: pipelined``), each
+    corner's blocks stepping from the others' outputs of the step before, as a quarter car's do
+    (``chain.run_steps_pipelined``). ``carried`` holds each corner's row of what the exchange
+    carries (``chain`` slots ``X_``, its prediction among them) and ``sensitivity[i, j]`` corner
+    ``i``'s predicted state per newton of corner ``j``'s force (``full_car.full_car_predict``):
+    each corner's linkage and controller step from its prediction corrected with every corner's
+    change of force, and the plant advances under the four forces as in sequential."""
+    heights = np.zeros(CORNER_COUNT)
+    next_heights = np.zeros(CORNER_COUNT)
+    seen = np.zeros(CORNER_OUTPUTS)
+    prediction = np.zeros((CORNER_COUNT, CORNER_OUTPUTS))
+    probes = np.zeros(CORNER_COUNT)
+    for index in range(start, stop):
+        _begin_step(
+            roads, samples, upcoming, heights, next_heights, plant, states, body_accel[index]
+        )
+        charge_c = square_a2s = 0.0
+        for corner in range(CORNER_COUNT):
+            forces[corner] = 0.0
+            if not with_chain[corner]:
+                continue
+            own = carried[corner]
+            if own[X_STARTED] != 0.0:
+                for field in range(CORNER_OUTPUTS):
+                    value = own[X_PREDICTION + field]
+                    for other in range(CORNER_COUNT):
+                        change = carried[other, X_FORCE] - carried[other, X_FORCE_BEFORE]
+                        value += sensitivity[corner, other, field] * change
+                    seen[field] = value
+            else:
+                seen[:] = 0.0
+            energy = tables[corner, index, PLANT_WIDTH:]
+            forces[corner] = corner_linkage_step_pipelined(
+                chains[corner], own, seen, harvest, energy, period, records[corner]
+            )
+            if shared:
+                charge_c += harvest[9]
+                square_a2s += harvest[10]
+            else:
+                rectifier_supercap_step(
+                    chains[corner][7], chains[corner][8], harvest[9], harvest[10], bus
+                )
+                energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
+        if shared:
+            _shared_bus_step(shared_bus, charge_c, square_a2s, bus, with_chain, tables, index)
+        for corner in range(CORNER_COUNT):
+            probes[corner] = prediction_probe_n(
+                carried[corner, X_FORCE], carried[corner, X_FORCE_BEFORE]
+            )
+        full_car_predict(plant, heights, next_heights, probes, prediction, sensitivity)
+        for corner in range(CORNER_COUNT):
+            own = carried[corner]
+            own[X_PREDICTION : X_PREDICTION + CORNER_OUTPUTS] = prediction[corner]
+            own[X_FORCE_BEFORE], own[X_FORCE] = own[X_FORCE], forces[corner]
+            own[X_STARTED] = 1.0
+        if not _end_step(
+            plant,
+            heights,
+            next_heights,
+            samples,
+            upcoming,
+            states,
+            forces,
+            works,
+            records,
+            tables,
+            index,
+        ):
+            return index, DIVERGED
+    return stop, RAN
+
+
+__all__ = ["DIVERGED", "RAN", "run_full_car_steps", "run_full_car_steps_pipelined"]

@@ -72,13 +72,3 @@ def test_the_pipelined_exchange_gives_the_sequential_ones_physics(overrides):
     for key in PHYSICS:
         assert pipelined[key] == pytest.approx(sequential[key], rel=1e-3, abs=1e-9), key
     assert abs(pipelined["energy_balance_error"] - sequential["energy_balance_error"]) < 1e-5
-
-
-def test_a_vehicle_with_a_body_refuses_the_pipelined_exchange():
-    from suspension_regen.config import default_config_path
-    from suspension_regen.errors import ConfigError
-    from suspension_regen.vehicle import load_vehicle
-
-    load_vehicle(None, ["sim.exchange=pipelined"])
-    with pytest.raises(ConfigError, match=r"sim\.exchange: 'pipelined'; a vehicle with a body"):
-        load_vehicle(default_config_path("full_car.yaml"), ["sim.exchange=pipelined"])

@@ -159,3 +159,39 @@ def test_a_pitch_inertia_off_the_decoupled_limit_couples_the_axles():
         quarter.advance(0.01, 0.01, 0.0)
         gap = max(gap, abs(car.observe(bump)[0, 2] - quarter.observe(0.01).body_position_m))
     assert gap > 1e-4
+
+
+def test_the_prediction_corrected_with_every_corners_force_is_the_next_state():
+    """The full car's pipelined coupling: each corner's state a step ahead under the held forces,
+    moved along its sensitivity to each of the four forces by that force's real change, is the
+    state the plant then reaches: to rounding over a step that keeps every corner's phase (every
+    force moves every corner through the body), and within 1e-6 over a step that changes one
+    (a stop met or left, a tyre lifting off or landing: the secant)."""
+    config = resolve(None)
+    stops = end_stops(config)
+    params = corner(config)
+    period, steps = 1e-3, 600
+    times = np.arange(steps + 1) * period
+    phases = np.array([0.0, 0.7, 1.9, 2.6])
+    heights = 0.03 * np.sin(2 * np.pi * 11.0 * times[:, None] + phases)
+    forces = 2500.0 * np.sign(np.sin(2 * np.pi * 4.0 * times[:-1, None] + phases))
+    forces += 300.0 * np.sin(times[:-1, None] * 90.0 + phases)
+    plant = FullCar(COUPLED, [params] * 4, [stops] * 4, period, heights[0])
+    held = np.zeros(4)
+    linear, phased = [], []
+    for step in range(steps):
+        change = forces[step] - held
+        probes = np.where(np.abs(change) >= 1.0, change, 1.0)
+        prediction, sensitivity = plant.predict(heights[step], heights[step + 1], probes)
+        corrected = prediction + np.einsum("ijf,j->if", sensitivity, change)
+        phase = (plant.contact.copy(), plant.zone.copy())
+        plant.advance(heights[step], heights[step + 1], forces[step])
+        actual = plant.observe(heights[step + 1])
+        error = float(np.max(np.abs(corrected - actual) / (1e-3 + np.abs(actual))))
+        kept = (phase[0] == plant.contact).all() and (phase[1] == plant.zone).all()
+        (linear if kept else phased).append(error)
+        held = forces[step].copy()
+    assert min(plant.air_time_s) > 0.0 and min(plant.end_stop_time_s) > 0.0
+    assert len(phased) > 20 and len(linear) > 200
+    assert np.max(phased) < 1e-6
+    assert np.median(linear) < 1e-12 and np.max(linear) < 1e-9
