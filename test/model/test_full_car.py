@@ -178,7 +178,8 @@ def test_the_prediction_corrected_with_every_corners_force_is_the_next_state():
     forces += 300.0 * np.sin(times[:-1, None] * 90.0 + phases)
     plant = FullCar(COUPLED, [params] * 4, [stops] * 4, period, heights[0])
     held = np.zeros(4)
-    linear, phased = [], []
+    linear: list[float] = []
+    phased: list[float] = []
     for step in range(steps):
         change = forces[step] - held
         probes = np.where(np.abs(change) >= 1.0, change, 1.0)
