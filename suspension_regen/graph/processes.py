@@ -66,6 +66,8 @@ class Corner:
     namespace: str
     config: Config
     clock: bool = True
+    full_car: bool = False
+    """Its plant is the vehicle's full car (``/vehicle/full_car``), not a quarter car of its own."""
 
 
 STOP_GRACE_S = 1.2
@@ -98,13 +100,17 @@ def node_arguments(
     clock: bool = True,
     monitor_window_steps: int = 0,
     managed: bool = False,
+    full_car: bool = False,
 ) -> list[str]:
     """The ROS arguments of one block node of a corner: its params file and namespace (and the
     road's start, pace, clock and window on the run monitor), on its command line or, in one
-    process, as its own; ``managed``: it waits for the launcher's lifecycle transitions."""
+    process, as its own; ``managed``: it waits for the launcher's lifecycle transitions;
+    ``full_car``: the corner's plant is its vehicle's full car."""
     arguments = ["--ros-args", "--params-file", str(params_file), "-r", f"__ns:={namespace}"]
     if managed:
         arguments += ["-p", "managed:=true"]
+    if full_car:
+        arguments += ["-p", "full_car:=true"]
     if node == "road_profile":
         arguments += [
             "-p",
@@ -120,7 +126,12 @@ def node_arguments(
 
 
 def node_command(
-    node: str, params_file: Path, namespace: str, realtime: bool, clock: bool = True
+    node: str,
+    params_file: Path,
+    namespace: str,
+    realtime: bool,
+    clock: bool = True,
+    full_car: bool = False,
 ) -> list[str]:
     """The command line that starts one block node under ``namespace`` in a process of its own
     (whose road keeps within ``MONITOR_WINDOW_STEPS`` of the launcher's run monitor), managed:
@@ -130,7 +141,14 @@ def node_command(
         "-m",
         node_module(node),
         *node_arguments(
-            node, params_file, namespace, realtime, clock, MONITOR_WINDOW_STEPS, managed=True
+            node,
+            params_file,
+            namespace,
+            realtime,
+            clock,
+            MONITOR_WINDOW_STEPS,
+            managed=True,
+            full_car=full_car,
         ),
     ]
 
@@ -172,7 +190,9 @@ class ChildProcesses:
         for node in nodes:
             name = f"{corner.namespace}/{node}" if full_names else node
             self.processes[name] = subprocess.Popen(
-                node_command(node, params_file, corner.namespace, realtime, corner.clock),
+                node_command(
+                    node, params_file, corner.namespace, realtime, corner.clock, corner.full_car
+                ),
                 env=environment,
                 stdin=subprocess.DEVNULL,
                 stdout=subprocess.DEVNULL,

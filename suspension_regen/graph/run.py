@@ -136,7 +136,10 @@ def run_vehicle_graph(
     names = list(corners)
     vehicle_metrics: dict[str, float] = {}
     runs = run_corners(
-        [Corner(f"/{name}", corners[name], clock=name == names[0]) for name in names],
+        [
+            Corner(f"/{name}", corners[name], clock=name == names[0], full_car=body is not None)
+            for name in names
+        ],
         VEHICLE_MONITOR_NAMESPACE,
         realtime,
         single_process,

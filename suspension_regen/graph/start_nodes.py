@@ -14,6 +14,7 @@ from suspension_regen.graph.processes import (
     node_arguments,
     vehicle_node_arguments,
 )
+from suspension_regen.model.kinds import Exchange
 from suspension_regen.nodes.registry import block_node_classes
 
 if TYPE_CHECKING:
@@ -39,10 +40,19 @@ def start_block_nodes(
         started = tuple(name for name in node_names if name not in outside_blocks)
         if bus is not None:
             made = len(nodes)
+            node_bus = bus
+            if corner.full_car and corner.config["sim.exchange"] == Exchange.PIPELINED:
+                # its linkage and controller hear every corner's force
+                from suspension_regen.nodes.full_car import RoutedBus
+
+                node_bus = RoutedBus(
+                    {each.namespace: own for each, own in zip(corners, buses, strict=True)},
+                    own=corner.namespace,
+                )
             nodes.extend(
                 node_class(
                     shared_values=corner.config.values,
-                    local_bus=bus,
+                    local_bus=node_bus,
                     outside_topics=outside.topics(corner.namespace),
                     context=context,
                     cli_args=node_arguments(
@@ -52,6 +62,7 @@ def start_block_nodes(
                         realtime,
                         corner.clock,
                         managed=True,
+                        full_car=corner.full_car,
                     ),
                 )
                 for node_class in block_node_classes()

@@ -24,6 +24,7 @@ from suspension_regen.model.controller import Controller
 from suspension_regen.model.kinds import ControllerMode
 from suspension_regen.model.quarter_car import AT_REST
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
+from suspension_regen.nodes.coupled_corners import CoupledCorners
 from suspension_regen.nodes.interfaces import (
     COMMAND_LAW,
     DRIVE_MODE,
@@ -46,6 +47,9 @@ class ActiveControllerNode(BlockNode):
     """The controller block."""
 
     block = "active_controller"
+    _coupled: CoupledCorners | None = None
+    """On a full car, pipelined: the other corners' forces it corrects its state with (set as
+    its inputs are chosen, in ``BlockNode.__init__``)."""
     live_keys = frozenset(key for key in LIVE_KEYS if key.startswith("active_controller."))
     remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {"quarter_car": QUARTER_CAR_KEYS}
     inputs = (Input(PLANT_STATE), Input(STORAGE_BUS))
@@ -66,6 +70,13 @@ class ActiveControllerNode(BlockNode):
         self.controller: Controller
         self._force_before_n = 0.0
         """The linkage's force over the step before the last one it heard of (pipelined)."""
+
+    def exchange_inputs(self) -> tuple[Input, ...]:
+        inputs = super().exchange_inputs()
+        if not self.full_car:
+            return inputs
+        self._coupled = CoupledCorners(self.get_namespace(), inputs, own_force_heard=True)
+        return self._coupled.inputs
 
     def configure(self, config: Config) -> None:
         self.controller = build_controller(config)
@@ -88,6 +99,8 @@ class ActiveControllerNode(BlockNode):
             state = plant_state_of(messages[PLANT_STATE.name], *self.masses)
         elif step == 0:
             state = AT_REST
+        elif self._coupled is not None:
+            state = self._coupled.state(messages, 0.0, *self.masses)
         else:
             force = messages[LINKAGE_FORCE.name]
             state = corrected_plant_state(

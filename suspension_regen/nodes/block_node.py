@@ -138,8 +138,20 @@ class BlockNode(LifecycleNode):
         self._remote = RemoteKeys(self, self.remote_keys, shared_values or {})
         self.values = self._declare_schema_parameters()
         self.pipelined = self.values.get("sim.exchange") == Exchange.PIPELINED
-        if self.pipelined and self.pipelined_inputs is not None:
-            self.inputs = self.pipelined_inputs
+        self.declare_parameter(
+            "full_car",
+            False,
+            ParameterDescriptor(
+                description=(
+                    "This corner's plant is its vehicle's full car (/vehicle/full_car), whose"
+                    " body carries every corner's force to every corner"
+                ),
+                read_only=True,
+            ),
+        )
+        self.full_car = bool(self.get_parameter("full_car").value)
+        if self.pipelined:
+            self.inputs = self.exchange_inputs()
         self.declare_parameter(
             "stall_timeout_s",
             0.5,
@@ -399,6 +411,11 @@ class BlockNode(LifecycleNode):
             state = "inactive"
         if state == "inactive" and self.next_step == 0:
             self.trigger_activate()
+
+    def exchange_inputs(self) -> tuple[Input, ...]:
+        """What it steps on under ``sim.exchange: pipelined`` (``pipelined_inputs``, or
+        ``inputs`` where they are the same); a corner's node of a full car may take more."""
+        return self.pipelined_inputs if self.pipelined_inputs is not None else self.inputs
 
     def is_ready(self) -> bool:
         """Active, configured, every publisher matched by the graph's readers, every input by its

@@ -13,7 +13,7 @@ from typing import Any
 
 from sensor_msgs.msg import Imu
 
-from suspension_regen.model.kinds import DRIVES
+from suspension_regen.model.kinds import CORNERS, DRIVES
 from suspension_regen.nodes import interfaces as ifc
 from suspension_regen.nodes.step_message import Codec
 
@@ -46,6 +46,16 @@ def _plant_rebuilt(numbers: list[float]) -> ifc.PlantJoints:
     return ifc.PlantJoints(tuple(numbers[0:4]), tuple(numbers[4:8]), tuple(numbers[8:12]))
 
 
+def _corner_numbers(per_corner: tuple[ifc.PlantJoints, ...]) -> tuple[float, ...]:
+    return tuple(number for joints in per_corner for number in _plant_numbers(joints))
+
+
+def _corner_rebuilt(numbers: list[float]) -> tuple[ifc.PlantJoints, ...]:
+    return tuple(
+        _plant_rebuilt(numbers[start : start + 12]) for start in range(0, len(numbers), 12)
+    )
+
+
 _DRIVE_CODES = {str(drive.value): drive.code for drive in DRIVES}
 
 
@@ -74,7 +84,18 @@ _PLANT_CODEC = Codec(ifc.plant_message, ifc.plant_joints_of, 12, _plant_numbers,
 CODECS: dict[str, Codec] = {
     ifc.ROAD_PROFILE.name: Codec(lambda t, v: ifc.road_profile(t, *v), ifc.road_profile_of, 2),
     ifc.CLOCK.name: Codec(lambda t, v: ifc.clock(t), _nothing, 0, _no_numbers, _nothing),
-    **{topic.name: _PLANT_CODEC for topic in (ifc.PLANT_STATE, *ifc.PIPELINE_TOPICS)},
+    **{
+        topic.name: _PLANT_CODEC
+        for topic in (ifc.PLANT_STATE, *ifc.PIPELINE_TOPICS)
+        if topic is not ifc.PLANT_CORNER_SENSITIVITY
+    },
+    ifc.PLANT_CORNER_SENSITIVITY.name: Codec(
+        ifc.corner_sensitivity,
+        ifc.corner_sensitivity_of,
+        12 * len(CORNERS),
+        _corner_numbers,
+        _corner_rebuilt,
+    ),
     ifc.BODY_IMU.name: Codec(ifc.specific_force, specific_force_of, 1, _one, _first),
     ifc.FORCE_COMMAND.name: Codec(ifc.force_command, ifc.force_of, 1, _one, _first),
     ifc.DRIVE_MODE.name: Codec(ifc.drive_mode, ifc.drive_of, 1, _drive_number, _drive_rebuilt),

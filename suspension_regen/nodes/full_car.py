@@ -26,25 +26,22 @@ from suspension_regen.blocks import end_stops, quarter_car_parameters
 from suspension_regen.config import SCHEMA, Config, check_consistency, parse_params_document
 from suspension_regen.model.full_car import BodyParameters, FullCar
 from suspension_regen.model.kinds import CORNERS
-from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState
+from suspension_regen.model.quarter_car import GRAVITY_MPS2, QuarterCarState, prediction_probe_n
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
 from suspension_regen.nodes.interfaces import (
     BODY_ACCEL,
     BODY_IMU,
     LINKAGE_FORCE,
+    PLANT_CORNER_SENSITIVITY,
+    PLANT_PREDICTION,
     PLANT_STATE,
     ROAD_PROFILE,
-    Topic,
+    corner_topic,
     plant_joints,
 )
 from suspension_regen.nodes.node_main import run_node
 
 NODE_NAME = "full_car"
-
-
-def corner_topic(corner: str, topic: Topic) -> Topic:
-    """``topic`` under a vehicle corner's namespace (its full name)."""
-    return dataclasses.replace(topic, name=f"/{corner}/{topic.name}")
 
 
 def write_vehicle_file(
@@ -69,13 +66,20 @@ def read_vehicle_file(path: Path) -> tuple[BodyParameters, list[Config]]:
 
 class RoutedBus:
     """The corners' in-process buses seen as one: a full name ``/CORNER/TOPIC`` goes to that
-    corner's bus as ``TOPIC`` (a single-process vehicle's full car reads and writes four)."""
+    corner's bus as ``TOPIC`` (a single-process vehicle's full car reads and writes four), and
+    any other name to ``own``'s as it is (a corner's node of a full car that also reads the other
+    corners' forces, pipelined)."""
 
-    def __init__(self, buses: dict[str, Any]) -> None:
+    def __init__(self, buses: dict[str, Any], own: str | None = None) -> None:
         self.buses = buses
+        self.own = own
 
     def _route(self, topic_name: str) -> tuple[Any, str]:
-        corner, name = topic_name.lstrip("/").split("/", 1)
+        corner, _, name = topic_name.lstrip("/").partition("/")
+        if self.own is not None and (
+            not topic_name.startswith("/") or f"/{corner}" not in self.buses
+        ):
+            return self.buses[self.own], topic_name
         return self.buses[f"/{corner}"], name
 
     def subscribe(self, topic_name: str, reader: Any) -> None:
@@ -89,6 +93,9 @@ class RoutedBus:
         bus.publish(name, message)
 
     def drain(self) -> None:
+        if self.own is not None:
+            self.buses[self.own].drain()
+            return
         for bus in self.buses.values():
             bus.drain()
 
@@ -99,6 +106,10 @@ class FullCarNode(BlockNode):
     block = NODE_NAME
     inputs = (
         *(Input(corner_topic(corner, ROAD_PROFILE)) for corner in CORNERS),
+        *(Input(corner_topic(corner, LINKAGE_FORCE), lag=1, first_step=1) for corner in CORNERS),
+    )
+    pipelined_inputs = (
+        *(Input(corner_topic(corner, ROAD_PROFILE), ahead=1) for corner in CORNERS),
         *(Input(corner_topic(corner, LINKAGE_FORCE), lag=1, first_step=1) for corner in CORNERS),
     )
     steps_past_the_run = 1
@@ -117,12 +128,18 @@ class FullCarNode(BlockNode):
         self.forces = [corner_topic(corner, LINKAGE_FORCE).name for corner in CORNERS]
         self.states = [corner_topic(corner, PLANT_STATE) for corner in CORNERS]
         self.imus = [corner_topic(corner, BODY_IMU) for corner in CORNERS]
-        for topic in (*self.states, *self.imus, BODY_ACCEL):
+        self.predictions = [corner_topic(corner, PLANT_PREDICTION) for corner in CORNERS]
+        self.sensitivities = [corner_topic(corner, PLANT_CORNER_SENSITIVITY) for corner in CORNERS]
+        published = [*self.states, *self.imus, BODY_ACCEL]
+        if self.pipelined:
+            published += [*self.predictions, *self.sensitivities]
+        for topic in published:
             self.publisher(topic)
         self.plant: FullCar | None = None
         self.mechanical_input_j = np.zeros(len(CORNERS))
         self._heights_m = np.zeros(len(CORNERS))
         self._forces_n = np.zeros(len(CORNERS))
+        self._forces_before_n = np.zeros(len(CORNERS))
 
     def configure(self, config: Config) -> None:
         self.body, self.corner_configs = read_vehicle_file(
@@ -131,7 +148,12 @@ class FullCarNode(BlockNode):
         self.params = [quarter_car_parameters(corner) for corner in self.corner_configs]
 
     def on_step(self, step: int, messages: dict[str, Any]) -> None:
-        heights = np.array([messages[name][1] for name in self.roads])
+        roads = [messages[name] for name in self.roads]
+        next_heights = None
+        if self.pipelined and step < self.run_steps:
+            next_heights = np.array([ahead[1] for _, ahead in roads])
+            roads = [now for now, _ in roads]
+        heights = np.array([road[1] for road in roads])
         if self.plant is None:
             self.plant = FullCar(
                 self.body,
@@ -141,6 +163,7 @@ class FullCarNode(BlockNode):
                 heights,
             )
         else:
+            self._forces_before_n = self._forces_n
             self._forces_n = np.array([messages[name] for name in self.forces])
             self.mechanical_input_j -= self.plant.advance(self._heights_m, heights, self._forces_n)
         road_rates = (heights - self._heights_m) / self.period_s if step > 0 else heights * 0.0
@@ -161,6 +184,41 @@ class FullCarNode(BlockNode):
             self.send(self.states[corner], step, joints)
             self.send(self.imus[corner], step, state.body_accel_mps2 + GRAVITY_MPS2)
         self.send(BODY_ACCEL, step, tuple(self.plant.body_accel.tolist()))
+        if next_heights is not None:
+            self._send_prediction(step, heights, next_heights)
+
+    def _send_prediction(self, step: int, heights: np.ndarray, next_heights: np.ndarray) -> None:
+        """Each corner's state at ``t_k+1`` under the forces held now, and its change per newton
+        of each corner's force over the step (pipelined; ``model.full_car.full_car_predict``)."""
+        assert self.plant is not None
+        probes = np.array(
+            [
+                prediction_probe_n(float(held), float(before))
+                for held, before in zip(self._forces_n, self._forces_before_n, strict=True)
+            ]
+        )
+        prediction, sensitivity = self.plant.predict(heights, next_heights, probes)
+        require_finite(*prediction.ravel().tolist(), *sensitivity.ravel().tolist())
+        next_rates = (next_heights - heights) / self.period_s
+        for corner, params in enumerate(self.params):
+            masses = (params.body_mass_kg, params.wheel_mass_kg)
+            state = QuarterCarState(*prediction[corner].tolist())
+            force = float(self._forces_n[corner])
+            self.send(
+                self.predictions[corner],
+                step,
+                plant_joints(state, float(next_rates[corner]), *masses, force),
+            )
+            per_corner = tuple(
+                plant_joints(
+                    QuarterCarState(*sensitivity[corner, other].tolist()),
+                    0.0,
+                    *masses,
+                    1.0 if other == corner else 0.0,
+                )
+                for other in range(len(CORNERS))
+            )
+            self.send(self.sensitivities[corner], step, per_corner)
 
     def ledger_values(self) -> dict[str, float | int]:
         values: dict[str, float | int] = {}

@@ -12,6 +12,7 @@ topic table is generated from them); the layouts that write and read them follow
 
 from __future__ import annotations
 
+import dataclasses
 import struct
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -26,7 +27,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import BatteryState, Imu, JointState
 from std_msgs.msg import Header
 
-from suspension_regen.model.kinds import Drive
+from suspension_regen.model.kinds import CORNERS, Drive
 from suspension_regen.model.quarter_car import QuarterCarState
 from suspension_regen.nodes import cdr
 
@@ -101,6 +102,11 @@ class Topic:
         if pipelined and self.pipelined_readers is not None:
             return self.pipelined_readers
         return self.readers
+
+
+def corner_topic(corner: str, topic: Topic) -> Topic:
+    """``topic`` under a vehicle corner's namespace (its full name)."""
+    return dataclasses.replace(topic, name=f"/{corner}/{topic.name}")
 
 
 ROAD_PROFILE = Topic(
@@ -236,7 +242,25 @@ COMMAND_LAW = Topic(
     " each (N s/m, N/m). Where the command is held from an earlier sample: the command, and"
     " zeros",
 )
-PIPELINE_TOPICS: tuple[Topic, ...] = (PLANT_PREDICTION, PLANT_SENSITIVITY, COMMAND_LAW)
+PLANT_CORNER_SENSITIVITY = Topic(
+    "quarter_car/state_per_corner_newton",
+    JointState,
+    "full_car",
+    ("active_controller", "linkage_generator"),
+    fields="`sim.exchange: pipelined` on a vehicle with a body only, in place of"
+    " `quarter_car/state_per_newton`: the change of this corner's `quarter_car/predicted_state`"
+    " per newton of each corner's actuator force over the step from t_k (the body carries every"
+    " force to every corner), as `quarter_car/state_per_newton` carries one, under the joints"
+    " `CORNER/body`, `CORNER/wheel`, `CORNER/suspension`, `CORNER/tire` of each force's corner in"
+    " turn (front_left, front_right, rear_left, rear_right; effort on `CORNER/suspension` 1 N/N"
+    " for this corner's own force, 0 for the others')",
+)
+PIPELINE_TOPICS: tuple[Topic, ...] = (
+    PLANT_PREDICTION,
+    PLANT_SENSITIVITY,
+    PLANT_CORNER_SENSITIVITY,
+    COMMAND_LAW,
+)
 """The topics only the pipelined exchange publishes, once per step: what carries the coupling
 across the step each block waits for (not recorded: a recording holds the physics, and these
 follow from it)."""
@@ -274,6 +298,7 @@ FRAMES = {
     PLANT_STATE.name: "suspension",
     PLANT_PREDICTION.name: "suspension",
     PLANT_SENSITIVITY.name: "suspension",
+    PLANT_CORNER_SENSITIVITY.name: "suspension",
     COMMAND_LAW.name: "suspension",
     BODY_IMU.name: "body",
     FORCE_COMMAND.name: "suspension",
@@ -307,6 +332,10 @@ _ROAD = cdr.Template(cdr.point_stamped(0, FRAMES[ROAD_PROFILE.name], 0.0, 0.0, 0
 _CLOCK = cdr.Template(cdr.clock(0))
 _PLANT = _joints_template(PLANT_STATE, PLANT_JOINTS)
 _LINKAGE = _joints_template(LINKAGE_STATE, LINKAGE_JOINTS)
+_CORNER_SENSITIVITY = _joints_template(
+    PLANT_CORNER_SENSITIVITY,
+    [f"{corner}/{joint}" for corner in CORNERS for joint in PLANT_JOINTS],
+)
 _IMU = cdr.Template(
     cdr.imu(
         cdr.ImuFields(
@@ -428,6 +457,30 @@ def plant_joints_of(data: bytes) -> PlantJoints:
     return PlantJoints(tuple(fields.position), tuple(fields.velocity), tuple(fields.effort))
 
 
+def corner_sensitivity(time_ns: int, per_corner: Sequence[PlantJoints]) -> bytes:
+    """``quarter_car/state_per_corner_newton`` carrying a corner's sensitivity to each corner's
+    force (``per_corner``, in ``CORNERS`` order)."""
+    return _CORNER_SENSITIVITY.render(
+        time_ns,
+        *(tuple(value for joints in per_corner for value in joints[part]) for part in range(3)),
+    )
+
+
+def corner_sensitivity_of(data: bytes) -> tuple[PlantJoints, ...]:
+    """The sensitivities to each corner's force a ``quarter_car/state_per_corner_newton``
+    message carries, in ``CORNERS`` order."""
+    fields = cdr.read_joint_state(data)
+    width = len(PLANT_JOINTS)
+    return tuple(
+        PlantJoints(
+            tuple(fields.position[start : start + width]),
+            tuple(fields.velocity[start : start + width]),
+            tuple(fields.effort[start : start + width]),
+        )
+        for start in range(0, width * len(CORNERS), width)
+    )
+
+
 def plant_state_of(
     joints: PlantJoints, body_mass_kg: float, wheel_mass_kg: float
 ) -> QuarterCarState:
@@ -470,6 +523,24 @@ def corrected_plant_state(
         out,
     )
     return QuarterCarState(*out.tolist())
+
+
+def corrected_corner_state(
+    prediction: PlantJoints,
+    per_corner: Sequence[PlantJoints],
+    force_changes_n: Sequence[float],
+    body_mass_kg: float,
+    wheel_mass_kg: float,
+) -> QuarterCarState:
+    """A full car's corner's state at ``t_k`` from its prediction stamped ``t_k-1`` corrected
+    with every corner's change of force (``quarter_car/state_per_corner_newton``), in the order
+    ``model.full_car_chain``'s loop adds them."""
+    values = list(plant_state_of(prediction, body_mass_kg, wheel_mass_kg))
+    sensitivities = [plant_state_of(joints, body_mass_kg, wheel_mass_kg) for joints in per_corner]
+    for field in range(len(values)):
+        for sensitivity, change in zip(sensitivities, force_changes_n, strict=True):
+            values[field] += sensitivity[field] * change
+    return QuarterCarState(*values)
 
 
 def specific_force(time_ns: int, specific_force_mps2: float) -> bytes:

@@ -27,6 +27,7 @@ from suspension_regen.model.kinds import Drive, TorsionModel
 from suspension_regen.model.linkage_generator import LinkageGenerator
 from suspension_regen.model.quarter_car import AT_REST, QuarterCarState
 from suspension_regen.nodes.block_node import BlockNode, Input, require_finite
+from suspension_regen.nodes.coupled_corners import CoupledCorners
 from suspension_regen.nodes.interfaces import (
     COMMAND_LAW,
     DC_OUTPUT,
@@ -53,6 +54,9 @@ class LinkageGeneratorNode(BlockNode):
     """The linkage-generator block."""
 
     block = "linkage_generator"
+    _coupled: CoupledCorners | None = None
+    """On a full car, pipelined: the other corners' forces it corrects its state with (set as
+    its inputs are chosen, in ``BlockNode.__init__``)."""
     remote_keys: ClassVar[dict[str, tuple[str, ...]]] = {
         "quarter_car": ("quarter_car.body_mass_kg", "quarter_car.wheel_mass_kg"),
         "active_controller": ("active_controller.mode", "active_controller.force_limit_n"),
@@ -82,6 +86,13 @@ class LinkageGeneratorNode(BlockNode):
         self._last_state = AT_REST
         """The state it last stepped from (pipelined)."""
 
+    def exchange_inputs(self) -> tuple[Input, ...]:
+        inputs = super().exchange_inputs()
+        if not self.full_car:
+            return inputs
+        self._coupled = CoupledCorners(self.get_namespace(), inputs, own_force_heard=False)
+        return self._coupled.inputs
+
     def configure(self, config: Config) -> None:
         self.masses = (config["quarter_car.body_mass_kg"], config["quarter_car.wheel_mass_kg"])
         self.linkage_generator = None
@@ -101,13 +112,7 @@ class LinkageGeneratorNode(BlockNode):
             elif step == 0:
                 state, command, drive = AT_REST, 0.0, Drive.OFF
             else:
-                before, last = self._forces_n
-                state = corrected_plant_state(
-                    messages[PLANT_PREDICTION.name],
-                    messages[PLANT_SENSITIVITY.name],
-                    last - before,
-                    *self.masses,
-                )
+                state = self._corrected_state(messages)
                 command, drive = self._command_at(state, messages), messages[DRIVE_MODE.name]
             self._last_state = state
             if drive != Drive.OFF and self._compliant:
@@ -143,6 +148,19 @@ class LinkageGeneratorNode(BlockNode):
         self.send(LINKAGE_STATE, step, linkage)
         net = dc.dc_energy_j / self.period_s
         self.send(ENERGY_POWER, step, EnergyPower(max(net, 0.0), max(-net, 0.0), net))
+
+    def _corrected_state(self, messages: dict[str, Any]) -> QuarterCarState:
+        """The plant's state at ``t_k``: its prediction stamped ``t_k-1`` corrected with the
+        linkage's own last two forces (on a full car, with every corner's)."""
+        before, last = self._forces_n
+        if self._coupled is not None:
+            return self._coupled.state(messages, last, *self.masses)
+        return corrected_plant_state(
+            messages[PLANT_PREDICTION.name],
+            messages[PLANT_SENSITIVITY.name],
+            last - before,
+            *self.masses,
+        )
 
     def _command_at(self, state: QuarterCarState, messages: dict[str, Any]) -> float:
         """The controller's command of the step before, for ``state``: moved along its law's

@@ -14,8 +14,7 @@ from typing import Any
 
 from suspension_regen.model.kinds import CORNERS
 from suspension_regen.nodes.block_node import Input
-from suspension_regen.nodes.full_car import corner_topic
-from suspension_regen.nodes.interfaces import DC_OUTPUT, STORAGE_BUS, STORAGE_STATE
+from suspension_regen.nodes.interfaces import DC_OUTPUT, STORAGE_BUS, STORAGE_STATE, corner_topic
 from suspension_regen.nodes.node_main import run_node
 from suspension_regen.nodes.rectifier_supercap import RectifierSupercapNode
 

@@ -8,7 +8,7 @@ from suspension_regen.blocks import build_rectifier_supercap, step_count
 from suspension_regen.config import resolve
 from suspension_regen.model.kinds import CORNERS
 from suspension_regen.nodes import interfaces as ifc
-from suspension_regen.nodes.full_car import corner_topic
+from suspension_regen.nodes.interfaces import corner_topic
 from suspension_regen.nodes.shared_bus import SharedBusNode
 
 OUTPUTS = tuple(corner_topic(corner, ifc.STORAGE_BUS) for corner in CORNERS)

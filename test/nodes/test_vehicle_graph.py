@@ -82,16 +82,29 @@ def test_a_vehicle_in_one_process_equals_the_offline_vehicle(offline, offline_fu
     )
 
 
-@pytest.mark.parametrize("mode", ["--single-process", "--multi-process"])
-def test_a_pipelined_vehicle_graph_equals_the_offline_pipelined_vehicle(mode):
-    """Independent corners in the pipelined exchange, each corner's nodes stepping from the
-    others' outputs of the step before, as ``simulate --vehicle`` steps them."""
+@pytest.mark.parametrize(
+    ("mode", "vehicle"),
+    [
+        ("--single-process", None),
+        ("--single-process", FULL_CAR),
+        ("--multi-process", FULL_CAR),
+    ],
+    ids=["corners-single", "full_car-single", "full_car-multi"],
+)
+def test_a_pipelined_vehicle_graph_equals_the_offline_pipelined_vehicle(mode, vehicle):
+    """The pipelined exchange on a vehicle: independent corners, each corner's nodes stepping
+    from the others' outputs of the step before; and the full car, whose node predicts every
+    corner and whose corners' linkages and controllers correct it with all four corners' forces
+    (from the other corners' namespaces, on their local buses in one process). Each equals
+    ``simulate --vehicle`` of the same file."""
     overrides = ["sim.exchange=pipelined", "road_profile.grade=C"]
-    offline = simulate_vehicle(load_vehicle(None, overrides, DURATION_S)).metrics
-    sequential = simulate_vehicle(load_vehicle(None, overrides[1:], DURATION_S)).metrics
+    offline = simulate_vehicle(load_vehicle(vehicle, overrides, DURATION_S)).metrics
+    sequential = simulate_vehicle(load_vehicle(vehicle, overrides[1:], DURATION_S)).metrics
     assert offline["front_left.harvested_energy_j"] != sequential["front_left.harvested_energy_j"]
     setting = [item for override in overrides for item in ("--set", override)]
-    graph = vehicle_run(mode, "--duration", str(DURATION_S), "--no-record", *setting)
+    graph = vehicle_run(
+        mode, "--duration", str(DURATION_S), "--no-record", *setting, vehicle=vehicle
+    )
     assert_metrics_equal(graph, offline)
 
 
