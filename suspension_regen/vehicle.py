@@ -55,11 +55,7 @@ from suspension_regen.model.energy import (
     shared_bus_audit,
 )
 from suspension_regen.model.full_car import BodyParameters, FullCar
-from suspension_regen.model.full_car_chain import (
-    DIVERGED,
-    run_full_car_steps,
-    run_full_car_steps_pipelined,
-)
+from suspension_regen.model.full_car_chain import DIVERGED, run_full_car_steps
 from suspension_regen.model.kinds import (
     CORNERS,
     TRACK_WIDTH_RANGE_M,
@@ -447,7 +443,7 @@ class _FullCarRun:
             road.reserve(count)
         plant = self.plant
         storage = self.shared if self.shared is not None else self.chains[0][2]
-        arguments = (
+        index, ended = run_full_car_steps(
             0,
             count,
             self.samples,
@@ -467,11 +463,10 @@ class _FullCarRun:
             self.tables,
             self.body_accel,
             self.dt,
+            self.pipelined,
+            self.carried,
+            self.sensitivity,
         )
-        if self.pipelined:
-            index, ended = run_full_car_steps_pipelined(*arguments, self.carried, self.sensitivity)
-        else:
-            index, ended = run_full_car_steps(*arguments)
         if ended == DIVERGED:
             corner = next(
                 corner

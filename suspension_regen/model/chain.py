@@ -149,10 +149,19 @@ def corner_chain_step(
     linkage's force on the plant. The one composition of a corner's chain, for a quarter car's
     loop and a vehicle's."""
     force = corner_linkage_step(chain, state, harvest, energy, period, record)
+    corner_bus_step(chain, harvest, bus, energy, record)
+    return force
+
+
+@kernel
+def corner_bus_step(
+    chain: ChainArrays, harvest: FloatArray, bus: FloatArray, energy: FloatArray, record: FloatArray
+) -> None:
+    """A corner's own bus taking the charge its linkage delivered (``harvest``), the bus's
+    columns of the step's energy row into ``energy``."""
     record[AT_BLOCK] = RECTIFIER_SUPERCAP_BLOCK
     rectifier_supercap_step(chain[7], chain[8], harvest[9], harvest[10], bus)
     energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
-    return force
 
 
 @kernel
@@ -359,7 +368,6 @@ def run_steps_pipelined(
     harvest = np.zeros(OUTPUT_SLOTS)
     bus = np.zeros(8)
     period = road_a[0][1]
-    storage_s, storage_q = chain[7], chain[8]
     prediction = carried[X_PREDICTION:X_SENSITIVITY]
     sensitivity = carried[X_SENSITIVITY:X_SEEN]
     for index in range(steps):
@@ -375,9 +383,7 @@ def run_steps_pipelined(
         else:
             seen[:] = 0.0
         force = corner_linkage_step_pipelined(chain, carried, seen, harvest, energy, period, record)
-        record[AT_BLOCK] = RECTIFIER_SUPERCAP_BLOCK
-        rectifier_supercap_step(storage_s, storage_q, harvest[9], harvest[10], bus)
-        energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
+        corner_bus_step(chain, harvest, bus, energy, record)
         record[AT_BLOCK] = QUARTER_CAR_BLOCK
         probe = prediction_probe_n(carried[X_FORCE], carried[X_FORCE_BEFORE])
         plant_predict(

@@ -6,6 +6,10 @@ Each step: the four roads' samples one step ahead, the plant's corners observed
 shared bus ``chain.corner_linkage_step`` and one bus for the four), and the plant advanced under
 the four forces (``full_car.full_car_advance``: each phase exact, the changes of phase located
 inside the step). These are the steps the graph's ``full_car`` node takes through ``FullCar``.
+In the pipelined exchange each corner's linkage and controller step instead from the plant's
+prediction of the step before, corrected with every corner's change of force
+(``chain.corner_linkage_step_pipelined``), and the plant predicts the next step
+(``full_car.full_car_predict``).
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from suspension_regen.model.chain import (
     X_FORCE_BEFORE,
     X_PREDICTION,
     X_STARTED,
+    corner_bus_step,
     corner_chain_step,
     corner_linkage_step,
     corner_linkage_step_pipelined,
@@ -121,6 +126,50 @@ def _end_step(
 
 
 @kernel
+def _seen_state(
+    carried: FloatArray, sensitivity: FloatArray, corner: int, seen: FloatArray
+) -> None:
+    """What a corner's linkage and controller step from in the pipelined exchange: its predicted
+    state corrected with every corner's change of force over the step before (at the first
+    step, the plant at rest)."""
+    own = carried[corner]
+    if own[X_STARTED] == 0.0:
+        seen[:] = 0.0
+        return
+    for field in range(CORNER_OUTPUTS):
+        value = own[X_PREDICTION + field]
+        for other in range(CORNER_COUNT):
+            change = carried[other, X_FORCE] - carried[other, X_FORCE_BEFORE]
+            value += sensitivity[corner, other, field] * change
+        seen[field] = value
+
+
+@kernel
+def _carry_prediction(
+    plant: FullCarKernelState,
+    heights: FloatArray,
+    next_heights: FloatArray,
+    forces: FloatArray,
+    carried: FloatArray,
+    sensitivity: FloatArray,
+) -> None:
+    """The plant's prediction of every corner a step ahead, and their sensitivities, into what
+    the pipelined exchange carries to the next step, with the step's forces."""
+    probes = np.zeros(CORNER_COUNT)
+    for corner in range(CORNER_COUNT):
+        probes[corner] = prediction_probe_n(
+            carried[corner, X_FORCE], carried[corner, X_FORCE_BEFORE]
+        )
+    prediction = np.zeros((CORNER_COUNT, CORNER_OUTPUTS))
+    full_car_predict(plant, heights, next_heights, probes, prediction, sensitivity)
+    for corner in range(CORNER_COUNT):
+        own = carried[corner]
+        own[X_PREDICTION : X_PREDICTION + CORNER_OUTPUTS] = prediction[corner]
+        own[X_FORCE_BEFORE], own[X_FORCE] = own[X_FORCE], forces[corner]
+        own[X_STARTED] = 1.0
+
+
+@kernel
 def run_full_car_steps(
     start: int,
     stop: int,
@@ -141,87 +190,24 @@ def run_full_car_steps(
     tables: FloatArray,
     body_accel: FloatArray,
     period: float,
-) -> tuple[int, int]:
-    """Steps ``start`` to ``stop`` of a block (rows of ``tables``, each corner's, and of
-    ``body_accel``) from the roads' ``samples``; returns where it ended and how (:data:`RAN`,
-    :data:`DIVERGED`)."""
-    heights = np.zeros(CORNER_COUNT)
-    next_heights = np.zeros(CORNER_COUNT)
-    for index in range(start, stop):
-        _begin_step(
-            roads, samples, upcoming, heights, next_heights, plant, states, body_accel[index]
-        )
-        charge_c = square_a2s = 0.0
-        for corner in range(CORNER_COUNT):
-            forces[corner] = 0.0
-            if not with_chain[corner]:
-                continue
-            energy = tables[corner, index, PLANT_WIDTH:]
-            if shared:
-                forces[corner] = corner_linkage_step(
-                    chains[corner], states[corner], harvest, energy, period, records[corner]
-                )
-                charge_c += harvest[9]
-                square_a2s += harvest[10]
-            else:
-                forces[corner] = corner_chain_step(
-                    chains[corner], states[corner], harvest, bus, energy, period, records[corner]
-                )
-        if shared:
-            _shared_bus_step(shared_bus, charge_c, square_a2s, bus, with_chain, tables, index)
-        if not _end_step(
-            plant,
-            heights,
-            next_heights,
-            samples,
-            upcoming,
-            states,
-            forces,
-            works,
-            records,
-            tables,
-            index,
-        ):
-            return index, DIVERGED
-    return stop, RAN
-
-
-@kernel
-def run_full_car_steps_pipelined(
-    start: int,
-    stop: int,
-    samples: FloatArray,
-    upcoming: FloatArray,
-    roads: tuple,  # type: ignore[type-arg]
-    plant: FullCarKernelState,
-    with_chain: NDArray[np.bool_],
-    chains: tuple,  # type: ignore[type-arg]
-    shared: bool,
-    shared_bus: tuple[FloatArray, FloatArray],
-    states: FloatArray,
-    forces: FloatArray,
-    works: FloatArray,
-    harvest: FloatArray,
-    bus: FloatArray,
-    records: FloatArray,
-    tables: FloatArray,
-    body_accel: FloatArray,
-    period: float,
+    pipelined: bool,
     carried: FloatArray,
     sensitivity: FloatArray,
 ) -> tuple[int, int]:
-    """:func:`run_full_car_steps` in the pipelined exchange (``sim.exchange: pipelined``), each
-    corner's blocks stepping from the others' outputs of the step before, as a quarter car's do
-    (``chain.run_steps_pipelined``). ``carried`` holds each corner's row of what the exchange
-    carries (``chain`` slots ``X_``, its prediction among them) and ``sensitivity[i, j]`` corner
-    ``i``'s predicted state per newton of corner ``j``'s force (``full_car.full_car_predict``):
-    each corner's linkage and controller step from its prediction corrected with every corner's
-    change of force, and the plant advances under the four forces as in sequential."""
+    """Steps ``start`` to ``stop`` of a block (rows of ``tables``, each corner's, and of
+    ``body_accel``) from the roads' ``samples``; returns where it ended and how (:data:`RAN`,
+    :data:`DIVERGED`).
+
+    ``pipelined`` (``sim.exchange: pipelined``): each corner's blocks step from the others'
+    outputs of the step before, as a quarter car's do (``chain.run_steps_pipelined``).
+    ``carried`` holds each corner's row of what the exchange carries (``chain`` slots ``X_``,
+    its prediction among them) and ``sensitivity[i, j]`` corner ``i``'s predicted state per
+    newton of corner ``j``'s force (``full_car.full_car_predict``): each corner's linkage and
+    controller step from its prediction corrected with every corner's change of force, and the
+    plant advances under the four forces as in sequential."""
     heights = np.zeros(CORNER_COUNT)
     next_heights = np.zeros(CORNER_COUNT)
     seen = np.zeros(CORNER_OUTPUTS)
-    prediction = np.zeros((CORNER_COUNT, CORNER_OUTPUTS))
-    probes = np.zeros(CORNER_COUNT)
     for index in range(start, stop):
         _begin_step(
             roads, samples, upcoming, heights, next_heights, plant, states, body_accel[index]
@@ -231,40 +217,30 @@ def run_full_car_steps_pipelined(
             forces[corner] = 0.0
             if not with_chain[corner]:
                 continue
-            own = carried[corner]
-            if own[X_STARTED] != 0.0:
-                for field in range(CORNER_OUTPUTS):
-                    value = own[X_PREDICTION + field]
-                    for other in range(CORNER_COUNT):
-                        change = carried[other, X_FORCE] - carried[other, X_FORCE_BEFORE]
-                        value += sensitivity[corner, other, field] * change
-                    seen[field] = value
-            else:
-                seen[:] = 0.0
             energy = tables[corner, index, PLANT_WIDTH:]
-            forces[corner] = corner_linkage_step_pipelined(
-                chains[corner], own, seen, harvest, energy, period, records[corner]
-            )
+            chain, record = chains[corner], records[corner]
+            if pipelined:
+                _seen_state(carried, sensitivity, corner, seen)
+                forces[corner] = corner_linkage_step_pipelined(
+                    chain, carried[corner], seen, harvest, energy, period, record
+                )
+                if not shared:
+                    corner_bus_step(chain, harvest, bus, energy, record)
+            elif shared:
+                forces[corner] = corner_linkage_step(
+                    chain, states[corner], harvest, energy, period, record
+                )
+            else:
+                forces[corner] = corner_chain_step(
+                    chain, states[corner], harvest, bus, energy, period, record
+                )
             if shared:
                 charge_c += harvest[9]
                 square_a2s += harvest[10]
-            else:
-                rectifier_supercap_step(
-                    chains[corner][7], chains[corner][8], harvest[9], harvest[10], bus
-                )
-                energy[17], energy[18], energy[19] = bus[0], bus[1], bus[2]
         if shared:
             _shared_bus_step(shared_bus, charge_c, square_a2s, bus, with_chain, tables, index)
-        for corner in range(CORNER_COUNT):
-            probes[corner] = prediction_probe_n(
-                carried[corner, X_FORCE], carried[corner, X_FORCE_BEFORE]
-            )
-        full_car_predict(plant, heights, next_heights, probes, prediction, sensitivity)
-        for corner in range(CORNER_COUNT):
-            own = carried[corner]
-            own[X_PREDICTION : X_PREDICTION + CORNER_OUTPUTS] = prediction[corner]
-            own[X_FORCE_BEFORE], own[X_FORCE] = own[X_FORCE], forces[corner]
-            own[X_STARTED] = 1.0
+        if pipelined:
+            _carry_prediction(plant, heights, next_heights, forces, carried, sensitivity)
         if not _end_step(
             plant,
             heights,
@@ -282,4 +258,4 @@ def run_full_car_steps_pipelined(
     return stop, RAN
 
 
-__all__ = ["DIVERGED", "RAN", "run_full_car_steps", "run_full_car_steps_pipelined"]
+__all__ = ["DIVERGED", "RAN", "run_full_car_steps"]
