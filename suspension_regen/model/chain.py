@@ -83,26 +83,19 @@ linkage and the controller last stepped from, and the law's gradient (4)."""
 
 
 @kernel
-def corner_linkage_step(
+def corner_linkage_generator_step(
     chain: ChainArrays,
     state: FloatArray,
+    source_v: float,
+    source_ohm: float,
+    command: float,
+    drive: float,
     harvest: FloatArray,
-    energy: FloatArray,
-    period: float,
-    record: FloatArray,
-) -> float:
-    """One corner's controller and linkage-generator in one step, from the plant's observed
-    ``state`` and the bus as it stood after the previous step: the linkage's output in
-    ``harvest``, the step's energy columns but the bus's into ``energy``; returns the linkage's
-    force on the plant."""
-    controller_s, controller_k, linkage_s, linkage_p, currents, tally, generator_p = chain[:7]
-    storage_s, storage_q = chain[7], chain[8]
-    record[AT_BLOCK] = ACTIVE_CONTROLLER_BLOCK
-    command, drive = controller_step(
-        controller_s, controller_k, state[0], state[1], state[6], state[7], storage_s[0]
-    )
-    record[AT_BLOCK] = LINKAGE_GENERATOR_BLOCK
-    source_v, source_ohm = thevenin(storage_s, storage_q)
+) -> None:
+    """A corner's linkage-generator stepped from the plant's ``state`` (``QuarterCarState``'s
+    fields), the bus's Thevenin source and the controller's command, its output into
+    ``harvest``."""
+    linkage_s, linkage_p, currents, tally, generator_p = chain[2:7]
     linkage_generator_step(
         linkage_s,
         linkage_p,
@@ -118,6 +111,30 @@ def corner_linkage_step(
         drive,
         harvest,
     )
+
+
+@kernel
+def corner_linkage_step(
+    chain: ChainArrays,
+    state: FloatArray,
+    harvest: FloatArray,
+    energy: FloatArray,
+    period: float,
+    record: FloatArray,
+) -> float:
+    """One corner's controller and linkage-generator in one step, from the plant's observed
+    ``state`` and the bus as it stood after the previous step: the linkage's output in
+    ``harvest``, the step's energy columns but the bus's into ``energy``; returns the linkage's
+    force on the plant."""
+    controller_s, controller_k = chain[0], chain[1]
+    storage_s, storage_q = chain[7], chain[8]
+    record[AT_BLOCK] = ACTIVE_CONTROLLER_BLOCK
+    command, drive = controller_step(
+        controller_s, controller_k, state[0], state[1], state[6], state[7], storage_s[0]
+    )
+    record[AT_BLOCK] = LINKAGE_GENERATOR_BLOCK
+    source_v, source_ohm = thevenin(storage_s, storage_q)
+    corner_linkage_generator_step(chain, state, source_v, source_ohm, command, drive, harvest)
     energy[0], energy[1] = command, drive
     linkage_energy_columns(harvest, period, energy)
     return float(harvest[0])
@@ -280,7 +297,7 @@ def corner_linkage_step_pipelined(
     output goes into ``harvest`` and the step's energy columns but the bus's into ``energy``;
     returns the linkage's force on the plant. The one composition of a pipelined corner, for a
     quarter car's loop and a full car's."""
-    controller_s, controller_k, linkage_s, linkage_p, currents, tally, generator_p = chain[:7]
+    controller_s, controller_k = chain[0], chain[1]
     storage_s, storage_q = chain[7], chain[8]
     last_seen = carried[X_SEEN:X_GRADIENT]
     gradient = carried[X_GRADIENT:EXCHANGE_SLOTS]
@@ -299,21 +316,7 @@ def corner_linkage_step_pipelined(
     command = corrected_command(
         controller_k[K_FORCE_LIMIT], carried[X_LAW_FORCE], drive, gradient, change, relative
     )
-    linkage_generator_step(
-        linkage_s,
-        linkage_p,
-        currents,
-        tally,
-        generator_p,
-        seen[6],
-        relative,
-        seen[4] - seen[5],
-        bus_v,
-        bus_ohm,
-        command,
-        drive,
-        harvest,
-    )
+    corner_linkage_generator_step(chain, seen, bus_v, bus_ohm, command, drive, harvest)
     force = float(harvest[0])
     linkage_energy_columns(harvest, period, energy)
     record[AT_BLOCK] = ACTIVE_CONTROLLER_BLOCK
