@@ -4,25 +4,33 @@
    and pipelined, every physics metric side by side; the worst deviation per drive, and over
    all with its drive (target: within 1 % on every physics metric). Rough drives are chaotic:
    beside each one the same sequential drive at a speed 1e-9 apart shows how far a perturbation
-   that small moves its figures, the drive's own sensitivity.
+   that small moves its figures, the drive's own sensitivity; and over ``--seeds`` roads of the
+   rough drive's grade the worst deviation of each metric's mean, what a study over seeds sees.
 2. Speed (``--only speed``): lockstep graph runs at 1 kHz on the default config, one process and
    one process per node, each exchange, beside ``simulate`` of the same drive in the same run
    (targets for one process per node, pipelined: at least 2 x real time and 1/150 of
    ``simulate``).
+3. Vehicles (``--only vehicles``): ``simulate --vehicle`` of the shipped independent corners
+   and of the full car, both exchanges, on the vehicles' own road (grade B) and on grade C at
+   60 km/h, each beside the same sequential drive at a speed 1e-9 apart; the full car's
+   offline speed in each exchange, and ``run --vehicle`` of the full car in one process.
 
-    .venv/bin/python bench/bench_exchange.py [--only accuracy,speed] [--duration S] [--repeat N]
+    .venv/bin/python bench/bench_exchange.py [--only accuracy,speed,vehicles] [--duration S]
+        [--repeat N] [--seeds N]
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 from timing import console_json
 
-from suspension_regen.config import resolve
+from suspension_regen.config import default_config_path, resolve
 from suspension_regen.convergence import METRICS as PHYSICS
 from suspension_regen.simulation import simulate
+from suspension_regen.vehicle import load_vehicle, simulate_vehicle
 
 TABLE_3 = {
     f"Table 3, {speed:g} km/h": [f"road_profile.speed_kmh={speed}"] for speed in (10, 30, 40, 60)
@@ -78,9 +86,16 @@ def metrics(overrides: list[str], duration_s: float) -> dict[str, float]:
     return simulate(resolve(None, overrides, duration_s), keep_trace=False).metrics
 
 
-def accuracy(duration_s: float) -> None:
+def mean_metrics(runs: list[list[str]], duration_s: float) -> dict[str, float]:
+    """Each physics metric's mean over the drives of ``runs`` (their overrides)."""
+    found = [metrics(overrides, duration_s) for overrides in runs]
+    return {key: sum(run[key] for run in found) / len(found) for key in PHYSICS if key in found[0]}
+
+
+def accuracy(duration_s: float, seeds: int) -> None:
     print(f"accuracy: simulate of {duration_s:g} s drives, pipelined against sequential")
     worst = (0.0, "", "")
+    worst_mean = (0.0, "", "")
     for drive, overrides in {**TABLE_3, **SMOOTH, **ROUGH}.items():
         sequential = metrics(overrides, duration_s)
         pipelined = metrics([*overrides, "sim.exchange=pipelined"], duration_s)
@@ -98,6 +113,20 @@ def accuracy(duration_s: float) -> None:
             )
             chaos, chaos_key = deviations(sequential, nudged)[0]
             line += f"; sequential at a speed 1e-9 apart: {100 * chaos:.2f} % ({chaos_key})"
+            if seeds > 1:
+                means = [
+                    mean_metrics(
+                        [
+                            [*overrides, f"road_profile.seed={seed}", *exchange]
+                            for seed in range(1, seeds + 1)
+                        ],
+                        duration_s,
+                    )
+                    for exchange in ([], ["sim.exchange=pipelined"])
+                ]
+                ensemble, ensemble_key = deviations(*means)[0]
+                line += f"; means over {seeds} seeds: {100 * ensemble:.2f} % ({ensemble_key})"
+                worst_mean = max(worst_mean, (ensemble, drive, ensemble_key))
         print(line, flush=True)
         worst = max(worst, (top, drive, key))
     top, drive, key = worst
@@ -106,6 +135,13 @@ def accuracy(duration_s: float) -> None:
         f"  worst over all: {100 * top:.2f} % ({key}, {drive}); target at most"
         f" {100 * ACCURACY_TARGET:g} %: {verdict}"
     )
+    if seeds > 1:
+        top, drive, key = worst_mean
+        verdict = "met" if top <= ACCURACY_TARGET else "MISSED"
+        print(
+            f"  worst mean over {seeds} seeds of a rough drive: {100 * top:.2f} % ({key},"
+            f" {drive}); target at most {100 * ACCURACY_TARGET:g} %: {verdict}"
+        )
 
 
 def speed(duration_s: float, repeat: int) -> None:
@@ -146,17 +182,97 @@ def speed(duration_s: float, repeat: int) -> None:
             print(line, flush=True)
 
 
+VEHICLE_DRIVES = {
+    "own road (grade B)": [],
+    "grade C, 60 km/h": ["road_profile.grade=C", "road_profile.speed_kmh=60"],
+}
+
+
+def vehicle_metrics(path: Path | None, overrides: list[str], duration_s: float) -> dict[str, float]:
+    found = simulate_vehicle(load_vehicle(path, overrides, duration_s)).metrics
+    return {key: value for key, value in found.items() if isinstance(value, float)}
+
+
+def vehicle_deviations(
+    reference: dict[str, float], other: dict[str, float]
+) -> list[tuple[float, str]]:
+    """Each figure's relative deviation but the audits' (residuals), largest first."""
+    return sorted(
+        (
+            (abs(other[key] - value) / abs(value) if value else abs(other[key]), key)
+            for key, value in reference.items()
+            if not key.endswith("energy_balance_error")
+        ),
+        reverse=True,
+    )
+
+
+def vehicles(duration_s: float, repeat: int) -> None:
+    full_car = default_config_path("full_car.yaml")
+    print(f"vehicles: simulate --vehicle of {duration_s:g} s drives, pipelined against sequential")
+    for name, path in (("independent corners", None), ("full car", full_car)):
+        for drive, overrides in VEHICLE_DRIVES.items():
+            sequential = vehicle_metrics(path, overrides, duration_s)
+            pipelined = vehicle_metrics(path, [*overrides, "sim.exchange=pipelined"], duration_s)
+            speed = resolve(None, overrides, duration_s)["road_profile.speed_kmh"]
+            nudged = vehicle_metrics(
+                path, [*overrides, f"road_profile.speed_kmh={speed * (1 + 1e-9)}"], duration_s
+            )
+            top, key = vehicle_deviations(sequential, pipelined)[0]
+            chaos, chaos_key = vehicle_deviations(sequential, nudged)[0]
+            print(
+                f"  {name:19s} {drive:18s} worst {100 * top:6.2f} % ({key}); sequential at a"
+                f" speed 1e-9 apart: {100 * chaos:.2f} % ({chaos_key})",
+                flush=True,
+            )
+    simulate_vehicle(load_vehicle(full_car, ["sim.exchange=pipelined"], 0.1))
+    offline = {}
+    for exchange in ("sequential", "pipelined"):
+        began = time.perf_counter()
+        simulate_vehicle(load_vehicle(full_car, [f"sim.exchange={exchange}"], duration_s))
+        offline[exchange] = duration_s / (time.perf_counter() - began)
+    for exchange in ("sequential", "pipelined"):
+        factor = max(
+            console_json(
+                [
+                    "run",
+                    "--vehicle",
+                    str(full_car),
+                    "--json",
+                    "--no-record",
+                    "--single-process",
+                    "--duration",
+                    f"{duration_s}",
+                    "--set",
+                    f"sim.exchange={exchange}",
+                ]
+            )["real_time_factor"]
+            for _ in range(max(1, repeat))
+        )
+        print(
+            f"  full car, {exchange:10s}: simulate --vehicle {offline[exchange]:6.1f} x real"
+            f" time; run --vehicle, one process, {factor:5.2f} x"
+            f" (1/{offline[exchange] / factor:.0f} of simulate)",
+            flush=True,
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
-    parser.add_argument("--only", default="accuracy,speed", help="accuracy, speed or both")
+    parser.add_argument(
+        "--only", default="accuracy,speed,vehicles", help="accuracy, speed, vehicles"
+    )
     parser.add_argument("--duration", type=float, default=20.0, help="simulated seconds a drive")
     parser.add_argument("--repeat", type=int, default=2, help="graph runs per figure, best kept")
+    parser.add_argument("--seeds", type=int, default=8, help="roads per rough drive's means")
     args = parser.parse_args()
     sections = set(args.only.split(","))
     if "accuracy" in sections:
-        accuracy(args.duration)
+        accuracy(args.duration, args.seeds)
     if "speed" in sections:
         speed(args.duration, args.repeat)
+    if "vehicles" in sections:
+        vehicles(args.duration, args.repeat)
 
 
 if __name__ == "__main__":

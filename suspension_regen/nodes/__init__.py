@@ -11,6 +11,7 @@ __all__ = [
     "block_node",
     "cdr",
     "codecs",
+    "coupled_corners",
     "environment",
     "foxglove_bridge",
     "foxglove_parameters",

@@ -41,7 +41,7 @@ if BLOCK == "rectifier_supercap":
 
     from suspension_regen.model import chain
 
-    for name in ("corner_chain_step", "run_steps"):  # callee first: the loop links the new one
+    for name in ("corner_bus_step", "corner_chain_step", "run_steps"):  # callees first
         vars(chain)[name] = njit(vars(chain)[name].py_func)
 
 if BLOCK == "sweep_worker":
