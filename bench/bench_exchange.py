@@ -5,7 +5,8 @@
    all with its drive (target: within 1 % on every physics metric). Rough drives are chaotic:
    beside each one the same sequential drive at a speed 1e-9 apart shows how far a perturbation
    that small moves its figures, the drive's own sensitivity; and over ``--seeds`` roads of the
-   rough drive's grade the worst deviation of each metric's mean, what a study over seeds sees.
+   rough drive's grade, each metric's mean difference between the exchanges with its standard
+   error (what a study over seeds sees: a bias stays, chaos averages out).
 2. Speed (``--only speed``): lockstep graph runs at 1 kHz on the default config, one process and
    one process per node, each exchange, beside ``simulate`` of the same drive in the same run
    (targets for one process per node, pipelined: at least 2 x real time and 1/150 of
@@ -22,6 +23,8 @@
 from __future__ import annotations
 
 import argparse
+import math
+import statistics
 import time
 from pathlib import Path
 
@@ -86,10 +89,31 @@ def metrics(overrides: list[str], duration_s: float) -> dict[str, float]:
     return simulate(resolve(None, overrides, duration_s), keep_trace=False).metrics
 
 
-def mean_metrics(runs: list[list[str]], duration_s: float) -> dict[str, float]:
-    """Each physics metric's mean over the drives of ``runs`` (their overrides)."""
-    found = [metrics(overrides, duration_s) for overrides in runs]
-    return {key: sum(run[key] for run in found) / len(found) for key in PHYSICS if key in found[0]}
+def paired_means(
+    overrides: list[str], seeds: int, duration_s: float
+) -> list[tuple[float, float, str]]:
+    """Over roads of ``seeds`` seeds, each physics metric's mean difference pipelined minus
+    sequential (the same road in both), relative to its sequential mean, with that mean's
+    standard error: largest magnitude first. A bias of the exchange stays as seeds are added;
+    a rough drive's chaos averages out."""
+    pairs = [
+        [
+            metrics([*overrides, f"road_profile.seed={seed}", *exchange], duration_s)
+            for exchange in ([], ["sim.exchange=pipelined"])
+        ]
+        for seed in range(1, seeds + 1)
+    ]
+    found = []
+    for key in PHYSICS:
+        if key not in pairs[0][0]:
+            continue
+        base = statistics.mean(sequential[key] for sequential, _ in pairs)
+        if base == 0.0:
+            continue
+        differences = [pipelined[key] - sequential[key] for sequential, pipelined in pairs]
+        error = statistics.stdev(differences) / math.sqrt(len(differences))
+        found.append((statistics.mean(differences) / abs(base), error / abs(base), key))
+    return sorted(found, key=lambda item: -abs(item[0]))
 
 
 def accuracy(duration_s: float, seeds: int) -> None:
@@ -114,19 +138,14 @@ def accuracy(duration_s: float, seeds: int) -> None:
             chaos, chaos_key = deviations(sequential, nudged)[0]
             line += f"; sequential at a speed 1e-9 apart: {100 * chaos:.2f} % ({chaos_key})"
             if seeds > 1:
-                means = [
-                    mean_metrics(
-                        [
-                            [*overrides, f"road_profile.seed={seed}", *exchange]
-                            for seed in range(1, seeds + 1)
-                        ],
-                        duration_s,
-                    )
-                    for exchange in ([], ["sim.exchange=pipelined"])
-                ]
-                ensemble, ensemble_key = deviations(*means)[0]
-                line += f"; means over {seeds} seeds: {100 * ensemble:.2f} % ({ensemble_key})"
-                worst_mean = max(worst_mean, (ensemble, drive, ensemble_key))
+                mean, error, mean_key = paired_means(overrides, seeds, duration_s)[0]
+                line += (
+                    f"; mean over {seeds} seeds: {100 * mean:+.2f} +- {100 * error:.2f} %"
+                    f" ({mean_key})"
+                )
+                worst_mean = max(
+                    worst_mean, (abs(mean), drive, f"{mean_key}, +- {100 * error:.2f} %")
+                )
         print(line, flush=True)
         worst = max(worst, (top, drive, key))
     top, drive, key = worst
@@ -264,7 +283,7 @@ def main() -> None:
     )
     parser.add_argument("--duration", type=float, default=20.0, help="simulated seconds a drive")
     parser.add_argument("--repeat", type=int, default=2, help="graph runs per figure, best kept")
-    parser.add_argument("--seeds", type=int, default=8, help="roads per rough drive's means")
+    parser.add_argument("--seeds", type=int, default=32, help="roads per rough drive's means")
     args = parser.parse_args()
     sections = set(args.only.split(","))
     if "accuracy" in sections:
