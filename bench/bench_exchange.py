@@ -26,6 +26,7 @@ import argparse
 import math
 import statistics
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from timing import console_json
@@ -90,22 +91,30 @@ def metrics(overrides: list[str], duration_s: float) -> dict[str, float]:
 
 
 def paired_means(
-    overrides: list[str], seeds: int, duration_s: float
+    overrides: list[str],
+    seeds: int,
+    duration_s: float,
+    measure: Callable[[list[str], float], dict[str, float]] | None = None,
 ) -> list[tuple[float, float, str]]:
     """Over roads of ``seeds`` seeds, each physics metric's mean difference pipelined minus
     sequential (the same road in both), relative to its sequential mean, with that mean's
-    standard error: largest magnitude first. A bias of the exchange stays as seeds are added;
-    a rough drive's chaos averages out."""
+    standard error: largest magnitude first (``measure``: a drive's figures, by default
+    ``simulate``'s physics metrics). A bias of the exchange stays as seeds are added; a rough
+    drive's chaos averages out."""
+    physics_only = measure is None
+    measure = measure or metrics
     pairs = [
         [
-            metrics([*overrides, f"road_profile.seed={seed}", *exchange], duration_s)
+            measure([*overrides, f"road_profile.seed={seed}", *exchange], duration_s)
             for exchange in ([], ["sim.exchange=pipelined"])
         ]
         for seed in range(1, seeds + 1)
     ]
     found = []
-    for key in PHYSICS:
-        if key not in pairs[0][0]:
+    for key, value in pairs[0][0].items():
+        if not isinstance(value, float) or key.endswith("energy_balance_error"):
+            continue
+        if physics_only and key not in PHYSICS:
             continue
         base = statistics.mean(sequential[key] for sequential, _ in pairs)
         if base == 0.0:
@@ -226,7 +235,7 @@ def vehicle_deviations(
     )
 
 
-def vehicles(duration_s: float, repeat: int) -> None:
+def vehicles(duration_s: float, repeat: int, seeds: int) -> None:
     full_car = default_config_path("full_car.yaml")
     print(f"vehicles: simulate --vehicle of {duration_s:g} s drives, pipelined against sequential")
     for name, path in (("independent corners", None), ("full car", full_car)):
@@ -244,6 +253,16 @@ def vehicles(duration_s: float, repeat: int) -> None:
                 f" speed 1e-9 apart: {100 * chaos:.2f} % ({chaos_key})",
                 flush=True,
             )
+    if seeds > 1:
+        rough = VEHICLE_DRIVES["grade C, 60 km/h"]
+        mean, error, key = paired_means(
+            rough, seeds, duration_s, lambda overrides, s: vehicle_metrics(full_car, overrides, s)
+        )[0]
+        print(
+            f"  full car, grade C, 60 km/h, mean over {seeds} seeds: {100 * mean:+.2f} +-"
+            f" {100 * error:.2f} % ({key})",
+            flush=True,
+        )
     simulate_vehicle(load_vehicle(full_car, ["sim.exchange=pipelined"], 0.1))
     offline = {}
     for exchange in ("sequential", "pipelined"):
@@ -291,7 +310,7 @@ def main() -> None:
     if "speed" in sections:
         speed(args.duration, args.repeat)
     if "vehicles" in sections:
-        vehicles(args.duration, args.repeat)
+        vehicles(args.duration, args.repeat, args.seeds)
 
 
 if __name__ == "__main__":
