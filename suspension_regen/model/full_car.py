@@ -880,10 +880,25 @@ def full_car_predict(
                 sensitivity[i, j, field] = (probed[i, field] - prediction[i, field]) / probes_n[j]
 
 
+@kernel
+def corrected_corner_state(
+    prediction: FloatArray, sensitivity: FloatArray, force_changes_n: FloatArray, out: FloatArray
+) -> None:
+    """A corner's predicted state (:func:`full_car_predict`'s row) corrected for every corner's
+    force over the step ``force_changes_n`` away from the one the prediction held, with the
+    corner's sensitivity to each (its ``4 x CORNER_OUTPUTS`` rows), into ``out``."""
+    for field in range(len(out)):
+        value = prediction[field]
+        for other in range(CORNER_COUNT):
+            value += sensitivity[other, field] * force_changes_n[other]
+        out[field] = value
+
+
 __all__ = [
     "BodyParameters",
     "FullCar",
     "FullCarKernelState",
+    "corrected_corner_state",
     "full_car_advance",
     "full_car_observe",
     "full_car_predict",

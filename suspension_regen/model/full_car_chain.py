@@ -38,6 +38,7 @@ from suspension_regen.model.full_car import (
     CORNER_COUNT,
     CORNER_OUTPUTS,
     FullCarKernelState,
+    corrected_corner_state,
     full_car_advance,
     full_car_observe,
     full_car_predict,
@@ -136,12 +137,12 @@ def _seen_state(
     if own[X_STARTED] == 0.0:
         seen[:] = 0.0
         return
-    for field in range(CORNER_OUTPUTS):
-        value = own[X_PREDICTION + field]
-        for other in range(CORNER_COUNT):
-            change = carried[other, X_FORCE] - carried[other, X_FORCE_BEFORE]
-            value += sensitivity[corner, other, field] * change
-        seen[field] = value
+    changes = np.zeros(CORNER_COUNT)
+    for other in range(CORNER_COUNT):
+        changes[other] = carried[other, X_FORCE] - carried[other, X_FORCE_BEFORE]
+    corrected_corner_state(
+        own[X_PREDICTION : X_PREDICTION + CORNER_OUTPUTS], sensitivity[corner], changes, seen
+    )
 
 
 @kernel

@@ -533,14 +533,20 @@ def corrected_corner_state(
     wheel_mass_kg: float,
 ) -> QuarterCarState:
     """A full car's corner's state at ``t_k`` from its prediction stamped ``t_k-1`` corrected
-    with every corner's change of force (``quarter_car/state_per_corner_newton``), in the order
-    ``model.full_car_chain``'s loop adds them."""
-    values = list(plant_state_of(prediction, body_mass_kg, wheel_mass_kg))
-    sensitivities = [plant_state_of(joints, body_mass_kg, wheel_mass_kg) for joints in per_corner]
-    for field in range(len(values)):
-        for sensitivity, change in zip(sensitivities, force_changes_n, strict=True):
-            values[field] += sensitivity[field] * change
-    return QuarterCarState(*values)
+    with every corner's change of force (``quarter_car/state_per_corner_newton``;
+    ``model.full_car.corrected_corner_state``, as the offline runner corrects it)."""
+    import numpy as np
+
+    from suspension_regen.model.full_car import corrected_corner_state as corrected
+
+    out = np.zeros(len(QuarterCarState._fields))
+    corrected(
+        np.array(plant_state_of(prediction, body_mass_kg, wheel_mass_kg)),
+        np.array([plant_state_of(joints, body_mass_kg, wheel_mass_kg) for joints in per_corner]),
+        np.array(force_changes_n, dtype=float),
+        out,
+    )
+    return QuarterCarState(*out.tolist())
 
 
 def specific_force(time_ns: int, specific_force_mps2: float) -> bytes:
